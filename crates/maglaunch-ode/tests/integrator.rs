@@ -1,0 +1,306 @@
+//! Integrator tests: exact solutions, measured convergence order of each method and of its
+//! dense output, event times against closed form, discontinuities, errors, and SciPy.
+
+mod problems;
+
+use maglaunch_ode::{solve, Direction, EventSpec, Method, OdeError, OdeSystem, Options};
+use problems::*;
+
+const METHODS: [Method; 2] = [Method::Dopri5, Method::Dop853];
+
+/// The order-measurement problem: exp(3 sin t), large enough derivatives that the errors of
+/// the step sizes used sit between 1e-4 and 1e-11, far from round-off.
+const PROBLEM: ExpSin = ExpSin(3.0);
+
+/// Options that force a fixed step `h`: a huge atol accepts every step and the cap holds it.
+fn fixed_step<const N: usize>(method: Method, h: f64) -> Options<N> {
+    let mut o = Options::new(method, 1.0, 1e30).max_step(h);
+    o.initial_step_s = Some(h);
+    o
+}
+
+#[test]
+fn analytic_exp_sin_matches_closed_form_at_tight_tolerance() {
+    for m in METHODS {
+        let sol = solve(&ExpSin(1.0), Options::new(m, 1e-11, 1e-13), 0.0, [1.0], 10.0, &[]).unwrap();
+        let err = (sol.y[0] - ExpSin(1.0).exact(10.0)).abs();
+        // Global error of a well-conditioned problem stays within ~100 x the local tolerance.
+        assert!(err < 1e-9, "{}: {err:e}", m.name());
+    }
+}
+
+/// Fits log(err) against log(h) over halvings of h; returns the slope.
+fn observed_order(errors: &[(f64, f64)]) -> f64 {
+    let n = errors.len() as f64;
+    let xs: Vec<f64> = errors.iter().map(|e| e.0.ln()).collect();
+    let ys: Vec<f64> = errors.iter().map(|e| e.1.ln()).collect();
+    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+    sxy / sxx
+}
+
+#[test]
+fn analytic_convergence_order_of_each_method() {
+    // Step sizes chosen so the error stays well above round-off (1e-13) for both methods.
+    for (m, expected, hs) in [
+        (Method::Dopri5, 5.0, [0.04, 0.02, 0.01, 0.005]),
+        (Method::Dop853, 8.0, [0.3, 0.25, 0.2, 0.15]),
+    ] {
+        let errs: Vec<(f64, f64)> = hs
+            .iter()
+            .map(|&h| {
+                // Worst error at the step nodes over [0, 6] (6 / h is whole for every h).
+                let nodes: Vec<f64> = (1..=(6.0_f64 / h).round() as usize)
+                    .map(|i| i as f64 * h)
+                    .collect();
+                let sol = solve(&PROBLEM, fixed_step(m, h), 0.0, [1.0], 6.0, &nodes).unwrap();
+                let worst = sol
+                    .samples
+                    .iter()
+                    .map(|(t, y)| (y[0] - PROBLEM.exact(*t)).abs())
+                    .fold(0.0, f64::max);
+                (h, worst)
+            })
+            .collect();
+        let p = observed_order(&errs);
+        assert!(
+            (p - expected).abs() < 0.4,
+            "{}: observed order {p:.2}, errors {errs:?}",
+            m.name()
+        );
+    }
+}
+
+#[test]
+fn analytic_dense_output_order_of_each_method() {
+    // Interpolation error at step midpoints is O(h^(q+1)) for a q-th order interpolant:
+    // q = 4 (DOPRI5) and 7 (DOP853). Sampled at mid-steps, the step error itself is smaller.
+    for (m, expected, hs) in [
+        (Method::Dopri5, 5.0, [0.04, 0.02, 0.01, 0.005]),
+        (Method::Dop853, 8.0, [0.3, 0.25, 0.2, 0.15]),
+    ] {
+        let errs: Vec<(f64, f64)> = hs
+            .iter()
+            .map(|&h| {
+                let mids: Vec<f64> = (0..(4.0 / h) as usize).map(|i| (i as f64 + 0.5) * h).collect();
+                let sol = solve(&PROBLEM, fixed_step(m, h), 0.0, [1.0], 4.0, &mids).unwrap();
+                let worst = sol
+                    .samples
+                    .iter()
+                    .map(|(t, y)| (y[0] - PROBLEM.exact(*t)).abs())
+                    .fold(0.0, f64::max);
+                (h, worst)
+            })
+            .collect();
+        let p = observed_order(&errs);
+        assert!(
+            p > expected - 0.6,
+            "{}: dense order {p:.2}, errors {errs:?}",
+            m.name()
+        );
+    }
+}
+
+#[test]
+fn analytic_falling_ball_impact_time_to_1e12() {
+    for m in METHODS {
+        let (g, h0) = (9.80665, 7.0);
+        let sol = solve(
+            &FallingBall::new(g),
+            Options::new(m, 1e-10, 1e-12),
+            0.0,
+            [h0, 0.0],
+            10.0,
+            &[],
+        )
+        .unwrap();
+        let exact = (2.0 * h0 / g).sqrt();
+        assert_eq!(sol.events.len(), 1);
+        // The solution is a polynomial of degree 2, integrated exactly: all error is root finding.
+        assert!(
+            (sol.t_s - exact).abs() < 1e-12,
+            "{}: {} vs {exact}",
+            m.name(),
+            sol.t_s
+        );
+        assert!(sol.y[0].abs() < 1e-11);
+    }
+}
+
+#[test]
+fn analytic_oscillator_event_directions_and_times() {
+    let omega = 2.0;
+    let period = std::f64::consts::TAU / omega;
+    let spec = |direction| EventSpec {
+        direction,
+        terminal: false,
+    };
+    let sys = Oscillator {
+        omega,
+        events: vec![
+            spec(Direction::Rising),
+            spec(Direction::Falling),
+            spec(Direction::Either),
+        ],
+    };
+    // x = cos(2t): zeros at T/4 (falling), 3T/4 (rising), ...
+    let opts = Options::new(Method::Dop853, 1e-12, 1e-14).max_step(0.1);
+    let sol = solve(&sys, opts, 0.0, [1.0, 0.0], 3.0 * period, &[]).unwrap();
+    let times = |i| {
+        sol.events
+            .iter()
+            .filter(|e| e.index == i)
+            .map(|e| e.t_s)
+            .collect::<Vec<_>>()
+    };
+    let (rising, falling, either) = (times(0), times(1), times(2));
+    assert_eq!((rising.len(), falling.len(), either.len()), (3, 3, 6));
+    for (k, t) in falling.iter().enumerate() {
+        let exact = (k as f64 + 0.25) * period;
+        // Root error = dense-output error / slope: ~1e-12 at this tolerance.
+        assert!((t - exact).abs() < 1e-10, "falling {k}: {t} vs {exact}");
+    }
+    for (k, t) in rising.iter().enumerate() {
+        assert!((t - (k as f64 + 0.75) * period).abs() < 1e-10, "rising {k}: {t}");
+    }
+}
+
+#[test]
+fn analytic_discontinuous_rhs_is_exact_with_a_tstop() {
+    for m in METHODS {
+        let opts = Options::new(m, 1e-10, 1e-12).tstops(vec![1.0]);
+        let sol = solve(&Switch, opts, 0.0, [0.0], 2.5, &[0.5, 1.0, 2.0]).unwrap();
+        // Piecewise-linear solution: a method that never straddles the jump is exact.
+        assert!((sol.y[0] - (-0.5)).abs() < 1e-13, "{}: {}", m.name(), sol.y[0]);
+        assert!(
+            (sol.samples[1].1[0] - 1.0).abs() < 1e-13,
+            "{}: y(1) = {}",
+            m.name(),
+            sol.samples[1].1[0]
+        );
+        assert_eq!(
+            sol.stats.steps_rejected,
+            0,
+            "{}: a straddled jump would be rejected",
+            m.name()
+        );
+    }
+}
+
+#[test]
+fn analytic_discontinuity_without_tstop_costs_rejections_but_stays_accurate() {
+    let sol = solve(
+        &Switch,
+        Options::new(Method::Dop853, 1e-10, 1e-12),
+        0.0,
+        [0.0],
+        2.5,
+        &[],
+    )
+    .unwrap();
+    assert!(sol.stats.steps_rejected > 0);
+    assert!((sol.y[0] + 0.5).abs() < 1e-8, "{}", sol.y[0]);
+}
+
+#[test]
+fn xval_van_der_pol_against_scipy_dop853() {
+    let text = include_str!("data/scipy_dop853_vdp.csv");
+    let rows: Vec<[f64; 3]> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    let times: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    let opts = Options::new(Method::Dop853, 1e-12, 1e-12);
+    let sol = solve(&VanDerPol { mu: 2.0 }, opts, 0.0, [2.0, 0.0], 20.0, &times).unwrap();
+    assert_eq!(sol.samples.len(), rows.len());
+    for ((t, y), r) in sol.samples.iter().zip(&rows) {
+        // Both solutions carry ~1e-10 global error at this tolerance; they agree well within it.
+        let d = (y[0] - r[1]).abs().max((y[1] - r[2]).abs());
+        assert!(d < 1e-8, "t = {t}: ours {y:?}, scipy {:?}", &r[1..]);
+    }
+}
+
+struct Blowup;
+impl OdeSystem<1> for Blowup {
+    fn rhs(&self, _t: f64, y: &[f64; 1], d: &mut [f64; 1]) {
+        d[0] = y[0] * y[0];
+    }
+}
+
+#[test]
+fn analytic_finite_time_blowup_is_a_typed_error_with_time() {
+    // y' = y^2, y(0) = 1: y = 1 / (1 - t) blows up at t = 1.
+    let err = solve(
+        &Blowup,
+        Options::new(Method::Dop853, 1e-8, 1e-8),
+        0.0,
+        [1.0],
+        2.0,
+        &[],
+    )
+    .unwrap_err();
+    let t = err.time_s().unwrap();
+    // The last accepted point may lie a hair past the pole, where y is ~1e9 but finite.
+    assert!(t > 0.99 && t < 1.0 + 1e-6, "{err}");
+    assert!(matches!(
+        err,
+        OdeError::StepTooSmall { .. } | OdeError::NonFinite { .. } | OdeError::TooManySteps { .. }
+    ));
+    assert!(
+        err.state().unwrap().iter().all(|v| v.is_finite()),
+        "the reported state is the last finite one"
+    );
+}
+
+#[test]
+fn analytic_too_many_steps_is_reported() {
+    let mut opts = Options::new(Method::Dopri5, 1e-10, 1e-12);
+    opts.max_steps = 5;
+    let err = solve(&ExpSin(1.0), opts, 0.0, [1.0], 100.0, &[]).unwrap_err();
+    assert!(
+        matches!(err, OdeError::TooManySteps { max_steps: 5, .. }),
+        "{err}"
+    );
+}
+
+#[test]
+fn analytic_invalid_options_are_rejected() {
+    let err = solve(
+        &ExpSin(1.0),
+        Options::new(Method::Dopri5, -1.0, 1e-12),
+        0.0,
+        [1.0],
+        1.0,
+        &[],
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, OdeError::InvalidOption { field: "rtol", .. }),
+        "{err}"
+    );
+    let err = solve(
+        &ExpSin(1.0),
+        Options::new(Method::Dopri5, 1e-6, 1e-12),
+        0.0,
+        [1.0],
+        0.0,
+        &[],
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, OdeError::InvalidOption { field: "t_end_s", .. }),
+        "{err}"
+    );
+}
+
+#[test]
+fn analytic_max_step_is_respected() {
+    let opts = Options::new(Method::Dop853, 1e-6, 1e-8).max_step(0.01);
+    let sol = solve(&ExpSin(1.0), opts, 0.0, [1.0], 1.0, &[]).unwrap();
+    assert!(sol.stats.steps_accepted >= 100);
+}
