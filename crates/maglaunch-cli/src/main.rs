@@ -1,3 +1,77 @@
-fn main() {
-    println!("Hello, world!");
+//! `maglaunch`: the command-line front end. Each subcommand is one thin module that does
+//! load -> validate -> build -> run -> export; the library does the work.
+//!
+//! Exit codes: 0 ok; 1 a run ended on a failure event (e.g. `rail_contact`); 2 bad input or
+//! any other error (invalid scenario, unreadable file, numerical failure).
+
+mod cmd;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Simulate UAV launches from a superconducting maglev launcher cart.
+#[derive(Parser)]
+#[command(name = "maglaunch", version, about, long_about = None)]
+#[command(after_help = "Exit codes: 0 ok, 1 a run hit a failure event, 2 bad input or error.")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a preset or scenario file; write timeseries.csv and summary.json.
+    Run {
+        /// Preset name (see `maglaunch presets`) or path to a scenario TOML file.
+        scenario: String,
+        /// Output directory.
+        #[arg(long, default_value = "out/run")]
+        out: PathBuf,
+        /// Override a scenario field, e.g. --set cart.mass_kg=1.5 (repeatable).
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        overrides: Vec<String>,
+    },
+    /// List the built-in presets.
+    Presets,
+    /// Check a scenario file (or preset) and list every problem.
+    Validate {
+        scenario: String,
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        overrides: Vec<String>,
+    },
+    /// Run every paper preset and print the paper's claims beside ours.
+    Paper {
+        /// Output directory (one subdirectory per preset, plus claims.json).
+        #[arg(long, default_value = "out/paper")]
+        out: PathBuf,
+    },
+}
+
+/// Outcome of a subcommand, mapped to the documented exit codes.
+pub enum Outcome {
+    Ok,
+    FailureEvent,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run {
+            scenario,
+            out,
+            overrides,
+        } => cmd::run::execute(&scenario, &out, &overrides),
+        Command::Presets => cmd::presets::execute(),
+        Command::Validate { scenario, overrides } => cmd::validate::execute(&scenario, &overrides),
+        Command::Paper { out } => cmd::paper::execute(&out),
+    };
+    match result {
+        Ok(Outcome::Ok) => ExitCode::SUCCESS,
+        Ok(Outcome::FailureEvent) => ExitCode::from(1),
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
 }

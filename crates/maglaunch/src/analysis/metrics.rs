@@ -1,0 +1,102 @@
+//! Metrics of a cart run, computed from its output samples (so they are what the files show).
+//!
+//! - per thrust segment, the mean longitudinal acceleration over the segment's middle 90 %
+//!   (the ends carry the switch transients of the suspension);
+//! - `settled_pitch_rad`: mean pitch over the last quarter of the run;
+//! - heights are the centre gap `cart_h_m`; `min_gap_m` the smallest gap of any support.
+
+use crate::launch::{Observation, RunResult};
+use serde::Serialize;
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SegmentMetrics {
+    pub start_s: f64,
+    pub end_s: f64,
+    pub thrust_n: f64,
+    pub mean_accel_m_s2: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CartMetrics {
+    pub duration_s: f64,
+    pub distance_m: f64,
+    pub max_speed_m_s: f64,
+    pub final_speed_m_s: f64,
+    pub thrust_segments: Vec<SegmentMetrics>,
+    pub initial_height_m: f64,
+    pub max_height_m: f64,
+    pub min_height_m: f64,
+    pub final_height_m: f64,
+    pub min_gap_m: f64,
+    pub settled_pitch_rad: f64,
+    pub max_abs_pitch_rad: f64,
+    pub max_abs_roll_rad: f64,
+    pub max_abs_vertical_speed_m_s: f64,
+    pub max_abs_lateral_m: f64,
+    pub rail_contacts: usize,
+}
+
+fn max_of(samples: &[Observation], f: impl Fn(&Observation) -> f64) -> f64 {
+    samples.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn mean_of<'a>(samples: impl Iterator<Item = &'a Observation>, f: impl Fn(&Observation) -> f64) -> f64 {
+    let (sum, n) = samples.fold((0.0, 0usize), |(s, n), o| (s + f(o), n + 1));
+    if n == 0 {
+        f64::NAN
+    } else {
+        sum / n as f64
+    }
+}
+
+impl CartMetrics {
+    pub fn of(run: &RunResult) -> Self {
+        let s = &run.samples;
+        let first = &s[0];
+        let last = s.last().expect("a run has at least its initial sample");
+        let t_end = last.t_s;
+        let height = |o: &Observation| -o.state.position_t_m.z;
+        let speed = |o: &Observation| o.velocity_t_m_s.norm();
+        Self {
+            duration_s: t_end,
+            distance_m: last.state.position_t_m.x - first.state.position_t_m.x,
+            max_speed_m_s: max_of(s, speed),
+            final_speed_m_s: speed(last),
+            thrust_segments: segments(run),
+            initial_height_m: height(first),
+            max_height_m: max_of(s, height),
+            min_height_m: -max_of(s, |o| -height(o)),
+            final_height_m: height(last),
+            min_gap_m: -max_of(s, |o| -o.gaps_m.iter().copied().fold(f64::INFINITY, f64::min)),
+            settled_pitch_rad: mean_of(s.iter().filter(|o| o.t_s >= 0.75 * t_end), |o| o.euler.pitch_rad),
+            max_abs_pitch_rad: max_of(s, |o| o.euler.pitch_rad.abs()),
+            max_abs_roll_rad: max_of(s, |o| o.euler.roll_rad.abs()),
+            max_abs_vertical_speed_m_s: max_of(s, |o| o.velocity_t_m_s.z.abs()),
+            max_abs_lateral_m: max_of(s, |o| o.state.position_t_m.y.abs()),
+            rail_contacts: run.events.iter().filter(|e| e.name == "rail_contact").count(),
+        }
+    }
+}
+
+fn segments(run: &RunResult) -> Vec<SegmentMetrics> {
+    let t_end = run.samples.last().map_or(0.0, |o| o.t_s);
+    run.thrust_profile
+        .intervals()
+        .into_iter()
+        .filter(|&(start, _, _)| start < t_end)
+        .map(|(start, end, thrust_n)| {
+            let end = end.min(t_end);
+            let margin = 0.05 * (end - start);
+            let inside = run
+                .samples
+                .iter()
+                .filter(|o| o.t_s > start + margin && o.t_s < end - margin);
+            SegmentMetrics {
+                start_s: start,
+                end_s: end,
+                thrust_n,
+                mean_accel_m_s2: mean_of(inside, |o| o.acceleration_t_m_s2.x),
+            }
+        })
+        .collect()
+}

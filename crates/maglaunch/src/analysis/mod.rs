@@ -1,0 +1,5 @@
+//! Analysis of run results: metrics of one run (`metrics`) and the paper's claims set beside
+//! ours (`paper`).
+
+pub mod metrics;
+pub mod paper;

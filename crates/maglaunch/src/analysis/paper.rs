@@ -1,0 +1,195 @@
+//! The paper's claims beside ours. Every "ours" number comes from a run (or from the model the
+//! run used), never typed in; the paper's numbers are quoted from the text with the section.
+//!
+//! A claim counts as reproduced when ours lies within the paper's printed precision (half a
+//! unit of its last digit), widened to 1 % where that is tighter than any reconstruction of
+//! unpublished parameters can promise.
+
+use crate::analysis::metrics::CartMetrics;
+use crate::launch::{RunResult, Simulation};
+use crate::models::SUPPORT_COUNT;
+use serde::Serialize;
+
+/// One quantitative claim of the paper and our value.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Claim {
+    pub section: &'static str,
+    pub claim: &'static str,
+    pub unit: &'static str,
+    pub paper: f64,
+    pub ours: f64,
+    /// Allowed |ours - paper|.
+    pub tolerance: f64,
+}
+
+impl Claim {
+    fn new(
+        section: &'static str,
+        claim: &'static str,
+        unit: &'static str,
+        paper: f64,
+        printed_step: f64,
+        ours: f64,
+    ) -> Self {
+        let tolerance = (0.5 * printed_step).max(0.01 * paper.abs());
+        Self {
+            section,
+            claim,
+            unit,
+            paper,
+            ours,
+            tolerance,
+        }
+    }
+
+    /// `(ours - paper) / |paper|`, or the absolute difference where the paper says 0.
+    pub fn deviation(&self) -> f64 {
+        if self.paper == 0.0 {
+            self.ours - self.paper
+        } else {
+            (self.ours - self.paper) / self.paper.abs()
+        }
+    }
+
+    pub fn reproduced(&self) -> bool {
+        (self.ours - self.paper).abs() <= self.tolerance
+    }
+}
+
+/// A claim our reconstruction cannot reproduce, with the reason (parameters.md section 6).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Unreproducible {
+    pub section: &'static str,
+    pub claim: &'static str,
+    pub paper: &'static str,
+    /// Our corresponding number, where a run gives one.
+    pub ours: Option<String>,
+    pub reason: &'static str,
+}
+
+/// Section 4.1 (paper-longitudinal): the claims a faithful reconstruction reproduces.
+pub fn longitudinal_claims(sim: &Simulation, run: &RunResult) -> Vec<Claim> {
+    let m = CartMetrics::of(run);
+    let accel = |i: usize| m.thrust_segments.get(i).map_or(f64::NAN, |s| s.mean_accel_m_s2);
+    let d = &sim.dynamics;
+    let quarter_weight = d.cart.mass.mass_kg * d.gravity.g_m_s2 / SUPPORT_COUNT as f64;
+    let equilibrium = d
+        .levitation
+        .law
+        .equilibrium_gap_m(quarter_weight)
+        .unwrap_or(f64::NAN);
+    let mm = 1e3;
+    vec![
+        Claim::new(
+            "4.1",
+            "distance travelled after 2 s",
+            "m",
+            14.2,
+            0.1,
+            m.distance_m,
+        ),
+        Claim::new(
+            "4.1",
+            "top speed (text: 14 m/s; 14.2 from a = 14.2 m/s^2 for 1 s)",
+            "m/s",
+            14.2,
+            0.1,
+            m.max_speed_m_s,
+        ),
+        Claim::new(
+            "4.1",
+            "acceleration while driven (0-1 s)",
+            "m/s^2",
+            14.2,
+            0.1,
+            accel(0),
+        ),
+        Claim::new(
+            "4.1",
+            "acceleration while braking (1-2 s)",
+            "m/s^2",
+            -14.2,
+            0.1,
+            accel(1),
+        ),
+        Claim::new(
+            "4.1",
+            "settled pitch angle",
+            "rad",
+            -0.005,
+            0.001,
+            m.settled_pitch_rad,
+        ),
+        Claim::new(
+            "4.1",
+            "equilibrium gap (weight / 4 per support)",
+            "mm",
+            6.6,
+            0.1,
+            equilibrium * mm,
+        ),
+        Claim::new("4.1", "initial height", "mm", 6.6, 0.1, m.initial_height_m * mm),
+        Claim::new("4.1", "maximum height", "mm", 7.16, 0.01, m.max_height_m * mm),
+        Claim::new("4.1", "rail contacts", "count", 0.0, 0.0, m.rail_contacts as f64),
+    ]
+}
+
+/// The claims that cannot be reproduced together with the paper's own force data.
+pub fn unreproducible(run: Option<&RunResult>) -> Vec<Unreproducible> {
+    let m = run.map(CartMetrics::of);
+    let ours = |f: &dyn Fn(&CartMetrics) -> String| m.as_ref().map(f);
+    vec![
+        Unreproducible {
+            section: "4.1",
+            claim: "vertical velocity oscillates within +-0.0035 m/s",
+            paper: "0.0035 m/s",
+            ours: ours(&|m| format!("{:.4} m/s", m.max_abs_vertical_speed_m_s)),
+            reason: "with the measured force curve (1103 N/m per support at 6.6 mm) the supports are about 20 times stiffer than this amplitude needs",
+        },
+        Unreproducible {
+            section: "4.2",
+            claim: "maximum roll in the lateral oscillation",
+            paper: "0.033 rad",
+            ours: None,
+            reason: "needs supports about 20 times softer than the measured force curve; the lateral scenario comes with the field model",
+        },
+        Unreproducible {
+            section: "4.2",
+            claim: "height at zero lateral offset",
+            paper: "5 mm",
+            ours: None,
+            reason: "needs supports about 20 times softer than the measured force curve (the FC law settles near 2.9 mm)",
+        },
+        Unreproducible {
+            section: "6",
+            claim: "maximum height of the unloaded cart",
+            paper: "17.3 mm",
+            ours: ours(&|m| format!("{:.2} mm", m.max_height_m * 1e3)),
+            reason: "the force at 17.3 mm is 3 % of the weight; evidently a slip for the 7.16 mm of section 4.1",
+        },
+        Unreproducible {
+            section: "6",
+            claim: "longitudinal CoM offset beyond which the cart strikes the rails",
+            paper: "16 cm",
+            ours: None,
+            reason: "a force that only grows as the gap closes keeps equilibrium beyond 20 cm; 16 cm comes out only with a contact clearance of about 4 mm (a parameter; the envelope search comes with the stability-limits work)",
+        },
+        Unreproducible {
+            section: "5.2",
+            claim: "gust onset 2.3 s coincides with UAV detachment",
+            paper: "2.3 s",
+            ours: None,
+            reason: "section 5.1 separates the UAV at 2.2 s; the two statements disagree by 0.1 s",
+        },
+    ]
+}
+
+/// Sections of the paper whose scenarios this build does not simulate yet.
+pub const PENDING_SECTIONS: &[(&str, &str)] = &[
+    (
+        "4.2",
+        "lateral motion of the cart detached from the stator (field model and flux pinning)",
+    ),
+    ("5.1", "UAV takeoff in calm air, head- and tailwind"),
+    ("5.2", "UAV takeoff in a gust"),
+];

@@ -1,0 +1,150 @@
+//! Rigid-body dynamics about a reference point that is not the centre of mass (paper Eqs. 1-6).
+//!
+//! State (13 numbers): position of the reference point O in the track frame T, `r` (m);
+//! attitude quaternion B -> T, `q = [w, x, y, z]`; velocity of O relative to T in body axes,
+//! `v` (m/s); body rates `w` (rad/s). T is treated as inertial (flat, non-rotating Earth).
+//!
+//! Newton-Euler about O, with `r_g` the CoM position from O in B, `J` the inertia about O:
+//!
+//! ```text
+//!   m (a + eps x r_g + w x (w x r_g)) = F                      a = v' + w x v
+//!   J eps + w x (J w) + m r_g x a     = M_O
+//!   r' = R(q) v,   q' = 1/2 q (x) (0, w),   w' = eps
+//! ```
+//!
+//! This is the paper's Eq. 1 with the *standard* signs of the velocity-product terms. As
+//! printed, Eq. 1 reverses them, which makes a torque-free tumbling body gain energy
+//! (parameters.md section 1); the NASA tumbling-brick check-case and the invariant tests catch
+//! that. The 6x6 mass matrix `[[m I, -m s(r_g)], [m s(r_g), J]]` is constant in B, so it is
+//! inverted once when the body is built.
+//!
+//! Units SI; all vectors in body axes unless named `_t`.
+
+use crate::frames::{attitude_from_components, quaternion_rate};
+use crate::wrench::Wrench;
+use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
+
+/// Length of the rigid-body state vector.
+pub const BODY_STATE_LEN: usize = 13;
+
+/// Mass, CoM position and inertia of one rigid body, with the inverted mass matrix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MassProperties {
+    pub mass_kg: f64,
+    /// CoM position relative to the reference point O, body axes.
+    pub com_b_m: Vector3<f64>,
+    /// Inertia tensor about the CoM, body axes.
+    pub inertia_com_kg_m2: Matrix3<f64>,
+    /// Inertia tensor about O (parallel-axis shift of the above).
+    pub inertia_ref_kg_m2: Matrix3<f64>,
+    mass_matrix_inv: Matrix6<f64>,
+}
+
+/// Why mass properties cannot make a rigid body.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("mass properties are singular (mass {mass_kg} kg): the 6x6 mass matrix has no inverse")]
+pub struct SingularMass {
+    pub mass_kg: f64,
+}
+
+impl MassProperties {
+    pub fn new(
+        mass_kg: f64,
+        com_b_m: Vector3<f64>,
+        inertia_com_kg_m2: Matrix3<f64>,
+    ) -> Result<Self, SingularMass> {
+        let r = com_b_m;
+        let shift = mass_kg * (Matrix3::identity() * r.dot(&r) - r * r.transpose());
+        let j_ref = inertia_com_kg_m2 + shift;
+        let s = r.cross_matrix() * mass_kg;
+        let mut m6 = Matrix6::zeros();
+        m6.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * mass_kg));
+        m6.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s));
+        m6.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
+        m6.fixed_view_mut::<3, 3>(3, 3).copy_from(&j_ref);
+        let inv = m6.try_inverse().ok_or(SingularMass { mass_kg })?;
+        Ok(Self {
+            mass_kg,
+            com_b_m,
+            inertia_com_kg_m2,
+            inertia_ref_kg_m2: j_ref,
+            mass_matrix_inv: inv,
+        })
+    }
+
+    /// Body-frame accelerations `(v', w')` under the wrench `w` about O.
+    pub fn accelerations(
+        &self,
+        v_b: &Vector3<f64>,
+        w_b: &Vector3<f64>,
+        load: &Wrench,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let m = self.mass_kg;
+        let r = &self.com_b_m;
+        let wxv = w_b.cross(v_b);
+        let f = load.force_n - m * wxv - m * w_b.cross(&w_b.cross(r));
+        let mo = load.moment_n_m - w_b.cross(&(self.inertia_ref_kg_m2 * w_b)) - m * r.cross(&wxv);
+        let rhs = Vector6::new(f.x, f.y, f.z, mo.x, mo.y, mo.z);
+        let acc = self.mass_matrix_inv * rhs;
+        (
+            Vector3::new(acc[0], acc[1], acc[2]),
+            Vector3::new(acc[3], acc[4], acc[5]),
+        )
+    }
+}
+
+/// The 13-number rigid-body state, unpacked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyState {
+    pub position_t_m: Vector3<f64>,
+    pub attitude: UnitQuaternion<f64>,
+    pub velocity_b_m_s: Vector3<f64>,
+    pub omega_b_rad_s: Vector3<f64>,
+}
+
+impl BodyState {
+    /// Reads a state slice of length [`BODY_STATE_LEN`] (quaternion renormalised).
+    pub fn from_slice(y: &[f64]) -> Self {
+        Self {
+            position_t_m: Vector3::new(y[0], y[1], y[2]),
+            attitude: attitude_from_components(&y[3..7]),
+            velocity_b_m_s: Vector3::new(y[7], y[8], y[9]),
+            omega_b_rad_s: Vector3::new(y[10], y[11], y[12]),
+        }
+    }
+
+    pub fn write(&self, y: &mut [f64]) {
+        let q = self.attitude.quaternion();
+        y[..3].copy_from_slice(self.position_t_m.as_slice());
+        y[3..7].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+        y[7..10].copy_from_slice(self.velocity_b_m_s.as_slice());
+        y[10..13].copy_from_slice(self.omega_b_rad_s.as_slice());
+    }
+
+    /// Velocity of O in track axes.
+    pub fn velocity_t_m_s(&self) -> Vector3<f64> {
+        self.attitude * self.velocity_b_m_s
+    }
+}
+
+/// Writes the state derivative: kinematics (Eqs. 4-6) and the accelerations.
+pub fn state_derivative(y: &[f64], s: &BodyState, acc: (Vector3<f64>, Vector3<f64>), dy: &mut [f64]) {
+    let r_dot = s.velocity_t_m_s();
+    dy[..3].copy_from_slice(r_dot.as_slice());
+    dy[3..7].copy_from_slice(&quaternion_rate(&y[3..7], &s.omega_b_rad_s));
+    dy[7..10].copy_from_slice(acc.0.as_slice());
+    dy[10..13].copy_from_slice(acc.1.as_slice());
+}
+
+/// Kinetic energy `1/2 m |v_g|^2 + 1/2 w.J_g w` (J about the CoM).
+pub fn kinetic_energy_j(mp: &MassProperties, s: &BodyState) -> f64 {
+    let v_g = s.velocity_b_m_s + s.omega_b_rad_s.cross(&mp.com_b_m);
+    0.5 * mp.mass_kg * v_g.norm_squared()
+        + 0.5 * s.omega_b_rad_s.dot(&(mp.inertia_com_kg_m2 * s.omega_b_rad_s))
+}
+
+/// Angular momentum about the CoM in track axes (conserved when no moment acts about it).
+pub fn angular_momentum_t(mp: &MassProperties, s: &BodyState) -> Vector3<f64> {
+    s.attitude * (mp.inertia_com_kg_m2 * s.omega_b_rad_s)
+}

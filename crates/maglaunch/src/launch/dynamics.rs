@@ -1,0 +1,163 @@
+//! The cart's right-hand side: context -> force models in a fixed order -> Newton-Euler.
+//!
+//! Order of the models (JSBSim-style, documented so that outputs are reproducible): gravity,
+//! levitation, rail contact, motor, aerodynamic drag, stator guide. Their wrenches about O are
+//! summed and [`MassProperties::accelerations`](crate::body::MassProperties::accelerations)
+//! solves the paper's Eq. 1 (standard signs).
+
+use super::events::{self, EventKind};
+use crate::body::{state_derivative, BodyState, BODY_STATE_LEN};
+use crate::frames::EulerAngles;
+use crate::models::aero::CartDrag;
+use crate::models::contact::{ContactResponse, RailContact};
+use crate::models::gravity::Gravity;
+use crate::models::levitation::Levitation;
+use crate::models::motor::Motor;
+use crate::models::stator::StatorGuide;
+use crate::models::{ForceContext, ForceModel, SUPPORT_COUNT};
+use crate::vehicle::cart::Cart;
+use crate::wrench::Wrench;
+use maglaunch_ode::{EventSpec, OdeSystem};
+use nalgebra::Vector3;
+
+/// Length of the cart's state vector (one rigid body).
+pub const CART_STATE_LEN: usize = BODY_STATE_LEN;
+
+/// The cart and its force models: everything the RHS needs, immutable during a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CartDynamics {
+    pub cart: Cart,
+    pub gravity: Gravity,
+    pub levitation: Levitation,
+    pub contact: RailContact,
+    pub motor: Motor,
+    pub drag: CartDrag,
+    pub stator: StatorGuide,
+    event_specs: Vec<EventSpec>,
+    event_kinds: Vec<EventKind>,
+}
+
+/// Everything the outputs report at one instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observation {
+    pub t_s: f64,
+    pub state: BodyState,
+    pub velocity_t_m_s: Vector3<f64>,
+    /// Acceleration of O relative to T, track axes.
+    pub acceleration_t_m_s2: Vector3<f64>,
+    pub euler: EulerAngles,
+    pub gaps_m: [f64; SUPPORT_COUNT],
+    /// Upward force of each support: levitation (with damping) plus any contact force.
+    pub support_forces_n: [f64; SUPPORT_COUNT],
+    pub thrust_n: f64,
+}
+
+impl Observation {
+    /// Total upward levitation force, N.
+    pub fn levitation_force_n(&self) -> f64 {
+        self.support_forces_n.iter().sum()
+    }
+}
+
+impl CartDynamics {
+    pub fn new(
+        cart: Cart,
+        gravity: Gravity,
+        levitation: Levitation,
+        contact: RailContact,
+        motor: Motor,
+        drag: CartDrag,
+        stator: StatorGuide,
+    ) -> Self {
+        let terminal = contact.response == ContactResponse::Stop;
+        let (event_specs, event_kinds) = events::rail_contact_events(terminal);
+        Self {
+            cart,
+            gravity,
+            levitation,
+            contact,
+            motor,
+            drag,
+            stator,
+            event_specs,
+            event_kinds,
+        }
+    }
+
+    /// What event `index` of [`OdeSystem::events`] stands for.
+    pub fn event_kind(&self, index: usize) -> EventKind {
+        self.event_kinds[index]
+    }
+
+    /// The context and the total wrench at `(t, y)`.
+    fn loads(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> (ForceContext, Wrench) {
+        let ctx = self.cart.context(t_s, BodyState::from_slice(y));
+        let models: [&dyn ForceModel; 6] = [
+            &self.gravity,
+            &self.levitation,
+            &self.contact,
+            &self.motor,
+            &self.drag,
+            &self.stator,
+        ];
+        let total = models.iter().fold(Wrench::ZERO, |acc, m| acc + m.wrench(&ctx));
+        (ctx, total)
+    }
+
+    /// All outputs at `(t, y)`; costs one RHS evaluation.
+    pub fn observe(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> Observation {
+        let (ctx, load) = self.loads(t_s, y);
+        let s = &ctx.state;
+        let (v_dot, _) = self
+            .cart
+            .mass
+            .accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
+        let accel_b = v_dot + s.omega_b_rad_s.cross(&s.velocity_b_m_s);
+        let lev = self.levitation.support_forces_n(&ctx);
+        let support_forces_n = std::array::from_fn(|i| {
+            let k = &ctx.supports[i];
+            lev[i] + self.contact.support_force_n(k.gap_m, k.gap_rate_m_s)
+        });
+        Observation {
+            t_s,
+            state: *s,
+            velocity_t_m_s: ctx.velocity_t_m_s,
+            acceleration_t_m_s2: ctx.rot_b_to_t * accel_b,
+            euler: EulerAngles::from_rotation(&ctx.rot_b_to_t),
+            gaps_m: ctx.supports.map(|k| k.gap_m),
+            support_forces_n,
+            thrust_n: self.motor.profile.thrust_n(t_s),
+        }
+    }
+
+    /// Gaps of the four supports at state `y`.
+    pub fn gaps_m(&self, y: &[f64; CART_STATE_LEN]) -> [f64; SUPPORT_COUNT] {
+        let s = BodyState::from_slice(y);
+        self.cart
+            .supports_b_m
+            .map(|p| -(s.position_t_m + s.attitude * p).z)
+    }
+}
+
+impl OdeSystem<CART_STATE_LEN> for CartDynamics {
+    fn rhs(&self, t_s: f64, y: &[f64; CART_STATE_LEN], dydt: &mut [f64; CART_STATE_LEN]) {
+        let (ctx, load) = self.loads(t_s, y);
+        let s = &ctx.state;
+        let acc = self
+            .cart
+            .mass
+            .accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
+        state_derivative(y, s, acc, dydt);
+    }
+
+    fn events(&self) -> &[EventSpec] {
+        &self.event_specs
+    }
+
+    fn event_values(&self, _t_s: f64, y: &[f64; CART_STATE_LEN], out: &mut [f64]) {
+        let gaps = self.gaps_m(y);
+        for (g, gap) in out.iter_mut().zip(gaps) {
+            *g = gap - self.contact.clearance_m;
+        }
+    }
+}

@@ -1,0 +1,11 @@
+//! The launch simulation: the cart's equations of motion with its force models
+//! ([`CartDynamics`]), the immutable run template ([`Simulation`]) and the run loop
+//! ([`Simulation::run`]) that steps the integrator, samples outputs and records events.
+
+mod dynamics;
+mod events;
+mod run;
+
+pub use dynamics::{CartDynamics, Observation, CART_STATE_LEN};
+pub use events::{EventKind, EventRecord};
+pub use run::{RunError, RunResult, RunStatus, Simulation, SolverReport, SolverSettings};

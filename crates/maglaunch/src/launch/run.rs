@@ -1,0 +1,216 @@
+//! The run loop: an immutable [`Simulation`] template, run as often as wanted.
+//!
+//! `run` steps the integrator; after each step it samples the dense output at the fixed
+//! output rate and at every event instant (in time order), and stops at a terminal event.
+//! Integration time (`wall_s`) counts the steps and dense-output evaluations only, not the
+//! observation of outputs (one extra RHS evaluation per output row).
+
+use super::dynamics::{CartDynamics, Observation, CART_STATE_LEN};
+use super::events::EventRecord;
+use crate::models::motor::ThrustProfile;
+use maglaunch_ode::{Integrator, Method, OdeError, OdeSystem, Options, StepOutcome};
+use serde::Serialize;
+use std::time::{Duration, Instant};
+
+/// Integrator settings as the scenario gives them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverSettings {
+    pub method: Method,
+    pub rtol: f64,
+    pub atol: f64,
+    pub max_step_s: f64,
+}
+
+/// A ready-to-run launch: built from a validated scenario, never changed by running it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    pub name: String,
+    pub dynamics: CartDynamics,
+    pub initial_state: [f64; CART_STATE_LEN],
+    pub t_end_s: f64,
+    pub output_rate_hz: f64,
+    pub solver: SolverSettings,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum RunStatus {
+    Completed,
+    /// A failure event stopped the run.
+    Failed {
+        event: String,
+        t_s: f64,
+    },
+}
+
+/// The `solver` block of `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SolverReport {
+    pub method: &'static str,
+    pub rtol: f64,
+    pub atol: f64,
+    pub rhs_evals: usize,
+    pub steps_accepted: usize,
+    pub steps_rejected: usize,
+    /// Seconds spent integrating (steps and dense output).
+    pub wall_s: f64,
+}
+
+/// What a run produces: samples in time order, events, status and solver figures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunResult {
+    pub name: String,
+    pub samples: Vec<Observation>,
+    pub events: Vec<EventRecord>,
+    pub status: RunStatus,
+    pub solver: SolverReport,
+    /// The motor profile the run used (metrics split the run by its segments).
+    pub thrust_profile: ThrustProfile,
+}
+
+/// A run that could not finish: the integrator failed at `t_s` from `state`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("numerical failure at t = {t_s} s: {source}; last finite state {state:?}")]
+pub struct RunError {
+    pub t_s: f64,
+    pub state: Vec<f64>,
+    pub source: OdeError,
+}
+
+impl From<OdeError> for RunError {
+    fn from(source: OdeError) -> Self {
+        Self {
+            t_s: source.time_s().unwrap_or(0.0),
+            state: source.state().unwrap_or(&[]).to_vec(),
+            source,
+        }
+    }
+}
+
+/// Output instants inside one step: fixed-rate samples and event roots, merged.
+struct Pending {
+    dt_s: f64,
+    next_index: u64,
+}
+
+impl Pending {
+    fn time(&self, k: u64) -> f64 {
+        k as f64 * self.dt_s
+    }
+
+    /// Sample times in `(.., t_s]`, consumed.
+    fn take_until(&mut self, t_s: f64, out: &mut Vec<f64>) {
+        while self.time(self.next_index) <= t_s {
+            out.push(self.time(self.next_index));
+            self.next_index += 1;
+        }
+    }
+}
+
+impl Simulation {
+    fn ode_options(&self) -> Options<CART_STATE_LEN> {
+        let s = &self.solver;
+        Options::new(s.method, s.rtol, s.atol)
+            .max_step(s.max_step_s)
+            .tstops(self.dynamics.motor.profile.switch_times_s())
+    }
+
+    /// Runs the launch from its initial state to `t_end_s` or a terminal event.
+    pub fn run(&self) -> Result<RunResult, RunError> {
+        let sys = &self.dynamics;
+        let y0 = self.initial_state;
+        let mut samples = vec![sys.observe(0.0, &y0)];
+        let mut events = Vec::new();
+        if let Some(failure) = self.initial_contact(&y0) {
+            events.push(failure.clone());
+            let status = RunStatus::Failed {
+                event: failure.name,
+                t_s: 0.0,
+            };
+            return Ok(self.result(samples, events, status, Default::default(), Duration::ZERO));
+        }
+        let mut it = Integrator::new(sys, self.ode_options(), 0.0, y0, self.t_end_s)?;
+        let mut pending = Pending {
+            dt_s: 1.0 / self.output_rate_hz,
+            next_index: 1,
+        };
+        // Buffers reused across steps: the loop allocates only as samples accumulate.
+        let (mut instants, mut states, mut hits) = (Vec::new(), Vec::new(), Vec::new());
+        let mut integrating = Duration::ZERO;
+        let status = loop {
+            let started = Instant::now();
+            let outcome = it.step(sys)?;
+            instants.clear();
+            pending.take_until(it.t_s(), &mut instants);
+            hits.clear();
+            hits.extend_from_slice(it.step_events());
+            instants.extend(hits.iter().map(|h: &maglaunch_ode::EventHit| h.t_s));
+            instants.sort_by(f64::total_cmp);
+            states.clear();
+            for &t in &instants {
+                let mut y = [0.0; CART_STATE_LEN];
+                it.dense_state(sys, t, &mut y);
+                states.push((t, y));
+            }
+            integrating += started.elapsed();
+            samples.extend(states.iter().map(|(t, y)| sys.observe(*t, y)));
+            for hit in &hits {
+                let kind = sys.event_kind(hit.index);
+                events.push(EventRecord::new(kind.name(), hit.t_s, kind.detail()));
+            }
+            match outcome {
+                StepOutcome::Internal => {}
+                StepOutcome::TstopReached(t) => events.push(EventRecord::new("thrust_change", t, None)),
+                StepOutcome::Finished => break RunStatus::Completed,
+                StepOutcome::Terminal(hit) => {
+                    let kind = sys.event_kind(hit.index);
+                    if kind.is_failure() {
+                        break RunStatus::Failed {
+                            event: kind.name().to_owned(),
+                            t_s: hit.t_s,
+                        };
+                    }
+                }
+            }
+        };
+        let stats = it.stats();
+        Ok(self.result(samples, events, status, stats, integrating))
+    }
+
+    /// A support already at or below the clearance at t = 0 is a contact at once.
+    fn initial_contact(&self, y0: &[f64; CART_STATE_LEN]) -> Option<EventRecord> {
+        let mut g = vec![0.0; self.dynamics.events().len()];
+        self.dynamics.event_values(0.0, y0, &mut g);
+        let i = g.iter().position(|&v| v <= 0.0)?;
+        let kind = self.dynamics.event_kind(i);
+        Some(EventRecord::new(kind.name(), 0.0, kind.detail()))
+    }
+
+    fn result(
+        &self,
+        samples: Vec<Observation>,
+        events: Vec<EventRecord>,
+        status: RunStatus,
+        stats: maglaunch_ode::Stats,
+        integrating: Duration,
+    ) -> RunResult {
+        let s = &self.solver;
+        RunResult {
+            name: self.name.clone(),
+            samples,
+            events,
+            status,
+            solver: SolverReport {
+                method: s.method.name(),
+                rtol: s.rtol,
+                atol: s.atol,
+                rhs_evals: stats.rhs_evals,
+                steps_accepted: stats.steps_accepted,
+                steps_rejected: stats.steps_rejected,
+                wall_s: integrating.as_secs_f64(),
+            },
+            thrust_profile: self.dynamics.motor.profile.clone(),
+        }
+    }
+}

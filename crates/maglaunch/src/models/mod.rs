@@ -1,0 +1,78 @@
+//! Force models: one file each, behind one trait, over one context computed per RHS call.
+//!
+//! The cart's right-hand side builds a [`ForceContext`] once (attitude matrix, velocities,
+//! the gap and gap rate of every support) and hands it to each model in a fixed order
+//! (gravity, levitation, rail contact, motor, aerodynamics, stator guide). No model reads
+//! another model's output. Each returns a [`Wrench`] about the body reference point O in body
+//! axes.
+
+pub mod aero;
+pub mod contact;
+pub mod gravity;
+pub mod levitation;
+pub mod motor;
+pub mod stator;
+
+use crate::body::BodyState;
+use crate::wrench::Wrench;
+use nalgebra::{Matrix3, Vector3};
+
+/// Number of superconducting supports on the cart.
+pub const SUPPORT_COUNT: usize = 4;
+
+/// Kinematics of one support bottom, computed once per RHS call.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SupportKinematics {
+    /// Support-bottom point relative to O, body axes.
+    pub point_b_m: Vector3<f64>,
+    /// The same point in the track frame.
+    pub point_t_m: Vector3<f64>,
+    /// Height of the support bottom above the rail top (positive up).
+    pub gap_m: f64,
+    /// d(gap)/dt.
+    pub gap_rate_m_s: f64,
+    /// Lateral position of the support bottom in T (y, right positive).
+    pub lateral_t_m: f64,
+    /// d(lateral)/dt.
+    pub lateral_rate_m_s: f64,
+}
+
+/// Everything a force model may read: the state and quantities derived from it once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceContext {
+    pub t_s: f64,
+    pub state: BodyState,
+    /// Rotation B -> T as a matrix (`v_T = R v_B`).
+    pub rot_b_to_t: Matrix3<f64>,
+    pub mass_kg: f64,
+    /// CoM position relative to O, body axes.
+    pub com_b_m: Vector3<f64>,
+    /// Velocity of O in track axes.
+    pub velocity_t_m_s: Vector3<f64>,
+    pub supports: [SupportKinematics; SUPPORT_COUNT],
+}
+
+impl ForceContext {
+    /// A track-frame vector in body axes.
+    #[inline]
+    pub fn to_body(&self, v_t: &Vector3<f64>) -> Vector3<f64> {
+        self.rot_b_to_t.tr_mul(v_t)
+    }
+
+    /// Velocity in T of a body point `p_b` (relative to O).
+    #[inline]
+    pub fn point_velocity_t(&self, p_b: &Vector3<f64>) -> Vector3<f64> {
+        self.rot_b_to_t * (self.state.velocity_b_m_s + self.state.omega_b_rad_s.cross(p_b))
+    }
+
+    /// The wrench about O of a track-frame force `force_t` applied at body point `p_b`.
+    #[inline]
+    pub fn track_force_at(&self, force_t: Vector3<f64>, p_b: &Vector3<f64>) -> Wrench {
+        Wrench::at_point(self.to_body(&force_t), p_b)
+    }
+}
+
+/// A force model: reads the context, returns its wrench about O in body axes.
+pub trait ForceModel {
+    fn wrench(&self, ctx: &ForceContext) -> Wrench;
+}

@@ -1,0 +1,77 @@
+//! The time-series channels: names with units, and the row of one observation.
+//!
+//! Track frame, heights and vertical components positive up (`h`); position, velocity and
+//! acceleration are those of the cart's reference point (geometric centre at support-bottom
+//! level). Gaps and support forces in the order front-left, front-right, rear-left,
+//! rear-right. `lev_force_n` is the total upward support force (levitation with damping, plus
+//! any penalty contact force).
+
+use crate::launch::Observation;
+
+/// Column names, in file order; the first 21 are the contract, more may follow.
+pub const CART_COLUMNS: [&str; 26] = [
+    "t_s",
+    "cart_x_m",
+    "cart_y_m",
+    "cart_h_m",
+    "cart_vx_m_s",
+    "cart_vy_m_s",
+    "cart_vh_m_s",
+    "cart_ax_m_s2",
+    "cart_ah_m_s2",
+    "cart_roll_rad",
+    "cart_pitch_rad",
+    "cart_yaw_rad",
+    "cart_p_rad_s",
+    "cart_q_rad_s",
+    "cart_r_rad_s",
+    "gap_fl_m",
+    "gap_fr_m",
+    "gap_rl_m",
+    "gap_rr_m",
+    "lev_force_n",
+    "thrust_n",
+    "cart_ay_m_s2",
+    "fz_fl_n",
+    "fz_fr_n",
+    "fz_rl_n",
+    "fz_rr_n",
+];
+
+/// One row of [`CART_COLUMNS`].
+pub fn cart_row(o: &Observation) -> [f64; CART_COLUMNS.len()] {
+    let p = &o.state.position_t_m;
+    let v = &o.velocity_t_m_s;
+    let a = &o.acceleration_t_m_s2;
+    let w = &o.state.omega_b_rad_s;
+    let [g0, g1, g2, g3] = o.gaps_m;
+    let [f0, f1, f2, f3] = o.support_forces_n;
+    [
+        o.t_s,
+        p.x,
+        p.y,
+        -p.z,
+        v.x,
+        v.y,
+        -v.z,
+        a.x,
+        -a.z,
+        o.euler.roll_rad,
+        o.euler.pitch_rad,
+        o.euler.yaw_rad,
+        w.x,
+        w.y,
+        w.z,
+        g0,
+        g1,
+        g2,
+        g3,
+        o.levitation_force_n(),
+        o.thrust_n,
+        a.y,
+        f0,
+        f1,
+        f2,
+        f3,
+    ]
+}

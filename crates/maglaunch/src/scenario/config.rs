@@ -1,0 +1,276 @@
+//! Scenario file types. Units are in the key names; angles are the only quantities given in
+//! degrees (converted to radians when the simulation is built). Every table denies unknown
+//! keys, so a typo is an error, not a silently ignored setting.
+//!
+//! Points on the cart are given as `{ x_m, y_m, height_m }` from the cart's reference point
+//! (the geometric centre at support-bottom level): x forward, y right, height up.
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioConfig {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub cart: CartConfig,
+    pub levitation: LevitationConfig,
+    #[serde(default)]
+    pub motor: MotorConfig,
+    #[serde(default)]
+    pub aero: AeroConfig,
+    #[serde(default)]
+    pub stator: StatorConfig,
+    #[serde(default)]
+    pub track: TrackConfig,
+    #[serde(default)]
+    pub initial: InitialConfig,
+    pub simulation: SimulationConfig,
+    #[serde(default)]
+    pub solver: SolverConfig,
+}
+
+/// A point on the cart, from its reference point: x forward, y right, height up (m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct PointConfig {
+    #[serde(default)]
+    pub x_m: f64,
+    #[serde(default)]
+    pub y_m: f64,
+    #[serde(default)]
+    pub height_m: f64,
+}
+
+/// Inertia tensor about the CoM, body axes. Products of inertia are the integrals
+/// `Ixy = int x y dm` etc.; the tensor is `[[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], ...]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InertiaConfig {
+    pub xx: f64,
+    pub yy: f64,
+    pub zz: f64,
+    #[serde(default)]
+    pub xy: f64,
+    #[serde(default)]
+    pub xz: f64,
+    #[serde(default)]
+    pub yz: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CartConfig {
+    pub mass_kg: f64,
+    /// Centre of mass.
+    pub com: PointConfig,
+    pub inertia_kg_m2: InertiaConfig,
+    pub half_wheelbase_m: f64,
+    pub half_gauge_m: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum LevitationModel {
+    /// The closed-form vertical law of parameters.md section 2.
+    #[default]
+    ClosedForm,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LevitationConfig {
+    #[serde(default)]
+    pub model: LevitationModel,
+    /// Meissner force of one support at zero gap.
+    pub f0_n: f64,
+    pub decay_length_m: f64,
+    /// Field-cooling height d_FC; absent for zero-field cooling.
+    #[serde(default)]
+    pub field_cooling_height_m: Option<f64>,
+    /// Frozen-image distance minus d_FC (2.2 mm fits the paper's d_FC = 3 mm curve; 0 is an
+    /// ideal hard superconductor).
+    #[serde(default = "default_image_offset")]
+    pub image_offset_m: f64,
+    /// Heave damping ratio; give this or `damping_n_s_m`, not both.
+    #[serde(default)]
+    pub damping_ratio: Option<f64>,
+    /// Damping coefficient per support.
+    #[serde(default)]
+    pub damping_n_s_m: Option<f64>,
+}
+
+fn default_image_offset() -> f64 {
+    0.0022
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrustSegmentConfig {
+    pub until_s: f64,
+    pub thrust_n: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct MotorConfig {
+    /// Constant-thrust segments from t = 0; zero thrust after the last.
+    #[serde(default)]
+    pub thrust_profile: Vec<ThrustSegmentConfig>,
+    /// Where the thrust acts (default: the reference point).
+    #[serde(default)]
+    pub application_point: PointConfig,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroConfig {
+    #[serde(default)]
+    pub cda_m2: f64,
+    #[serde(default = "default_density")]
+    pub air_density_kg_m3: f64,
+}
+
+fn default_density() -> f64 {
+    1.225
+}
+
+impl Default for AeroConfig {
+    fn default() -> Self {
+        Self {
+            cda_m2: 0.0,
+            air_density_kg_m3: default_density(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StatorConfig {
+    pub coupled: bool,
+    /// Guide shoes at x = +-this on the centreline.
+    pub shoe_half_spacing_m: f64,
+    pub shoe_height_m: f64,
+    /// Per shoe.
+    pub stiffness_n_m: f64,
+    pub damping_n_s_m: f64,
+}
+
+impl Default for StatorConfig {
+    fn default() -> Self {
+        Self {
+            coupled: true,
+            shoe_half_spacing_m: 0.2,
+            shoe_height_m: 0.033,
+            stiffness_n_m: 2.0e4,
+            damping_n_s_m: 150.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum OnContact {
+    /// Stop the run at the contact (a failure, exit code 1).
+    #[default]
+    Stop,
+    /// Push back with a penalty spring-damper and go on.
+    Penalty,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrackConfig {
+    /// Gap at which a support counts as touching the rail.
+    pub contact_clearance_m: f64,
+    pub on_contact: OnContact,
+    pub contact_stiffness_n_m: f64,
+    pub contact_damping_n_s_m: f64,
+}
+
+impl Default for TrackConfig {
+    fn default() -> Self {
+        Self {
+            contact_clearance_m: 0.0,
+            on_contact: OnContact::Stop,
+            contact_stiffness_n_m: 1.0e6,
+            contact_damping_n_s_m: 300.0,
+        }
+    }
+}
+
+/// Initial state: the reference point's position and velocity in the track frame, attitude
+/// and body rates. Velocity is `[x, y, up]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialConfig {
+    pub x_m: f64,
+    pub lateral_offset_m: f64,
+    pub height_m: f64,
+    pub roll_deg: f64,
+    pub pitch_deg: f64,
+    pub yaw_deg: f64,
+    pub velocity_m_s: [f64; 3],
+    pub rates_deg_s: [f64; 3],
+}
+
+impl Default for InitialConfig {
+    fn default() -> Self {
+        Self {
+            x_m: 0.0,
+            lateral_offset_m: 0.0,
+            height_m: 0.0066,
+            roll_deg: 0.0,
+            pitch_deg: 0.0,
+            yaw_deg: 0.0,
+            velocity_m_s: [0.0; 3],
+            rates_deg_s: [0.0; 3],
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationConfig {
+    pub t_end_s: f64,
+    #[serde(default = "default_rate")]
+    pub output_rate_hz: f64,
+    #[serde(default = "default_gravity")]
+    pub gravity_m_s2: f64,
+}
+
+fn default_rate() -> f64 {
+    1000.0
+}
+
+fn default_gravity() -> f64 {
+    crate::frames::STANDARD_GRAVITY_M_S2
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MethodConfig {
+    Dopri5,
+    #[default]
+    Dop853,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverConfig {
+    pub method: MethodConfig,
+    pub rtol: f64,
+    pub atol: f64,
+    pub max_step_s: f64,
+}
+
+impl Default for SolverConfig {
+    fn default() -> Self {
+        Self {
+            method: MethodConfig::Dop853,
+            rtol: 1e-8,
+            atol: 1e-10,
+            max_step_s: 0.01,
+        }
+    }
+}

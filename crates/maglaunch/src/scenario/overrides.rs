@@ -1,0 +1,95 @@
+//! `--set path=value` overrides, applied to the parsed TOML table before it is typed, so that
+//! every field of a scenario can be changed from the command line and is validated as if it
+//! had been in the file.
+//!
+//! `path` is dotted (`cart.mass_kg`, `solver.rtol`, `initial.velocity_m_s.0` for an array
+//! element). `value` is a TOML value (`1.5`, `true`, `"dopri5"`, `[1, 2, 3]`); a bare word that
+//! is not valid TOML is taken as a string (`solver.method=dopri5`).
+
+use super::ScenarioError;
+use toml::{Table, Value};
+
+/// Sets one `path=value` in `table`; missing intermediate tables are created.
+pub fn apply_override(table: &mut Table, assignment: &str) -> Result<(), ScenarioError> {
+    let bad = |reason: String| ScenarioError::Override {
+        assignment: assignment.to_owned(),
+        reason,
+    };
+    let (path, raw) = assignment
+        .split_once('=')
+        .ok_or_else(|| bad("expected path=value".into()))?;
+    let keys: Vec<&str> = path.trim().split('.').collect();
+    if keys.iter().any(|k| k.is_empty()) {
+        return Err(bad("the path has an empty key".into()));
+    }
+    let mut root = Value::Table(std::mem::take(table));
+    let result = set_path(&mut root, &keys, parse_value(raw.trim()));
+    if let Value::Table(t) = root {
+        *table = t;
+    }
+    result.map_err(bad)
+}
+
+/// Walks `keys` from `node`: a key indexes a table, a number an array element.
+fn set_path(node: &mut Value, keys: &[&str], value: Value) -> Result<(), String> {
+    let (key, rest) = keys.split_first().expect("at least one key");
+    let child = match node {
+        Value::Table(t) if rest.is_empty() => {
+            t.insert((*key).to_owned(), value);
+            return Ok(());
+        }
+        Value::Table(t) => t
+            .entry((*key).to_owned())
+            .or_insert_with(|| Value::Table(Table::new())),
+        Value::Array(a) => {
+            let i: usize = key
+                .parse()
+                .map_err(|_| format!("`{key}` indexes an array: use a number"))?;
+            let len = a.len();
+            let slot = a
+                .get_mut(i)
+                .ok_or_else(|| format!("index {i} is past the array's {len} elements"))?;
+            if rest.is_empty() {
+                *slot = value;
+                return Ok(());
+            }
+            slot
+        }
+        other => {
+            return Err(format!(
+                "`{key}` goes inside a {}, which has no fields",
+                other.type_str()
+            ))
+        }
+    };
+    set_path(child, rest, value)
+}
+
+fn parse_value(raw: &str) -> Value {
+    match format!("v = {raw}").parse::<Table>() {
+        Ok(mut t) => t.remove("v").unwrap_or_else(|| Value::String(raw.to_owned())),
+        Err(_) => Value::String(raw.to_owned()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regress_override_sets_nested_numbers_and_bare_strings() {
+        let mut t: Table = "[cart]\nmass_kg = 1.0\n[solver]\nmethod = \"dop853\""
+            .parse()
+            .unwrap();
+        apply_override(&mut t, "cart.mass_kg=2.5").unwrap();
+        apply_override(&mut t, "solver.method=dopri5").unwrap();
+        assert_eq!(t["cart"]["mass_kg"].as_float(), Some(2.5));
+        assert_eq!(t["solver"]["method"].as_str(), Some("dopri5"));
+        assert!(apply_override(&mut t, "cart.mass_kg").is_err());
+        assert!(apply_override(&mut t, "cart.mass_kg.x=1").is_err());
+        let mut t: Table = "[initial]\nvelocity_m_s = [0.0, 0.0, 0.0]".parse().unwrap();
+        apply_override(&mut t, "initial.velocity_m_s.2=0.5").unwrap();
+        assert_eq!(t["initial"]["velocity_m_s"][2].as_float(), Some(0.5));
+        assert!(apply_override(&mut t, "initial.velocity_m_s.7=1").is_err());
+    }
+}

@@ -1,0 +1,20 @@
+//! Built-in scenarios, embedded in the binary; each is also a file under `scenarios/` (the
+//! tests load and run every file there).
+
+/// One built-in scenario.
+#[derive(Debug, Clone, Copy)]
+pub struct Preset {
+    pub name: &'static str,
+    pub summary: &'static str,
+    pub toml: &'static str,
+}
+
+pub const PRESETS: &[Preset] = &[Preset {
+    name: "paper-longitudinal",
+    summary: "paper 4.1: CoM 0.1 m forward, +20 N for 1 s then -20 N, stator-guided, 2 s",
+    toml: include_str!("../../../../scenarios/paper-longitudinal.toml"),
+}];
+
+pub fn find(name: &str) -> Option<&'static Preset> {
+    PRESETS.iter().find(|p| p.name == name)
+}

@@ -1,0 +1,318 @@
+//! Scenario validation: every problem at once, each with its field path, value and the
+//! allowed range. Runs before anything is built, so a run never starts on bad input.
+
+use super::config::*;
+use nalgebra::{Matrix3, SymmetricEigen};
+use std::fmt;
+
+/// One invalid field.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    pub path: String,
+    pub value: String,
+    pub allowed: String,
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} = {}: must be {}", self.path, self.value, self.allowed)
+    }
+}
+
+/// All problems of one scenario.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct ValidationError {
+    pub problems: Vec<Problem>,
+}
+
+impl fmt::Display for ValidationError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for p in &self.problems {
+            writeln!(f, "  - {p}")?;
+        }
+        Ok(())
+    }
+}
+
+#[derive(Default)]
+struct Checker {
+    problems: Vec<Problem>,
+}
+
+impl Checker {
+    fn check(&mut self, path: &str, value: impl fmt::Display, ok: bool, allowed: &str) {
+        if !ok {
+            self.problems.push(Problem {
+                path: path.to_owned(),
+                value: value.to_string(),
+                allowed: allowed.to_owned(),
+            });
+        }
+    }
+
+    fn finite(&mut self, path: &str, v: f64) {
+        self.check(path, v, v.is_finite(), "a finite number");
+    }
+
+    fn positive(&mut self, path: &str, v: f64) {
+        self.check(path, v, v.is_finite() && v > 0.0, "finite and > 0");
+    }
+
+    fn non_negative(&mut self, path: &str, v: f64) {
+        self.check(path, v, v.is_finite() && v >= 0.0, "finite and >= 0");
+    }
+
+    fn within(&mut self, path: &str, v: f64, lo: f64, hi: f64, allowed: &str) {
+        self.check(path, v, v.is_finite() && (lo..=hi).contains(&v), allowed);
+    }
+
+    fn point(&mut self, path: &str, p: &PointConfig) {
+        self.finite(&format!("{path}.x_m"), p.x_m);
+        self.finite(&format!("{path}.y_m"), p.y_m);
+        self.finite(&format!("{path}.height_m"), p.height_m);
+    }
+}
+
+/// The inertia tensor of the config (products as integrals, see `InertiaConfig`).
+pub(crate) fn inertia_tensor(i: &InertiaConfig) -> Matrix3<f64> {
+    Matrix3::new(i.xx, -i.xy, -i.xz, -i.xy, i.yy, -i.yz, -i.xz, -i.yz, i.zz)
+}
+
+impl ScenarioConfig {
+    /// Checks every field; returns all problems found.
+    pub fn validate(&self) -> Result<(), ValidationError> {
+        let mut c = Checker::default();
+        c.check(
+            "name",
+            format!("{:?}", self.name),
+            !self.name.trim().is_empty(),
+            "a non-empty string",
+        );
+        check_cart(&mut c, &self.cart);
+        check_levitation(&mut c, &self.levitation);
+        check_motor(&mut c, &self.motor);
+        c.non_negative("aero.cda_m2", self.aero.cda_m2);
+        c.positive("aero.air_density_kg_m3", self.aero.air_density_kg_m3);
+        check_stator(&mut c, &self.stator);
+        check_track(&mut c, &self.track);
+        check_initial(&mut c, &self.initial, &self.track);
+        check_simulation(&mut c, &self.simulation);
+        check_solver(&mut c, &self.solver, self.simulation.t_end_s);
+        if c.problems.is_empty() {
+            Ok(())
+        } else {
+            Err(ValidationError { problems: c.problems })
+        }
+    }
+}
+
+fn check_cart(c: &mut Checker, cart: &CartConfig) {
+    c.within(
+        "cart.mass_kg",
+        cart.mass_kg,
+        f64::MIN_POSITIVE,
+        1e5,
+        "finite, > 0 and <= 1e5 kg",
+    );
+    c.point("cart.com", &cart.com);
+    c.positive("cart.half_wheelbase_m", cart.half_wheelbase_m);
+    c.positive("cart.half_gauge_m", cart.half_gauge_m);
+    check_inertia(c, "cart.inertia_kg_m2", &cart.inertia_kg_m2);
+}
+
+/// Physically possible inertia: principal moments positive and each no larger than the sum
+/// of the other two (the triangle inequality every real mass distribution satisfies).
+fn check_inertia(c: &mut Checker, path: &str, i: &InertiaConfig) {
+    let parts = [
+        ("xx", i.xx),
+        ("yy", i.yy),
+        ("zz", i.zz),
+        ("xy", i.xy),
+        ("xz", i.xz),
+        ("yz", i.yz),
+    ];
+    let mut all_finite = true;
+    for (k, v) in parts {
+        c.finite(&format!("{path}.{k}"), v);
+        all_finite &= v.is_finite();
+    }
+    if !all_finite {
+        return;
+    }
+    for (k, v) in &parts[..3] {
+        c.positive(&format!("{path}.{k}"), *v);
+    }
+    let eig = SymmetricEigen::new(inertia_tensor(i)).eigenvalues;
+    let (a, b, d) = (eig[0], eig[1], eig[2]);
+    let possible = a > 0.0 && b > 0.0 && d > 0.0 && a <= b + d && b <= a + d && d <= a + b;
+    c.check(
+        path,
+        format!("principal moments [{a:.6}, {b:.6}, {d:.6}]"),
+        possible,
+        "a physically possible tensor: principal moments > 0, each <= the sum of the other two",
+    );
+}
+
+fn check_levitation(c: &mut Checker, l: &LevitationConfig) {
+    c.positive("levitation.f0_n", l.f0_n);
+    c.within(
+        "levitation.decay_length_m",
+        l.decay_length_m,
+        1e-6,
+        1.0,
+        "finite and in [1e-6, 1] m",
+    );
+    if let Some(d) = l.field_cooling_height_m {
+        c.non_negative("levitation.field_cooling_height_m", d);
+    }
+    c.non_negative("levitation.image_offset_m", l.image_offset_m);
+    match (l.damping_ratio, l.damping_n_s_m) {
+        (Some(_), Some(_)) => c.check(
+            "levitation.damping_ratio",
+            "given together with damping_n_s_m",
+            false,
+            "given alone: set damping_ratio or damping_n_s_m, not both",
+        ),
+        (Some(z), None) => c.within("levitation.damping_ratio", z, 0.0, 10.0, "finite and in [0, 10]"),
+        (None, Some(d)) => c.non_negative("levitation.damping_n_s_m", d),
+        (None, None) => {}
+    }
+}
+
+fn check_motor(c: &mut Checker, m: &MotorConfig) {
+    let mut previous = 0.0;
+    for (i, s) in m.thrust_profile.iter().enumerate() {
+        let path = format!("motor.thrust_profile[{i}].until_s");
+        c.check(
+            &path,
+            s.until_s,
+            s.until_s.is_finite() && s.until_s > previous,
+            &format!("finite and > {previous} (segment ends strictly increasing from 0)"),
+        );
+        if s.until_s.is_finite() {
+            previous = previous.max(s.until_s);
+        }
+        c.within(
+            &format!("motor.thrust_profile[{i}].thrust_n"),
+            s.thrust_n,
+            -1e6,
+            1e6,
+            "finite and within +-1e6 N",
+        );
+    }
+    c.point("motor.application_point", &m.application_point);
+}
+
+fn check_stator(c: &mut Checker, s: &StatorConfig) {
+    c.positive("stator.shoe_half_spacing_m", s.shoe_half_spacing_m);
+    c.finite("stator.shoe_height_m", s.shoe_height_m);
+    c.non_negative("stator.stiffness_n_m", s.stiffness_n_m);
+    c.non_negative("stator.damping_n_s_m", s.damping_n_s_m);
+}
+
+fn check_track(c: &mut Checker, t: &TrackConfig) {
+    c.within(
+        "track.contact_clearance_m",
+        t.contact_clearance_m,
+        0.0,
+        0.1,
+        "finite and in [0, 0.1] m",
+    );
+    if t.on_contact == OnContact::Penalty {
+        c.positive("track.contact_stiffness_n_m", t.contact_stiffness_n_m);
+        c.non_negative("track.contact_damping_n_s_m", t.contact_damping_n_s_m);
+    }
+}
+
+fn check_initial(c: &mut Checker, i: &InitialConfig, t: &TrackConfig) {
+    c.finite("initial.x_m", i.x_m);
+    c.finite("initial.lateral_offset_m", i.lateral_offset_m);
+    let floor = t.contact_clearance_m;
+    c.check(
+        "initial.height_m",
+        i.height_m,
+        i.height_m.is_finite() && i.height_m > floor && i.height_m < 1.0,
+        &format!("finite, above the contact clearance ({floor} m) and < 1 m"),
+    );
+    c.within(
+        "initial.roll_deg",
+        i.roll_deg,
+        -90.0,
+        90.0,
+        "finite and in [-90, 90] deg",
+    );
+    c.check(
+        "initial.pitch_deg",
+        i.pitch_deg,
+        i.pitch_deg.is_finite() && i.pitch_deg.abs() < 90.0,
+        "finite and in (-90, 90) deg",
+    );
+    c.within(
+        "initial.yaw_deg",
+        i.yaw_deg,
+        -360.0,
+        360.0,
+        "finite and in [-360, 360] deg",
+    );
+    for (k, v) in i.velocity_m_s.iter().enumerate() {
+        c.finite(&format!("initial.velocity_m_s[{k}]"), *v);
+    }
+    for (k, v) in i.rates_deg_s.iter().enumerate() {
+        c.finite(&format!("initial.rates_deg_s[{k}]"), *v);
+    }
+}
+
+fn check_simulation(c: &mut Checker, s: &SimulationConfig) {
+    c.within(
+        "simulation.t_end_s",
+        s.t_end_s,
+        f64::MIN_POSITIVE,
+        1e5,
+        "finite, > 0 and <= 1e5 s",
+    );
+    c.within(
+        "simulation.output_rate_hz",
+        s.output_rate_hz,
+        f64::MIN_POSITIVE,
+        1e6,
+        "finite, > 0 and <= 1e6 Hz",
+    );
+    let rows = s.t_end_s * s.output_rate_hz;
+    if rows.is_finite() && s.t_end_s > 0.0 && s.output_rate_hz > 0.0 {
+        c.check(
+            "simulation.output_rate_hz",
+            s.output_rate_hz,
+            rows <= 1e7,
+            "such that t_end_s * output_rate_hz <= 1e7 rows",
+        );
+    }
+    c.within(
+        "simulation.gravity_m_s2",
+        s.gravity_m_s2,
+        0.0,
+        100.0,
+        "finite and in [0, 100] m/s^2",
+    );
+}
+
+fn check_solver(c: &mut Checker, s: &SolverConfig, t_end_s: f64) {
+    c.within("solver.rtol", s.rtol, 1e-14, 1e-2, "finite and in [1e-14, 1e-2]");
+    c.within(
+        "solver.atol",
+        s.atol,
+        f64::MIN_POSITIVE,
+        1.0,
+        "finite, > 0 and <= 1",
+    );
+    let cap = if t_end_s.is_finite() && t_end_s > 0.0 {
+        t_end_s
+    } else {
+        f64::INFINITY
+    };
+    c.check(
+        "solver.max_step_s",
+        s.max_step_s,
+        s.max_step_s.is_finite() && s.max_step_s > 0.0 && s.max_step_s <= cap,
+        "finite, > 0 and <= simulation.t_end_s",
+    );
+}
