@@ -148,3 +148,24 @@ pub fn kinetic_energy_j(mp: &MassProperties, s: &BodyState) -> f64 {
 pub fn angular_momentum_t(mp: &MassProperties, s: &BodyState) -> Vector3<f64> {
     s.attitude * (mp.inertia_com_kg_m2 * s.omega_b_rad_s)
 }
+
+/// A rigid body under uniform gravity only (acting at the CoM): torque-free about the CoM.
+/// The reference problem for the NASA tumbling-brick check-case and the invariant tests.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeBody {
+    pub mass: MassProperties,
+    /// Gravity along +z of the inertial frame, m/s^2.
+    pub gravity_m_s2: f64,
+}
+
+impl maglaunch_ode::OdeSystem<BODY_STATE_LEN> for FreeBody {
+    fn rhs(&self, _t_s: f64, y: &[f64; BODY_STATE_LEN], dydt: &mut [f64; BODY_STATE_LEN]) {
+        let s = BodyState::from_slice(y);
+        let weight_t = Vector3::new(0.0, 0.0, self.mass.mass_kg * self.gravity_m_s2);
+        let load = Wrench::at_point(s.attitude.inverse() * weight_t, &self.mass.com_b_m);
+        let acc = self
+            .mass
+            .accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
+        state_derivative(y, &s, acc, dydt);
+    }
+}

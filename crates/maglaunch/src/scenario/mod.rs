@@ -29,8 +29,11 @@ pub enum ScenarioError {
     Override { assignment: String, reason: String },
     #[error("unknown preset `{0}` (see `maglaunch presets`)")]
     UnknownPreset(String),
-    #[error("scenario {origin} has {} problem(s):\n{source}", source.problems.len())]
-    Invalid { origin: String, source: ValidationError },
+    #[error("scenario {origin} has {} problem(s):\n{problems}", problems.problems.len())]
+    Invalid {
+        origin: String,
+        problems: ValidationError,
+    },
 }
 
 impl ScenarioConfig {
@@ -73,9 +76,9 @@ impl ScenarioConfig {
 
     /// Validates, then builds the runtime simulation.
     pub fn build(&self) -> Result<Simulation, ScenarioError> {
-        self.validate().map_err(|source| ScenarioError::Invalid {
+        self.validate().map_err(|problems| ScenarioError::Invalid {
             origin: format!("`{}`", self.name),
-            source,
+            problems,
         })?;
         Ok(build::simulation(self))
     }

@@ -1,0 +1,128 @@
+//! The `maglaunch` binary as a user runs it: outputs, messages and exit codes
+//! (0 ok, 1 failure event, 2 bad input or error).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn maglaunch(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_maglaunch"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("maglaunch-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+#[test]
+fn regress_run_writes_timeseries_and_summary() {
+    let out = temp_dir("run");
+    let o = maglaunch(&["run", "paper-longitudinal", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.starts_with("t_s,cart_x_m,cart_y_m,cart_h_m,cart_vx_m_s,cart_vy_m_s,cart_vh_m_s,cart_ax_m_s2,cart_ah_m_s2,cart_roll_rad,cart_pitch_rad,cart_yaw_rad,cart_p_rad_s,cart_q_rad_s,cart_r_rad_s,gap_fl_m,gap_fr_m,gap_rl_m,gap_rr_m,lev_force_n,thrust_n"));
+    // 1 kHz over 2 s: 2001 rows plus the header.
+    assert_eq!(csv.lines().count(), 2002);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["scenario"], "paper-longitudinal");
+    assert_eq!(summary["status"], "completed");
+    for key in [
+        "method",
+        "rtol",
+        "atol",
+        "rhs_evals",
+        "steps_accepted",
+        "steps_rejected",
+        "wall_s",
+    ] {
+        assert!(!summary["solver"][key].is_null(), "solver.{key}");
+    }
+    assert!(summary["events"].is_array());
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn regress_failure_event_exits_1() {
+    let out = temp_dir("fail");
+    let o = maglaunch(&[
+        "run",
+        "paper-longitudinal",
+        "--set",
+        "cart.mass_kg=20",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    assert!(text(&o.stdout).contains("rail_contact"));
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(summary.contains("\"status\": \"failed\""), "{summary}");
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn regress_bad_input_exits_2_with_every_problem() {
+    let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("../maglaunch/tests/data/bad/many-problems.toml");
+    let o = maglaunch(&["validate", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o.stderr);
+    for field in [
+        "cart.mass_kg = -1.408",
+        "cart.inertia_kg_m2",
+        "simulation.t_end_s = -1",
+        "solver.rtol = 0.5",
+    ] {
+        assert!(err.contains(field), "missing {field} in:\n{err}");
+    }
+    let o = maglaunch(&[
+        "run",
+        "paper-longitudinal",
+        "--set",
+        "solver.rtol=nan",
+        "--out",
+        "/nonexistent/never",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("solver.rtol = NaN"),
+        "{}",
+        text(&o.stderr)
+    );
+    let o = maglaunch(&["run", "no-such-preset"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("unknown preset"));
+}
+
+#[test]
+fn regress_validate_accepts_shipped_scenarios_and_presets_lists_them() {
+    let o = maglaunch(&["validate", "paper-longitudinal"]);
+    assert_eq!(o.status.code(), Some(0));
+    let o = maglaunch(&["presets"]);
+    assert!(text(&o.stdout).contains("paper-longitudinal"));
+}
+
+#[test]
+fn xval_paper_command_prints_claims_and_unreproducible_ones() {
+    let out = temp_dir("paper");
+    let o = maglaunch(&["paper", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let stdout = text(&o.stdout);
+    assert!(stdout.contains("distance travelled after 2 s"));
+    assert!(stdout.contains("9 of 9 claims reproduced"), "{stdout}");
+    assert!(stdout.contains("17.3 mm") && stdout.contains("16 cm"));
+    assert!(out.join("claims.json").exists() && out.join("paper-longitudinal/summary.json").exists());
+    std::fs::remove_dir_all(&out).unwrap();
+}
