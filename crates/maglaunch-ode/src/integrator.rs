@@ -217,6 +217,10 @@ impl<const N: usize> Integrator<N> {
         if let Some(hit) = self.locate_events(sys) {
             return Ok(StepOutcome::Terminal(hit));
         }
+        if self.t_s >= self.t_end_s {
+            self.finished = true;
+            return Ok(StepOutcome::Finished);
+        }
         if self.step_ends_on_tstop {
             let t_stop = self.opts.tstops_s[self.next_tstop];
             self.next_tstop += 1;
@@ -225,10 +229,6 @@ impl<const N: usize> Integrator<N> {
             self.ensure_dense(sys);
             self.eval_first_stage(sys)?;
             return Ok(StepOutcome::TstopReached(t_stop));
-        }
-        if self.t_s >= self.t_end_s {
-            self.finished = true;
-            return Ok(StepOutcome::Finished);
         }
         Ok(StepOutcome::Internal)
     }
@@ -282,10 +282,12 @@ impl<const N: usize> Integrator<N> {
         }
     }
 
-    /// The end of the current integration piece: the next tstop or `t_end`.
+    /// The end of the current integration piece (the next tstop or `t_end`), and whether a
+    /// discontinuity sits there (a tstop at `t_end` counts: the last step must not see the
+    /// right-hand side beyond it either).
     fn piece_end(&self) -> (f64, bool) {
         match self.opts.tstops_s.get(self.next_tstop) {
-            Some(&t) if t < self.t_end_s => (t, true),
+            Some(&t) if t <= self.t_end_s => (t, true),
             _ => (self.t_end_s, false),
         }
     }

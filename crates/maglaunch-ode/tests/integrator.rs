@@ -304,3 +304,15 @@ fn analytic_max_step_is_respected() {
     let sol = solve(&ExpSin(1.0), opts, 0.0, [1.0], 1.0, &[]).unwrap();
     assert!(sol.stats.steps_accepted >= 100);
 }
+
+#[test]
+fn analytic_discontinuity_at_the_end_time_costs_no_rejections() {
+    // A jump exactly at t_end: the last step must see the left limit, or its error estimate
+    // fails and the step size collapses towards the end (a cascade of rejections).
+    for m in METHODS {
+        let opts = Options::new(m, 1e-10, 1e-12).tstops(vec![1.0]);
+        let sol = solve(&Switch, opts, 0.0, [0.0], 1.0, &[]).unwrap();
+        assert!((sol.y[0] - 1.0).abs() < 1e-13, "{}: {}", m.name(), sol.y[0]);
+        assert_eq!(sol.stats.steps_rejected, 0, "{}", m.name());
+    }
+}

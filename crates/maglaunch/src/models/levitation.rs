@@ -107,10 +107,11 @@ impl Levitation {
 
 impl ForceModel for Levitation {
     fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        let forces = self.support_forces_n(ctx);
+        // All support forces are vertical in T: one body-axes direction serves all four.
+        let up_b = ctx.to_body(&Vector3::new(0.0, 0.0, -1.0));
         let mut w = Wrench::ZERO;
-        for (s, f) in ctx.supports.iter().zip(forces) {
-            w += ctx.track_force_at(Vector3::new(0.0, 0.0, -f), &s.point_b_m);
+        for (s, f) in ctx.supports.iter().zip(self.support_forces_n(ctx)) {
+            w += Wrench::at_point(up_b * f, &s.point_b_m);
         }
         w
     }

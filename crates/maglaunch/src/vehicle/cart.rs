@@ -36,18 +36,20 @@ impl Cart {
     pub fn context(&self, t_s: f64, state: BodyState) -> ForceContext {
         let rot = *state.attitude.to_rotation_matrix().matrix();
         let velocity_t = rot * state.velocity_b_m_s;
-        let supports = self.supports_b_m.map(|p_b| {
+        // A plain loop: `array::map` with a closure compiles to a slower copy-heavy form here.
+        let mut supports = [SupportKinematics::default(); SUPPORT_COUNT];
+        for (k, p_b) in supports.iter_mut().zip(&self.supports_b_m) {
             let point_t = state.position_t_m + rot * p_b;
-            let v_t = rot * (state.velocity_b_m_s + state.omega_b_rad_s.cross(&p_b));
-            SupportKinematics {
-                point_b_m: p_b,
+            let v_t = velocity_t + rot * state.omega_b_rad_s.cross(p_b);
+            *k = SupportKinematics {
+                point_b_m: *p_b,
                 point_t_m: point_t,
                 gap_m: -point_t.z,
                 gap_rate_m_s: -v_t.z,
                 lateral_t_m: point_t.y,
                 lateral_rate_m_s: v_t.y,
-            }
-        });
+            };
+        }
         ForceContext {
             t_s,
             state,
