@@ -40,27 +40,32 @@ fn observed_order(errors: &[(f64, f64)]) -> f64 {
     sxy / sxx
 }
 
+/// Worst error against the exact solution at `times`, integrating with a fixed step `h`.
+fn worst_fixed_step_error(m: Method, h: f64, t_end: f64, times: &[f64]) -> f64 {
+    let sol = solve(&PROBLEM, fixed_step(m, h), 0.0, [1.0], t_end, times).unwrap();
+    sol.samples
+        .iter()
+        .map(|(t, y)| (y[0] - PROBLEM.exact(*t)).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Step sizes for each method: errors between 1e-4 and 1e-11, well above round-off (1e-13).
+const ORDER_CASES: [(Method, f64, [f64; 4]); 2] = [
+    (Method::Dopri5, 5.0, [0.04, 0.02, 0.01, 0.005]),
+    (Method::Dop853, 8.0, [0.3, 0.25, 0.2, 0.15]),
+];
+
 #[test]
 fn analytic_convergence_order_of_each_method() {
-    // Step sizes chosen so the error stays well above round-off (1e-13) for both methods.
-    for (m, expected, hs) in [
-        (Method::Dopri5, 5.0, [0.04, 0.02, 0.01, 0.005]),
-        (Method::Dop853, 8.0, [0.3, 0.25, 0.2, 0.15]),
-    ] {
+    for (m, expected, hs) in ORDER_CASES {
+        // Worst error at the step nodes over [0, 6] (6 / h is whole for every h).
         let errs: Vec<(f64, f64)> = hs
             .iter()
             .map(|&h| {
-                // Worst error at the step nodes over [0, 6] (6 / h is whole for every h).
                 let nodes: Vec<f64> = (1..=(6.0_f64 / h).round() as usize)
                     .map(|i| i as f64 * h)
                     .collect();
-                let sol = solve(&PROBLEM, fixed_step(m, h), 0.0, [1.0], 6.0, &nodes).unwrap();
-                let worst = sol
-                    .samples
-                    .iter()
-                    .map(|(t, y)| (y[0] - PROBLEM.exact(*t)).abs())
-                    .fold(0.0, f64::max);
-                (h, worst)
+                (h, worst_fixed_step_error(m, h, 6.0, &nodes))
             })
             .collect();
         let p = observed_order(&errs);
@@ -76,21 +81,12 @@ fn analytic_convergence_order_of_each_method() {
 fn analytic_dense_output_order_of_each_method() {
     // Interpolation error at step midpoints is O(h^(q+1)) for a q-th order interpolant:
     // q = 4 (DOPRI5) and 7 (DOP853). Sampled at mid-steps, the step error itself is smaller.
-    for (m, expected, hs) in [
-        (Method::Dopri5, 5.0, [0.04, 0.02, 0.01, 0.005]),
-        (Method::Dop853, 8.0, [0.3, 0.25, 0.2, 0.15]),
-    ] {
+    for (m, expected, hs) in ORDER_CASES {
         let errs: Vec<(f64, f64)> = hs
             .iter()
             .map(|&h| {
                 let mids: Vec<f64> = (0..(4.0 / h) as usize).map(|i| (i as f64 + 0.5) * h).collect();
-                let sol = solve(&PROBLEM, fixed_step(m, h), 0.0, [1.0], 4.0, &mids).unwrap();
-                let worst = sol
-                    .samples
-                    .iter()
-                    .map(|(t, y)| (y[0] - PROBLEM.exact(*t)).abs())
-                    .fold(0.0, f64::max);
-                (h, worst)
+                (h, worst_fixed_step_error(m, h, 4.0, &mids))
             })
             .collect();
         let p = observed_order(&errs);
