@@ -11,6 +11,7 @@ pub mod analysis;
 pub mod body;
 pub mod frames;
 pub mod launch;
+pub mod magnetics;
 pub mod models;
 pub mod output;
 pub mod scenario;
