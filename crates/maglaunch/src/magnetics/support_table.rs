@@ -26,7 +26,8 @@ use std::sync::{Arc, Mutex};
 /// Vacuum permeability, H/m (the SI value to 10 digits).
 pub const MU0_H_M: f64 = 1.256_637_062e-6;
 
-/// 8-point Gauss-Legendre nodes and weights on [-1, 1] (Abramowitz & Stegun 25.4.30).
+/// 8-point Gauss-Legendre nodes and weights on [-1, 1] (Abramowitz & Stegun 25.4.30), as printed.
+#[allow(clippy::excessive_precision)]
 const GAUSS8: [(f64, f64); 8] = [
     (-0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
     (-0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
