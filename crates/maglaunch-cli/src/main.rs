@@ -57,11 +57,7 @@ pub enum Outcome {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run {
-            scenario,
-            out,
-            overrides,
-        } => cmd::run::execute(&scenario, &out, &overrides),
+        Command::Run { scenario, out, overrides } => cmd::run::execute(&scenario, &out, &overrides),
         Command::Presets => cmd::presets::execute(),
         Command::Validate { scenario, overrides } => cmd::validate::execute(&scenario, &overrides),
         Command::Paper { out } => cmd::paper::execute(&out),

@@ -5,10 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn maglaunch(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_maglaunch"))
-        .args(args)
-        .output()
-        .unwrap()
+    Command::new(env!("CARGO_BIN_EXE_maglaunch")).args(args).output().unwrap()
 }
 
 fn temp_dir(name: &str) -> PathBuf {
@@ -35,15 +32,7 @@ fn regress_run_writes_timeseries_and_summary() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["scenario"], "paper-longitudinal");
     assert_eq!(summary["status"], "completed");
-    for key in [
-        "method",
-        "rtol",
-        "atol",
-        "rhs_evals",
-        "steps_accepted",
-        "steps_rejected",
-        "wall_s",
-    ] {
+    for key in ["method", "rtol", "atol", "rhs_evals", "steps_accepted", "steps_rejected", "wall_s"] {
         assert!(!summary["solver"][key].is_null(), "solver.{key}");
     }
     assert!(summary["events"].is_array());
@@ -58,14 +47,8 @@ fn regress_run_writes_timeseries_and_summary() {
 #[test]
 fn regress_failure_event_exits_1() {
     let out = temp_dir("fail");
-    let o = maglaunch(&[
-        "run",
-        "paper-longitudinal",
-        "--set",
-        "cart.mass_kg=20",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o =
+        maglaunch(&["run", "paper-longitudinal", "--set", "cart.mass_kg=20", "--out", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
     assert!(text(&o.stdout).contains("rail_contact"));
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
@@ -79,28 +62,15 @@ fn regress_bad_input_exits_2_with_every_problem() {
     let o = maglaunch(&["validate", bad.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     let err = text(&o.stderr);
-    for field in [
-        "cart.mass_kg = -1.408",
-        "cart.inertia_kg_m2",
-        "simulation.t_end_s = -1",
-        "solver.rtol = 0.5",
-    ] {
+    for field in
+        ["cart.mass_kg = -1.408", "cart.inertia_kg_m2", "simulation.t_end_s = -1", "solver.rtol = 0.5"]
+    {
         assert!(err.contains(field), "missing {field} in:\n{err}");
     }
-    let o = maglaunch(&[
-        "run",
-        "paper-longitudinal",
-        "--set",
-        "solver.rtol=nan",
-        "--out",
-        "/nonexistent/never",
-    ]);
+    let o =
+        maglaunch(&["run", "paper-longitudinal", "--set", "solver.rtol=nan", "--out", "/nonexistent/never"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(
-        text(&o.stderr).contains("solver.rtol = NaN"),
-        "{}",
-        text(&o.stderr)
-    );
+    assert!(text(&o.stderr).contains("solver.rtol = NaN"), "{}", text(&o.stderr));
     let o = maglaunch(&["run", "no-such-preset"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("unknown preset"));

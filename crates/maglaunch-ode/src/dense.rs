@@ -26,13 +26,7 @@ pub(crate) struct StepData<'a, const N: usize> {
 
 impl<const N: usize> DenseOutput<N> {
     pub fn empty() -> Self {
-        Self {
-            t0_s: 0.0,
-            h_s: 0.0,
-            y0: [0.0; N],
-            coef: [[0.0; N]; 7],
-            nested: false,
-        }
+        Self { t0_s: 0.0, h_s: 0.0, y0: [0.0; N], coef: [[0.0; N]; 7], nested: false }
     }
 
     /// Builds the interpolant; for DOP853, `k` must already hold the three extra stages.

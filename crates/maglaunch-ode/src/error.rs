@@ -10,17 +10,9 @@ pub enum OdeError {
     #[error("non-finite state or derivative at t = {t_s} s")]
     NonFinite { t_s: f64, state: Vec<f64> },
     #[error("more than {max_steps} steps before t = {t_s} s")]
-    TooManySteps {
-        t_s: f64,
-        max_steps: usize,
-        state: Vec<f64>,
-    },
+    TooManySteps { t_s: f64, max_steps: usize, state: Vec<f64> },
     #[error("invalid integrator option {field} = {value}: {allowed}")]
-    InvalidOption {
-        field: &'static str,
-        value: String,
-        allowed: &'static str,
-    },
+    InvalidOption { field: &'static str, value: String, allowed: &'static str },
 }
 
 impl OdeError {

@@ -103,10 +103,7 @@ impl<const N: usize> Integrator<N> {
             });
         }
         if y0.iter().any(|v| !v.is_finite()) {
-            return Err(OdeError::NonFinite {
-                t_s: t0_s,
-                state: y0.to_vec(),
-            });
+            return Err(OdeError::NonFinite { t_s: t0_s, state: y0.to_vec() });
         }
         let n_events = sys.events().len();
         let next_tstop = opts.tstops_s.iter().take_while(|&&t| t <= t0_s).count();
@@ -238,10 +235,7 @@ impl<const N: usize> Integrator<N> {
         sys.rhs(self.t_s, &self.y, &mut f);
         self.stats.rhs_evals += 1;
         if f.iter().any(|v| !v.is_finite()) {
-            return Err(OdeError::NonFinite {
-                t_s: self.t_s,
-                state: self.y.to_vec(),
-            });
+            return Err(OdeError::NonFinite { t_s: self.t_s, state: self.y.to_vec() });
         }
         self.k[0] = f;
         Ok(())
@@ -256,12 +250,7 @@ impl<const N: usize> Integrator<N> {
         });
         let d0 = rms::<N>(|n| self.y[n] / scale[n]);
         let d1 = rms::<N>(|n| f0[n] / scale[n]);
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6
-        } else {
-            0.01 * d0 / d1
-        }
-        .min(interval);
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(interval);
         let mut y1 = self.y;
         axpy(&mut y1, h0, &f0);
         let mut f1 = [0.0; N];
@@ -321,11 +310,8 @@ impl<const N: usize> Integrator<N> {
             let finite = err.is_finite() && y_new.iter().all(|v| v.is_finite());
             saw_non_finite |= !finite;
             if finite && err <= 1.0 {
-                let mut factor = if err == 0.0 {
-                    MAX_FACTOR
-                } else {
-                    (SAFETY * err.powf(exponent)).min(MAX_FACTOR)
-                };
+                let mut factor =
+                    if err == 0.0 { MAX_FACTOR } else { (SAFETY * err.powf(exponent)).min(MAX_FACTOR) };
                 if rejected {
                     factor = factor.min(1.0);
                 }
@@ -336,11 +322,7 @@ impl<const N: usize> Integrator<N> {
                 }
                 return Ok(());
             }
-            let factor = if finite {
-                (SAFETY * err.powf(exponent)).max(MIN_FACTOR)
-            } else {
-                MIN_FACTOR
-            };
+            let factor = if finite { (SAFETY * err.powf(exponent)).max(MIN_FACTOR) } else { MIN_FACTOR };
             self.h_abs_s = h * factor;
             self.stats.steps_rejected += 1;
             rejected = true;
@@ -349,16 +331,9 @@ impl<const N: usize> Integrator<N> {
 
     fn collapse_error(&self, h: f64, saw_non_finite: bool) -> OdeError {
         if saw_non_finite {
-            OdeError::NonFinite {
-                t_s: self.t_s,
-                state: self.y.to_vec(),
-            }
+            OdeError::NonFinite { t_s: self.t_s, state: self.y.to_vec() }
         } else {
-            OdeError::StepTooSmall {
-                t_s: self.t_s,
-                h_s: h,
-                state: self.y.to_vec(),
-            }
+            OdeError::StepTooSmall { t_s: self.t_s, h_s: h, state: self.y.to_vec() }
         }
     }
 
@@ -401,12 +376,7 @@ impl<const N: usize> Integrator<N> {
         let scale: [f64; N] =
             std::array::from_fn(|n| tol.atol[n] + tol.rtol[n] * self.y[n].abs().max(y_new[n].abs()));
         let weighted = |e: &[f64], n: usize| -> f64 {
-            self.k[..e.len()]
-                .iter()
-                .zip(e)
-                .map(|(k, &w)| w * k[n])
-                .sum::<f64>()
-                / scale[n]
+            self.k[..e.len()].iter().zip(e).map(|(k, &w)| w * k[n]).sum::<f64>() / scale[n]
         };
         match self.tab.error {
             ErrorWeights::Single(e) => h.abs() * rms::<N>(|n| weighted(e, n)),
@@ -463,13 +433,7 @@ impl<const N: usize> Integrator<N> {
             self.k[i] = ki;
             self.stats.rhs_evals += 1;
         }
-        let step = StepData {
-            t0_s: self.t_old_s,
-            h_s: h,
-            y0: &self.y_old,
-            y1: &self.y_step_end,
-            k: &self.k,
-        };
+        let step = StepData { t0_s: self.t_old_s, h_s: h, y0: &self.y_old, y1: &self.y_step_end, k: &self.k };
         self.dense.build(self.tab, &step);
         self.k.swap(0, s);
         self.dense_ready = true;
@@ -485,11 +449,7 @@ impl<const N: usize> Integrator<N> {
         for (i, spec) in specs.iter().enumerate() {
             if spec.direction.crossed(self.g_prev[i], self.g_new[i]) {
                 let t_root = self.root_of(sys, i);
-                self.hits.push(EventHit {
-                    index: i,
-                    t_s: t_root,
-                    terminal: spec.terminal,
-                });
+                self.hits.push(EventHit { index: i, t_s: t_root, terminal: spec.terminal });
             }
         }
         self.hits.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));

@@ -36,10 +36,7 @@ pub struct Tolerances<const N: usize> {
 
 impl<const N: usize> Tolerances<N> {
     pub fn uniform(rtol: f64, atol: f64) -> Self {
-        Self {
-            rtol: [rtol; N],
-            atol: [atol; N],
-        }
+        Self { rtol: [rtol; N], atol: [atol; N] }
     }
 }
 
@@ -91,11 +88,8 @@ impl<const N: usize> Options<N> {
     /// Checks the options; the domain layer validates its own config first, so this is the
     /// last line of defence for direct users of the crate.
     pub fn validate(&self) -> Result<(), OdeError> {
-        let bad = |field, value: f64, allowed| OdeError::InvalidOption {
-            field,
-            value: value.to_string(),
-            allowed,
-        };
+        let bad =
+            |field, value: f64, allowed| OdeError::InvalidOption { field, value: value.to_string(), allowed };
         for (&r, &a) in self.tolerances.rtol.iter().zip(&self.tolerances.atol) {
             if !(r.is_finite() && (1e-15..=1.0).contains(&r)) {
                 return Err(bad("rtol", r, "1e-15 <= rtol <= 1"));

@@ -54,11 +54,7 @@ pub(crate) fn brent(mut g: impl FnMut(f64) -> f64, a: f64, b: f64, fa: f64, fb: 
         }
         xpre = xcur;
         fpre = fcur;
-        xcur += if scur.abs() > delta {
-            scur
-        } else {
-            delta.copysign(sbis)
-        };
+        xcur += if scur.abs() > delta { scur } else { delta.copysign(sbis) };
         fcur = g(xcur);
     }
     xcur

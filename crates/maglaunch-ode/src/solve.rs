@@ -29,11 +29,7 @@ pub fn solve<S: OdeSystem<N>, const N: usize>(
     let mut it = Integrator::new(sys, opts, t0_s, y0, t_end_s)?;
     let mut events = Vec::new();
     let mut samples = Vec::with_capacity(sample_times_s.len());
-    let mut pending = sample_times_s
-        .iter()
-        .copied()
-        .skip_while(|&t| t < t0_s)
-        .peekable();
+    let mut pending = sample_times_s.iter().copied().skip_while(|&t| t < t0_s).peekable();
     while let Some(&t) = pending.peek() {
         if t != t0_s {
             break;
@@ -58,11 +54,5 @@ pub fn solve<S: OdeSystem<N>, const N: usize>(
             StepOutcome::Terminal(_) | StepOutcome::Finished => break,
         }
     }
-    Ok(Solution {
-        t_s: it.t_s(),
-        y: *it.state(),
-        events,
-        samples,
-        stats: it.stats(),
-    })
+    Ok(Solution { t_s: it.t_s(), y: *it.state(), events, samples, stats: it.stats() })
 }

@@ -43,17 +43,12 @@ fn observed_order(errors: &[(f64, f64)]) -> f64 {
 /// Worst error against the exact solution at `times`, integrating with a fixed step `h`.
 fn worst_fixed_step_error(m: Method, h: f64, t_end: f64, times: &[f64]) -> f64 {
     let sol = solve(&PROBLEM, fixed_step(m, h), 0.0, [1.0], t_end, times).unwrap();
-    sol.samples
-        .iter()
-        .map(|(t, y)| (y[0] - PROBLEM.exact(*t)).abs())
-        .fold(0.0, f64::max)
+    sol.samples.iter().map(|(t, y)| (y[0] - PROBLEM.exact(*t)).abs()).fold(0.0, f64::max)
 }
 
 /// Step sizes for each method: errors between 1e-4 and 1e-11, well above round-off (1e-13).
-const ORDER_CASES: [(Method, f64, [f64; 4]); 2] = [
-    (Method::Dopri5, 5.0, [0.04, 0.02, 0.01, 0.005]),
-    (Method::Dop853, 8.0, [0.3, 0.25, 0.2, 0.15]),
-];
+const ORDER_CASES: [(Method, f64, [f64; 4]); 2] =
+    [(Method::Dopri5, 5.0, [0.04, 0.02, 0.01, 0.005]), (Method::Dop853, 8.0, [0.3, 0.25, 0.2, 0.15])];
 
 #[test]
 fn analytic_convergence_order_of_each_method() {
@@ -62,18 +57,12 @@ fn analytic_convergence_order_of_each_method() {
         let errs: Vec<(f64, f64)> = hs
             .iter()
             .map(|&h| {
-                let nodes: Vec<f64> = (1..=(6.0_f64 / h).round() as usize)
-                    .map(|i| i as f64 * h)
-                    .collect();
+                let nodes: Vec<f64> = (1..=(6.0_f64 / h).round() as usize).map(|i| i as f64 * h).collect();
                 (h, worst_fixed_step_error(m, h, 6.0, &nodes))
             })
             .collect();
         let p = observed_order(&errs);
-        assert!(
-            (p - expected).abs() < 0.4,
-            "{}: observed order {p:.2}, errors {errs:?}",
-            m.name()
-        );
+        assert!((p - expected).abs() < 0.4, "{}: observed order {p:.2}, errors {errs:?}", m.name());
     }
 }
 
@@ -90,11 +79,7 @@ fn analytic_dense_output_order_of_each_method() {
             })
             .collect();
         let p = observed_order(&errs);
-        assert!(
-            p > expected - 0.6,
-            "{}: dense order {p:.2}, errors {errs:?}",
-            m.name()
-        );
+        assert!(p > expected - 0.6, "{}: dense order {p:.2}, errors {errs:?}", m.name());
     }
 }
 
@@ -102,24 +87,12 @@ fn analytic_dense_output_order_of_each_method() {
 fn analytic_falling_ball_impact_time_to_1e12() {
     for m in METHODS {
         let (g, h0) = (9.80665, 7.0);
-        let sol = solve(
-            &FallingBall::new(g),
-            Options::new(m, 1e-10, 1e-12),
-            0.0,
-            [h0, 0.0],
-            10.0,
-            &[],
-        )
-        .unwrap();
+        let sol =
+            solve(&FallingBall::new(g), Options::new(m, 1e-10, 1e-12), 0.0, [h0, 0.0], 10.0, &[]).unwrap();
         let exact = (2.0 * h0 / g).sqrt();
         assert_eq!(sol.events.len(), 1);
         // The solution is a polynomial of degree 2, integrated exactly: all error is root finding.
-        assert!(
-            (sol.t_s - exact).abs() < 1e-12,
-            "{}: {} vs {exact}",
-            m.name(),
-            sol.t_s
-        );
+        assert!((sol.t_s - exact).abs() < 1e-12, "{}: {} vs {exact}", m.name(), sol.t_s);
         assert!(sol.y[0].abs() < 1e-11);
     }
 }
@@ -128,28 +101,15 @@ fn analytic_falling_ball_impact_time_to_1e12() {
 fn analytic_oscillator_event_directions_and_times() {
     let omega = 2.0;
     let period = std::f64::consts::TAU / omega;
-    let spec = |direction| EventSpec {
-        direction,
-        terminal: false,
-    };
+    let spec = |direction| EventSpec { direction, terminal: false };
     let sys = Oscillator {
         omega,
-        events: vec![
-            spec(Direction::Rising),
-            spec(Direction::Falling),
-            spec(Direction::Either),
-        ],
+        events: vec![spec(Direction::Rising), spec(Direction::Falling), spec(Direction::Either)],
     };
     // x = cos(2t): zeros at T/4 (falling), 3T/4 (rising), ...
     let opts = Options::new(Method::Dop853, 1e-12, 1e-14).max_step(0.1);
     let sol = solve(&sys, opts, 0.0, [1.0, 0.0], 3.0 * period, &[]).unwrap();
-    let times = |i| {
-        sol.events
-            .iter()
-            .filter(|e| e.index == i)
-            .map(|e| e.t_s)
-            .collect::<Vec<_>>()
-    };
+    let times = |i| sol.events.iter().filter(|e| e.index == i).map(|e| e.t_s).collect::<Vec<_>>();
     let (rising, falling, either) = (times(0), times(1), times(2));
     assert_eq!((rising.len(), falling.len(), either.len()), (3, 3, 6));
     for (k, t) in falling.iter().enumerate() {
@@ -169,32 +129,14 @@ fn analytic_discontinuous_rhs_is_exact_with_a_tstop() {
         let sol = solve(&Switch, opts, 0.0, [0.0], 2.5, &[0.5, 1.0, 2.0]).unwrap();
         // Piecewise-linear solution: a method that never straddles the jump is exact.
         assert!((sol.y[0] - (-0.5)).abs() < 1e-13, "{}: {}", m.name(), sol.y[0]);
-        assert!(
-            (sol.samples[1].1[0] - 1.0).abs() < 1e-13,
-            "{}: y(1) = {}",
-            m.name(),
-            sol.samples[1].1[0]
-        );
-        assert_eq!(
-            sol.stats.steps_rejected,
-            0,
-            "{}: a straddled jump would be rejected",
-            m.name()
-        );
+        assert!((sol.samples[1].1[0] - 1.0).abs() < 1e-13, "{}: y(1) = {}", m.name(), sol.samples[1].1[0]);
+        assert_eq!(sol.stats.steps_rejected, 0, "{}: a straddled jump would be rejected", m.name());
     }
 }
 
 #[test]
 fn analytic_discontinuity_without_tstop_costs_rejections_but_stays_accurate() {
-    let sol = solve(
-        &Switch,
-        Options::new(Method::Dop853, 1e-10, 1e-12),
-        0.0,
-        [0.0],
-        2.5,
-        &[],
-    )
-    .unwrap();
+    let sol = solve(&Switch, Options::new(Method::Dop853, 1e-10, 1e-12), 0.0, [0.0], 2.5, &[]).unwrap();
     assert!(sol.stats.steps_rejected > 0);
     assert!((sol.y[0] + 0.5).abs() < 1e-8, "{}", sol.y[0]);
 }
@@ -231,15 +173,7 @@ impl OdeSystem<1> for Blowup {
 #[test]
 fn analytic_finite_time_blowup_is_a_typed_error_with_time() {
     // y' = y^2, y(0) = 1: y = 1 / (1 - t) blows up at t = 1.
-    let err = solve(
-        &Blowup,
-        Options::new(Method::Dop853, 1e-8, 1e-8),
-        0.0,
-        [1.0],
-        2.0,
-        &[],
-    )
-    .unwrap_err();
+    let err = solve(&Blowup, Options::new(Method::Dop853, 1e-8, 1e-8), 0.0, [1.0], 2.0, &[]).unwrap_err();
     let t = err.time_s().unwrap();
     // The last accepted point may lie a hair past the pole, where y is ~1e9 but finite.
     assert!(t > 0.99 && t < 1.0 + 1e-6, "{err}");
@@ -247,10 +181,7 @@ fn analytic_finite_time_blowup_is_a_typed_error_with_time() {
         err,
         OdeError::StepTooSmall { .. } | OdeError::NonFinite { .. } | OdeError::TooManySteps { .. }
     ));
-    assert!(
-        err.state().unwrap().iter().all(|v| v.is_finite()),
-        "the reported state is the last finite one"
-    );
+    assert!(err.state().unwrap().iter().all(|v| v.is_finite()), "the reported state is the last finite one");
 }
 
 #[test]
@@ -258,40 +189,17 @@ fn analytic_too_many_steps_is_reported() {
     let mut opts = Options::new(Method::Dopri5, 1e-10, 1e-12);
     opts.max_steps = 5;
     let err = solve(&ExpSin(1.0), opts, 0.0, [1.0], 100.0, &[]).unwrap_err();
-    assert!(
-        matches!(err, OdeError::TooManySteps { max_steps: 5, .. }),
-        "{err}"
-    );
+    assert!(matches!(err, OdeError::TooManySteps { max_steps: 5, .. }), "{err}");
 }
 
 #[test]
 fn analytic_invalid_options_are_rejected() {
-    let err = solve(
-        &ExpSin(1.0),
-        Options::new(Method::Dopri5, -1.0, 1e-12),
-        0.0,
-        [1.0],
-        1.0,
-        &[],
-    )
-    .unwrap_err();
-    assert!(
-        matches!(err, OdeError::InvalidOption { field: "rtol", .. }),
-        "{err}"
-    );
-    let err = solve(
-        &ExpSin(1.0),
-        Options::new(Method::Dopri5, 1e-6, 1e-12),
-        0.0,
-        [1.0],
-        0.0,
-        &[],
-    )
-    .unwrap_err();
-    assert!(
-        matches!(err, OdeError::InvalidOption { field: "t_end_s", .. }),
-        "{err}"
-    );
+    let err =
+        solve(&ExpSin(1.0), Options::new(Method::Dopri5, -1.0, 1e-12), 0.0, [1.0], 1.0, &[]).unwrap_err();
+    assert!(matches!(err, OdeError::InvalidOption { field: "rtol", .. }), "{err}");
+    let err =
+        solve(&ExpSin(1.0), Options::new(Method::Dopri5, 1e-6, 1e-12), 0.0, [1.0], 0.0, &[]).unwrap_err();
+    assert!(matches!(err, OdeError::InvalidOption { field: "t_end_s", .. }), "{err}");
 }
 
 #[test]

@@ -14,20 +14,14 @@ fn rhs(c: &mut Criterion) {
     y[7] = 8.0;
     y[11] = 0.05;
     let mut dy = [0.0; 13];
-    c.bench_function("cart_rhs", |b| {
-        b.iter(|| sim.dynamics.rhs(black_box(0.5), black_box(&y), &mut dy))
-    });
+    c.bench_function("cart_rhs", |b| b.iter(|| sim.dynamics.rhs(black_box(0.5), black_box(&y), &mut dy)));
 }
 
 fn paper_longitudinal(c: &mut Criterion) {
     let sim = load_simulation("paper-longitudinal", &[]).unwrap();
-    c.bench_function("paper_longitudinal_run", |b| {
-        b.iter(|| black_box(&sim).run().unwrap())
-    });
+    c.bench_function("paper_longitudinal_run", |b| b.iter(|| black_box(&sim).run().unwrap()));
     let coarse = load_simulation("paper-longitudinal", &["simulation.output_rate_hz=10".into()]).unwrap();
-    c.bench_function("paper_longitudinal_run_10hz_output", |b| {
-        b.iter(|| black_box(&coarse).run().unwrap())
-    });
+    c.bench_function("paper_longitudinal_run_10hz_output", |b| b.iter(|| black_box(&coarse).run().unwrap()));
 }
 
 criterion_group!(benches, rhs, paper_longitudinal);

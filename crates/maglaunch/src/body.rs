@@ -58,19 +58,12 @@ impl MassProperties {
         let j_ref = inertia_com_kg_m2 + shift;
         let s = r.cross_matrix() * mass_kg;
         let mut m6 = Matrix6::zeros();
-        m6.fixed_view_mut::<3, 3>(0, 0)
-            .copy_from(&(Matrix3::identity() * mass_kg));
+        m6.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * mass_kg));
         m6.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s));
         m6.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
         m6.fixed_view_mut::<3, 3>(3, 3).copy_from(&j_ref);
         let inv = m6.try_inverse().ok_or(SingularMass { mass_kg })?;
-        Ok(Self {
-            mass_kg,
-            com_b_m,
-            inertia_com_kg_m2,
-            inertia_ref_kg_m2: j_ref,
-            mass_matrix_inv: inv,
-        })
+        Ok(Self { mass_kg, com_b_m, inertia_com_kg_m2, inertia_ref_kg_m2: j_ref, mass_matrix_inv: inv })
     }
 
     /// Body-frame accelerations `(v', w')` under the wrench `w` about O.
@@ -87,10 +80,7 @@ impl MassProperties {
         let mo = load.moment_n_m - w_b.cross(&(self.inertia_ref_kg_m2 * w_b)) - m * r.cross(&wxv);
         let rhs = Vector6::new(f.x, f.y, f.z, mo.x, mo.y, mo.z);
         let acc = self.mass_matrix_inv * rhs;
-        (
-            Vector3::new(acc[0], acc[1], acc[2]),
-            Vector3::new(acc[3], acc[4], acc[5]),
-        )
+        (Vector3::new(acc[0], acc[1], acc[2]), Vector3::new(acc[3], acc[4], acc[5]))
     }
 }
 
@@ -163,9 +153,7 @@ impl maglaunch_ode::OdeSystem<BODY_STATE_LEN> for FreeBody {
         let s = BodyState::from_slice(y);
         let weight_t = Vector3::new(0.0, 0.0, self.mass.mass_kg * self.gravity_m_s2);
         let load = Wrench::at_point(s.attitude.inverse() * weight_t, &self.mass.com_b_m);
-        let acc = self
-            .mass
-            .accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
+        let acc = self.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
         state_derivative(y, &s, acc, dydt);
     }
 }

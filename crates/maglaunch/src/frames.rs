@@ -68,11 +68,7 @@ mod tests {
 
     #[test]
     fn analytic_euler_round_trip() {
-        let e = EulerAngles {
-            roll_rad: 0.3,
-            pitch_rad: -0.2,
-            yaw_rad: 1.1,
-        };
+        let e = EulerAngles { roll_rad: 0.3, pitch_rad: -0.2, yaw_rad: 1.1 };
         let back = EulerAngles::from_rotation(e.to_quaternion().to_rotation_matrix().matrix());
         assert!((back.roll_rad - e.roll_rad).abs() < 1e-14);
         assert!((back.pitch_rad - e.pitch_rad).abs() < 1e-14);
@@ -81,18 +77,10 @@ mod tests {
 
     #[test]
     fn analytic_positive_pitch_is_nose_up() {
-        let r = EulerAngles {
-            pitch_rad: 0.1,
-            ..Default::default()
-        }
-        .to_quaternion();
+        let r = EulerAngles { pitch_rad: 0.1, ..Default::default() }.to_quaternion();
         let nose_t = r * Vector3::x();
         assert!(height_m(&nose_t) > 0.0, "nose should rise: {nose_t}");
-        let r = EulerAngles {
-            roll_rad: 0.1,
-            ..Default::default()
-        }
-        .to_quaternion();
+        let r = EulerAngles { roll_rad: 0.1, ..Default::default() }.to_quaternion();
         assert!(height_m(&(r * Vector3::y())) < 0.0, "right side should go down");
     }
 }

@@ -14,36 +14,25 @@ pub struct Wrench {
 }
 
 impl Wrench {
-    pub const ZERO: Wrench = Wrench {
-        force_n: Vector3::new(0.0, 0.0, 0.0),
-        moment_n_m: Vector3::new(0.0, 0.0, 0.0),
-    };
+    pub const ZERO: Wrench =
+        Wrench { force_n: Vector3::new(0.0, 0.0, 0.0), moment_n_m: Vector3::new(0.0, 0.0, 0.0) };
 
     /// The wrench about O of force `force_b` (body axes) applied at `point_b` (body position
     /// relative to O).
     #[inline]
     pub fn at_point(force_b: Vector3<f64>, point_b: &Vector3<f64>) -> Self {
-        Self {
-            force_n: force_b,
-            moment_n_m: point_b.cross(&force_b),
-        }
+        Self { force_n: force_b, moment_n_m: point_b.cross(&force_b) }
     }
 
     pub fn pure_moment(moment_b: Vector3<f64>) -> Self {
-        Self {
-            force_n: Vector3::zeros(),
-            moment_n_m: moment_b,
-        }
+        Self { force_n: Vector3::zeros(), moment_n_m: moment_b }
     }
 }
 
 impl Add for Wrench {
     type Output = Wrench;
     fn add(self, o: Wrench) -> Wrench {
-        Wrench {
-            force_n: self.force_n + o.force_n,
-            moment_n_m: self.moment_n_m + o.moment_n_m,
-        }
+        Wrench { force_n: self.force_n + o.force_n, moment_n_m: self.moment_n_m + o.moment_n_m }
     }
 }
 

@@ -41,21 +41,10 @@ fn analytic_torque_free_invariants_hold_to_1e9_over_30_s() {
     let body = lopsided_body(0.0);
     let y0 = spinning_state();
     let times: Vec<f64> = (1..=30).map(f64::from).collect();
-    let sol = solve(
-        &body,
-        Options::new(Method::Dop853, 1e-12, 1e-14),
-        0.0,
-        y0,
-        30.0,
-        &times,
-    )
-    .unwrap();
+    let sol = solve(&body, Options::new(Method::Dop853, 1e-12, 1e-14), 0.0, y0, 30.0, &times).unwrap();
     let s0 = BodyState::from_slice(&y0);
-    let (e0, h0, vg0) = (
-        kinetic_energy_j(&body.mass, &s0),
-        angular_momentum_t(&body.mass, &s0),
-        com_velocity_t(&body, &s0),
-    );
+    let (e0, h0, vg0) =
+        (kinetic_energy_j(&body.mass, &s0), angular_momentum_t(&body.mass, &s0), com_velocity_t(&body, &s0));
     for (t, y) in &sol.samples {
         let s = BodyState::from_slice(y);
         let de = (kinetic_energy_j(&body.mass, &s) - e0).abs() / e0;
@@ -73,15 +62,7 @@ fn analytic_free_fall_of_an_off_centre_body_is_parabolic_at_the_com() {
     // Gravity acts at the CoM only: the CoM falls as g t^2 / 2 whatever the body spins.
     let body = lopsided_body(9.80665);
     let y0 = spinning_state();
-    let sol = solve(
-        &body,
-        Options::new(Method::Dop853, 1e-12, 1e-14),
-        0.0,
-        y0,
-        2.0,
-        &[],
-    )
-    .unwrap();
+    let sol = solve(&body, Options::new(Method::Dop853, 1e-12, 1e-14), 0.0, y0, 2.0, &[]).unwrap();
     let com_t = |y: &[f64]| {
         let s = BodyState::from_slice(y);
         s.position_t_m + s.attitude * body.mass.com_b_m
@@ -89,10 +70,5 @@ fn analytic_free_fall_of_an_off_centre_body_is_parabolic_at_the_com() {
     let s0 = BodyState::from_slice(&y0);
     let expected =
         com_t(&y0) + com_velocity_t(&body, &s0) * 2.0 + Vector3::new(0.0, 0.0, 0.5 * 9.80665 * 4.0);
-    assert!(
-        (com_t(&sol.y) - expected).norm() < 1e-9,
-        "{} vs {}",
-        com_t(&sol.y),
-        expected
-    );
+    assert!((com_t(&sol.y) - expected).norm() < 1e-9, "{} vs {}", com_t(&sol.y), expected);
 }

@@ -11,12 +11,7 @@ use std::path::Path;
 #[test]
 fn regress_paper_longitudinal_matches_committed_output() {
     let run = load_simulation("paper-longitudinal", &[]).unwrap().run().unwrap();
-    let rows: Vec<Vec<f64>> = run
-        .samples
-        .iter()
-        .step_by(50)
-        .map(|o| cart_row(o).to_vec())
-        .collect();
+    let rows: Vec<Vec<f64>> = run.samples.iter().step_by(50).map(|o| cart_row(o).to_vec()).collect();
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/regress/paper-longitudinal.csv");
     if std::env::var_os("MAGLAUNCH_BLESS").is_some() {
         let mut text = CART_COLUMNS.join(",") + "\n";
@@ -27,22 +22,12 @@ fn regress_paper_longitudinal_matches_committed_output() {
     }
     let text = std::fs::read_to_string(&path).unwrap();
     let mut lines = text.lines();
-    assert_eq!(
-        lines.next().unwrap(),
-        CART_COLUMNS.join(","),
-        "columns changed: re-bless"
-    );
-    let expected: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
+    assert_eq!(lines.next().unwrap(), CART_COLUMNS.join(","), "columns changed: re-bless");
+    let expected: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert_eq!(expected.len(), rows.len());
     for (got, want) in rows.iter().zip(&expected) {
         for ((g, w), name) in got.iter().zip(want).zip(CART_COLUMNS) {
-            assert!(
-                (g - w).abs() <= 1e-8 + 1e-6 * w.abs(),
-                "t = {}: {name} = {g}, committed {w}",
-                got[0]
-            );
+            assert!((g - w).abs() <= 1e-8 + 1e-6 * w.abs(), "t = {}: {name} = {g}, committed {w}", got[0]);
         }
     }
 }

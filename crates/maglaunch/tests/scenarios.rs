@@ -23,10 +23,7 @@ fn regress_every_shipped_scenario_loads_validates_and_runs() {
     assert!(!files.is_empty());
     for f in files {
         let path = f.to_str().unwrap();
-        let sim = ScenarioConfig::load(path, &[])
-            .unwrap()
-            .build()
-            .unwrap_or_else(|e| panic!("{path}: {e}"));
+        let sim = ScenarioConfig::load(path, &[]).unwrap().build().unwrap_or_else(|e| panic!("{path}: {e}"));
         let run = sim.run().unwrap_or_else(|e| panic!("{path}: {e}"));
         assert_eq!(run.status, RunStatus::Completed, "{path}");
         assert!(run.samples.len() > 1);
@@ -42,20 +39,16 @@ fn regress_every_preset_is_a_shipped_file() {
 }
 
 fn bad(name: &str) -> ScenarioError {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data/bad")
-        .join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad").join(name);
     let result = ScenarioConfig::load(path.to_str().unwrap(), &[]).and_then(|c| c.build().map(|_| ()));
     result.expect_err(name)
 }
 
 fn problems(e: &ScenarioError) -> Vec<(String, String)> {
     match e {
-        ScenarioError::Invalid { problems, .. } => problems
-            .problems
-            .iter()
-            .map(|p| (p.path.clone(), p.value.clone()))
-            .collect(),
+        ScenarioError::Invalid { problems, .. } => {
+            problems.problems.iter().map(|p| (p.path.clone(), p.value.clone())).collect()
+        }
         other => panic!("expected validation problems, got {other}"),
     }
 }
@@ -76,51 +69,29 @@ fn regress_unknown_key_is_rejected_with_its_name() {
 
 #[test]
 fn regress_nan_is_rejected() {
-    assert_eq!(
-        problems(&bad("nan.toml")),
-        vec![("levitation.f0_n".into(), "NaN".into())]
-    );
+    assert_eq!(problems(&bad("nan.toml")), vec![("levitation.f0_n".into(), "NaN".into())]);
 }
 
 #[test]
 fn regress_non_positive_end_time_is_rejected() {
-    assert_eq!(
-        problems(&bad("t-end-zero.toml")),
-        vec![("simulation.t_end_s".into(), "0".into())]
-    );
+    assert_eq!(problems(&bad("t-end-zero.toml")), vec![("simulation.t_end_s".into(), "0".into())]);
 }
 
 #[test]
 fn regress_all_problems_are_reported_at_once() {
-    let paths: Vec<String> = problems(&bad("many-problems.toml"))
-        .into_iter()
-        .map(|p| p.0)
-        .collect();
-    assert_eq!(
-        paths,
-        [
-            "cart.mass_kg",
-            "cart.inertia_kg_m2",
-            "simulation.t_end_s",
-            "solver.rtol"
-        ]
-    );
+    let paths: Vec<String> = problems(&bad("many-problems.toml")).into_iter().map(|p| p.0).collect();
+    assert_eq!(paths, ["cart.mass_kg", "cart.inertia_kg_m2", "simulation.t_end_s", "solver.rtol"]);
 }
 
 #[test]
 fn regress_overrides_are_validated_like_file_values() {
-    let e = ScenarioConfig::load(
-        "paper-longitudinal",
-        &["cart.mass_kg=-2".into(), "solver.max_step_s=5".into()],
-    )
-    .unwrap()
-    .build()
-    .unwrap_err();
+    let e =
+        ScenarioConfig::load("paper-longitudinal", &["cart.mass_kg=-2".into(), "solver.max_step_s=5".into()])
+            .unwrap()
+            .build()
+            .unwrap_err();
     assert_eq!(problems(&e).len(), 2, "{e}");
     let e = ScenarioConfig::load("paper-longitudinal", &["cart.mass_gk=2".into()]).unwrap_err();
     assert!(e.to_string().contains("mass_gk"), "{e}");
-    assert!(matches!(
-        ScenarioConfig::load("no-such-preset", &[]),
-        Err(ScenarioError::UnknownPreset(_))
-    ));
+    assert!(matches!(ScenarioConfig::load("no-such-preset", &[]), Err(ScenarioError::UnknownPreset(_))));
 }

@@ -15,10 +15,7 @@ const SLUG_FT2_TO_KG_M2: f64 = 1.355_817_95;
 fn brick() -> FreeBody {
     let inertia =
         Matrix3::from_diagonal(&Vector3::new(0.00189422, 0.006211019, 0.007194665)) * SLUG_FT2_TO_KG_M2;
-    FreeBody {
-        mass: MassProperties::new(2.26796, Vector3::zeros(), inertia).unwrap(),
-        gravity_m_s2: 9.80665,
-    }
+    FreeBody { mass: MassProperties::new(2.26796, Vector3::zeros(), inertia).unwrap(), gravity_m_s2: 9.80665 }
 }
 
 /// (t, p, q, r) in s and deg/s from one reference file.
@@ -33,26 +30,11 @@ fn reference_rates(text: &str) -> Vec<[f64; 4]> {
 }
 
 const REFERENCES: [(&str, &str); 5] = [
-    (
-        "sim_01",
-        include_str!("../../../reference/nesc-atmos-02-tumbling-brick/sim_01.csv"),
-    ),
-    (
-        "sim_02",
-        include_str!("../../../reference/nesc-atmos-02-tumbling-brick/sim_02.csv"),
-    ),
-    (
-        "sim_04",
-        include_str!("../../../reference/nesc-atmos-02-tumbling-brick/sim_04.csv"),
-    ),
-    (
-        "sim_05",
-        include_str!("../../../reference/nesc-atmos-02-tumbling-brick/sim_05.csv"),
-    ),
-    (
-        "sim_06",
-        include_str!("../../../reference/nesc-atmos-02-tumbling-brick/sim_06.csv"),
-    ),
+    ("sim_01", include_str!("../../../reference/nesc-atmos-02-tumbling-brick/sim_01.csv")),
+    ("sim_02", include_str!("../../../reference/nesc-atmos-02-tumbling-brick/sim_02.csv")),
+    ("sim_04", include_str!("../../../reference/nesc-atmos-02-tumbling-brick/sim_04.csv")),
+    ("sim_05", include_str!("../../../reference/nesc-atmos-02-tumbling-brick/sim_05.csv")),
+    ("sim_06", include_str!("../../../reference/nesc-atmos-02-tumbling-brick/sim_06.csv")),
 ];
 
 #[test]
@@ -69,15 +51,7 @@ fn xval_nesc_tumbling_brick_body_rates_within_0_01_deg_s() {
         let rows = reference_rates(text);
         // sim_05 and sim_06 stamp times with float noise (29.8999996 s): sample at those times.
         let times: Vec<f64> = rows.iter().map(|r| r[0]).filter(|&t| t <= 30.0).collect();
-        let sol = solve(
-            &brick(),
-            Options::new(Method::Dop853, 1e-12, 1e-14),
-            0.0,
-            y0,
-            30.0,
-            &times,
-        )
-        .unwrap();
+        let sol = solve(&brick(), Options::new(Method::Dop853, 1e-12, 1e-14), 0.0, y0, 30.0, &times).unwrap();
         let mut worst = 0.0_f64;
         for ((t, y), r) in sol.samples.iter().zip(&rows) {
             assert_eq!(*t, r[0]);
@@ -88,9 +62,6 @@ fn xval_nesc_tumbling_brick_body_rates_within_0_01_deg_s() {
         }
         assert_eq!(sol.samples.len(), times.len());
         eprintln!("{name}: worst body-rate difference {worst:.2e} deg/s");
-        assert!(
-            worst < 0.01,
-            "{name}: worst body-rate difference {worst:.5} deg/s"
-        );
+        assert!(worst < 0.01, "{name}: worst body-rate difference {worst:.5} deg/s");
     }
 }

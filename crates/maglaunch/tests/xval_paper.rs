@@ -28,10 +28,9 @@ fn xval_paper_section_4_1_claims_are_reproduced() {
 #[test]
 fn regress_claims_follow_the_parameters() {
     // 30 N instead of 20 N: 1.5 x the distance, the claims table must see it.
-    let o = vec![
-        "motor.thrust_profile=[{until_s = 1.0, thrust_n = 30.0}, {until_s = 2.0, thrust_n = -30.0}]"
-            .to_string(),
-    ];
+    let o =
+        vec!["motor.thrust_profile=[{until_s = 1.0, thrust_n = 30.0}, {until_s = 2.0, thrust_n = -30.0}]"
+            .to_string()];
     let sim = load_simulation("paper-longitudinal", &o).unwrap();
     let claims = longitudinal_claims(&sim, &sim.run().unwrap());
     let distance = claims.iter().find(|c| c.claim.starts_with("distance")).unwrap();

@@ -18,15 +18,8 @@ pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
     println!();
     println!("Claims the reconstruction cannot reproduce with the paper's own force data:");
     for u in &unrepro {
-        let ours = u
-            .ours
-            .as_deref()
-            .map(|o| format!("; ours {o}"))
-            .unwrap_or_default();
-        println!(
-            "  [{}] {}: paper {}{ours}\n      why: {}",
-            u.section, u.claim, u.paper, u.reason
-        );
+        let ours = u.ours.as_deref().map(|o| format!("; ours {o}")).unwrap_or_default();
+        println!("  [{}] {}: paper {}{ours}\n      why: {}", u.section, u.claim, u.paper, u.reason);
     }
     println!();
     println!("Not simulated yet:");
@@ -39,24 +32,13 @@ pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
         serde_json::to_writer_pretty(&mut *w, &json)?;
         w.write_all(b"\n")
     })?;
-    println!(
-        "\nwrote {} and {}/",
-        path.display(),
-        out.join(&sim.name).display()
-    );
-    println!(
-        "{} of {} claims reproduced",
-        claims.iter().filter(|c| c.reproduced()).count(),
-        claims.len()
-    );
+    println!("\nwrote {} and {}/", path.display(), out.join(&sim.name).display());
+    println!("{} of {} claims reproduced", claims.iter().filter(|c| c.reproduced()).count(), claims.len());
     Ok(Outcome::Ok)
 }
 
 fn print_claims(claims: &[Claim]) {
-    println!(
-        "{:<5} {:<62} {:>10} {:>12} {:>9}  reproduced",
-        "sec", "claim", "paper", "ours", "dev"
-    );
+    println!("{:<5} {:<62} {:>10} {:>12} {:>9}  reproduced", "sec", "claim", "paper", "ours", "dev");
     for c in claims {
         let dev = if c.paper == 0.0 {
             format!("{:+.3}", c.deviation())

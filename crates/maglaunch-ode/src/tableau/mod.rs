@@ -84,13 +84,8 @@ pub const DOP853: Tableau = Tableau {
     c: &dop853_coefficients::C,
     a: &dop853_coefficients::A,
     b: &dop853_coefficients::B,
-    error: ErrorWeights::Blended {
-        e5: &dop853_coefficients::E5,
-        e3: &dop853_coefficients::E3,
-    },
-    dense: DenseWeights::Dop853 {
-        d: &dop853_coefficients::D,
-    },
+    error: ErrorWeights::Blended { e5: &dop853_coefficients::E5, e3: &dop853_coefficients::E3 },
+    dense: DenseWeights::Dop853 { d: &dop853_coefficients::D },
 };
 
 #[cfg(test)]
@@ -102,12 +97,7 @@ mod tests {
     fn check_row_sums(t: &Tableau, rows: usize) {
         for i in 0..rows {
             let sum: f64 = t.a[i].iter().sum();
-            assert!(
-                (sum - t.c[i]).abs() < 1e-14,
-                "{} row {i}: {sum} vs {}",
-                t.name,
-                t.c[i]
-            );
+            assert!((sum - t.c[i]).abs() < 1e-14, "{} row {i}: {sum} vs {}", t.name, t.c[i]);
         }
     }
 

@@ -42,13 +42,7 @@ pub struct FallingBall {
 }
 impl FallingBall {
     pub fn new(g: f64) -> Self {
-        Self {
-            g,
-            events: [EventSpec {
-                direction: Direction::Falling,
-                terminal: true,
-            }],
-        }
+        Self { g, events: [EventSpec { direction: Direction::Falling, terminal: true }] }
     }
 }
 impl OdeSystem<2> for FallingBall {

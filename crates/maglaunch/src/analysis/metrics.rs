@@ -87,10 +87,7 @@ fn segments(run: &RunResult) -> Vec<SegmentMetrics> {
         .map(|(start, end, thrust_n)| {
             let end = end.min(t_end);
             let margin = 0.05 * (end - start);
-            let inside = run
-                .samples
-                .iter()
-                .filter(|o| o.t_s > start + margin && o.t_s < end - margin);
+            let inside = run.samples.iter().filter(|o| o.t_s > start + margin && o.t_s < end - margin);
             SegmentMetrics {
                 start_s: start,
                 end_s: end,

@@ -32,14 +32,7 @@ impl Claim {
         ours: f64,
     ) -> Self {
         let tolerance = (0.5 * printed_step).max(0.01 * paper.abs());
-        Self {
-            section,
-            claim,
-            unit,
-            paper,
-            ours,
-            tolerance,
-        }
+        Self { section, claim, unit, paper, ours, tolerance }
     }
 
     /// `(ours - paper) / |paper|`, or the absolute difference where the paper says 0.
@@ -73,21 +66,11 @@ pub fn longitudinal_claims(sim: &Simulation, run: &RunResult) -> Vec<Claim> {
     let accel = |i: usize| m.thrust_segments.get(i).map_or(f64::NAN, |s| s.mean_accel_m_s2);
     let d = &sim.dynamics;
     let quarter_weight = d.cart.mass.mass_kg * d.gravity.g_m_s2 / SUPPORT_COUNT as f64;
-    let equilibrium = d
-        .levitation
-        .law
-        .equilibrium_gap_m(quarter_weight)
-        .unwrap_or(f64::NAN);
+    let equilibrium =
+        d.levitation.closed_form_law().and_then(|l| l.equilibrium_gap_m(quarter_weight)).unwrap_or(f64::NAN);
     let mm = 1e3;
     vec![
-        Claim::new(
-            "4.1",
-            "distance travelled after 2 s",
-            "m",
-            14.2,
-            0.1,
-            m.distance_m,
-        ),
+        Claim::new("4.1", "distance travelled after 2 s", "m", 14.2, 0.1, m.distance_m),
         Claim::new(
             "4.1",
             "top speed (text: 14 m/s; 14.2 from a = 14.2 m/s^2 for 1 s)",
@@ -96,38 +79,10 @@ pub fn longitudinal_claims(sim: &Simulation, run: &RunResult) -> Vec<Claim> {
             0.1,
             m.max_speed_m_s,
         ),
-        Claim::new(
-            "4.1",
-            "acceleration while driven (0-1 s)",
-            "m/s^2",
-            14.2,
-            0.1,
-            accel(0),
-        ),
-        Claim::new(
-            "4.1",
-            "acceleration while braking (1-2 s)",
-            "m/s^2",
-            -14.2,
-            0.1,
-            accel(1),
-        ),
-        Claim::new(
-            "4.1",
-            "settled pitch angle",
-            "rad",
-            -0.005,
-            0.001,
-            m.settled_pitch_rad,
-        ),
-        Claim::new(
-            "4.1",
-            "equilibrium gap (weight / 4 per support)",
-            "mm",
-            6.6,
-            0.1,
-            equilibrium * mm,
-        ),
+        Claim::new("4.1", "acceleration while driven (0-1 s)", "m/s^2", 14.2, 0.1, accel(0)),
+        Claim::new("4.1", "acceleration while braking (1-2 s)", "m/s^2", -14.2, 0.1, accel(1)),
+        Claim::new("4.1", "settled pitch angle", "rad", -0.005, 0.001, m.settled_pitch_rad),
+        Claim::new("4.1", "equilibrium gap (weight / 4 per support)", "mm", 6.6, 0.1, equilibrium * mm),
         Claim::new("4.1", "initial height", "mm", 6.6, 0.1, m.initial_height_m * mm),
         Claim::new("4.1", "maximum height", "mm", 7.16, 0.01, m.max_height_m * mm),
         Claim::new("4.1", "rail contacts", "count", 0.0, 0.0, m.rail_contacts as f64),
@@ -186,10 +141,7 @@ pub fn unreproducible(run: Option<&RunResult>) -> Vec<Unreproducible> {
 
 /// Sections of the paper whose scenarios this build does not simulate yet.
 pub const PENDING_SECTIONS: &[(&str, &str)] = &[
-    (
-        "4.2",
-        "lateral motion of the cart detached from the stator (field model and flux pinning)",
-    ),
+    ("4.2", "lateral motion of the cart detached from the stator (field model and flux pinning)"),
     ("5.1", "UAV takeoff in calm air, head- and tailwind"),
     ("5.2", "UAV takeoff in a gust"),
 ];

@@ -11,9 +11,9 @@ use crate::frames::EulerAngles;
 use crate::models::aero::CartDrag;
 use crate::models::contact::{ContactResponse, RailContact};
 use crate::models::gravity::Gravity;
-use crate::models::levitation::Levitation;
 use crate::models::motor::Motor;
 use crate::models::stator::StatorGuide;
+use crate::models::suspension::Suspension;
 use crate::models::{ForceContext, ForceModel, SUPPORT_COUNT};
 use crate::vehicle::cart::Cart;
 use crate::wrench::Wrench;
@@ -28,11 +28,13 @@ pub const CART_STATE_LEN: usize = BODY_STATE_LEN;
 pub struct CartDynamics {
     pub cart: Cart,
     pub gravity: Gravity,
-    pub levitation: Levitation,
+    pub levitation: Suspension,
     pub contact: RailContact,
     pub motor: Motor,
     pub drag: CartDrag,
     pub stator: StatorGuide,
+    /// Track y of the rail centre line under each support.
+    pub rail_y_m: [f64; SUPPORT_COUNT],
     event_specs: Vec<EventSpec>,
     event_kinds: Vec<EventKind>,
 }
@@ -47,8 +49,12 @@ pub struct Observation {
     pub acceleration_t_m_s2: Vector3<f64>,
     pub euler: EulerAngles,
     pub gaps_m: [f64; SUPPORT_COUNT],
+    /// Lateral offset of each support from its rail's centre line (track y).
+    pub offsets_m: [f64; SUPPORT_COUNT],
     /// Upward force of each support: levitation (with damping) plus any contact force.
     pub support_forces_n: [f64; SUPPORT_COUNT],
+    /// Lateral force of each support (track y).
+    pub lateral_forces_n: [f64; SUPPORT_COUNT],
     pub thrust_n: f64,
 }
 
@@ -63,25 +69,16 @@ impl CartDynamics {
     pub fn new(
         cart: Cart,
         gravity: Gravity,
-        levitation: Levitation,
+        levitation: Suspension,
         contact: RailContact,
         motor: Motor,
         drag: CartDrag,
         stator: StatorGuide,
+        rail_y_m: [f64; SUPPORT_COUNT],
     ) -> Self {
         let terminal = contact.response == ContactResponse::Stop;
-        let (event_specs, event_kinds) = events::rail_contact_events(terminal);
-        Self {
-            cart,
-            gravity,
-            levitation,
-            contact,
-            motor,
-            drag,
-            stator,
-            event_specs,
-            event_kinds,
-        }
+        let (event_specs, event_kinds) = events::cart_events(terminal, levitation.field().is_some());
+        Self { cart, gravity, levitation, contact, motor, drag, stator, rail_y_m, event_specs, event_kinds }
     }
 
     /// What event `index` of [`OdeSystem::events`] stands for.
@@ -91,15 +88,9 @@ impl CartDynamics {
 
     /// The context and the total wrench at `(t, y)`.
     fn loads(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> (ForceContext, Wrench) {
-        let ctx = self.cart.context(t_s, BodyState::from_slice(y));
-        let models: [&dyn ForceModel; 6] = [
-            &self.gravity,
-            &self.levitation,
-            &self.contact,
-            &self.motor,
-            &self.drag,
-            &self.stator,
-        ];
+        let ctx = self.cart.context(t_s, BodyState::from_slice(y), &self.rail_y_m);
+        let models: [&dyn ForceModel; 6] =
+            [&self.gravity, &self.levitation, &self.contact, &self.motor, &self.drag, &self.stator];
         let total = models.iter().fold(Wrench::ZERO, |acc, m| acc + m.wrench(&ctx));
         (ctx, total)
     }
@@ -108,15 +99,12 @@ impl CartDynamics {
     pub fn observe(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> Observation {
         let (ctx, load) = self.loads(t_s, y);
         let s = &ctx.state;
-        let (v_dot, _) = self
-            .cart
-            .mass
-            .accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
+        let (v_dot, _) = self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
         let accel_b = v_dot + s.omega_b_rad_s.cross(&s.velocity_b_m_s);
-        let lev = self.levitation.support_forces_n(&ctx);
+        let loads = self.levitation.support_loads(&ctx);
         let support_forces_n = std::array::from_fn(|i| {
             let k = &ctx.supports[i];
-            lev[i] + self.contact.support_force_n(k.gap_m, k.gap_rate_m_s)
+            loads[i].up_n + self.contact.support_force_n(k.gap_m, k.gap_rate_m_s)
         });
         Observation {
             t_s,
@@ -125,17 +113,20 @@ impl CartDynamics {
             acceleration_t_m_s2: ctx.rot_b_to_t * accel_b,
             euler: EulerAngles::from_rotation(&ctx.rot_b_to_t),
             gaps_m: ctx.supports.map(|k| k.gap_m),
+            offsets_m: ctx.supports.map(|k| k.offset_m),
             support_forces_n,
+            lateral_forces_n: loads.map(|l| l.lateral_n),
             thrust_n: self.motor.profile.thrust_n(t_s),
         }
     }
 
-    /// Gaps of the four supports at state `y`.
-    pub fn gaps_m(&self, y: &[f64; CART_STATE_LEN]) -> [f64; SUPPORT_COUNT] {
+    /// Gaps and lateral offsets (from the rails) of the four supports at state `y`.
+    pub fn support_positions_m(&self, y: &[f64; CART_STATE_LEN]) -> [(f64, f64); SUPPORT_COUNT] {
         let s = BodyState::from_slice(y);
-        self.cart
-            .supports_b_m
-            .map(|p| -(s.position_t_m + s.attitude * p).z)
+        std::array::from_fn(|i| {
+            let p = s.position_t_m + s.attitude * self.cart.supports_b_m[i];
+            (-p.z, p.y - self.rail_y_m[i])
+        })
     }
 }
 
@@ -143,10 +134,7 @@ impl OdeSystem<CART_STATE_LEN> for CartDynamics {
     fn rhs(&self, t_s: f64, y: &[f64; CART_STATE_LEN], dydt: &mut [f64; CART_STATE_LEN]) {
         let (ctx, load) = self.loads(t_s, y);
         let s = &ctx.state;
-        let acc = self
-            .cart
-            .mass
-            .accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
+        let acc = self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
         state_derivative(y, s, acc, dydt);
     }
 
@@ -155,9 +143,17 @@ impl OdeSystem<CART_STATE_LEN> for CartDynamics {
     }
 
     fn event_values(&self, _t_s: f64, y: &[f64; CART_STATE_LEN], out: &mut [f64]) {
-        let gaps = self.gaps_m(y);
-        for (g, gap) in out.iter_mut().zip(gaps) {
+        let positions = self.support_positions_m(y);
+        for (g, (gap, _)) in out.iter_mut().zip(positions) {
             *g = gap - self.contact.clearance_m;
+        }
+        if let Some(field) = self.levitation.field() {
+            let (u_min, u_max, g_min, g_max) = field.table.range_m();
+            for (i, (gap, u)) in positions.into_iter().enumerate() {
+                let (lo, hi) = field.table.lateral_limits_m(gap);
+                out[SUPPORT_COUNT + i] = (hi - u).min(u - lo);
+                out[2 * SUPPORT_COUNT + i] = (u - u_min).min(u_max - u).min(gap - g_min).min(g_max - gap);
+            }
         }
     }
 }

@@ -1,8 +1,11 @@
 //! The events a launch run watches for, and how they are recorded.
 //!
-//! `rail_contact` (one event function per support: `gap - clearance`, falling) is a failure:
-//! terminal unless the scenario asks for the penalty contact model. `thrust_change` marks the
-//! motor profile's switch times (integrator restarts, not root finds).
+//! Per support: `rail_contact` (`gap - clearance`, falling) is a failure, terminal unless the
+//! scenario asks for the penalty contact model; with the field model, `derail` (the support
+//! passes the lateral limit `u_b(g)` where the Meissner force stops centring it: the distance
+//! to the nearer limit, falling) is a terminal failure, and `field_range` (the distance to the
+//! edge of the support table, falling) stops the run with an error: the model has no field
+//! there. `thrust_change` marks the motor profile's switch times (integrator restarts).
 
 use crate::models::SUPPORT_COUNT;
 use crate::vehicle::cart::SUPPORT_NAMES;
@@ -12,26 +15,39 @@ use serde::Serialize;
 /// What an event function of the cart's system stands for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EventKind {
-    /// Support `i` reached the rail clearance.
+    /// Support `support` reached the rail clearance.
     RailContact { support: usize },
+    /// Support `support` passed its lateral limit.
+    Derail { support: usize },
+    /// Support `support` left the field model's table.
+    FieldRange { support: usize },
 }
 
 impl EventKind {
     pub fn name(self) -> &'static str {
         match self {
             EventKind::RailContact { .. } => "rail_contact",
+            EventKind::Derail { .. } => "derail",
+            EventKind::FieldRange { .. } => "field_range",
+        }
+    }
+
+    pub fn support(self) -> usize {
+        match self {
+            EventKind::RailContact { support }
+            | EventKind::Derail { support }
+            | EventKind::FieldRange { support } => support,
         }
     }
 
     pub fn detail(self) -> Option<String> {
-        match self {
-            EventKind::RailContact { support } => Some(format!("support {}", SUPPORT_NAMES[support])),
-        }
+        Some(format!("support {}", SUPPORT_NAMES[self.support()]))
     }
 
-    /// Whether this event, when it stops the run, is a failure (exit code 1).
+    /// Whether this event, when it stops the run, is a failure of the launch (exit code 1);
+    /// `field_range` is a limit of the model instead (an error).
     pub fn is_failure(self) -> bool {
-        matches!(self, EventKind::RailContact { .. })
+        matches!(self, EventKind::RailContact { .. } | EventKind::Derail { .. })
     }
 }
 
@@ -46,25 +62,20 @@ pub struct EventRecord {
 
 impl EventRecord {
     pub fn new(name: &str, t_s: f64, detail: Option<String>) -> Self {
-        Self {
-            name: name.to_owned(),
-            t_s,
-            detail,
-        }
+        Self { name: name.to_owned(), t_s, detail }
     }
 }
 
-/// One falling `gap - clearance` event per support.
-pub(crate) fn rail_contact_events(terminal: bool) -> (Vec<EventSpec>, Vec<EventKind>) {
-    let specs = vec![
-        EventSpec {
-            direction: Direction::Falling,
-            terminal
-        };
-        SUPPORT_COUNT
-    ];
-    let kinds = (0..SUPPORT_COUNT)
-        .map(|support| EventKind::RailContact { support })
-        .collect();
+/// The event set: rail contact always, derail and field range with the field model.
+pub(crate) fn cart_events(contact_terminal: bool, field_model: bool) -> (Vec<EventSpec>, Vec<EventKind>) {
+    let falling = |terminal| EventSpec { direction: Direction::Falling, terminal };
+    let mut specs = vec![falling(contact_terminal); SUPPORT_COUNT];
+    let mut kinds: Vec<EventKind> =
+        (0..SUPPORT_COUNT).map(|support| EventKind::RailContact { support }).collect();
+    if field_model {
+        specs.extend(vec![falling(true); 2 * SUPPORT_COUNT]);
+        kinds.extend((0..SUPPORT_COUNT).map(|support| EventKind::Derail { support }));
+        kinds.extend((0..SUPPORT_COUNT).map(|support| EventKind::FieldRange { support }));
+    }
     (specs, kinds)
 }

@@ -6,8 +6,9 @@
 //! observation of outputs (one extra RHS evaluation per output row).
 
 use super::dynamics::{CartDynamics, Observation, CART_STATE_LEN};
-use super::events::EventRecord;
+use super::events::{EventKind, EventRecord};
 use crate::models::motor::ThrustProfile;
+use crate::vehicle::cart::SUPPORT_NAMES;
 use maglaunch_ode::{Integrator, Method, OdeError, OdeSystem, Options, StepOutcome};
 use serde::Serialize;
 use std::time::{Duration, Instant};
@@ -69,22 +70,32 @@ pub struct RunResult {
     pub thrust_profile: ThrustProfile,
 }
 
-/// A run that could not finish: the integrator failed at `t_s` from `state`.
+/// A run that could not finish.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("numerical failure at t = {t_s} s: {source}; last finite state {state:?}")]
-pub struct RunError {
-    pub t_s: f64,
-    pub state: Vec<f64>,
-    pub source: OdeError,
+pub enum RunError {
+    /// The integrator failed at `t_s` from `state` (the last finite state).
+    #[error("numerical failure at t = {t_s} s: {source}; last finite state {state:?}")]
+    Numerical { t_s: f64, state: Vec<f64>, source: OdeError },
+    /// A support left the field model's table: the model has no field there.
+    #[error(
+        "support {support} left the field model at t = {t_s} s (gap {gap_m} m, lateral offset {offset_m} m; \
+         the table covers gaps {g_min_m}..{g_max_m} m and offsets +-{u_max_m} m)"
+    )]
+    OutsideFieldModel {
+        support: &'static str,
+        t_s: f64,
+        gap_m: f64,
+        offset_m: f64,
+        g_min_m: f64,
+        g_max_m: f64,
+        u_max_m: f64,
+    },
 }
 
 impl From<OdeError> for RunError {
     fn from(source: OdeError) -> Self {
-        Self {
-            t_s: source.time_s().unwrap_or(0.0),
-            state: source.state().unwrap_or(&[]).to_vec(),
-            source,
-        }
+        let (t_s, state) = (source.time_s().unwrap_or(0.0), source.state().unwrap_or(&[]).to_vec());
+        RunError::Numerical { t_s, state, source }
     }
 }
 
@@ -122,19 +133,14 @@ impl Simulation {
         let y0 = self.initial_state;
         let mut samples = vec![sys.observe(0.0, &y0)];
         let mut events = Vec::new();
-        if let Some(failure) = self.initial_contact(&y0) {
-            events.push(failure.clone());
-            let status = RunStatus::Failed {
-                event: failure.name,
-                t_s: 0.0,
-            };
+        if let Some(kind) = self.initial_event(&y0) {
+            self.check_model_range(kind, 0.0, &y0)?;
+            events.push(EventRecord::new(kind.name(), 0.0, kind.detail()));
+            let status = RunStatus::Failed { event: kind.name().to_owned(), t_s: 0.0 };
             return Ok(self.result(samples, events, status, Default::default(), Duration::ZERO));
         }
         let mut it = Integrator::new(sys, self.ode_options(), 0.0, y0, self.t_end_s)?;
-        let mut pending = Pending {
-            dt_s: 1.0 / self.output_rate_hz,
-            next_index: 1,
-        };
+        let mut pending = Pending { dt_s: 1.0 / self.output_rate_hz, next_index: 1 };
         // Buffers reused across steps: the loop allocates only as samples accumulate.
         let (mut instants, mut states, mut hits) = (Vec::new(), Vec::new(), Vec::new());
         let mut integrating = Duration::ZERO;
@@ -165,11 +171,9 @@ impl Simulation {
                 StepOutcome::Finished => break RunStatus::Completed,
                 StepOutcome::Terminal(hit) => {
                     let kind = sys.event_kind(hit.index);
+                    self.check_model_range(kind, hit.t_s, it.state())?;
                     if kind.is_failure() {
-                        break RunStatus::Failed {
-                            event: kind.name().to_owned(),
-                            t_s: hit.t_s,
-                        };
+                        break RunStatus::Failed { event: kind.name().to_owned(), t_s: hit.t_s };
                     }
                 }
             }
@@ -178,13 +182,37 @@ impl Simulation {
         Ok(self.result(samples, events, status, stats, integrating))
     }
 
-    /// A support already at or below the clearance at t = 0 is a contact at once.
-    fn initial_contact(&self, y0: &[f64; CART_STATE_LEN]) -> Option<EventRecord> {
+    /// An event function already at or past zero at t = 0 (a support at the clearance, past
+    /// its lateral limit, or outside the field table) is that event at once.
+    fn initial_event(&self, y0: &[f64; CART_STATE_LEN]) -> Option<EventKind> {
         let mut g = vec![0.0; self.dynamics.events().len()];
         self.dynamics.event_values(0.0, y0, &mut g);
         let i = g.iter().position(|&v| v <= 0.0)?;
-        let kind = self.dynamics.event_kind(i);
-        Some(EventRecord::new(kind.name(), 0.0, kind.detail()))
+        Some(self.dynamics.event_kind(i))
+    }
+
+    /// Turns a `field_range` event into the error it is.
+    fn check_model_range(
+        &self,
+        kind: EventKind,
+        t_s: f64,
+        y: &[f64; CART_STATE_LEN],
+    ) -> Result<(), RunError> {
+        let (EventKind::FieldRange { support }, Some(field)) = (kind, self.dynamics.levitation.field())
+        else {
+            return Ok(());
+        };
+        let (gap_m, offset_m) = self.dynamics.support_positions_m(y)[support];
+        let (_, u_max_m, g_min_m, g_max_m) = field.table.range_m();
+        Err(RunError::OutsideFieldModel {
+            support: SUPPORT_NAMES[support],
+            t_s,
+            gap_m,
+            offset_m,
+            g_min_m,
+            g_max_m,
+            u_max_m,
+        })
     }
 
     fn result(

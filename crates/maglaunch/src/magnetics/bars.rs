@@ -52,19 +52,13 @@ impl BarLayout {
             remanence_t: 1.2,
         };
         Self {
-            bars: vec![
-                bar(-30.2e-3, -8.6e-3, 1.0),
-                bar(-8.6e-3, 8.6e-3, -1.0),
-                bar(8.6e-3, 30.2e-3, 1.0),
-            ],
+            bars: vec![bar(-30.2e-3, -8.6e-3, 1.0), bar(-8.6e-3, 8.6e-3, -1.0), bar(8.6e-3, 30.2e-3, 1.0)],
         }
     }
 
     /// Whether a point lies inside a bar (where the charge model does not give B).
     pub fn inside_magnet(&self, y_m: f64, w_m: f64) -> bool {
-        self.bars
-            .iter()
-            .any(|b| (b.y_min_m..=b.y_max_m).contains(&y_m) && (-b.height_m..=0.0).contains(&w_m))
+        self.bars.iter().any(|b| (b.y_min_m..=b.y_max_m).contains(&y_m) && (-b.height_m..=0.0).contains(&w_m))
     }
 }
 
@@ -111,14 +105,9 @@ mod tests {
         // ~h^2 B''' ~ 1e-9 of |grad B|; round-off ~eps B / h ~ 1e-10. Tolerance 1e-6 relative.
         let l = BarLayout::gabriel_effective();
         let h = 1e-6;
-        for &(y, w) in &[
-            (0.0, 3e-3),
-            (5e-3, 6e-3),
-            (-12e-3, 2e-3),
-            (25e-3, 10e-3),
-            (40e-3, 1e-3),
-            (3e-3, 20e-3),
-        ] {
+        for &(y, w) in
+            &[(0.0, 3e-3), (5e-3, 6e-3), (-12e-3, 2e-3), (25e-3, 10e-3), (40e-3, 1e-3), (3e-3, 20e-3)]
+        {
             let (byp, _) = b(&l, y + h, w);
             let (bym, _) = b(&l, y - h, w);
             let (_, bwp) = b(&l, y, w + h);
@@ -131,10 +120,7 @@ mod tests {
             let curl = (bwr - bwl) / (2.0 * h) - (byu - byd) / (2.0 * h);
             let s = l.sample(y, w).unwrap();
             let scale = s.dby_dy_t_m.abs() + s.dby_dw_t_m.abs() + s.dbw_dw_t_m.abs();
-            assert!(
-                div.abs() < 1e-6 * scale,
-                "div at ({y}, {w}): {div:e} vs {scale:e}"
-            );
+            assert!(div.abs() < 1e-6 * scale, "div at ({y}, {w}): {div:e} vs {scale:e}");
             assert!(curl.abs() < 1e-6 * scale, "curl at ({y}, {w}): {curl:e}");
             // The analytic gradient agrees with the differences.
             assert!(((byp - bym) / (2.0 * h) - s.dby_dy_t_m).abs() < 1e-6 * scale);
@@ -151,10 +137,7 @@ mod tests {
             let (by2, bw2) = b(&l, -y, w);
             assert!((bw1 - bw2).abs() < 1e-14 && (by1 + by2).abs() < 1e-14);
         }
-        assert!(
-            b(&l, 0.0, 5e-3).0.abs() < 1e-15,
-            "no lateral field on the centre line"
-        );
+        assert!(b(&l, 0.0, 5e-3).0.abs() < 1e-15, "no lateral field on the centre line");
     }
 
     #[test]
@@ -169,10 +152,7 @@ mod tests {
             let (by, bw) = b(&l, 0.0, r);
             let mag = by.hypot(bw);
             let dipole = p / (2.0 * PI * r * r);
-            assert!(
-                (mag / dipole - 1.0).abs() < 0.01,
-                "r = {r}: {mag:e} vs {dipole:e}"
-            );
+            assert!((mag / dipole - 1.0).abs() < 0.01, "r = {r}: {mag:e} vs {dipole:e}");
         }
     }
 

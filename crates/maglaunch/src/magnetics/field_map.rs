@@ -1,8 +1,8 @@
 //! A rail field map from a finite-element program: a CSV grid of `y_m, z_m, by_t, bz_t`
 //! (lateral position from the rail centre, height above the magnet tops, both in metres, and
 //! the field components in tesla, `bz_t` up-positive), on a regular grid in any row order.
-//! Each component is interpolated by a Hermite bicubic with central-difference node
-//! derivatives; the gradient is that of the interpolant. Outside the grid there is no field:
+//! Each component is interpolated by a bicubic spline; the gradient is that of the
+//! interpolant. Outside the grid there is no field:
 //! a support that leaves the map stops the run with an error naming it.
 
 use super::bicubic::{Axis, Bicubic};
@@ -10,8 +10,8 @@ use super::{FieldSample, FieldSource};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct FieldMap {
-    by: Bicubic,
-    bw: Bicubic,
+    /// `B_y` and `B_w` on the map's grid.
+    b: Bicubic<2>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -21,10 +21,7 @@ pub enum MapError {
 }
 
 fn invalid(origin: &str, message: String) -> MapError {
-    MapError::Invalid {
-        origin: origin.to_owned(),
-        message,
-    }
+    MapError::Invalid { origin: origin.to_owned(), message }
 }
 
 /// Sorted distinct values, and a check that they are evenly spaced.
@@ -38,17 +35,10 @@ fn regular_axis(origin: &str, name: &str, mut v: Vec<f64>) -> Result<Axis, MapEr
         ));
     }
     let axis = Axis::new(v[0], *v.last().unwrap(), v.len());
-    if let Some(bad) = v
-        .iter()
-        .enumerate()
-        .find(|(i, x)| (*x - axis.node(*i)).abs() > 1e-6 * axis.step)
-    {
+    if let Some(bad) = v.iter().enumerate().find(|(i, x)| (*x - axis.node(*i)).abs() > 1e-6 * axis.step) {
         return Err(invalid(
             origin,
-            format!(
-                "{name} is not evenly spaced: value {} at index {} (step {})",
-                bad.1, bad.0, axis.step
-            ),
+            format!("{name} is not evenly spaced: value {} at index {} (step {})", bad.1, bad.0, axis.step),
         ));
     }
     Ok(axis)
@@ -57,17 +47,12 @@ fn regular_axis(origin: &str, name: &str, mut v: Vec<f64>) -> Result<Axis, MapEr
 impl FieldMap {
     /// Parses a map from CSV text; `origin` names it in errors.
     pub fn from_csv(text: &str, origin: &str) -> Result<Self, MapError> {
-        let mut rdr = csv::ReaderBuilder::new()
-            .comment(Some(b'#'))
-            .trim(csv::Trim::All)
-            .from_reader(text.as_bytes());
+        let mut rdr =
+            csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(text.as_bytes());
         let headers = rdr.headers().map_err(|e| invalid(origin, e.to_string()))?.clone();
         let col = |name: &str| {
             headers.iter().position(|h| h == name).ok_or_else(|| {
-                invalid(
-                    origin,
-                    format!("missing column `{name}` (need y_m, z_m, by_t, bz_t)"),
-                )
+                invalid(origin, format!("missing column `{name}` (need y_m, z_m, by_t, bz_t)"))
             })
         };
         let (cy, cz, cby, cbz) = (col("y_m")?, col("z_m")?, col("by_t")?, col("bz_t")?);
@@ -76,10 +61,7 @@ impl FieldMap {
             let rec = rec.map_err(|e| invalid(origin, e.to_string()))?;
             let get = |c: usize| -> Result<f64, MapError> {
                 let v: f64 = rec.get(c).unwrap_or("").parse().map_err(|_| {
-                    invalid(
-                        origin,
-                        format!("row {}: `{}` is not a number", n + 2, rec.get(c).unwrap_or("")),
-                    )
+                    invalid(origin, format!("row {}: `{}` is not a number", n + 2, rec.get(c).unwrap_or("")))
                 })?;
                 if v.is_finite() {
                     Ok(v)
@@ -111,22 +93,15 @@ impl FieldMap {
             bz[i + ya.n * j] = r[3];
         }
         if by.iter().any(|v| v.is_nan()) {
-            return Err(invalid(
-                origin,
-                "a grid node appears twice and another is missing".into(),
-            ));
+            return Err(invalid(origin, "a grid node appears twice and another is missing".into()));
         }
-        Ok(Self {
-            by: Bicubic::from_values(ya, za, &by),
-            bw: Bicubic::from_values(ya, za, &bz),
-        })
+        Ok(Self { b: Bicubic::spline(ya, za, [&by, &bz]) })
     }
 }
 
 impl FieldSource for FieldMap {
     fn sample(&self, y_m: f64, w_m: f64) -> Option<FieldSample> {
-        let by = self.by.eval(y_m, w_m)?;
-        let bw = self.bw.eval(y_m, w_m)?;
+        let [by, bw] = self.b.eval(y_m, w_m)?;
         Some(FieldSample {
             by_t: by.value,
             bw_t: bw.value,
@@ -138,7 +113,7 @@ impl FieldSource for FieldMap {
     }
 
     fn domain_m(&self) -> (f64, f64, f64, f64) {
-        (self.by.x.start, self.by.x.end(), self.by.y.start, self.by.y.end())
+        (self.b.x.start, self.b.x.end(), self.b.y.start, self.b.y.end())
     }
 }
 
@@ -170,10 +145,7 @@ mod tests {
         let l = BarLayout::gabriel_effective();
         for &(y, w) in &[(0.1e-3, 7.3e-3), (5.55e-3, 9.1e-3), (-12.3e-3, 14.9e-3)] {
             let (a, b) = (map.sample(y, w).unwrap(), l.sample(y, w).unwrap());
-            assert!(
-                (a.bw_t - b.bw_t).abs() < 1e-4 * b.bw_t.abs().max(0.01),
-                "{a:?} vs {b:?}"
-            );
+            assert!((a.bw_t - b.bw_t).abs() < 1e-4 * b.bw_t.abs().max(0.01), "{a:?} vs {b:?}");
             assert!((a.dbw_dw_t_m - b.dbw_dw_t_m).abs() < 1e-3 * b.dbw_dw_t_m.abs().max(1.0));
         }
         assert!(map.sample(0.0, 40e-3).is_none(), "no field outside the map");

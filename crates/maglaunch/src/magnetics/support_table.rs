@@ -3,8 +3,8 @@
 //!
 //! The field is taken on the superconductor's effective plane, `w = g + plane_height`, and
 //! averaged over `u +- width/2` by 8-point Gauss-Legendre quadrature. Three quantities are
-//! tabulated, each with its exact first derivatives at the nodes (from the analytic field
-//! gradient) and a Hermite bicubic between them:
+//! tabulated and interpolated by one C2 bicubic spline (`bicubic`), which gives their
+//! gradients too:
 //!
 //! ```text
 //!   U(u, g)   = V_eff / (2 mu0) <|B|^2>     Meissner energy of an ideal diamagnet (J)
@@ -76,68 +76,31 @@ pub struct SupportField {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TableError {
     #[error("the field source has no field at y = {y_m} m, w = {w_m} m (needed for the support table: u up to +-{u_max_m} m, gaps {g_min_m}..{g_max_m} m); extend the field map or shrink the table")]
-    OutsideSource {
-        y_m: f64,
-        w_m: f64,
-        u_max_m: f64,
-        g_min_m: f64,
-        g_max_m: f64,
-    },
+    OutsideSource { y_m: f64, w_m: f64, u_max_m: f64, g_min_m: f64, g_max_m: f64 },
 }
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SupportFieldTable {
     pub geometry: SupportGeometry,
-    energy: Bicubic,
-    by: Bicubic,
-    bw: Bicubic,
+    /// Energy U, <B_y>, <B_w> over (u, g).
+    grid: Bicubic<3>,
     /// Per gap node: (u_b-, u_b+), the lateral limits on either side.
     limits: Vec<(f64, f64)>,
 }
 
-/// Width-averaged field and gradient at (u, g).
-fn averaged(src: &dyn FieldSource, geom: &SupportGeometry, u: f64, g: f64) -> Option<[f64; 9]> {
+/// Width-averaged `(<|B|^2>, <B_y>, <B_w>)` at (u, g).
+fn averaged(src: &dyn FieldSource, geom: &SupportGeometry, u: f64, g: f64) -> Option<[f64; 3]> {
     let w = g + geom.plane_height_m;
     let half = 0.5 * geom.width_m;
-    let mut acc = [0.0; 9];
+    let mut acc = [0.0; 3];
     for (x, wt) in GAUSS8 {
         let s: FieldSample = src.sample(u + x * half, w)?;
         let w2 = 0.5 * wt;
-        let q = [
-            s.magnitude_squared_t2(),
-            2.0 * (s.by_t * s.dby_dy_t_m + s.bw_t * s.dbw_dy_t_m),
-            2.0 * (s.by_t * s.dby_dw_t_m + s.bw_t * s.dbw_dw_t_m),
-            s.by_t,
-            s.dby_dy_t_m,
-            s.dby_dw_t_m,
-            s.bw_t,
-            s.dbw_dy_t_m,
-            s.dbw_dw_t_m,
-        ];
-        for (a, v) in acc.iter_mut().zip(q) {
-            *a += w2 * v;
-        }
+        acc[0] += w2 * s.magnitude_squared_t2();
+        acc[1] += w2 * s.by_t;
+        acc[2] += w2 * s.bw_t;
     }
     Some(acc)
-}
-
-/// Nodal `[f, f_u, f_g, f_ug]` from values and first derivatives; the cross derivative by
-/// central differences of `f_u` along `g`.
-fn nodes_with_cross(ua: Axis, ga: Axis, f: &[f64], fu: &[f64], fg: &[f64]) -> Vec<[f64; 4]> {
-    let nu = ua.n;
-    (0..f.len())
-        .map(|k| {
-            let (i, j) = (k % nu, k / nu);
-            let fug = if j == 0 {
-                (fu[i + nu] - fu[i]) / ga.step
-            } else if j == ga.n - 1 {
-                (fu[k] - fu[k - nu]) / ga.step
-            } else {
-                (fu[k + nu] - fu[k - nu]) / (2.0 * ga.step)
-            };
-            [f[k], fu[k], fg[k], fug]
-        })
-        .collect()
 }
 
 impl SupportFieldTable {
@@ -148,12 +111,10 @@ impl SupportFieldTable {
     ) -> Result<Self, TableError> {
         let nu = (2.0 * range.u_max_m / range.step_m).round() as usize + 1;
         let ng = ((range.g_max_m - range.g_min_m) / range.step_m).round() as usize + 1;
-        let (ua, ga) = (
-            Axis::new(-range.u_max_m, range.u_max_m, nu),
-            Axis::new(range.g_min_m, range.g_max_m, ng),
-        );
+        let (ua, ga) =
+            (Axis::new(-range.u_max_m, range.u_max_m, nu), Axis::new(range.g_min_m, range.g_max_m, ng));
         let c = geometry.meissner_volume_m3 / (2.0 * MU0_H_M);
-        let mut cols: [Vec<f64>; 9] = Default::default();
+        let mut cols: [Vec<f64>; 3] = Default::default();
         for j in 0..ng {
             for i in 0..nu {
                 let (u, g) = (ua.node(i), ga.node(j));
@@ -164,26 +125,13 @@ impl SupportFieldTable {
                     g_min_m: range.g_min_m,
                     g_max_m: range.g_max_m,
                 })?;
-                for (col, v) in cols.iter_mut().zip(a) {
-                    col.push(v);
-                }
+                cols[0].push(c * a[0]);
+                cols[1].push(a[1]);
+                cols[2].push(a[2]);
             }
         }
-        let scaled = |v: &Vec<f64>| v.iter().map(|x| c * x).collect::<Vec<f64>>();
-        let energy = Bicubic::from_nodes(
-            ua,
-            ga,
-            nodes_with_cross(ua, ga, &scaled(&cols[0]), &scaled(&cols[1]), &scaled(&cols[2])),
-        );
-        let by = Bicubic::from_nodes(ua, ga, nodes_with_cross(ua, ga, &cols[3], &cols[4], &cols[5]));
-        let bw = Bicubic::from_nodes(ua, ga, nodes_with_cross(ua, ga, &cols[6], &cols[7], &cols[8]));
-        let mut table = Self {
-            geometry,
-            energy,
-            by,
-            bw,
-            limits: Vec::new(),
-        };
+        let grid = Bicubic::spline(ua, ga, [&cols[0], &cols[1], &cols[2]]);
+        let mut table = Self { geometry, grid, limits: Vec::new() };
         table.limits = (0..ng).map(|j| table.limits_at_node(ga.node(j))).collect();
         Ok(table)
     }
@@ -191,9 +139,7 @@ impl SupportFieldTable {
     /// The quantities at `(u, g)`; `None` outside the table.
     #[inline]
     pub fn eval(&self, u_m: f64, g_m: f64) -> Option<SupportField> {
-        let e = self.energy.eval(u_m, g_m)?;
-        let by = self.by.eval(u_m, g_m)?;
-        let bw = self.bw.eval(u_m, g_m)?;
+        let [e, by, bw] = self.grid.eval(u_m, g_m)?;
         Some(SupportField {
             energy_j: e.value,
             denergy_du_n: e.d_dx,
@@ -209,17 +155,12 @@ impl SupportFieldTable {
 
     /// `(u_min, u_max, g_min, g_max)` of the table.
     pub fn range_m(&self) -> (f64, f64, f64, f64) {
-        (
-            self.energy.x.start,
-            self.energy.x.end(),
-            self.energy.y.start,
-            self.energy.y.end(),
-        )
+        (self.grid.x.start, self.grid.x.end(), self.grid.y.start, self.grid.y.end())
     }
 
     /// Lateral limits `(u_b-, u_b+)` at gap `g` (linear between gap nodes).
     pub fn lateral_limits_m(&self, g_m: f64) -> (f64, f64) {
-        let a = self.energy.y;
+        let a = self.grid.y;
         let r = ((g_m - a.start) / a.step).clamp(0.0, (a.n - 1) as f64);
         let j = (r.floor() as usize).min(a.n - 2);
         let t = r - j as f64;
@@ -229,13 +170,13 @@ impl SupportFieldTable {
 
     /// Meissner lateral force `-dU/du` at (u, g).
     fn lateral_force(&self, u: f64, g: f64) -> f64 {
-        self.energy.eval(u, g).map_or(0.0, |e| -e.d_dx)
+        self.grid.eval(u, g).map_or(0.0, |[e, _, _]| -e.d_dx)
     }
 
     /// First sign change of the restoring lateral force on each side of u = 0, refined by
     /// bisection on the interpolant; the table edge if the force restores all the way.
     fn limits_at_node(&self, g: f64) -> (f64, f64) {
-        let ua = self.energy.x;
+        let ua = self.grid.x;
         let side = |sign: f64| {
             let steps = ua.n / 2;
             for k in 1..=steps {
@@ -261,8 +202,9 @@ impl SupportFieldTable {
     /// Vertical and lateral Meissner stiffness at (u, g): `(-dF_z/dg, -dF_y/du)`, N/m.
     pub fn meissner_stiffness_n_m(&self, u: f64, g: f64) -> Option<(f64, f64)> {
         let h = 1e-6;
-        let (p, m) = (self.energy.eval(u, g + h)?, self.energy.eval(u, g - h)?);
-        let (r, l) = (self.energy.eval(u + h, g)?, self.energy.eval(u - h, g)?);
+        let energy = |u: f64, g: f64| self.grid.eval(u, g).map(|q| q[0]);
+        let (p, m) = (energy(u, g + h)?, energy(u, g - h)?);
+        let (r, l) = (energy(u + h, g)?, energy(u - h, g)?);
         Some(((p.d_dy - m.d_dy) / (2.0 * h), (r.d_dx - l.d_dx) / (2.0 * h)))
     }
 }
@@ -296,17 +238,8 @@ mod tests {
     use crate::magnetics::bars::BarLayout;
 
     fn gabriel() -> SupportFieldTable {
-        let geom = SupportGeometry {
-            plane_height_m: 4.38e-3,
-            width_m: 10.7e-3,
-            meissner_volume_m3: 2.0e-6,
-        };
-        let range = TableRange {
-            u_max_m: 20e-3,
-            g_min_m: -2e-3,
-            g_max_m: 25e-3,
-            step_m: 0.25e-3,
-        };
+        let geom = SupportGeometry { plane_height_m: 4.38e-3, width_m: 10.7e-3, meissner_volume_m3: 2.0e-6 };
+        let range = TableRange { u_max_m: 20e-3, g_min_m: -2e-3, g_max_m: 25e-3, step_m: 0.25e-3 };
         SupportFieldTable::build(&BarLayout::gabriel_effective(), geom, range).unwrap()
     }
 
@@ -352,8 +285,13 @@ mod tests {
             let c = geom.meissner_volume_m3 / (2.0 * MU0_H_M);
             let f = t.eval(u, g).unwrap();
             assert!((f.energy_j / (c * direct[0]) - 1.0).abs() < 1e-4);
-            assert!((f.denergy_dg_n / (c * direct[2]) - 1.0).abs() < 1e-3);
-            assert!((f.bw_t / direct[6] - 1.0).abs() < 1e-4);
+            assert!((f.bw_t / direct[2] - 1.0).abs() < 1e-4);
+            // The gradient of the interpolant against a central difference of the direct average.
+            let h = 1e-6;
+            let slope = (averaged(&src, &geom, u, g + h).unwrap()[0]
+                - averaged(&src, &geom, u, g - h).unwrap()[0])
+                / (2.0 * h);
+            assert!((f.denergy_dg_n / (c * slope) - 1.0).abs() < 1e-3);
         }
     }
 }

@@ -37,10 +37,7 @@ impl RailContact {
     pub fn support_force_n(&self, gap_m: f64, gap_rate_m_s: f64) -> f64 {
         match self.response {
             ContactResponse::Stop => 0.0,
-            ContactResponse::Penalty {
-                stiffness_n_m,
-                damping_n_s_m,
-            } => {
+            ContactResponse::Penalty { stiffness_n_m, damping_n_s_m } => {
                 let depth = self.clearance_m - gap_m;
                 if depth <= 0.0 {
                     0.0

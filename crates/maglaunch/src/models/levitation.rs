@@ -26,9 +26,7 @@
 //! WARNING: the law is a two-parameter fit through two paper points, not the measured curve;
 //! hysteresis of real HTS levitation (different loading and unloading branches) is absent.
 
-use super::{ForceContext, ForceModel, SUPPORT_COUNT};
-use crate::wrench::Wrench;
-use nalgebra::Vector3;
+use super::{ForceContext, SUPPORT_COUNT};
 
 /// The vertical force-gap law of one support.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,9 +45,7 @@ impl LevitationLaw {
     pub fn force_n(&self, gap_m: f64) -> f64 {
         let lam = self.decay_length_m;
         let meissner = (-gap_m / lam).exp();
-        let pinning = self
-            .image_distance_m
-            .map_or(0.0, |z0| (-(gap_m + z0) / (2.0 * lam)).exp());
+        let pinning = self.image_distance_m.map_or(0.0, |z0| (-(gap_m + z0) / (2.0 * lam)).exp());
         self.f0_n * (meissner - pinning)
     }
 
@@ -62,9 +58,8 @@ impl LevitationLaw {
     pub fn stiffness_n_m(&self, gap_m: f64) -> f64 {
         let lam = self.decay_length_m;
         let meissner = (-gap_m / lam).exp() / lam;
-        let pinning = self
-            .image_distance_m
-            .map_or(0.0, |z0| (-(gap_m + z0) / (2.0 * lam)).exp() / (2.0 * lam));
+        let pinning =
+            self.image_distance_m.map_or(0.0, |z0| (-(gap_m + z0) / (2.0 * lam)).exp() / (2.0 * lam));
         self.f0_n * (meissner - pinning)
     }
 
@@ -105,28 +100,12 @@ impl Levitation {
     }
 }
 
-impl ForceModel for Levitation {
-    fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        // All support forces are vertical in T: one body-axes direction serves all four.
-        let up_b = ctx.to_body(&Vector3::new(0.0, 0.0, -1.0));
-        let mut w = Wrench::ZERO;
-        for (s, f) in ctx.supports.iter().zip(self.support_forces_n(ctx)) {
-            w += Wrench::at_point(up_b * f, &s.point_b_m);
-        }
-        w
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn zfc() -> LevitationLaw {
-        LevitationLaw {
-            f0_n: 28.42,
-            decay_length_m: 3.131e-3,
-            image_distance_m: None,
-        }
+        LevitationLaw { f0_n: 28.42, decay_length_m: 3.131e-3, image_distance_m: None }
     }
 
     #[test]
@@ -139,13 +118,7 @@ mod tests {
 
     #[test]
     fn analytic_stiffness_is_minus_the_slope() {
-        for law in [
-            zfc(),
-            LevitationLaw {
-                image_distance_m: Some(5.2e-3),
-                ..zfc()
-            },
-        ] {
+        for law in [zfc(), LevitationLaw { image_distance_m: Some(5.2e-3), ..zfc() }] {
             let (g, h) = (4e-3, 1e-7);
             let slope = (law.force_n(g + h) - law.force_n(g - h)) / (2.0 * h);
             assert!((law.stiffness_n_m(g) + slope).abs() < 1e-6 * slope.abs());
@@ -156,14 +129,8 @@ mod tests {
 
     #[test]
     fn xval_field_cooled_law_balances_at_image_distance_and_halves_the_maximum() {
-        let fc = LevitationLaw {
-            image_distance_m: Some(5.2e-3),
-            ..zfc()
-        };
-        assert!(
-            fc.force_n(5.2e-3).abs() < 1e-12,
-            "zero force at the 5.2 mm balance"
-        );
+        let fc = LevitationLaw { image_distance_m: Some(5.2e-3), ..zfc() };
+        assert!(fc.force_n(5.2e-3).abs() < 1e-12, "zero force at the 5.2 mm balance");
         // Paper Fig. 4: the FC maximum is "almost half" the ZFC one at small gaps (1 mm).
         let ratio = fc.force_n(1e-3) / zfc().force_n(1e-3);
         assert!((0.4..0.6).contains(&ratio), "{ratio}");
@@ -173,9 +140,6 @@ mod tests {
     fn analytic_equilibrium_gap_inverts_the_law() {
         let g = zfc().equilibrium_gap_m(3.452).unwrap();
         assert!((zfc().force_n(g) - 3.452).abs() < 1e-9);
-        assert!(
-            zfc().equilibrium_gap_m(100.0).is_none(),
-            "more than F0 cannot be carried"
-        );
+        assert!(zfc().equilibrium_gap_m(100.0).is_none(), "more than F0 cannot be carried");
     }
 }

@@ -8,10 +8,12 @@
 
 pub mod aero;
 pub mod contact;
+pub mod field_levitation;
 pub mod gravity;
 pub mod levitation;
 pub mod motor;
 pub mod stator;
+pub mod suspension;
 
 use crate::body::BodyState;
 use crate::wrench::Wrench;
@@ -33,6 +35,8 @@ pub struct SupportKinematics {
     pub gap_rate_m_s: f64,
     /// Lateral position of the support bottom in T (y, right positive).
     pub lateral_t_m: f64,
+    /// Lateral offset of the support bottom from its rail's centre line.
+    pub offset_m: f64,
     /// d(lateral)/dt.
     pub lateral_rate_m_s: f64,
 }
@@ -70,6 +74,15 @@ impl ForceContext {
     pub fn track_force_at(&self, force_t: Vector3<f64>, p_b: &Vector3<f64>) -> Wrench {
         Wrench::at_point(self.to_body(&force_t), p_b)
     }
+}
+
+/// What one support exerts: vertical (up) and lateral (track y) force at its bottom point,
+/// and a pure moment (track axes).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SupportLoad {
+    pub up_n: f64,
+    pub lateral_n: f64,
+    pub moment_t_n_m: Vector3<f64>,
 }
 
 /// A force model: reads the context, returns its wrench about O in body axes.

@@ -30,10 +30,7 @@ pub struct ThrustProfile {
 impl ThrustProfile {
     #[inline]
     pub fn thrust_n(&self, t_s: f64) -> f64 {
-        self.segments
-            .iter()
-            .find(|s| t_s < s.until_s)
-            .map_or(0.0, |s| s.thrust_n)
+        self.segments.iter().find(|s| t_s < s.until_s).map_or(0.0, |s| s.thrust_n)
     }
 
     /// Times at which the thrust jumps.
@@ -80,14 +77,8 @@ mod tests {
     fn analytic_profile_is_left_continuous_and_zero_after() {
         let p = ThrustProfile {
             segments: vec![
-                ThrustSegment {
-                    until_s: 1.0,
-                    thrust_n: 20.0,
-                },
-                ThrustSegment {
-                    until_s: 2.0,
-                    thrust_n: -20.0,
-                },
+                ThrustSegment { until_s: 1.0, thrust_n: 20.0 },
+                ThrustSegment { until_s: 2.0, thrust_n: -20.0 },
             ],
         };
         assert_eq!(p.thrust_n(0.0), 20.0);

@@ -7,14 +7,8 @@ use std::path::Path;
 
 /// Writes `path` through `fill`, atomically.
 pub fn write_atomically(path: &Path, fill: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> io::Result<()> {
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| io::Error::other("output path has no file name"))?;
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp{}",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
+    let file_name = path.file_name().ok_or_else(|| io::Error::other("output path has no file name"))?;
+    let tmp = path.with_file_name(format!(".{}.tmp{}", file_name.to_string_lossy(), std::process::id()));
     let result = (|| {
         let mut w = BufWriter::new(File::create(&tmp)?);
         fill(&mut w)?;
@@ -43,11 +37,7 @@ mod tests {
         });
         assert!(err.is_err());
         assert!(!target.exists());
-        assert_eq!(
-            std::fs::read_dir(&dir).unwrap().count(),
-            0,
-            "temporary file removed"
-        );
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "temporary file removed");
         write_atomically(&target, |w| w.write_all(b"ok")).unwrap();
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "ok");
         std::fs::remove_dir_all(&dir).unwrap();

@@ -4,12 +4,13 @@
 //! acceleration are those of the cart's reference point (geometric centre at support-bottom
 //! level). Gaps and support forces in the order front-left, front-right, rear-left,
 //! rear-right. `lev_force_n` is the total upward support force (levitation with damping, plus
-//! any penalty contact force).
+//! any penalty contact force); `fz_*` the upward force of each support, `u_*` each support's
+//! lateral offset from its rail's centre line, `fy_*` its lateral force (track y).
 
 use crate::launch::Observation;
 
 /// Column names, in file order; the first 21 are the contract, more may follow.
-pub const CART_COLUMNS: [&str; 26] = [
+pub const CART_COLUMNS: [&str; 34] = [
     "t_s",
     "cart_x_m",
     "cart_y_m",
@@ -36,6 +37,14 @@ pub const CART_COLUMNS: [&str; 26] = [
     "fz_fr_n",
     "fz_rl_n",
     "fz_rr_n",
+    "u_fl_m",
+    "u_fr_m",
+    "u_rl_m",
+    "u_rr_m",
+    "fy_fl_n",
+    "fy_fr_n",
+    "fy_rl_n",
+    "fy_rr_n",
 ];
 
 /// One row of [`CART_COLUMNS`].
@@ -46,6 +55,8 @@ pub fn cart_row(o: &Observation) -> [f64; CART_COLUMNS.len()] {
     let w = &o.state.omega_b_rad_s;
     let [g0, g1, g2, g3] = o.gaps_m;
     let [f0, f1, f2, f3] = o.support_forces_n;
+    let [u0, u1, u2, u3] = o.offsets_m;
+    let [l0, l1, l2, l3] = o.lateral_forces_n;
     [
         o.t_s,
         p.x,
@@ -73,5 +84,13 @@ pub fn cart_row(o: &Observation) -> [f64; CART_COLUMNS.len()] {
         f1,
         f2,
         f3,
+        u0,
+        u1,
+        u2,
+        u3,
+        l0,
+        l1,
+        l2,
+        l3,
     ]
 }

@@ -6,49 +6,56 @@ use super::validate::inertia_tensor;
 use crate::body::{BodyState, MassProperties};
 use crate::frames::EulerAngles;
 use crate::launch::{CartDynamics, Simulation, SolverSettings, CART_STATE_LEN};
+use crate::magnetics::bars::{Bar, BarLayout};
+use crate::magnetics::support_table::{self, SupportFieldTable, SupportGeometry, TableError, TableRange};
+use crate::magnetics::FieldSource;
 use crate::models::aero::CartDrag;
 use crate::models::contact::{ContactResponse, RailContact};
+use crate::models::field_levitation::FieldLevitation;
 use crate::models::gravity::Gravity;
 use crate::models::levitation::{Levitation, LevitationLaw};
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
 use crate::models::stator::StatorGuide;
+use crate::models::suspension::Suspension;
 use crate::models::SUPPORT_COUNT;
 use crate::vehicle::cart::Cart;
 use maglaunch_ode::Method;
 use nalgebra::Vector3;
+use std::sync::Arc;
 
 /// A cart point in body axes (x forward, y right, z down).
 fn body_point(p: &PointConfig) -> Vector3<f64> {
     Vector3::new(p.x_m, p.y_m, -p.height_m)
 }
 
-pub(super) fn simulation(cfg: &ScenarioConfig) -> Simulation {
+pub(super) fn simulation(cfg: &ScenarioConfig) -> Result<Simulation, TableError> {
     let cart = cart(&cfg.cart);
-    let law = levitation_law(&cfg.levitation);
-    let damping = damping_coefficient(
-        &cfg.levitation,
-        &law,
-        cfg.cart.mass_kg,
-        cfg.simulation.gravity_m_s2,
-    );
+    let weight_n = cfg.cart.mass_kg * cfg.simulation.gravity_m_s2;
+    let suspension = match cfg.levitation.model {
+        LevitationModel::ClosedForm => {
+            let law = levitation_law(&cfg.levitation);
+            let c = damping_coefficient(
+                &cfg.levitation,
+                cfg.cart.mass_kg,
+                stiffness_at_quarter_weight(&law, weight_n),
+            );
+            Suspension::ClosedForm(Levitation { law, damping_n_s_m: c })
+        }
+        LevitationModel::Field => Suspension::Field(field_levitation(cfg, weight_n)?),
+    };
+    let rail = cfg.track.rail_half_spacing_m.unwrap_or(cfg.cart.half_gauge_m);
+    let rail_y_m = Cart::support_layout(0.0, rail).map(|p| p.y);
     let dynamics = CartDynamics::new(
         cart,
-        Gravity {
-            g_m_s2: cfg.simulation.gravity_m_s2,
-        },
-        Levitation {
-            law,
-            damping_n_s_m: damping,
-        },
+        Gravity { g_m_s2: cfg.simulation.gravity_m_s2 },
+        suspension,
         contact(&cfg.track),
         motor(&cfg.motor),
-        CartDrag {
-            cda_m2: cfg.aero.cda_m2,
-            air_density_kg_m3: cfg.aero.air_density_kg_m3,
-        },
+        CartDrag { cda_m2: cfg.aero.cda_m2, air_density_kg_m3: cfg.aero.air_density_kg_m3 },
         stator(&cfg.stator),
+        rail_y_m,
     );
-    Simulation {
+    Ok(Simulation {
         name: cfg.name.clone(),
         dynamics,
         initial_state: initial_state(&cfg.initial),
@@ -63,40 +70,137 @@ pub(super) fn simulation(cfg: &ScenarioConfig) -> Simulation {
             atol: cfg.solver.atol,
             max_step_s: cfg.solver.max_step_s,
         },
-    }
+    })
 }
 
 fn cart(c: &CartConfig) -> Cart {
     let mass = MassProperties::new(c.mass_kg, body_point(&c.com), inertia_tensor(&c.inertia_kg_m2))
         .expect("validated mass properties are non-singular");
-    Cart {
-        mass,
-        supports_b_m: Cart::support_layout(c.half_wheelbase_m, c.half_gauge_m),
-    }
+    Cart { mass, supports_b_m: Cart::support_layout(c.half_wheelbase_m, c.half_gauge_m) }
 }
 
+/// The closed-form law (validation guarantees its parameters for that model).
 pub(crate) fn levitation_law(l: &LevitationConfig) -> LevitationLaw {
     LevitationLaw {
-        f0_n: l.f0_n,
-        decay_length_m: l.decay_length_m,
+        f0_n: l.f0_n.unwrap_or(f64::NAN),
+        decay_length_m: l.decay_length_m.unwrap_or(f64::NAN),
         image_distance_m: l.field_cooling_height_m.map(|d| d + l.image_offset_m),
     }
 }
 
+fn stiffness_at_quarter_weight(law: &LevitationLaw, weight_n: f64) -> f64 {
+    let load = weight_n / SUPPORT_COUNT as f64;
+    law.equilibrium_gap_m(load).map_or(0.0, |gap| law.stiffness_n_m(gap).max(0.0))
+}
+
 /// Per-support damping: given directly, or `zeta sqrt(k_eq m)` with `k_eq` the stiffness at
 /// the gap that carries a quarter of the weight (see `models::levitation`).
-fn damping_coefficient(l: &LevitationConfig, law: &LevitationLaw, mass_kg: f64, g: f64) -> f64 {
+fn damping_coefficient(l: &LevitationConfig, mass_kg: f64, k_eq_n_m: f64) -> f64 {
     match (l.damping_n_s_m, l.damping_ratio) {
         (Some(c), _) => c,
-        (None, Some(zeta)) => {
-            let load = mass_kg * g / SUPPORT_COUNT as f64;
-            let k_eq = law
-                .equilibrium_gap_m(load)
-                .map_or(0.0, |gap| law.stiffness_n_m(gap).max(0.0));
-            zeta * (k_eq * mass_kg).sqrt()
-        }
+        (None, Some(zeta)) => zeta * (k_eq_n_m * mass_kg).sqrt(),
         (None, None) => 0.0,
     }
+}
+
+/// The rail's field source and a key that identifies it for the table cache.
+fn field_source(f: &FieldConfig) -> (Arc<dyn FieldSource>, String) {
+    if let Some(map) = &f.loaded_map {
+        return (map.clone() as Arc<dyn FieldSource>, format!("map {:?} {:p}", f.map_file, Arc::as_ptr(map)));
+    }
+    let layout = match &f.bars {
+        Some(bars) => BarLayout {
+            bars: bars
+                .iter()
+                .map(|b| Bar {
+                    y_min_m: b.y_min_m,
+                    y_max_m: b.y_max_m,
+                    height_m: b.height_m,
+                    direction: if b.magnetisation == Magnetisation::Up { 1.0 } else { -1.0 },
+                    remanence_t: b.remanence_t,
+                })
+                .collect(),
+        },
+        None => BarLayout::gabriel_effective(),
+    };
+    let key = format!("bars {:?}", layout.bars);
+    (Arc::new(layout), key)
+}
+
+/// The support table for the scenario's rail and support geometry (cached per geometry).
+pub(crate) fn support_table(f: &FieldConfig) -> Result<Arc<SupportFieldTable>, TableError> {
+    let (source, key) = field_source(f);
+    let geometry = SupportGeometry {
+        plane_height_m: f.plane_height_m,
+        width_m: f.support_width_m,
+        meissner_volume_m3: f.meissner_volume_m3,
+    };
+    let range = TableRange {
+        u_max_m: f.table_u_max_m,
+        g_min_m: f.table_g_min_m,
+        g_max_m: f.table_g_max_m,
+        step_m: f.table_step_m,
+    };
+    support_table::cached(format!("{key} {geometry:?} {range:?}"), || {
+        SupportFieldTable::build(&*source, geometry, range)
+    })
+}
+
+/// The frozen moment along the support's up axis: the frozen-image scaling of the
+/// reference moment, parallel to the field at the cooling position (see
+/// `models::field_levitation`); zero for zero-field cooling.
+fn frozen_moment(l: &LevitationConfig, table: &SupportFieldTable) -> Result<f64, TableError> {
+    let Some(d_fc) = l.field_cooling_height_m else { return Ok(0.0) };
+    let f = &l.field;
+    let bw_at = |g: f64| {
+        table.eval(0.0, g).map(|s| s.bw_t).ok_or(TableError::OutsideSource {
+            y_m: 0.0,
+            w_m: g + f.plane_height_m,
+            u_max_m: f.table_u_max_m,
+            g_min_m: f.table_g_min_m,
+            g_max_m: f.table_g_max_m,
+        })
+    };
+    let scale =
+        bw_at(d_fc + l.image_offset_m)? / bw_at(f.moment_reference_cooling_height_m + l.image_offset_m)?;
+    Ok(f.frozen_moment_a_m2 * scale.abs() * bw_at(d_fc)?.signum())
+}
+
+fn field_levitation(cfg: &ScenarioConfig, weight_n: f64) -> Result<FieldLevitation, TableError> {
+    let l = &cfg.levitation;
+    let table = support_table(&l.field)?;
+    let mut model = FieldLevitation {
+        moment_up_a_m2: frozen_moment(l, &table)?,
+        table,
+        lateral_pinning: l.field.lateral_pinning,
+        vertical_damping_n_s_m: 0.0,
+        lateral_damping_n_s_m: l.lateral_damping_n_s_m,
+    };
+    let k_eq = field_stiffness_at_quarter_weight(&model, weight_n);
+    model.vertical_damping_n_s_m = damping_coefficient(l, cfg.cart.mass_kg, k_eq);
+    Ok(model)
+}
+
+/// Vertical stiffness of the field model where one centred support carries a quarter of the
+/// weight (bisection over the table's gaps); 0 if it cannot carry it.
+fn field_stiffness_at_quarter_weight(m: &FieldLevitation, weight_n: f64) -> f64 {
+    let load = weight_n / SUPPORT_COUNT as f64;
+    let (_, _, g_lo, g_hi) = m.table.range_m();
+    let f = |g: f64| m.vertical_force_n(g).unwrap_or(f64::NAN);
+    if !(f(g_lo) > load && f(g_hi) < load) {
+        return 0.0;
+    }
+    let (mut lo, mut hi) = (g_lo, g_hi);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > load {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let (g, h) = (0.5 * (lo + hi), 1e-6);
+    ((f(g - h) - f(g + h)) / (2.0 * h)).max(0.0)
 }
 
 fn contact(t: &TrackConfig) -> RailContact {
@@ -107,25 +211,13 @@ fn contact(t: &TrackConfig) -> RailContact {
             damping_n_s_m: t.contact_damping_n_s_m,
         },
     };
-    RailContact {
-        clearance_m: t.contact_clearance_m,
-        response,
-    }
+    RailContact { clearance_m: t.contact_clearance_m, response }
 }
 
 fn motor(m: &MotorConfig) -> Motor {
-    let segments = m
-        .thrust_profile
-        .iter()
-        .map(|s| ThrustSegment {
-            until_s: s.until_s,
-            thrust_n: s.thrust_n,
-        })
-        .collect();
-    Motor {
-        profile: ThrustProfile { segments },
-        point_b_m: body_point(&m.application_point),
-    }
+    let segments =
+        m.thrust_profile.iter().map(|s| ThrustSegment { until_s: s.until_s, thrust_n: s.thrust_n }).collect();
+    Motor { profile: ThrustProfile { segments }, point_b_m: body_point(&m.application_point) }
 }
 
 fn stator(s: &StatorConfig) -> StatorGuide {

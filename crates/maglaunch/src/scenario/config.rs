@@ -28,6 +28,21 @@ pub struct ScenarioConfig {
     pub simulation: SimulationConfig,
     #[serde(default)]
     pub solver: SolverConfig,
+    /// The envelope search's default parameter and bracket for this scenario.
+    #[serde(default)]
+    pub envelope: Option<EnvelopeConfig>,
+    /// Directory that relative paths in the file are resolved against (set by the loader).
+    #[serde(skip)]
+    pub base_dir: Option<std::path::PathBuf>,
+}
+
+/// Default parameter (a `--set` path) and bracket of `maglaunch envelope` for this scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvelopeConfig {
+    pub param: String,
+    pub lo: f64,
+    pub hi: f64,
 }
 
 /// A point on the cart, from its reference point: x forward, y right, height up (m).
@@ -72,9 +87,11 @@ pub struct CartConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum LevitationModel {
-    /// The closed-form vertical law of parameters.md section 2.
+    /// The closed-form vertical law of parameters.md section 2 (fast; no lateral force).
     #[default]
     ClosedForm,
+    /// The support model on the track field (lateral forces, pinning, torque).
+    Field,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -82,9 +99,12 @@ pub enum LevitationModel {
 pub struct LevitationConfig {
     #[serde(default)]
     pub model: LevitationModel,
-    /// Meissner force of one support at zero gap.
-    pub f0_n: f64,
-    pub decay_length_m: f64,
+    /// Closed form: Meissner force of one support at zero gap.
+    #[serde(default)]
+    pub f0_n: Option<f64>,
+    /// Closed form: decay length of the Meissner force.
+    #[serde(default)]
+    pub decay_length_m: Option<f64>,
     /// Field-cooling height d_FC; absent for zero-field cooling.
     #[serde(default)]
     pub field_cooling_height_m: Option<f64>,
@@ -95,9 +115,79 @@ pub struct LevitationConfig {
     /// Heave damping ratio; give this or `damping_n_s_m`, not both.
     #[serde(default)]
     pub damping_ratio: Option<f64>,
-    /// Damping coefficient per support.
+    /// Vertical damping coefficient per support.
     #[serde(default)]
     pub damping_n_s_m: Option<f64>,
+    /// Lateral damping coefficient per support (field model; the paper: undamped).
+    #[serde(default)]
+    pub lateral_damping_n_s_m: f64,
+    /// The field model's settings (used when `model = "field"`).
+    #[serde(default)]
+    pub field: FieldConfig,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Magnetisation {
+    Up,
+    Down,
+}
+
+/// One permanent-magnet bar of a rail's cross-section (from the rail centre line, tops flush
+/// with the rail surface).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BarConfig {
+    pub y_min_m: f64,
+    pub y_max_m: f64,
+    pub height_m: f64,
+    pub magnetisation: Magnetisation,
+    pub remanence_t: f64,
+}
+
+/// The field-based support model. The rail is the effective GABRIEL rail of parameters.md
+/// section 3 unless `bars` or `map_file` (a CSV grid `y_m, z_m, by_t, bz_t`, path relative to
+/// the scenario file) says otherwise.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FieldConfig {
+    pub bars: Option<Vec<BarConfig>>,
+    pub map_file: Option<String>,
+    pub plane_height_m: f64,
+    pub support_width_m: f64,
+    pub meissner_volume_m3: f64,
+    /// Frozen moment at the reference cooling height.
+    pub frozen_moment_a_m2: f64,
+    pub moment_reference_cooling_height_m: f64,
+    /// Add the lateral pinning force (off: the paper's model).
+    pub lateral_pinning: bool,
+    pub table_step_m: f64,
+    pub table_u_max_m: f64,
+    pub table_g_min_m: f64,
+    pub table_g_max_m: f64,
+    /// The map read from `map_file` by the loader.
+    #[serde(skip)]
+    pub loaded_map: Option<std::sync::Arc<crate::magnetics::field_map::FieldMap>>,
+}
+
+impl Default for FieldConfig {
+    fn default() -> Self {
+        Self {
+            bars: None,
+            map_file: None,
+            plane_height_m: 4.38e-3,
+            support_width_m: 10.7e-3,
+            meissner_volume_m3: 2.0e-6,
+            frozen_moment_a_m2: 0.262,
+            moment_reference_cooling_height_m: 3e-3,
+            lateral_pinning: false,
+            table_step_m: 0.25e-3,
+            table_u_max_m: 20e-3,
+            table_g_min_m: -2e-3,
+            table_g_max_m: 25e-3,
+            loaded_map: None,
+        }
+    }
 }
 
 fn default_image_offset() -> f64 {
@@ -137,10 +227,7 @@ fn default_density() -> f64 {
 
 impl Default for AeroConfig {
     fn default() -> Self {
-        Self {
-            cda_m2: 0.0,
-            air_density_kg_m3: default_density(),
-        }
+        Self { cda_m2: 0.0, air_density_kg_m3: default_density() }
     }
 }
 
@@ -181,6 +268,8 @@ pub enum OnContact {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrackConfig {
+    /// Rail centre lines at y = +- this (default: the cart's half-gauge, supports centred).
+    pub rail_half_spacing_m: Option<f64>,
     /// Gap at which a support counts as touching the rail.
     pub contact_clearance_m: f64,
     pub on_contact: OnContact,
@@ -191,6 +280,7 @@ pub struct TrackConfig {
 impl Default for TrackConfig {
     fn default() -> Self {
         Self {
+            rail_half_spacing_m: None,
             contact_clearance_m: 0.0,
             on_contact: OnContact::Stop,
             contact_stiffness_n_m: 1.0e6,
@@ -266,11 +356,6 @@ pub struct SolverConfig {
 
 impl Default for SolverConfig {
     fn default() -> Self {
-        Self {
-            method: MethodConfig::Dop853,
-            rtol: 1e-8,
-            atol: 1e-10,
-            max_step_s: 0.01,
-        }
+        Self { method: MethodConfig::Dop853, rtol: 1e-8, atol: 1e-10, max_step_s: 0.01 }
     }
 }

@@ -11,13 +11,8 @@ use toml::{Table, Value};
 
 /// Sets one `path=value` in `table`; missing intermediate tables are created.
 pub fn apply_override(table: &mut Table, assignment: &str) -> Result<(), ScenarioError> {
-    let bad = |reason: String| ScenarioError::Override {
-        assignment: assignment.to_owned(),
-        reason,
-    };
-    let (path, raw) = assignment
-        .split_once('=')
-        .ok_or_else(|| bad("expected path=value".into()))?;
+    let bad = |reason: String| ScenarioError::Override { assignment: assignment.to_owned(), reason };
+    let (path, raw) = assignment.split_once('=').ok_or_else(|| bad("expected path=value".into()))?;
     let keys: Vec<&str> = path.trim().split('.').collect();
     if keys.iter().any(|k| k.is_empty()) {
         return Err(bad("the path has an empty key".into()));
@@ -38,29 +33,18 @@ fn set_path(node: &mut Value, keys: &[&str], value: Value) -> Result<(), String>
             t.insert((*key).to_owned(), value);
             return Ok(());
         }
-        Value::Table(t) => t
-            .entry((*key).to_owned())
-            .or_insert_with(|| Value::Table(Table::new())),
+        Value::Table(t) => t.entry((*key).to_owned()).or_insert_with(|| Value::Table(Table::new())),
         Value::Array(a) => {
-            let i: usize = key
-                .parse()
-                .map_err(|_| format!("`{key}` indexes an array: use a number"))?;
+            let i: usize = key.parse().map_err(|_| format!("`{key}` indexes an array: use a number"))?;
             let len = a.len();
-            let slot = a
-                .get_mut(i)
-                .ok_or_else(|| format!("index {i} is past the array's {len} elements"))?;
+            let slot = a.get_mut(i).ok_or_else(|| format!("index {i} is past the array's {len} elements"))?;
             if rest.is_empty() {
                 *slot = value;
                 return Ok(());
             }
             slot
         }
-        other => {
-            return Err(format!(
-                "`{key}` goes inside a {}, which has no fields",
-                other.type_str()
-            ))
-        }
+        other => return Err(format!("`{key}` goes inside a {}, which has no fields", other.type_str())),
     };
     set_path(child, rest, value)
 }
@@ -78,9 +62,7 @@ mod tests {
 
     #[test]
     fn regress_override_sets_nested_numbers_and_bare_strings() {
-        let mut t: Table = "[cart]\nmass_kg = 1.0\n[solver]\nmethod = \"dop853\""
-            .parse()
-            .unwrap();
+        let mut t: Table = "[cart]\nmass_kg = 1.0\n[solver]\nmethod = \"dop853\"".parse().unwrap();
         apply_override(&mut t, "cart.mass_kg=2.5").unwrap();
         apply_override(&mut t, "solver.method=dopri5").unwrap();
         assert_eq!(t["cart"]["mass_kg"].as_float(), Some(2.5));

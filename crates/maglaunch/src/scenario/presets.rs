@@ -9,11 +9,18 @@ pub struct Preset {
     pub toml: &'static str,
 }
 
-pub const PRESETS: &[Preset] = &[Preset {
-    name: "paper-longitudinal",
-    summary: "paper 4.1: CoM 0.1 m forward, +20 N for 1 s then -20 N, stator-guided, 2 s",
-    toml: include_str!("../../../../scenarios/paper-longitudinal.toml"),
-}];
+pub const PRESETS: &[Preset] = &[
+    Preset {
+        name: "paper-longitudinal",
+        summary: "paper 4.1: CoM 0.1 m forward, +20 N for 1 s then -20 N, stator-guided, 2 s",
+        toml: include_str!("../../../../scenarios/paper-longitudinal.toml"),
+    },
+    Preset {
+        name: "paper-lateral",
+        summary: "paper 4.2: detached from the stator, field-cooled at 3 mm, 2 mm lateral offset, 2 s",
+        toml: include_str!("../../../../scenarios/paper-lateral.toml"),
+    },
+];
 
 pub fn find(name: &str) -> Option<&'static Preset> {
     PRESETS.iter().find(|p| p.name == name)

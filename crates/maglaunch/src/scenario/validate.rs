@@ -82,12 +82,7 @@ impl ScenarioConfig {
     /// Checks every field; returns all problems found.
     pub fn validate(&self) -> Result<(), ValidationError> {
         let mut c = Checker::default();
-        c.check(
-            "name",
-            format!("{:?}", self.name),
-            !self.name.trim().is_empty(),
-            "a non-empty string",
-        );
+        c.check("name", format!("{:?}", self.name), !self.name.trim().is_empty(), "a non-empty string");
         check_cart(&mut c, &self.cart);
         check_levitation(&mut c, &self.levitation);
         check_motor(&mut c, &self.motor);
@@ -98,6 +93,20 @@ impl ScenarioConfig {
         check_initial(&mut c, &self.initial, &self.track);
         check_simulation(&mut c, &self.simulation);
         check_solver(&mut c, &self.solver, self.simulation.t_end_s);
+        if let Some(e) = &self.envelope {
+            c.check(
+                "envelope.param",
+                format!("{:?}", e.param),
+                !e.param.trim().is_empty(),
+                "a field path such as cart.com.x_m",
+            );
+            c.check(
+                "envelope.hi",
+                e.hi,
+                e.lo.is_finite() && e.hi.is_finite() && e.hi > e.lo,
+                "finite and > envelope.lo",
+            );
+        }
         if c.problems.is_empty() {
             Ok(())
         } else {
@@ -107,13 +116,7 @@ impl ScenarioConfig {
 }
 
 fn check_cart(c: &mut Checker, cart: &CartConfig) {
-    c.within(
-        "cart.mass_kg",
-        cart.mass_kg,
-        f64::MIN_POSITIVE,
-        1e5,
-        "finite, > 0 and <= 1e5 kg",
-    );
+    c.within("cart.mass_kg", cart.mass_kg, f64::MIN_POSITIVE, 1e5, "finite, > 0 and <= 1e5 kg");
     c.point("cart.com", &cart.com);
     c.positive("cart.half_wheelbase_m", cart.half_wheelbase_m);
     c.positive("cart.half_gauge_m", cart.half_gauge_m);
@@ -123,14 +126,7 @@ fn check_cart(c: &mut Checker, cart: &CartConfig) {
 /// Physically possible inertia: principal moments positive and each no larger than the sum
 /// of the other two (the triangle inequality every real mass distribution satisfies).
 fn check_inertia(c: &mut Checker, path: &str, i: &InertiaConfig) {
-    let parts = [
-        ("xx", i.xx),
-        ("yy", i.yy),
-        ("zz", i.zz),
-        ("xy", i.xy),
-        ("xz", i.xz),
-        ("yz", i.yz),
-    ];
+    let parts = [("xx", i.xx), ("yy", i.yy), ("zz", i.zz), ("xy", i.xy), ("xz", i.xz), ("yz", i.yz)];
     let mut all_finite = true;
     for (k, v) in parts {
         c.finite(&format!("{path}.{k}"), v);
@@ -154,14 +150,23 @@ fn check_inertia(c: &mut Checker, path: &str, i: &InertiaConfig) {
 }
 
 fn check_levitation(c: &mut Checker, l: &LevitationConfig) {
-    c.positive("levitation.f0_n", l.f0_n);
-    c.within(
-        "levitation.decay_length_m",
-        l.decay_length_m,
-        1e-6,
-        1.0,
-        "finite and in [1e-6, 1] m",
-    );
+    let closed_form = l.model == LevitationModel::ClosedForm;
+    match (l.f0_n, closed_form) {
+        (Some(f0), _) => c.positive("levitation.f0_n", f0),
+        (None, true) => c.check("levitation.f0_n", "missing", false, "given for model = \"closed_form\""),
+        (None, false) => {}
+    }
+    match (l.decay_length_m, closed_form) {
+        (Some(d), _) => c.within("levitation.decay_length_m", d, 1e-6, 1.0, "finite and in [1e-6, 1] m"),
+        (None, true) => {
+            c.check("levitation.decay_length_m", "missing", false, "given for model = \"closed_form\"")
+        }
+        (None, false) => {}
+    }
+    c.non_negative("levitation.lateral_damping_n_s_m", l.lateral_damping_n_s_m);
+    if !closed_form {
+        check_field(c, &l.field);
+    }
     if let Some(d) = l.field_cooling_height_m {
         c.non_negative("levitation.field_cooling_height_m", d);
     }
@@ -176,6 +181,59 @@ fn check_levitation(c: &mut Checker, l: &LevitationConfig) {
         (Some(z), None) => c.within("levitation.damping_ratio", z, 0.0, 10.0, "finite and in [0, 10]"),
         (None, Some(d)) => c.non_negative("levitation.damping_n_s_m", d),
         (None, None) => {}
+    }
+}
+
+fn check_field(c: &mut Checker, f: &FieldConfig) {
+    let p = |k: &str| format!("levitation.field.{k}");
+    if f.bars.is_some() && f.map_file.is_some() {
+        c.check(
+            &p("map_file"),
+            "given together with bars",
+            false,
+            "given alone: a rail is bars or a map, not both",
+        );
+    }
+    for (i, b) in f.bars.iter().flatten().enumerate() {
+        let q = |k: &str| format!("levitation.field.bars[{i}].{k}");
+        c.finite(&q("y_min_m"), b.y_min_m);
+        c.check(
+            &q("y_max_m"),
+            b.y_max_m,
+            b.y_max_m.is_finite() && b.y_max_m > b.y_min_m,
+            "finite and > y_min_m",
+        );
+        c.within(&q("height_m"), b.height_m, 1e-5, 1.0, "finite and in [1e-5, 1] m");
+        c.within(&q("remanence_t"), b.remanence_t, 1e-3, 3.0, "finite and in [0.001, 3] T");
+    }
+    if f.bars.as_ref().is_some_and(|b| b.is_empty()) {
+        c.check(&p("bars"), "[]", false, "at least one bar");
+    }
+    c.non_negative(&p("plane_height_m"), f.plane_height_m);
+    c.within(&p("support_width_m"), f.support_width_m, 1e-4, 1.0, "finite and in [1e-4, 1] m");
+    c.positive(&p("meissner_volume_m3"), f.meissner_volume_m3);
+    c.non_negative(&p("frozen_moment_a_m2"), f.frozen_moment_a_m2);
+    c.non_negative(&p("moment_reference_cooling_height_m"), f.moment_reference_cooling_height_m);
+    c.within(&p("table_step_m"), f.table_step_m, 1e-5, 2e-3, "finite and in [1e-5, 2e-3] m");
+    c.within(&p("table_u_max_m"), f.table_u_max_m, 1e-3, 0.2, "finite and in [0.001, 0.2] m");
+    c.check(
+        &p("table_g_min_m"),
+        f.table_g_min_m,
+        f.table_g_min_m.is_finite() && f.table_g_min_m + f.plane_height_m > 0.0,
+        "finite, with the superconducting plane above the magnets (table_g_min_m + plane_height_m > 0)",
+    );
+    c.check(
+        &p("table_g_max_m"),
+        f.table_g_max_m,
+        f.table_g_max_m.is_finite()
+            && f.table_g_max_m > f.table_g_min_m + 4.0 * f.table_step_m
+            && f.table_g_max_m <= 0.2,
+        "finite, at least 4 steps above table_g_min_m and <= 0.2 m",
+    );
+    let nodes =
+        (2.0 * f.table_u_max_m / f.table_step_m) * ((f.table_g_max_m - f.table_g_min_m) / f.table_step_m);
+    if nodes.is_finite() && nodes > 2e6 {
+        c.check(&p("table_step_m"), f.table_step_m, false, "coarse enough for at most 2e6 table nodes");
     }
 }
 
@@ -211,13 +269,10 @@ fn check_stator(c: &mut Checker, s: &StatorConfig) {
 }
 
 fn check_track(c: &mut Checker, t: &TrackConfig) {
-    c.within(
-        "track.contact_clearance_m",
-        t.contact_clearance_m,
-        0.0,
-        0.1,
-        "finite and in [0, 0.1] m",
-    );
+    if let Some(s) = t.rail_half_spacing_m {
+        c.positive("track.rail_half_spacing_m", s);
+    }
+    c.within("track.contact_clearance_m", t.contact_clearance_m, 0.0, 0.1, "finite and in [0, 0.1] m");
     if t.on_contact == OnContact::Penalty {
         c.positive("track.contact_stiffness_n_m", t.contact_stiffness_n_m);
         c.non_negative("track.contact_damping_n_s_m", t.contact_damping_n_s_m);
@@ -234,26 +289,14 @@ fn check_initial(c: &mut Checker, i: &InitialConfig, t: &TrackConfig) {
         i.height_m.is_finite() && i.height_m > floor && i.height_m < 1.0,
         &format!("finite, above the contact clearance ({floor} m) and < 1 m"),
     );
-    c.within(
-        "initial.roll_deg",
-        i.roll_deg,
-        -90.0,
-        90.0,
-        "finite and in [-90, 90] deg",
-    );
+    c.within("initial.roll_deg", i.roll_deg, -90.0, 90.0, "finite and in [-90, 90] deg");
     c.check(
         "initial.pitch_deg",
         i.pitch_deg,
         i.pitch_deg.is_finite() && i.pitch_deg.abs() < 90.0,
         "finite and in (-90, 90) deg",
     );
-    c.within(
-        "initial.yaw_deg",
-        i.yaw_deg,
-        -360.0,
-        360.0,
-        "finite and in [-360, 360] deg",
-    );
+    c.within("initial.yaw_deg", i.yaw_deg, -360.0, 360.0, "finite and in [-360, 360] deg");
     for (k, v) in i.velocity_m_s.iter().enumerate() {
         c.finite(&format!("initial.velocity_m_s[{k}]"), *v);
     }
@@ -263,13 +306,7 @@ fn check_initial(c: &mut Checker, i: &InitialConfig, t: &TrackConfig) {
 }
 
 fn check_simulation(c: &mut Checker, s: &SimulationConfig) {
-    c.within(
-        "simulation.t_end_s",
-        s.t_end_s,
-        f64::MIN_POSITIVE,
-        1e5,
-        "finite, > 0 and <= 1e5 s",
-    );
+    c.within("simulation.t_end_s", s.t_end_s, f64::MIN_POSITIVE, 1e5, "finite, > 0 and <= 1e5 s");
     c.within(
         "simulation.output_rate_hz",
         s.output_rate_hz,
@@ -286,29 +323,13 @@ fn check_simulation(c: &mut Checker, s: &SimulationConfig) {
             "such that t_end_s * output_rate_hz <= 1e7 rows",
         );
     }
-    c.within(
-        "simulation.gravity_m_s2",
-        s.gravity_m_s2,
-        0.0,
-        100.0,
-        "finite and in [0, 100] m/s^2",
-    );
+    c.within("simulation.gravity_m_s2", s.gravity_m_s2, 0.0, 100.0, "finite and in [0, 100] m/s^2");
 }
 
 fn check_solver(c: &mut Checker, s: &SolverConfig, t_end_s: f64) {
     c.within("solver.rtol", s.rtol, 1e-14, 1e-2, "finite and in [1e-14, 1e-2]");
-    c.within(
-        "solver.atol",
-        s.atol,
-        f64::MIN_POSITIVE,
-        1.0,
-        "finite, > 0 and <= 1",
-    );
-    let cap = if t_end_s.is_finite() && t_end_s > 0.0 {
-        t_end_s
-    } else {
-        f64::INFINITY
-    };
+    c.within("solver.atol", s.atol, f64::MIN_POSITIVE, 1.0, "finite, > 0 and <= 1");
+    let cap = if t_end_s.is_finite() && t_end_s > 0.0 { t_end_s } else { f64::INFINITY };
     c.check(
         "solver.max_step_s",
         s.max_step_s,

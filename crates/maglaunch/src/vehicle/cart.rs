@@ -32,13 +32,14 @@ impl Cart {
         ]
     }
 
-    /// Builds the context every force model reads, once per RHS call.
-    pub fn context(&self, t_s: f64, state: BodyState) -> ForceContext {
+    /// Builds the context every force model reads, once per RHS call; `rail_y_m` is the track
+    /// y of the rail centre line under each support.
+    pub fn context(&self, t_s: f64, state: BodyState, rail_y_m: &[f64; SUPPORT_COUNT]) -> ForceContext {
         let rot = *state.attitude.to_rotation_matrix().matrix();
         let velocity_t = rot * state.velocity_b_m_s;
         // A plain loop: `array::map` with a closure compiles to a slower copy-heavy form here.
         let mut supports = [SupportKinematics::default(); SUPPORT_COUNT];
-        for (k, p_b) in supports.iter_mut().zip(&self.supports_b_m) {
+        for ((k, p_b), rail_y) in supports.iter_mut().zip(&self.supports_b_m).zip(rail_y_m) {
             let point_t = state.position_t_m + rot * p_b;
             let v_t = velocity_t + rot * state.omega_b_rad_s.cross(p_b);
             *k = SupportKinematics {
@@ -47,6 +48,7 @@ impl Cart {
                 gap_m: -point_t.z,
                 gap_rate_m_s: -v_t.z,
                 lateral_t_m: point_t.y,
+                offset_m: point_t.y - rail_y,
                 lateral_rate_m_s: v_t.y,
             };
         }
