@@ -22,11 +22,18 @@ fn regress_paper_longitudinal_matches_committed_output() {
     }
     let text = std::fs::read_to_string(&path).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next().unwrap(), CART_COLUMNS.join(","), "columns changed: re-bless");
+    // Compared by name: columns added since the file was made are not in it; a column that
+    // was removed or renamed fails here.
+    let committed: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let index: Vec<usize> = committed
+        .iter()
+        .map(|c| CART_COLUMNS.iter().position(|k| k == c).unwrap_or_else(|| panic!("column {c} is gone")))
+        .collect();
     let expected: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert_eq!(expected.len(), rows.len());
     for (got, want) in rows.iter().zip(&expected) {
-        for ((g, w), name) in got.iter().zip(want).zip(CART_COLUMNS) {
+        for ((w, &k), name) in want.iter().zip(&index).zip(&committed) {
+            let g = got[k];
             assert!((g - w).abs() <= 1e-8 + 1e-6 * w.abs(), "t = {}: {name} = {g}, committed {w}", got[0]);
         }
     }

@@ -39,6 +39,17 @@ pub struct CartDynamics {
     event_kinds: Vec<EventKind>,
 }
 
+/// The force models of a cart, in their evaluation order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CartModels {
+    pub gravity: Gravity,
+    pub levitation: Suspension,
+    pub contact: RailContact,
+    pub motor: Motor,
+    pub drag: CartDrag,
+    pub stator: StatorGuide,
+}
+
 /// Everything the outputs report at one instant.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Observation {
@@ -66,16 +77,8 @@ impl Observation {
 }
 
 impl CartDynamics {
-    pub fn new(
-        cart: Cart,
-        gravity: Gravity,
-        levitation: Suspension,
-        contact: RailContact,
-        motor: Motor,
-        drag: CartDrag,
-        stator: StatorGuide,
-        rail_y_m: [f64; SUPPORT_COUNT],
-    ) -> Self {
+    pub fn new(cart: Cart, models: CartModels, rail_y_m: [f64; SUPPORT_COUNT]) -> Self {
+        let CartModels { gravity, levitation, contact, motor, drag, stator } = models;
         let terminal = contact.response == ContactResponse::Stop;
         let (event_specs, event_kinds) = events::cart_events(terminal, levitation.field().is_some());
         Self { cart, gravity, levitation, contact, motor, drag, stator, rail_y_m, event_specs, event_kinds }

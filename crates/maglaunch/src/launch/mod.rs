@@ -6,6 +6,6 @@ mod dynamics;
 mod events;
 mod run;
 
-pub use dynamics::{CartDynamics, Observation, CART_STATE_LEN};
+pub use dynamics::{CartDynamics, CartModels, Observation, CART_STATE_LEN};
 pub use events::{EventKind, EventRecord};
 pub use run::{RunError, RunResult, RunStatus, Simulation, SolverReport, SolverSettings};

@@ -5,7 +5,7 @@ use super::config::*;
 use super::validate::inertia_tensor;
 use crate::body::{BodyState, MassProperties};
 use crate::frames::EulerAngles;
-use crate::launch::{CartDynamics, Simulation, SolverSettings, CART_STATE_LEN};
+use crate::launch::{CartDynamics, CartModels, Simulation, SolverSettings, CART_STATE_LEN};
 use crate::magnetics::bars::{Bar, BarLayout};
 use crate::magnetics::support_table::{self, SupportFieldTable, SupportGeometry, TableError, TableRange};
 use crate::magnetics::FieldSource;
@@ -45,16 +45,15 @@ pub(super) fn simulation(cfg: &ScenarioConfig) -> Result<Simulation, TableError>
     };
     let rail = cfg.track.rail_half_spacing_m.unwrap_or(cfg.cart.half_gauge_m);
     let rail_y_m = Cart::support_layout(0.0, rail).map(|p| p.y);
-    let dynamics = CartDynamics::new(
-        cart,
-        Gravity { g_m_s2: cfg.simulation.gravity_m_s2 },
-        suspension,
-        contact(&cfg.track),
-        motor(&cfg.motor),
-        CartDrag { cda_m2: cfg.aero.cda_m2, air_density_kg_m3: cfg.aero.air_density_kg_m3 },
-        stator(&cfg.stator),
-        rail_y_m,
-    );
+    let models = CartModels {
+        gravity: Gravity { g_m_s2: cfg.simulation.gravity_m_s2 },
+        levitation: suspension,
+        contact: contact(&cfg.track),
+        motor: motor(&cfg.motor),
+        drag: CartDrag { cda_m2: cfg.aero.cda_m2, air_density_kg_m3: cfg.aero.air_density_kg_m3 },
+        stator: stator(&cfg.stator),
+    };
+    let dynamics = CartDynamics::new(cart, models, rail_y_m);
     Ok(Simulation {
         name: cfg.name.clone(),
         dynamics,
