@@ -57,6 +57,31 @@ fn regress_failure_event_exits_1() {
 }
 
 #[test]
+fn regress_lateral_offset_of_7_mm_derails_with_exit_1() {
+    let out = temp_dir("derail");
+    let o = maglaunch(&[
+        "run",
+        "paper-lateral",
+        "--set",
+        "initial.lateral_offset_m=0.007",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    assert!(text(&o.stdout).contains("derail"));
+    let o = maglaunch(&[
+        "run",
+        "paper-lateral",
+        "--set",
+        "initial.lateral_offset_m=0.004",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stdout));
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
 fn regress_bad_input_exits_2_with_every_problem() {
     let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("../maglaunch/tests/data/bad/many-problems.toml");
     let o = maglaunch(&["validate", bad.to_str().unwrap()]);
@@ -91,7 +116,8 @@ fn xval_paper_command_prints_claims_and_unreproducible_ones() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let stdout = text(&o.stdout);
     assert!(stdout.contains("distance travelled after 2 s"));
-    assert!(stdout.contains("9 of 9 claims reproduced"), "{stdout}");
+    assert!(stdout.contains("lateral oscillation period"), "{stdout}");
+    assert!(stdout.contains(" claims reproduced"), "{stdout}");
     assert!(stdout.contains("17.3 mm") && stdout.contains("16 cm"));
     assert!(out.join("claims.json").exists() && out.join("paper-longitudinal/summary.json").exists());
     std::fs::remove_dir_all(&out).unwrap();

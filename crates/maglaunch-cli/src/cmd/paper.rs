@@ -1,19 +1,33 @@
-//! `maglaunch paper`: run every paper preset, write their outputs, print the claims table and
-//! the claims our reconstruction cannot reproduce, with the reason for each.
+//! `maglaunch paper`: run every paper preset, write their outputs, print the paper's claims
+//! beside ours per section, and the claims our reconstruction cannot reproduce with the reason.
 
 use crate::Outcome;
 use anyhow::Context;
-use maglaunch::analysis::paper::{longitudinal_claims, unreproducible, Claim, PENDING_SECTIONS};
+use maglaunch::analysis::paper::{
+    lateral_claims, levitation_claims, longitudinal_claims, unreproducible, Claim, PENDING_SECTIONS,
+};
+use maglaunch::launch::{RunResult, Simulation};
 use maglaunch::output::{write_atomically, write_run};
 use maglaunch::scenario::load_simulation;
 use std::path::Path;
 
+/// Loads, runs and writes one paper preset.
+fn run_preset(name: &str, out: &Path) -> anyhow::Result<(Simulation, RunResult)> {
+    let sim = load_simulation(name, &[])?;
+    let run = sim.run().with_context(|| format!("running {name}"))?;
+    write_run(&out.join(name), &run).with_context(|| format!("writing outputs to {}", out.display()))?;
+    Ok((sim, run))
+}
+
 pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
-    let sim = load_simulation("paper-longitudinal", &[])?;
-    let run = sim.run().context("running paper-longitudinal")?;
-    write_run(&out.join(&sim.name), &run).with_context(|| format!("writing outputs to {}", out.display()))?;
-    let claims = longitudinal_claims(&sim, &run);
-    let unrepro = unreproducible(Some(&run));
+    let (lon_sim, lon) = run_preset("paper-longitudinal", out)?;
+    let (lat_sim, lat) = run_preset("paper-lateral", out)?;
+    let mut claims = longitudinal_claims(&lon_sim, &lon);
+    claims.extend(lateral_claims(&lat));
+    if let Some(field) = lat_sim.dynamics.levitation.field() {
+        claims.extend(levitation_claims(field));
+    }
+    let unrepro = unreproducible(Some(&lon), Some(&lat));
     print_claims(&claims);
     println!();
     println!("Claims the reconstruction cannot reproduce with the paper's own force data:");
@@ -32,21 +46,24 @@ pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
         serde_json::to_writer_pretty(&mut *w, &json)?;
         w.write_all(b"\n")
     })?;
-    println!("\nwrote {} and {}/", path.display(), out.join(&sim.name).display());
-    println!("{} of {} claims reproduced", claims.iter().filter(|c| c.reproduced()).count(), claims.len());
+    println!("\nwrote {} and one directory per preset in {}", path.display(), out.display());
+    let reproduced = claims.iter().filter(|c| c.reproduced()).count();
+    println!("{reproduced} of {} claims reproduced", claims.len());
     Ok(Outcome::Ok)
 }
 
 fn print_claims(claims: &[Claim]) {
-    println!("{:<5} {:<62} {:>10} {:>12} {:>9}  reproduced", "sec", "claim", "paper", "ours", "dev");
+    println!("{:<5} {:<72} {:>10} {:>12} {:>9}  reproduced", "sec", "claim", "paper", "ours", "dev");
     for c in claims {
-        let dev = if c.paper == 0.0 {
+        let dev = if c.sign_only {
+            "-".to_owned()
+        } else if c.paper == 0.0 {
             format!("{:+.3}", c.deviation())
         } else {
             format!("{:+.2}%", 100.0 * c.deviation())
         };
         println!(
-            "{:<5} {:<62} {:>10} {:>12} {:>9}  {}",
+            "{:<5} {:<72} {:>10} {:>12} {:>9}  {}",
             c.section,
             format!("{} [{}]", c.claim, c.unit),
             fmt_num(c.paper),

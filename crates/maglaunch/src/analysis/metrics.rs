@@ -34,6 +34,23 @@ pub struct CartMetrics {
     pub max_abs_vertical_speed_m_s: f64,
     pub max_abs_lateral_m: f64,
     pub rail_contacts: usize,
+    pub derailments: usize,
+    /// Lateral oscillation of the cart's centre: period (from the crossings of its mean, both
+    /// ways), amplitude (largest excursion from the mean) and how roll and height follow it.
+    pub lateral: Option<LateralMetrics>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LateralMetrics {
+    pub period_s: f64,
+    pub amplitude_m: f64,
+    /// Correlation of roll with the lateral displacement (+1 in phase, -1 antiphase; roll > 0
+    /// is right side down, y > 0 right).
+    pub roll_correlation: f64,
+    /// Correlation of the centre height with |lateral displacement| (> 0: rises off centre).
+    pub height_offcentre_correlation: f64,
+    /// Mean centre height while within 0.2 mm of the rails' centre line.
+    pub height_at_centre_m: f64,
 }
 
 fn max_of(samples: &[Observation], f: impl Fn(&Observation) -> f64) -> f64 {
@@ -74,8 +91,48 @@ impl CartMetrics {
             max_abs_vertical_speed_m_s: max_of(s, |o| o.velocity_t_m_s.z.abs()),
             max_abs_lateral_m: max_of(s, |o| o.state.position_t_m.y.abs()),
             rail_contacts: run.events.iter().filter(|e| e.name == "rail_contact").count(),
+            derailments: run.events.iter().filter(|e| e.name == "derail").count(),
+            lateral: lateral(s),
         }
     }
+}
+
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+    cov / (va * vb).sqrt()
+}
+
+/// Lateral metrics when the cart oscillates sideways (at least three crossings of the mean
+/// lateral position, 10 um or more of excursion); `None` otherwise.
+fn lateral(s: &[Observation]) -> Option<LateralMetrics> {
+    let t: Vec<f64> = s.iter().map(|o| o.t_s).collect();
+    let y: Vec<f64> = s.iter().map(|o| o.state.position_t_m.y).collect();
+    let mean = y.iter().sum::<f64>() / y.len() as f64;
+    let d: Vec<f64> = y.iter().map(|v| v - mean).collect();
+    let amplitude_m = d.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let crossings: Vec<f64> = (1..d.len())
+        .filter(|&i| (d[i - 1] < 0.0) != (d[i] < 0.0))
+        .map(|i| t[i - 1] + (t[i] - t[i - 1]) * d[i - 1] / (d[i - 1] - d[i]))
+        .collect();
+    if crossings.len() < 3 || amplitude_m < 1e-5 {
+        return None;
+    }
+    let half_period = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let roll: Vec<f64> = s.iter().map(|o| o.euler.roll_rad).collect();
+    let height: Vec<f64> = s.iter().map(|o| -o.state.position_t_m.z).collect();
+    let abs_d: Vec<f64> = d.iter().map(|v| v.abs()).collect();
+    let centre: Vec<f64> = height.iter().zip(&d).filter(|(_, v)| v.abs() < 2e-4).map(|(h, _)| *h).collect();
+    Some(LateralMetrics {
+        period_s: 2.0 * half_period,
+        amplitude_m,
+        roll_correlation: correlation(&d, &roll),
+        height_offcentre_correlation: correlation(&abs_d, &height),
+        height_at_centre_m: centre.iter().sum::<f64>() / centre.len().max(1) as f64,
+    })
 }
 
 fn segments(run: &RunResult) -> Vec<SegmentMetrics> {

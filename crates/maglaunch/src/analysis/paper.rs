@@ -5,8 +5,9 @@
 //! unit of its last digit), widened to 1 % where that is tighter than any reconstruction of
 //! unpublished parameters can promise.
 
-use crate::analysis::metrics::CartMetrics;
+use crate::analysis::metrics::{CartMetrics, LateralMetrics};
 use crate::launch::{RunResult, Simulation};
+use crate::models::field_levitation::FieldLevitation;
 use crate::models::SUPPORT_COUNT;
 use serde::Serialize;
 
@@ -20,6 +21,8 @@ pub struct Claim {
     pub ours: f64,
     /// Allowed |ours - paper|.
     pub tolerance: f64,
+    /// A qualitative claim: `paper` is +1 or -1 and only the sign of `ours` is judged.
+    pub sign_only: bool,
 }
 
 impl Claim {
@@ -32,7 +35,12 @@ impl Claim {
         ours: f64,
     ) -> Self {
         let tolerance = (0.5 * printed_step).max(0.01 * paper.abs());
-        Self { section, claim, unit, paper, ours, tolerance }
+        Self { section, claim, unit, paper, ours, tolerance, sign_only: false }
+    }
+
+    /// A claim about a direction (rises, antiphase): `expected` is +1 or -1.
+    fn sign(section: &'static str, claim: &'static str, expected: f64, ours: f64) -> Self {
+        Self { section, claim, unit: "sign", paper: expected, ours, tolerance: 0.0, sign_only: true }
     }
 
     /// `(ours - paper) / |paper|`, or the absolute difference where the paper says 0.
@@ -45,7 +53,11 @@ impl Claim {
     }
 
     pub fn reproduced(&self) -> bool {
-        (self.ours - self.paper).abs() <= self.tolerance
+        if self.sign_only {
+            self.ours.is_finite() && self.ours.signum() == self.paper.signum() && self.ours != 0.0
+        } else {
+            (self.ours - self.paper).abs() <= self.tolerance
+        }
     }
 }
 
@@ -89,9 +101,63 @@ pub fn longitudinal_claims(sim: &Simulation, run: &RunResult) -> Vec<Claim> {
     ]
 }
 
+/// Section 4.2 (paper-lateral): the lateral oscillation of the cart detached from the stator.
+pub fn lateral_claims(run: &RunResult) -> Vec<Claim> {
+    let m = CartMetrics::of(run);
+    let lat = m.lateral;
+    let get = |f: fn(&LateralMetrics) -> f64| lat.as_ref().map_or(f64::NAN, f);
+    vec![
+        Claim::new("4.2", "lateral oscillation period", "s", 0.45, 0.01, get(|l| l.period_s)),
+        Claim::new("4.2", "lateral amplitude", "mm", 2.0, 1.0, get(|l| l.amplitude_m) * 1e3),
+        Claim::new("4.2", "derailments at a 2 mm offset", "count", 0.0, 0.0, m.derailments as f64),
+        Claim::sign(
+            "4.2",
+            "the cart rises as it moves off centre (corr. of height with |y|)",
+            1.0,
+            get(|l| l.height_offcentre_correlation),
+        ),
+        Claim::sign(
+            "4.2",
+            "roll and lateral motion in antiphase (corr. of roll with y)",
+            -1.0,
+            get(|l| l.roll_correlation),
+        ),
+    ]
+}
+
+/// Section 3: the levitation force and the flux-pinning identification, from the field model.
+pub fn levitation_claims(field: &FieldLevitation) -> Vec<Claim> {
+    let at = |g: f64| field.table.eval(0.0, g);
+    let meissner = |g: f64| at(g).map_or(f64::NAN, |f| -f.denergy_dg_n);
+    let fc_over_zfc = field.vertical_force_n(1e-3).unwrap_or(f64::NAN) / meissner(1e-3);
+    let gradient = at(5.2e-3).map_or(f64::NAN, |f| f.dbw_dg_t_m.abs());
+    vec![
+        Claim::new("3", "Meissner force at 5.2 mm (ZFC)", "N", 5.4, 0.1, meissner(5.2e-3)),
+        Claim::new("3", "vertical field gradient at 5.2 mm", "T/m", 20.6, 0.1, gradient),
+        Claim::new(
+            "3",
+            "frozen moment m = F_M / |grad B| at the 5.2 mm balance",
+            "A m^2",
+            0.26,
+            0.01,
+            meissner(5.2e-3) / gradient,
+        ),
+        Claim::new(
+            "3",
+            "FC (d_FC = 3 mm) over ZFC force at small gap (1 mm): almost half",
+            "ratio",
+            0.5,
+            0.2,
+            fc_over_zfc,
+        ),
+    ]
+}
+
 /// The claims that cannot be reproduced together with the paper's own force data.
-pub fn unreproducible(run: Option<&RunResult>) -> Vec<Unreproducible> {
-    let m = run.map(CartMetrics::of);
+pub fn unreproducible(longitudinal: Option<&RunResult>, lateral: Option<&RunResult>) -> Vec<Unreproducible> {
+    let m = longitudinal.map(CartMetrics::of);
+    let lat = lateral.map(CartMetrics::of);
+    let ours_lat = |f: &dyn Fn(&CartMetrics) -> String| lat.as_ref().map(f);
     let ours = |f: &dyn Fn(&CartMetrics) -> String| m.as_ref().map(f);
     vec![
         Unreproducible {
@@ -105,15 +171,22 @@ pub fn unreproducible(run: Option<&RunResult>) -> Vec<Unreproducible> {
             section: "4.2",
             claim: "maximum roll in the lateral oscillation",
             paper: "0.033 rad",
-            ours: None,
-            reason: "needs supports about 20 times softer than the measured force curve; the lateral scenario comes with the field model",
+            ours: ours_lat(&|m| format!("{:.4} rad", m.max_abs_roll_rad)),
+            reason: "needs supports about 20 times softer than the measured force curve",
         },
         Unreproducible {
             section: "4.2",
             claim: "height at zero lateral offset",
             paper: "5 mm",
-            ours: None,
+            ours: ours_lat(&|m| m.lateral.map_or("no oscillation".into(), |l| format!("{:.2} mm", l.height_at_centre_m * 1e3))),
             reason: "needs supports about 20 times softer than the measured force curve (the FC law settles near 2.9 mm)",
+        },
+        Unreproducible {
+            section: "4.2",
+            claim: "roll and lateral motion in antiphase",
+            paper: "antiphase",
+            ours: ours_lat(&|m| m.lateral.map_or("no oscillation".into(), |l| format!("correlation of roll with y {:+.2}", l.roll_correlation))),
+            reason: "the centring force acts at the support bottoms, below the CoM, and the aligning torque adds to it: the top leans outward, roll in phase with y for roll > 0 right side down and y > 0 right; antiphase holds if one of the two axes is reversed (e.g. z up), and the paper does not state its signs",
         },
         Unreproducible {
             section: "6",
@@ -140,8 +213,5 @@ pub fn unreproducible(run: Option<&RunResult>) -> Vec<Unreproducible> {
 }
 
 /// Sections of the paper whose scenarios this build does not simulate yet.
-pub const PENDING_SECTIONS: &[(&str, &str)] = &[
-    ("4.2", "lateral motion of the cart detached from the stator (field model and flux pinning)"),
-    ("5.1", "UAV takeoff in calm air, head- and tailwind"),
-    ("5.2", "UAV takeoff in a gust"),
-];
+pub const PENDING_SECTIONS: &[(&str, &str)] =
+    &[("5.1", "UAV takeoff in calm air, head- and tailwind"), ("5.2", "UAV takeoff in a gust")];
