@@ -40,6 +40,30 @@ enum Command {
         #[arg(long = "set", value_name = "PATH=VALUE")]
         overrides: Vec<String>,
     },
+    /// Find the largest value of a parameter for which the run ends without a failure event.
+    Envelope {
+        /// Preset name or scenario file.
+        scenario: String,
+        /// The parameter (a --set path); default: the scenario's [envelope] block.
+        #[arg(long)]
+        param: Option<String>,
+        /// Lower end of the bracket (must pass).
+        #[arg(long, allow_hyphen_values = true)]
+        lo: Option<f64>,
+        /// Upper end of the bracket (must fail).
+        #[arg(long, allow_hyphen_values = true)]
+        hi: Option<f64>,
+        /// Width of the final bracket (default: 1e-3 of the initial one).
+        #[arg(long)]
+        tol: Option<f64>,
+        /// Simulations per round, run in parallel.
+        #[arg(long, default_value_t = 3)]
+        points: usize,
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        overrides: Vec<String>,
+        #[arg(long, default_value = "out/envelope")]
+        out: PathBuf,
+    },
     /// Run every paper preset and print the paper's claims beside ours.
     Paper {
         /// Output directory (one subdirectory per preset, plus claims.json).
@@ -61,6 +85,18 @@ fn main() -> ExitCode {
         Command::Presets => cmd::presets::execute(),
         Command::Validate { scenario, overrides } => cmd::validate::execute(&scenario, &overrides),
         Command::Paper { out } => cmd::paper::execute(&out),
+        Command::Envelope { scenario, param, lo, hi, tol, points, overrides, out } => {
+            cmd::envelope::execute(cmd::envelope::Args {
+                scenario: &scenario,
+                param,
+                lo,
+                hi,
+                tol,
+                points,
+                overrides: &overrides,
+                out: &out,
+            })
+        }
     };
     match result {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,

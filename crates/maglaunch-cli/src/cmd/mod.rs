@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod envelope;
 pub mod paper;
 pub mod presets;
 pub mod run;

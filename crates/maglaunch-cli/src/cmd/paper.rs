@@ -4,7 +4,8 @@
 use crate::Outcome;
 use anyhow::Context;
 use maglaunch::analysis::paper::{
-    lateral_claims, levitation_claims, longitudinal_claims, unreproducible, Claim, PENDING_SECTIONS,
+    envelope_claims, lateral_claims, levitation_claims, longitudinal_claims, unreproducible, Claim,
+    PENDING_SECTIONS,
 };
 use maglaunch::launch::{RunResult, Simulation};
 use maglaunch::output::{write_atomically, write_run};
@@ -27,6 +28,7 @@ pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
     if let Some(field) = lat_sim.dynamics.levitation.field() {
         claims.extend(levitation_claims(field));
     }
+    claims.extend(envelope_claims().context("searching the stability limits")?);
     let unrepro = unreproducible(Some(&lon), Some(&lat));
     print_claims(&claims);
     println!();

@@ -5,10 +5,12 @@
 //! unit of its last digit), widened to 1 % where that is tighter than any reconstruction of
 //! unpublished parameters can promise.
 
+use crate::analysis::envelope::{find_limit, EnvelopeError, EnvelopeSpec};
 use crate::analysis::metrics::{CartMetrics, LateralMetrics};
 use crate::launch::{RunResult, Simulation};
 use crate::models::field_levitation::FieldLevitation;
 use crate::models::SUPPORT_COUNT;
+use crate::scenario::ScenarioConfig;
 use serde::Serialize;
 
 /// One quantitative claim of the paper and our value.
@@ -153,6 +155,30 @@ pub fn levitation_claims(field: &FieldLevitation) -> Vec<Claim> {
     ]
 }
 
+/// Section 6's two stability limits, by envelope searches over the paper presets (about 35
+/// runs; tens of milliseconds).
+pub fn envelope_claims() -> Result<Vec<Claim>, EnvelopeError> {
+    let search = |name: &'static str, overrides: &[String], param: &str, hi: f64, tol: f64| {
+        let load = move |o: &[String]| ScenarioConfig::load(name, o);
+        let spec = EnvelopeSpec { param: param.into(), lo: 0.0, hi, tol, points_per_round: 3 };
+        find_limit(&load, overrides, &spec).map(|r| r.limit)
+    };
+    let lateral = search("paper-lateral", &[], "initial.lateral_offset_m", 0.008, 1e-5)?;
+    let clearance = ["track.contact_clearance_m=0.004".to_string()];
+    let longitudinal = search("paper-longitudinal", &clearance, "cart.com.x_m", 0.5, 1e-3)?;
+    Ok(vec![
+        Claim::new("6", "lateral offset beyond which the cart derails", "mm", 5.4, 0.1, lateral * 1e3),
+        Claim::new(
+            "6",
+            "longitudinal CoM offset limit (with a 4 mm contact clearance)",
+            "cm",
+            16.0,
+            1.0,
+            longitudinal * 1e2,
+        ),
+    ])
+}
+
 /// The claims that cannot be reproduced together with the paper's own force data.
 pub fn unreproducible(longitudinal: Option<&RunResult>, lateral: Option<&RunResult>) -> Vec<Unreproducible> {
     let m = longitudinal.map(CartMetrics::of);
@@ -200,7 +226,7 @@ pub fn unreproducible(longitudinal: Option<&RunResult>, lateral: Option<&RunResu
             claim: "longitudinal CoM offset beyond which the cart strikes the rails",
             paper: "16 cm",
             ours: None,
-            reason: "a force that only grows as the gap closes keeps equilibrium beyond 20 cm; 16 cm comes out only with a contact clearance of about 4 mm (a parameter; the envelope search comes with the stability-limits work)",
+            reason: "a force that only grows as the gap closes keeps equilibrium beyond 20 cm (ours: 22 cm, where the rear supports lift off the rails); 16 cm comes out only with a contact clearance of about 4 mm, listed with the claims above",
         },
         Unreproducible {
             section: "5.2",

@@ -147,15 +147,16 @@ impl OdeSystem<CART_STATE_LEN> for CartDynamics {
 
     fn event_values(&self, _t_s: f64, y: &[f64; CART_STATE_LEN], out: &mut [f64]) {
         let positions = self.support_positions_m(y);
-        for (g, (gap, _)) in out.iter_mut().zip(positions) {
-            *g = gap - self.contact.clearance_m;
+        for (i, (gap, _)) in positions.iter().enumerate() {
+            out[i] = gap - self.contact.clearance_m;
+            out[SUPPORT_COUNT + i] = self.contact.lift_off_gap_m - gap;
         }
         if let Some(field) = self.levitation.field() {
             let (u_min, u_max, g_min, g_max) = field.table.range_m();
             for (i, (gap, u)) in positions.into_iter().enumerate() {
                 let (lo, hi) = field.table.lateral_limits_m(gap);
-                out[SUPPORT_COUNT + i] = (hi - u).min(u - lo);
-                out[2 * SUPPORT_COUNT + i] = (u - u_min).min(u_max - u).min(gap - g_min).min(g_max - gap);
+                out[2 * SUPPORT_COUNT + i] = (hi - u).min(u - lo);
+                out[3 * SUPPORT_COUNT + i] = (u - u_min).min(u_max - u).min(gap - g_min).min(g_max - gap);
             }
         }
     }

@@ -29,6 +29,8 @@ pub enum ContactResponse {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RailContact {
     pub clearance_m: f64,
+    /// A support above this gap has left the rails (the `lift_off` failure event).
+    pub lift_off_gap_m: f64,
     pub response: ContactResponse,
 }
 

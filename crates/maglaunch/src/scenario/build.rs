@@ -210,7 +210,7 @@ fn contact(t: &TrackConfig) -> RailContact {
             damping_n_s_m: t.contact_damping_n_s_m,
         },
     };
-    RailContact { clearance_m: t.contact_clearance_m, response }
+    RailContact { clearance_m: t.contact_clearance_m, lift_off_gap_m: t.lift_off_gap_m, response }
 }
 
 fn motor(m: &MotorConfig) -> Motor {

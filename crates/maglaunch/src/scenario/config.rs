@@ -43,6 +43,12 @@ pub struct EnvelopeConfig {
     pub param: String,
     pub lo: f64,
     pub hi: f64,
+    /// The paper's value of this limit, for the printout.
+    #[serde(default)]
+    pub paper_limit: Option<f64>,
+    /// What the paper says of it.
+    #[serde(default)]
+    pub paper_note: Option<String>,
 }
 
 /// A point on the cart, from its reference point: x forward, y right, height up (m).
@@ -272,6 +278,9 @@ pub struct TrackConfig {
     pub rail_half_spacing_m: Option<f64>,
     /// Gap at which a support counts as touching the rail.
     pub contact_clearance_m: f64,
+    /// Gap above which a support has left the rails (default 20 mm: the end of the measured
+    /// force curve, where the levitation force is ~0.5 % of its value at contact).
+    pub lift_off_gap_m: f64,
     pub on_contact: OnContact,
     pub contact_stiffness_n_m: f64,
     pub contact_damping_n_s_m: f64,
@@ -282,6 +291,7 @@ impl Default for TrackConfig {
         Self {
             rail_half_spacing_m: None,
             contact_clearance_m: 0.0,
+            lift_off_gap_m: 0.02,
             on_contact: OnContact::Stop,
             contact_stiffness_n_m: 1.0e6,
             contact_damping_n_s_m: 300.0,

@@ -273,6 +273,12 @@ fn check_track(c: &mut Checker, t: &TrackConfig) {
         c.positive("track.rail_half_spacing_m", s);
     }
     c.within("track.contact_clearance_m", t.contact_clearance_m, 0.0, 0.1, "finite and in [0, 0.1] m");
+    c.check(
+        "track.lift_off_gap_m",
+        t.lift_off_gap_m,
+        t.lift_off_gap_m.is_finite() && t.lift_off_gap_m > t.contact_clearance_m && t.lift_off_gap_m <= 1.0,
+        "finite, above the contact clearance and <= 1 m",
+    );
     if t.on_contact == OnContact::Penalty {
         c.positive("track.contact_stiffness_n_m", t.contact_stiffness_n_m);
         c.non_negative("track.contact_damping_n_s_m", t.contact_damping_n_s_m);

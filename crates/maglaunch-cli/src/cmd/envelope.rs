@@ -1,0 +1,71 @@
+//! `maglaunch envelope`: the largest value of a parameter for which the run ends without a
+//! failure event, by parallel multisection over full simulations; writes `envelope.json`.
+
+use crate::Outcome;
+use anyhow::{bail, Context};
+use maglaunch::analysis::envelope::{find_limit, EnvelopeResult, EnvelopeSpec};
+use maglaunch::output::write_atomically;
+use maglaunch::scenario::ScenarioConfig;
+use std::path::Path;
+
+/// The command's settings, resolved from flags and the scenario's `[envelope]` block.
+pub struct Args<'a> {
+    pub scenario: &'a str,
+    pub param: Option<String>,
+    pub lo: Option<f64>,
+    pub hi: Option<f64>,
+    pub tol: Option<f64>,
+    pub points: usize,
+    pub overrides: &'a [String],
+    pub out: &'a Path,
+}
+
+pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
+    let base = ScenarioConfig::load(a.scenario, a.overrides)?;
+    let defaults = base.envelope.clone();
+    let param = a.param.or(defaults.as_ref().map(|e| e.param.clone()));
+    let Some(param) = param else {
+        bail!("scenario `{}` has no [envelope] block: give --param PATH (and --lo, --hi)", base.name)
+    };
+    let same_param = defaults.as_ref().is_some_and(|e| e.param == param);
+    let pick = |flag: Option<f64>, default: Option<f64>, name: &str| {
+        flag.or(default.filter(|_| same_param)).with_context(|| format!("give --{name} for {param}"))
+    };
+    let lo = pick(a.lo, defaults.as_ref().map(|e| e.lo), "lo")?;
+    let hi = pick(a.hi, defaults.as_ref().map(|e| e.hi), "hi")?;
+    let spec =
+        EnvelopeSpec { param, lo, hi, tol: a.tol.unwrap_or(1e-3 * (hi - lo)), points_per_round: a.points };
+    let scenario = a.scenario.to_owned();
+    let load = move |o: &[String]| ScenarioConfig::load(&scenario, o);
+    let result = find_limit(&load, a.overrides, &spec)?;
+    let path = a.out.join("envelope.json");
+    std::fs::create_dir_all(a.out)?;
+    write_atomically(&path, |w| {
+        serde_json::to_writer_pretty(&mut *w, &result)?;
+        w.write_all(b"\n")
+    })?;
+    print(&result, defaults.filter(|_| same_param).and_then(|e| e.paper_limit.map(|p| (p, e.paper_note))));
+    println!("  wrote {}", path.display());
+    Ok(Outcome::Ok)
+}
+
+fn print(r: &EnvelopeResult, paper: Option<(f64, Option<String>)>) {
+    println!(
+        "{}: limit {:.6} (passes at {:.6}, fails at {:.6}; {} runs)",
+        r.param,
+        r.limit,
+        r.bracket[0],
+        r.bracket[1],
+        r.runs.len()
+    );
+    if let Some(first_fail) = r.runs.iter().find(|run| !run.passed && run.value == r.bracket[1]) {
+        println!("  at the failing end: {}", first_fail.outcome);
+    }
+    if let Some((p, note)) = paper {
+        println!(
+            "  paper: {p} ({:+.1} % from ours){}",
+            100.0 * (r.limit - p) / p,
+            note.map(|n| format!("; {n}")).unwrap_or_default()
+        );
+    }
+}

@@ -1,0 +1,131 @@
+//! Stability limits: the largest value of one scenario parameter for which a full run ends
+//! without a failure, found by parallel multisection over full simulations.
+//!
+//! A run *fails* when it stops on a failure event (`rail_contact`, `derail`) or cannot finish
+//! (non-finite state, a support leaving the field model); otherwise it passes. The search
+//! assumes one transition in the bracket (passing below the limit, failing above): each round
+//! runs `points_per_round` equally spaced values inside the bracket in parallel and keeps the
+//! sub-interval between the last pass and the first failure, until it is narrower than `tol`.
+//! The points of a round do not depend on the number of threads, so the result is the same on
+//! any machine.
+
+use crate::launch::{RunError, RunStatus};
+use crate::scenario::{ScenarioConfig, ScenarioError};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// What to search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvelopeSpec {
+    /// A `--set` path, e.g. `cart.com.x_m`.
+    pub param: String,
+    pub lo: f64,
+    pub hi: f64,
+    /// Stop when the bracket is narrower than this.
+    pub tol: f64,
+    pub points_per_round: usize,
+}
+
+/// One full simulation of the search.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnvelopeRun {
+    pub value: f64,
+    pub passed: bool,
+    /// `completed`, the failure event and its time, or the error.
+    pub outcome: String,
+}
+
+/// The limit and how it was found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnvelopeResult {
+    pub param: String,
+    /// The largest value that passed (the bracket's lower end).
+    pub limit: f64,
+    /// Last pass and first failure.
+    pub bracket: [f64; 2],
+    pub runs: Vec<EnvelopeRun>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum EnvelopeError {
+    #[error("scenario error at {param} = {value}: {source}")]
+    Scenario { param: String, value: f64, source: ScenarioError },
+    #[error("{param} = {lo} (the bracket's lower end) already fails: {outcome}")]
+    LowerFails { param: String, lo: f64, outcome: String },
+    #[error("{param} = {hi} (the bracket's upper end) still passes: the limit lies above it")]
+    UpperPasses { param: String, hi: f64, runs: Vec<EnvelopeRun> },
+    #[error("invalid search: {0}")]
+    Invalid(String),
+}
+
+/// Runs the scenario with `param = value` (after `overrides`); scenario errors abort.
+fn trial(
+    load: &(dyn Fn(&[String]) -> Result<ScenarioConfig, ScenarioError> + Sync),
+    overrides: &[String],
+    param: &str,
+    value: f64,
+) -> Result<EnvelopeRun, EnvelopeError> {
+    let mut all = overrides.to_vec();
+    all.push(format!("{param}={value:e}"));
+    let scenario_err = |source| EnvelopeError::Scenario { param: param.to_owned(), value, source };
+    let sim = load(&all).and_then(|c| c.build()).map_err(scenario_err)?;
+    let (passed, outcome) = match sim.run() {
+        Ok(r) => match r.status {
+            RunStatus::Completed => (true, "completed".to_owned()),
+            RunStatus::Failed { event, t_s } => (false, format!("{event} at {t_s:.4} s")),
+        },
+        Err(e @ RunError::Numerical { .. }) | Err(e @ RunError::OutsideFieldModel { .. }) => {
+            (false, e.to_string())
+        }
+    };
+    Ok(EnvelopeRun { value, passed, outcome })
+}
+
+/// Finds the limit of `spec.param` for the scenario that `load` gives (with its overrides).
+pub fn find_limit(
+    load: &(dyn Fn(&[String]) -> Result<ScenarioConfig, ScenarioError> + Sync),
+    overrides: &[String],
+    spec: &EnvelopeSpec,
+) -> Result<EnvelopeResult, EnvelopeError> {
+    if !(spec.lo.is_finite() && spec.hi.is_finite() && spec.hi > spec.lo) {
+        return Err(EnvelopeError::Invalid(format!("need finite lo < hi, got {} and {}", spec.lo, spec.hi)));
+    }
+    if !(spec.tol.is_finite() && spec.tol > 0.0) || spec.points_per_round == 0 {
+        return Err(EnvelopeError::Invalid(format!(
+            "need tol > 0 and at least one point per round, got {} and {}",
+            spec.tol, spec.points_per_round
+        )));
+    }
+    let run_all = |values: Vec<f64>| -> Result<Vec<EnvelopeRun>, EnvelopeError> {
+        values.into_par_iter().map(|v| trial(load, overrides, &spec.param, v)).collect()
+    };
+    let ends = run_all(vec![spec.lo, spec.hi])?;
+    let mut runs = ends.clone();
+    if !ends[0].passed {
+        return Err(EnvelopeError::LowerFails {
+            param: spec.param.clone(),
+            lo: spec.lo,
+            outcome: ends[0].outcome.clone(),
+        });
+    }
+    if ends[1].passed {
+        return Err(EnvelopeError::UpperPasses { param: spec.param.clone(), hi: spec.hi, runs });
+    }
+    let (mut lo, mut hi) = (spec.lo, spec.hi);
+    while hi - lo > spec.tol {
+        let k = spec.points_per_round;
+        let values: Vec<f64> = (1..=k).map(|i| lo + (hi - lo) * i as f64 / (k + 1) as f64).collect();
+        let round = run_all(values)?;
+        let first_fail = round.iter().position(|r| !r.passed);
+        let new_lo = match first_fail {
+            Some(0) => lo,
+            Some(i) => round[i - 1].value,
+            None => round[k - 1].value,
+        };
+        hi = first_fail.map_or(hi, |i| round[i].value);
+        lo = new_lo;
+        runs.extend(round);
+    }
+    runs.sort_by(|a, b| a.value.total_cmp(&b.value));
+    Ok(EnvelopeResult { param: spec.param.clone(), limit: lo, bracket: [lo, hi], runs })
+}
