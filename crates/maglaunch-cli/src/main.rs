@@ -64,10 +64,32 @@ enum Command {
         #[arg(long, default_value = "out/envelope")]
         out: PathBuf,
     },
+    /// Identify a model from measurements.
+    Fit {
+        #[command(subcommand)]
+        what: FitCommand,
+    },
     /// Run every paper preset and print the paper's claims beside ours.
     Paper {
         /// Output directory (one subdirectory per preset, plus claims.json).
         #[arg(long, default_value = "out/paper")]
+        out: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum FitCommand {
+    /// Fit the levitation force law to force-gap measurements (CSV: gap_mm or gap_m, force_n,
+    /// optional cooling = zfc or the FC height in mm).
+    Levitation {
+        measurements: PathBuf,
+        /// Field-cooling height of rows without a `cooling` column (mm); default ZFC.
+        #[arg(long, value_name = "MM")]
+        fc_height: Option<f64>,
+        /// Scenario whose rail and support geometry give the field gradient.
+        #[arg(long, default_value = "paper-lateral")]
+        scenario: String,
+        #[arg(long, default_value = "out/fit")]
         out: PathBuf,
     },
 }
@@ -85,6 +107,9 @@ fn main() -> ExitCode {
         Command::Presets => cmd::presets::execute(),
         Command::Validate { scenario, overrides } => cmd::validate::execute(&scenario, &overrides),
         Command::Paper { out } => cmd::paper::execute(&out),
+        Command::Fit { what: FitCommand::Levitation { measurements, fc_height, scenario, out } } => {
+            cmd::fit::levitation(&measurements, fc_height, &scenario, &out)
+        }
         Command::Envelope { scenario, param, lo, hi, tol, points, overrides, out } => {
             cmd::envelope::execute(cmd::envelope::Args {
                 scenario: &scenario,

@@ -82,6 +82,42 @@ fn regress_lateral_offset_of_7_mm_derails_with_exit_1() {
 }
 
 #[test]
+fn regress_envelope_writes_the_limit_beside_the_papers() {
+    let out = temp_dir("envelope");
+    let o = maglaunch(&["envelope", "paper-lateral", "--tol", "1e-4", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let stdout = text(&o.stdout);
+    assert!(
+        stdout.contains("initial.lateral_offset_m: limit") && stdout.contains("paper: 0.0054"),
+        "{stdout}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("envelope.json")).unwrap()).unwrap();
+    assert_eq!(json["param"], "initial.lateral_offset_m");
+    assert!(json["limit"].as_f64().unwrap() > 0.005 && json["runs"].as_array().unwrap().len() > 5);
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn xval_fit_levitation_on_the_shipped_synthetic_measurements() {
+    // reference/synthetic-levitation: F0 = 28.42 N, lambda = 3.131 mm, z0 = 5.2 mm (+ noise).
+    let out = temp_dir("fit");
+    let csv =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../reference/synthetic-levitation/measurements.csv");
+    let o = maglaunch(&["fit", "levitation", csv.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let fit: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("fit.json")).unwrap()).unwrap();
+    let covers = |e: &serde_json::Value, truth: f64| {
+        (e["value"].as_f64().unwrap() - truth).abs() <= e["ci95"].as_f64().unwrap()
+    };
+    assert!(covers(&fit["zfc"]["f0_n"], 28.42) && covers(&fit["zfc"]["decay_length_m"], 3.131e-3), "{fit}");
+    assert!(covers(&fit["fc"][0]["image_distance_m"], 5.2e-3), "{fit}");
+    assert!(std::fs::read_to_string(out.join("support-model.toml")).unwrap().contains("[levitation]"));
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
 fn regress_bad_input_exits_2_with_every_problem() {
     let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("../maglaunch/tests/data/bad/many-problems.toml");
     let o = maglaunch(&["validate", bad.to_str().unwrap()]);

@@ -10,6 +10,7 @@
 pub mod analysis;
 pub mod body;
 pub mod frames;
+pub mod identification;
 pub mod launch;
 pub mod magnetics;
 pub mod models;

@@ -14,6 +14,9 @@ pub struct ScenarioConfig {
     #[serde(default)]
     pub description: String,
     pub cart: CartConfig,
+    /// A file whose `[levitation]` table is merged under this one's (a fitted support model).
+    #[serde(default)]
+    pub levitation_file: Option<String>,
     pub levitation: LevitationConfig,
     #[serde(default)]
     pub motor: MotorConfig,

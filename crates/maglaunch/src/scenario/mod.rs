@@ -59,10 +59,15 @@ impl ScenarioConfig {
         };
         let parse_err =
             |e: toml::de::Error| ScenarioError::Parse { origin: origin.to_owned(), message: e.to_string() };
-        if overrides.is_empty() {
-            return toml::from_str(text).map_err(parse_err);
-        }
         let mut table: toml::Table = text.parse().map_err(parse_err)?;
+        let includes = table.contains_key("levitation_file");
+        if overrides.is_empty() && !includes {
+            // Straight from the text, so that errors point at the user's own lines.
+            return with_base(toml::from_str(text).map_err(parse_err)?);
+        }
+        if includes {
+            merge_levitation_file(&mut table, base_dir.as_deref())?;
+        }
         for assignment in overrides {
             apply_override(&mut table, assignment)?;
         }
@@ -104,6 +109,53 @@ impl ScenarioConfig {
             .map_err(|problems| ScenarioError::Invalid { origin: format!("`{}`", self.name), problems })?;
         Ok(build::simulation(self)?)
     }
+}
+
+/// Merges the `[levitation]` table of the file that `levitation_file` names (e.g. the support
+/// model `maglaunch fit levitation` writes) under the scenario's own `[levitation]` keys,
+/// which take precedence.
+fn merge_levitation_file(table: &mut toml::Table, base_dir: Option<&Path>) -> Result<(), ScenarioError> {
+    let Some(toml::Value::String(name)) = table.get("levitation_file").cloned() else {
+        return Err(ScenarioError::Parse {
+            origin: "levitation_file".into(),
+            message: "must be a file path".into(),
+        });
+    };
+    let path = base_dir.unwrap_or(Path::new(".")).join(&name);
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(&path)
+        .map_err(|source| ScenarioError::Read { path: shown.clone(), source })?;
+    let parse_err =
+        |e: toml::de::Error| ScenarioError::Parse { origin: shown.clone(), message: e.to_string() };
+    let file: toml::Table = text.parse().map_err(parse_err)?;
+    let Some(toml::Value::Table(mut merged)) = file.get("levitation").cloned() else {
+        return Err(ScenarioError::Parse { origin: shown, message: "has no [levitation] table".into() });
+    };
+    if let Some(toml::Value::Table(own)) = table.get("levitation") {
+        deep_merge(&mut merged, own);
+    }
+    table.insert("levitation".into(), toml::Value::Table(merged));
+    Ok(())
+}
+
+/// `over`'s keys replace `base`'s, recursing into tables.
+fn deep_merge(base: &mut toml::Table, over: &toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => deep_merge(b, o),
+            _ => {
+                base.insert(k.clone(), v.clone());
+            }
+        }
+    }
+}
+
+/// The field model's support table for a scenario's rail and support geometry (built or taken
+/// from the cache), whatever levitation model the scenario runs.
+pub fn support_table_of(
+    cfg: &ScenarioConfig,
+) -> Result<std::sync::Arc<crate::magnetics::support_table::SupportFieldTable>, ScenarioError> {
+    Ok(build::support_table(&cfg.levitation.field)?)
 }
 
 /// Load, override, validate and build in one call.
