@@ -1,4 +1,4 @@
-//! `paper-longitudinal` against our own committed past output (`data/regress/`), every 50 ms,
+//! The paper presets against our own committed past output (`data/regress/`), every 50 ms,
 //! all channels. Regenerate after an intended change of the physics with
 //! `MAGLAUNCH_BLESS=1 cargo test -p maglaunch --test regress_output` and say why in the commit.
 //! Tolerance `1e-8 + 1e-6 |value|`: far above solver noise at rtol 1e-8 between builds
@@ -10,9 +10,18 @@ use std::path::Path;
 
 #[test]
 fn regress_paper_longitudinal_matches_committed_output() {
-    let run = load_simulation("paper-longitudinal", &[]).unwrap().run().unwrap();
+    check_against_committed("paper-longitudinal");
+}
+
+#[test]
+fn regress_paper_lateral_matches_committed_output() {
+    check_against_committed("paper-lateral");
+}
+
+fn check_against_committed(preset: &str) {
+    let run = load_simulation(preset, &[]).unwrap().run().unwrap();
     let rows: Vec<Vec<f64>> = run.samples.iter().step_by(50).map(|o| cart_row(o).to_vec()).collect();
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/regress/paper-longitudinal.csv");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/data/regress/{preset}.csv"));
     if std::env::var_os("MAGLAUNCH_BLESS").is_some() {
         let mut text = CART_COLUMNS.join(",") + "\n";
         for r in &rows {
