@@ -18,7 +18,10 @@ fn sim(name: &str, overrides: &[&str]) -> Simulation {
 const FIELD: &[&str] = &["levitation.model=field"];
 
 fn rhs(c: &mut Criterion) {
-    for (label, s) in [("cart_rhs_closed_form", sim("paper-longitudinal", &[])), ("cart_rhs_field_model", sim("paper-longitudinal", FIELD))] {
+    for (label, s) in [
+        ("cart_rhs_closed_form", sim("paper-longitudinal", &[])),
+        ("cart_rhs_field_model", sim("paper-longitudinal", FIELD)),
+    ] {
         let mut y = s.initial_state;
         y[0] = 3.0; // mid-track, moving, pitched, off centre: every model active
         y[1] = 0.001;
