@@ -64,6 +64,21 @@ enum Command {
         #[arg(long, default_value = "out/envelope")]
         out: PathBuf,
     },
+    /// Plot the standard figures of run directories (several overlay in one figure).
+    Plot {
+        /// Run directories (each with timeseries.csv and summary.json).
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+        /// One figure only: trajectory, speeds, accelerations, attitude, gaps, forces, lateral.
+        #[arg(long)]
+        figure: Option<String>,
+        /// Output file (.png or .svg) with --figure, else a directory (default: the first run's).
+        #[arg(short = 'o', long)]
+        out: Option<PathBuf>,
+        /// Draw the runs after the first as their difference from the first.
+        #[arg(long)]
+        diff: bool,
+    },
     /// Identify a model from measurements.
     Fit {
         #[command(subcommand)]
@@ -107,6 +122,9 @@ fn main() -> ExitCode {
         Command::Presets => cmd::presets::execute(),
         Command::Validate { scenario, overrides } => cmd::validate::execute(&scenario, &overrides),
         Command::Paper { out } => cmd::paper::execute(&out),
+        Command::Plot { runs, figure, out, diff } => {
+            cmd::plot::execute(&runs, figure.as_deref(), out.as_deref(), diff)
+        }
         Command::Fit { what: FitCommand::Levitation { measurements, fc_height, scenario, out } } => {
             cmd::fit::levitation(&measurements, fc_height, &scenario, &out)
         }

@@ -118,6 +118,41 @@ fn xval_fit_levitation_on_the_shipped_synthetic_measurements() {
 }
 
 #[test]
+fn regress_plot_draws_the_standard_figures_and_overlays() {
+    let (a, b) = (temp_dir("plot-a"), temp_dir("plot-b"));
+    assert_eq!(
+        maglaunch(&["run", "paper-longitudinal", "--out", a.to_str().unwrap()]).status.code(),
+        Some(0)
+    );
+    let set = ["run", "paper-longitudinal", "--set", "cart.com.x_m=0.15", "--out", b.to_str().unwrap()];
+    assert_eq!(maglaunch(&set).status.code(), Some(0));
+    let o = maglaunch(&["plot", a.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    for f in ["trajectory", "speeds", "accelerations", "attitude", "gaps", "forces"] {
+        assert!(a.join(format!("{f}.png")).exists(), "{f}");
+    }
+    let svg = a.join("overlay.svg");
+    let o = maglaunch(&[
+        "plot",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--figure",
+        "gaps",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    let o = maglaunch(&["plot", a.to_str().unwrap(), b.to_str().unwrap(), "--diff"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(a.join("speeds_diff.png").exists());
+    let o = maglaunch(&["plot", a.to_str().unwrap(), "--figure", "nonsense"]);
+    assert_eq!(o.status.code(), Some(2));
+    std::fs::remove_dir_all(&a).unwrap();
+    std::fs::remove_dir_all(&b).unwrap();
+}
+
+#[test]
 fn regress_bad_input_exits_2_with_every_problem() {
     let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("../maglaunch/tests/data/bad/many-problems.toml");
     let o = maglaunch(&["validate", bad.to_str().unwrap()]);
@@ -156,5 +191,14 @@ fn xval_paper_command_prints_claims_and_unreproducible_ones() {
     assert!(stdout.contains(" claims reproduced"), "{stdout}");
     assert!(stdout.contains("17.3 mm") && stdout.contains("16 cm"));
     assert!(out.join("claims.json").exists() && out.join("paper-longitudinal/summary.json").exists());
+    for f in [
+        "report.md",
+        "report.html",
+        "fig07_position_velocity.png",
+        "fig13_lateral_motion.png",
+        "paper-lateral/lateral.png",
+    ] {
+        assert!(out.join(f).exists(), "missing {f}");
+    }
     std::fs::remove_dir_all(&out).unwrap();
 }

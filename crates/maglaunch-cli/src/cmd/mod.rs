@@ -3,6 +3,8 @@
 pub mod envelope;
 pub mod fit;
 pub mod paper;
+pub mod plot;
 pub mod presets;
+pub mod progress;
 pub mod run;
 pub mod validate;

@@ -1,15 +1,21 @@
-//! `maglaunch paper`: run every paper preset, write their outputs, print the paper's claims
-//! beside ours per section, and the claims our reconstruction cannot reproduce with the reason.
+//! `maglaunch paper`: run every paper preset and write their outputs; print the paper's claims
+//! beside ours and the claims the reconstruction cannot reproduce; draw the paper's figures
+//! and each run's standard figures; write `report.md` and a self-contained `report.html`.
 
+use crate::cmd::progress;
 use crate::Outcome;
 use anyhow::Context;
 use maglaunch::analysis::paper::{
     envelope_claims, lateral_claims, levitation_claims, longitudinal_claims, unreproducible, Claim,
-    PENDING_SECTIONS,
+    Unreproducible, PENDING_SECTIONS,
 };
 use maglaunch::launch::{RunResult, Simulation};
 use maglaunch::output::{write_atomically, write_run};
 use maglaunch::scenario::load_simulation;
+use maglaunch_plot::figures::{standard, STANDARD};
+use maglaunch_plot::paper_figures::{paper_figures, PaperInputs, MISSING};
+use maglaunch_plot::report::{html, markdown, ReportInputs};
+use maglaunch_plot::{render, RunTable};
 use std::path::Path;
 
 /// Loads, runs and writes one paper preset.
@@ -21,19 +27,87 @@ fn run_preset(name: &str, out: &Path) -> anyhow::Result<(Simulation, RunResult)>
 }
 
 pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
+    let bar = progress::bar(6, "paper");
+    bar.set_message("paper-longitudinal");
     let (lon_sim, lon) = run_preset("paper-longitudinal", out)?;
+    bar.inc(1);
+    bar.set_message("paper-lateral");
     let (lat_sim, lat) = run_preset("paper-lateral", out)?;
+    bar.inc(1);
     let mut claims = longitudinal_claims(&lon_sim, &lon);
     claims.extend(lateral_claims(&lat));
     if let Some(field) = lat_sim.dynamics.levitation.field() {
         claims.extend(levitation_claims(field));
     }
+    bar.set_message("stability limits");
     claims.extend(envelope_claims().context("searching the stability limits")?);
+    bar.inc(1);
     let unrepro = unreproducible(Some(&lon), Some(&lat));
+    bar.set_message("figures");
+    let tables = [RunTable::from_run(&lon), RunTable::from_run(&lat)];
+    let figures = draw_figures(out, &lon_sim, &lat_sim, &tables)?;
+    bar.inc(2);
+    bar.set_message("report");
+    write_reports(out, &claims, &unrepro, &figures)?;
+    bar.inc(1);
+    bar.finish_and_clear();
     print_claims(&claims);
+    print_unreproducible(&unrepro);
+    println!(
+        "\nwrote {} paper figures, report.md, report.html and claims.json in {}",
+        figures.len(),
+        out.display()
+    );
+    let reproduced = claims.iter().filter(|c| c.reproduced()).count();
+    println!("{reproduced} of {} claims reproduced", claims.len());
+    Ok(Outcome::Ok)
+}
+
+/// The paper's figures in `out`, and each run's standard figures in its own directory.
+fn draw_figures(
+    out: &Path,
+    lon: &Simulation,
+    lat: &Simulation,
+    tables: &[RunTable; 2],
+) -> anyhow::Result<Vec<(String, String)>> {
+    let inputs = PaperInputs { longitudinal: (lon, &tables[0]), lateral: (lat, &tables[1]) };
+    let mut written = Vec::new();
+    for (stem, fig) in paper_figures(&inputs)? {
+        render(&fig, &out.join(format!("{stem}.png")))?;
+        written.push((stem.to_owned(), fig.title.clone()));
+    }
+    for t in tables {
+        for name in STANDARD {
+            if let Some(fig) = standard(name, std::slice::from_ref(t), false)? {
+                render(&fig, &out.join(&t.name).join(format!("{name}.png")))?;
+            }
+        }
+    }
+    Ok(written)
+}
+
+fn write_reports(
+    out: &Path,
+    claims: &[Claim],
+    unrepro: &[Unreproducible],
+    figures: &[(String, String)],
+) -> anyhow::Result<()> {
+    let json = serde_json::json!({ "claims": claims, "unreproducible": unrepro });
+    write_atomically(&out.join("claims.json"), |w| {
+        serde_json::to_writer_pretty(&mut *w, &json)?;
+        w.write_all(b"\n")
+    })?;
+    let md = markdown(&ReportInputs { claims, unreproducible: unrepro, figures, missing: &MISSING });
+    write_atomically(&out.join("report.md"), |w| w.write_all(md.as_bytes()))?;
+    let page = html(&md, out)?;
+    write_atomically(&out.join("report.html"), |w| w.write_all(page.as_bytes()))?;
+    Ok(())
+}
+
+fn print_unreproducible(unrepro: &[Unreproducible]) {
     println!();
     println!("Claims the reconstruction cannot reproduce with the paper's own force data:");
-    for u in &unrepro {
+    for u in unrepro {
         let ours = u.ours.as_deref().map(|o| format!("; ours {o}")).unwrap_or_default();
         println!("  [{}] {}: paper {}{ours}\n      why: {}", u.section, u.claim, u.paper, u.reason);
     }
@@ -42,16 +116,6 @@ pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
     for (section, what) in PENDING_SECTIONS {
         println!("  [{section}] {what}");
     }
-    let json = serde_json::json!({ "claims": claims, "unreproducible": unrepro });
-    let path = out.join("claims.json");
-    write_atomically(&path, |w| {
-        serde_json::to_writer_pretty(&mut *w, &json)?;
-        w.write_all(b"\n")
-    })?;
-    println!("\nwrote {} and one directory per preset in {}", path.display(), out.display());
-    let reproduced = claims.iter().filter(|c| c.reproduced()).count();
-    println!("{reproduced} of {} claims reproduced", claims.len());
-    Ok(Outcome::Ok)
 }
 
 fn print_claims(claims: &[Claim]) {

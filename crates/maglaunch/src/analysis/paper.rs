@@ -138,7 +138,7 @@ pub fn levitation_claims(field: &FieldLevitation) -> Vec<Claim> {
         Claim::new("3", "vertical field gradient at 5.2 mm", "T/m", 20.6, 0.1, gradient),
         Claim::new(
             "3",
-            "frozen moment m = F_M / |grad B| at the 5.2 mm balance",
+            "frozen moment m = F_M / (dB/dz) at the 5.2 mm balance",
             "A m^2",
             0.26,
             0.01,

@@ -1,0 +1,200 @@
+//! The standard figures of one or several runs: trajectory, speeds, accelerations, attitude,
+//! gaps, forces and, when the cart moves sideways, the lateral motion. Several runs overlay in
+//! each panel (one series per run); with `diff`, the runs after the first are drawn as their
+//! difference from the first, at the first's times.
+
+use crate::{Figure, Panel, PlotError, RunTable, Series};
+
+/// Names of the standard figures, in the order they are made.
+pub const STANDARD: [&str; 7] =
+    ["trajectory", "speeds", "accelerations", "attitude", "gaps", "forces", "lateral"];
+
+/// One quantity of a time panel: column, legend label, scale to display units.
+type Quantity = (&'static str, &'static str, f64);
+
+/// Linear interpolation of `(x, y)` (x increasing) at `at`.
+fn interpolate(x: &[f64], y: &[f64], at: f64) -> f64 {
+    let i = x.partition_point(|v| *v < at).clamp(1, x.len().max(2) - 1);
+    if x.len() < 2 {
+        return y.first().copied().unwrap_or(f64::NAN);
+    }
+    let t = (at - x[i - 1]) / (x[i] - x[i - 1]);
+    y[i - 1] + t.clamp(0.0, 1.0) * (y[i] - y[i - 1])
+}
+
+fn label(runs: &[RunTable], run: &RunTable, q: &str, several_quantities: bool) -> String {
+    match (runs.len() > 1, several_quantities) {
+        (true, true) => format!("{}: {q}", run.name),
+        (true, false) => run.name.clone(),
+        (false, _) => q.to_owned(),
+    }
+}
+
+/// A panel of quantities against `x_col` for every run (or differences from the first).
+fn panel(
+    runs: &[RunTable],
+    title: &str,
+    x: Quantity,
+    y_label: &str,
+    qs: &[Quantity],
+    diff: bool,
+) -> Result<Panel, PlotError> {
+    let mut p = Panel::new(
+        title,
+        x.1,
+        if diff { format!("difference from {}: {y_label}", runs[0].name) } else { y_label.to_owned() },
+    );
+    let base = &runs[0];
+    for (k, run) in runs.iter().enumerate() {
+        if diff && k == 0 {
+            continue;
+        }
+        for (j, q) in qs.iter().enumerate() {
+            let xs = run.scaled(x.0, x.2)?;
+            let ys = run.scaled(q.0, q.2)?;
+            let color = k * qs.len() + j;
+            let s = if diff {
+                let (bx, by) = (base.scaled(x.0, x.2)?, base.scaled(q.0, q.2)?);
+                let d: Vec<f64> = bx.iter().zip(&by).map(|(t, b)| interpolate(&xs, &ys, *t) - b).collect();
+                Series::line(label(runs, run, q.1, qs.len() > 1), bx, d)
+            } else {
+                Series::line(label(runs, run, q.1, qs.len() > 1), xs, ys)
+            };
+            p.series.push(s.color(color));
+        }
+    }
+    Ok(p)
+}
+
+const T: Quantity = ("t_s", "time t [s]", 1.0);
+
+fn moves_sideways(runs: &[RunTable]) -> bool {
+    runs.iter().any(|r| r.column("cart_y_m").is_ok_and(|y| y.iter().any(|v| v.abs() > 1e-6)))
+}
+
+/// The standard figure `name` of `runs`; `None` for the lateral figure of runs that never
+/// move sideways.
+pub fn standard(name: &str, runs: &[RunTable], diff: bool) -> Result<Option<Figure>, PlotError> {
+    let title = |what: &str| {
+        let names: Vec<&str> = runs.iter().map(|r| r.name.as_str()).collect();
+        format!("{what}: {}", names.join(" vs "))
+    };
+    let fig = match name {
+        "trajectory" => Figure::new(
+            title("Trajectory (side view)"),
+            vec![panel(
+                runs,
+                "centre and support heights along the track",
+                ("cart_x_m", "distance along the track x [m]", 1.0),
+                "height above the magnets [mm]",
+                &[
+                    ("cart_h_m", "centre", 1e3),
+                    ("gap_fl_m", "front-left support", 1e3),
+                    ("gap_rl_m", "rear-left support", 1e3),
+                ],
+                false,
+            )?],
+        ),
+        "speeds" => Figure::new(
+            title("Speeds"),
+            vec![
+                panel(runs, "longitudinal", T, "v_x [m/s]", &[("cart_vx_m_s", "v_x", 1.0)], diff)?,
+                panel(runs, "vertical (up)", T, "v_h [m/s]", &[("cart_vh_m_s", "v_h", 1.0)], diff)?,
+                panel(runs, "lateral (right)", T, "v_y [m/s]", &[("cart_vy_m_s", "v_y", 1.0)], diff)?,
+            ],
+        ),
+        "accelerations" => Figure::new(
+            title("Accelerations"),
+            vec![
+                panel(runs, "longitudinal", T, "a_x [m/s^2]", &[("cart_ax_m_s2", "a_x", 1.0)], diff)?,
+                panel(runs, "vertical (up)", T, "a_h [m/s^2]", &[("cart_ah_m_s2", "a_h", 1.0)], diff)?,
+            ],
+        ),
+        "attitude" => Figure::new(
+            title("Attitude"),
+            vec![
+                panel(
+                    runs,
+                    "roll (right side down > 0)",
+                    T,
+                    "roll [rad]",
+                    &[("cart_roll_rad", "roll", 1.0)],
+                    diff,
+                )?,
+                panel(
+                    runs,
+                    "pitch (nose up > 0)",
+                    T,
+                    "pitch [rad]",
+                    &[("cart_pitch_rad", "pitch", 1.0)],
+                    diff,
+                )?,
+                panel(runs, "yaw (nose right > 0)", T, "yaw [rad]", &[("cart_yaw_rad", "yaw", 1.0)], diff)?,
+            ],
+        ),
+        "gaps" => Figure::new(
+            title("Support gaps"),
+            vec![panel(
+                runs,
+                "gap between support bottom and rail top",
+                T,
+                "gap [mm]",
+                &[
+                    ("gap_fl_m", "front-left", 1e3),
+                    ("gap_fr_m", "front-right", 1e3),
+                    ("gap_rl_m", "rear-left", 1e3),
+                    ("gap_rr_m", "rear-right", 1e3),
+                ],
+                diff,
+            )?],
+        ),
+        "forces" => Figure::new(
+            title("Forces"),
+            vec![
+                panel(
+                    runs,
+                    "total levitation force (up) and motor thrust",
+                    T,
+                    "force [N]",
+                    &[("lev_force_n", "levitation", 1.0), ("thrust_n", "thrust", 1.0)],
+                    diff,
+                )?,
+                panel(
+                    runs,
+                    "vertical force of each support",
+                    T,
+                    "force [N]",
+                    &[
+                        ("fz_fl_n", "front-left", 1.0),
+                        ("fz_fr_n", "front-right", 1.0),
+                        ("fz_rl_n", "rear-left", 1.0),
+                        ("fz_rr_n", "rear-right", 1.0),
+                    ],
+                    diff,
+                )?,
+            ],
+        ),
+        "lateral" if moves_sideways(runs) => Figure::new(
+            title("Lateral motion"),
+            vec![
+                panel(runs, "lateral position of the centre", T, "y [mm]", &[("cart_y_m", "y", 1e3)], diff)?,
+                panel(
+                    runs,
+                    "height against lateral position",
+                    ("cart_y_m", "lateral position y [mm]", 1e3),
+                    "height [mm]",
+                    &[("cart_h_m", "centre height", 1e3)],
+                    false,
+                )?,
+            ],
+        ),
+        "lateral" => return Ok(None),
+        other => {
+            return Err(PlotError::Read {
+                dir: other.into(),
+                message: format!("unknown figure `{other}`; known: {}", STANDARD.join(", ")),
+            })
+        }
+    };
+    Ok(Some(fig))
+}
