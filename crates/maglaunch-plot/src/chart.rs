@@ -133,7 +133,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> R
                 .collect();
         let style = ShapeStyle { color: color.to_rgba(), filled: true, stroke_width: 2 };
         let anno = if s.points {
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 5, style))).map_err(|e| e.to_string())?
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, style))).map_err(|e| e.to_string())?
         } else {
             chart.draw_series(LineSeries::new(pts, style)).map_err(|e| e.to_string())?
         };

@@ -6,6 +6,7 @@ use anyhow::Context;
 use maglaunch::identification::{fit_levitation, measurements, Estimate, LevitationFit};
 use maglaunch::output::write_atomically;
 use maglaunch::scenario::ScenarioConfig;
+use maglaunch_plot::{Figure, Panel, Series};
 use std::path::Path;
 
 pub fn levitation(
@@ -31,8 +32,47 @@ pub fn levitation(
     })?;
     let model = out.join("support-model.toml");
     write_atomically(&model, |w| w.write_all(fit.support_model_toml(&origin).as_bytes()))?;
-    println!("  wrote {} and {}", json.display(), model.display());
+    let plot = out.join("fit.png");
+    maglaunch_plot::render(&figure(&curves, &fit), &plot)?;
+    println!("  wrote {}, {} and {}", json.display(), model.display(), plot.display());
     Ok(Outcome::Ok)
+}
+
+/// Data and fitted curves, force against gap.
+fn figure(curves: &[measurements::Curve], fit: &LevitationFit) -> Figure {
+    let mm = |c: &measurements::Curve| c.gap_m.iter().map(|g| g * 1e3).collect::<Vec<f64>>();
+    let (a, l) = (fit.zfc.f0_n.value, fit.zfc.decay_length_m.value);
+    let mut p = Panel::new("force of one support against the gap", "gap [mm]", "levitation force [N]");
+    for (k, c) in curves.iter().enumerate() {
+        let label =
+            c.cooling_height_m.map_or("ZFC data".to_owned(), |d| format!("FC {:.1} mm data", d * 1e3));
+        p = p.with(Series::markers(label, mm(c), c.force_n.clone()).color(k));
+        let gaps = mm(c);
+        let model: Vec<f64> = match c.cooling_height_m {
+            None => c.gap_m.iter().map(|g| a * (-g / l).exp()).collect(),
+            Some(d) => {
+                let z0 = fit
+                    .fc
+                    .iter()
+                    .find(|f| f.cooling_height_m == d)
+                    .map_or(f64::NAN, |f| f.image_distance_m.value);
+                c.gap_m.iter().map(|g| a * ((-g / l).exp() - (-(g + z0) / (2.0 * l)).exp())).collect()
+            }
+        };
+        p = p.with(
+            Series::line(
+                if c.cooling_height_m.is_none() {
+                    "ZFC fit".to_owned()
+                } else {
+                    "frozen-image fit".to_owned()
+                },
+                gaps,
+                model,
+            )
+            .color(k),
+        );
+    }
+    Figure::new("Levitation force: measurements and fit", vec![p])
 }
 
 fn est(e: &Estimate, scale: f64, unit: &str) -> String {
