@@ -18,10 +18,11 @@ fn centred(extra: &[&str]) -> Simulation {
 
 fn equilibrium_gap_m(sim: &Simulation) -> f64 {
     let d = &sim.dynamics;
-    d.levitation
+    d.models
+        .levitation
         .closed_form_law()
         .unwrap()
-        .equilibrium_gap_m(d.cart.mass.mass_kg * d.gravity.g_m_s2 / 4.0)
+        .equilibrium_gap_m(d.cart.mass.mass_kg * d.models.gravity.g_m_s2 / 4.0)
         .unwrap()
 }
 
@@ -63,7 +64,7 @@ fn analytic_heave_frequency_matches_sqrt_k_over_m() {
     let crossings = upward_crossings(&t, &x);
     assert!(crossings.len() >= 10, "{} crossings", crossings.len());
     let measured = (crossings.last().unwrap() - crossings[0]) / (crossings.len() - 1) as f64;
-    let k = 4.0 * sim.dynamics.levitation.closed_form_law().unwrap().stiffness_n_m(g_eq);
+    let k = 4.0 * sim.dynamics.models.levitation.closed_form_law().unwrap().stiffness_n_m(g_eq);
     let expected = std::f64::consts::TAU * (sim.dynamics.cart.mass.mass_kg / k).sqrt();
     assert!((measured / expected - 1.0).abs() < 1e-4, "period {measured} s vs sqrt(k/m) {expected} s");
 }

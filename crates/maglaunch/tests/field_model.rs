@@ -21,7 +21,7 @@ fn xval_field_model_vertical_force_agrees_with_the_closed_form_law() {
     let mut cfg = ScenarioConfig::load("paper-lateral", &[]).unwrap();
     cfg.levitation.field_cooling_height_m = None;
     let zfc = cfg.build().unwrap();
-    let f = zfc.dynamics.levitation.field().unwrap();
+    let f = zfc.dynamics.models.levitation.field().unwrap();
     for g_mm in [2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0] {
         let g = g_mm * 1e-3;
         let ratio = f.vertical_force_n(g).unwrap() / ZFC.force_n(g);
@@ -35,7 +35,7 @@ fn xval_field_model_vertical_force_agrees_with_the_closed_form_law() {
     // two terms (the sum of their sizes in the law): within 3 % of it over 2-8 mm.
     let fc_law = LevitationLaw { image_distance_m: Some(5.2e-3), ..ZFC };
     let fc = lateral(&[]);
-    let f = fc.dynamics.levitation.field().unwrap();
+    let f = fc.dynamics.models.levitation.field().unwrap();
     for g_mm in [2.0, 3.0, 4.0, 5.2, 6.0, 8.0] {
         let g = g_mm * 1e-3;
         let (ours, law) = (f.vertical_force_n(g).unwrap(), fc_law.force_n(g));
@@ -49,7 +49,7 @@ fn total_energy_j(sim: &Simulation, t: f64, y: &[f64; 13]) -> f64 {
     let d = &sim.dynamics;
     let s = maglaunch::body::BodyState::from_slice(y);
     let ctx = d.cart.context(t, s, &d.rail_y_m);
-    let field = d.levitation.field().unwrap();
+    let field = d.models.levitation.field().unwrap();
     let m_t = ctx.rot_b_to_t * nalgebra::Vector3::new(0.0, 0.0, -field.moment_up_a_m2);
     let magnetic: f64 = ctx
         .supports
@@ -60,7 +60,7 @@ fn total_energy_j(sim: &Simulation, t: f64, y: &[f64; 13]) -> f64 {
         })
         .sum();
     let com_t = s.position_t_m + s.attitude * d.cart.mass.com_b_m;
-    let gravity = -d.cart.mass.mass_kg * d.gravity.g_m_s2 * com_t.z;
+    let gravity = -d.cart.mass.mass_kg * d.models.gravity.g_m_s2 * com_t.z;
     kinetic_energy_j(&d.cart.mass, &s) + gravity + magnetic
 }
 

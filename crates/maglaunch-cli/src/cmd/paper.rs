@@ -36,7 +36,7 @@ pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
     bar.inc(1);
     let mut claims = longitudinal_claims(&lon_sim, &lon);
     claims.extend(lateral_claims(&lat));
-    if let Some(field) = lat_sim.dynamics.levitation.field() {
+    if let Some(field) = lat_sim.dynamics.models.levitation.field() {
         claims.extend(levitation_claims(field));
     }
     bar.set_message("stability limits");

@@ -79,9 +79,13 @@ pub fn longitudinal_claims(sim: &Simulation, run: &RunResult) -> Vec<Claim> {
     let m = CartMetrics::of(run);
     let accel = |i: usize| m.thrust_segments.get(i).map_or(f64::NAN, |s| s.mean_accel_m_s2);
     let d = &sim.dynamics;
-    let quarter_weight = d.cart.mass.mass_kg * d.gravity.g_m_s2 / SUPPORT_COUNT as f64;
-    let equilibrium =
-        d.levitation.closed_form_law().and_then(|l| l.equilibrium_gap_m(quarter_weight)).unwrap_or(f64::NAN);
+    let quarter_weight = d.cart.mass.mass_kg * d.models.gravity.g_m_s2 / SUPPORT_COUNT as f64;
+    let equilibrium = d
+        .models
+        .levitation
+        .closed_form_law()
+        .and_then(|l| l.equilibrium_gap_m(quarter_weight))
+        .unwrap_or(f64::NAN);
     let mm = 1e3;
     vec![
         Claim::new("4.1", "distance travelled after 2 s", "m", 14.2, 0.1, m.distance_m),

@@ -27,12 +27,7 @@ pub const CART_STATE_LEN: usize = BODY_STATE_LEN;
 #[derive(Debug, Clone, PartialEq)]
 pub struct CartDynamics {
     pub cart: Cart,
-    pub gravity: Gravity,
-    pub levitation: Suspension,
-    pub contact: RailContact,
-    pub motor: Motor,
-    pub drag: CartDrag,
-    pub stator: StatorGuide,
+    pub models: CartModels,
     /// Track y of the rail centre line under each support.
     pub rail_y_m: [f64; SUPPORT_COUNT],
     event_specs: Vec<EventSpec>,
@@ -48,6 +43,20 @@ pub struct CartModels {
     pub motor: Motor,
     pub drag: CartDrag,
     pub stator: StatorGuide,
+}
+
+impl CartModels {
+    /// The sum of every model's wrench, in the documented order (direct calls, so that each
+    /// model inlines into the right-hand side).
+    #[inline]
+    fn wrench_sum(&self, ctx: &ForceContext) -> Wrench {
+        self.gravity.wrench(ctx)
+            + self.levitation.wrench(ctx)
+            + self.contact.wrench(ctx)
+            + self.motor.wrench(ctx)
+            + self.drag.wrench(ctx)
+            + self.stator.wrench(ctx)
+    }
 }
 
 /// Everything the outputs report at one instant.
@@ -78,10 +87,9 @@ impl Observation {
 
 impl CartDynamics {
     pub fn new(cart: Cart, models: CartModels, rail_y_m: [f64; SUPPORT_COUNT]) -> Self {
-        let CartModels { gravity, levitation, contact, motor, drag, stator } = models;
-        let terminal = contact.response == ContactResponse::Stop;
-        let (event_specs, event_kinds) = events::cart_events(terminal, levitation.field().is_some());
-        Self { cart, gravity, levitation, contact, motor, drag, stator, rail_y_m, event_specs, event_kinds }
+        let terminal = models.contact.response == ContactResponse::Stop;
+        let (event_specs, event_kinds) = events::cart_events(terminal, models.levitation.field().is_some());
+        Self { cart, models, rail_y_m, event_specs, event_kinds }
     }
 
     /// What event `index` of [`OdeSystem::events`] stands for.
@@ -92,9 +100,7 @@ impl CartDynamics {
     /// The context and the total wrench at `(t, y)`.
     fn loads(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> (ForceContext, Wrench) {
         let ctx = self.cart.context(t_s, BodyState::from_slice(y), &self.rail_y_m);
-        let models: [&dyn ForceModel; 6] =
-            [&self.gravity, &self.levitation, &self.contact, &self.motor, &self.drag, &self.stator];
-        let total = models.iter().fold(Wrench::ZERO, |acc, m| acc + m.wrench(&ctx));
+        let total = self.models.wrench_sum(&ctx);
         (ctx, total)
     }
 
@@ -104,10 +110,10 @@ impl CartDynamics {
         let s = &ctx.state;
         let (v_dot, _) = self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
         let accel_b = v_dot + s.omega_b_rad_s.cross(&s.velocity_b_m_s);
-        let loads = self.levitation.support_loads(&ctx);
+        let loads = self.models.levitation.support_loads(&ctx);
         let support_forces_n = std::array::from_fn(|i| {
             let k = &ctx.supports[i];
-            loads[i].up_n + self.contact.support_force_n(k.gap_m, k.gap_rate_m_s)
+            loads[i].up_n + self.models.contact.support_force_n(k.gap_m, k.gap_rate_m_s)
         });
         Observation {
             t_s,
@@ -119,7 +125,7 @@ impl CartDynamics {
             offsets_m: ctx.supports.map(|k| k.offset_m),
             support_forces_n,
             lateral_forces_n: loads.map(|l| l.lateral_n),
-            thrust_n: self.motor.profile.thrust_n(t_s),
+            thrust_n: self.models.motor.profile.thrust_n(t_s),
         }
     }
 
@@ -148,10 +154,10 @@ impl OdeSystem<CART_STATE_LEN> for CartDynamics {
     fn event_values(&self, _t_s: f64, y: &[f64; CART_STATE_LEN], out: &mut [f64]) {
         let positions = self.support_positions_m(y);
         for (i, (gap, _)) in positions.iter().enumerate() {
-            out[i] = gap - self.contact.clearance_m;
-            out[SUPPORT_COUNT + i] = self.contact.lift_off_gap_m - gap;
+            out[i] = gap - self.models.contact.clearance_m;
+            out[SUPPORT_COUNT + i] = self.models.contact.lift_off_gap_m - gap;
         }
-        if let Some(field) = self.levitation.field() {
+        if let Some(field) = self.models.levitation.field() {
             let (u_min, u_max, g_min, g_max) = field.table.range_m();
             for (i, (gap, u)) in positions.into_iter().enumerate() {
                 let (lo, hi) = field.table.lateral_limits_m(gap);

@@ -124,7 +124,7 @@ impl Simulation {
         let s = &self.solver;
         Options::new(s.method, s.rtol, s.atol)
             .max_step(s.max_step_s)
-            .tstops(self.dynamics.motor.profile.switch_times_s())
+            .tstops(self.dynamics.models.motor.profile.switch_times_s())
     }
 
     /// Runs the launch from its initial state to `t_end_s` or a terminal event.
@@ -198,7 +198,8 @@ impl Simulation {
         t_s: f64,
         y: &[f64; CART_STATE_LEN],
     ) -> Result<(), RunError> {
-        let (EventKind::FieldRange { support }, Some(field)) = (kind, self.dynamics.levitation.field())
+        let (EventKind::FieldRange { support }, Some(field)) =
+            (kind, self.dynamics.models.levitation.field())
         else {
             return Ok(());
         };
@@ -238,7 +239,7 @@ impl Simulation {
                 steps_rejected: stats.steps_rejected,
                 wall_s: integrating.as_secs_f64(),
             },
-            thrust_profile: self.dynamics.motor.profile.clone(),
+            thrust_profile: self.dynamics.models.motor.profile.clone(),
         }
     }
 }
