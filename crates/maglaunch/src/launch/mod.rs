@@ -5,6 +5,7 @@
 mod dynamics;
 mod events;
 mod run;
+mod sampler;
 
 pub use dynamics::{CartDynamics, CartModels, Observation, CART_STATE_LEN};
 pub use events::{EventKind, EventRecord};

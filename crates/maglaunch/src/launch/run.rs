@@ -7,11 +7,12 @@
 
 use super::dynamics::{CartDynamics, Observation, CART_STATE_LEN};
 use super::events::{EventKind, EventRecord};
+use super::sampler::SampledStepper;
 use crate::models::motor::ThrustProfile;
 use crate::vehicle::cart::SUPPORT_NAMES;
-use maglaunch_ode::{Integrator, Method, OdeError, OdeSystem, Options, StepOutcome};
+use maglaunch_ode::{Method, OdeError, OdeSystem, Options, StepOutcome};
 use serde::Serialize;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// Integrator settings as the scenario gives them.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -99,26 +100,6 @@ impl From<OdeError> for RunError {
     }
 }
 
-/// Output instants inside one step: fixed-rate samples and event roots, merged.
-struct Pending {
-    dt_s: f64,
-    next_index: u64,
-}
-
-impl Pending {
-    fn time(&self, k: u64) -> f64 {
-        k as f64 * self.dt_s
-    }
-
-    /// Sample times in `(.., t_s]`, consumed.
-    fn take_until(&mut self, t_s: f64, out: &mut Vec<f64>) {
-        while self.time(self.next_index) <= t_s {
-            out.push(self.time(self.next_index));
-            self.next_index += 1;
-        }
-    }
-}
-
 impl Simulation {
     fn ode_options(&self) -> Options<CART_STATE_LEN> {
         let s = &self.solver;
@@ -139,29 +120,12 @@ impl Simulation {
             let status = RunStatus::Failed { event: kind.name().to_owned(), t_s: 0.0 };
             return Ok(self.result(samples, events, status, Default::default(), Duration::ZERO));
         }
-        let mut it = Integrator::new(sys, self.ode_options(), 0.0, y0, self.t_end_s)?;
-        let mut pending = Pending { dt_s: 1.0 / self.output_rate_hz, next_index: 1 };
-        // Buffers reused across steps: the loop allocates only as samples accumulate.
-        let (mut instants, mut states, mut hits) = (Vec::new(), Vec::new(), Vec::new());
-        let mut integrating = Duration::ZERO;
+        let mut stepper =
+            SampledStepper::new(sys, self.ode_options(), y0, self.t_end_s, self.output_rate_hz)?;
         let status = loop {
-            let started = Instant::now();
-            let outcome = it.step(sys)?;
-            instants.clear();
-            pending.take_until(it.t_s(), &mut instants);
-            hits.clear();
-            hits.extend_from_slice(it.step_events());
-            instants.extend(hits.iter().map(|h: &maglaunch_ode::EventHit| h.t_s));
-            instants.sort_by(f64::total_cmp);
-            states.clear();
-            for &t in &instants {
-                let mut y = [0.0; CART_STATE_LEN];
-                it.dense_state(sys, t, &mut y);
-                states.push((t, y));
-            }
-            integrating += started.elapsed();
-            samples.extend(states.iter().map(|(t, y)| sys.observe(*t, y)));
-            for hit in &hits {
+            let outcome = stepper.step()?;
+            samples.extend(stepper.states().iter().map(|(t, y)| sys.observe(*t, y)));
+            for hit in stepper.hits() {
                 let kind = sys.event_kind(hit.index);
                 events.push(EventRecord::new(kind.name(), hit.t_s, kind.detail()));
             }
@@ -171,14 +135,14 @@ impl Simulation {
                 StepOutcome::Finished => break RunStatus::Completed,
                 StepOutcome::Terminal(hit) => {
                     let kind = sys.event_kind(hit.index);
-                    self.check_model_range(kind, hit.t_s, it.state())?;
+                    self.check_model_range(kind, hit.t_s, stepper.state())?;
                     if kind.is_failure() {
                         break RunStatus::Failed { event: kind.name().to_owned(), t_s: hit.t_s };
                     }
                 }
             }
         };
-        let stats = it.stats();
+        let (stats, integrating) = (stepper.stats(), stepper.integrating());
         Ok(self.result(samples, events, status, stats, integrating))
     }
 

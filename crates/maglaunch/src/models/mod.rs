@@ -7,6 +7,7 @@
 //! axes.
 
 pub mod aero;
+pub mod atmosphere;
 pub mod contact;
 pub mod field_levitation;
 pub mod gravity;
@@ -14,6 +15,8 @@ pub mod levitation;
 pub mod motor;
 pub mod stator;
 pub mod suspension;
+pub mod uav_aero;
+pub mod wind;
 
 use crate::body::BodyState;
 use crate::wrench::Wrench;

@@ -1,0 +1,86 @@
+//! Stepping with fixed-rate output: the integrator takes its own steps; after each one, the
+//! dense output is sampled at every output instant inside the step and at every event root,
+//! in time order. Shared by every run loop (cart, free flight), which then only turn states
+//! into observations and events into records.
+
+use maglaunch_ode::{EventHit, Integrator, OdeError, OdeSystem, Options, Stats, StepOutcome};
+use std::time::{Duration, Instant};
+
+pub(crate) struct SampledStepper<'a, S, const N: usize> {
+    sys: &'a S,
+    it: Integrator<N>,
+    dt_s: f64,
+    next_index: u64,
+    instants: Vec<f64>,
+    states: Vec<(f64, [f64; N])>,
+    hits: Vec<EventHit>,
+    integrating: Duration,
+}
+
+impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
+    pub fn new(
+        sys: &'a S,
+        opts: Options<N>,
+        y0: [f64; N],
+        t_end_s: f64,
+        rate_hz: f64,
+    ) -> Result<Self, OdeError> {
+        let started = Instant::now();
+        let it = Integrator::new(sys, opts, 0.0, y0, t_end_s)?;
+        Ok(Self {
+            sys,
+            it,
+            dt_s: 1.0 / rate_hz,
+            next_index: 1,
+            instants: Vec::new(),
+            states: Vec::new(),
+            hits: Vec::new(),
+            integrating: started.elapsed(),
+        })
+    }
+
+    /// One accepted step; its output instants are then in [`states`](Self::states).
+    pub fn step(&mut self) -> Result<StepOutcome, OdeError> {
+        let started = Instant::now();
+        let outcome = self.it.step(self.sys)?;
+        self.hits.clear();
+        self.hits.extend_from_slice(self.it.step_events());
+        // Buffers reused across steps: a step allocates only as the output grows.
+        self.instants.clear();
+        self.instants.extend(self.hits.iter().map(|h| h.t_s));
+        while (self.next_index as f64) * self.dt_s <= self.it.t_s() {
+            self.instants.push(self.next_index as f64 * self.dt_s);
+            self.next_index += 1;
+        }
+        self.instants.sort_by(f64::total_cmp);
+        self.states.clear();
+        for &t in &self.instants {
+            let mut y = [0.0; N];
+            self.it.dense_state(self.sys, t, &mut y);
+            self.states.push((t, y));
+        }
+        self.integrating += started.elapsed();
+        Ok(outcome)
+    }
+
+    pub fn states(&self) -> &[(f64, [f64; N])] {
+        &self.states
+    }
+
+    pub fn hits(&self) -> &[EventHit] {
+        &self.hits
+    }
+
+    pub fn state(&self) -> &[f64; N] {
+        self.it.state()
+    }
+
+    pub fn stats(&self) -> Stats {
+        self.it.stats()
+    }
+
+    /// Time spent integrating (steps and dense output), not observing.
+    pub fn integrating(&self) -> Duration {
+        self.integrating
+    }
+}

@@ -1,0 +1,187 @@
+//! Aerodynamics of a fixed-wing UAV from a coefficient set (parameters.md section 4 for the
+//! Bullit; the paper's ref. [18] model is not available).
+//!
+//! Body axes (x forward, y right, z down), moments about the CoM. With the air-relative
+//! velocity `V_a = (u, v, w)` in body axes, `alpha = atan2(w, u)`, `beta = asin(v / |V_a|)`,
+//! non-dimensional rates `p^ = p b / 2V`, `q^ = q c / 2V`, `r^ = r b / 2V`:
+//!
+//! ```text
+//!   CL = (1 - s) (CL0 + CLa a + CLq q^ + CLde de) + s 2 sign(a) sin^2 a cos a
+//!   s  = [1 + e^(-M (a - a0)) + e^(M (a + a0))] / {[1 + e^(-M (a - a0))] [1 + e^(M (a + a0))]}
+//!   CD = CD0 + k CL^2 + CDde2 de^2          CY = CYb b
+//!   Cm = Cm0 + Cma a + Cmq q^ + Cmde de
+//!   Cl = Clb b + Clp p^ + Clr r^ + Clda da  Cn = Cnb b + Cnp p^ + Cnr r^ + Cnda da
+//!   F  = qbar S (-CD V^ + CL l^ + CY y^),   l^ = (sin a, 0, -cos a)
+//!   M  = qbar S (b Cl, c Cm, b Cn)
+//! ```
+//!
+//! The stall blend is Beard & McLain's sigmoid (Small Unmanned Aircraft, 2012, eq. 4.10):
+//! `a0` the stall angle, `M` the blend rate. Control deflections in radians (elevator up
+//! negative-pitch convention: positive `de` trailing edge down).
+//!
+//! WARNING: coefficients are engineering estimates (vortex lattice, strip theory, DATCOM
+//! style), not measurements; no propeller slipstream, no ground effect, linear beyond the
+//! blend only as a flat plate.
+
+use nalgebra::Vector3;
+
+/// The coefficient set and the reference geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AeroCoefficients {
+    pub wing_area_m2: f64,
+    pub span_m: f64,
+    pub chord_m: f64,
+    pub cl0: f64,
+    pub cl_alpha: f64,
+    pub cl_q: f64,
+    pub cl_de: f64,
+    pub cd0: f64,
+    pub k_induced: f64,
+    pub cd_de2: f64,
+    pub cm0: f64,
+    pub cm_alpha: f64,
+    pub cm_q: f64,
+    pub cm_de: f64,
+    pub cy_beta: f64,
+    pub cl_beta: f64,
+    pub cl_p: f64,
+    pub cl_r: f64,
+    pub cl_da: f64,
+    pub cn_beta: f64,
+    pub cn_p: f64,
+    pub cn_r: f64,
+    pub cn_da: f64,
+    pub stall_alpha_rad: f64,
+    pub stall_blend_per_rad: f64,
+}
+
+impl AeroCoefficients {
+    /// parameters.md section 4: the Bullit (Table 1 geometry, estimated coefficients).
+    pub fn bullit() -> Self {
+        Self {
+            wing_area_m2: 0.295,
+            span_m: 0.84,
+            chord_m: 0.3738,
+            cl0: 0.0,
+            cl_alpha: 3.1,
+            cl_q: 3.0,
+            cl_de: 0.7,
+            cd0: 0.025,
+            k_induced: 0.166,
+            cd_de2: 0.3,
+            cm0: 0.023,
+            cm_alpha: -0.25,
+            cm_q: -1.2,
+            cm_de: -0.25,
+            cy_beta: -0.10,
+            cl_beta: -0.07,
+            cl_p: -0.29,
+            cl_r: 0.09,
+            cl_da: 0.30,
+            cn_beta: 0.015,
+            cn_p: -0.01,
+            cn_r: -0.03,
+            cn_da: -0.01,
+            stall_alpha_rad: 15f64.to_radians(),
+            stall_blend_per_rad: 50.0,
+        }
+    }
+}
+
+/// Control surface deflections, rad.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Controls {
+    pub elevator_rad: f64,
+    pub aileron_rad: f64,
+}
+
+/// Aerodynamic state and loads at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AeroLoads {
+    pub airspeed_m_s: f64,
+    pub alpha_rad: f64,
+    pub beta_rad: f64,
+    pub lift_n: f64,
+    pub drag_n: f64,
+    pub force_b_n: Vector3<f64>,
+    /// About the CoM, body axes.
+    pub moment_b_n_m: Vector3<f64>,
+}
+
+impl AeroCoefficients {
+    /// Lift coefficient with the stall blend.
+    pub fn lift_coefficient(&self, alpha: f64, q_hat: f64, de: f64) -> f64 {
+        let (m, a0) = (self.stall_blend_per_rad, self.stall_alpha_rad);
+        let (e1, e2) = ((-m * (alpha - a0)).exp(), (m * (alpha + a0)).exp());
+        let sigma = (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2));
+        let linear = self.cl0 + self.cl_alpha * alpha + self.cl_q * q_hat + self.cl_de * de;
+        let plate = 2.0 * alpha.signum() * alpha.sin().powi(2) * alpha.cos();
+        (1.0 - sigma) * linear + sigma * plate
+    }
+
+    /// Loads for the air-relative velocity `v_air_b` and body rates `omega_b` at density `rho`.
+    pub fn loads(&self, v_air_b: &Vector3<f64>, omega_b: &Vector3<f64>, rho: f64, c: Controls) -> AeroLoads {
+        let speed = v_air_b.norm();
+        if speed < 1e-6 {
+            return AeroLoads::default();
+        }
+        let alpha = v_air_b.z.atan2(v_air_b.x);
+        let beta = (v_air_b.y / speed).clamp(-1.0, 1.0).asin();
+        let (b, ch) = (self.span_m, self.chord_m);
+        let (p_hat, q_hat, r_hat) =
+            (omega_b.x * b / (2.0 * speed), omega_b.y * ch / (2.0 * speed), omega_b.z * b / (2.0 * speed));
+        let cl = self.lift_coefficient(alpha, q_hat, c.elevator_rad);
+        let cd = self.cd0 + self.k_induced * cl * cl + self.cd_de2 * c.elevator_rad * c.elevator_rad;
+        let cy = self.cy_beta * beta;
+        let cm = self.cm0 + self.cm_alpha * alpha + self.cm_q * q_hat + self.cm_de * c.elevator_rad;
+        let cl_roll =
+            self.cl_beta * beta + self.cl_p * p_hat + self.cl_r * r_hat + self.cl_da * c.aileron_rad;
+        let cn = self.cn_beta * beta + self.cn_p * p_hat + self.cn_r * r_hat + self.cn_da * c.aileron_rad;
+        let qs = 0.5 * rho * speed * speed * self.wing_area_m2;
+        let v_hat = v_air_b / speed;
+        let lift_dir = Vector3::new(alpha.sin(), 0.0, -alpha.cos());
+        let force = qs * (-cd * v_hat + cl * lift_dir + cy * Vector3::y());
+        AeroLoads {
+            airspeed_m_s: speed,
+            alpha_rad: alpha,
+            beta_rad: beta,
+            lift_n: qs * cl,
+            drag_n: qs * cd,
+            force_b_n: force,
+            moment_b_n_m: qs * Vector3::new(b * cl_roll, ch * cm, b * cn),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regress_bullit_stall_blend() {
+        // parameters.md section 4: "CLmax 0.8 at 15 deg": the linear lift reaches 0.81 there.
+        // The sigmoid centred at 15 deg (rate 50/rad) takes half the flat-plate value at the
+        // stall angle, so the blended curve peaks lower before stall: 0.617 at 12.6 deg, a stall
+        // speed of 10.6 m/s at 1.27 kg instead of parameters.md's 9.3 m/s (which takes
+        // CLmax = 0.8). Beyond, the flat plate takes over (0.77 at 55 deg, deep stall).
+        let a = AeroCoefficients::bullit();
+        assert!((a.cl_alpha * a.stall_alpha_rad - 0.81).abs() < 0.01);
+        let (cl_max, at) = (0..200)
+            .map(|i| (a.lift_coefficient((i as f64 * 0.1).to_radians(), 0.0, 0.0), i as f64 * 0.1))
+            .fold((0.0, 0.0), |m, x| if x.0 > m.0 { x } else { m });
+        assert!((cl_max - 0.617).abs() < 0.005 && (at - 12.6).abs() < 0.5, "CLmax {cl_max} at {at} deg");
+        let v_stall = (2.0 * 1.27 * 9.80665 / (1.225 * a.wing_area_m2 * cl_max)).sqrt();
+        assert!((v_stall - 10.57).abs() < 0.05, "stall speed {v_stall}");
+    }
+
+    #[test]
+    fn analytic_lift_is_perpendicular_to_the_airflow_and_drag_along_it() {
+        let a = AeroCoefficients::bullit();
+        let v = Vector3::new(20.0, 0.0, 2.0);
+        let l = a.loads(&v, &Vector3::zeros(), 1.225, Controls::default());
+        let along = l.force_b_n.dot(&v.normalize());
+        assert!((along + l.drag_n).abs() < 1e-9 * l.drag_n.abs().max(1.0));
+        let across = (l.force_b_n + l.drag_n * v.normalize()).norm();
+        assert!((across - l.lift_n.abs()).abs() < 1e-9 * l.lift_n.abs());
+    }
+}
