@@ -4,6 +4,7 @@
 
 mod dynamics;
 mod events;
+pub mod free_flight;
 mod run;
 mod sampler;
 

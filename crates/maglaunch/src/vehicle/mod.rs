@@ -1,3 +1,4 @@
-//! Vehicles: the launcher cart (the UAV joins in a later issue).
+//! Vehicles: the launcher cart and the UAV.
 
 pub mod cart;
+pub mod uav;
