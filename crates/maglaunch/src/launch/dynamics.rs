@@ -12,8 +12,10 @@ use crate::models::aero::CartDrag;
 use crate::models::contact::{ContactResponse, RailContact};
 use crate::models::gravity::Gravity;
 use crate::models::motor::Motor;
+use crate::models::payload::MountedUav;
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
+use crate::models::wind::WindField;
 use crate::models::{ForceContext, ForceModel, SUPPORT_COUNT};
 use crate::vehicle::cart::Cart;
 use crate::wrench::Wrench;
@@ -43,6 +45,9 @@ pub struct CartModels {
     pub motor: Motor,
     pub drag: CartDrag,
     pub stator: StatorGuide,
+    pub wind: WindField,
+    /// The UAV's aerodynamics while it rides the cart (takeoffs).
+    pub payload: Option<MountedUav>,
 }
 
 impl CartModels {
@@ -56,6 +61,7 @@ impl CartModels {
             + self.motor.wrench(ctx)
             + self.drag.wrench(ctx)
             + self.stator.wrench(ctx)
+            + self.payload.as_ref().map_or(Wrench::ZERO, |p| p.wrench(ctx))
     }
 }
 
@@ -99,7 +105,8 @@ impl CartDynamics {
 
     /// The context and the total wrench at `(t, y)`.
     fn loads(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> (ForceContext, Wrench) {
-        let ctx = self.cart.context(t_s, BodyState::from_slice(y), &self.rail_y_m);
+        let mut ctx = self.cart.context(t_s, BodyState::from_slice(y), &self.rail_y_m);
+        ctx.wind_t_m_s = self.models.wind.velocity_t_m_s(t_s);
         let total = self.models.wrench_sum(&ctx);
         (ctx, total)
     }

@@ -7,6 +7,7 @@ mod events;
 pub mod free_flight;
 mod run;
 mod sampler;
+pub mod takeoff;
 
 pub use dynamics::{CartDynamics, CartModels, Observation, CART_STATE_LEN};
 pub use events::{EventKind, EventRecord};

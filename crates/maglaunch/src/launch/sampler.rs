@@ -18,6 +18,7 @@ pub(crate) struct SampledStepper<'a, S, const N: usize> {
 }
 
 impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
+    /// Starts at t = 0.
     pub fn new(
         sys: &'a S,
         opts: Options<N>,
@@ -25,13 +26,25 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
         t_end_s: f64,
         rate_hz: f64,
     ) -> Result<Self, OdeError> {
+        Self::starting_at(sys, opts, 0.0, y0, t_end_s, rate_hz)
+    }
+
+    /// Starts at `t0_s`; output instants stay on the run's grid `k / rate_hz`, after `t0_s`.
+    pub fn starting_at(
+        sys: &'a S,
+        opts: Options<N>,
+        t0_s: f64,
+        y0: [f64; N],
+        t_end_s: f64,
+        rate_hz: f64,
+    ) -> Result<Self, OdeError> {
         let started = Instant::now();
-        let it = Integrator::new(sys, opts, 0.0, y0, t_end_s)?;
+        let it = Integrator::new(sys, opts, t0_s, y0, t_end_s)?;
         Ok(Self {
             sys,
             it,
             dt_s: 1.0 / rate_hz,
-            next_index: 1,
+            next_index: (t0_s * rate_hz).floor() as u64 + 1,
             instants: Vec::new(),
             states: Vec::new(),
             hits: Vec::new(),

@@ -13,6 +13,7 @@ pub mod field_levitation;
 pub mod gravity;
 pub mod levitation;
 pub mod motor;
+pub mod payload;
 pub mod stator;
 pub mod suspension;
 pub mod uav_aero;
@@ -57,6 +58,8 @@ pub struct ForceContext {
     /// Velocity of O in track axes.
     pub velocity_t_m_s: Vector3<f64>,
     pub supports: [SupportKinematics; SUPPORT_COUNT],
+    /// Wind velocity (air relative to the ground) at this instant, track axes.
+    pub wind_t_m_s: Vector3<f64>,
 }
 
 impl ForceContext {

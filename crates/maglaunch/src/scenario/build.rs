@@ -17,6 +17,7 @@ use crate::models::levitation::{Levitation, LevitationLaw};
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
+use crate::models::wind::WindField;
 use crate::models::SUPPORT_COUNT;
 use crate::vehicle::cart::Cart;
 use maglaunch_ode::Method;
@@ -50,8 +51,14 @@ pub(super) fn simulation(cfg: &ScenarioConfig) -> Result<Simulation, TableError>
         levitation: suspension,
         contact: contact(&cfg.track),
         motor: motor(&cfg.motor),
-        drag: CartDrag { cda_m2: cfg.aero.cda_m2, air_density_kg_m3: cfg.aero.air_density_kg_m3 },
+        drag: CartDrag {
+            cda_m2: cfg.aero.cda_m2,
+            cla_m2: cfg.aero.cla_m2,
+            air_density_kg_m3: cfg.aero.air_density_kg_m3,
+        },
         stator: stator(&cfg.stator),
+        wind: WindField::calm(),
+        payload: None,
     };
     let dynamics = CartDynamics::new(cart, models, rail_y_m);
     Ok(Simulation {

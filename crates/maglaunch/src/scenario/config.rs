@@ -226,6 +226,9 @@ pub struct MotorConfig {
 pub struct AeroConfig {
     #[serde(default)]
     pub cda_m2: f64,
+    /// Cart lift area (upward force per dynamic pressure).
+    #[serde(default)]
+    pub cla_m2: f64,
     #[serde(default = "default_density")]
     pub air_density_kg_m3: f64,
 }
@@ -236,7 +239,7 @@ fn default_density() -> f64 {
 
 impl Default for AeroConfig {
     fn default() -> Self {
-        Self { cda_m2: 0.0, air_density_kg_m3: default_density() }
+        Self { cda_m2: 0.0, cla_m2: 0.0, air_density_kg_m3: default_density() }
     }
 }
 

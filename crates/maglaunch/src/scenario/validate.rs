@@ -87,6 +87,7 @@ impl ScenarioConfig {
         check_levitation(&mut c, &self.levitation);
         check_motor(&mut c, &self.motor);
         c.non_negative("aero.cda_m2", self.aero.cda_m2);
+        c.finite("aero.cla_m2", self.aero.cla_m2);
         c.positive("aero.air_density_kg_m3", self.aero.air_density_kg_m3);
         check_stator(&mut c, &self.stator);
         check_track(&mut c, &self.track);

@@ -60,6 +60,7 @@ impl Cart {
             com_b_m: self.mass.com_b_m,
             velocity_t_m_s: velocity_t,
             supports,
+            wind_t_m_s: Vector3::zeros(),
         }
     }
 }

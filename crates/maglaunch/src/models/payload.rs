@@ -1,0 +1,46 @@
+//! The UAV riding the cart: its aerodynamic loads on the assembly while mounted.
+//!
+//! The UAV's CoM sits at `mount_b_m` (cart body axes, from O); its body axes are the cart's
+//! turned by the mount incidence about y (`uav_to_cart`). Its air-relative velocity is the
+//! assembly's velocity at the mount point minus the wind, in UAV axes; the aerodynamic force
+//! and moment (about the UAV's CoM) are turned back into cart axes and applied at the mount.
+//! The UAV's weight is part of the assembly's mass properties (gravity acts at the combined
+//! CoM), so it is not added here.
+
+use super::atmosphere::isa_density_kg_m3;
+use super::uav_aero::{AeroCoefficients, AeroLoads, Controls};
+use super::{ForceContext, ForceModel};
+use crate::wrench::Wrench;
+use nalgebra::{UnitQuaternion, Vector3};
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct MountedUav {
+    pub aero: AeroCoefficients,
+    pub controls: Controls,
+    pub mount_b_m: Vector3<f64>,
+    /// Rotation from UAV body axes to cart body axes (the incidence).
+    pub uav_to_cart: UnitQuaternion<f64>,
+    pub site_altitude_m: f64,
+}
+
+impl MountedUav {
+    /// The UAV's aerodynamic state and loads (UAV axes) in the assembly's motion.
+    pub fn loads(&self, ctx: &ForceContext) -> AeroLoads {
+        let s = &ctx.state;
+        let v_mount_b = s.velocity_b_m_s + s.omega_b_rad_s.cross(&self.mount_b_m);
+        let v_air_cart = v_mount_b - ctx.to_body(&ctx.wind_t_m_s);
+        let to_uav = self.uav_to_cart.inverse();
+        let height = -(s.position_t_m + ctx.rot_b_to_t * self.mount_b_m).z;
+        let rho = isa_density_kg_m3(self.site_altitude_m + height);
+        self.aero.loads(&(to_uav * v_air_cart), &(to_uav * s.omega_b_rad_s), rho, self.controls)
+    }
+}
+
+impl ForceModel for MountedUav {
+    fn wrench(&self, ctx: &ForceContext) -> Wrench {
+        let l = self.loads(ctx);
+        let force_b = self.uav_to_cart * l.force_b_n;
+        let moment_b = self.uav_to_cart * l.moment_b_n_m;
+        Wrench::at_point(force_b, &self.mount_b_m) + Wrench::pure_moment(moment_b)
+    }
+}
