@@ -187,7 +187,10 @@ fn xval_paper_command_prints_claims_and_unreproducible_ones() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let stdout = text(&o.stdout);
     assert!(stdout.contains("distance travelled after 2 s"));
-    assert!(stdout.contains("lateral oscillation period"), "{stdout}");
+    assert!(
+        stdout.contains("lateral oscillation period") && stdout.contains("separation time, calm air"),
+        "{stdout}"
+    );
     assert!(stdout.contains(" claims reproduced"), "{stdout}");
     assert!(stdout.contains("17.3 mm") && stdout.contains("16 cm"));
     assert!(out.join("claims.json").exists() && out.join("paper-longitudinal/summary.json").exists());

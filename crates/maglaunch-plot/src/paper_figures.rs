@@ -10,6 +10,8 @@ use maglaunch::models::levitation::LevitationLaw;
 pub struct PaperInputs<'a> {
     pub longitudinal: (&'a Simulation, &'a RunTable),
     pub lateral: (&'a Simulation, &'a RunTable),
+    /// Takeoff runs: calm, headwind, tailwind, gust headwind, gust tailwind.
+    pub takeoff: Option<[&'a RunTable; 5]>,
 }
 
 /// A figure the model cannot make, and why.
@@ -19,18 +21,8 @@ pub struct Missing {
     pub reason: &'static str,
 }
 
-pub const MISSING: [Missing; 4] = [
-    Missing { name: "fig14", reason: "a photograph of the Bullit UAV, not a result" },
-    Missing {
-        name: "fig15_takeoff_wind",
-        reason: "UAV takeoff (section 5.1) is not simulated in this build",
-    },
-    Missing { name: "fig16_climb_pitch", reason: "UAV takeoff (section 5.1) is not simulated in this build" },
-    Missing {
-        name: "fig17_gust",
-        reason: "UAV takeoff in a gust (section 5.2) is not simulated in this build",
-    },
-];
+pub const MISSING: [Missing; 1] =
+    [Missing { name: "fig14", reason: "a photograph of the Bullit UAV, not a result" }];
 
 fn col(t: &RunTable, c: &str, scale: f64) -> Result<Vec<f64>, PlotError> {
     t.scaled(c, scale)
@@ -198,12 +190,85 @@ fn fig13(t: &RunTable) -> Result<Figure, PlotError> {
     ))
 }
 
+/// One quantity of several runs against another, one series per run.
+fn overlay(
+    runs: &[&RunTable],
+    title: &str,
+    x: (&str, &str, f64),
+    y: (&str, &str, f64),
+) -> Result<Panel, PlotError> {
+    let mut p = Panel::new(title, x.1, y.1);
+    for (k, r) in runs.iter().enumerate() {
+        p.series.push(Series::line(r.name.clone(), col(r, x.0, x.2)?, col(r, y.0, y.2)?).color(k));
+    }
+    Ok(p)
+}
+
+const T: (&str, &str, f64) = ("t_s", "time t [s]", 1.0);
+
+fn fig15(runs: &[&RunTable]) -> Result<Figure, PlotError> {
+    let mut f = Figure::new(
+        "Fig. 15: influence of a constant 5 m/s head- or tailwind on the takeoff",
+        vec![
+            overlay(
+                runs,
+                "(a) UAV trajectory",
+                ("uav_x_m", "x [m]", 1.0),
+                ("uav_h_m", "UAV height [m]", 1.0),
+            )?,
+            overlay(
+                runs,
+                "(b) launch cart trajectory",
+                ("cart_x_m", "x [m]", 1.0),
+                ("cart_h_m", "cart height [mm]", 1e3),
+            )?,
+            overlay(runs, "(c) UAV ground speed along the track", T, ("uav_vx_m_s", "v_x [m/s]", 1.0))?,
+            overlay(runs, "(d) UAV lift force", T, ("uav_lift_n", "lift [N]", 1.0))?,
+        ],
+    );
+    f.panel_height_px = 360;
+    Ok(f)
+}
+
+fn fig16(calm: &RunTable) -> Result<Figure, PlotError> {
+    let t = col(calm, "t_s", 1.0)?;
+    let climb = Panel::new("(a) climb rate", "time t [s]", "v_h [m/s]")
+        .with(Series::line("cart", t.clone(), col(calm, "cart_vh_m_s", 1.0)?))
+        .with(Series::line("UAV", t.clone(), col(calm, "uav_vh_m_s", 1.0)?));
+    let pitch = Panel::new("(b) pitch angle", "time t [s]", "pitch [rad]")
+        .with(Series::line("cart", t.clone(), col(calm, "cart_pitch_rad", 1.0)?))
+        .with(Series::line("UAV", t, col(calm, "uav_pitch_rad", 1.0)?));
+    Ok(Figure::new(
+        "Fig. 16: climb rate (a) and pitch angle (b) of the cart and the UAV, calm air",
+        vec![climb, pitch],
+    ))
+}
+
+fn fig17(runs: &[&RunTable]) -> Result<Figure, PlotError> {
+    let mut f = Figure::new(
+        "Fig. 17: influence of a 5 m/s half-sine gust at 2.3 s (Eq. 9)",
+        vec![
+            overlay(
+                runs,
+                "(a) UAV trajectory",
+                ("uav_x_m", "x [m]", 1.0),
+                ("uav_h_m", "UAV height [m]", 1.0),
+            )?,
+            overlay(runs, "(b) levitation force of the launch cart", T, ("lev_force_n", "force [N]", 1.0))?,
+            overlay(runs, "(c) UAV longitudinal velocity", T, ("uav_vx_m_s", "v_x [m/s]", 1.0))?,
+            overlay(runs, "(d) UAV vertical velocity", T, ("uav_vh_m_s", "v_h [m/s]", 1.0))?,
+        ],
+    );
+    f.panel_height_px = 360;
+    Ok(f)
+}
+
 /// Every paper figure this build can make, with its file stem.
 pub fn paper_figures(inp: &PaperInputs<'_>) -> Result<Vec<(&'static str, Figure)>, PlotError> {
     let (lon_sim, lon) = inp.longitudinal;
     let (_, lat) = inp.lateral;
     let two = |title: &str, a: Panel, b: Panel| Figure::new(title, vec![a, b]);
-    Ok(vec![
+    Ok([
         ("fig04_levitation_force", fig04(inp)?),
         ("fig05_field_gradient", fig05b(inp)?),
         ("fig06_trajectory", fig06(lon)?),
@@ -247,5 +312,17 @@ pub fn paper_figures(inp: &PaperInputs<'_>) -> Result<Vec<(&'static str, Figure)
         ("fig11_forces_moments", fig11(lon_sim, lon)?),
         ("fig12_trajectory_lateral", fig12(lat)?),
         ("fig13_lateral_motion", fig13(lat)?),
+    ]
+    .into_iter()
+    .chain(takeoff_figures(inp)?)
+    .collect())
+}
+
+fn takeoff_figures(inp: &PaperInputs<'_>) -> Result<Vec<(&'static str, Figure)>, PlotError> {
+    let Some([calm, head, tail, gust_head, gust_tail]) = inp.takeoff else { return Ok(Vec::new()) };
+    Ok(vec![
+        ("fig15_takeoff_wind", fig15(&[calm, head, tail])?),
+        ("fig16_climb_pitch", fig16(calm)?),
+        ("fig17_gust", fig17(&[calm, gust_head, gust_tail])?),
     ])
 }

@@ -17,7 +17,8 @@ pub struct ReportInputs<'a> {
 }
 
 /// The report's sections: paper section, heading, and which figure stems belong to it.
-const SECTIONS: [(&str, &str, &[&str]); 5] = [
+const SECTIONS: [(&str, &str, &[&str]); 7] = [
+    ("1", "The paper's main claim: a low, steady acceleration", &[]),
     ("3", "Section 3: the levitation force", &["fig04", "fig05"]),
     (
         "4.1",
@@ -25,8 +26,9 @@ const SECTIONS: [(&str, &str, &[&str]); 5] = [
         &["fig06", "fig07", "fig08", "fig09", "fig10", "fig11"],
     ),
     ("4.2", "Section 4.2: lateral motion of the detached cart", &["fig12", "fig13"]),
+    ("5.1", "Section 5.1: UAV takeoff in calm air and constant wind", &["fig14", "fig15", "fig16"]),
+    ("5.2", "Section 5.2: UAV takeoff in a gust", &["fig17"]),
     ("6", "Section 6: stability limits", &[]),
-    ("5", "Section 5: UAV takeoff", &["fig14", "fig15", "fig16", "fig17"]),
 ];
 
 fn fmt(v: f64) -> String {

@@ -3,7 +3,7 @@
 
 use crate::PlotError;
 use maglaunch::launch::RunResult;
-use maglaunch::output::{cart_row, CART_COLUMNS};
+use maglaunch::output::{columns_of, row_of};
 use std::path::Path;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -16,13 +16,14 @@ pub struct RunTable {
 
 impl RunTable {
     pub fn from_run(run: &RunResult) -> Self {
-        let mut data = vec![Vec::with_capacity(run.samples.len()); CART_COLUMNS.len()];
-        for o in &run.samples {
-            for (col, v) in data.iter_mut().zip(cart_row(o)) {
+        let columns = columns_of(run);
+        let mut data = vec![Vec::with_capacity(run.samples.len()); columns.len()];
+        for i in 0..run.samples.len() {
+            for (col, v) in data.iter_mut().zip(row_of(run, i)) {
                 col.push(v);
             }
         }
-        Self { name: run.name.clone(), columns: CART_COLUMNS.iter().map(|c| c.to_string()).collect(), data }
+        Self { name: run.name.clone(), columns: columns.iter().map(|c| c.to_string()).collect(), data }
     }
 
     /// Reads `dir/timeseries.csv`; the run is named by `dir/summary.json`'s scenario (or the

@@ -78,8 +78,20 @@ fn regress_paper_figures_and_a_self_contained_report() {
     let lat_sim = load_simulation("paper-lateral", &[]).unwrap();
     let (lon, lat) =
         (RunTable::from_run(&lon_sim.run().unwrap()), RunTable::from_run(&lat_sim.run().unwrap()));
-    let figs =
-        paper_figures(&PaperInputs { longitudinal: (&lon_sim, &lon), lateral: (&lat_sim, &lat) }).unwrap();
+    let takeoffs: [RunTable; 5] = [
+        "paper-takeoff-calm",
+        "paper-takeoff-headwind",
+        "paper-takeoff-tailwind",
+        "paper-gust-headwind",
+        "paper-gust-tailwind",
+    ]
+    .map(|p| RunTable::from_run(&load_simulation(p, &[]).unwrap().run().unwrap()));
+    let figs = paper_figures(&PaperInputs {
+        longitudinal: (&lon_sim, &lon),
+        lateral: (&lat_sim, &lat),
+        takeoff: Some(takeoffs.each_ref()),
+    })
+    .unwrap();
     let mut written = Vec::new();
     for (stem, fig) in &figs {
         check_png(fig, &dir.join(format!("{stem}.png")));
@@ -90,7 +102,7 @@ fn regress_paper_figures_and_a_self_contained_report() {
     );
     let md =
         markdown(&ReportInputs { claims: &[], unreproducible: &[], figures: &written, missing: &MISSING });
-    assert!(md.contains("missing fig15"), "missing figures are listed, never faked");
+    assert!(md.contains("missing fig14"), "figures the model cannot make are listed, never faked");
     let page = html(&md, &dir).unwrap();
     assert_eq!(page.matches("data:image/png;base64,").count(), figs.len());
     for external in ["http:", "https:", "src=\"//", "href=", "<script", "@import", "url("] {

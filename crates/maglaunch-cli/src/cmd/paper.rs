@@ -6,8 +6,8 @@ use crate::cmd::progress;
 use crate::Outcome;
 use anyhow::Context;
 use maglaunch::analysis::paper::{
-    envelope_claims, lateral_claims, levitation_claims, longitudinal_claims, unreproducible, Claim,
-    Unreproducible, PENDING_SECTIONS,
+    envelope_claims, lateral_claims, levitation_claims, longitudinal_claims, takeoff_claims, unreproducible,
+    Claim, TakeoffRuns, Unreproducible, PENDING_SECTIONS,
 };
 use maglaunch::launch::{RunResult, Simulation};
 use maglaunch::output::{write_atomically, write_run};
@@ -26,8 +26,17 @@ fn run_preset(name: &str, out: &Path) -> anyhow::Result<(Simulation, RunResult)>
     Ok((sim, run))
 }
 
+/// The section 5 presets, in the order the claims and figures take them.
+const TAKEOFFS: [&str; 5] = [
+    "paper-takeoff-calm",
+    "paper-takeoff-headwind",
+    "paper-takeoff-tailwind",
+    "paper-gust-headwind",
+    "paper-gust-tailwind",
+];
+
 pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
-    let bar = progress::bar(6, "paper");
+    let bar = progress::bar(7 + TAKEOFFS.len() as u64, "paper");
     bar.set_message("paper-longitudinal");
     let (lon_sim, lon) = run_preset("paper-longitudinal", out)?;
     bar.inc(1);
@@ -42,10 +51,25 @@ pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
     bar.set_message("stability limits");
     claims.extend(envelope_claims().context("searching the stability limits")?);
     bar.inc(1);
+    let mut takeoffs = Vec::new();
+    for name in TAKEOFFS {
+        bar.set_message(name);
+        takeoffs.push(run_preset(name, out)?.1);
+        bar.inc(1);
+    }
+    let t = TakeoffRuns {
+        calm: &takeoffs[0],
+        headwind: &takeoffs[1],
+        tailwind: &takeoffs[2],
+        gust_headwind: &takeoffs[3],
+        gust_tailwind: &takeoffs[4],
+    };
+    claims.extend(takeoff_claims(&t));
     let unrepro = unreproducible(Some(&lon), Some(&lat));
     bar.set_message("figures");
     let tables = [RunTable::from_run(&lon), RunTable::from_run(&lat)];
-    let figures = draw_figures(out, &lon_sim, &lat_sim, &tables)?;
+    let takeoff_tables: Vec<RunTable> = takeoffs.iter().map(RunTable::from_run).collect();
+    let figures = draw_figures(out, &lon_sim, &lat_sim, &tables, &takeoff_tables)?;
     bar.inc(2);
     bar.set_message("report");
     write_reports(out, &claims, &unrepro, &figures)?;
@@ -69,14 +93,19 @@ fn draw_figures(
     lon: &Simulation,
     lat: &Simulation,
     tables: &[RunTable; 2],
+    takeoffs: &[RunTable],
 ) -> anyhow::Result<Vec<(String, String)>> {
-    let inputs = PaperInputs { longitudinal: (lon, &tables[0]), lateral: (lat, &tables[1]) };
+    let takeoff = match takeoffs {
+        [a, b, c, d, e] => Some([a, b, c, d, e]),
+        _ => None,
+    };
+    let inputs = PaperInputs { longitudinal: (lon, &tables[0]), lateral: (lat, &tables[1]), takeoff };
     let mut written = Vec::new();
     for (stem, fig) in paper_figures(&inputs)? {
         render(&fig, &out.join(format!("{stem}.png")))?;
         written.push((stem.to_owned(), fig.title.clone()));
     }
-    for t in tables {
+    for t in tables.iter().chain(takeoffs) {
         for name in STANDARD {
             if let Some(fig) = standard(name, std::slice::from_ref(t), false)? {
                 render(&fig, &out.join(&t.name).join(format!("{name}.png")))?;

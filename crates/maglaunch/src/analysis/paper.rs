@@ -159,6 +159,105 @@ pub fn levitation_claims(field: &FieldLevitation) -> Vec<Claim> {
     ]
 }
 
+/// The takeoff runs of section 5, by preset.
+pub struct TakeoffRuns<'a> {
+    pub calm: &'a RunResult,
+    pub headwind: &'a RunResult,
+    pub tailwind: &'a RunResult,
+    pub gust_headwind: &'a RunResult,
+    pub gust_tailwind: &'a RunResult,
+}
+
+/// Correlation of two equally long series.
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().max(1) as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+    cov / (va * vb).sqrt()
+}
+
+/// Section 5: separation, the wind trends, the flight after separation, the gust.
+pub fn takeoff_claims(r: &TakeoffRuns<'_>) -> Vec<Claim> {
+    let sep = |run: &RunResult| run.separation;
+    let get = |run: &RunResult, f: fn(&crate::launch::takeoff::Separation) -> f64| {
+        sep(run).map_or(f64::NAN, |s| f(&s))
+    };
+    let calm = r.calm;
+    let after = |run: &RunResult| -> (f64, f64) {
+        // UAV climb after separation (max height - height at separation) and speed change.
+        let t_sep = sep(run).map_or(f64::INFINITY, |s| s.t_s);
+        let rows: Vec<&crate::launch::UavRow> = run.uav.iter().filter(|u| u.obs.t_s >= t_sep).collect();
+        let (Some(first), Some(last)) = (rows.first(), rows.last()) else { return (f64::NAN, f64::NAN) };
+        let h = |u: &crate::launch::UavRow| -u.obs.state.position_t_m.z;
+        let climb = rows.iter().map(|u| h(u)).fold(f64::NEG_INFINITY, f64::max) - h(first);
+        (climb, last.obs.velocity_t_m_s.norm() - first.obs.velocity_t_m_s.norm())
+    };
+    let (climb, speed_change) = after(calm);
+    // The lift unloads the cart progressively before separation: compare with the loaded start.
+    let cart_rise = {
+        let h = |o: &crate::launch::Observation| -o.state.position_t_m.z;
+        calm.samples.last().map_or(f64::NAN, h) - calm.samples.first().map_or(f64::NAN, h)
+    };
+    let gust_corr = |run: &RunResult| {
+        let window: Vec<usize> =
+            (0..run.samples.len()).filter(|&i| (2.3..=3.3).contains(&run.samples[i].t_s)).collect();
+        let wind: Vec<f64> = window.iter().map(|&i| run.uav[i].obs.wind_t_m_s.x).collect();
+        let lev: Vec<f64> = window.iter().map(|&i| run.samples[i].levitation_force_n()).collect();
+        correlation(&wind, &lev)
+    };
+    vec![
+        Claim::new("5.1", "separation time, calm air", "s", 2.2, 0.1, get(calm, |s| s.t_s)),
+        Claim::new("5.1", "separation speed, calm air", "m/s", 24.0, 1.0, get(calm, |s| s.ground_speed_m_s)),
+        Claim::new("5.1", "separation distance, calm air", "m", 28.0, 1.0, get(calm, |s| s.distance_m)),
+        Claim::sign(
+            "5.1",
+            "a headwind shortens the takeoff run (distance headwind - calm)",
+            -1.0,
+            get(r.headwind, |s| s.distance_m) - get(calm, |s| s.distance_m),
+        ),
+        Claim::sign(
+            "5.1",
+            "a headwind lowers the ground speed at separation",
+            -1.0,
+            get(r.headwind, |s| s.ground_speed_m_s) - get(calm, |s| s.ground_speed_m_s),
+        ),
+        Claim::sign(
+            "5.1",
+            "a tailwind lengthens the takeoff run",
+            1.0,
+            get(r.tailwind, |s| s.distance_m) - get(calm, |s| s.distance_m),
+        ),
+        Claim::sign("5.1", "after separation the unpowered UAV climbs (climb in m)", 1.0, climb),
+        Claim::sign("5.1", "and loses speed (speed change in m/s, negative)", -1.0, speed_change),
+        Claim::sign(
+            "5.1",
+            "the cart, unloaded by the UAV's lift, rises (height change in m)",
+            1.0,
+            cart_rise,
+        ),
+        Claim::sign(
+            "5.2",
+            "levitation force follows the headwind gust (corr. with wind)",
+            1.0,
+            gust_corr(r.gust_headwind),
+        ),
+        Claim::sign(
+            "5.2",
+            "levitation force follows the tailwind gust (corr. with wind)",
+            1.0,
+            gust_corr(r.gust_tailwind),
+        ),
+        Claim::sign(
+            "1",
+            "the UAV's peak acceleration stays far below a catapult's 10 g (10 g - peak)",
+            1.0,
+            10.0 - get(calm, |s| s.peak_accel_g),
+        ),
+    ]
+}
+
 /// Section 6's two stability limits, by envelope searches over the paper presets (about 35
 /// runs; tens of milliseconds).
 pub fn envelope_claims() -> Result<Vec<Claim>, EnvelopeError> {

@@ -11,4 +11,4 @@ pub mod takeoff;
 
 pub use dynamics::{CartDynamics, CartModels, Observation, CART_STATE_LEN};
 pub use events::{EventKind, EventRecord};
-pub use run::{RunError, RunResult, RunStatus, Simulation, SolverReport, SolverSettings};
+pub use run::{RunError, RunResult, RunStatus, Simulation, SolverReport, SolverSettings, UavRow};

@@ -7,7 +7,9 @@
 
 use super::dynamics::{CartDynamics, Observation, CART_STATE_LEN};
 use super::events::{EventKind, EventRecord};
+use super::free_flight::UavObservation;
 use super::sampler::SampledStepper;
+use super::takeoff::{Separation, Takeoff};
 use crate::models::motor::ThrustProfile;
 use crate::vehicle::cart::SUPPORT_NAMES;
 use maglaunch_ode::{Method, OdeError, OdeSystem, Options, StepOutcome};
@@ -27,6 +29,8 @@ pub struct SolverSettings {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Simulation {
     pub name: String,
+    /// A UAV on the cart: the run is a takeoff (both bodies, separation).
+    pub takeoff: Option<Takeoff>,
     pub dynamics: CartDynamics,
     pub initial_state: [f64; CART_STATE_LEN],
     pub t_end_s: f64,
@@ -69,6 +73,19 @@ pub struct RunResult {
     pub solver: SolverReport,
     /// The motor profile the run used (metrics split the run by its segments).
     pub thrust_profile: ThrustProfile,
+    /// For takeoffs: the UAV at each sample (aligned with `samples`), else empty.
+    pub uav: Vec<UavRow>,
+    pub separation: Option<Separation>,
+}
+
+/// The UAV's outputs at one sample of a takeoff.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UavRow {
+    pub obs: UavObservation,
+    pub attached: bool,
+    pub mount_normal_force_n: f64,
+    /// Longitudinal acceleration of the UAV's CoM (track x).
+    pub ax_m_s2: f64,
 }
 
 /// A run that could not finish.
@@ -110,6 +127,9 @@ impl Simulation {
 
     /// Runs the launch from its initial state to `t_end_s` or a terminal event.
     pub fn run(&self) -> Result<RunResult, RunError> {
+        if let Some(tk) = &self.takeoff {
+            return self.run_takeoff(tk);
+        }
         let sys = &self.dynamics;
         let y0 = self.initial_state;
         let mut samples = vec![sys.observe(0.0, &y0)];
@@ -144,6 +164,35 @@ impl Simulation {
         };
         let (stats, integrating) = (stepper.stats(), stepper.integrating());
         Ok(self.result(samples, events, status, stats, integrating))
+    }
+
+    fn run_takeoff(&self, tk: &Takeoff) -> Result<RunResult, RunError> {
+        let run = tk.run(self.initial_state, self.t_end_s, self.ode_options(), self.output_rate_hz)?;
+        let failure = run.events.iter().find(|(name, _)| {
+            matches!(name.as_str(), "rail_contact" | "lift_off" | "derail" | "ground_contact")
+        });
+        let status = failure.map_or(RunStatus::Completed, |(event, t_s)| RunStatus::Failed {
+            event: event.clone(),
+            t_s: *t_s,
+        });
+        let events = run.events.iter().map(|(name, t)| EventRecord::new(name, *t, None)).collect();
+        let (samples, uav) = run
+            .samples
+            .into_iter()
+            .map(|s| {
+                let row = UavRow {
+                    obs: s.uav,
+                    attached: s.attached,
+                    mount_normal_force_n: s.mount_normal_force_n,
+                    ax_m_s2: s.uav_ax_m_s2,
+                };
+                (s.cart, row)
+            })
+            .unzip();
+        let mut result = self.result(samples, events, status, run.stats, run.integrating);
+        result.uav = uav;
+        result.separation = run.separation;
+        Ok(result)
     }
 
     /// An event function already at or past zero at t = 0 (a support at the clearance, past
@@ -204,6 +253,8 @@ impl Simulation {
                 wall_s: integrating.as_secs_f64(),
             },
             thrust_profile: self.dynamics.models.motor.profile.clone(),
+            uav: Vec::new(),
+            separation: None,
         }
     }
 }

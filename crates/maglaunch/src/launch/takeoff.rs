@@ -68,6 +68,8 @@ pub struct Takeoff {
     pub rule: SeparationRule,
     pub after: AfterSeparation,
     pub site_altitude_m: f64,
+    /// For the summary's comparison with a conventional catapult.
+    pub catapult_peak_g: f64,
     assembly: CartDynamics,
     uav_to_cart: UnitQuaternion<f64>,
     attached_events: Vec<EventSpec>,
@@ -94,6 +96,10 @@ pub struct Separation {
     pub distance_m: f64,
     pub peak_accel_g: f64,
     pub mean_accel_g: f64,
+    /// A conventional catapult's peak (a parameter; the paper: 10 g and more) and how many
+    /// times lower the magnetic launcher's peak is.
+    pub catapult_peak_g: f64,
+    pub catapult_over_magnetic: f64,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -102,6 +108,8 @@ pub struct TakeoffRun {
     pub events: Vec<(String, f64)>,
     pub separation: Option<Separation>,
     pub stats: maglaunch_ode::Stats,
+    /// Time spent integrating both phases.
+    pub integrating: std::time::Duration,
 }
 
 /// Mass properties of cart and UAV as one body about the cart's reference point.
@@ -146,7 +154,18 @@ impl Takeoff {
         let mut attached_events = assembly.events().to_vec();
         attached_events.push(EventSpec { direction: Direction::Falling, terminal: true });
         attached_events.extend([EventSpec { direction: Direction::Rising, terminal: true }; 2]);
-        Self { cart, uav, mount, rule, after, site_altitude_m, assembly, uav_to_cart, attached_events }
+        Self {
+            cart,
+            uav,
+            mount,
+            rule,
+            after,
+            site_altitude_m,
+            catapult_peak_g: 10.0,
+            assembly,
+            uav_to_cart,
+            attached_events,
+        }
     }
 
     fn free_flight(&self) -> FreeFlight {
@@ -233,14 +252,21 @@ impl Takeoff {
                     break (h.t_s, SEPARATION_REASONS[h.index - n_cart], *stepper.state())
                 }
                 StepOutcome::Terminal(_) | StepOutcome::Finished => {
-                    return Ok(TakeoffRun { samples, events, separation: None, stats: stepper.stats() });
+                    return Ok(TakeoffRun {
+                        samples,
+                        events,
+                        separation: None,
+                        stats: stepper.stats(),
+                        integrating: stepper.integrating(),
+                    });
                 }
                 StepOutcome::Internal | StepOutcome::TstopReached(_) => {}
             }
         };
-        let stats = stepper.stats();
+        let (stats, t1) = (stepper.stats(), stepper.integrating());
         let separation = self.separation_report(&samples, t_sep, reason);
-        let (tail, tail_events, stats2) = self.run_separated(&ff, t_sep, &y_sep, t_end_s, &opts, rate_hz)?;
+        let (tail, tail_events, stats2, t2) =
+            self.run_separated(&ff, t_sep, &y_sep, t_end_s, &opts, rate_hz)?;
         samples.extend(tail);
         events.extend(tail_events);
         let stats = maglaunch_ode::Stats {
@@ -248,21 +274,24 @@ impl Takeoff {
             steps_accepted: stats.steps_accepted + stats2.steps_accepted,
             steps_rejected: stats.steps_rejected + stats2.steps_rejected,
         };
-        Ok(TakeoffRun { samples, events, separation: Some(separation), stats })
+        Ok(TakeoffRun { samples, events, separation: Some(separation), stats, integrating: t1 + t2 })
     }
 
     fn separation_report(&self, samples: &[TakeoffSample], t_s: f64, reason: &'static str) -> Separation {
         let g = self.cart.models.gravity.g_m_s2;
         let last = samples.last().expect("at least the initial sample");
         let on_cart: Vec<f64> = samples.iter().map(|s| s.uav_ax_m_s2).collect();
+        let peak = on_cart.iter().fold(0.0_f64, |m, a| m.max(a.abs())) / g;
         Separation {
             t_s,
             reason,
             ground_speed_m_s: last.uav.velocity_t_m_s.norm(),
             airspeed_m_s: last.uav.aero.airspeed_m_s,
             distance_m: last.cart.state.position_t_m.x,
-            peak_accel_g: on_cart.iter().fold(0.0_f64, |m, a| m.max(a.abs())) / g,
+            peak_accel_g: peak,
             mean_accel_g: on_cart.iter().sum::<f64>() / on_cart.len() as f64 / g,
+            catapult_peak_g: self.catapult_peak_g,
+            catapult_over_magnetic: self.catapult_peak_g / peak,
         }
     }
 
@@ -301,7 +330,8 @@ impl Takeoff {
         t_end_s: f64,
         opts: &Options<CART_STATE_LEN>,
         rate_hz: f64,
-    ) -> Result<(Vec<TakeoffSample>, Vec<(String, f64)>, maglaunch_ode::Stats), OdeError> {
+    ) -> Result<(Vec<TakeoffSample>, Vec<(String, f64)>, maglaunch_ode::Stats, std::time::Duration), OdeError>
+    {
         let v_sep = BodyState::from_slice(y_sep).velocity_t_m_s().x;
         let sys =
             Separated { cart: self.cart_after(t_sep, v_sep), uav: ff, events: Vec::new() }.with_events();
@@ -318,9 +348,9 @@ impl Takeoff {
         o.tstops_s =
             sys.cart.models.motor.profile.switch_times_s().into_iter().filter(|t| *t > t_sep).collect();
         let mut samples = Vec::new();
-        let mut events = vec![("separation".to_owned(), t_sep)];
+        let mut events = Vec::new();
         if t_sep >= t_end_s {
-            return Ok((samples, events, Default::default()));
+            return Ok((samples, events, Default::default(), Default::default()));
         }
         let mut stepper = SampledStepper::starting_at(&sys, o, t_sep, y0, t_end_s, rate_hz)?;
         let n_cart = sys.cart.events().len();
@@ -339,7 +369,7 @@ impl Takeoff {
                 break;
             }
         }
-        Ok((samples, events, stepper.stats()))
+        Ok((samples, events, stepper.stats(), stepper.integrating()))
     }
 }
 

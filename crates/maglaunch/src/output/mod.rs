@@ -8,7 +8,7 @@ mod csv_table;
 mod summary;
 
 pub use atomic::write_atomically;
-pub use channels::{cart_row, CART_COLUMNS};
+pub use channels::{cart_row, columns_of, row_of, uav_row, CART_COLUMNS, UAV_COLUMNS};
 pub use csv_table::TimeseriesCsv;
 pub use summary::{Summary, SummaryJson};
 

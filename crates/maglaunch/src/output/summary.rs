@@ -2,6 +2,7 @@
 
 use super::Exporter;
 use crate::analysis::metrics::CartMetrics;
+use crate::launch::takeoff::Separation;
 use crate::launch::{EventRecord, RunResult, RunStatus, SolverReport};
 use serde::Serialize;
 use std::io;
@@ -14,6 +15,10 @@ pub struct Summary<'a> {
     pub status: &'a RunStatus,
     pub metrics: CartMetrics,
     pub events: &'a [EventRecord],
+    /// Takeoffs: the separation (time, speeds, distance, the UAV's acceleration on the cart
+    /// and the comparison with a conventional catapult).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub separation: Option<&'a Separation>,
     pub solver: &'a SolverReport,
 }
 
@@ -24,6 +29,7 @@ impl<'a> Summary<'a> {
             status: &run.status,
             metrics: CartMetrics::of(run),
             events: &run.events,
+            separation: run.separation.as_ref(),
             solver: &run.solver,
         }
     }

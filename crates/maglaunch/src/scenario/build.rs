@@ -5,6 +5,7 @@ use super::config::*;
 use super::validate::inertia_tensor;
 use crate::body::{BodyState, MassProperties};
 use crate::frames::EulerAngles;
+use crate::launch::takeoff::{AfterSeparation, Mount, SeparationRule, Takeoff};
 use crate::launch::{CartDynamics, CartModels, Simulation, SolverSettings, CART_STATE_LEN};
 use crate::magnetics::bars::{Bar, BarLayout};
 use crate::magnetics::support_table::{self, SupportFieldTable, SupportGeometry, TableError, TableRange};
@@ -17,9 +18,11 @@ use crate::models::levitation::{Levitation, LevitationLaw};
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
-use crate::models::wind::WindField;
+use crate::models::uav_aero::{AeroCoefficients, Controls};
+use crate::models::wind::{dryden, Gust, GustShape, WindField};
 use crate::models::SUPPORT_COUNT;
 use crate::vehicle::cart::Cart;
+use crate::vehicle::uav::Uav;
 use maglaunch_ode::Method;
 use nalgebra::Vector3;
 use std::sync::Arc;
@@ -57,12 +60,14 @@ pub(super) fn simulation(cfg: &ScenarioConfig) -> Result<Simulation, TableError>
             air_density_kg_m3: cfg.aero.air_density_kg_m3,
         },
         stator: stator(&cfg.stator),
-        wind: WindField::calm(),
+        wind: wind_field(&cfg.wind, cfg.simulation.t_end_s),
         payload: None,
     };
     let dynamics = CartDynamics::new(cart, models, rail_y_m);
+    let takeoff = cfg.uav.as_ref().map(|u| takeoff(u, &dynamics, cfg.simulation.site_altitude_m));
     Ok(Simulation {
         name: cfg.name.clone(),
+        takeoff,
         dynamics,
         initial_state: initial_state(&cfg.initial),
         t_end_s: cfg.simulation.t_end_s,
@@ -254,4 +259,90 @@ fn initial_state(i: &InitialConfig) -> [f64; CART_STATE_LEN] {
     let mut y = [0.0; CART_STATE_LEN];
     state.write(&mut y);
     y
+}
+
+/// A gust axis name as a track-frame unit vector (`h` is up, so -z).
+pub(crate) fn gust_axis(axis: &str) -> Option<Vector3<f64>> {
+    match axis {
+        "x" => Some(Vector3::x()),
+        "y" => Some(Vector3::y()),
+        "h" => Some(-Vector3::z()),
+        _ => None,
+    }
+}
+
+fn wind_field(w: &WindConfig, t_end_s: f64) -> WindField {
+    let [x, y, h] = w.constant_m_s;
+    let gusts = w
+        .gusts
+        .iter()
+        .map(|g| Gust {
+            shape: match g.shape {
+                GustShapeConfig::HalfSine => GustShape::HalfSine,
+                GustShapeConfig::OneMinusCosine => GustShape::OneMinusCosine,
+            },
+            amplitude_m_s: g.amplitude_m_s,
+            start_s: g.start_s,
+            duration_s: g.duration_s,
+            direction_t: gust_axis(&g.axis).unwrap_or_else(Vector3::x),
+        })
+        .collect();
+    let turbulence =
+        w.turbulence.map(|t| dryden(t.height_m, t.w20_m_s, t.airspeed_m_s, t_end_s + 1.0, 200.0, t.seed));
+    WindField { constant_t_m_s: Vector3::new(x, y, -h), gusts, turbulence }
+}
+
+fn uav(u: &UavConfig) -> Uav {
+    let a = &u.aero;
+    let aero = AeroCoefficients {
+        wing_area_m2: a.wing_area_m2,
+        span_m: a.span_m,
+        chord_m: a.chord_m,
+        cl0: a.cl0,
+        cl_alpha: a.cl_alpha,
+        cl_q: a.cl_q,
+        cl_de: a.cl_de,
+        cd0: a.cd0,
+        k_induced: a.k_induced,
+        cd_de2: a.cd_de2,
+        cm0: a.cm0,
+        cm_alpha: a.cm_alpha,
+        cm_q: a.cm_q,
+        cm_de: a.cm_de,
+        cy_beta: a.cy_beta,
+        cl_beta: a.cl_beta,
+        cl_p: a.cl_p,
+        cl_r: a.cl_r,
+        cl_da: a.cl_da,
+        cn_beta: a.cn_beta,
+        cn_p: a.cn_p,
+        cn_r: a.cn_r,
+        cn_da: a.cn_da,
+        stall_alpha_rad: a.stall_deg.to_radians(),
+        stall_blend_per_rad: a.stall_blend_per_rad,
+    };
+    let mass = MassProperties::new(u.mass_kg, Vector3::zeros(), inertia_tensor(&u.inertia_kg_m2))
+        .expect("validated UAV mass properties are non-singular");
+    let controls =
+        Controls { elevator_rad: u.elevator_deg.to_radians(), aileron_rad: u.aileron_deg.to_radians() };
+    Uav { mass, aero, controls, thrust_n: u.thrust_n }
+}
+
+fn takeoff(u: &UavConfig, cart: &CartDynamics, site_altitude_m: f64) -> Takeoff {
+    let mount = Mount {
+        position_b_m: body_point(&u.mount.position),
+        incidence_rad: u.mount.incidence_deg.to_radians(),
+        latch_force_n: u.mount.latch_force_n,
+    };
+    let s = &u.separation;
+    let rule =
+        SeparationRule { on_lift: s.on_lift, airspeed_m_s: s.airspeed_m_s, track_length_m: s.track_length_m };
+    let after = match s.cart_thrust_after {
+        AfterSeparationConfig::Continue => AfterSeparation::Continue,
+        AfterSeparationConfig::Cut => AfterSeparation::Cut,
+        AfterSeparationConfig::Brake => AfterSeparation::Brake { thrust_n: s.brake_thrust_n },
+    };
+    let mut t = Takeoff::new(cart.clone(), uav(u), mount, rule, after, site_altitude_m);
+    t.catapult_peak_g = s.catapult_peak_g;
+    t
 }

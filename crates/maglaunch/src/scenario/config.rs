@@ -31,6 +31,11 @@ pub struct ScenarioConfig {
     pub simulation: SimulationConfig,
     #[serde(default)]
     pub solver: SolverConfig,
+    /// A UAV on the cart: the run is a takeoff.
+    #[serde(default)]
+    pub uav: Option<UavConfig>,
+    #[serde(default)]
+    pub wind: WindConfig,
     /// The envelope search's default parameter and bracket for this scenario.
     #[serde(default)]
     pub envelope: Option<EnvelopeConfig>,
@@ -343,6 +348,9 @@ pub struct SimulationConfig {
     pub output_rate_hz: f64,
     #[serde(default = "default_gravity")]
     pub gravity_m_s2: f64,
+    /// Altitude of the launcher above sea level (air density of the standard atmosphere).
+    #[serde(default)]
+    pub site_altitude_m: f64,
 }
 
 fn default_rate() -> f64 {
@@ -374,4 +382,219 @@ impl Default for SolverConfig {
     fn default() -> Self {
         Self { method: MethodConfig::Dop853, rtol: 1e-8, atol: 1e-10, max_step_s: 0.01 }
     }
+}
+
+/// The UAV riding the cart (a takeoff). Defaults are the Bullit of parameters.md section 4.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct UavConfig {
+    pub mass_kg: f64,
+    /// About the CoM, body axes (products as integrals: the Bullit's Izx is xz = -0.00021).
+    pub inertia_kg_m2: InertiaConfig,
+    pub aero: UavAeroConfig,
+    pub elevator_deg: f64,
+    pub aileron_deg: f64,
+    /// Constant propeller thrust along the body x axis (the paper's takeoffs: 0).
+    pub thrust_n: f64,
+    pub mount: MountConfig,
+    pub separation: SeparationConfig,
+}
+
+impl Default for UavConfig {
+    fn default() -> Self {
+        Self {
+            mass_kg: 1.27,
+            inertia_kg_m2: InertiaConfig {
+                xx: 0.0184,
+                yy: 0.0367,
+                zz: 0.0550,
+                xy: 0.0,
+                xz: -0.00021,
+                yz: 0.0,
+            },
+            aero: UavAeroConfig::default(),
+            elevator_deg: 0.0,
+            aileron_deg: 0.0,
+            thrust_n: 0.0,
+            mount: MountConfig::default(),
+            separation: SeparationConfig::default(),
+        }
+    }
+}
+
+/// The UAV's aerodynamic coefficient set (parameters.md section 4 by default).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct UavAeroConfig {
+    pub wing_area_m2: f64,
+    pub span_m: f64,
+    pub chord_m: f64,
+    pub cl0: f64,
+    pub cl_alpha: f64,
+    pub cl_q: f64,
+    pub cl_de: f64,
+    pub cd0: f64,
+    pub k_induced: f64,
+    pub cd_de2: f64,
+    pub cm0: f64,
+    pub cm_alpha: f64,
+    pub cm_q: f64,
+    pub cm_de: f64,
+    pub cy_beta: f64,
+    pub cl_beta: f64,
+    pub cl_p: f64,
+    pub cl_r: f64,
+    pub cl_da: f64,
+    pub cn_beta: f64,
+    pub cn_p: f64,
+    pub cn_r: f64,
+    pub cn_da: f64,
+    pub stall_deg: f64,
+    pub stall_blend_per_rad: f64,
+}
+
+impl Default for UavAeroConfig {
+    fn default() -> Self {
+        let b = crate::models::uav_aero::AeroCoefficients::bullit();
+        Self {
+            wing_area_m2: b.wing_area_m2,
+            span_m: b.span_m,
+            chord_m: b.chord_m,
+            cl0: b.cl0,
+            cl_alpha: b.cl_alpha,
+            cl_q: b.cl_q,
+            cl_de: b.cl_de,
+            cd0: b.cd0,
+            k_induced: b.k_induced,
+            cd_de2: b.cd_de2,
+            cm0: b.cm0,
+            cm_alpha: b.cm_alpha,
+            cm_q: b.cm_q,
+            cm_de: b.cm_de,
+            cy_beta: b.cy_beta,
+            cl_beta: b.cl_beta,
+            cl_p: b.cl_p,
+            cl_r: b.cl_r,
+            cl_da: b.cl_da,
+            cn_beta: b.cn_beta,
+            cn_p: b.cn_p,
+            cn_r: b.cn_r,
+            cn_da: b.cn_da,
+            stall_deg: b.stall_alpha_rad.to_degrees(),
+            stall_blend_per_rad: b.stall_blend_per_rad,
+        }
+    }
+}
+
+/// Where the UAV sits on the cart.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MountConfig {
+    /// The UAV's CoM on the cart.
+    pub position: PointConfig,
+    pub incidence_deg: f64,
+    pub latch_force_n: f64,
+}
+
+impl Default for MountConfig {
+    fn default() -> Self {
+        Self {
+            position: PointConfig { x_m: 0.0, y_m: 0.0, height_m: 0.10 },
+            incidence_deg: 2.2,
+            latch_force_n: 0.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum AfterSeparationConfig {
+    #[default]
+    Continue,
+    Cut,
+    Brake,
+}
+
+/// When the UAV leaves the cart (the first that happens) and what the cart does after.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SeparationConfig {
+    /// Release when the mount's normal force falls to zero (lift carries the weight).
+    pub on_lift: bool,
+    pub airspeed_m_s: Option<f64>,
+    pub track_length_m: Option<f64>,
+    pub cart_thrust_after: AfterSeparationConfig,
+    pub brake_thrust_n: f64,
+    /// Peak acceleration of a conventional catapult, for the summary's comparison (the paper:
+    /// "often exceeding 10 g").
+    pub catapult_peak_g: f64,
+}
+
+impl Default for SeparationConfig {
+    fn default() -> Self {
+        Self {
+            on_lift: true,
+            airspeed_m_s: None,
+            track_length_m: None,
+            cart_thrust_after: AfterSeparationConfig::Continue,
+            brake_thrust_n: 0.0,
+            catapult_peak_g: 10.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GustShapeConfig {
+    HalfSine,
+    OneMinusCosine,
+}
+
+/// One gust: along the track (`x`, positive with the launch: a tailwind), vertical (`h`, up)
+/// or lateral (`y`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GustConfig {
+    pub shape: GustShapeConfig,
+    pub amplitude_m_s: f64,
+    pub start_s: f64,
+    pub duration_s: f64,
+    #[serde(default = "default_gust_axis")]
+    pub axis: String,
+}
+
+fn default_gust_axis() -> String {
+    "x".into()
+}
+
+/// Dryden turbulence (MIL-F-8785C low altitude).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurbulenceConfig {
+    /// Wind speed at 20 ft, m/s.
+    pub w20_m_s: f64,
+    pub seed: u64,
+    /// Height the scales and intensities are taken at (m above ground).
+    #[serde(default = "default_turbulence_height")]
+    pub height_m: f64,
+    /// Airspeed the spatial scales are converted to time at.
+    #[serde(default = "default_turbulence_speed")]
+    pub airspeed_m_s: f64,
+}
+
+fn default_turbulence_height() -> f64 {
+    10.0
+}
+
+fn default_turbulence_speed() -> f64 {
+    20.0
+}
+
+/// The wind, in the track frame: `[x, y, h]` (x with the launch: positive is a tailwind).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct WindConfig {
+    pub constant_m_s: [f64; 3],
+    pub gusts: Vec<GustConfig>,
+    pub turbulence: Option<TurbulenceConfig>,
 }

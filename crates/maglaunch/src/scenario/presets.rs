@@ -20,6 +20,31 @@ pub const PRESETS: &[Preset] = &[
         summary: "paper 4.2: detached from the stator, field-cooled at 3 mm, 2 mm lateral offset, 2 s",
         toml: include_str!("../../../../scenarios/paper-lateral.toml"),
     },
+    Preset {
+        name: "paper-takeoff-calm",
+        summary: "paper 5.1: UAV takeoff in calm air (50 N, separation on lift), 6 s",
+        toml: include_str!("../../../../scenarios/paper-takeoff-calm.toml"),
+    },
+    Preset {
+        name: "paper-takeoff-headwind",
+        summary: "paper 5.1: UAV takeoff into a 5 m/s headwind, 6 s",
+        toml: include_str!("../../../../scenarios/paper-takeoff-headwind.toml"),
+    },
+    Preset {
+        name: "paper-takeoff-tailwind",
+        summary: "paper 5.1: UAV takeoff with a 5 m/s tailwind, 6 s",
+        toml: include_str!("../../../../scenarios/paper-takeoff-tailwind.toml"),
+    },
+    Preset {
+        name: "paper-gust-headwind",
+        summary: "paper 5.2: UAV takeoff in a half-sine 5 m/s headwind gust at 2.3 s, 6 s",
+        toml: include_str!("../../../../scenarios/paper-gust-headwind.toml"),
+    },
+    Preset {
+        name: "paper-gust-tailwind",
+        summary: "paper 5.2: UAV takeoff in a half-sine 5 m/s tailwind gust at 2.3 s, 6 s",
+        toml: include_str!("../../../../scenarios/paper-gust-tailwind.toml"),
+    },
 ];
 
 pub fn find(name: &str) -> Option<&'static Preset> {

@@ -94,6 +94,17 @@ impl ScenarioConfig {
         check_initial(&mut c, &self.initial, &self.track);
         check_simulation(&mut c, &self.simulation);
         check_solver(&mut c, &self.solver, self.simulation.t_end_s);
+        if let Some(u) = &self.uav {
+            check_uav(&mut c, u);
+        }
+        check_wind(&mut c, &self.wind);
+        c.within(
+            "simulation.site_altitude_m",
+            self.simulation.site_altitude_m,
+            -500.0,
+            11_000.0,
+            "finite and in [-500, 11000] m",
+        );
         if let Some(e) = &self.envelope {
             c.check(
                 "envelope.param",
@@ -343,4 +354,87 @@ fn check_solver(c: &mut Checker, s: &SolverConfig, t_end_s: f64) {
         s.max_step_s.is_finite() && s.max_step_s > 0.0 && s.max_step_s <= cap,
         "finite, > 0 and <= simulation.t_end_s",
     );
+}
+
+fn check_uav(c: &mut Checker, u: &UavConfig) {
+    c.within("uav.mass_kg", u.mass_kg, f64::MIN_POSITIVE, 1e4, "finite, > 0 and <= 1e4 kg");
+    check_inertia(c, "uav.inertia_kg_m2", &u.inertia_kg_m2);
+    let a = &u.aero;
+    c.positive("uav.aero.wing_area_m2", a.wing_area_m2);
+    c.positive("uav.aero.span_m", a.span_m);
+    c.positive("uav.aero.chord_m", a.chord_m);
+    let coefficients = [
+        ("cl0", a.cl0),
+        ("cl_alpha", a.cl_alpha),
+        ("cl_q", a.cl_q),
+        ("cl_de", a.cl_de),
+        ("cd0", a.cd0),
+        ("k_induced", a.k_induced),
+        ("cd_de2", a.cd_de2),
+        ("cm0", a.cm0),
+        ("cm_alpha", a.cm_alpha),
+        ("cm_q", a.cm_q),
+        ("cm_de", a.cm_de),
+        ("cy_beta", a.cy_beta),
+        ("cl_beta", a.cl_beta),
+        ("cl_p", a.cl_p),
+        ("cl_r", a.cl_r),
+        ("cl_da", a.cl_da),
+        ("cn_beta", a.cn_beta),
+        ("cn_p", a.cn_p),
+        ("cn_r", a.cn_r),
+        ("cn_da", a.cn_da),
+    ];
+    for (k, v) in coefficients {
+        c.finite(&format!("uav.aero.{k}"), v);
+    }
+    c.non_negative("uav.aero.cd0", a.cd0);
+    c.within("uav.aero.stall_deg", a.stall_deg, 1.0, 60.0, "finite and in [1, 60] deg");
+    c.positive("uav.aero.stall_blend_per_rad", a.stall_blend_per_rad);
+    c.within("uav.elevator_deg", u.elevator_deg, -45.0, 45.0, "finite and in [-45, 45] deg");
+    c.within("uav.aileron_deg", u.aileron_deg, -45.0, 45.0, "finite and in [-45, 45] deg");
+    c.finite("uav.thrust_n", u.thrust_n);
+    c.point("uav.mount.position", &u.mount.position);
+    c.within("uav.mount.incidence_deg", u.mount.incidence_deg, -30.0, 30.0, "finite and in [-30, 30] deg");
+    c.non_negative("uav.mount.latch_force_n", u.mount.latch_force_n);
+    let s = &u.separation;
+    if let Some(v) = s.airspeed_m_s {
+        c.positive("uav.separation.airspeed_m_s", v);
+    }
+    if let Some(l) = s.track_length_m {
+        c.positive("uav.separation.track_length_m", l);
+    }
+    c.non_negative("uav.separation.brake_thrust_n", s.brake_thrust_n);
+    c.positive("uav.separation.catapult_peak_g", s.catapult_peak_g);
+    if !s.on_lift && s.airspeed_m_s.is_none() && s.track_length_m.is_none() {
+        c.check(
+            "uav.separation.on_lift",
+            false,
+            false,
+            "true, or give airspeed_m_s or track_length_m: something must release the UAV",
+        );
+    }
+}
+
+fn check_wind(c: &mut Checker, w: &WindConfig) {
+    for (k, v) in w.constant_m_s.iter().enumerate() {
+        c.within(&format!("wind.constant_m_s[{k}]"), *v, -100.0, 100.0, "finite and within +-100 m/s");
+    }
+    for (i, g) in w.gusts.iter().enumerate() {
+        let p = |k: &str| format!("wind.gusts[{i}].{k}");
+        c.within(&p("amplitude_m_s"), g.amplitude_m_s, -100.0, 100.0, "finite and within +-100 m/s");
+        c.finite(&p("start_s"), g.start_s);
+        c.positive(&p("duration_s"), g.duration_s);
+        c.check(
+            &p("axis"),
+            format!("{:?}", g.axis),
+            super::build::gust_axis(&g.axis).is_some(),
+            "\"x\" (along the track), \"y\" (lateral) or \"h\" (up)",
+        );
+    }
+    if let Some(t) = &w.turbulence {
+        c.within("wind.turbulence.w20_m_s", t.w20_m_s, 0.0, 50.0, "finite and in [0, 50] m/s");
+        c.positive("wind.turbulence.height_m", t.height_m);
+        c.positive("wind.turbulence.airspeed_m_s", t.airspeed_m_s);
+    }
 }
