@@ -6,8 +6,8 @@
 use crate::{Figure, Panel, PlotError, RunTable, Series};
 
 /// Names of the standard figures, in the order they are made.
-pub const STANDARD: [&str; 7] =
-    ["trajectory", "speeds", "accelerations", "attitude", "gaps", "forces", "lateral"];
+pub const STANDARD: [&str; 8] =
+    ["trajectory", "speeds", "accelerations", "attitude", "gaps", "forces", "lateral", "takeoff"];
 
 /// One quantity of a time panel: column, legend label, scale to display units.
 type Quantity = (&'static str, &'static str, f64);
@@ -189,6 +189,37 @@ pub fn standard(name: &str, runs: &[RunTable], diff: bool) -> Result<Option<Figu
             ],
         ),
         "lateral" => return Ok(None),
+        "takeoff" if runs.iter().all(|r| r.has("uav_x_m")) => Figure::new(
+            title("Takeoff: the UAV"),
+            vec![
+                panel(
+                    runs,
+                    "UAV path",
+                    ("uav_x_m", "x [m]", 1.0),
+                    "height [m]",
+                    &[("uav_h_m", "UAV", 1.0)],
+                    false,
+                )?,
+                panel(
+                    runs,
+                    "UAV speeds",
+                    T,
+                    "speed [m/s]",
+                    &[("uav_airspeed_m_s", "airspeed", 1.0), ("uav_vx_m_s", "ground speed v_x", 1.0)],
+                    diff,
+                )?,
+                panel(runs, "angle of attack", T, "alpha [rad]", &[("uav_alpha_rad", "alpha", 1.0)], diff)?,
+                panel(
+                    runs,
+                    "lift and mount normal force",
+                    T,
+                    "force [N]",
+                    &[("uav_lift_n", "lift", 1.0), ("mount_normal_force_n", "mount normal force", 1.0)],
+                    diff,
+                )?,
+            ],
+        ),
+        "takeoff" => return Ok(None),
         other => {
             return Err(PlotError::Read {
                 dir: other.into(),

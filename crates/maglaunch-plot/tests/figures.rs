@@ -35,10 +35,13 @@ fn regress_every_standard_figure_of_a_run_renders() {
     let dir = temp("standard");
     let run = load_simulation("paper-lateral", &[]).unwrap().run().unwrap();
     let t = [RunTable::from_run(&run)];
-    for name in STANDARD {
-        let fig = standard(name, &t, false).unwrap().expect("the lateral run has every figure");
+    for name in STANDARD.iter().filter(|n| **n != "takeoff") {
+        let fig = standard(name, &t, false).unwrap().expect("the lateral run has every cart figure");
         check_png(&fig, &dir.join(format!("{name}.png")));
     }
+    assert!(standard("takeoff", &t, false).unwrap().is_none(), "no UAV, no takeoff figure");
+    let takeoff = [RunTable::from_run(&load_simulation("paper-takeoff-calm", &[]).unwrap().run().unwrap())];
+    check_png(&standard("takeoff", &takeoff, false).unwrap().unwrap(), &dir.join("takeoff.png"));
     let fig = standard("speeds", &t, false).unwrap().unwrap();
     render(&fig, &dir.join("speeds.svg")).unwrap();
     assert!(std::fs::read_to_string(dir.join("speeds.svg")).unwrap().contains("<svg"));

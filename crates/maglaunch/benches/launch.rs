@@ -1,6 +1,7 @@
 //! Benchmarks: the cart's right-hand side with the closed-form law and with the field model,
 //! and whole runs (2 s of simulated time at rtol 1e-8, 1 kHz output): `paper-longitudinal`
-//! (closed form), the same with the field model, and `paper-lateral`.
+//! (closed form), the same with the field model, `paper-lateral`, and the calm takeoff
+//! (`paper-takeoff-calm`: cart and UAV, 6 s).
 //! Run with `cargo bench -p maglaunch --bench launch`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -38,6 +39,7 @@ fn runs(c: &mut Criterion) {
         ("paper_longitudinal_run_10hz_output", sim("paper-longitudinal", &["simulation.output_rate_hz=10"])),
         ("paper_longitudinal_field_model_run", sim("paper-longitudinal", FIELD)),
         ("paper_lateral_run", sim("paper-lateral", &[])),
+        ("paper_takeoff_calm_run", sim("paper-takeoff-calm", &[])),
     ];
     for (label, s) in cases {
         c.bench_function(label, |b| b.iter(|| black_box(&s).run().unwrap()));

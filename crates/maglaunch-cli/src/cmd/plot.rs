@@ -24,7 +24,7 @@ pub fn execute(
     for name in names {
         let Some(fig) = standard(name, &runs, diff)? else {
             if figure.is_some() {
-                bail!("figure `{name}` does not apply to these runs (no lateral motion)");
+                bail!("figure `{name}` does not apply to these runs (no lateral motion, or no UAV)");
             }
             continue;
         };
