@@ -25,8 +25,10 @@
 
 use nalgebra::Vector3;
 
-/// The coefficient set and the reference geometry.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The coefficient set and the reference geometry; in a scenario, `[uav.aero]` with these
+/// keys (any left out keep the Bullit's value).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct AeroCoefficients {
     pub wing_area_m2: f64,
     pub span_m: f64,
@@ -53,6 +55,12 @@ pub struct AeroCoefficients {
     pub cn_da: f64,
     pub stall_alpha_rad: f64,
     pub stall_blend_per_rad: f64,
+}
+
+impl Default for AeroCoefficients {
+    fn default() -> Self {
+        Self::bullit()
+    }
 }
 
 impl AeroCoefficients {

@@ -18,7 +18,7 @@ use crate::models::levitation::{Levitation, LevitationLaw};
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
-use crate::models::uav_aero::{AeroCoefficients, Controls};
+use crate::models::uav_aero::Controls;
 use crate::models::wind::{dryden, Gust, GustShape, WindField};
 use crate::models::SUPPORT_COUNT;
 use crate::vehicle::cart::Cart;
@@ -293,34 +293,7 @@ fn wind_field(w: &WindConfig, t_end_s: f64) -> WindField {
 }
 
 fn uav(u: &UavConfig) -> Uav {
-    let a = &u.aero;
-    let aero = AeroCoefficients {
-        wing_area_m2: a.wing_area_m2,
-        span_m: a.span_m,
-        chord_m: a.chord_m,
-        cl0: a.cl0,
-        cl_alpha: a.cl_alpha,
-        cl_q: a.cl_q,
-        cl_de: a.cl_de,
-        cd0: a.cd0,
-        k_induced: a.k_induced,
-        cd_de2: a.cd_de2,
-        cm0: a.cm0,
-        cm_alpha: a.cm_alpha,
-        cm_q: a.cm_q,
-        cm_de: a.cm_de,
-        cy_beta: a.cy_beta,
-        cl_beta: a.cl_beta,
-        cl_p: a.cl_p,
-        cl_r: a.cl_r,
-        cl_da: a.cl_da,
-        cn_beta: a.cn_beta,
-        cn_p: a.cn_p,
-        cn_r: a.cn_r,
-        cn_da: a.cn_da,
-        stall_alpha_rad: a.stall_deg.to_radians(),
-        stall_blend_per_rad: a.stall_blend_per_rad,
-    };
+    let aero = u.aero;
     let mass = MassProperties::new(u.mass_kg, Vector3::zeros(), inertia_tensor(&u.inertia_kg_m2))
         .expect("validated UAV mass properties are non-singular");
     let controls =

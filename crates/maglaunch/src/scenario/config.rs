@@ -391,7 +391,7 @@ pub struct UavConfig {
     pub mass_kg: f64,
     /// About the CoM, body axes (products as integrals: the Bullit's Izx is xz = -0.00021).
     pub inertia_kg_m2: InertiaConfig,
-    pub aero: UavAeroConfig,
+    pub aero: crate::models::uav_aero::AeroCoefficients,
     pub elevator_deg: f64,
     pub aileron_deg: f64,
     /// Constant propeller thrust along the body x axis (the paper's takeoffs: 0).
@@ -412,76 +412,12 @@ impl Default for UavConfig {
                 xz: -0.00021,
                 yz: 0.0,
             },
-            aero: UavAeroConfig::default(),
+            aero: crate::models::uav_aero::AeroCoefficients::bullit(),
             elevator_deg: 0.0,
             aileron_deg: 0.0,
             thrust_n: 0.0,
             mount: MountConfig::default(),
             separation: SeparationConfig::default(),
-        }
-    }
-}
-
-/// The UAV's aerodynamic coefficient set (parameters.md section 4 by default).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct UavAeroConfig {
-    pub wing_area_m2: f64,
-    pub span_m: f64,
-    pub chord_m: f64,
-    pub cl0: f64,
-    pub cl_alpha: f64,
-    pub cl_q: f64,
-    pub cl_de: f64,
-    pub cd0: f64,
-    pub k_induced: f64,
-    pub cd_de2: f64,
-    pub cm0: f64,
-    pub cm_alpha: f64,
-    pub cm_q: f64,
-    pub cm_de: f64,
-    pub cy_beta: f64,
-    pub cl_beta: f64,
-    pub cl_p: f64,
-    pub cl_r: f64,
-    pub cl_da: f64,
-    pub cn_beta: f64,
-    pub cn_p: f64,
-    pub cn_r: f64,
-    pub cn_da: f64,
-    pub stall_deg: f64,
-    pub stall_blend_per_rad: f64,
-}
-
-impl Default for UavAeroConfig {
-    fn default() -> Self {
-        let b = crate::models::uav_aero::AeroCoefficients::bullit();
-        Self {
-            wing_area_m2: b.wing_area_m2,
-            span_m: b.span_m,
-            chord_m: b.chord_m,
-            cl0: b.cl0,
-            cl_alpha: b.cl_alpha,
-            cl_q: b.cl_q,
-            cl_de: b.cl_de,
-            cd0: b.cd0,
-            k_induced: b.k_induced,
-            cd_de2: b.cd_de2,
-            cm0: b.cm0,
-            cm_alpha: b.cm_alpha,
-            cm_q: b.cm_q,
-            cm_de: b.cm_de,
-            cy_beta: b.cy_beta,
-            cl_beta: b.cl_beta,
-            cl_p: b.cl_p,
-            cl_r: b.cl_r,
-            cl_da: b.cl_da,
-            cn_beta: b.cn_beta,
-            cn_p: b.cn_p,
-            cn_r: b.cn_r,
-            cn_da: b.cn_da,
-            stall_deg: b.stall_alpha_rad.to_degrees(),
-            stall_blend_per_rad: b.stall_blend_per_rad,
         }
     }
 }

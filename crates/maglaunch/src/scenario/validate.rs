@@ -389,7 +389,7 @@ fn check_uav(c: &mut Checker, u: &UavConfig) {
         c.finite(&format!("uav.aero.{k}"), v);
     }
     c.non_negative("uav.aero.cd0", a.cd0);
-    c.within("uav.aero.stall_deg", a.stall_deg, 1.0, 60.0, "finite and in [1, 60] deg");
+    c.within("uav.aero.stall_alpha_rad", a.stall_alpha_rad, 0.02, 1.0, "finite and in [0.02, 1] rad");
     c.positive("uav.aero.stall_blend_per_rad", a.stall_blend_per_rad);
     c.within("uav.elevator_deg", u.elevator_deg, -45.0, 45.0, "finite and in [-45, 45] deg");
     c.within("uav.aileron_deg", u.aileron_deg, -45.0, 45.0, "finite and in [-45, 45] deg");
