@@ -153,6 +153,35 @@ fn regress_plot_draws_the_standard_figures_and_overlays() {
 }
 
 #[test]
+fn regress_free_flight_runs_alone_and_ground_contact_exits_1() {
+    let out = temp_dir("free");
+    let o = maglaunch(&["run", "free-flight-glide", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().starts_with("t_s,attached,uav_x_m"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    // The trimmed glide: flight-path angle -atan(CD/CL) = -0.134 rad.
+    assert!(
+        (summary["metrics"]["final_flight_path_angle_rad"].as_f64().unwrap() + 0.134).abs() < 0.005,
+        "{summary}"
+    );
+    let o = maglaunch(&[
+        "run",
+        "free-flight-glide",
+        "--set",
+        "free_flight.height_m=3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stdout));
+    let o = maglaunch(&["validate", "free-flight-glide", "--set", "free_flight.height_m=-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("free_flight.height_m = -1"), "{}", text(&o.stderr));
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
 fn regress_bad_input_exits_2_with_every_problem() {
     let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("../maglaunch/tests/data/bad/many-problems.toml");
     let o = maglaunch(&["validate", bad.to_str().unwrap()]);

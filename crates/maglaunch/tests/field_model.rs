@@ -171,3 +171,14 @@ fn regress_a_map_too_small_for_the_table_is_a_clear_error() {
     assert!(err.to_string().contains("left the field model"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn regress_field_map_path_is_relative_to_the_scenario_file() {
+    let dir = std::env::temp_dir().join(format!("maglaunch-relmap-{}", std::process::id()));
+    let cfg = map_scenario(&dir, 31e-3);
+    let text = toml::to_string(&cfg).unwrap();
+    std::fs::write(dir.join("scenario.toml"), text).unwrap();
+    let loaded = ScenarioConfig::load(dir.join("scenario.toml").to_str().unwrap(), &[]).unwrap();
+    assert!(loaded.levitation.field.loaded_map.is_some(), "rail.csv found beside the scenario");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

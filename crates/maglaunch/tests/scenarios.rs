@@ -3,7 +3,7 @@
 
 use maglaunch::launch::RunStatus;
 use maglaunch::scenario::presets::PRESETS;
-use maglaunch::scenario::{ScenarioConfig, ScenarioError};
+use maglaunch::scenario::{AnyScenario, ScenarioConfig, ScenarioError};
 use std::path::{Path, PathBuf};
 
 fn scenario_files() -> Vec<PathBuf> {
@@ -23,10 +23,28 @@ fn regress_every_shipped_scenario_loads_validates_and_runs() {
     assert!(!files.is_empty());
     for f in files {
         let path = f.to_str().unwrap();
-        let sim = ScenarioConfig::load(path, &[]).unwrap().build().unwrap_or_else(|e| panic!("{path}: {e}"));
-        let run = sim.run().unwrap_or_else(|e| panic!("{path}: {e}"));
-        assert_eq!(run.status, RunStatus::Completed, "{path}");
-        assert!(run.samples.len() > 1);
+        match AnyScenario::load(path, &[]).unwrap_or_else(|e| panic!("{path}: {e}")) {
+            AnyScenario::Launch(cfg) => {
+                let run = cfg
+                    .build()
+                    .unwrap_or_else(|e| panic!("{path}: {e}"))
+                    .run()
+                    .unwrap_or_else(|e| panic!("{path}: {e}"));
+                assert_eq!(run.status, RunStatus::Completed, "{path}");
+                assert!(run.samples.len() > 1);
+            }
+            AnyScenario::FreeFlight(cfg) => {
+                let run = cfg
+                    .build()
+                    .unwrap_or_else(|e| panic!("{path}: {e}"))
+                    .run()
+                    .unwrap_or_else(|e| panic!("{path}: {e}"));
+                assert!(
+                    run.samples.len() > 1 && run.events.iter().all(|(n, _)| *n != "ground_contact"),
+                    "{path}"
+                );
+            }
+        }
     }
 }
 

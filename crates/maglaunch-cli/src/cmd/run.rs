@@ -4,11 +4,15 @@ use crate::Outcome;
 use anyhow::Context;
 use maglaunch::analysis::metrics::CartMetrics;
 use maglaunch::launch::{RunResult, RunStatus};
-use maglaunch::output::write_run;
-use maglaunch::scenario::load_simulation;
+use maglaunch::output::{write_free_flight, write_run};
+use maglaunch::scenario::free_flight::FreeFlightConfig;
+use maglaunch::scenario::{load_simulation, AnyScenario};
 use std::path::Path;
 
 pub fn execute(scenario: &str, out: &Path, overrides: &[String]) -> anyhow::Result<Outcome> {
+    if let AnyScenario::FreeFlight(cfg) = AnyScenario::load(scenario, overrides)? {
+        return free_flight(&cfg, out);
+    }
     let sim = load_simulation(scenario, overrides)?;
     let run = sim.run().with_context(|| format!("running `{}`", sim.name))?;
     let files = write_run(out, &run).with_context(|| format!("writing outputs to {}", out.display()))?;
@@ -17,6 +21,44 @@ pub fn execute(scenario: &str, out: &Path, overrides: &[String]) -> anyhow::Resu
         println!("  wrote {}", f.display());
     }
     Ok(outcome_of(&run))
+}
+
+/// A free flight: the UAV alone.
+fn free_flight(cfg: &FreeFlightConfig, out: &Path) -> anyhow::Result<Outcome> {
+    let sim = cfg.build()?;
+    let run = sim.run().with_context(|| format!("running `{}`", sim.name))?;
+    let files = write_free_flight(out, &sim, &run)
+        .with_context(|| format!("writing outputs to {}", out.display()))?;
+    let ground = run.events.iter().find(|(n, _)| *n == "ground_contact");
+    match ground {
+        Some((_, t)) => println!("{}: FAILED: ground_contact at t = {t:.6} s", sim.name),
+        None => println!("{}: completed", sim.name),
+    }
+    if let (Some(first), Some(last)) = (run.samples.first(), run.samples.last()) {
+        println!(
+            "  height {:.2} -> {:.2} m, airspeed {:.2} -> {:.2} m/s, flight path {:.4} rad at the end",
+            -first.state.position_t_m.z,
+            -last.state.position_t_m.z,
+            first.aero.airspeed_m_s,
+            last.aero.airspeed_m_s,
+            last.gamma_rad
+        );
+    }
+    for (name, t) in &run.events {
+        println!("  event {name} at {t:.6} s");
+    }
+    let s = run.stats;
+    println!(
+        "  solver: {} steps ({} rejected), {} RHS evaluations, {:.3} ms",
+        s.steps_accepted,
+        s.steps_rejected,
+        s.rhs_evals,
+        run.integrating.as_secs_f64() * 1e3
+    );
+    for f in files {
+        println!("  wrote {}", f.display());
+    }
+    Ok(if ground.is_some() { Outcome::FailureEvent } else { Outcome::Ok })
 }
 
 pub fn outcome_of(run: &RunResult) -> Outcome {

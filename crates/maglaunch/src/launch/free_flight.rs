@@ -49,6 +49,8 @@ pub struct FreeFlightRun {
     /// `(name, t_s)` of every event.
     pub events: Vec<(&'static str, f64)>,
     pub stats: maglaunch_ode::Stats,
+    /// Time spent integrating.
+    pub integrating: std::time::Duration,
 }
 
 const EVENT_NAMES: [&str; 2] = ["ground_contact", "stall"];
@@ -118,7 +120,7 @@ impl FreeFlight {
                 break;
             }
         }
-        Ok(FreeFlightRun { samples, events, stats: stepper.stats() })
+        Ok(FreeFlightRun { samples, events, stats: stepper.stats(), integrating: stepper.integrating() })
     }
 }
 

@@ -5,11 +5,13 @@
 mod atomic;
 pub mod channels;
 mod csv_table;
+mod free_flight;
 mod summary;
 
 pub use atomic::write_atomically;
 pub use channels::{cart_row, columns_of, row_of, uav_row, CART_COLUMNS, UAV_COLUMNS};
 pub use csv_table::TimeseriesCsv;
+pub use free_flight::write_free_flight;
 pub use summary::{Summary, SummaryJson};
 
 use crate::launch::RunResult;

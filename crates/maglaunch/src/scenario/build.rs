@@ -72,15 +72,7 @@ pub(super) fn simulation(cfg: &ScenarioConfig) -> Result<Simulation, TableError>
         initial_state: initial_state(&cfg.initial),
         t_end_s: cfg.simulation.t_end_s,
         output_rate_hz: cfg.simulation.output_rate_hz,
-        solver: SolverSettings {
-            method: match cfg.solver.method {
-                MethodConfig::Dopri5 => Method::Dopri5,
-                MethodConfig::Dop853 => Method::Dop853,
-            },
-            rtol: cfg.solver.rtol,
-            atol: cfg.solver.atol,
-            max_step_s: cfg.solver.max_step_s,
-        },
+        solver: solver_settings(&cfg.solver),
     })
 }
 
@@ -271,7 +263,7 @@ pub(crate) fn gust_axis(axis: &str) -> Option<Vector3<f64>> {
     }
 }
 
-fn wind_field(w: &WindConfig, t_end_s: f64) -> WindField {
+pub(crate) fn wind_field(w: &WindConfig, t_end_s: f64) -> WindField {
     let [x, y, h] = w.constant_m_s;
     let gusts = w
         .gusts
@@ -292,7 +284,7 @@ fn wind_field(w: &WindConfig, t_end_s: f64) -> WindField {
     WindField { constant_t_m_s: Vector3::new(x, y, -h), gusts, turbulence }
 }
 
-fn uav(u: &UavConfig) -> Uav {
+pub(crate) fn uav(u: &UavConfig) -> Uav {
     let aero = u.aero;
     let mass = MassProperties::new(u.mass_kg, Vector3::zeros(), inertia_tensor(&u.inertia_kg_m2))
         .expect("validated UAV mass properties are non-singular");
@@ -318,4 +310,16 @@ fn takeoff(u: &UavConfig, cart: &CartDynamics, site_altitude_m: f64) -> Takeoff 
     let mut t = Takeoff::new(cart.clone(), uav(u), mount, rule, after, site_altitude_m);
     t.catapult_peak_g = s.catapult_peak_g;
     t
+}
+
+pub(crate) fn solver_settings(s: &SolverConfig) -> SolverSettings {
+    SolverSettings {
+        method: match s.method {
+            MethodConfig::Dopri5 => Method::Dopri5,
+            MethodConfig::Dop853 => Method::Dop853,
+        },
+        rtol: s.rtol,
+        atol: s.atol,
+        max_step_s: s.max_step_s,
+    }
 }

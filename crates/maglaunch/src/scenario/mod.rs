@@ -7,6 +7,7 @@
 
 mod build;
 pub mod config;
+pub mod free_flight;
 mod overrides;
 pub mod presets;
 mod validate;
@@ -100,7 +101,8 @@ impl ScenarioConfig {
         }
         let text = std::fs::read_to_string(path)
             .map_err(|source| ScenarioError::Read { path: preset_or_path.to_owned(), source })?;
-        Self::from_toml(&text, preset_or_path, overrides)
+        // Relative paths in the file (a field map, a support model) are the file's neighbours.
+        Self::from_toml_in(&text, preset_or_path, overrides, path.parent().map(Path::to_path_buf))
     }
 
     /// Validates, then builds the runtime simulation.
@@ -156,6 +158,53 @@ pub fn support_table_of(
     cfg: &ScenarioConfig,
 ) -> Result<std::sync::Arc<crate::magnetics::support_table::SupportFieldTable>, ScenarioError> {
     Ok(build::support_table(&cfg.levitation.field)?)
+}
+
+/// A scenario of either kind: a launch (cart, and possibly a UAV on it) or a free flight.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AnyScenario {
+    Launch(Box<ScenarioConfig>),
+    FreeFlight(Box<free_flight::FreeFlightConfig>),
+}
+
+impl AnyScenario {
+    /// Loads a preset or file; a `[free_flight]` table makes it a free flight.
+    pub fn load(preset_or_path: &str, overrides: &[String]) -> Result<Self, ScenarioError> {
+        let text = match presets::find(preset_or_path) {
+            Some(p) => p.toml.to_owned(),
+            None if Path::new(preset_or_path).exists() => std::fs::read_to_string(preset_or_path)
+                .map_err(|source| ScenarioError::Read { path: preset_or_path.to_owned(), source })?,
+            None => {
+                return ScenarioConfig::load(preset_or_path, overrides)
+                    .map(|c| AnyScenario::Launch(Box::new(c)))
+            }
+        };
+        let parse_err = |e: toml::de::Error| ScenarioError::Parse {
+            origin: preset_or_path.to_owned(),
+            message: e.to_string(),
+        };
+        let mut table: toml::Table = text.parse().map_err(parse_err)?;
+        if !table.contains_key("free_flight") {
+            return ScenarioConfig::load(preset_or_path, overrides).map(|c| AnyScenario::Launch(Box::new(c)));
+        }
+        for assignment in overrides {
+            apply_override(&mut table, assignment)?;
+        }
+        let edited = toml::to_string(&table).map_err(|e| ScenarioError::Parse {
+            origin: preset_or_path.to_owned(),
+            message: e.to_string(),
+        })?;
+        let cfg = if overrides.is_empty() { toml::from_str(&text) } else { toml::from_str(&edited) }
+            .map_err(parse_err)?;
+        Ok(AnyScenario::FreeFlight(Box::new(cfg)))
+    }
+
+    pub fn name(&self) -> &str {
+        match self {
+            AnyScenario::Launch(c) => &c.name,
+            AnyScenario::FreeFlight(c) => &c.name,
+        }
+    }
 }
 
 /// Load, override, validate and build in one call.

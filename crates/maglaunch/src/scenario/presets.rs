@@ -45,6 +45,11 @@ pub const PRESETS: &[Preset] = &[
         summary: "paper 5.2: UAV takeoff in a half-sine 5 m/s tailwind gust at 2.3 s, 6 s",
         toml: include_str!("../../../../scenarios/paper-gust-tailwind.toml"),
     },
+    Preset {
+        name: "free-flight-glide",
+        summary: "the Bullit alone, gliding from 100 m near trim in calm air, 20 s",
+        toml: include_str!("../../../../scenarios/free-flight-glide.toml"),
+    },
 ];
 
 pub fn find(name: &str) -> Option<&'static Preset> {

@@ -438,3 +438,43 @@ fn check_wind(c: &mut Checker, w: &WindConfig) {
         c.positive("wind.turbulence.airspeed_m_s", t.airspeed_m_s);
     }
 }
+
+/// Every problem of a free-flight scenario.
+pub(crate) fn check_free_flight(f: &super::free_flight::FreeFlightConfig) -> Result<(), ValidationError> {
+    let mut c = Checker::default();
+    c.check("name", format!("{:?}", f.name), !f.name.trim().is_empty(), "a non-empty string");
+    let s = &f.free_flight;
+    c.finite("free_flight.x_m", s.x_m);
+    c.finite("free_flight.y_m", s.y_m);
+    c.within("free_flight.height_m", s.height_m, f64::MIN_POSITIVE, 11_000.0, "finite, > 0 and <= 11000 m");
+    for (k, v) in s.velocity_m_s.iter().enumerate() {
+        c.within(&format!("free_flight.velocity_m_s[{k}]"), *v, -300.0, 300.0, "finite and within +-300 m/s");
+    }
+    c.within("free_flight.roll_deg", s.roll_deg, -180.0, 180.0, "finite and in [-180, 180] deg");
+    c.check(
+        "free_flight.pitch_deg",
+        s.pitch_deg,
+        s.pitch_deg.is_finite() && s.pitch_deg.abs() < 90.0,
+        "finite and in (-90, 90) deg",
+    );
+    c.within("free_flight.yaw_deg", s.yaw_deg, -360.0, 360.0, "finite and in [-360, 360] deg");
+    for (k, v) in s.rates_deg_s.iter().enumerate() {
+        c.finite(&format!("free_flight.rates_deg_s[{k}]"), *v);
+    }
+    check_uav(&mut c, &f.uav);
+    check_wind(&mut c, &f.wind);
+    check_simulation(&mut c, &f.simulation);
+    c.within(
+        "simulation.site_altitude_m",
+        f.simulation.site_altitude_m,
+        -500.0,
+        11_000.0,
+        "finite and in [-500, 11000] m",
+    );
+    check_solver(&mut c, &f.solver, f.simulation.t_end_s);
+    if c.problems.is_empty() {
+        Ok(())
+    } else {
+        Err(ValidationError { problems: c.problems })
+    }
+}
