@@ -194,3 +194,22 @@ fn regress_same_seed_same_turbulent_flight() {
     assert_ne!(a, c);
     assert!(a.iter().any(|o| o.euler.roll_rad.abs() > 1e-4), "turbulence disturbs the flight");
 }
+
+#[test]
+fn regress_stall_event_marks_the_critical_angle_and_the_flight_goes_on() {
+    // Full up elevator: Cm = Cm0 + Cma a + Cmde de balances near 0.5 rad, past the 15 deg
+    // critical angle. The stall event is non-terminal: it is recorded and the run continues.
+    let mut uav = Uav::bullit();
+    uav.controls.elevator_rad = -0.4;
+    let sys = FreeFlight::new(uav, WindField::calm(), G, 0.0);
+    let t = trim(&Uav::bullit());
+    let run = sys.run(state(&t, 0.0, 0.0), 3.0, opts(), 50.0).unwrap();
+    let stall = run.events.iter().find(|(n, _)| *n == "stall").expect("a stall event");
+    let at = run.samples.iter().find(|o| o.t_s >= stall.1).unwrap();
+    assert!(
+        (at.aero.alpha_rad - 15f64.to_radians()).abs() < 0.01,
+        "alpha at the event {}",
+        at.aero.alpha_rad
+    );
+    assert!(run.samples.last().unwrap().t_s > stall.1 + 0.5, "the flight goes on after the stall");
+}
