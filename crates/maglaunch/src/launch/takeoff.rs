@@ -201,10 +201,7 @@ impl Takeoff {
         let (v_dot, w_dot) = (Vector3::new(dy[7], dy[8], dy[9]), Vector3::new(dy[10], dy[11], dy[12]));
         let (w, r) = (s.omega_b_rad_s, self.mount.position_b_m);
         let a_uav_b = v_dot + w.cross(&s.velocity_b_m_s) + w_dot.cross(&r) + w.cross(&w.cross(&r));
-        let payload = self.assembly.models.payload.as_ref().expect("the assembly carries the UAV");
-        let mut ctx = self.assembly.cart.context(t_s, s, &self.assembly.rail_y_m);
-        ctx.wind_t_m_s = self.assembly.models.wind.velocity_t_m_s(t_s);
-        let aero_b = self.uav_to_cart * payload.loads(&ctx).force_b_n;
+        let aero_b = self.uav_to_cart * self.mounted_aero(t_s, y).force_b_n;
         let m_u = self.uav.mass.mass_kg;
         let weight_b = s.attitude.inverse() * Vector3::new(0.0, 0.0, m_u * self.cart.models.gravity.g_m_s2);
         let f_mount = m_u * a_uav_b - aero_b - weight_b;
@@ -212,6 +209,14 @@ impl Takeoff {
         // force is the vertical (track frame) component, zero when lift carries the weight.
         let up_b = s.attitude.inverse() * Vector3::new(0.0, 0.0, -1.0);
         (f_mount.dot(&up_b), (s.attitude * a_uav_b).x)
+    }
+
+    /// The UAV's aerodynamic state while it rides the assembly at state `y` (UAV axes).
+    fn mounted_aero(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> crate::models::uav_aero::AeroLoads {
+        let payload = self.assembly.models.payload.as_ref().expect("the assembly carries the UAV");
+        let mut ctx = self.assembly.cart.context(t_s, BodyState::from_slice(y), &self.assembly.rail_y_m);
+        ctx.wind_t_m_s = self.assembly.models.wind.velocity_t_m_s(t_s);
+        payload.loads(&ctx)
     }
 
     fn attached_sample(&self, ff: &FreeFlight, t_s: f64, y: &[f64; CART_STATE_LEN]) -> TakeoffSample {
@@ -390,7 +395,7 @@ impl OdeSystem<CART_STATE_LEN> for Attached<'_> {
         let n = tk.assembly.events().len();
         tk.assembly.event_values(t_s, y, &mut out[..n]);
         out[n] = if tk.rule.on_lift { tk.mount_force(t_s, y).0 + tk.mount.latch_force_n } else { 1.0 };
-        let airspeed = || tk.free_flight().observe(t_s, &tk.uav_state(y)).aero.airspeed_m_s;
+        let airspeed = || tk.mounted_aero(t_s, y).airspeed_m_s;
         out[n + 1] = tk.rule.airspeed_m_s.map_or(-1.0, |v| airspeed() - v);
         out[n + 2] = tk.rule.track_length_m.map_or(-1.0, |l| y[0] - l);
     }

@@ -308,19 +308,7 @@ fn check_initial(c: &mut Checker, i: &InitialConfig, t: &TrackConfig) {
         &format!("finite, above the contact clearance ({floor} m) and < 1 m"),
     );
     c.within("initial.roll_deg", i.roll_deg, -90.0, 90.0, "finite and in [-90, 90] deg");
-    c.check(
-        "initial.pitch_deg",
-        i.pitch_deg,
-        i.pitch_deg.is_finite() && i.pitch_deg.abs() < 90.0,
-        "finite and in (-90, 90) deg",
-    );
-    c.within("initial.yaw_deg", i.yaw_deg, -360.0, 360.0, "finite and in [-360, 360] deg");
-    for (k, v) in i.velocity_m_s.iter().enumerate() {
-        c.finite(&format!("initial.velocity_m_s[{k}]"), *v);
-    }
-    for (k, v) in i.rates_deg_s.iter().enumerate() {
-        c.finite(&format!("initial.rates_deg_s[{k}]"), *v);
-    }
+    check_motion_start(c, "initial", [i.pitch_deg, i.yaw_deg], &i.velocity_m_s, &i.rates_deg_s);
 }
 
 fn check_simulation(c: &mut Checker, s: &SimulationConfig) {
@@ -439,6 +427,29 @@ fn check_wind(c: &mut Checker, w: &WindConfig) {
     }
 }
 
+/// Pitch, yaw, rates and velocity of a start state (roll ranges differ by scenario kind).
+fn check_motion_start(
+    c: &mut Checker,
+    table: &str,
+    [pitch, yaw]: [f64; 2],
+    velocity: &[f64; 3],
+    rates: &[f64; 3],
+) {
+    c.check(
+        &format!("{table}.pitch_deg"),
+        pitch,
+        pitch.is_finite() && pitch.abs() < 90.0,
+        "finite and in (-90, 90) deg",
+    );
+    c.within(&format!("{table}.yaw_deg"), yaw, -360.0, 360.0, "finite and in [-360, 360] deg");
+    for (k, v) in velocity.iter().enumerate() {
+        c.finite(&format!("{table}.velocity_m_s[{k}]"), *v);
+    }
+    for (k, v) in rates.iter().enumerate() {
+        c.finite(&format!("{table}.rates_deg_s[{k}]"), *v);
+    }
+}
+
 /// Every problem of a free-flight scenario.
 pub(crate) fn check_free_flight(f: &super::free_flight::FreeFlightConfig) -> Result<(), ValidationError> {
     let mut c = Checker::default();
@@ -451,16 +462,7 @@ pub(crate) fn check_free_flight(f: &super::free_flight::FreeFlightConfig) -> Res
         c.within(&format!("free_flight.velocity_m_s[{k}]"), *v, -300.0, 300.0, "finite and within +-300 m/s");
     }
     c.within("free_flight.roll_deg", s.roll_deg, -180.0, 180.0, "finite and in [-180, 180] deg");
-    c.check(
-        "free_flight.pitch_deg",
-        s.pitch_deg,
-        s.pitch_deg.is_finite() && s.pitch_deg.abs() < 90.0,
-        "finite and in (-90, 90) deg",
-    );
-    c.within("free_flight.yaw_deg", s.yaw_deg, -360.0, 360.0, "finite and in [-360, 360] deg");
-    for (k, v) in s.rates_deg_s.iter().enumerate() {
-        c.finite(&format!("free_flight.rates_deg_s[{k}]"), *v);
-    }
+    check_motion_start(&mut c, "free_flight", [s.pitch_deg, s.yaw_deg], &[0.0; 3], &s.rates_deg_s);
     check_uav(&mut c, &f.uav);
     check_wind(&mut c, &f.wind);
     check_simulation(&mut c, &f.simulation);
