@@ -206,16 +206,23 @@ fn overlay(
 
 const T: (&str, &str, f64) = ("t_s", "time t [s]", 1.0);
 
+/// Panel (a) of Figs. 15 and 17: the UAV's path.
+fn uav_path(runs: &[&RunTable]) -> Result<Panel, PlotError> {
+    overlay(runs, "(a) UAV trajectory", ("uav_x_m", "x [m]", 1.0), ("uav_h_m", "UAV height [m]", 1.0))
+}
+
+/// A four-panel takeoff figure (shorter panels, so it fits a screen).
+fn takeoff_figure(title: &str, panels: Vec<Panel>) -> Figure {
+    let mut f = Figure::new(title, panels);
+    f.panel_height_px = 360;
+    f
+}
+
 fn fig15(runs: &[&RunTable]) -> Result<Figure, PlotError> {
-    let mut f = Figure::new(
+    Ok(takeoff_figure(
         "Fig. 15: influence of a constant 5 m/s head- or tailwind on the takeoff",
         vec![
-            overlay(
-                runs,
-                "(a) UAV trajectory",
-                ("uav_x_m", "x [m]", 1.0),
-                ("uav_h_m", "UAV height [m]", 1.0),
-            )?,
+            uav_path(runs)?,
             overlay(
                 runs,
                 "(b) launch cart trajectory",
@@ -225,9 +232,7 @@ fn fig15(runs: &[&RunTable]) -> Result<Figure, PlotError> {
             overlay(runs, "(c) UAV ground speed along the track", T, ("uav_vx_m_s", "v_x [m/s]", 1.0))?,
             overlay(runs, "(d) UAV lift force", T, ("uav_lift_n", "lift [N]", 1.0))?,
         ],
-    );
-    f.panel_height_px = 360;
-    Ok(f)
+    ))
 }
 
 fn fig16(calm: &RunTable) -> Result<Figure, PlotError> {
@@ -245,22 +250,15 @@ fn fig16(calm: &RunTable) -> Result<Figure, PlotError> {
 }
 
 fn fig17(runs: &[&RunTable]) -> Result<Figure, PlotError> {
-    let mut f = Figure::new(
+    Ok(takeoff_figure(
         "Fig. 17: influence of a 5 m/s half-sine gust at 2.3 s (Eq. 9)",
         vec![
-            overlay(
-                runs,
-                "(a) UAV trajectory",
-                ("uav_x_m", "x [m]", 1.0),
-                ("uav_h_m", "UAV height [m]", 1.0),
-            )?,
+            uav_path(runs)?,
             overlay(runs, "(b) levitation force of the launch cart", T, ("lev_force_n", "force [N]", 1.0))?,
             overlay(runs, "(c) UAV longitudinal velocity", T, ("uav_vx_m_s", "v_x [m/s]", 1.0))?,
             overlay(runs, "(d) UAV vertical velocity", T, ("uav_vh_m_s", "v_h [m/s]", 1.0))?,
         ],
-    );
-    f.panel_height_px = 360;
-    Ok(f)
+    ))
 }
 
 /// Every paper figure this build can make, with its file stem.

@@ -2,8 +2,9 @@
 //! (`validate`), `--set` overrides (`overrides`), building into a runtime [`Simulation`]
 //! (`build`), and the built-in presets (`presets`).
 //!
-//! Load -> override -> validate -> build: building does no I/O and cannot fail on a
-//! validated config.
+//! Load -> override -> validate -> build. Loading does the I/O (the file, a field map, an
+//! included support model); building does none, and fails on a validated config only where
+//! the field model's table cannot be made from the given map.
 
 mod build;
 pub mod config;
