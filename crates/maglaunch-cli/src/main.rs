@@ -21,16 +21,20 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a preset or scenario file; write timeseries.csv and summary.json.
+    /// Run a preset or scenario file; write timeseries.csv, summary.json, the resolved
+    /// scenario.toml and provenance.json.
     Run {
         /// Preset name (see `maglaunch presets`) or path to a scenario TOML file.
         scenario: String,
-        /// Output directory.
-        #[arg(long, default_value = "out/run")]
-        out: PathBuf,
+        /// Output directory (default: out/SCENARIO_NAME).
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// Override a scenario field, e.g. --set cart.mass_kg=1.5 (repeatable).
         #[arg(long = "set", value_name = "PATH=VALUE")]
         overrides: Vec<String>,
+        /// Replace a non-empty output directory.
+        #[arg(long)]
+        force: bool,
     },
     /// List the built-in presets.
     Presets,
@@ -63,6 +67,9 @@ enum Command {
         overrides: Vec<String>,
         #[arg(long, default_value = "out/envelope")]
         out: PathBuf,
+        /// Replace a non-empty output directory.
+        #[arg(long)]
+        force: bool,
     },
     /// Plot the standard figures of run directories (several overlay in one figure).
     Plot {
@@ -89,6 +96,9 @@ enum Command {
         /// Output directory (one subdirectory per preset, plus claims.json).
         #[arg(long, default_value = "out/paper")]
         out: PathBuf,
+        /// Replace a non-empty output directory.
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -106,6 +116,9 @@ enum FitCommand {
         scenario: String,
         #[arg(long, default_value = "out/fit")]
         out: PathBuf,
+        /// Replace a non-empty output directory.
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -118,17 +131,19 @@ pub enum Outcome {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { scenario, out, overrides } => cmd::run::execute(&scenario, &out, &overrides),
+        Command::Run { scenario, out, overrides, force } => {
+            cmd::run::execute(&scenario, out.as_deref(), &overrides, force)
+        }
         Command::Presets => cmd::presets::execute(),
         Command::Validate { scenario, overrides } => cmd::validate::execute(&scenario, &overrides),
-        Command::Paper { out } => cmd::paper::execute(&out),
+        Command::Paper { out, force } => cmd::paper::execute(&out, force),
         Command::Plot { runs, figure, out, diff } => {
             cmd::plot::execute(&runs, figure.as_deref(), out.as_deref(), diff)
         }
-        Command::Fit { what: FitCommand::Levitation { measurements, fc_height, scenario, out } } => {
-            cmd::fit::levitation(&measurements, fc_height, &scenario, &out)
+        Command::Fit { what: FitCommand::Levitation { measurements, fc_height, scenario, out, force } } => {
+            cmd::fit::levitation(&measurements, fc_height, &scenario, &out, force)
         }
-        Command::Envelope { scenario, param, lo, hi, tol, points, overrides, out } => {
+        Command::Envelope { scenario, param, lo, hi, tol, points, overrides, out, force } => {
             cmd::envelope::execute(cmd::envelope::Args {
                 scenario: &scenario,
                 param,
@@ -138,6 +153,7 @@ fn main() -> ExitCode {
                 points,
                 overrides: &overrides,
                 out: &out,
+                force,
             })
         }
     };

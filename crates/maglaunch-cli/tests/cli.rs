@@ -32,15 +32,26 @@ fn regress_run_writes_timeseries_and_summary() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["scenario"], "paper-longitudinal");
     assert_eq!(summary["status"], "completed");
-    for key in ["method", "rtol", "atol", "rhs_evals", "steps_accepted", "steps_rejected", "wall_s"] {
+    for key in ["method", "rtol", "atol", "rhs_evals", "steps_accepted", "steps_rejected"] {
         assert!(!summary["solver"][key].is_null(), "solver.{key}");
     }
+    assert!(summary["solver"]["wall_s"].is_null(), "the wall time is provenance, not data");
     assert!(summary["events"].is_array());
-    let leftovers: Vec<_> = std::fs::read_dir(&out)
+    assert_eq!(summary["phases"][0]["phase"], "cart");
+    let provenance: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("provenance.json")).unwrap()).unwrap();
+    for key in ["version", "commit", "command", "scenario_origin", "overrides", "created_utc", "wall_s"] {
+        assert!(!provenance[key].is_null(), "provenance.{key}: {provenance}");
+    }
+    assert!(out.join("scenario.toml").exists());
+    let parent = out.parent().unwrap();
+    let leftovers: Vec<_> = std::fs::read_dir(parent)
         .unwrap()
-        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().contains(".tmp"))
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains("maglaunch-cli-run") && (n.contains(".partial") || n.contains(".old")))
         .collect();
-    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+    assert!(leftovers.is_empty(), "staging directories left: {leftovers:?}");
     std::fs::remove_dir_all(&out).unwrap();
 }
 
@@ -69,14 +80,12 @@ fn regress_lateral_offset_of_7_mm_derails_with_exit_1() {
     ]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
     assert!(text(&o.stdout).contains("derail"));
-    let o = maglaunch(&[
-        "run",
-        "paper-lateral",
-        "--set",
-        "initial.lateral_offset_m=0.004",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let again =
+        ["run", "paper-lateral", "--set", "initial.lateral_offset_m=0.004", "--out", out.to_str().unwrap()];
+    let o = maglaunch(&again);
+    assert_eq!(o.status.code(), Some(2), "a full directory is not overwritten silently");
+    assert!(text(&o.stderr).contains("--force"), "{}", text(&o.stderr));
+    let o = maglaunch(&[&again[..], &["--force"]].concat());
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stdout));
     std::fs::remove_dir_all(&out).unwrap();
 }
@@ -163,7 +172,7 @@ fn regress_free_flight_runs_alone_and_ground_contact_exits_1() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     // The trimmed glide: flight-path angle -atan(CD/CL) = -0.134 rad.
     assert!(
-        (summary["metrics"]["final_flight_path_angle_rad"].as_f64().unwrap() + 0.134).abs() < 0.005,
+        (summary["uav_metrics"]["final_flight_path_angle_rad"].as_f64().unwrap() + 0.134).abs() < 0.005,
         "{summary}"
     );
     let o = maglaunch(&[
@@ -173,6 +182,7 @@ fn regress_free_flight_runs_alone_and_ground_contact_exits_1() {
         "free_flight.height_m=3",
         "--out",
         out.to_str().unwrap(),
+        "--force",
     ]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o.stdout));
     let o = maglaunch(&["validate", "free-flight-glide", "--set", "free_flight.height_m=-1"]);
@@ -220,7 +230,13 @@ fn xval_paper_command_prints_claims_and_unreproducible_ones() {
         stdout.contains("lateral oscillation period") && stdout.contains("separation time, calm air"),
         "{stdout}"
     );
-    assert!(stdout.contains(" claims reproduced"), "{stdout}");
+    // The headline count: at least the 27 of 32 this reconstruction reproduces.
+    let line =
+        stdout.lines().find(|l| l.ends_with(" claims reproduced")).unwrap_or_else(|| panic!("{stdout}"));
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let (reproduced, total): (usize, usize) = (words[0].parse().unwrap(), words[2].parse().unwrap());
+    assert!(total >= 32 && reproduced >= 27, "{line}");
+    assert!(!stdout.contains("Not simulated yet"), "every section is simulated");
     assert!(stdout.contains("17.3 mm") && stdout.contains("16 cm"));
     assert!(out.join("claims.json").exists() && out.join("paper-longitudinal/summary.json").exists());
     for f in [
@@ -232,5 +248,61 @@ fn xval_paper_command_prints_claims_and_unreproducible_ones() {
     ] {
         assert!(out.join(f).exists(), "missing {f}");
     }
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn regress_a_run_directory_reproduces_itself_byte_for_byte() {
+    let (a, b) = (temp_dir("repro-a"), temp_dir("repro-b"));
+    let first = [
+        "run",
+        "paper-takeoff-calm",
+        "--set",
+        "uav.mount.incidence_deg=2.3",
+        "--set",
+        "wind.constant_m_s=[-1.0, 0.0, 0.0]",
+    ];
+    let o = maglaunch(&[&first[..], &["--out", a.to_str().unwrap()]].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let resolved = a.join("scenario.toml");
+    let o = maglaunch(&["run", resolved.to_str().unwrap(), "--out", b.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    for f in ["timeseries.csv", "summary.json", "scenario.toml"] {
+        let (x, y) = (std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap());
+        assert!(x == y, "{f} differs between the run and its reproduction");
+    }
+    // The override is in the resolved file and in the provenance, with every default.
+    let toml = std::fs::read_to_string(&resolved).unwrap();
+    assert!(toml.contains("incidence_deg = 2.3") && toml.contains("length_m = 100.0"), "{toml}");
+    let p: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("provenance.json")).unwrap()).unwrap();
+    assert_eq!(p["overrides"][0], "uav.mount.incidence_deg=2.3");
+    std::fs::remove_dir_all(&a).unwrap();
+    std::fs::remove_dir_all(&b).unwrap();
+}
+
+#[test]
+fn regress_without_out_a_run_gets_a_directory_named_after_its_scenario() {
+    let cwd = temp_dir("default-out");
+    std::fs::create_dir_all(&cwd).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_maglaunch"))
+        .args(["run", "paper-longitudinal", "--set", "simulation.t_end_s=0.1"])
+        .current_dir(&cwd)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(cwd.join("out/paper-longitudinal/timeseries.csv").exists());
+    std::fs::remove_dir_all(&cwd).unwrap();
+}
+
+#[test]
+fn regress_plot_draws_a_free_flight() {
+    let out = temp_dir("plot-free");
+    let o = maglaunch(&["run", "free-flight-glide", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let o = maglaunch(&["plot", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(out.join("takeoff.png").exists(), "the UAV's figure");
+    assert!(!out.join("trajectory.png").exists(), "no cart figure without a cart");
     std::fs::remove_dir_all(&out).unwrap();
 }

@@ -445,7 +445,8 @@ impl<const N: usize> Integrator<N> {
         if specs.is_empty() {
             return None;
         }
-        sys.event_values(self.t_s, &self.y, &mut self.g_new);
+        // k[0] is f(t, y) at the step end (the FSAL stage; the left limit on a tstop).
+        sys.event_values_with_derivative(self.t_s, &self.y, &self.k[0], &mut self.g_new);
         for (i, spec) in specs.iter().enumerate() {
             if spec.direction.crossed(self.g_prev[i], self.g_new[i]) {
                 let t_root = self.root_of(sys, i);
@@ -499,7 +500,7 @@ impl<const N: usize> Integrator<N> {
         self.finished = false;
         sys.rhs(self.t_s, &self.y, &mut self.k[0]);
         self.stats.rhs_evals += 1;
-        sys.event_values(self.t_s, &self.y, &mut self.g_prev);
+        sys.event_values_with_derivative(self.t_s, &self.y, &self.k[0], &mut self.g_prev);
         self.g_prev[hit.index] = specs[hit.index].direction.value_after(self.g_prev[hit.index]);
         self.last_terminal = Some(hit);
     }

@@ -55,4 +55,11 @@ pub trait OdeSystem<const N: usize> {
 
     /// Writes `g_i(t, y)` for every event `i` into `out` (`out.len() == events().len()`).
     fn event_values(&self, _t: f64, _y: &[f64; N], _out: &mut [f64]) {}
+
+    /// As [`event_values`](Self::event_values), with `dydt = f(t, y)` already known: the
+    /// integrator calls this at step ends, where it holds the derivative, so that events that
+    /// depend on accelerations (an interface force) need no second RHS evaluation.
+    fn event_values_with_derivative(&self, t: f64, y: &[f64; N], _dydt: &[f64; N], out: &mut [f64]) {
+        self.event_values(t, y, out);
+    }
 }

@@ -79,6 +79,11 @@ pub fn standard(name: &str, runs: &[RunTable], diff: bool) -> Result<Option<Figu
         let names: Vec<&str> = runs.iter().map(|r| r.name.as_str()).collect();
         format!("{what}: {}", names.join(" vs "))
     };
+    // The cart's figures need a cart in every run (a free flight has the UAV only).
+    let cart_figure = STANDARD.contains(&name) && name != "takeoff";
+    if cart_figure && !runs.iter().all(|r| r.has("cart_x_m")) {
+        return Ok(None);
+    }
     let fig = match name {
         "trajectory" => Figure::new(
             title("Trajectory (side view)"),
@@ -190,7 +195,7 @@ pub fn standard(name: &str, runs: &[RunTable], diff: bool) -> Result<Option<Figu
         ),
         "lateral" => return Ok(None),
         "takeoff" if runs.iter().all(|r| r.has("uav_x_m")) => Figure::new(
-            title("Takeoff: the UAV"),
+            title("The UAV"),
             vec![
                 panel(
                     runs,

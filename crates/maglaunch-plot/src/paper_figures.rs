@@ -3,7 +3,7 @@
 //! the reason, never drawn from anything else.
 
 use crate::{Figure, Panel, PlotError, RunTable, Series};
-use maglaunch::launch::Simulation;
+use maglaunch::launch::{CartDynamics, Simulation};
 use maglaunch::models::levitation::LevitationLaw;
 
 /// What the paper figures are made from.
@@ -42,8 +42,13 @@ fn time_panel(
     Ok(p)
 }
 
+/// The cart of a paper run (every paper figure's run has one).
+fn cart_of(sim: &Simulation) -> Result<&CartDynamics, PlotError> {
+    sim.cart().ok_or_else(|| PlotError::Read { dir: sim.name.clone(), message: "has no cart".into() })
+}
+
 fn law_of(sim: &Simulation) -> LevitationLaw {
-    sim.dynamics.models.levitation.closed_form_law().copied().unwrap_or(LevitationLaw {
+    sim.cart().and_then(|c| c.models.levitation.closed_form_law()).copied().unwrap_or(LevitationLaw {
         f0_n: 28.42,
         decay_length_m: 3.131e-3,
         image_distance_m: None,
@@ -68,7 +73,7 @@ fn fig04(inp: &PaperInputs<'_>) -> Result<Figure, PlotError> {
         gaps.clone(),
         curve(&|g| fc.force_n(g) - zfc.force_n(g)),
     ));
-    if let Some(field) = inp.lateral.0.dynamics.models.levitation.field() {
+    if let Some(field) = inp.lateral.0.cart().and_then(|c| c.models.levitation.field()) {
         let meissner = curve(&|g| field.table.eval(0.0, g).map_or(f64::NAN, |f| -f.denergy_dg_n));
         let fcm = curve(&|g| field.vertical_force_n(g).unwrap_or(f64::NAN));
         p = p.with(Series::line("field model: Meissner (ZFC)", gaps.clone(), meissner)).with(Series::line(
@@ -77,7 +82,8 @@ fn fig04(inp: &PaperInputs<'_>) -> Result<Figure, PlotError> {
             fcm,
         ));
     }
-    let quarter_weight = lon.dynamics.cart.mass.mass_kg * lon.dynamics.models.gravity.g_m_s2 / 4.0;
+    let lon_cart = cart_of(lon)?;
+    let quarter_weight = lon_cart.cart.mass.mass_kg * lon_cart.models.gravity.g_m_s2 / 4.0;
     p = p.with(
         Series::markers("paper: 5.4 N at 5.2 mm; W/4 at 6.6 mm", vec![5.2, 6.6], vec![5.4, quarter_weight])
             .color(6),
@@ -89,7 +95,7 @@ fn fig04(inp: &PaperInputs<'_>) -> Result<Figure, PlotError> {
 }
 
 fn fig05b(inp: &PaperInputs<'_>) -> Result<Figure, PlotError> {
-    let Some(field) = inp.lateral.0.dynamics.models.levitation.field() else {
+    let Some(field) = inp.lateral.0.cart().and_then(|c| c.models.levitation.field()) else {
         return Err(PlotError::Read { dir: "paper-lateral".into(), message: "has no field model".into() });
     };
     let us: Vec<f64> = (0..=160).map(|i| -20.0 + 0.25 * i as f64).collect();
@@ -126,7 +132,7 @@ fn fig06(t: &RunTable) -> Result<Figure, PlotError> {
 }
 
 fn fig11(sim: &Simulation, t: &RunTable) -> Result<Figure, PlotError> {
-    let d = &sim.dynamics;
+    let d = cart_of(sim)?;
     let time = col(t, "t_s", 1.0)?;
     let weight = d.cart.mass.mass_kg * d.models.gravity.g_m_s2;
     let lev = col(t, "lev_force_n", 1.0)?;

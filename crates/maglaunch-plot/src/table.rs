@@ -3,7 +3,7 @@
 
 use crate::PlotError;
 use maglaunch::launch::RunResult;
-use maglaunch::output::{columns_of, row_of};
+use maglaunch::output::channels_of;
 use std::path::Path;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -15,15 +15,15 @@ pub struct RunTable {
 }
 
 impl RunTable {
+    /// The run's channels (the same table the CSV is written from); NaN where a channel's
+    /// body has no row, as an empty CSV cell reads.
     pub fn from_run(run: &RunResult) -> Self {
-        let columns = columns_of(run);
-        let mut data = vec![Vec::with_capacity(run.samples.len()); columns.len()];
-        for i in 0..run.samples.len() {
-            for (col, v) in data.iter_mut().zip(row_of(run, i)) {
-                col.push(v);
-            }
-        }
-        Self { name: run.name.clone(), columns: columns.iter().map(|c| c.to_string()).collect(), data }
+        let channels = channels_of(run);
+        let data = channels
+            .iter()
+            .map(|c| (0..run.len()).map(|i| c.value(run, i).unwrap_or(f64::NAN)).collect())
+            .collect();
+        Self { name: run.name.clone(), columns: channels.iter().map(|c| c.name.to_owned()).collect(), data }
     }
 
     /// Reads `dir/timeseries.csv`; the run is named by `dir/summary.json`'s scenario (or the
@@ -39,7 +39,9 @@ impl RunTable {
         for (n, rec) in rdr.records().enumerate() {
             let rec = rec.map_err(|e| err(e.to_string()))?;
             for (col, v) in data.iter_mut().zip(rec.iter()) {
-                col.push(v.parse::<f64>().map_err(|_| err(format!("row {}: `{v}` is not a number", n + 2)))?);
+                // An empty cell: the channel's body has no row there (the cart after its phase).
+                let value = if v.is_empty() { Ok(f64::NAN) } else { v.parse::<f64>() };
+                col.push(value.map_err(|_| err(format!("row {}: `{v}` is not a number", n + 2)))?);
             }
         }
         let name = std::fs::read_to_string(dir.join("summary.json"))

@@ -29,7 +29,8 @@ fn rhs(c: &mut Criterion) {
         y[7] = 8.0;
         y[11] = 0.05;
         let mut dy = [0.0; 13];
-        c.bench_function(label, |b| b.iter(|| s.dynamics.rhs(black_box(0.5), black_box(&y), &mut dy)));
+        let cart = s.cart().expect("a cart scenario");
+        c.bench_function(label, |b| b.iter(|| cart.rhs(black_box(0.5), black_box(&y), &mut dy)));
     }
 }
 

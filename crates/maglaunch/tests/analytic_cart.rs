@@ -17,7 +17,7 @@ fn centred(extra: &[&str]) -> Simulation {
 }
 
 fn equilibrium_gap_m(sim: &Simulation) -> f64 {
-    let d = &sim.dynamics;
+    let d = sim.cart().unwrap();
     d.models
         .levitation
         .closed_form_law()
@@ -32,7 +32,7 @@ fn analytic_centred_cart_at_equilibrium_stays_put() {
     let g_eq = equilibrium_gap_m(&probe);
     let sim = centred(&[&format!("initial.height_m={g_eq}")]);
     let run = sim.run().unwrap();
-    let worst = run.samples.iter().map(|o| (-o.state.position_t_m.z - g_eq).abs()).fold(0.0, f64::max);
+    let worst = run.cart.iter().map(|o| (-o.state.position_t_m.z - g_eq).abs()).fold(0.0, f64::max);
     // Forces balance to round-off; the integrator's atol (1e-10) bounds any drift.
     assert!(worst < 1e-9, "height drifted by {worst:e} m");
 }
@@ -59,13 +59,13 @@ fn analytic_heave_frequency_matches_sqrt_k_over_m() {
         "simulation.t_end_s=1.5",
     ]);
     let run = sim.run().unwrap();
-    let t: Vec<f64> = run.samples.iter().map(|o| o.t_s).collect();
-    let x: Vec<f64> = run.samples.iter().map(|o| -o.state.position_t_m.z - g_eq).collect();
+    let t: Vec<f64> = run.cart.iter().map(|o| o.t_s).collect();
+    let x: Vec<f64> = run.cart.iter().map(|o| -o.state.position_t_m.z - g_eq).collect();
     let crossings = upward_crossings(&t, &x);
     assert!(crossings.len() >= 10, "{} crossings", crossings.len());
     let measured = (crossings.last().unwrap() - crossings[0]) / (crossings.len() - 1) as f64;
-    let k = 4.0 * sim.dynamics.models.levitation.closed_form_law().unwrap().stiffness_n_m(g_eq);
-    let expected = std::f64::consts::TAU * (sim.dynamics.cart.mass.mass_kg / k).sqrt();
+    let k = 4.0 * sim.cart().unwrap().models.levitation.closed_form_law().unwrap().stiffness_n_m(g_eq);
+    let expected = std::f64::consts::TAU * (sim.cart().unwrap().cart.mass.mass_kg / k).sqrt();
     assert!((measured / expected - 1.0).abs() < 1e-4, "period {measured} s vs sqrt(k/m) {expected} s");
 }
 
@@ -83,7 +83,7 @@ fn analytic_damping_ratio_gives_the_logarithmic_decrement() {
         "simulation.t_end_s=0.6",
     ]);
     let run = sim.run().unwrap();
-    let x: Vec<f64> = run.samples.iter().map(|o| -o.state.position_t_m.z - g_eq).collect();
+    let x: Vec<f64> = run.cart.iter().map(|o| -o.state.position_t_m.z - g_eq).collect();
     let peaks: Vec<f64> = (1..x.len() - 1)
         .filter(|&i| x[i] > x[i - 1] && x[i] >= x[i + 1] && x[i] > 0.0)
         .map(|i| x[i])
@@ -102,8 +102,8 @@ fn analytic_overloaded_cart_strikes_the_rail_and_stops_there() {
     let RunStatus::Failed { event, t_s } = &run.status else {
         panic!("expected a failure, got {:?}", run.status)
     };
-    assert_eq!(event, "rail_contact");
-    let last = run.samples.last().unwrap();
+    assert_eq!(event.name(), "rail_contact");
+    let last = run.cart.last().unwrap();
     assert_eq!(last.t_s, *t_s, "the last row is the event instant");
     // The root is located on the dense output: the gap there is zero to the interpolant's accuracy.
     let min_gap = last.gaps_m.iter().copied().fold(f64::INFINITY, f64::min);
@@ -115,15 +115,15 @@ fn analytic_penalty_contact_lets_the_run_continue() {
     let sim = preset_with(&["cart.mass_kg=20", "track.on_contact=penalty", "simulation.t_end_s=0.5"]);
     let run = sim.run().unwrap();
     assert_eq!(run.status, RunStatus::Completed);
-    assert!(run.events.iter().any(|e| e.name == "rail_contact"));
+    assert!(run.events.iter().any(|e| e.name() == "rail_contact"));
     // Resting on the bumpers: over the last 0.2 s the support forces carry the weight on
     // average (the lightly damped bounce averages out to ~1 %). The impact at ~0.36 m/s on
     // four 1e6 N/m bumpers sinks the supports by about v sqrt(m / 4k) = 0.8 mm at most.
-    let tail: Vec<f64> = run.samples.iter().filter(|o| o.t_s > 0.3).map(|o| o.levitation_force_n()).collect();
+    let tail: Vec<f64> = run.cart.iter().filter(|o| o.t_s > 0.3).map(|o| o.levitation_force_n()).collect();
     let mean = tail.iter().sum::<f64>() / tail.len() as f64;
     let w = 20.0 * 9.80665;
     assert!((mean - w).abs() / w < 0.02, "mean support force {mean} N vs weight {w} N");
-    let deepest = run.samples.iter().flat_map(|o| o.gaps_m).fold(f64::INFINITY, f64::min);
+    let deepest = run.cart.iter().flat_map(|o| o.gaps_m).fold(f64::INFINITY, f64::min);
     assert!(deepest > -1.5e-3, "penetration {deepest:e} m");
 }
 

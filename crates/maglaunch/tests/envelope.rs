@@ -1,10 +1,10 @@
 //! Stability limits by multisection over full runs, against the paper's two numbers.
 
 use maglaunch::analysis::envelope::{find_limit, EnvelopeError, EnvelopeSpec};
-use maglaunch::scenario::{ScenarioConfig, ScenarioError};
+use maglaunch::scenario::{Scenario, ScenarioError};
 
-fn loader(name: &'static str) -> impl Fn(&[String]) -> Result<ScenarioConfig, ScenarioError> + Sync {
-    move |o: &[String]| ScenarioConfig::load(name, o)
+fn loader(name: &'static str) -> impl Fn(&[String]) -> Result<Scenario, ScenarioError> + Sync {
+    move |o: &[String]| Scenario::load(name, o)
 }
 
 fn spec(param: &str, lo: f64, hi: f64, tol: f64) -> EnvelopeSpec {
@@ -38,9 +38,13 @@ fn xval_longitudinal_com_limit_is_16_cm_with_a_4_mm_clearance() {
 #[test]
 fn regress_envelope_is_the_same_on_one_thread_and_on_many() {
     let s = spec("initial.lateral_offset_m", 0.0, 0.008, 1e-4);
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    // Two explicit pools, so that the comparison holds something on a one-CPU machine too.
+    let pool = |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
+    let (one, four) = (pool(1), pool(4));
+    assert_eq!((one.current_num_threads(), four.current_num_threads()), (1, 4));
     let a = one.install(|| find_limit(&loader("paper-lateral"), &[], &s).unwrap());
-    let b = find_limit(&loader("paper-lateral"), &[], &s).unwrap();
+    let b = four.install(|| find_limit(&loader("paper-lateral"), &[], &s).unwrap());
+    assert!(a.runs.len() > 2, "the search ran rounds beyond its two ends");
     assert_eq!(a, b);
 }
 

@@ -4,7 +4,7 @@
 use maglaunch::body::kinetic_energy_j;
 use maglaunch::launch::{RunError, RunStatus, Simulation};
 use maglaunch::models::levitation::LevitationLaw;
-use maglaunch::scenario::{load_simulation, ScenarioConfig};
+use maglaunch::scenario::{load_simulation, Scenario};
 
 fn lateral(overrides: &[&str]) -> Simulation {
     let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
@@ -18,10 +18,10 @@ fn xval_field_model_vertical_force_agrees_with_the_closed_form_law() {
     // Zero-field cooled, centred: the field model's Meissner force against F0 exp(-g / lambda).
     // The effective rail was fitted to the same two paper points: 2.5 % over 2-10 mm (the
     // field's decay is not exactly exponential), 0.5 % at 5.2 and 6.6 mm where both are pinned.
-    let mut cfg = ScenarioConfig::load("paper-lateral", &[]).unwrap();
-    cfg.levitation.field_cooling_height_m = None;
-    let zfc = cfg.build().unwrap();
-    let f = zfc.dynamics.models.levitation.field().unwrap();
+    let mut loaded = Scenario::load("paper-lateral", &[]).unwrap();
+    loaded.launch_mut().unwrap().levitation.field_cooling_height_m = None;
+    let zfc = loaded.build().unwrap();
+    let f = zfc.cart().unwrap().models.levitation.field().unwrap();
     for g_mm in [2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0] {
         let g = g_mm * 1e-3;
         let ratio = f.vertical_force_n(g).unwrap() / ZFC.force_n(g);
@@ -35,7 +35,7 @@ fn xval_field_model_vertical_force_agrees_with_the_closed_form_law() {
     // two terms (the sum of their sizes in the law): within 3 % of it over 2-8 mm.
     let fc_law = LevitationLaw { image_distance_m: Some(5.2e-3), ..ZFC };
     let fc = lateral(&[]);
-    let f = fc.dynamics.models.levitation.field().unwrap();
+    let f = fc.cart().unwrap().models.levitation.field().unwrap();
     for g_mm in [2.0, 3.0, 4.0, 5.2, 6.0, 8.0] {
         let g = g_mm * 1e-3;
         let (ours, law) = (f.vertical_force_n(g).unwrap(), fc_law.force_n(g));
@@ -46,7 +46,7 @@ fn xval_field_model_vertical_force_agrees_with_the_closed_form_law() {
 
 /// Total energy: kinetic + gravity + per support (Meissner energy - m . B).
 fn total_energy_j(sim: &Simulation, t: f64, y: &[f64; 13]) -> f64 {
-    let d = &sim.dynamics;
+    let d = sim.cart().unwrap();
     let s = maglaunch::body::BodyState::from_slice(y);
     let ctx = d.cart.context(t, s, &d.rail_y_m);
     let field = d.models.levitation.field().unwrap();
@@ -82,7 +82,7 @@ fn analytic_undamped_field_model_conserves_energy() {
     let run = sim.run().unwrap();
     assert_eq!(run.status, RunStatus::Completed);
     let energies: Vec<f64> = run
-        .samples
+        .cart
         .iter()
         .map(|o| {
             let mut y = [0.0; 13];
@@ -90,8 +90,11 @@ fn analytic_undamped_field_model_conserves_energy() {
             total_energy_j(&sim, o.t_s, &y)
         })
         .collect();
-    let max_kinetic =
-        run.samples.iter().map(|o| kinetic_energy_j(&sim.dynamics.cart.mass, &o.state)).fold(0.0, f64::max);
+    let max_kinetic = run
+        .cart
+        .iter()
+        .map(|o| kinetic_energy_j(&sim.cart().unwrap().cart.mass, &o.state))
+        .fold(0.0, f64::max);
     let drift = energies.iter().map(|e| (e - energies[0]).abs()).fold(0.0, f64::max);
     assert!(max_kinetic > 1e-6, "the cart must move: {max_kinetic:e} J");
     assert!(drift < 1e-6 * max_kinetic, "energy drift {drift:e} J against {max_kinetic:e} J of motion");
@@ -102,14 +105,18 @@ fn regress_four_mm_offset_oscillates_and_seven_mm_derails() {
     let ok = lateral(&["initial.lateral_offset_m=0.004"]).run().unwrap();
     assert_eq!(ok.status, RunStatus::Completed);
     let bad = lateral(&["initial.lateral_offset_m=0.007"]).run().unwrap();
-    assert!(matches!(&bad.status, RunStatus::Failed { event, .. } if event == "derail"), "{:?}", bad.status);
+    assert!(
+        matches!(&bad.status, RunStatus::Failed { event, .. } if event.name() == "derail"),
+        "{:?}",
+        bad.status
+    );
 }
 
 #[test]
 fn xval_paper_lateral_period_and_amplitude() {
     // Paper section 4.2: period 0.45 s, amplitude 2 mm, no derailment (2 % and 5 %).
     let run = lateral(&[]).run().unwrap();
-    let m = maglaunch::analysis::metrics::CartMetrics::of(&run);
+    let m = maglaunch::analysis::metrics::CartMetrics::of(&run).unwrap();
     let l = m.lateral.expect("a lateral oscillation");
     assert!((l.period_s / 0.45 - 1.0).abs() < 0.02, "period {}", l.period_s);
     assert!((l.amplitude_m / 2e-3 - 1.0).abs() < 0.05, "amplitude {}", l.amplitude_m);
@@ -117,7 +124,7 @@ fn xval_paper_lateral_period_and_amplitude() {
     assert_eq!(m.derailments, 0);
 }
 
-fn map_scenario(dir: &std::path::Path, z_max_m: f64) -> ScenarioConfig {
+fn map_scenario(dir: &std::path::Path, z_max_m: f64) -> Scenario {
     // A field map as a finite-element program would write it, sampled from the analytic rail.
     use maglaunch::magnetics::{bars::BarLayout, FieldSource};
     let rail = BarLayout::gabriel_effective();
@@ -135,7 +142,7 @@ fn map_scenario(dir: &std::path::Path, z_max_m: f64) -> ScenarioConfig {
     std::fs::write(dir.join("rail.csv"), csv).unwrap();
     let text = maglaunch::scenario::presets::find("paper-lateral").unwrap().toml;
     let set = vec!["levitation.field.map_file=\"rail.csv\"".to_string()];
-    ScenarioConfig::from_toml_in(text, "test", &set, Some(dir.to_path_buf())).unwrap()
+    Scenario::from_toml(text, "test", &set, Some(dir)).unwrap()
 }
 
 #[test]
@@ -143,7 +150,7 @@ fn xval_field_map_of_the_rail_reproduces_the_analytic_run() {
     let dir = std::env::temp_dir().join(format!("maglaunch-map-{}", std::process::id()));
     let run_map = map_scenario(&dir, 31e-3).build().unwrap().run().unwrap();
     let run_bars = lateral(&[]).run().unwrap();
-    let (a, b) = (run_map.samples.last().unwrap(), run_bars.samples.last().unwrap());
+    let (a, b) = (run_map.cart.last().unwrap(), run_bars.cart.last().unwrap());
     // Interpolating a 0.25 mm map of the field, then the support table: ~1e-4 of the forces,
     // which over 2 s of oscillation moves the cart by well under a micrometre.
     assert!(
@@ -162,11 +169,12 @@ fn regress_a_map_too_small_for_the_table_is_a_clear_error() {
     let msg = err.to_string();
     assert!(msg.contains("field map") || msg.contains("field source"), "{msg}");
     // With a smaller table the map serves, and a support that leaves the table stops the run.
-    let mut cfg = map_scenario(&dir, 15e-3);
+    let mut loaded = map_scenario(&dir, 15e-3);
+    let cfg = loaded.launch_mut().unwrap();
     cfg.levitation.field.table_g_max_m = 8e-3;
     cfg.initial.height_m = 0.0079;
     cfg.levitation.field_cooling_height_m = None;
-    let err = cfg.build().unwrap().run().unwrap_err();
+    let err = loaded.build().unwrap().run().unwrap_err();
     assert!(matches!(err, RunError::OutsideFieldModel { .. }), "{err}");
     assert!(err.to_string().contains("left the field model"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
@@ -176,9 +184,9 @@ fn regress_a_map_too_small_for_the_table_is_a_clear_error() {
 fn regress_field_map_path_is_relative_to_the_scenario_file() {
     let dir = std::env::temp_dir().join(format!("maglaunch-relmap-{}", std::process::id()));
     let cfg = map_scenario(&dir, 31e-3);
-    let text = toml::to_string(&cfg).unwrap();
+    let text = toml::to_string(cfg.launch().unwrap()).unwrap();
     std::fs::write(dir.join("scenario.toml"), text).unwrap();
-    let loaded = ScenarioConfig::load(dir.join("scenario.toml").to_str().unwrap(), &[]).unwrap();
-    assert!(loaded.levitation.field.loaded_map.is_some(), "rail.csv found beside the scenario");
+    let loaded = Scenario::load(dir.join("scenario.toml").to_str().unwrap(), &[]).unwrap();
+    assert!(loaded.resources.field_map.is_some(), "rail.csv found beside the scenario");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -2,11 +2,12 @@
 //! short period (its linear estimate), symmetry, and deterministic turbulence.
 
 use maglaunch::body::{BodyState, BODY_STATE_LEN};
-use maglaunch::launch::free_flight::FreeFlight;
+use maglaunch::launch::free_flight::{FreeFlight, UavObservation};
+use maglaunch::launch::{Event, Plan, RunResult, Simulation, SolverSettings};
 use maglaunch::models::atmosphere::isa_density_kg_m3;
 use maglaunch::models::wind::{dryden, WindField};
 use maglaunch::vehicle::uav::Uav;
-use maglaunch_ode::{Method, OdeSystem, Options};
+use maglaunch_ode::{Method, OdeSystem};
 use nalgebra::{DMatrix, UnitQuaternion, Vector3};
 
 const G: f64 = 9.80665;
@@ -46,8 +47,22 @@ fn state(t: &Trim, extra_speed: f64, q: f64) -> [f64; BODY_STATE_LEN] {
     y
 }
 
-fn opts() -> Options<BODY_STATE_LEN> {
-    Options::new(Method::Dop853, 1e-10, 1e-12).max_step(0.05)
+/// The free flight of `sys` from `y0` through the one run loop, as any scenario runs.
+fn fly(sys: &FreeFlight, y0: [f64; BODY_STATE_LEN], t_end_s: f64, rate_hz: f64) -> RunResult {
+    let solver = SolverSettings { method: Method::Dop853, rtol: 1e-10, atol: 1e-12, max_step_s: 0.05 };
+    let sim = Simulation {
+        name: "flight-test".into(),
+        plan: Plan::FreeFlight(Box::new(sys.clone())),
+        initial_state: y0,
+        t_end_s,
+        output_rate_hz: rate_hz,
+        solver,
+    };
+    sim.run().unwrap()
+}
+
+fn observations(run: &RunResult) -> Vec<&UavObservation> {
+    run.uav.iter().map(|r| &r.obs).collect()
 }
 
 fn calm() -> FreeFlight {
@@ -60,8 +75,8 @@ fn analytic_trimmed_glide_holds_its_flight_path_angle() {
     // gamma; the slow density change over the 20 m it descends excites a phugoid of ~1e-4 rad.
     let sys = calm();
     let t = trim(&sys.uav);
-    let run = sys.run(state(&t, 0.0, 0.0), 10.0, opts(), 10.0).unwrap();
-    let last = run.samples.last().unwrap();
+    let run = fly(&sys, state(&t, 0.0, 0.0), 10.0, 10.0);
+    let last = *observations(&run).last().unwrap();
     assert!(
         (last.gamma_rad - t.gamma).abs() < 1e-3,
         "gamma {} vs atan(1/(L/D)) = {}",
@@ -69,7 +84,21 @@ fn analytic_trimmed_glide_holds_its_flight_path_angle() {
         t.gamma
     );
     assert!((last.aero.alpha_rad - t.alpha).abs() < 1e-3);
-    assert!((t.gamma + (1.0 / (t.cl / t.cd)).atan()).abs() < 1e-15);
+    // The simulated loads balance the weight along and across the flight path (steady glide):
+    // L = W cos(gamma), D = -W sin(gamma), from the run's own aerodynamic state.
+    let w = sys.uav.mass.mass_kg * G;
+    let gamma = last.gamma_rad;
+    assert!(
+        (last.aero.lift_n / (w * gamma.cos()) - 1.0).abs() < 2e-3,
+        "lift {} vs W cos(gamma)",
+        last.aero.lift_n
+    );
+    assert!(
+        (last.aero.drag_n / (-w * gamma.sin()) - 1.0).abs() < 2e-2,
+        "drag {} vs -W sin(gamma)",
+        last.aero.drag_n
+    );
+    assert!((t.cl / t.cd - last.aero.lift_n / last.aero.drag_n).abs() < 0.1, "L/D of trim and of the run");
 }
 
 #[test]
@@ -79,8 +108,9 @@ fn analytic_phugoid_period_is_near_lanchester() {
     // below, where the modes separate). Tolerance 15 %.
     let sys = calm();
     let t = trim(&sys.uav);
-    let run = sys.run(state(&t, 1.0, 0.0), 30.0, opts(), 50.0).unwrap();
-    let d: Vec<(f64, f64)> = run.samples.iter().map(|o| (o.t_s, o.aero.airspeed_m_s - t.speed)).collect();
+    let run = fly(&sys, state(&t, 1.0, 0.0), 30.0, 50.0);
+    let d: Vec<(f64, f64)> =
+        observations(&run).iter().map(|o| (o.t_s, o.aero.airspeed_m_s - t.speed)).collect();
     let crossings: Vec<f64> = d
         .windows(2)
         .filter(|w| (w[0].1 < 0.0) != (w[1].1 < 0.0))
@@ -163,8 +193,8 @@ fn analytic_symmetric_flight_stays_symmetric() {
     // of inertia (Izx) notwithstanding.
     let sys = calm();
     let t = trim(&sys.uav);
-    let run = sys.run(state(&t, 2.0, 0.3), 20.0, opts(), 20.0).unwrap();
-    for o in &run.samples {
+    let run = fly(&sys, state(&t, 2.0, 0.3), 20.0, 20.0);
+    for o in observations(&run) {
         let lateral = [
             o.euler.roll_rad,
             o.euler.yaw_rad,
@@ -184,15 +214,12 @@ fn regress_same_seed_same_turbulent_flight() {
             turbulence: Some(dryden(START_HEIGHT_M, 6.0, t.speed, 6.0, 100.0, seed)),
             ..WindField::calm()
         };
-        FreeFlight::new(Uav::bullit(), wind, G, 0.0)
-            .run(state(&t, 0.0, 0.0), 5.0, opts(), 20.0)
-            .unwrap()
-            .samples
+        fly(&FreeFlight::new(Uav::bullit(), wind, G, 0.0), state(&t, 0.0, 0.0), 5.0, 20.0).uav
     };
     let (a, b, c) = (fly(5), fly(5), fly(6));
     assert_eq!(a, b, "bit-identical with the same seed");
     assert_ne!(a, c);
-    assert!(a.iter().any(|o| o.euler.roll_rad.abs() > 1e-4), "turbulence disturbs the flight");
+    assert!(a.iter().any(|r| r.obs.euler.roll_rad.abs() > 1e-4), "turbulence disturbs the flight");
 }
 
 #[test]
@@ -203,13 +230,14 @@ fn regress_stall_event_marks_the_critical_angle_and_the_flight_goes_on() {
     uav.controls.elevator_rad = -0.4;
     let sys = FreeFlight::new(uav, WindField::calm(), G, 0.0);
     let t = trim(&Uav::bullit());
-    let run = sys.run(state(&t, 0.0, 0.0), 3.0, opts(), 50.0).unwrap();
-    let stall = run.events.iter().find(|(n, _)| *n == "stall").expect("a stall event");
-    let at = run.samples.iter().find(|o| o.t_s >= stall.1).unwrap();
+    let run = fly(&sys, state(&t, 0.0, 0.0), 3.0, 50.0);
+    let stall = run.events.iter().find(|e| e.event == Event::Stall).map(|e| e.t_s).expect("a stall event");
+    let obs = observations(&run);
+    let at = obs.iter().find(|o| o.t_s >= stall).unwrap();
     assert!(
         (at.aero.alpha_rad - 15f64.to_radians()).abs() < 0.01,
         "alpha at the event {}",
         at.aero.alpha_rad
     );
-    assert!(run.samples.last().unwrap().t_s > stall.1 + 0.5, "the flight goes on after the stall");
+    assert!(obs.last().unwrap().t_s > stall + 0.5, "the flight goes on after the stall");
 }

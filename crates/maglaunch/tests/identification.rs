@@ -4,7 +4,7 @@
 
 use maglaunch::identification::measurements::Curve;
 use maglaunch::identification::{fit_levitation, measurements, LevitationFit};
-use maglaunch::scenario::{support_table_of, ScenarioConfig};
+use maglaunch::scenario::{support_table_of, Scenario};
 
 /// xorshift64* with Box-Muller: a small, seeded normal stream (no dependency needed).
 struct Noise(u64);
@@ -45,8 +45,8 @@ fn paper_like(seed: u64) -> Vec<Curve> {
 }
 
 fn fit(curves: &[Curve]) -> LevitationFit {
-    let cfg = ScenarioConfig::load("paper-lateral", &[]).unwrap();
-    fit_levitation(curves, &support_table_of(&cfg).unwrap()).unwrap()
+    let loaded = Scenario::load("paper-lateral", &[]).unwrap();
+    fit_levitation(curves, &support_table_of(loaded.launch().unwrap(), &loaded.resources).unwrap()).unwrap()
 }
 
 #[test]
@@ -139,10 +139,11 @@ fn regress_a_scenario_uses_the_fitted_support_model_file() {
             }
         })
         .collect();
-    let cfg = ScenarioConfig::from_toml_in(&text, "test", &[], Some(dir.clone())).unwrap();
+    let loaded = Scenario::from_toml(&text, "test", &[], Some(&dir)).unwrap();
+    let cfg = loaded.launch().unwrap();
     assert_eq!(cfg.levitation.f0_n, Some(r.zfc.f0_n.value));
     assert_eq!(cfg.levitation.damping_ratio, Some(0.061), "the scenario's own keys stay");
-    let run = cfg.build().unwrap().run().unwrap();
+    let run = loaded.build().unwrap().run().unwrap();
     assert_eq!(run.status, maglaunch::launch::RunStatus::Completed);
     std::fs::remove_dir_all(&dir).unwrap();
 }

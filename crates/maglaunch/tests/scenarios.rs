@@ -3,7 +3,7 @@
 
 use maglaunch::launch::RunStatus;
 use maglaunch::scenario::presets::PRESETS;
-use maglaunch::scenario::{AnyScenario, ScenarioConfig, ScenarioError};
+use maglaunch::scenario::{Config, Scenario, ScenarioError};
 use std::path::{Path, PathBuf};
 
 fn scenario_files() -> Vec<PathBuf> {
@@ -20,45 +20,52 @@ fn scenario_files() -> Vec<PathBuf> {
 #[test]
 fn regress_every_shipped_scenario_loads_validates_and_runs() {
     let files = scenario_files();
-    assert!(!files.is_empty());
+    assert!(files.len() >= 8, "{} scenario files", files.len());
     for f in files {
         let path = f.to_str().unwrap();
-        match AnyScenario::load(path, &[]).unwrap_or_else(|e| panic!("{path}: {e}")) {
-            AnyScenario::Launch(cfg) => {
-                let run = cfg
-                    .build()
-                    .unwrap_or_else(|e| panic!("{path}: {e}"))
-                    .run()
-                    .unwrap_or_else(|e| panic!("{path}: {e}"));
-                assert_eq!(run.status, RunStatus::Completed, "{path}");
-                assert!(run.samples.len() > 1);
+        let loaded = Scenario::load(path, &[]).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let run = loaded
+            .build()
+            .unwrap_or_else(|e| panic!("{path}: {e}"))
+            .run()
+            .unwrap_or_else(|e| panic!("{path}: {e}"));
+        assert_eq!(run.status, RunStatus::Completed, "{path}");
+        assert!(run.len() > 1, "{path}");
+        match loaded.config {
+            Config::Launch(c) => {
+                assert_eq!(run.cart.len(), run.len(), "{path}: a launch has cart rows throughout");
+                assert_eq!(run.uav.is_empty(), c.uav.is_none(), "{path}: UAV rows exactly for a takeoff");
             }
-            AnyScenario::FreeFlight(cfg) => {
-                let run = cfg
-                    .build()
-                    .unwrap_or_else(|e| panic!("{path}: {e}"))
-                    .run()
-                    .unwrap_or_else(|e| panic!("{path}: {e}"));
-                assert!(
-                    run.samples.len() > 1 && run.events.iter().all(|(n, _)| *n != "ground_contact"),
-                    "{path}"
-                );
-            }
+            Config::FreeFlight(_) => assert!(run.cart.is_empty() && run.uav.len() == run.len(), "{path}"),
         }
     }
 }
 
 #[test]
-fn regress_every_preset_is_a_shipped_file() {
-    for p in PRESETS {
-        let file = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenarios/{}.toml", p.name));
-        assert_eq!(std::fs::read_to_string(&file).unwrap(), p.toml, "{}", p.name);
+fn regress_presets_and_shipped_files_are_the_same_scenarios() {
+    // Each preset is a file under scenarios/ and each file a preset; loaded by name (embedded
+    // text) and by path (read from disk), they give the same configuration, named as the file.
+    let files = scenario_files();
+    let stems: Vec<String> =
+        files.iter().map(|f| f.file_stem().unwrap().to_string_lossy().into_owned()).collect();
+    let mut names: Vec<String> = PRESETS.iter().map(|p| p.name.to_owned()).collect();
+    names.sort();
+    assert_eq!(names, stems, "presets and scenario files");
+    for (p, f) in PRESETS
+        .iter()
+        .zip(PRESETS.iter().map(|p| files[stems.iter().position(|s| s == p.name).unwrap()].clone()))
+    {
+        let by_name = Scenario::load(p.name, &[]).unwrap();
+        let by_path = Scenario::load(f.to_str().unwrap(), &[]).unwrap();
+        assert_eq!(by_name.name(), p.name, "the scenario inside {} is named after its file", p.name);
+        assert_eq!(by_name.config, by_path.config, "{}", p.name);
+        assert!(!p.summary.is_empty());
     }
 }
 
 fn bad(name: &str) -> ScenarioError {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad").join(name);
-    let result = ScenarioConfig::load(path.to_str().unwrap(), &[]).and_then(|c| c.build().map(|_| ()));
+    let result = Scenario::load(path.to_str().unwrap(), &[]).and_then(|c| c.build().map(|_| ()));
     result.expect_err(name)
 }
 
@@ -103,13 +110,12 @@ fn regress_all_problems_are_reported_at_once() {
 
 #[test]
 fn regress_overrides_are_validated_like_file_values() {
-    let e =
-        ScenarioConfig::load("paper-longitudinal", &["cart.mass_kg=-2".into(), "solver.max_step_s=5".into()])
-            .unwrap()
-            .build()
-            .unwrap_err();
+    let e = Scenario::load("paper-longitudinal", &["cart.mass_kg=-2".into(), "solver.max_step_s=5".into()])
+        .unwrap()
+        .build()
+        .unwrap_err();
     assert_eq!(problems(&e).len(), 2, "{e}");
-    let e = ScenarioConfig::load("paper-longitudinal", &["cart.mass_gk=2".into()]).unwrap_err();
+    let e = Scenario::load("paper-longitudinal", &["cart.mass_gk=2".into()]).unwrap_err();
     assert!(e.to_string().contains("mass_gk"), "{e}");
-    assert!(matches!(ScenarioConfig::load("no-such-preset", &[]), Err(ScenarioError::UnknownPreset(_))));
+    assert!(matches!(Scenario::load("no-such-preset", &[]), Err(ScenarioError::UnknownPreset(_))));
 }

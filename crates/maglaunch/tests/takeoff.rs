@@ -15,13 +15,13 @@ fn xval_calm_takeoff_separates_at_the_papers_time_speed_and_distance() {
     let r = run("paper-takeoff-calm");
     assert_eq!(r.status, RunStatus::Completed);
     let s = r.separation.expect("the UAV separates");
-    assert_eq!(s.reason, "lift");
+    assert_eq!(s.reason, maglaunch::launch::SeparationReason::Lift);
     assert!((s.t_s / 2.2 - 1.0).abs() < 0.03, "t {}", s.t_s);
     assert!((s.ground_speed_m_s / 24.0 - 1.0).abs() < 0.03, "v {}", s.ground_speed_m_s);
     assert!((s.distance_m / 28.0 - 1.0).abs() < 0.04, "x {}", s.distance_m);
     // The magnetic launcher's gentle ride: about 1.1 g on average, 1.25 g at most.
     assert!(s.peak_accel_g < 1.5 && s.mean_accel_g > 1.0, "{s:?}");
-    assert_eq!(r.uav.len(), r.samples.len());
+    assert_eq!(r.uav.len(), r.cart.len());
 }
 
 #[test]
@@ -76,7 +76,7 @@ fn xval_levitation_force_follows_the_gust_with_cart_lift() {
     // Paper Fig. 17b: with a lift area the cart's levitation force moves with the gust: a
     // tailwind gust lowers the cart's airspeed, so less lift and more levitation force.
     let (calm, gust) = (run("paper-takeoff-calm"), run("paper-gust-tailwind"));
-    let at = |r: &RunResult, t: f64| r.samples.iter().find(|o| o.t_s >= t).unwrap().levitation_force_n();
+    let at = |r: &RunResult, t: f64| r.cart.iter().find(|o| o.t_s >= t).unwrap().levitation_force_n();
     let during = at(&gust, 2.8) - at(&gust, 2.25);
     assert!(during > 0.01, "levitation force change at the gust peak {during} N");
     let calm_change = at(&calm, 2.8) - at(&calm, 2.25);

@@ -4,8 +4,8 @@
 use crate::Outcome;
 use anyhow::{bail, Context};
 use maglaunch::analysis::envelope::{find_limit, EnvelopeResult, EnvelopeSpec};
-use maglaunch::output::write_atomically;
-use maglaunch::scenario::ScenarioConfig;
+use maglaunch::output::{publish_dir, write_atomically, write_provenance, Provenance};
+use maglaunch::scenario::{Config, Scenario};
 use std::path::Path;
 
 /// The command's settings, resolved from flags and the scenario's `[envelope]` block.
@@ -18,14 +18,20 @@ pub struct Args<'a> {
     pub points: usize,
     pub overrides: &'a [String],
     pub out: &'a Path,
+    pub force: bool,
 }
 
 pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
-    let base = ScenarioConfig::load(a.scenario, a.overrides)?;
-    let defaults = base.envelope.clone();
+    let base = Scenario::load(a.scenario, a.overrides)?;
+    let Config::Launch(cfg) = &base.config else {
+        bail!("`{}` is a free flight: envelope searches a launch", a.scenario)
+    };
+    maglaunch::output::check_target(a.out, a.force)?;
+    let started = std::time::Instant::now();
+    let defaults = cfg.envelope.clone();
     let param = a.param.or(defaults.as_ref().map(|e| e.param.clone()));
     let Some(param) = param else {
-        bail!("scenario `{}` has no [envelope] block: give --param PATH (and --lo, --hi)", base.name)
+        bail!("scenario `{}` has no [envelope] block: give --param PATH (and --lo, --hi)", cfg.name)
     };
     let same_param = defaults.as_ref().is_some_and(|e| e.param == param);
     let pick = |flag: Option<f64>, default: Option<f64>, name: &str| {
@@ -36,14 +42,21 @@ pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
     let spec =
         EnvelopeSpec { param, lo, hi, tol: a.tol.unwrap_or(1e-3 * (hi - lo)), points_per_round: a.points };
     let scenario = a.scenario.to_owned();
-    let load = move |o: &[String]| ScenarioConfig::load(&scenario, o);
+    let load = move |o: &[String]| Scenario::load(&scenario, o);
     let result = find_limit(&load, a.overrides, &spec)?;
-    let path = a.out.join("envelope.json");
-    std::fs::create_dir_all(a.out)?;
-    write_atomically(&path, |w| {
-        serde_json::to_writer_pretty(&mut *w, &result)?;
-        w.write_all(b"\n")
+    let provenance = Provenance {
+        wall_s: Some(started.elapsed().as_secs_f64()),
+        ..Provenance::of_scenario(format!("envelope {} --param {}", a.scenario, spec.param), &base)
+    };
+    let resolved = base.resolved_toml()?;
+    publish_dir(a.out, a.force, |d| {
+        write_atomically(&d.join("envelope.json"), |w| {
+            serde_json::to_writer_pretty(&mut *w, &result)?;
+            w.write_all(b"\n")
+        })?;
+        write_provenance(d, &provenance, Some(&resolved))
     })?;
+    let path = a.out.join("envelope.json");
     print(&result, defaults.filter(|_| same_param).and_then(|e| e.paper_limit.map(|p| (p, e.paper_note))));
     println!("  wrote {}", path.display());
     Ok(Outcome::Ok)

@@ -4,8 +4,8 @@
 use crate::Outcome;
 use anyhow::Context;
 use maglaunch::identification::{fit_levitation, measurements, Estimate, LevitationFit};
-use maglaunch::output::write_atomically;
-use maglaunch::scenario::ScenarioConfig;
+use maglaunch::output::{publish_dir, write_atomically, write_provenance, Provenance};
+use maglaunch::scenario::Scenario;
 use maglaunch_plot::{Figure, Panel, Series};
 use std::path::Path;
 
@@ -14,27 +14,40 @@ pub fn levitation(
     fc_height_mm: Option<f64>,
     scenario: &str,
     out: &Path,
+    force: bool,
 ) -> anyhow::Result<Outcome> {
+    maglaunch::output::check_target(out, force)?;
+    let started = std::time::Instant::now();
     let text = std::fs::read_to_string(csv).with_context(|| format!("reading {}", csv.display()))?;
     let origin = csv.display().to_string();
     let curves = measurements::parse(&text, &origin, fc_height_mm.map(|mm| mm * 1e-3))?;
-    let mut cfg = ScenarioConfig::load(scenario, &[])?;
-    cfg.levitation.model = maglaunch::scenario::config::LevitationModel::Field;
-    let table =
-        maglaunch::scenario::support_table_of(&cfg).context("building the field model for the gradient")?;
+    let loaded = Scenario::load(scenario, &[])?;
+    let Some(cfg) = loaded.launch() else {
+        anyhow::bail!("`{scenario}` is a free flight: it has no supports")
+    };
+    let table = maglaunch::scenario::support_table_of(cfg, &loaded.resources)
+        .context("building the field model for the gradient")?;
     let fit = fit_levitation(&curves, &table)?;
     print(&fit);
-    std::fs::create_dir_all(out)?;
-    let json = out.join("fit.json");
-    write_atomically(&json, |w| {
-        serde_json::to_writer_pretty(&mut *w, &fit)?;
-        w.write_all(b"\n")
+    let provenance = Provenance {
+        wall_s: Some(started.elapsed().as_secs_f64()),
+        overrides: Vec::new(),
+        ..Provenance::of_scenario(format!("fit levitation {origin} --scenario {scenario}"), &loaded)
+    };
+    let files = publish_dir(out, force, |d| {
+        write_atomically(&d.join("fit.json"), |w| {
+            serde_json::to_writer_pretty(&mut *w, &fit)?;
+            w.write_all(b"\n")
+        })?;
+        write_atomically(&d.join("support-model.toml"), |w| {
+            w.write_all(fit.support_model_toml(&origin).as_bytes())
+        })?;
+        maglaunch_plot::render(&figure(&curves, &fit), &d.join("fit.png")).map_err(std::io::Error::other)?;
+        write_provenance(d, &provenance, None)
     })?;
-    let model = out.join("support-model.toml");
-    write_atomically(&model, |w| w.write_all(fit.support_model_toml(&origin).as_bytes()))?;
-    let plot = out.join("fit.png");
-    maglaunch_plot::render(&figure(&curves, &fit), &plot)?;
-    println!("  wrote {}, {} and {}", json.display(), model.display(), plot.display());
+    for f in files {
+        println!("  wrote {}", f.display());
+    }
     Ok(Outcome::Ok)
 }
 

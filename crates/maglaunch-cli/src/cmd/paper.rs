@@ -7,22 +7,24 @@ use crate::Outcome;
 use anyhow::Context;
 use maglaunch::analysis::paper::{
     envelope_claims, lateral_claims, levitation_claims, longitudinal_claims, takeoff_claims, unreproducible,
-    Claim, TakeoffRuns, Unreproducible, PENDING_SECTIONS,
+    Claim, TakeoffRuns, Unreproducible,
 };
 use maglaunch::launch::{RunResult, Simulation};
-use maglaunch::output::{write_atomically, write_run};
-use maglaunch::scenario::load_simulation;
+use maglaunch::output::{write_atomically, write_provenance, write_run, Provenance};
+use maglaunch::scenario::Scenario;
 use maglaunch_plot::figures::{standard, STANDARD};
 use maglaunch_plot::paper_figures::{paper_figures, PaperInputs, MISSING};
 use maglaunch_plot::report::{html, markdown, ReportInputs};
 use maglaunch_plot::{render, RunTable};
 use std::path::Path;
 
-/// Loads, runs and writes one paper preset.
+/// Loads, runs and writes one paper preset (with its resolved scenario and provenance).
 fn run_preset(name: &str, out: &Path) -> anyhow::Result<(Simulation, RunResult)> {
-    let sim = load_simulation(name, &[])?;
+    let loaded = Scenario::load(name, &[])?;
+    let sim = loaded.build()?;
     let run = sim.run().with_context(|| format!("running {name}"))?;
-    write_run(&out.join(name), &run).with_context(|| format!("writing outputs to {}", out.display()))?;
+    let provenance = Provenance::of_scenario(format!("paper (run {name})"), &loaded);
+    write_run(&out.join(name), &run, &provenance, &loaded.resolved_toml()?, true)?;
     Ok((sim, run))
 }
 
@@ -35,7 +37,9 @@ const TAKEOFFS: [&str; 5] = [
     "paper-gust-tailwind",
 ];
 
-pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
+pub fn execute(out: &Path, force: bool) -> anyhow::Result<Outcome> {
+    maglaunch::output::check_target(out, force)?;
+    let started = std::time::Instant::now();
     let bar = progress::bar(7 + TAKEOFFS.len() as u64, "paper");
     bar.set_message("paper-longitudinal");
     let (lon_sim, lon) = run_preset("paper-longitudinal", out)?;
@@ -45,7 +49,7 @@ pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
     bar.inc(1);
     let mut claims = longitudinal_claims(&lon_sim, &lon);
     claims.extend(lateral_claims(&lat));
-    if let Some(field) = lat_sim.dynamics.models.levitation.field() {
+    if let Some(field) = lat_sim.cart().and_then(|c| c.models.levitation.field()) {
         claims.extend(levitation_claims(field));
     }
     bar.set_message("stability limits");
@@ -73,6 +77,8 @@ pub fn execute(out: &Path) -> anyhow::Result<Outcome> {
     bar.inc(2);
     bar.set_message("report");
     write_reports(out, &claims, &unrepro, &figures)?;
+    let provenance = Provenance { wall_s: Some(started.elapsed().as_secs_f64()), ..Provenance::new("paper") };
+    write_provenance(out, &provenance, None)?;
     bar.inc(1);
     bar.finish_and_clear();
     print_claims(&claims);
@@ -139,11 +145,6 @@ fn print_unreproducible(unrepro: &[Unreproducible]) {
     for u in unrepro {
         let ours = u.ours.as_deref().map(|o| format!("; ours {o}")).unwrap_or_default();
         println!("  [{}] {}: paper {}{ours}\n      why: {}", u.section, u.claim, u.paper, u.reason);
-    }
-    println!();
-    println!("Not simulated yet:");
-    for (section, what) in PENDING_SECTIONS {
-        println!("  [{section}] {what}");
     }
 }
 

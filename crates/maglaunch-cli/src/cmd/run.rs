@@ -1,64 +1,34 @@
-//! `maglaunch run`: load -> validate -> build -> run -> export, then a short summary.
+//! `maglaunch run`: load -> build -> run -> export (every run kind the same way), then a
+//! short summary. The output directory gets the resolved `scenario.toml` and
+//! `provenance.json` beside the data, and is published as one unit.
 
 use crate::Outcome;
 use anyhow::Context;
-use maglaunch::analysis::metrics::CartMetrics;
+use maglaunch::analysis::metrics::{CartMetrics, UavMetrics};
 use maglaunch::launch::{RunResult, RunStatus};
-use maglaunch::output::{write_free_flight, write_run};
-use maglaunch::scenario::free_flight::FreeFlightConfig;
-use maglaunch::scenario::{load_simulation, AnyScenario};
-use std::path::Path;
+use maglaunch::output::{write_run, Provenance};
+use maglaunch::scenario::Scenario;
+use std::path::{Path, PathBuf};
 
-pub fn execute(scenario: &str, out: &Path, overrides: &[String]) -> anyhow::Result<Outcome> {
-    if let AnyScenario::FreeFlight(cfg) = AnyScenario::load(scenario, overrides)? {
-        return free_flight(&cfg, out);
-    }
-    let sim = load_simulation(scenario, overrides)?;
+pub fn execute(
+    scenario: &str,
+    out: Option<&Path>,
+    overrides: &[String],
+    force: bool,
+) -> anyhow::Result<Outcome> {
+    let loaded = Scenario::load(scenario, overrides)?;
+    let out: PathBuf = out.map_or_else(|| Path::new("out").join(loaded.name()), Path::to_path_buf);
+    // Refuse before the work, not after it.
+    maglaunch::output::check_target(&out, force)?;
+    let sim = loaded.build()?;
     let run = sim.run().with_context(|| format!("running `{}`", sim.name))?;
-    let files = write_run(out, &run).with_context(|| format!("writing outputs to {}", out.display()))?;
+    let provenance = Provenance::of_scenario(format!("run {scenario}"), &loaded);
+    let files = write_run(&out, &run, &provenance, &loaded.resolved_toml()?, force)?;
     print_summary(&run);
     for f in files {
         println!("  wrote {}", f.display());
     }
     Ok(outcome_of(&run))
-}
-
-/// A free flight: the UAV alone.
-fn free_flight(cfg: &FreeFlightConfig, out: &Path) -> anyhow::Result<Outcome> {
-    let sim = cfg.build()?;
-    let run = sim.run().with_context(|| format!("running `{}`", sim.name))?;
-    let files = write_free_flight(out, &sim, &run)
-        .with_context(|| format!("writing outputs to {}", out.display()))?;
-    let ground = run.events.iter().find(|(n, _)| *n == "ground_contact");
-    match ground {
-        Some((_, t)) => println!("{}: FAILED: ground_contact at t = {t:.6} s", sim.name),
-        None => println!("{}: completed", sim.name),
-    }
-    if let (Some(first), Some(last)) = (run.samples.first(), run.samples.last()) {
-        println!(
-            "  height {:.2} -> {:.2} m, airspeed {:.2} -> {:.2} m/s, flight path {:.4} rad at the end",
-            -first.state.position_t_m.z,
-            -last.state.position_t_m.z,
-            first.aero.airspeed_m_s,
-            last.aero.airspeed_m_s,
-            last.gamma_rad
-        );
-    }
-    for (name, t) in &run.events {
-        println!("  event {name} at {t:.6} s");
-    }
-    let s = run.stats;
-    println!(
-        "  solver: {} steps ({} rejected), {} RHS evaluations, {:.3} ms",
-        s.steps_accepted,
-        s.steps_rejected,
-        s.rhs_evals,
-        run.integrating.as_secs_f64() * 1e3
-    );
-    for f in files {
-        println!("  wrote {}", f.display());
-    }
-    Ok(if ground.is_some() { Outcome::FailureEvent } else { Outcome::Ok })
 }
 
 pub fn outcome_of(run: &RunResult) -> Outcome {
@@ -69,24 +39,51 @@ pub fn outcome_of(run: &RunResult) -> Outcome {
 }
 
 fn print_summary(run: &RunResult) {
-    let m = CartMetrics::of(run);
     let status = match &run.status {
         RunStatus::Completed => "completed".to_owned(),
-        RunStatus::Failed { event, t_s } => format!("FAILED: {event} at t = {t_s:.6} s"),
+        RunStatus::Failed { event, t_s } => format!("FAILED: {} at t = {t_s:.6} s", event.name()),
     };
     println!("{}: {status}", run.name);
-    println!(
-        "  distance {:.3} m, top speed {:.3} m/s, height {:.3}..{:.3} mm, min gap {:.3} mm, settled pitch {:.5} rad",
-        m.distance_m,
-        m.max_speed_m_s,
-        m.min_height_m * 1e3,
-        m.max_height_m * 1e3,
-        m.min_gap_m * 1e3,
-        m.settled_pitch_rad
-    );
+    if let Some(m) = CartMetrics::of(run) {
+        println!(
+            "  cart: distance {:.3} m, top speed {:.3} m/s, height {:.3}..{:.3} mm, min gap {:.3} mm, settled pitch {:.5} rad",
+            m.distance_m,
+            m.max_speed_m_s,
+            m.min_height_m * 1e3,
+            m.max_height_m * 1e3,
+            m.min_gap_m * 1e3,
+            m.settled_pitch_rad
+        );
+    }
+    if let Some(s) = &run.separation {
+        println!(
+            "  separation ({}) at {:.4} s: {:.2} m/s ground speed, {:.2} m/s airspeed, {:.2} m along the track, peak {:.3} g",
+            s.reason.name(),
+            s.t_s,
+            s.ground_speed_m_s,
+            s.airspeed_m_s,
+            s.distance_m,
+            s.peak_accel_g
+        );
+    }
+    if let Some(u) = UavMetrics::of(run) {
+        println!(
+            "  UAV: height {:.2}..{:.2} m, airspeed {:.2}..{:.2} m/s, max load factor {:.2}, final flight path {:.4} rad",
+            u.min_height_m,
+            u.max_height_m,
+            u.min_airspeed_m_s,
+            u.max_airspeed_m_s,
+            u.max_load_factor,
+            u.final_flight_path_angle_rad
+        );
+    }
+    for p in &run.phases {
+        let by = p.ended_by.map_or("the end time".to_owned(), |e| e.name().to_owned());
+        println!("  phase {:?}: {:.4} .. {:.4} s, ended by {by}", p.phase, p.start_s, p.end_s);
+    }
     for e in &run.events {
-        let detail = e.detail.as_deref().map(|d| format!(" ({d})")).unwrap_or_default();
-        println!("  event {} at {:.6} s{detail}", e.name, e.t_s);
+        let detail = e.event.detail().map(|d| format!(" ({d})")).unwrap_or_default();
+        println!("  event {} at {:.6} s{detail}", e.name(), e.t_s);
     }
     let s = &run.solver;
     println!(

@@ -1,14 +1,11 @@
-//! `maglaunch validate FILE`: parse and validate; print every problem; exit 2 if any.
+//! `maglaunch validate FILE`: parse, validate and build; print every problem; exit 2 if any.
 
 use crate::Outcome;
-use maglaunch::scenario::AnyScenario;
+use maglaunch::scenario::Scenario;
 
 pub fn execute(scenario: &str, overrides: &[String]) -> anyhow::Result<Outcome> {
-    let cfg = AnyScenario::load(scenario, overrides)?;
-    match &cfg {
-        AnyScenario::Launch(c) => drop(c.build()?),
-        AnyScenario::FreeFlight(c) => drop(c.build()?),
-    }
-    println!("{scenario}: valid (scenario `{}`)", cfg.name());
+    let loaded = Scenario::load(scenario, overrides)?;
+    drop(loaded.build()?);
+    println!("{scenario}: valid (scenario `{}`)", loaded.name());
     Ok(Outcome::Ok)
 }

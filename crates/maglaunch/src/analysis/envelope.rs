@@ -1,7 +1,8 @@
 //! Stability limits: the largest value of one scenario parameter for which a full run ends
 //! without a failure, found by parallel multisection over full simulations.
 //!
-//! A run *fails* when it stops on a failure event (`rail_contact`, `derail`) or cannot finish
+//! A run *fails* when a failure event stops it (`rail_contact`, `lift_off`, `derail`,
+//! `track_end`, the UAV's `ground_contact`) or it cannot finish
 //! (non-finite state, a support leaving the field model); otherwise it passes. The search
 //! assumes one transition in the bracket (passing below the limit, failing above): each round
 //! runs `points_per_round` equally spaced values inside the bracket in parallel and keeps the
@@ -10,7 +11,7 @@
 //! any machine.
 
 use crate::launch::{RunError, RunStatus};
-use crate::scenario::{ScenarioConfig, ScenarioError};
+use crate::scenario::{Scenario, ScenarioError};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -60,7 +61,7 @@ pub enum EnvelopeError {
 
 /// Runs the scenario with `param = value` (after `overrides`); scenario errors abort.
 fn trial(
-    load: &(dyn Fn(&[String]) -> Result<ScenarioConfig, ScenarioError> + Sync),
+    load: &(dyn Fn(&[String]) -> Result<Scenario, ScenarioError> + Sync),
     overrides: &[String],
     param: &str,
     value: f64,
@@ -72,18 +73,20 @@ fn trial(
     let (passed, outcome) = match sim.run() {
         Ok(r) => match r.status {
             RunStatus::Completed => (true, "completed".to_owned()),
-            RunStatus::Failed { event, t_s } => (false, format!("{event} at {t_s:.4} s")),
+            RunStatus::Failed { event, t_s } => (false, format!("{} at {t_s:.4} s", event.name())),
         },
-        Err(e @ RunError::Numerical { .. }) | Err(e @ RunError::OutsideFieldModel { .. }) => {
-            (false, e.to_string())
-        }
+        Err(
+            e @ (RunError::Numerical { .. }
+            | RunError::OutsideFieldModel { .. }
+            | RunError::ModelLimit { .. }),
+        ) => (false, e.to_string()),
     };
     Ok(EnvelopeRun { value, passed, outcome })
 }
 
 /// Finds the limit of `spec.param` for the scenario that `load` gives (with its overrides).
 pub fn find_limit(
-    load: &(dyn Fn(&[String]) -> Result<ScenarioConfig, ScenarioError> + Sync),
+    load: &(dyn Fn(&[String]) -> Result<Scenario, ScenarioError> + Sync),
     overrides: &[String],
     spec: &EnvelopeSpec,
 ) -> Result<EnvelopeResult, EnvelopeError> {

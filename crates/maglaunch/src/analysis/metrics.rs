@@ -1,11 +1,13 @@
-//! Metrics of a cart run, computed from its output samples (so they are what the files show).
+//! Metrics of a run, computed from its output rows (so they are what the files show): the
+//! cart's ([`CartMetrics`], where the run has a cart) and the UAV's ([`UavMetrics`], where it
+//! has a UAV).
 //!
 //! - per thrust segment, the mean longitudinal acceleration over the segment's middle 90 %
 //!   (the ends carry the switch transients of the suspension);
 //! - `settled_pitch_rad`: mean pitch over the last quarter of the run;
 //! - heights are the centre gap `cart_h_m`; `min_gap_m` the smallest gap of any support.
 
-use crate::launch::{Observation, RunResult};
+use crate::launch::{Event, Observation, RunResult, UavRow};
 use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -67,14 +69,14 @@ fn mean_of<'a>(samples: impl Iterator<Item = &'a Observation>, f: impl Fn(&Obser
 }
 
 impl CartMetrics {
-    pub fn of(run: &RunResult) -> Self {
-        let s = &run.samples;
-        let first = &s[0];
-        let last = s.last().expect("a run has at least its initial sample");
+    /// The cart's metrics; `None` for a run without a cart (a free flight).
+    pub fn of(run: &RunResult) -> Option<Self> {
+        let s = &run.cart;
+        let (first, last) = (s.first()?, s.last()?);
         let t_end = last.t_s;
         let height = |o: &Observation| -o.state.position_t_m.z;
         let speed = |o: &Observation| o.velocity_t_m_s.norm();
-        Self {
+        Some(Self {
             duration_s: t_end,
             distance_m: last.state.position_t_m.x - first.state.position_t_m.x,
             max_speed_m_s: max_of(s, speed),
@@ -90,10 +92,43 @@ impl CartMetrics {
             max_abs_roll_rad: max_of(s, |o| o.euler.roll_rad.abs()),
             max_abs_vertical_speed_m_s: max_of(s, |o| o.velocity_t_m_s.z.abs()),
             max_abs_lateral_m: max_of(s, |o| o.state.position_t_m.y.abs()),
-            rail_contacts: run.events.iter().filter(|e| e.name == "rail_contact").count(),
-            derailments: run.events.iter().filter(|e| e.name == "derail").count(),
+            rail_contacts: run.events.iter().filter(|e| matches!(e.event, Event::RailContact { .. })).count(),
+            derailments: run.events.iter().filter(|e| matches!(e.event, Event::Derail { .. })).count(),
             lateral: lateral(s),
-        }
+        })
+    }
+}
+
+/// The UAV's metrics over its whole record (on the cart and in flight).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UavMetrics {
+    pub duration_s: f64,
+    pub max_height_m: f64,
+    pub min_height_m: f64,
+    pub min_airspeed_m_s: f64,
+    pub max_airspeed_m_s: f64,
+    pub max_alpha_rad: f64,
+    pub max_load_factor: f64,
+    pub final_flight_path_angle_rad: f64,
+}
+
+impl UavMetrics {
+    /// `None` for a run without a UAV.
+    pub fn of(run: &RunResult) -> Option<Self> {
+        let u = &run.uav;
+        let last = u.last()?;
+        let max = |f: fn(&UavRow) -> f64| u.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
+        let height = |r: &UavRow| -r.obs.state.position_t_m.z;
+        Some(Self {
+            duration_s: last.obs.t_s,
+            max_height_m: max(height),
+            min_height_m: -max(|r| r.obs.state.position_t_m.z),
+            min_airspeed_m_s: -max(|r| -r.obs.aero.airspeed_m_s),
+            max_airspeed_m_s: max(|r| r.obs.aero.airspeed_m_s),
+            max_alpha_rad: max(|r| r.obs.aero.alpha_rad),
+            max_load_factor: max(|r| r.obs.load_factor),
+            final_flight_path_angle_rad: last.obs.gamma_rad,
+        })
     }
 }
 
@@ -136,7 +171,7 @@ fn lateral(s: &[Observation]) -> Option<LateralMetrics> {
 }
 
 fn segments(run: &RunResult) -> Vec<SegmentMetrics> {
-    let t_end = run.samples.last().map_or(0.0, |o| o.t_s);
+    let t_end = run.cart.last().map_or(0.0, |o| o.t_s);
     run.thrust_profile
         .intervals()
         .into_iter()
@@ -144,7 +179,7 @@ fn segments(run: &RunResult) -> Vec<SegmentMetrics> {
         .map(|(start, end, thrust_n)| {
             let end = end.min(t_end);
             let margin = 0.05 * (end - start);
-            let inside = run.samples.iter().filter(|o| o.t_s > start + margin && o.t_s < end - margin);
+            let inside = run.cart.iter().filter(|o| o.t_s > start + margin && o.t_s < end - margin);
             SegmentMetrics {
                 start_s: start,
                 end_s: end,

@@ -10,7 +10,7 @@ use crate::analysis::metrics::{CartMetrics, LateralMetrics};
 use crate::launch::{RunResult, Simulation};
 use crate::models::field_levitation::FieldLevitation;
 use crate::models::SUPPORT_COUNT;
-use crate::scenario::ScenarioConfig;
+use crate::scenario::Scenario;
 use serde::Serialize;
 
 /// One quantitative claim of the paper and our value.
@@ -76,9 +76,8 @@ pub struct Unreproducible {
 
 /// Section 4.1 (paper-longitudinal): the claims a faithful reconstruction reproduces.
 pub fn longitudinal_claims(sim: &Simulation, run: &RunResult) -> Vec<Claim> {
-    let m = CartMetrics::of(run);
+    let (Some(m), Some(d)) = (CartMetrics::of(run), sim.cart()) else { return Vec::new() };
     let accel = |i: usize| m.thrust_segments.get(i).map_or(f64::NAN, |s| s.mean_accel_m_s2);
-    let d = &sim.dynamics;
     let quarter_weight = d.cart.mass.mass_kg * d.models.gravity.g_m_s2 / SUPPORT_COUNT as f64;
     let equilibrium = d
         .models
@@ -109,7 +108,7 @@ pub fn longitudinal_claims(sim: &Simulation, run: &RunResult) -> Vec<Claim> {
 
 /// Section 4.2 (paper-lateral): the lateral oscillation of the cart detached from the stator.
 pub fn lateral_claims(run: &RunResult) -> Vec<Claim> {
-    let m = CartMetrics::of(run);
+    let Some(m) = CartMetrics::of(run) else { return Vec::new() };
     let lat = m.lateral;
     let get = |f: fn(&LateralMetrics) -> f64| lat.as_ref().map_or(f64::NAN, f);
     vec![
@@ -198,13 +197,13 @@ pub fn takeoff_claims(r: &TakeoffRuns<'_>) -> Vec<Claim> {
     // The lift unloads the cart progressively before separation: compare with the loaded start.
     let cart_rise = {
         let h = |o: &crate::launch::Observation| -o.state.position_t_m.z;
-        calm.samples.last().map_or(f64::NAN, h) - calm.samples.first().map_or(f64::NAN, h)
+        calm.cart.last().map_or(f64::NAN, h) - calm.cart.first().map_or(f64::NAN, h)
     };
     let gust_corr = |run: &RunResult| {
         let window: Vec<usize> =
-            (0..run.samples.len()).filter(|&i| (2.3..=3.3).contains(&run.samples[i].t_s)).collect();
+            (0..run.cart.len()).filter(|&i| (2.3..=3.3).contains(&run.cart[i].t_s)).collect();
         let wind: Vec<f64> = window.iter().map(|&i| run.uav[i].obs.wind_t_m_s.x).collect();
-        let lev: Vec<f64> = window.iter().map(|&i| run.samples[i].levitation_force_n()).collect();
+        let lev: Vec<f64> = window.iter().map(|&i| run.cart[i].levitation_force_n()).collect();
         correlation(&wind, &lev)
     };
     vec![
@@ -262,7 +261,7 @@ pub fn takeoff_claims(r: &TakeoffRuns<'_>) -> Vec<Claim> {
 /// runs; tens of milliseconds).
 pub fn envelope_claims() -> Result<Vec<Claim>, EnvelopeError> {
     let search = |name: &'static str, overrides: &[String], param: &str, hi: f64, tol: f64| {
-        let load = move |o: &[String]| ScenarioConfig::load(name, o);
+        let load = move |o: &[String]| Scenario::load(name, o);
         let spec = EnvelopeSpec { param: param.into(), lo: 0.0, hi, tol, points_per_round: 3 };
         find_limit(&load, overrides, &spec).map(|r| r.limit)
     };
@@ -284,8 +283,8 @@ pub fn envelope_claims() -> Result<Vec<Claim>, EnvelopeError> {
 
 /// The claims that cannot be reproduced together with the paper's own force data.
 pub fn unreproducible(longitudinal: Option<&RunResult>, lateral: Option<&RunResult>) -> Vec<Unreproducible> {
-    let m = longitudinal.map(CartMetrics::of);
-    let lat = lateral.map(CartMetrics::of);
+    let m = longitudinal.and_then(CartMetrics::of);
+    let lat = lateral.and_then(CartMetrics::of);
     let ours_lat = |f: &dyn Fn(&CartMetrics) -> String| lat.as_ref().map(f);
     let ours = |f: &dyn Fn(&CartMetrics) -> String| m.as_ref().map(f);
     vec![
@@ -340,7 +339,3 @@ pub fn unreproducible(longitudinal: Option<&RunResult>, lateral: Option<&RunResu
         },
     ]
 }
-
-/// Sections of the paper whose scenarios this build does not simulate yet.
-pub const PENDING_SECTIONS: &[(&str, &str)] =
-    &[("5.1", "UAV takeoff in calm air, head- and tailwind"), ("5.2", "UAV takeoff in a gust")];

@@ -1,11 +1,13 @@
-//! The cart's right-hand side: context -> force models in a fixed order -> Newton-Euler.
+//! The cart's right-hand side (the [`PhaseKind::Cart`] phase, and the attached assembly's): context -> force models in a fixed order -> Newton-Euler.
 //!
 //! Order of the models (JSBSim-style, documented so that outputs are reproducible): gravity,
-//! levitation, rail contact, motor, aerodynamic drag, stator guide. Their wrenches about O are
-//! summed and [`MassProperties::accelerations`](crate::body::MassProperties::accelerations)
+//! levitation, rail contact, motor, aerodynamic drag, stator guide, and the mounted UAV's
+//! aerodynamics while it rides the cart. Their wrenches about O are summed and [`MassProperties::accelerations`](crate::body::MassProperties::accelerations)
 //! solves the paper's Eq. 1 (standard signs).
 
-use super::events::{self, EventKind};
+use super::events::{self, Event};
+use super::phase::{Phase, PhaseKind, Recorder};
+use super::run::RunError;
 use crate::body::{state_derivative, BodyState, BODY_STATE_LEN};
 use crate::frames::EulerAngles;
 use crate::models::aero::CartDrag;
@@ -32,8 +34,10 @@ pub struct CartDynamics {
     pub models: CartModels,
     /// Track y of the rail centre line under each support.
     pub rail_y_m: [f64; SUPPORT_COUNT],
+    /// Track x of the end of the track: the reference point reaching it is `track_end`.
+    pub track_length_m: f64,
     event_specs: Vec<EventSpec>,
-    event_kinds: Vec<EventKind>,
+    event_kinds: Vec<Event>,
 }
 
 /// The force models of a cart, in their evaluation order.
@@ -92,21 +96,45 @@ impl Observation {
 }
 
 impl CartDynamics {
-    pub fn new(cart: Cart, models: CartModels, rail_y_m: [f64; SUPPORT_COUNT]) -> Self {
+    pub fn new(cart: Cart, models: CartModels, rail_y_m: [f64; SUPPORT_COUNT], track_length_m: f64) -> Self {
         let terminal = models.contact.response == ContactResponse::Stop;
         let (event_specs, event_kinds) = events::cart_events(terminal, models.levitation.field().is_some());
-        Self { cart, models, rail_y_m, event_specs, event_kinds }
+        Self { cart, models, rail_y_m, track_length_m, event_specs, event_kinds }
     }
 
     /// What event `index` of [`OdeSystem::events`] stands for.
-    pub fn event_kind(&self, index: usize) -> EventKind {
+    pub fn event_kind(&self, index: usize) -> Event {
         self.event_kinds[index]
+    }
+
+    /// The error a `field_range` event stands for: where the support left the table.
+    pub fn outside_field_model(&self, event: Event, t_s: f64, y: &[f64; CART_STATE_LEN]) -> RunError {
+        let (Some(support), Some(field)) = (event.support(), self.models.levitation.field()) else {
+            return RunError::ModelLimit { event: event.name(), t_s, state: y.to_vec() };
+        };
+        let (gap_m, offset_m) = self.support_positions_m(y)[support];
+        let (_, u_max_m, g_min_m, g_max_m) = field.table.range_m();
+        RunError::OutsideFieldModel {
+            support: crate::vehicle::cart::SUPPORT_NAMES[support],
+            t_s,
+            gap_m,
+            offset_m,
+            g_min_m,
+            g_max_m,
+            u_max_m,
+        }
+    }
+
+    /// The force-model context at `(t, y)`, wind included: built once per RHS call.
+    pub fn context(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> ForceContext {
+        let mut ctx = self.cart.context(t_s, BodyState::from_slice(y), &self.rail_y_m);
+        ctx.wind_t_m_s = self.models.wind.velocity_t_m_s(t_s);
+        ctx
     }
 
     /// The context and the total wrench at `(t, y)`.
     fn loads(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> (ForceContext, Wrench) {
-        let mut ctx = self.cart.context(t_s, BodyState::from_slice(y), &self.rail_y_m);
-        ctx.wind_t_m_s = self.models.wind.velocity_t_m_s(t_s);
+        let ctx = self.context(t_s, y);
         let total = self.models.wrench_sum(&ctx);
         (ctx, total)
     }
@@ -132,7 +160,7 @@ impl CartDynamics {
             offsets_m: ctx.supports.map(|k| k.offset_m),
             support_forces_n,
             lateral_forces_n: loads.map(|l| l.lateral_n),
-            thrust_n: self.models.motor.profile.thrust_n(t_s),
+            thrust_n: self.models.motor.thrust_n(t_s, ctx.velocity_t_m_s.x),
         }
     }
 
@@ -172,5 +200,28 @@ impl OdeSystem<CART_STATE_LEN> for CartDynamics {
                 out[3 * SUPPORT_COUNT + i] = (u - u_min).min(u_max - u).min(gap - g_min).min(g_max - gap);
             }
         }
+        out[self.event_specs.len() - 1] = y[0] - self.track_length_m;
+    }
+}
+
+impl Phase<CART_STATE_LEN> for CartDynamics {
+    fn kind(&self) -> PhaseKind {
+        PhaseKind::Cart
+    }
+
+    fn event(&self, index: usize) -> Event {
+        self.event_kind(index)
+    }
+
+    fn record(&self, t_s: f64, y: &[f64; CART_STATE_LEN], rec: &mut Recorder) {
+        rec.cart.push(self.observe(t_s, y));
+    }
+
+    fn tstops_s(&self) -> Vec<f64> {
+        self.models.motor.profile.switch_times_s()
+    }
+
+    fn model_limit(&self, event: Event, t_s: f64, y: &[f64; CART_STATE_LEN]) -> RunError {
+        self.outside_field_model(event, t_s, y)
     }
 }

@@ -1,22 +1,56 @@
-//! The events a launch run watches for, and how they are recorded.
+//! The events a run watches for: one typed enum from the integrator to the summary.
 //!
-//! Per support: `rail_contact` (`gap - clearance`, falling) is a failure, terminal unless the
-//! scenario asks for the penalty contact model; `lift_off` (`lift-off gap - gap`, falling: the
-//! support has risen out of the levitation force's range and left the rails) is a terminal
-//! failure; with the field model, `derail` (the support
-//! passes the lateral limit `u_b(g)` where the Meissner force stops centring it: the distance
-//! to the nearer limit, falling) is a terminal failure, and `field_range` (the distance to the
-//! edge of the support table, falling) stops the run with an error: the model has no field
-//! there. `thrust_change` marks the motor profile's switch times (integrator restarts).
+//! Cart (per support): `rail_contact` (`gap - clearance`, falling) is a failure, terminal
+//! unless the scenario asks for the penalty contact model; `lift_off` (`lift-off gap - gap`,
+//! falling: the support has risen out of the levitation force's range and left the rails) is
+//! a terminal failure; with the field model, `derail` (the support passes the lateral limit
+//! `u_b(g)` where the Meissner force stops centring it: the distance to the nearer limit,
+//! falling) is a terminal failure, and `field_range` (the distance to the edge of the support
+//! table, falling) stops the run with an error: the model has no field there. `track_end`
+//! (the cart's reference point reaches the end of the track, rising) is a terminal failure.
+//! `thrust_change` marks the motor profile's switch times (integrator restarts).
+//!
+//! UAV: `separation` (attached phase only; its reason says which rule released the UAV)
+//! hands the run over to the separated phase; `ground_contact` (the CoM reaches the track
+//! plane, falling) is a terminal failure; `stall` (the angle of attack rises through the
+//! critical angle) is recorded only.
+//!
+//! [`Event::meaning`] is the one place that says what an event means; the run loop and the
+//! status use it for every run kind, so the same event has the same consequence whether the
+//! cart runs alone, carries a UAV, or the UAV flies alone. Names appear only at the output
+//! edge ([`Event::name`], [`EventRecord`]'s serialisation).
 
 use crate::models::SUPPORT_COUNT;
 use crate::vehicle::cart::SUPPORT_NAMES;
 use maglaunch_ode::{Direction, EventSpec};
+use serde::ser::SerializeStruct;
 use serde::Serialize;
 
-/// What an event function of the cart's system stands for.
+/// Which rule released the UAV.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SeparationReason {
+    /// The mount's normal force fell to minus the latch force: lift carries the weight.
+    Lift,
+    /// The commanded airspeed was reached.
+    Airspeed,
+    /// The cart reached the release point (`uav.separation.track_length_m`).
+    ReleasePoint,
+}
+
+impl SeparationReason {
+    pub fn name(self) -> &'static str {
+        match self {
+            SeparationReason::Lift => "lift",
+            SeparationReason::Airspeed => "airspeed",
+            SeparationReason::ReleasePoint => "release_point",
+        }
+    }
+}
+
+/// Something that happened during a run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum EventKind {
+pub enum Event {
     /// Support `support` reached the rail clearance.
     RailContact { support: usize },
     /// Support `support` rose past the lift-off gap: it has left the rails.
@@ -25,66 +59,153 @@ pub enum EventKind {
     Derail { support: usize },
     /// Support `support` left the field model's table.
     FieldRange { support: usize },
+    /// The cart reached the end of the track.
+    TrackEnd,
+    /// The motor's thrust jumped (a profile switch time).
+    ThrustChange,
+    /// The UAV left the cart.
+    Separation { reason: SeparationReason },
+    /// The UAV's CoM reached the ground plane.
+    GroundContact,
+    /// The UAV's angle of attack rose through the stall angle.
+    Stall,
 }
 
-impl EventKind {
+/// What an event means for the run, when it stops a phase.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Meaning {
+    /// A failure of the launch: the run's status is failed (exit code 1).
+    Failure,
+    /// The model has no answer there: the run stops with an error (exit code 2).
+    ModelLimit,
+    /// The run goes on in its next phase.
+    Handover,
+    /// Recorded only.
+    Info,
+}
+
+impl Event {
     pub fn name(self) -> &'static str {
         match self {
-            EventKind::RailContact { .. } => "rail_contact",
-            EventKind::LiftOff { .. } => "lift_off",
-            EventKind::Derail { .. } => "derail",
-            EventKind::FieldRange { .. } => "field_range",
+            Event::RailContact { .. } => "rail_contact",
+            Event::LiftOff { .. } => "lift_off",
+            Event::Derail { .. } => "derail",
+            Event::FieldRange { .. } => "field_range",
+            Event::TrackEnd => "track_end",
+            Event::ThrustChange => "thrust_change",
+            Event::Separation { .. } => "separation",
+            Event::GroundContact => "ground_contact",
+            Event::Stall => "stall",
         }
     }
 
-    pub fn support(self) -> usize {
+    /// The support an event belongs to, if any.
+    pub fn support(self) -> Option<usize> {
         match self {
-            EventKind::RailContact { support }
-            | EventKind::LiftOff { support }
-            | EventKind::Derail { support }
-            | EventKind::FieldRange { support } => support,
+            Event::RailContact { support }
+            | Event::LiftOff { support }
+            | Event::Derail { support }
+            | Event::FieldRange { support } => Some(support),
+            _ => None,
         }
     }
 
+    /// Detail for the summary: the support, or the separation's reason.
     pub fn detail(self) -> Option<String> {
-        Some(format!("support {}", SUPPORT_NAMES[self.support()]))
+        match self {
+            Event::Separation { reason } => Some(reason.name().to_owned()),
+            _ => self.support().map(|s| format!("support {}", SUPPORT_NAMES[s])),
+        }
     }
 
-    /// Whether this event, when it stops the run, is a failure of the launch (exit code 1);
-    /// `field_range` is a limit of the model instead (an error).
-    pub fn is_failure(self) -> bool {
-        matches!(self, EventKind::RailContact { .. } | EventKind::LiftOff { .. } | EventKind::Derail { .. })
+    pub fn meaning(self) -> Meaning {
+        match self {
+            Event::RailContact { .. }
+            | Event::LiftOff { .. }
+            | Event::Derail { .. }
+            | Event::TrackEnd
+            | Event::GroundContact => Meaning::Failure,
+            Event::FieldRange { .. } => Meaning::ModelLimit,
+            Event::Separation { .. } => Meaning::Handover,
+            Event::ThrustChange | Event::Stall => Meaning::Info,
+        }
+    }
+
+    /// Whether the event belongs to the cart (it ends the cart's phase after separation).
+    pub fn is_cart_event(self) -> bool {
+        !matches!(self, Event::Separation { .. } | Event::GroundContact | Event::Stall)
     }
 }
 
-/// One event as `summary.json` lists it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// One event of a run, at its time.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EventRecord {
-    pub name: String,
+    pub event: Event,
     pub t_s: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub detail: Option<String>,
 }
 
 impl EventRecord {
-    pub fn new(name: &str, t_s: f64, detail: Option<String>) -> Self {
-        Self { name: name.to_owned(), t_s, detail }
+    pub fn name(&self) -> &'static str {
+        self.event.name()
     }
 }
 
-/// The event set, four of each in this order: rail contact and lift-off always, derail and
-/// field range with the field model.
-pub(crate) fn cart_events(contact_terminal: bool, field_model: bool) -> (Vec<EventSpec>, Vec<EventKind>) {
+impl Serialize for EventRecord {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let detail = self.event.detail();
+        let mut st = s.serialize_struct("EventRecord", 2 + usize::from(detail.is_some()))?;
+        st.serialize_field("name", self.event.name())?;
+        st.serialize_field("t_s", &self.t_s)?;
+        if let Some(d) = detail {
+            st.serialize_field("detail", &d)?;
+        }
+        st.end()
+    }
+}
+
+/// The cart's event set, four of each in this order: rail contact and lift-off always, derail
+/// and field range with the field model; then the track end.
+pub(crate) fn cart_events(contact_terminal: bool, field_model: bool) -> (Vec<EventSpec>, Vec<Event>) {
     let falling = |terminal| EventSpec { direction: Direction::Falling, terminal };
-    let per_support = |kind: fn(usize) -> EventKind| (0..SUPPORT_COUNT).map(kind).collect::<Vec<_>>();
+    let per_support = |kind: fn(usize) -> Event| (0..SUPPORT_COUNT).map(kind).collect::<Vec<_>>();
     let mut specs = vec![falling(contact_terminal); SUPPORT_COUNT];
-    let mut kinds = per_support(|support| EventKind::RailContact { support });
+    let mut kinds = per_support(|support| Event::RailContact { support });
     specs.extend(vec![falling(true); SUPPORT_COUNT]);
-    kinds.extend(per_support(|support| EventKind::LiftOff { support }));
+    kinds.extend(per_support(|support| Event::LiftOff { support }));
     if field_model {
         specs.extend(vec![falling(true); 2 * SUPPORT_COUNT]);
-        kinds.extend(per_support(|support| EventKind::Derail { support }));
-        kinds.extend(per_support(|support| EventKind::FieldRange { support }));
+        kinds.extend(per_support(|support| Event::Derail { support }));
+        kinds.extend(per_support(|support| Event::FieldRange { support }));
     }
+    specs.push(EventSpec { direction: Direction::Rising, terminal: true });
+    kinds.push(Event::TrackEnd);
     (specs, kinds)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regress_event_records_serialise_with_name_and_detail() {
+        let r = EventRecord { event: Event::Derail { support: 2 }, t_s: 1.5 };
+        let json = serde_json::to_string(&r).unwrap();
+        assert_eq!(json, r#"{"name":"derail","t_s":1.5,"detail":"support rl"}"#);
+        let s = EventRecord { event: Event::Separation { reason: SeparationReason::Lift }, t_s: 2.0 };
+        assert_eq!(serde_json::to_string(&s).unwrap(), r#"{"name":"separation","t_s":2.0,"detail":"lift"}"#);
+        let t = EventRecord { event: Event::ThrustChange, t_s: 1.0 };
+        assert_eq!(serde_json::to_string(&t).unwrap(), r#"{"name":"thrust_change","t_s":1.0}"#);
+    }
+
+    #[test]
+    fn regress_failures_are_the_same_events_for_every_body() {
+        for e in [Event::RailContact { support: 0 }, Event::LiftOff { support: 1 }, Event::TrackEnd] {
+            assert_eq!(e.meaning(), Meaning::Failure, "{e:?}");
+            assert!(e.is_cart_event());
+        }
+        assert_eq!(Event::GroundContact.meaning(), Meaning::Failure);
+        assert!(!Event::GroundContact.is_cart_event());
+        assert_eq!(Event::FieldRange { support: 3 }.meaning(), Meaning::ModelLimit);
+        assert_eq!(Event::Stall.meaning(), Meaning::Info);
+    }
 }

@@ -1,20 +1,27 @@
-//! Free flight of the UAV alone: 6-DOF with aerodynamics in the wind, gravity and optional
-//! thrust, from a given position, velocity, attitude and rates (no cart).
+//! The UAV alone: 6-DOF with aerodynamics in the wind, gravity and optional thrust, from a
+//! given position, velocity, attitude and rates (a free flight), or flying on after its
+//! cart's phase of a takeoff ended. The [`PhaseKind::UavAlone`] phase.
 //!
 //! State: the 13-number rigid-body state of `body` with the reference point at the CoM.
-//! Air-relative velocity `V_a = v - R^T w(t)` (body axes), density from the standard
-//! atmosphere at the site altitude plus the height above the track. Events:
-//! `ground_contact` (the CoM reaches the ground plane z = 0 of the track frame, terminal) and
-//! `stall` (the angle of attack rises through the critical angle; non-terminal).
+//! Forces through the force-model context, in this order: gravity, aerodynamics
+//! (`V_a = v - R^T w(t)`, body axes, density of the standard atmosphere at the site altitude
+//! plus the height above the track), thrust. Events: `ground_contact` (the CoM reaches the
+//! ground plane z = 0 of the track frame, terminal failure) and `stall` (the angle of attack
+//! rises through the critical angle; recorded only).
 
+use super::events::Event;
+use super::phase::{Phase, PhaseKind, Recorder};
+use super::run::UavRow;
 use crate::body::{state_derivative, BodyState, BODY_STATE_LEN};
 use crate::frames::EulerAngles;
-use crate::models::atmosphere::isa_density_kg_m3;
-use crate::models::uav_aero::AeroLoads;
+use crate::models::gravity::Gravity;
+use crate::models::uav_aero::{AeroLoads, UavAerodynamics};
+use crate::models::uav_thrust::UavThrust;
 use crate::models::wind::WindField;
+use crate::models::{ForceContext, ForceModel};
 use crate::vehicle::uav::Uav;
 use crate::wrench::Wrench;
-use maglaunch_ode::{Direction, EventSpec, OdeError, OdeSystem, Options};
+use maglaunch_ode::{Direction, EventSpec, OdeSystem};
 use nalgebra::Vector3;
 
 /// The free-flying UAV in its environment.
@@ -22,8 +29,9 @@ use nalgebra::Vector3;
 pub struct FreeFlight {
     pub uav: Uav,
     pub wind: WindField,
-    pub gravity_m_s2: f64,
-    pub site_altitude_m: f64,
+    pub gravity: Gravity,
+    pub aero: UavAerodynamics,
+    pub thrust: UavThrust,
     events: [EventSpec; 2],
 }
 
@@ -36,24 +44,13 @@ pub struct UavObservation {
     pub euler: EulerAngles,
     pub aero: AeroLoads,
     pub wind_t_m_s: Vector3<f64>,
-    /// Normal load factor: minus the body-z specific force over g.
+    /// Normal load factor: minus the body-z aerodynamic specific force over g.
     pub load_factor: f64,
     /// Flight-path angle (climb positive).
     pub gamma_rad: f64,
 }
 
-/// A free-flight run's output.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FreeFlightRun {
-    pub samples: Vec<UavObservation>,
-    /// `(name, t_s)` of every event.
-    pub events: Vec<(&'static str, f64)>,
-    pub stats: maglaunch_ode::Stats,
-    /// Time spent integrating.
-    pub integrating: std::time::Duration,
-}
-
-const EVENT_NAMES: [&str; 2] = ["ground_contact", "stall"];
+const EVENTS: [Event; 2] = [Event::GroundContact, Event::Stall];
 
 impl FreeFlight {
     pub fn new(uav: Uav, wind: WindField, gravity_m_s2: f64, site_altitude_m: f64) -> Self {
@@ -61,75 +58,65 @@ impl FreeFlight {
             EventSpec { direction: Direction::Falling, terminal: true },
             EventSpec { direction: Direction::Rising, terminal: false },
         ];
-        Self { uav, wind, gravity_m_s2, site_altitude_m, events }
+        let aero = UavAerodynamics { coefficients: uav.aero, controls: uav.controls, site_altitude_m };
+        let thrust = UavThrust { thrust_n: uav.thrust_n };
+        Self { uav, wind, gravity: Gravity { g_m_s2: gravity_m_s2 }, aero, thrust, events }
     }
 
-    fn aero(&self, t_s: f64, s: &BodyState) -> (AeroLoads, Vector3<f64>) {
-        let wind_t = self.wind.velocity_t_m_s(t_s);
-        let v_air_b = s.velocity_b_m_s - s.attitude.inverse() * wind_t;
-        let rho = isa_density_kg_m3(self.site_altitude_m - s.position_t_m.z);
-        (self.uav.aero.loads(&v_air_b, &s.omega_b_rad_s, rho, self.uav.controls), wind_t)
+    pub fn gravity_m_s2(&self) -> f64 {
+        self.gravity.g_m_s2
     }
 
-    /// Total wrench about the CoM (aero, thrust, gravity) and the aerodynamic state.
-    fn loads(&self, t_s: f64, s: &BodyState) -> (Wrench, AeroLoads, Vector3<f64>) {
-        let (aero, wind) = self.aero(t_s, s);
-        let weight_b =
-            s.attitude.inverse() * Vector3::new(0.0, 0.0, self.uav.mass.mass_kg * self.gravity_m_s2);
-        let thrust_b = Vector3::new(self.uav.thrust_n, 0.0, 0.0);
-        let w = Wrench { force_n: aero.force_b_n + thrust_b + weight_b, moment_n_m: aero.moment_b_n_m };
-        (w, aero, wind)
+    /// The context at `(t, y)`: one per RHS call, wind included.
+    fn context(&self, t_s: f64, y: &[f64; BODY_STATE_LEN]) -> ForceContext {
+        let s = BodyState::from_slice(y);
+        ForceContext::free_body(t_s, s, &self.uav.mass, self.wind.velocity_t_m_s(t_s))
+    }
+
+    /// The total wrench about the CoM, in the documented order.
+    fn wrench_sum(&self, ctx: &ForceContext) -> Wrench {
+        self.gravity.wrench(ctx) + self.aero.wrench(ctx) + self.thrust.wrench(ctx)
     }
 
     pub fn observe(&self, t_s: f64, y: &[f64; BODY_STATE_LEN]) -> UavObservation {
-        let s = BodyState::from_slice(y);
-        let (_, aero, wind) = self.loads(t_s, &s);
-        let v_t = s.velocity_t_m_s();
-        let specific_z = (aero.force_b_n.z) / self.uav.mass.mass_kg;
+        let ctx = self.context(t_s, y);
+        let s = ctx.state;
+        let aero = self.aero.loads(&ctx);
+        let v_t = ctx.velocity_t_m_s;
         UavObservation {
             t_s,
             state: s,
             velocity_t_m_s: v_t,
-            euler: EulerAngles::from_rotation(s.attitude.to_rotation_matrix().matrix()),
+            euler: EulerAngles::from_rotation(&ctx.rot_b_to_t),
             aero,
-            wind_t_m_s: wind,
-            load_factor: -specific_z / self.gravity_m_s2,
+            wind_t_m_s: ctx.wind_t_m_s,
+            load_factor: -aero.force_b_n.z / self.uav.mass.mass_kg / self.gravity.g_m_s2,
             gamma_rad: (-v_t.z).atan2(v_t.x.hypot(v_t.y)),
         }
     }
 
-    /// Integrates from `y0` to `t_end_s` (or ground contact), sampling at `rate_hz`.
-    pub fn run(
-        &self,
-        y0: [f64; BODY_STATE_LEN],
-        t_end_s: f64,
-        opts: Options<BODY_STATE_LEN>,
-        rate_hz: f64,
-    ) -> Result<FreeFlightRun, OdeError> {
-        let mut stepper = super::sampler::SampledStepper::new(self, opts, y0, t_end_s, rate_hz)?;
-        let mut samples = vec![self.observe(0.0, &y0)];
-        let mut events = Vec::new();
-        loop {
-            let outcome = stepper.step()?;
-            samples.extend(stepper.states().iter().map(|(t, y)| self.observe(*t, y)));
-            events.extend(stepper.hits().iter().map(|h| (EVENT_NAMES[h.index], h.t_s)));
-            if matches!(
-                outcome,
-                maglaunch_ode::StepOutcome::Finished | maglaunch_ode::StepOutcome::Terminal(_)
-            ) {
-                break;
-            }
+    /// The output row of the free UAV: its observation and its longitudinal acceleration.
+    pub fn row(&self, t_s: f64, y: &[f64; BODY_STATE_LEN]) -> UavRow {
+        let mut dy = [0.0; BODY_STATE_LEN];
+        self.rhs(t_s, y, &mut dy);
+        let s = BodyState::from_slice(y);
+        let a_b = Vector3::new(dy[7], dy[8], dy[9]) + s.omega_b_rad_s.cross(&s.velocity_b_m_s);
+        UavRow {
+            obs: self.observe(t_s, y),
+            attached: false,
+            mount_normal_force_n: 0.0,
+            ax_m_s2: (s.attitude * a_b).x,
         }
-        Ok(FreeFlightRun { samples, events, stats: stepper.stats(), integrating: stepper.integrating() })
     }
 }
 
 impl OdeSystem<BODY_STATE_LEN> for FreeFlight {
     fn rhs(&self, t_s: f64, y: &[f64; BODY_STATE_LEN], dydt: &mut [f64; BODY_STATE_LEN]) {
-        let s = BodyState::from_slice(y);
-        let (w, _, _) = self.loads(t_s, &s);
+        let ctx = self.context(t_s, y);
+        let w = self.wrench_sum(&ctx);
+        let s = &ctx.state;
         let acc = self.uav.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &w);
-        state_derivative(y, &s, acc, dydt);
+        state_derivative(y, s, acc, dydt);
     }
 
     fn events(&self) -> &[EventSpec] {
@@ -137,8 +124,26 @@ impl OdeSystem<BODY_STATE_LEN> for FreeFlight {
     }
 
     fn event_values(&self, t_s: f64, y: &[f64; BODY_STATE_LEN], out: &mut [f64]) {
-        let s = BodyState::from_slice(y);
-        out[0] = -s.position_t_m.z;
-        out[1] = self.aero(t_s, &s).0.alpha_rad - self.uav.aero.stall_alpha_rad;
+        let ctx = self.context(t_s, y);
+        out[0] = -ctx.state.position_t_m.z;
+        out[1] = self.aero.loads(&ctx).alpha_rad - self.uav.aero.stall_alpha_rad;
+    }
+}
+
+impl Phase<BODY_STATE_LEN> for FreeFlight {
+    fn kind(&self) -> PhaseKind {
+        PhaseKind::UavAlone
+    }
+
+    fn event(&self, index: usize) -> Event {
+        EVENTS[index]
+    }
+
+    fn record(&self, t_s: f64, y: &[f64; BODY_STATE_LEN], rec: &mut Recorder) {
+        rec.uav.push(self.row(t_s, y));
+    }
+
+    fn tstops_s(&self) -> Vec<f64> {
+        Vec::new()
     }
 }

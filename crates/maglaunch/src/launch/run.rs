@@ -1,20 +1,22 @@
-//! The run loop: an immutable [`Simulation`] template, run as often as wanted.
+//! A ready-to-run [`Simulation`] (an immutable template, run as often as wanted) and its
+//! plan of phases: the cart alone; a takeoff (attached -> separated -> UAV alone if the cart's
+//! phase ends first); a free flight (the UAV alone).
 //!
-//! `run` steps the integrator; after each step it samples the dense output at the fixed
-//! output rate and at every event instant (in time order), and stops at a terminal event.
-//! Integration time (`wall_s`) counts the steps and dense-output evaluations only, not the
-//! observation of outputs (one extra RHS evaluation per output row).
+//! Every plan runs through the one loop ([`phase::run_phase`](super::phase)); the run's status
+//! is decided in one place ([`status_of`]) from the typed events, so the same event means the
+//! same status and exit code for every kind. Integration time (`wall_s`) counts the steps and
+//! dense-output evaluations only, not the observation of outputs.
 
 use super::dynamics::{CartDynamics, Observation, CART_STATE_LEN};
-use super::events::{EventKind, EventRecord};
-use super::free_flight::UavObservation;
-use super::sampler::SampledStepper;
+use super::events::{Event, EventRecord, Meaning};
+use super::free_flight::{FreeFlight, UavObservation};
+use super::phase::{run_phase, Ended, PhaseRecord, Recorder, Span};
 use super::takeoff::{Separation, Takeoff};
-use crate::models::motor::ThrustProfile;
-use crate::vehicle::cart::SUPPORT_NAMES;
-use maglaunch_ode::{Method, OdeError, OdeSystem, Options, StepOutcome};
+use crate::body::BODY_STATE_LEN;
+use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
+use maglaunch_ode::{Method, OdeError};
+use serde::ser::SerializeStruct;
 use serde::Serialize;
-use std::time::Duration;
 
 /// Integrator settings as the scenario gives them.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,32 +27,60 @@ pub struct SolverSettings {
     pub max_step_s: f64,
 }
 
+/// What a run integrates, from its first phase on.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Plan {
+    /// The cart alone.
+    Cart(Box<CartDynamics>),
+    /// A UAV on the cart: attached, separated, and the UAV alone after the cart's phase ends.
+    Takeoff(Box<Takeoff>),
+    /// The UAV alone from a given state.
+    FreeFlight(Box<FreeFlight>),
+}
+
 /// A ready-to-run launch: built from a validated scenario, never changed by running it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Simulation {
     pub name: String,
-    /// A UAV on the cart: the run is a takeoff (both bodies, separation).
-    pub takeoff: Option<Takeoff>,
-    pub dynamics: CartDynamics,
-    pub initial_state: [f64; CART_STATE_LEN],
+    pub plan: Plan,
+    /// The first phase's state: the cart's (cart, takeoff) or the UAV's (free flight).
+    pub initial_state: [f64; BODY_STATE_LEN],
     pub t_end_s: f64,
     pub output_rate_hz: f64,
     pub solver: SolverSettings,
 }
 
 /// How a run ended.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "status", rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RunStatus {
     Completed,
-    /// A failure event stopped the run.
+    /// A failure event: the first one of the run (after separation, the UAV may fly on).
     Failed {
-        event: String,
+        event: Event,
         t_s: f64,
     },
 }
 
-/// The `solver` block of `summary.json`.
+impl Serialize for RunStatus {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            RunStatus::Completed => {
+                let mut st = s.serialize_struct("RunStatus", 1)?;
+                st.serialize_field("status", "completed")?;
+                st.end()
+            }
+            RunStatus::Failed { event, t_s } => {
+                let mut st = s.serialize_struct("RunStatus", 3)?;
+                st.serialize_field("status", "failed")?;
+                st.serialize_field("event", event.name())?;
+                st.serialize_field("t_s", t_s)?;
+                st.end()
+            }
+        }
+    }
+}
+
+/// The `solver` block of `summary.json` (deterministic: the wall time is in the provenance).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SolverReport {
     pub method: &'static str,
@@ -59,26 +89,46 @@ pub struct SolverReport {
     pub rhs_evals: usize,
     pub steps_accepted: usize,
     pub steps_rejected: usize,
-    /// Seconds spent integrating (steps and dense output).
+    /// Seconds spent integrating (steps and dense output); not written to summary.json.
+    #[serde(skip)]
     pub wall_s: f64,
 }
 
-/// What a run produces: samples in time order, events, status and solver figures.
+/// What a run produces: rows in time order, events, phases, status and solver figures.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunResult {
     pub name: String,
-    pub samples: Vec<Observation>,
+    /// The cart's rows (empty for a free flight); a prefix of the run's time grid.
+    pub cart: Vec<Observation>,
+    /// The UAV's rows (takeoffs and free flights, else empty), from the first row.
+    pub uav: Vec<UavRow>,
     pub events: Vec<EventRecord>,
+    pub phases: Vec<PhaseRecord>,
     pub status: RunStatus,
     pub solver: SolverReport,
-    /// The motor profile the run used (metrics split the run by its segments).
+    /// The motor thrust actually applied (for takeoffs: the profile cut or turned to braking
+    /// at separation, as the scenario says).
     pub thrust_profile: ThrustProfile,
-    /// For takeoffs: the UAV at each sample (aligned with `samples`), else empty.
-    pub uav: Vec<UavRow>,
     pub separation: Option<Separation>,
 }
 
-/// The UAV's outputs at one sample of a takeoff.
+impl RunResult {
+    /// Number of output rows (the longer of the cart's and the UAV's).
+    pub fn len(&self) -> usize {
+        self.cart.len().max(self.uav.len())
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Time of row `i`.
+    pub fn t_s(&self, i: usize) -> f64 {
+        self.cart.get(i).map_or_else(|| self.uav[i].obs.t_s, |o| o.t_s)
+    }
+}
+
+/// The UAV's outputs at one row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UavRow {
     pub obs: UavObservation,
@@ -108,6 +158,9 @@ pub enum RunError {
         g_max_m: f64,
         u_max_m: f64,
     },
+    /// Another model limit was reached.
+    #[error("the model has no answer past `{event}` at t = {t_s} s; state {state:?}")]
+    ModelLimit { event: &'static str, t_s: f64, state: Vec<f64> },
 }
 
 impl From<OdeError> for RunError {
@@ -117,144 +170,108 @@ impl From<OdeError> for RunError {
     }
 }
 
+/// The thrust profile a motor applied over the rows `cart`: its segments, and a brake as one
+/// segment of its full force from its start until the cart's speed first falls within the
+/// brake's band (or the cart's last row).
+fn applied_thrust(motor: &Motor, cart: &[Observation]) -> ThrustProfile {
+    let mut profile = motor.profile.clone();
+    if let Some(b) = motor.brake {
+        let braking = cart.iter().filter(|o| o.t_s > b.from_s);
+        let stopped = braking.clone().find(|o| o.velocity_t_m_s.x.abs() <= b.speed_band_m_s);
+        if let Some(end) = stopped.or_else(|| braking.clone().next_back()) {
+            profile.segments.push(ThrustSegment { until_s: end.t_s, thrust_n: -b.thrust_n });
+        }
+    }
+    profile
+}
+
+/// The status of a run from its phases: failed at the first failure event that stopped a
+/// phase, else completed (a non-terminal event, such as a penalty-model rail contact, is
+/// recorded but fails nothing).
+pub fn status_of(phases: &[PhaseRecord]) -> RunStatus {
+    phases
+        .iter()
+        .find_map(|p| p.ended_by.filter(|e| e.meaning() == Meaning::Failure).map(|e| (e, p.end_s)))
+        .map_or(RunStatus::Completed, |(event, t_s)| RunStatus::Failed { event, t_s })
+}
+
 impl Simulation {
-    fn ode_options(&self) -> Options<CART_STATE_LEN> {
-        let s = &self.solver;
-        Options::new(s.method, s.rtol, s.atol)
-            .max_step(s.max_step_s)
-            .tstops(self.dynamics.models.motor.profile.switch_times_s())
+    /// The cart's dynamics (alone; for takeoffs without the UAV), if the run has a cart.
+    pub fn cart(&self) -> Option<&CartDynamics> {
+        match &self.plan {
+            Plan::Cart(c) => Some(c),
+            Plan::Takeoff(t) => Some(&t.cart),
+            Plan::FreeFlight(_) => None,
+        }
     }
 
-    /// Runs the launch from its initial state to `t_end_s` or a terminal event.
+    fn span(&self) -> Span {
+        Span { t_end_s: self.t_end_s, output_rate_hz: self.output_rate_hz, solver: self.solver }
+    }
+
+    /// Runs the plan from its initial state to `t_end_s` or a terminal event.
     pub fn run(&self) -> Result<RunResult, RunError> {
-        if let Some(tk) = &self.takeoff {
-            return self.run_takeoff(tk);
-        }
-        let sys = &self.dynamics;
-        let y0 = self.initial_state;
-        let mut samples = vec![sys.observe(0.0, &y0)];
-        let mut events = Vec::new();
-        if let Some(kind) = self.initial_event(&y0) {
-            self.check_model_range(kind, 0.0, &y0)?;
-            events.push(EventRecord::new(kind.name(), 0.0, kind.detail()));
-            let status = RunStatus::Failed { event: kind.name().to_owned(), t_s: 0.0 };
-            return Ok(self.result(samples, events, status, Default::default(), Duration::ZERO));
-        }
-        let mut stepper =
-            SampledStepper::new(sys, self.ode_options(), y0, self.t_end_s, self.output_rate_hz)?;
-        let status = loop {
-            let outcome = stepper.step()?;
-            samples.extend(stepper.states().iter().map(|(t, y)| sys.observe(*t, y)));
-            for hit in stepper.hits() {
-                let kind = sys.event_kind(hit.index);
-                events.push(EventRecord::new(kind.name(), hit.t_s, kind.detail()));
+        let mut rec = Recorder::default();
+        let span = self.span();
+        let (thrust_profile, separation) = match &self.plan {
+            Plan::Cart(cart) => {
+                run_phase(cart.as_ref(), 0.0, self.initial_state, &span, true, &mut rec)?;
+                (cart.models.motor.profile.clone(), None)
             }
-            match outcome {
-                StepOutcome::Internal => {}
-                StepOutcome::TstopReached(t) => events.push(EventRecord::new("thrust_change", t, None)),
-                StepOutcome::Finished => break RunStatus::Completed,
-                StepOutcome::Terminal(hit) => {
-                    let kind = sys.event_kind(hit.index);
-                    self.check_model_range(kind, hit.t_s, stepper.state())?;
-                    if kind.is_failure() {
-                        break RunStatus::Failed { event: kind.name().to_owned(), t_s: hit.t_s };
-                    }
-                }
+            Plan::FreeFlight(uav) => {
+                run_phase(uav.as_ref(), 0.0, self.initial_state, &span, true, &mut rec)?;
+                (ThrustProfile::default(), None)
             }
+            Plan::Takeoff(tk) => self.run_takeoff(tk, &span, &mut rec)?,
         };
-        let (stats, integrating) = (stepper.stats(), stepper.integrating());
-        Ok(self.result(samples, events, status, stats, integrating))
-    }
-
-    fn run_takeoff(&self, tk: &Takeoff) -> Result<RunResult, RunError> {
-        let run = tk.run(self.initial_state, self.t_end_s, self.ode_options(), self.output_rate_hz)?;
-        let failure = run.events.iter().find(|(name, _)| {
-            matches!(name.as_str(), "rail_contact" | "lift_off" | "derail" | "ground_contact")
-        });
-        let status = failure.map_or(RunStatus::Completed, |(event, t_s)| RunStatus::Failed {
-            event: event.clone(),
-            t_s: *t_s,
-        });
-        let events = run.events.iter().map(|(name, t)| EventRecord::new(name, *t, None)).collect();
-        let (samples, uav) = run
-            .samples
-            .into_iter()
-            .map(|s| {
-                let row = UavRow {
-                    obs: s.uav,
-                    attached: s.attached,
-                    mount_normal_force_n: s.mount_normal_force_n,
-                    ax_m_s2: s.uav_ax_m_s2,
-                };
-                (s.cart, row)
-            })
-            .unzip();
-        let mut result = self.result(samples, events, status, run.stats, run.integrating);
-        result.uav = uav;
-        result.separation = run.separation;
-        Ok(result)
-    }
-
-    /// An event function already at or past zero at t = 0 (a support at the clearance, past
-    /// its lateral limit, or outside the field table) is that event at once.
-    fn initial_event(&self, y0: &[f64; CART_STATE_LEN]) -> Option<EventKind> {
-        let mut g = vec![0.0; self.dynamics.events().len()];
-        self.dynamics.event_values(0.0, y0, &mut g);
-        let i = g.iter().position(|&v| v <= 0.0)?;
-        Some(self.dynamics.event_kind(i))
-    }
-
-    /// Turns a `field_range` event into the error it is.
-    fn check_model_range(
-        &self,
-        kind: EventKind,
-        t_s: f64,
-        y: &[f64; CART_STATE_LEN],
-    ) -> Result<(), RunError> {
-        let (EventKind::FieldRange { support }, Some(field)) =
-            (kind, self.dynamics.models.levitation.field())
-        else {
-            return Ok(());
-        };
-        let (gap_m, offset_m) = self.dynamics.support_positions_m(y)[support];
-        let (_, u_max_m, g_min_m, g_max_m) = field.table.range_m();
-        Err(RunError::OutsideFieldModel {
-            support: SUPPORT_NAMES[support],
-            t_s,
-            gap_m,
-            offset_m,
-            g_min_m,
-            g_max_m,
-            u_max_m,
-        })
-    }
-
-    fn result(
-        &self,
-        samples: Vec<Observation>,
-        events: Vec<EventRecord>,
-        status: RunStatus,
-        stats: maglaunch_ode::Stats,
-        integrating: Duration,
-    ) -> RunResult {
+        let status = status_of(&rec.phases);
         let s = &self.solver;
-        RunResult {
+        Ok(RunResult {
             name: self.name.clone(),
-            samples,
-            events,
+            cart: rec.cart,
+            uav: rec.uav,
+            events: rec.events,
+            phases: rec.phases,
             status,
             solver: SolverReport {
                 method: s.method.name(),
                 rtol: s.rtol,
                 atol: s.atol,
-                rhs_evals: stats.rhs_evals,
-                steps_accepted: stats.steps_accepted,
-                steps_rejected: stats.steps_rejected,
-                wall_s: integrating.as_secs_f64(),
+                rhs_evals: rec.stats.rhs_evals,
+                steps_accepted: rec.stats.steps_accepted,
+                steps_rejected: rec.stats.steps_rejected,
+                wall_s: rec.integrating.as_secs_f64(),
             },
-            thrust_profile: self.dynamics.models.motor.profile.clone(),
-            uav: Vec::new(),
-            separation: None,
+            thrust_profile,
+            separation,
+        })
+    }
+
+    /// Attached until separation; then cart and UAV together until the end or a terminal
+    /// event; if that event is the cart's, the UAV flies on alone.
+    fn run_takeoff(
+        &self,
+        tk: &Takeoff,
+        span: &Span,
+        rec: &mut Recorder,
+    ) -> Result<(ThrustProfile, Option<Separation>), RunError> {
+        let attached = tk.attached();
+        let end = run_phase(&attached, 0.0, self.initial_state, span, true, rec)?;
+        let Ended::Stopped(Event::Separation { reason }) = end.ended else {
+            return Ok((tk.cart.models.motor.profile.clone(), None));
+        };
+        let separation = tk.separation_report(&rec.uav, &rec.cart, end.t_s, reason);
+        let separated = tk.separated(end.t_s);
+        let y0 = separated.initial_state(&end.y, &tk.uav_state(&end.y));
+        let after = run_phase(&separated, end.t_s, y0, span, false, rec)?;
+        let applied = applied_thrust(&separated.cart.models.motor, &rec.cart);
+        if let Ended::Stopped(event) = after.ended {
+            if event.is_cart_event() {
+                let mut uav = [0.0; BODY_STATE_LEN];
+                uav.copy_from_slice(&after.y[CART_STATE_LEN..]);
+                run_phase(tk.alone(), after.t_s, uav, span, false, rec)?;
+            }
         }
+        Ok((applied, Some(separation)))
     }
 }

@@ -1,7 +1,7 @@
 //! Stepping with fixed-rate output: the integrator takes its own steps; after each one, the
 //! dense output is sampled at every output instant inside the step and at every event root,
-//! in time order. Shared by every run loop (cart, free flight), which then only turn states
-//! into observations and events into records.
+//! in time order. Used by the one run loop (`phase::run_phase`), which then turns states into rows
+//! and events into records.
 
 use maglaunch_ode::{EventHit, Integrator, OdeError, OdeSystem, Options, Stats, StepOutcome};
 use std::time::{Duration, Instant};
@@ -18,17 +18,6 @@ pub(crate) struct SampledStepper<'a, S, const N: usize> {
 }
 
 impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
-    /// Starts at t = 0.
-    pub fn new(
-        sys: &'a S,
-        opts: Options<N>,
-        y0: [f64; N],
-        t_end_s: f64,
-        rate_hz: f64,
-    ) -> Result<Self, OdeError> {
-        Self::starting_at(sys, opts, 0.0, y0, t_end_s, rate_hz)
-    }
-
     /// Starts at `t0_s`; output instants stay on the run's grid `k / rate_hz`, after `t0_s`.
     pub fn starting_at(
         sys: &'a S,
@@ -82,6 +71,10 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
 
     pub fn hits(&self) -> &[EventHit] {
         &self.hits
+    }
+
+    pub fn t_s(&self) -> f64 {
+        self.it.t_s()
     }
 
     pub fn state(&self) -> &[f64; N] {

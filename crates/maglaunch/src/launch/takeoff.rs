@@ -10,21 +10,32 @@
 //! carries the weight: the paper's separation rule.
 //!
 //! **Separation** is a terminal event, the first of: the normal force falling below minus the
-//! latch force (lift reaching weight), a commanded airspeed, the end of the track. Both bodies
-//! continue from the same state; **separated**, the cart (its own mass again) and the free UAV
-//! ([`FreeFlight`]) are integrated together (26 states), the cart's thrust continuing, cut or
-//! braking to a stop as the scenario says.
+//! latch force (lift reaching weight), a commanded airspeed, the release point along the
+//! track. Both bodies continue from the same state; **separated**, the cart (its own mass
+//! again) and the free UAV ([`FreeFlight`]) are integrated together (26 states), the cart's
+//! thrust braking to a stop (the default), cut or continuing as the scenario says. The two
+//! bodies keep their own events: a terminal cart event (a rail contact, `track_end`) ends the
+//! separated phase and the UAV flies on **alone**; the UAV's ground contact ends the run.
 //!
-//! Both phases share the run loop ([`SampledStepper`]); every output row carries both bodies.
+//! Support damping: the scenario's damping ratio is that of the loaded assembly (built from
+//! the assembly's mass and stiffness, `scenario::build`); the coefficient stays with the
+//! supports after separation, so the empty cart is damped more (a physical damper does not
+//! change when the UAV leaves).
+//!
+//! The brake (`models::motor`) pushes against the cart's motion until it stands still and
+//! then holds it; the summary lists it as a segment of `-F_brake` from separation until the
+//! cart's speed first falls within the brake's speed band.
 
 use super::dynamics::{CartDynamics, Observation, CART_STATE_LEN};
-use super::free_flight::{FreeFlight, UavObservation};
-use super::sampler::SampledStepper;
-use crate::body::{BodyState, MassProperties, BODY_STATE_LEN};
-use crate::models::motor::{ThrustProfile, ThrustSegment};
+use super::events::{Event, SeparationReason};
+use super::free_flight::FreeFlight;
+use super::phase::{Phase, PhaseKind, Recorder};
+use super::run::{RunError, UavRow};
+use crate::body::{BodyState, MassProperties, SingularMass, BODY_STATE_LEN};
+use crate::models::motor::Brake;
 use crate::models::payload::MountedUav;
 use crate::vehicle::uav::Uav;
-use maglaunch_ode::{Direction, EventSpec, OdeError, OdeSystem, Options, StepOutcome};
+use maglaunch_ode::{Direction, EventSpec, OdeSystem};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// Where and how the UAV sits on the cart.
@@ -58,7 +69,8 @@ pub enum AfterSeparation {
     },
 }
 
-/// A takeoff template: immutable; `run` integrates both phases.
+/// A takeoff template, immutable: the attached, separated and UAV-alone phases are made
+/// from it ([`Simulation::run`](super::Simulation::run) runs them).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Takeoff {
     /// The cart alone, with its models (wind included).
@@ -71,26 +83,16 @@ pub struct Takeoff {
     /// For the summary's comparison with a conventional catapult.
     pub catapult_peak_g: f64,
     assembly: CartDynamics,
+    free: FreeFlight,
     uav_to_cart: UnitQuaternion<f64>,
     attached_events: Vec<EventSpec>,
-}
-
-/// One output row: both bodies, the phase and the mount force.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TakeoffSample {
-    pub cart: Observation,
-    pub uav: UavObservation,
-    pub attached: bool,
-    pub mount_normal_force_n: f64,
-    /// Longitudinal acceleration of the UAV's CoM (track x), m/s^2.
-    pub uav_ax_m_s2: f64,
 }
 
 /// The separation, as `summary.json` reports it.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Separation {
     pub t_s: f64,
-    pub reason: &'static str,
+    pub reason: SeparationReason,
     pub ground_speed_m_s: f64,
     pub airspeed_m_s: f64,
     pub distance_m: f64,
@@ -102,23 +104,13 @@ pub struct Separation {
     pub catapult_over_magnetic: f64,
 }
 
-#[derive(Debug, Clone, PartialEq)]
-pub struct TakeoffRun {
-    pub samples: Vec<TakeoffSample>,
-    pub events: Vec<(String, f64)>,
-    pub separation: Option<Separation>,
-    pub stats: maglaunch_ode::Stats,
-    /// Time spent integrating both phases.
-    pub integrating: std::time::Duration,
-}
-
 /// Mass properties of cart and UAV as one body about the cart's reference point.
 fn combined(
     cart: &MassProperties,
     uav: &MassProperties,
     mount: &Mount,
     uav_to_cart: &UnitQuaternion<f64>,
-) -> MassProperties {
+) -> Result<MassProperties, SingularMass> {
     let (mc, mu) = (cart.mass_kg, uav.mass_kg);
     let m = mc + mu;
     let com = (cart.com_b_m * mc + mount.position_b_m * mu) / m;
@@ -127,10 +119,11 @@ fn combined(
     let j_uav = r_uav.matrix() * uav.inertia_com_kg_m2 * r_uav.matrix().transpose();
     let j =
         cart.inertia_com_kg_m2 + shift(mc, cart.com_b_m - com) + j_uav + shift(mu, mount.position_b_m - com);
-    MassProperties::new(m, com, j).expect("positive masses give a positive-definite assembly")
+    MassProperties::new(m, com, j)
 }
 
-const SEPARATION_REASONS: [&str; 3] = ["lift", "airspeed", "track_end"];
+const SEPARATION_REASONS: [SeparationReason; 3] =
+    [SeparationReason::Lift, SeparationReason::Airspeed, SeparationReason::ReleasePoint];
 
 impl Takeoff {
     pub fn new(
@@ -140,10 +133,10 @@ impl Takeoff {
         rule: SeparationRule,
         after: AfterSeparation,
         site_altitude_m: f64,
-    ) -> Self {
+    ) -> Result<Self, SingularMass> {
         let uav_to_cart = UnitQuaternion::from_euler_angles(0.0, mount.incidence_rad, 0.0);
         let mut assembly = cart.clone();
-        assembly.cart.mass = combined(&cart.cart.mass, &uav.mass, &mount, &uav_to_cart);
+        assembly.cart.mass = combined(&cart.cart.mass, &uav.mass, &mount, &uav_to_cart)?;
         assembly.models.payload = Some(MountedUav {
             aero: uav.aero,
             controls: uav.controls,
@@ -154,7 +147,13 @@ impl Takeoff {
         let mut attached_events = assembly.events().to_vec();
         attached_events.push(EventSpec { direction: Direction::Falling, terminal: true });
         attached_events.extend([EventSpec { direction: Direction::Rising, terminal: true }; 2]);
-        Self {
+        let free = FreeFlight::new(
+            uav.clone(),
+            cart.models.wind.clone(),
+            cart.models.gravity.g_m_s2,
+            site_altitude_m,
+        );
+        Ok(Self {
             cart,
             uav,
             mount,
@@ -163,18 +162,15 @@ impl Takeoff {
             site_altitude_m,
             catapult_peak_g: 10.0,
             assembly,
+            free,
             uav_to_cart,
             attached_events,
-        }
+        })
     }
 
-    fn free_flight(&self) -> FreeFlight {
-        FreeFlight::new(
-            self.uav.clone(),
-            self.cart.models.wind.clone(),
-            self.cart.models.gravity.g_m_s2,
-            self.site_altitude_m,
-        )
+    /// The assembly: the cart's models with the UAV's mass and its mounted aerodynamics.
+    pub fn assembly(&self) -> &CartDynamics {
+        &self.assembly
     }
 
     /// The UAV's own state, rigidly carried by the assembly at cart state `y`.
@@ -193,10 +189,21 @@ impl Takeoff {
     }
 
     /// Normal force of the mount on the UAV (pressing it up positive) and the UAV's
-    /// longitudinal acceleration, at assembly state `y`.
+    /// longitudinal acceleration, at assembly state `y` (costs one RHS evaluation).
     pub fn mount_force(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> (f64, f64) {
         let mut dy = [0.0; CART_STATE_LEN];
         self.assembly.rhs(t_s, y, &mut dy);
+        self.mount_force_with(t_s, y, &dy)
+    }
+
+    /// As [`mount_force`](Self::mount_force), with the assembly's derivative at `(t, y)`
+    /// known: only the UAV's aerodynamics are evaluated.
+    pub fn mount_force_with(
+        &self,
+        t_s: f64,
+        y: &[f64; CART_STATE_LEN],
+        dy: &[f64; CART_STATE_LEN],
+    ) -> (f64, f64) {
         let s = BodyState::from_slice(y);
         let (v_dot, w_dot) = (Vector3::new(dy[7], dy[8], dy[9]), Vector3::new(dy[10], dy[11], dy[12]));
         let (w, r) = (s.omega_b_rad_s, self.mount.position_b_m);
@@ -214,172 +221,95 @@ impl Takeoff {
     /// The UAV's aerodynamic state while it rides the assembly at state `y` (UAV axes).
     fn mounted_aero(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> crate::models::uav_aero::AeroLoads {
         let payload = self.assembly.models.payload.as_ref().expect("the assembly carries the UAV");
-        let mut ctx = self.assembly.cart.context(t_s, BodyState::from_slice(y), &self.assembly.rail_y_m);
-        ctx.wind_t_m_s = self.assembly.models.wind.velocity_t_m_s(t_s);
+        let ctx = self.assembly.context(t_s, y);
         payload.loads(&ctx)
     }
 
-    fn attached_sample(&self, ff: &FreeFlight, t_s: f64, y: &[f64; CART_STATE_LEN]) -> TakeoffSample {
-        let (normal, ax) = self.mount_force(t_s, y);
-        TakeoffSample {
-            cart: self.assembly.observe(t_s, y),
-            uav: ff.observe(t_s, &self.uav_state(y)),
-            attached: true,
-            mount_normal_force_n: normal,
-            uav_ax_m_s2: ax,
-        }
+    /// The attached phase.
+    pub(crate) fn attached(&self) -> Attached<'_> {
+        Attached(self)
     }
 
-    /// Runs both phases to `t_end_s`.
-    pub fn run(
+    /// The separated phase from separation at `t_sep`.
+    pub(crate) fn separated(&self, t_sep: f64) -> Separated<'_> {
+        let cart = self.cart_after(t_sep);
+        let mut events = cart.events().to_vec();
+        events.extend_from_slice(self.free.events());
+        Separated { cart, uav: &self.free, events }
+    }
+
+    /// The UAV alone (after the cart's phase ended).
+    pub(crate) fn alone(&self) -> &FreeFlight {
+        &self.free
+    }
+
+    /// The separation figures from the rows recorded up to and including the separation row.
+    pub(crate) fn separation_report(
         &self,
-        y0: [f64; CART_STATE_LEN],
-        t_end_s: f64,
-        opts: Options<CART_STATE_LEN>,
-        rate_hz: f64,
-    ) -> Result<TakeoffRun, OdeError> {
-        let ff = self.free_flight();
-        let attached = Attached(self);
-        let mut samples = vec![self.attached_sample(&ff, 0.0, &y0)];
-        let mut events = Vec::new();
-        let mut stepper = SampledStepper::new(&attached, opts.clone(), y0, t_end_s, rate_hz)?;
-        let n_cart = self.assembly.events().len();
-        let (t_sep, reason, y_sep) = loop {
-            let outcome = stepper.step()?;
-            samples.extend(stepper.states().iter().map(|(t, y)| self.attached_sample(&ff, *t, y)));
-            for h in stepper.hits() {
-                let name =
-                    if h.index < n_cart { self.assembly.event_kind(h.index).name() } else { "separation" };
-                events.push((name.to_owned(), h.t_s));
-            }
-            match outcome {
-                StepOutcome::Terminal(h) if h.index >= n_cart => {
-                    break (h.t_s, SEPARATION_REASONS[h.index - n_cart], *stepper.state())
-                }
-                StepOutcome::Terminal(_) | StepOutcome::Finished => {
-                    return Ok(TakeoffRun {
-                        samples,
-                        events,
-                        separation: None,
-                        stats: stepper.stats(),
-                        integrating: stepper.integrating(),
-                    });
-                }
-                StepOutcome::Internal | StepOutcome::TstopReached(_) => {}
-            }
-        };
-        let (stats, t1) = (stepper.stats(), stepper.integrating());
-        let separation = self.separation_report(&samples, t_sep, reason);
-        let (tail, tail_events, stats2, t2) =
-            self.run_separated(&ff, t_sep, &y_sep, t_end_s, &opts, rate_hz)?;
-        samples.extend(tail);
-        events.extend(tail_events);
-        let stats = maglaunch_ode::Stats {
-            rhs_evals: stats.rhs_evals + stats2.rhs_evals,
-            steps_accepted: stats.steps_accepted + stats2.steps_accepted,
-            steps_rejected: stats.steps_rejected + stats2.steps_rejected,
-        };
-        Ok(TakeoffRun { samples, events, separation: Some(separation), stats, integrating: t1 + t2 })
-    }
-
-    fn separation_report(&self, samples: &[TakeoffSample], t_s: f64, reason: &'static str) -> Separation {
+        uav: &[UavRow],
+        cart: &[Observation],
+        t_s: f64,
+        reason: SeparationReason,
+    ) -> Separation {
         let g = self.cart.models.gravity.g_m_s2;
-        let last = samples.last().expect("at least the initial sample");
-        let on_cart: Vec<f64> = samples.iter().map(|s| s.uav_ax_m_s2).collect();
-        let peak = on_cart.iter().fold(0.0_f64, |m, a| m.max(a.abs())) / g;
+        let (Some(last_uav), Some(last_cart)) = (uav.last(), cart.last()) else {
+            unreachable!("the attached phase records its first row before it can separate")
+        };
+        let peak = uav.iter().fold(0.0_f64, |m, r| m.max(r.ax_m_s2.abs())) / g;
         Separation {
             t_s,
             reason,
-            ground_speed_m_s: last.uav.velocity_t_m_s.norm(),
-            airspeed_m_s: last.uav.aero.airspeed_m_s,
-            distance_m: last.cart.state.position_t_m.x,
+            ground_speed_m_s: last_uav.obs.velocity_t_m_s.norm(),
+            airspeed_m_s: last_uav.obs.aero.airspeed_m_s,
+            distance_m: last_cart.state.position_t_m.x,
             peak_accel_g: peak,
-            mean_accel_g: on_cart.iter().sum::<f64>() / on_cart.len() as f64 / g,
+            mean_accel_g: uav.iter().map(|r| r.ax_m_s2).sum::<f64>() / uav.len() as f64 / g,
             catapult_peak_g: self.catapult_peak_g,
             catapult_over_magnetic: self.catapult_peak_g / peak,
         }
     }
 
-    /// The cart's motor after separation at `t_sep` with speed `v_sep`.
-    fn cart_after(&self, t_sep: f64, v_sep: f64) -> CartDynamics {
+    /// The cart alone after separation at `t_sep`: its motor profile is the one applied over
+    /// the whole run (the segments before separation, then the rest of the profile, or
+    /// nothing), and for `Brake` the brake from `t_sep` on.
+    fn cart_after(&self, t_sep: f64) -> CartDynamics {
         let mut cart = self.cart.clone();
-        let keep = |p: &ThrustProfile| -> Vec<ThrustSegment> {
-            let mut segs: Vec<ThrustSegment> =
-                p.segments.iter().copied().filter(|s| s.until_s > t_sep).collect();
-            segs.insert(0, ThrustSegment { until_s: t_sep, thrust_n: p.thrust_n(t_sep.next_down()) });
-            segs
-        };
         let profile = &self.cart.models.motor.profile;
-        cart.models.motor.profile.segments = match self.after {
+        let motor = &mut cart.models.motor;
+        motor.profile.segments = match self.after {
             AfterSeparation::Continue => profile.segments.clone(),
-            AfterSeparation::Cut => {
-                vec![ThrustSegment { until_s: t_sep, thrust_n: profile.thrust_n(t_sep.next_down()) }]
-            }
-            AfterSeparation::Brake { thrust_n } => {
-                let mut s = keep(profile);
-                s.truncate(1);
-                let stop = t_sep + v_sep * self.cart.cart.mass.mass_kg / thrust_n.abs().max(1e-9);
-                s.push(ThrustSegment { until_s: stop, thrust_n: -thrust_n.abs() });
-                s
-            }
+            AfterSeparation::Cut | AfterSeparation::Brake { .. } => profile.until(t_sep),
         };
+        if let AfterSeparation::Brake { thrust_n } = self.after {
+            motor.brake = Some(Brake {
+                from_s: t_sep,
+                thrust_n: thrust_n.abs(),
+                speed_band_m_s: Brake::SPEED_BAND_M_S,
+            });
+        }
         cart
-    }
-
-    #[allow(clippy::type_complexity)]
-    fn run_separated(
-        &self,
-        ff: &FreeFlight,
-        t_sep: f64,
-        y_sep: &[f64; CART_STATE_LEN],
-        t_end_s: f64,
-        opts: &Options<CART_STATE_LEN>,
-        rate_hz: f64,
-    ) -> Result<(Vec<TakeoffSample>, Vec<(String, f64)>, maglaunch_ode::Stats, std::time::Duration), OdeError>
-    {
-        let v_sep = BodyState::from_slice(y_sep).velocity_t_m_s().x;
-        let sys =
-            Separated { cart: self.cart_after(t_sep, v_sep), uav: ff, events: Vec::new() }.with_events();
-        let uav0 = self.uav_state(y_sep);
-        let mut y0 = [0.0; 2 * BODY_STATE_LEN];
-        y0[..BODY_STATE_LEN].copy_from_slice(y_sep);
-        y0[BODY_STATE_LEN..].copy_from_slice(&uav0);
-        let mut o = Options::<{ 2 * BODY_STATE_LEN }>::new(
-            opts.method,
-            opts.tolerances.rtol[0],
-            opts.tolerances.atol[0],
-        )
-        .max_step(opts.max_step_s);
-        o.tstops_s =
-            sys.cart.models.motor.profile.switch_times_s().into_iter().filter(|t| *t > t_sep).collect();
-        let mut samples = Vec::new();
-        let mut events = Vec::new();
-        if t_sep >= t_end_s {
-            return Ok((samples, events, Default::default(), Default::default()));
-        }
-        let mut stepper = SampledStepper::starting_at(&sys, o, t_sep, y0, t_end_s, rate_hz)?;
-        let n_cart = sys.cart.events().len();
-        loop {
-            let outcome = stepper.step()?;
-            samples.extend(stepper.states().iter().map(|(t, y)| sys.sample(*t, y)));
-            for h in stepper.hits() {
-                let name = if h.index < n_cart {
-                    sys.cart.event_kind(h.index).name()
-                } else {
-                    ["ground_contact", "stall"][h.index - n_cart]
-                };
-                events.push((name.to_owned(), h.t_s));
-            }
-            if matches!(outcome, StepOutcome::Finished | StepOutcome::Terminal(_)) {
-                break;
-            }
-        }
-        Ok((samples, events, stepper.stats(), stepper.integrating()))
     }
 }
 
 /// The attached phase as an ODE system: the assembly plus the separation events.
-struct Attached<'a>(&'a Takeoff);
+pub(crate) struct Attached<'a>(&'a Takeoff);
+
+impl Attached<'_> {
+    fn separation_values(
+        &self,
+        t_s: f64,
+        y: &[f64; CART_STATE_LEN],
+        normal_n: impl FnOnce() -> f64,
+        out: &mut [f64],
+    ) {
+        let tk = self.0;
+        let n = tk.assembly.events().len();
+        tk.assembly.event_values(t_s, y, &mut out[..n]);
+        out[n] = if tk.rule.on_lift { normal_n() + tk.mount.latch_force_n } else { 1.0 };
+        out[n + 1] = tk.rule.airspeed_m_s.map_or(-1.0, |v| tk.mounted_aero(t_s, y).airspeed_m_s - v);
+        out[n + 2] = tk.rule.track_length_m.map_or(-1.0, |l| y[0] - l);
+    }
+}
 
 impl OdeSystem<CART_STATE_LEN> for Attached<'_> {
     fn rhs(&self, t_s: f64, y: &[f64; CART_STATE_LEN], dydt: &mut [f64; CART_STATE_LEN]) {
@@ -391,72 +321,128 @@ impl OdeSystem<CART_STATE_LEN> for Attached<'_> {
     }
 
     fn event_values(&self, t_s: f64, y: &[f64; CART_STATE_LEN], out: &mut [f64]) {
+        self.separation_values(t_s, y, || self.0.mount_force(t_s, y).0, out);
+    }
+
+    fn event_values_with_derivative(
+        &self,
+        t_s: f64,
+        y: &[f64; CART_STATE_LEN],
+        dydt: &[f64; CART_STATE_LEN],
+        out: &mut [f64],
+    ) {
+        self.separation_values(t_s, y, || self.0.mount_force_with(t_s, y, dydt).0, out);
+    }
+}
+
+impl Phase<CART_STATE_LEN> for Attached<'_> {
+    fn kind(&self) -> PhaseKind {
+        PhaseKind::Attached
+    }
+
+    fn event(&self, index: usize) -> Event {
+        let n = self.0.assembly.events().len();
+        match index.checked_sub(n) {
+            None => self.0.assembly.event_kind(index),
+            Some(k) => Event::Separation { reason: SEPARATION_REASONS[k] },
+        }
+    }
+
+    fn record(&self, t_s: f64, y: &[f64; CART_STATE_LEN], rec: &mut Recorder) {
         let tk = self.0;
-        let n = tk.assembly.events().len();
-        tk.assembly.event_values(t_s, y, &mut out[..n]);
-        out[n] = if tk.rule.on_lift { tk.mount_force(t_s, y).0 + tk.mount.latch_force_n } else { 1.0 };
-        let airspeed = || tk.mounted_aero(t_s, y).airspeed_m_s;
-        out[n + 1] = tk.rule.airspeed_m_s.map_or(-1.0, |v| airspeed() - v);
-        out[n + 2] = tk.rule.track_length_m.map_or(-1.0, |l| y[0] - l);
+        let mut dy = [0.0; CART_STATE_LEN];
+        tk.assembly.rhs(t_s, y, &mut dy);
+        let (normal, ax) = tk.mount_force_with(t_s, y, &dy);
+        rec.cart.push(tk.assembly.observe(t_s, y));
+        rec.uav.push(UavRow {
+            obs: tk.free.observe(t_s, &tk.uav_state(y)),
+            attached: true,
+            mount_normal_force_n: normal,
+            ax_m_s2: ax,
+        });
+    }
+
+    fn tstops_s(&self) -> Vec<f64> {
+        self.0.assembly.models.motor.profile.switch_times_s()
+    }
+
+    fn model_limit(&self, event: Event, t_s: f64, y: &[f64; CART_STATE_LEN]) -> RunError {
+        self.0.assembly.outside_field_model(event, t_s, y)
     }
 }
 
 /// The separated phase: cart alone (states 0..13) and free UAV (13..26).
-struct Separated<'a> {
-    cart: CartDynamics,
+pub(crate) struct Separated<'a> {
+    pub cart: CartDynamics,
     uav: &'a FreeFlight,
     events: Vec<EventSpec>,
 }
 
+const SEPARATED_LEN: usize = CART_STATE_LEN + BODY_STATE_LEN;
+
 impl Separated<'_> {
-    fn with_events(mut self) -> Self {
-        self.events = self.cart.events().to_vec();
-        self.events.extend_from_slice(self.uav.events());
-        self
+    /// The phase's state from the cart's and the UAV's.
+    pub fn initial_state(
+        &self,
+        cart: &[f64; CART_STATE_LEN],
+        uav: &[f64; BODY_STATE_LEN],
+    ) -> [f64; SEPARATED_LEN] {
+        let mut y = [0.0; SEPARATED_LEN];
+        y[..CART_STATE_LEN].copy_from_slice(cart);
+        y[CART_STATE_LEN..].copy_from_slice(uav);
+        y
     }
 
-    fn split(y: &[f64; 2 * BODY_STATE_LEN]) -> ([f64; BODY_STATE_LEN], [f64; BODY_STATE_LEN]) {
-        let (mut a, mut b) = ([0.0; BODY_STATE_LEN], [0.0; BODY_STATE_LEN]);
-        a.copy_from_slice(&y[..BODY_STATE_LEN]);
-        b.copy_from_slice(&y[BODY_STATE_LEN..]);
-        (a, b)
-    }
-
-    fn sample(&self, t_s: f64, y: &[f64; 2 * BODY_STATE_LEN]) -> TakeoffSample {
-        let (c, u) = Self::split(y);
-        let uav = self.uav.observe(t_s, &u);
-        let mut dy = [0.0; BODY_STATE_LEN];
-        self.uav.rhs(t_s, &u, &mut dy);
-        let s = BodyState::from_slice(&u);
-        let a_b = Vector3::new(dy[7], dy[8], dy[9]) + s.omega_b_rad_s.cross(&s.velocity_b_m_s);
-        TakeoffSample {
-            cart: self.cart.observe(t_s, &c),
-            uav,
-            attached: false,
-            mount_normal_force_n: 0.0,
-            uav_ax_m_s2: (s.attitude * a_b).x,
-        }
+    fn split(y: &[f64; SEPARATED_LEN]) -> (&[f64; CART_STATE_LEN], &[f64; BODY_STATE_LEN]) {
+        let (c, u) = y.split_at(CART_STATE_LEN);
+        (c.try_into().expect("13 cart states"), u.try_into().expect("13 UAV states"))
     }
 }
 
-impl OdeSystem<{ 2 * BODY_STATE_LEN }> for Separated<'_> {
-    fn rhs(&self, t_s: f64, y: &[f64; 2 * BODY_STATE_LEN], dydt: &mut [f64; 2 * BODY_STATE_LEN]) {
+impl OdeSystem<SEPARATED_LEN> for Separated<'_> {
+    fn rhs(&self, t_s: f64, y: &[f64; SEPARATED_LEN], dydt: &mut [f64; SEPARATED_LEN]) {
         let (c, u) = Self::split(y);
-        let (mut dc, mut du) = ([0.0; BODY_STATE_LEN], [0.0; BODY_STATE_LEN]);
-        self.cart.rhs(t_s, &c, &mut dc);
-        self.uav.rhs(t_s, &u, &mut du);
-        dydt[..BODY_STATE_LEN].copy_from_slice(&dc);
-        dydt[BODY_STATE_LEN..].copy_from_slice(&du);
+        let (dc, du) = dydt.split_at_mut(CART_STATE_LEN);
+        self.cart.rhs(t_s, c, dc.try_into().expect("13 cart states"));
+        self.uav.rhs(t_s, u, du.try_into().expect("13 UAV states"));
     }
 
     fn events(&self) -> &[EventSpec] {
         &self.events
     }
 
-    fn event_values(&self, t_s: f64, y: &[f64; 2 * BODY_STATE_LEN], out: &mut [f64]) {
+    fn event_values(&self, t_s: f64, y: &[f64; SEPARATED_LEN], out: &mut [f64]) {
         let (c, u) = Self::split(y);
         let n = self.cart.events().len();
-        self.cart.event_values(t_s, &c, &mut out[..n]);
-        self.uav.event_values(t_s, &u, &mut out[n..]);
+        self.cart.event_values(t_s, c, &mut out[..n]);
+        self.uav.event_values(t_s, u, &mut out[n..]);
+    }
+}
+
+impl Phase<SEPARATED_LEN> for Separated<'_> {
+    fn kind(&self) -> PhaseKind {
+        PhaseKind::Separated
+    }
+
+    fn event(&self, index: usize) -> Event {
+        let n = self.cart.events().len();
+        match index.checked_sub(n) {
+            None => self.cart.event_kind(index),
+            Some(k) => self.uav.event(k),
+        }
+    }
+
+    fn record(&self, t_s: f64, y: &[f64; SEPARATED_LEN], rec: &mut Recorder) {
+        let (c, u) = Self::split(y);
+        rec.cart.push(self.cart.observe(t_s, c));
+        rec.uav.push(self.uav.row(t_s, u));
+    }
+
+    fn tstops_s(&self) -> Vec<f64> {
+        self.cart.models.motor.profile.switch_times_s()
+    }
+
+    fn model_limit(&self, event: Event, t_s: f64, y: &[f64; SEPARATED_LEN]) -> RunError {
+        self.cart.outside_field_model(event, t_s, Self::split(y).0)
     }
 }

@@ -12,6 +12,8 @@ use super::{FieldSample, FieldSource};
 pub struct FieldMap {
     /// `B_y` and `B_w` on the map's grid.
     b: Bicubic<2>,
+    /// The map's content (grid and values) as a key for the support-table cache.
+    content_key: String,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -95,8 +97,29 @@ impl FieldMap {
         if by.iter().any(|v| v.is_nan()) {
             return Err(invalid(origin, "a grid node appears twice and another is missing".into()));
         }
-        Ok(Self { b: Bicubic::spline(ya, za, [&by, &bz]) })
+        let content_key = content_key(&[ya.start, ya.step, za.start, za.step], &by, &bz);
+        Ok(Self { b: Bicubic::spline(ya, za, [&by, &bz]), content_key })
     }
+
+    /// A key that identifies the map by its content: equal for equal grids and values, so
+    /// two maps with the same numbers share a cached table and different ones never do.
+    pub fn content_key(&self) -> &str {
+        &self.content_key
+    }
+}
+
+/// The grid and every value's bits, hashed twice (SipHash with two fixed keys: 128 bits).
+fn content_key(grid: &[f64], by: &[f64], bz: &[f64]) -> String {
+    use std::hash::{Hash, Hasher};
+    let digest = |salt: u64| {
+        let mut h = std::hash::DefaultHasher::new();
+        salt.hash(&mut h);
+        for v in grid.iter().chain(by).chain(bz) {
+            v.to_bits().hash(&mut h);
+        }
+        h.finish()
+    };
+    format!("map {}x{:?} {:016x}{:016x}", by.len(), grid, digest(1), digest(2))
 }
 
 impl FieldSource for FieldMap {

@@ -1,10 +1,12 @@
 //! Force models: one file each, behind one trait, over one context computed per RHS call.
 //!
-//! The cart's right-hand side builds a [`ForceContext`] once (attitude matrix, velocities,
-//! the gap and gap rate of every support) and hands it to each model in a fixed order
-//! (gravity, levitation, rail contact, motor, aerodynamics, stator guide). No model reads
-//! another model's output. Each returns a [`Wrench`] about the body reference point O in body
-//! axes.
+//! Each body's right-hand side builds one [`ForceContext`] per call (attitude matrix,
+//! velocities, the wind at this instant and, for the cart, the gap and gap rate of every
+//! support) and hands it by reference to each of its models in a fixed order. The cart:
+//! gravity, levitation, rail contact, motor, cart aerodynamics, stator guide, and the mounted
+//! UAV's aerodynamics while it rides the cart (`payload`). The free UAV: gravity, its
+//! aerodynamics (`uav_aero`), its thrust (`uav_thrust`). No model reads another model's
+//! output. Each returns a [`Wrench`] about the body reference point in body axes.
 
 pub mod aero;
 pub mod atmosphere;
@@ -17,6 +19,7 @@ pub mod payload;
 pub mod stator;
 pub mod suspension;
 pub mod uav_aero;
+pub mod uav_thrust;
 pub mod wind;
 
 use crate::body::BodyState;
@@ -63,6 +66,27 @@ pub struct ForceContext {
 }
 
 impl ForceContext {
+    /// The context of a free rigid body (no supports): the UAV in flight, with the wind at
+    /// this instant.
+    pub fn free_body(
+        t_s: f64,
+        state: BodyState,
+        mass: &crate::body::MassProperties,
+        wind_t_m_s: Vector3<f64>,
+    ) -> Self {
+        let rot = *state.attitude.to_rotation_matrix().matrix();
+        Self {
+            t_s,
+            state,
+            rot_b_to_t: rot,
+            mass_kg: mass.mass_kg,
+            com_b_m: mass.com_b_m,
+            velocity_t_m_s: rot * state.velocity_b_m_s,
+            supports: [SupportKinematics::default(); SUPPORT_COUNT],
+            wind_t_m_s,
+        }
+    }
+
     /// A track-frame vector in body axes.
     #[inline]
     pub fn to_body(&self, v_t: &Vector3<f64>) -> Vector3<f64> {

@@ -7,6 +7,12 @@
 //! restart times, and the profile is left-continuous there as the integrator expects
 //! (`t < t_k` selects segment k).
 //!
+//! **Braking to a stop** (a takeoff's cart after separation): from `from_s` the motor pushes
+//! against the motion, `T = -F_b clamp(v_x / v_band, -1, 1)` with `v_x` the track-x speed of
+//! the reference point: the full braking force `F_b` above the speed band, falling linearly to
+//! zero at standstill (a speed controller holding the stopped cart; `v_band` 0.05 m/s, a time
+//! constant `m v_band / F_b` of ~7 ms for the 2.8 kg cart at 20 N).
+//!
 //! WARNING: a real linear motor's force depends on speed, mover position and current limits;
 //! this is the paper's idealised force source (+20 N / -20 N).
 
@@ -38,6 +44,17 @@ impl ThrustProfile {
         self.segments.iter().map(|s| s.until_s).collect()
     }
 
+    /// The segments that act before `t_s`, the last one ending at `t_s` (the profile cut
+    /// there).
+    pub fn until(&self, t_s: f64) -> Vec<ThrustSegment> {
+        let mut kept: Vec<ThrustSegment> =
+            self.segments.iter().copied().filter(|s| s.until_s < t_s).collect();
+        if let Some(cut) = self.segments.iter().find(|s| s.until_s >= t_s) {
+            kept.push(ThrustSegment { until_s: t_s, thrust_n: cut.thrust_n });
+        }
+        kept
+    }
+
     /// `(start, end, thrust)` of each segment.
     pub fn intervals(&self) -> Vec<(f64, f64, f64)> {
         let mut start = 0.0;
@@ -52,16 +69,43 @@ impl ThrustProfile {
     }
 }
 
+/// Braking to a stop from `from_s` on (replaces the profile from then).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Brake {
+    pub from_s: f64,
+    /// The braking force's size, N (> 0).
+    pub thrust_n: f64,
+    /// Below this speed the force falls linearly to zero.
+    pub speed_band_m_s: f64,
+}
+
+impl Brake {
+    /// The speed band of every brake (see the module header).
+    pub const SPEED_BAND_M_S: f64 = 0.05;
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Motor {
     pub profile: ThrustProfile,
     /// Where the thrust acts, body axes relative to O.
     pub point_b_m: Vector3<f64>,
+    pub brake: Option<Brake>,
+}
+
+impl Motor {
+    /// The thrust at time `t_s` with the cart moving at `vx_m_s` along the track.
+    #[inline]
+    pub fn thrust_n(&self, t_s: f64, vx_m_s: f64) -> f64 {
+        match self.brake {
+            Some(b) if t_s >= b.from_s => -b.thrust_n * (vx_m_s / b.speed_band_m_s).clamp(-1.0, 1.0),
+            _ => self.profile.thrust_n(t_s),
+        }
+    }
 }
 
 impl ForceModel for Motor {
     fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        let thrust = self.profile.thrust_n(ctx.t_s);
+        let thrust = self.thrust_n(ctx.t_s, ctx.velocity_t_m_s.x);
         if thrust == 0.0 {
             return Wrench::ZERO;
         }
@@ -86,5 +130,19 @@ mod tests {
         assert_eq!(p.thrust_n(1.0), -20.0);
         assert_eq!(p.thrust_n(2.0), 0.0);
         assert_eq!(p.intervals(), vec![(0.0, 1.0, 20.0), (1.0, 2.0, -20.0)]);
+        let cut = ThrustProfile { segments: p.until(1.5) };
+        assert_eq!(cut.intervals(), vec![(0.0, 1.0, 20.0), (1.0, 1.5, -20.0)]);
+        assert_eq!(p.until(3.0), p.segments, "a cut after the profile keeps it whole");
+    }
+
+    #[test]
+    fn analytic_brake_opposes_the_motion_and_holds_at_standstill() {
+        let brake = Brake { from_s: 1.0, thrust_n: 20.0, speed_band_m_s: 0.05 };
+        let m = Motor { profile: ThrustProfile::default(), point_b_m: Vector3::zeros(), brake: Some(brake) };
+        assert_eq!(m.thrust_n(0.5, 10.0), 0.0, "not yet braking");
+        assert_eq!(m.thrust_n(1.0, 10.0), -20.0);
+        assert_eq!(m.thrust_n(2.0, -10.0), 20.0, "pushes back a cart rolling backwards");
+        assert_eq!(m.thrust_n(2.0, 0.025), -10.0, "linear inside the band");
+        assert_eq!(m.thrust_n(2.0, 0.0), 0.0);
     }
 }

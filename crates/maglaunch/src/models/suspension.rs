@@ -29,8 +29,13 @@ impl Suspension {
 
     /// The closed-form law, when that is the model.
     pub fn closed_form_law(&self) -> Option<&LevitationLaw> {
+        self.closed_form().map(|l| &l.law)
+    }
+
+    /// The closed-form model (law and damping), when that is the model.
+    pub fn closed_form(&self) -> Option<&Levitation> {
         match self {
-            Suspension::ClosedForm(l) => Some(&l.law),
+            Suspension::ClosedForm(l) => Some(l),
             Suspension::Field(_) => None,
         }
     }

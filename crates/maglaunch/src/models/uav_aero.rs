@@ -23,6 +23,9 @@
 //! style), not measurements; no propeller slipstream, no ground effect, linear beyond the
 //! blend only as a flat plate.
 
+use super::atmosphere::isa_density_kg_m3;
+use super::{ForceContext, ForceModel};
+use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
 /// The coefficient set and the reference geometry; in a scenario, `[uav.aero]` with these
@@ -158,6 +161,34 @@ impl AeroCoefficients {
             force_b_n: force,
             moment_b_n_m: qs * Vector3::new(b * cl_roll, ch * cm, b * cn),
         }
+    }
+}
+
+/// The free UAV's aerodynamics as a force model: the air-relative velocity
+/// `V_a = v_B - R^T w_T(t)` (body axes, the wind from the context), the density of the
+/// standard atmosphere at the site altitude plus the CoM's height above the track, and the
+/// loads of [`AeroCoefficients::loads`] at the CoM (the UAV's reference point).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UavAerodynamics {
+    pub coefficients: AeroCoefficients,
+    pub controls: Controls,
+    pub site_altitude_m: f64,
+}
+
+impl UavAerodynamics {
+    /// The aerodynamic state and loads at the context's state.
+    pub fn loads(&self, ctx: &ForceContext) -> AeroLoads {
+        let s = &ctx.state;
+        let v_air_b = s.velocity_b_m_s - ctx.to_body(&ctx.wind_t_m_s);
+        let rho = isa_density_kg_m3(self.site_altitude_m - s.position_t_m.z);
+        self.coefficients.loads(&v_air_b, &s.omega_b_rad_s, rho, self.controls)
+    }
+}
+
+impl ForceModel for UavAerodynamics {
+    fn wrench(&self, ctx: &ForceContext) -> Wrench {
+        let l = self.loads(ctx);
+        Wrench { force_n: l.force_b_n, moment_n_m: l.moment_b_n_m }
     }
 }
 

@@ -1,7 +1,11 @@
-//! `timeseries.csv`: a header of [`CART_COLUMNS`], one row per output sample, full precision
-//! (shortest round-trip representation of each f64).
+//! `timeseries.csv`: a header of the run's channel names, one row per output sample, each
+//! value in its shortest round-trip representation (`ryu`: reading the file back gives the
+//! bits in memory), `-0.0` written as `0` (a sign on zero is noise in a data file), and an
+//! empty cell where a channel's body has no row (the cart after its phase ended).
+//!
+//! Rows are built into one reused byte buffer: no allocation per value or per row.
 
-use super::channels::{columns_of, row_of, CART_COLUMNS};
+use super::channels::{channels_of, Channel};
 use super::Exporter;
 use crate::launch::RunResult;
 use std::io;
@@ -14,15 +18,52 @@ impl Exporter for TimeseriesCsv {
     }
 
     fn write(&self, run: &RunResult, out: &mut dyn io::Write) -> io::Result<()> {
-        let mut w = csv::Writer::from_writer(out);
-        w.write_record(columns_of(run))?;
-        let mut buf = Vec::with_capacity(CART_COLUMNS.len());
-        for i in 0..run.samples.len() {
-            buf.clear();
-            // `+ 0.0` turns -0.0 into 0.0: a sign on zero is noise in a data file.
-            buf.extend(row_of(run, i).iter().map(|v| (v + 0.0).to_string()));
-            w.write_record(&buf)?;
+        let channels = channels_of(run);
+        let header: Vec<&str> = channels.iter().map(|c| c.name).collect();
+        out.write_all(header.join(",").as_bytes())?;
+        out.write_all(b"\n")?;
+        let mut line = Vec::with_capacity(24 * channels.len());
+        let mut num = ryu::Buffer::new();
+        for i in 0..run.len() {
+            line.clear();
+            write_row(&mut line, &mut num, &channels, run, i);
+            out.write_all(&line)?;
         }
-        w.flush()
+        Ok(())
+    }
+}
+
+fn write_row(line: &mut Vec<u8>, num: &mut ryu::Buffer, channels: &[&Channel], run: &RunResult, i: usize) {
+    for (k, c) in channels.iter().enumerate() {
+        if k > 0 {
+            line.push(b',');
+        }
+        if let Some(v) = c.value(run, i) {
+            line.extend_from_slice(format_value(num, v).as_bytes());
+        }
+    }
+    line.push(b'\n');
+}
+
+/// Shortest round-trip text of `v`, with `-0.0` as `0` and integers without a fraction.
+fn format_value(num: &mut ryu::Buffer, v: f64) -> &str {
+    let text = num.format(v + 0.0);
+    text.strip_suffix(".0").unwrap_or(text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn analytic_values_read_back_bit_identical() {
+        let mut num = ryu::Buffer::new();
+        for v in [0.1, -2.5e-300, 1e22, 123456789.125, f64::MIN_POSITIVE, 1.0 / 3.0, 7.0, -0.0] {
+            let text = format_value(&mut num, v).to_owned();
+            let back: f64 = text.parse().unwrap();
+            assert_eq!(back.to_bits(), (v + 0.0).to_bits(), "{v} -> {text}");
+        }
+        assert_eq!(format_value(&mut num, -0.0), "0");
+        assert_eq!(format_value(&mut num, 20.0), "20");
     }
 }

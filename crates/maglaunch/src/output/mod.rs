@@ -1,17 +1,18 @@
 //! Outputs of a run: the channel table (`channels`), one exporter per file format behind one
-//! trait (`csv`, `summary`), and atomic writing (`atomic`) so an interrupted run never leaves
-//! a half-written file.
+//! trait (`csv_table`, `summary`), provenance and publication of a directory as one unit
+//! (`provenance`), and atomic writing of single files (`atomic`). Every run kind (cart,
+//! takeoff, free flight) is written by the same exporters.
 
 mod atomic;
 pub mod channels;
 mod csv_table;
-mod free_flight;
+mod provenance;
 mod summary;
 
 pub use atomic::write_atomically;
-pub use channels::{cart_row, columns_of, row_of, uav_row, CART_COLUMNS, UAV_COLUMNS};
+pub use channels::{channel, channels_of, Channel, Source, CART_CHANNELS, TIME, UAV_CHANNELS};
 pub use csv_table::TimeseriesCsv;
-pub use free_flight::write_free_flight;
+pub use provenance::{check_target, publish_dir, utc_now, OutputError, Provenance, COMMIT};
 pub use summary::{Summary, SummaryJson};
 
 use crate::launch::RunResult;
@@ -24,17 +25,40 @@ pub trait Exporter {
     fn write(&self, run: &RunResult, out: &mut dyn io::Write) -> io::Result<()>;
 }
 
-/// Writes `timeseries.csv` and `summary.json` of `run` into `dir` (created if needed);
-/// returns the paths written.
-pub fn write_run(dir: &Path, run: &RunResult) -> io::Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir)?;
-    let exporters: [&dyn Exporter; 2] = [&TimeseriesCsv, &SummaryJson];
-    exporters
-        .iter()
-        .map(|e| {
-            let path = dir.join(e.file_name());
-            write_atomically(&path, |w| e.write(run, w))?;
-            Ok(path)
-        })
-        .collect()
+/// The exporters of a run directory.
+pub const RUN_EXPORTERS: [&dyn Exporter; 2] = [&TimeseriesCsv, &SummaryJson];
+
+/// Writes a run's files into `dir` (no provenance): `timeseries.csv` and `summary.json`.
+pub fn write_run_files(dir: &Path, run: &RunResult) -> io::Result<()> {
+    for e in RUN_EXPORTERS {
+        write_atomically(&dir.join(e.file_name()), |w| e.write(run, w))?;
+    }
+    Ok(())
+}
+
+/// Writes `provenance.json` (and `scenario.toml` when given) into `dir`.
+pub fn write_provenance(dir: &Path, provenance: &Provenance, scenario_toml: Option<&str>) -> io::Result<()> {
+    if let Some(text) = scenario_toml {
+        write_atomically(&dir.join("scenario.toml"), |w| w.write_all(text.as_bytes()))?;
+    }
+    write_atomically(&dir.join("provenance.json"), |w| {
+        serde_json::to_writer_pretty(&mut *w, provenance)?;
+        w.write_all(b"\n")
+    })
+}
+
+/// Publishes a run directory as one unit: `timeseries.csv`, `summary.json`, the resolved
+/// `scenario.toml` and `provenance.json`; returns the paths written.
+pub fn write_run(
+    dir: &Path,
+    run: &RunResult,
+    provenance: &Provenance,
+    scenario_toml: &str,
+    force: bool,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let provenance = Provenance { wall_s: Some(run.solver.wall_s), ..provenance.clone() };
+    publish_dir(dir, force, |d| {
+        write_run_files(d, run)?;
+        write_provenance(d, &provenance, Some(scenario_toml))
+    })
 }

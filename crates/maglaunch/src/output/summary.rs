@@ -1,9 +1,11 @@
-//! `summary.json`: scenario name, status, metrics, events and solver figures.
+//! `summary.json`: scenario name, status, the cart's and the UAV's metrics (each where the run
+//! has that body), events, phases, the separation of a takeoff and solver figures. Everything
+//! in it is deterministic (the wall time is in `provenance.json`).
 
 use super::Exporter;
-use crate::analysis::metrics::CartMetrics;
+use crate::analysis::metrics::{CartMetrics, UavMetrics};
 use crate::launch::takeoff::Separation;
-use crate::launch::{EventRecord, RunResult, RunStatus, SolverReport};
+use crate::launch::{EventRecord, PhaseRecord, RunResult, RunStatus, SolverReport};
 use serde::Serialize;
 use std::io;
 
@@ -13,8 +15,15 @@ pub struct Summary<'a> {
     pub scenario: &'a str,
     #[serde(flatten)]
     pub status: &'a RunStatus,
-    pub metrics: CartMetrics,
+    /// The cart's metrics (cart runs and takeoffs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub metrics: Option<CartMetrics>,
+    /// The UAV's metrics (takeoffs and free flights).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub uav_metrics: Option<UavMetrics>,
     pub events: &'a [EventRecord],
+    /// The phases the run went through, with the event that ended each.
+    pub phases: &'a [PhaseRecord],
     /// Takeoffs: the separation (time, speeds, distance, the UAV's acceleration on the cart
     /// and the comparison with a conventional catapult).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -28,7 +37,9 @@ impl<'a> Summary<'a> {
             scenario: &run.name,
             status: &run.status,
             metrics: CartMetrics::of(run),
+            uav_metrics: UavMetrics::of(run),
             events: &run.events,
+            phases: &run.phases,
             separation: run.separation.as_ref(),
             solver: &run.solver,
         }

@@ -1,12 +1,17 @@
-//! Builds a validated scenario into the runtime [`Simulation`]: degrees become radians, points
-//! become body vectors (z down), damping ratios become coefficients. No I/O, no failure.
+//! Builds a validated scenario (its configuration and loaded resources) into the runtime
+//! [`Simulation`] and its phase plan: degrees become radians, points become body vectors
+//! (z down), damping ratios become coefficients. No I/O; fails on a validated configuration
+//! only where the field model's table cannot be made from the given rail.
+//!
+//! Layers: `config` (serde types) <- `validate` <- `build`; this file imports downward only.
 
 use super::config::*;
-use super::validate::inertia_tensor;
-use crate::body::{BodyState, MassProperties};
+use super::resources::Resources;
+use crate::body::{BodyState, MassProperties, BODY_STATE_LEN};
 use crate::frames::EulerAngles;
+use crate::launch::free_flight::FreeFlight;
 use crate::launch::takeoff::{AfterSeparation, Mount, SeparationRule, Takeoff};
-use crate::launch::{CartDynamics, CartModels, Simulation, SolverSettings, CART_STATE_LEN};
+use crate::launch::{CartDynamics, CartModels, Plan, Simulation, SolverSettings, CART_STATE_LEN};
 use crate::magnetics::bars::{Bar, BarLayout};
 use crate::magnetics::support_table::{self, SupportFieldTable, SupportGeometry, TableError, TableRange};
 use crate::magnetics::FieldSource;
@@ -27,25 +32,38 @@ use maglaunch_ode::Method;
 use nalgebra::Vector3;
 use std::sync::Arc;
 
+/// Why a validated scenario could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BuildError {
+    #[error("the field model cannot be built: {0}")]
+    FieldModel(#[from] TableError),
+    /// Validation checks each body's inertia; a combination (the assembly) can still fail.
+    #[error("the {body} mass properties are not those of a rigid body: {reason}")]
+    MassProperties { body: &'static str, reason: String },
+}
+
 /// A cart point in body axes (x forward, y right, z down).
 fn body_point(p: &PointConfig) -> Vector3<f64> {
     Vector3::new(p.x_m, p.y_m, -p.height_m)
 }
 
-pub(super) fn simulation(cfg: &ScenarioConfig) -> Result<Simulation, TableError> {
-    let cart = cart(&cfg.cart);
-    let weight_n = cfg.cart.mass_kg * cfg.simulation.gravity_m_s2;
+pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simulation, BuildError> {
+    let cart = cart(&cfg.cart)?;
+    // The mass the supports carry: the cart's, with the UAV's for a takeoff (the scenario's
+    // damping ratio is that of the configuration it describes, the loaded assembly).
+    let supported_kg = cfg.cart.mass_kg + cfg.uav.as_ref().map_or(0.0, |u| u.mass_kg);
+    let weight_n = supported_kg * cfg.simulation.gravity_m_s2;
     let suspension = match cfg.levitation.model {
         LevitationModel::ClosedForm => {
             let law = levitation_law(&cfg.levitation);
             let c = damping_coefficient(
                 &cfg.levitation,
-                cfg.cart.mass_kg,
+                supported_kg,
                 stiffness_at_quarter_weight(&law, weight_n),
             );
             Suspension::ClosedForm(Levitation { law, damping_n_s_m: c })
         }
-        LevitationModel::Field => Suspension::Field(field_levitation(cfg, weight_n)?),
+        LevitationModel::Field => Suspension::Field(field_levitation(cfg, res, supported_kg, weight_n)?),
     };
     let rail = cfg.track.rail_half_spacing_m.unwrap_or(cfg.cart.half_gauge_m);
     let rail_y_m = Cart::support_layout(0.0, rail).map(|p| p.y);
@@ -63,12 +81,14 @@ pub(super) fn simulation(cfg: &ScenarioConfig) -> Result<Simulation, TableError>
         wind: wind_field(&cfg.wind, cfg.simulation.t_end_s),
         payload: None,
     };
-    let dynamics = CartDynamics::new(cart, models, rail_y_m);
-    let takeoff = cfg.uav.as_ref().map(|u| takeoff(u, &dynamics, cfg.simulation.site_altitude_m));
+    let dynamics = CartDynamics::new(cart, models, rail_y_m, cfg.track.length_m);
+    let plan = match &cfg.uav {
+        Some(u) => Plan::Takeoff(Box::new(takeoff(u, dynamics, cfg.simulation.site_altitude_m)?)),
+        None => Plan::Cart(Box::new(dynamics)),
+    };
     Ok(Simulation {
         name: cfg.name.clone(),
-        takeoff,
-        dynamics,
+        plan,
         initial_state: initial_state(&cfg.initial),
         t_end_s: cfg.simulation.t_end_s,
         output_rate_hz: cfg.simulation.output_rate_hz,
@@ -76,10 +96,45 @@ pub(super) fn simulation(cfg: &ScenarioConfig) -> Result<Simulation, TableError>
     })
 }
 
-fn cart(c: &CartConfig) -> Cart {
-    let mass = MassProperties::new(c.mass_kg, body_point(&c.com), inertia_tensor(&c.inertia_kg_m2))
-        .expect("validated mass properties are non-singular");
-    Cart { mass, supports_b_m: Cart::support_layout(c.half_wheelbase_m, c.half_gauge_m) }
+/// A free flight: the UAV alone from its `[free_flight]` start.
+pub(super) fn free_flight(cfg: &FreeFlightConfig) -> Result<Simulation, BuildError> {
+    let s = &cfg.free_flight;
+    let attitude = EulerAngles {
+        roll_rad: s.roll_deg.to_radians(),
+        pitch_rad: s.pitch_deg.to_radians(),
+        yaw_rad: s.yaw_deg.to_radians(),
+    }
+    .to_quaternion();
+    let [vx, vy, vh] = s.velocity_m_s;
+    let state = BodyState {
+        position_t_m: Vector3::new(s.x_m, s.y_m, -s.height_m),
+        attitude,
+        velocity_b_m_s: attitude.inverse() * Vector3::new(vx, vy, -vh),
+        omega_b_rad_s: Vector3::from(s.rates_deg_s.map(f64::to_radians)),
+    };
+    let mut y0 = [0.0; BODY_STATE_LEN];
+    state.write(&mut y0);
+    let sim = &cfg.simulation;
+    let system = FreeFlight::new(
+        uav(&cfg.uav)?,
+        wind_field(&cfg.wind, sim.t_end_s),
+        sim.gravity_m_s2,
+        sim.site_altitude_m,
+    );
+    Ok(Simulation {
+        name: cfg.name.clone(),
+        plan: Plan::FreeFlight(Box::new(system)),
+        initial_state: y0,
+        t_end_s: sim.t_end_s,
+        output_rate_hz: sim.output_rate_hz,
+        solver: solver_settings(&cfg.solver),
+    })
+}
+
+fn cart(c: &CartConfig) -> Result<Cart, BuildError> {
+    let mass = MassProperties::new(c.mass_kg, body_point(&c.com), c.inertia_kg_m2.tensor())
+        .map_err(|e| BuildError::MassProperties { body: "cart", reason: format!("{e:?}") })?;
+    Ok(Cart { mass, supports_b_m: Cart::support_layout(c.half_wheelbase_m, c.half_gauge_m) })
 }
 
 /// The closed-form law (validation guarantees its parameters for that model).
@@ -106,10 +161,10 @@ fn damping_coefficient(l: &LevitationConfig, mass_kg: f64, k_eq_n_m: f64) -> f64
     }
 }
 
-/// The rail's field source and a key that identifies it for the table cache.
-fn field_source(f: &FieldConfig) -> (Arc<dyn FieldSource>, String) {
-    if let Some(map) = &f.loaded_map {
-        return (map.clone() as Arc<dyn FieldSource>, format!("map {:?} {:p}", f.map_file, Arc::as_ptr(map)));
+/// The rail's field source and a key that identifies it by content for the table cache.
+fn field_source(f: &FieldConfig, res: &Resources) -> (Arc<dyn FieldSource>, String) {
+    if let Some(map) = &res.field_map {
+        return (map.clone() as Arc<dyn FieldSource>, map.content_key().to_owned());
     }
     let layout = match &f.bars {
         Some(bars) => BarLayout {
@@ -126,13 +181,14 @@ fn field_source(f: &FieldConfig) -> (Arc<dyn FieldSource>, String) {
         },
         None => BarLayout::gabriel_effective(),
     };
+    // Every bar's numbers, bit for bit (`{:?}` of an f64 round-trips).
     let key = format!("bars {:?}", layout.bars);
     (Arc::new(layout), key)
 }
 
 /// The support table for the scenario's rail and support geometry (cached per geometry).
-pub(crate) fn support_table(f: &FieldConfig) -> Result<Arc<SupportFieldTable>, TableError> {
-    let (source, key) = field_source(f);
+pub(crate) fn support_table(f: &FieldConfig, res: &Resources) -> Result<Arc<SupportFieldTable>, TableError> {
+    let (source, key) = field_source(f, res);
     let geometry = SupportGeometry {
         plane_height_m: f.plane_height_m,
         width_m: f.support_width_m,
@@ -169,9 +225,14 @@ fn frozen_moment(l: &LevitationConfig, table: &SupportFieldTable) -> Result<f64,
     Ok(f.frozen_moment_a_m2 * scale.abs() * bw_at(d_fc)?.signum())
 }
 
-fn field_levitation(cfg: &ScenarioConfig, weight_n: f64) -> Result<FieldLevitation, TableError> {
+fn field_levitation(
+    cfg: &ScenarioConfig,
+    res: &Resources,
+    supported_kg: f64,
+    weight_n: f64,
+) -> Result<FieldLevitation, TableError> {
     let l = &cfg.levitation;
-    let table = support_table(&l.field)?;
+    let table = support_table(&l.field, res)?;
     let mut model = FieldLevitation {
         moment_up_a_m2: frozen_moment(l, &table)?,
         table,
@@ -180,7 +241,7 @@ fn field_levitation(cfg: &ScenarioConfig, weight_n: f64) -> Result<FieldLevitati
         lateral_damping_n_s_m: l.lateral_damping_n_s_m,
     };
     let k_eq = field_stiffness_at_quarter_weight(&model, weight_n);
-    model.vertical_damping_n_s_m = damping_coefficient(l, cfg.cart.mass_kg, k_eq);
+    model.vertical_damping_n_s_m = damping_coefficient(l, supported_kg, k_eq);
     Ok(model)
 }
 
@@ -220,7 +281,7 @@ fn contact(t: &TrackConfig) -> RailContact {
 fn motor(m: &MotorConfig) -> Motor {
     let segments =
         m.thrust_profile.iter().map(|s| ThrustSegment { until_s: s.until_s, thrust_n: s.thrust_n }).collect();
-    Motor { profile: ThrustProfile { segments }, point_b_m: body_point(&m.application_point) }
+    Motor { profile: ThrustProfile { segments }, point_b_m: body_point(&m.application_point), brake: None }
 }
 
 fn stator(s: &StatorConfig) -> StatorGuide {
@@ -263,7 +324,7 @@ pub(crate) fn gust_axis(axis: &str) -> Option<Vector3<f64>> {
     }
 }
 
-pub(crate) fn wind_field(w: &WindConfig, t_end_s: f64) -> WindField {
+fn wind_field(w: &WindConfig, t_end_s: f64) -> WindField {
     let [x, y, h] = w.constant_m_s;
     let gusts = w
         .gusts
@@ -284,16 +345,16 @@ pub(crate) fn wind_field(w: &WindConfig, t_end_s: f64) -> WindField {
     WindField { constant_t_m_s: Vector3::new(x, y, -h), gusts, turbulence }
 }
 
-pub(crate) fn uav(u: &UavConfig) -> Uav {
+fn uav(u: &UavConfig) -> Result<Uav, BuildError> {
     let aero = u.aero;
-    let mass = MassProperties::new(u.mass_kg, Vector3::zeros(), inertia_tensor(&u.inertia_kg_m2))
-        .expect("validated UAV mass properties are non-singular");
+    let mass = MassProperties::new(u.mass_kg, Vector3::zeros(), u.inertia_kg_m2.tensor())
+        .map_err(|e| BuildError::MassProperties { body: "UAV", reason: format!("{e:?}") })?;
     let controls =
         Controls { elevator_rad: u.elevator_deg.to_radians(), aileron_rad: u.aileron_deg.to_radians() };
-    Uav { mass, aero, controls, thrust_n: u.thrust_n }
+    Ok(Uav { mass, aero, controls, thrust_n: u.thrust_n })
 }
 
-fn takeoff(u: &UavConfig, cart: &CartDynamics, site_altitude_m: f64) -> Takeoff {
+fn takeoff(u: &UavConfig, cart: CartDynamics, site_altitude_m: f64) -> Result<Takeoff, BuildError> {
     let mount = Mount {
         position_b_m: body_point(&u.mount.position),
         incidence_rad: u.mount.incidence_deg.to_radians(),
@@ -307,12 +368,14 @@ fn takeoff(u: &UavConfig, cart: &CartDynamics, site_altitude_m: f64) -> Takeoff 
         AfterSeparationConfig::Cut => AfterSeparation::Cut,
         AfterSeparationConfig::Brake => AfterSeparation::Brake { thrust_n: s.brake_thrust_n },
     };
-    let mut t = Takeoff::new(cart.clone(), uav(u), mount, rule, after, site_altitude_m);
+    let mut t = Takeoff::new(cart, uav(u)?, mount, rule, after, site_altitude_m).map_err(|e| {
+        BuildError::MassProperties { body: "cart and UAV assembly", reason: format!("{e:?}") }
+    })?;
     t.catapult_peak_g = s.catapult_peak_g;
-    t
+    Ok(t)
 }
 
-pub(crate) fn solver_settings(s: &SolverConfig) -> SolverSettings {
+fn solver_settings(s: &SolverConfig) -> SolverSettings {
     SolverSettings {
         method: match s.method {
             MethodConfig::Dopri5 => Method::Dopri5,

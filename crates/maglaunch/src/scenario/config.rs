@@ -39,9 +39,6 @@ pub struct ScenarioConfig {
     /// The envelope search's default parameter and bracket for this scenario.
     #[serde(default)]
     pub envelope: Option<EnvelopeConfig>,
-    /// Directory that relative paths in the file are resolved against (set by the loader).
-    #[serde(skip)]
-    pub base_dir: Option<std::path::PathBuf>,
 }
 
 /// Default parameter (a `--set` path) and bracket of `maglaunch envelope` for this scenario.
@@ -85,6 +82,15 @@ pub struct InertiaConfig {
     pub xz: f64,
     #[serde(default)]
     pub yz: f64,
+}
+
+impl InertiaConfig {
+    /// The inertia tensor (products as integrals, see above).
+    pub fn tensor(&self) -> nalgebra::Matrix3<f64> {
+        nalgebra::Matrix3::new(
+            self.xx, -self.xy, -self.xz, -self.xy, self.yy, -self.yz, -self.xz, -self.yz, self.zz,
+        )
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -179,9 +185,6 @@ pub struct FieldConfig {
     pub table_u_max_m: f64,
     pub table_g_min_m: f64,
     pub table_g_max_m: f64,
-    /// The map read from `map_file` by the loader.
-    #[serde(skip)]
-    pub loaded_map: Option<std::sync::Arc<crate::magnetics::field_map::FieldMap>>,
 }
 
 impl Default for FieldConfig {
@@ -199,7 +202,6 @@ impl Default for FieldConfig {
             table_u_max_m: 20e-3,
             table_g_min_m: -2e-3,
             table_g_max_m: 25e-3,
-            loaded_map: None,
         }
     }
 }
@@ -295,6 +297,10 @@ pub struct TrackConfig {
     pub on_contact: OnContact,
     pub contact_stiffness_n_m: f64,
     pub contact_damping_n_s_m: f64,
+    /// Track x of the end of the track (default 100 m, an assumption: the paper gives no
+    /// length; it holds a takeoff's run to separation, about 28 m, and the braking after).
+    /// The cart's reference point reaching it is the `track_end` failure.
+    pub length_m: f64,
 }
 
 impl Default for TrackConfig {
@@ -306,6 +312,7 @@ impl Default for TrackConfig {
             on_contact: OnContact::Stop,
             contact_stiffness_n_m: 1.0e6,
             contact_damping_n_s_m: 300.0,
+            length_m: 100.0,
         }
     }
 }
@@ -445,9 +452,11 @@ impl Default for MountConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum AfterSeparationConfig {
-    #[default]
     Continue,
     Cut,
+    /// Reverse thrust `brake_thrust_n` until the cart stops (the default; the paper's
+    /// section 4.1 brakes its cart with -20 N).
+    #[default]
     Brake,
 }
 
@@ -472,8 +481,8 @@ impl Default for SeparationConfig {
             on_lift: true,
             airspeed_m_s: None,
             track_length_m: None,
-            cart_thrust_after: AfterSeparationConfig::Continue,
-            brake_thrust_n: 0.0,
+            cart_thrust_after: AfterSeparationConfig::Brake,
+            brake_thrust_n: 20.0,
             catapult_peak_g: 10.0,
         }
     }
@@ -533,4 +542,44 @@ pub struct WindConfig {
     pub constant_m_s: [f64; 3],
     pub gusts: Vec<GustConfig>,
     pub turbulence: Option<TurbulenceConfig>,
+}
+
+/// A free flight: the UAV alone in the air, no cart. A file with a `[free_flight]` table (the
+/// initial state) is one; its `[uav]`, `[wind]`, `[simulation]` and `[solver]` tables are
+/// those of a takeoff (the mount and separation settings are not used).
+/// Where and how the UAV starts: track frame (h up), Euler angles in degrees, body rates.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FreeFlightStart {
+    #[serde(default)]
+    pub x_m: f64,
+    #[serde(default)]
+    pub y_m: f64,
+    pub height_m: f64,
+    /// `[x, y, up]`, track frame.
+    pub velocity_m_s: [f64; 3],
+    #[serde(default)]
+    pub roll_deg: f64,
+    #[serde(default)]
+    pub pitch_deg: f64,
+    #[serde(default)]
+    pub yaw_deg: f64,
+    #[serde(default)]
+    pub rates_deg_s: [f64; 3],
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FreeFlightConfig {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub free_flight: FreeFlightStart,
+    #[serde(default)]
+    pub uav: UavConfig,
+    #[serde(default)]
+    pub wind: WindConfig,
+    pub simulation: SimulationConfig,
+    #[serde(default)]
+    pub solver: SolverConfig,
 }

@@ -2,7 +2,7 @@
 //! allowed range. Runs before anything is built, so a run never starts on bad input.
 
 use super::config::*;
-use nalgebra::{Matrix3, SymmetricEigen};
+use nalgebra::SymmetricEigen;
 use std::fmt;
 
 /// One invalid field.
@@ -71,11 +71,6 @@ impl Checker {
         self.finite(&format!("{path}.y_m"), p.y_m);
         self.finite(&format!("{path}.height_m"), p.height_m);
     }
-}
-
-/// The inertia tensor of the config (products as integrals, see `InertiaConfig`).
-pub(crate) fn inertia_tensor(i: &InertiaConfig) -> Matrix3<f64> {
-    Matrix3::new(i.xx, -i.xy, -i.xz, -i.xy, i.yy, -i.yz, -i.xz, -i.yz, i.zz)
 }
 
 impl ScenarioConfig {
@@ -150,7 +145,7 @@ fn check_inertia(c: &mut Checker, path: &str, i: &InertiaConfig) {
     for (k, v) in &parts[..3] {
         c.positive(&format!("{path}.{k}"), *v);
     }
-    let eig = SymmetricEigen::new(inertia_tensor(i)).eigenvalues;
+    let eig = SymmetricEigen::new(i.tensor()).eigenvalues;
     let (a, b, d) = (eig[0], eig[1], eig[2]);
     let possible = a > 0.0 && b > 0.0 && d > 0.0 && a <= b + d && b <= a + d && d <= a + b;
     c.check(
@@ -291,6 +286,7 @@ fn check_track(c: &mut Checker, t: &TrackConfig) {
         t.lift_off_gap_m.is_finite() && t.lift_off_gap_m > t.contact_clearance_m && t.lift_off_gap_m <= 1.0,
         "finite, above the contact clearance and <= 1 m",
     );
+    c.within("track.length_m", t.length_m, f64::MIN_POSITIVE, 1e5, "finite, > 0 and <= 1e5 m");
     if t.on_contact == OnContact::Penalty {
         c.positive("track.contact_stiffness_n_m", t.contact_stiffness_n_m);
         c.non_negative("track.contact_damping_n_s_m", t.contact_damping_n_s_m);
@@ -298,7 +294,12 @@ fn check_track(c: &mut Checker, t: &TrackConfig) {
 }
 
 fn check_initial(c: &mut Checker, i: &InitialConfig, t: &TrackConfig) {
-    c.finite("initial.x_m", i.x_m);
+    c.check(
+        "initial.x_m",
+        i.x_m,
+        i.x_m.is_finite() && i.x_m < t.length_m,
+        &format!("finite and before the end of the track (track.length_m = {} m)", t.length_m),
+    );
     c.finite("initial.lateral_offset_m", i.lateral_offset_m);
     let floor = t.contact_clearance_m;
     c.check(
@@ -392,7 +393,11 @@ fn check_uav(c: &mut Checker, u: &UavConfig) {
     if let Some(l) = s.track_length_m {
         c.positive("uav.separation.track_length_m", l);
     }
-    c.non_negative("uav.separation.brake_thrust_n", s.brake_thrust_n);
+    if s.cart_thrust_after == AfterSeparationConfig::Brake {
+        c.positive("uav.separation.brake_thrust_n", s.brake_thrust_n);
+    } else {
+        c.non_negative("uav.separation.brake_thrust_n", s.brake_thrust_n);
+    }
     c.positive("uav.separation.catapult_peak_g", s.catapult_peak_g);
     if !s.on_lift && s.airspeed_m_s.is_none() && s.track_length_m.is_none() {
         c.check(
@@ -450,8 +455,15 @@ fn check_motion_start(
     }
 }
 
+impl FreeFlightConfig {
+    /// Checks every field; returns all problems found.
+    pub fn validate(&self) -> Result<(), ValidationError> {
+        check_free_flight(self)
+    }
+}
+
 /// Every problem of a free-flight scenario.
-pub(crate) fn check_free_flight(f: &super::free_flight::FreeFlightConfig) -> Result<(), ValidationError> {
+fn check_free_flight(f: &FreeFlightConfig) -> Result<(), ValidationError> {
     let mut c = Checker::default();
     c.check("name", format!("{:?}", f.name), !f.name.trim().is_empty(), "a non-empty string");
     let s = &f.free_flight;

@@ -1,0 +1,211 @@
+//! Phases and the one run loop that drives them.
+//!
+//! A run is a sequence of phases, each an [`OdeSystem`] with its own state size and its own
+//! typed events ([`Phase::event`]): the cart alone (13 states), the attached assembly (13),
+//! the separated cart and UAV (26) and the UAV alone (13). [`run_phase`] steps any of them
+//! with the shared sampler, records output rows and events, and returns how the phase ended;
+//! the plan ([`Simulation::run`](super::Simulation::run)) hands the state over to the next
+//! phase. What differs between phases is only the system, how a state becomes a row
+//! ([`Phase::record`]) and which events end it.
+//!
+//! At the start of every phase the event functions are checked: an event function already
+//! at or past its zero (in its direction) is that event at once, so a run that starts in
+//! contact, off the rails or below the ground stops at t0 whatever its kind.
+
+use super::dynamics::Observation;
+use super::events::{Event, EventRecord, Meaning};
+use super::run::{RunError, SolverSettings, UavRow};
+use super::sampler::SampledStepper;
+use maglaunch_ode::{Direction, OdeSystem, Options, Stats, StepOutcome};
+use serde::Serialize;
+use std::time::Duration;
+
+/// The kinds of phase a run is made of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PhaseKind {
+    /// The cart alone on the track (no UAV).
+    Cart,
+    /// Cart and UAV as one rigid assembly, until separation.
+    Attached,
+    /// Cart and UAV after separation, integrated together.
+    Separated,
+    /// The UAV alone: a free flight, or the UAV after its cart's phase ended.
+    UavAlone,
+}
+
+/// One phase of a finished run, as the summary lists it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PhaseRecord {
+    pub phase: PhaseKind,
+    pub start_s: f64,
+    pub end_s: f64,
+    /// The event that ended the phase (`None`: it reached the end time).
+    #[serde(serialize_with = "event_name")]
+    pub ended_by: Option<Event>,
+}
+
+fn event_name<S: serde::Serializer>(e: &Option<Event>, s: S) -> Result<S::Ok, S::Error> {
+    match e {
+        Some(e) => s.serialize_some(e.name()),
+        None => s.serialize_none(),
+    }
+}
+
+/// The output rows and events of a run so far. Cart rows and UAV rows share one time grid
+/// from the first row; the cart's rows end when its phase ends (a UAV flying on after a cart
+/// failure has rows of its own only).
+#[derive(Debug, Default)]
+pub(crate) struct Recorder {
+    pub cart: Vec<Observation>,
+    pub uav: Vec<UavRow>,
+    pub events: Vec<EventRecord>,
+    pub phases: Vec<PhaseRecord>,
+    pub stats: Stats,
+    pub integrating: Duration,
+}
+
+impl Recorder {
+    fn event(&mut self, event: Event, t_s: f64) {
+        self.events.push(EventRecord { event, t_s });
+    }
+}
+
+/// A system the run loop can drive.
+pub(crate) trait Phase<const N: usize>: OdeSystem<N> {
+    fn kind(&self) -> PhaseKind;
+    /// What event function `index` of [`OdeSystem::events`] stands for.
+    fn event(&self, index: usize) -> Event;
+    /// Appends the output row at `(t, y)`.
+    fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder);
+    /// Times at which the right-hand side jumps (integrator restarts).
+    fn tstops_s(&self) -> Vec<f64>;
+    /// The error a [`Meaning::ModelLimit`] event stands for, at `(t, y)`.
+    fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
+        RunError::ModelLimit { event: event.name(), t_s, state: y.to_vec() }
+    }
+}
+
+/// How a phase ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Ended {
+    /// It reached the run's end time.
+    Finished,
+    /// A terminal event stopped it (a failure, or a handover such as separation).
+    Stopped(Event),
+}
+
+pub(crate) struct PhaseEnd<const N: usize> {
+    pub t_s: f64,
+    pub y: [f64; N],
+    pub ended: Ended,
+}
+
+/// Time span, output rate and solver settings shared by every phase of a run.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Span {
+    pub t_end_s: f64,
+    pub output_rate_hz: f64,
+    pub solver: SolverSettings,
+}
+
+/// The terminal event, if any, whose function is already at or past its zero at the start.
+fn event_at_start<P: Phase<N>, const N: usize>(p: &P, t0_s: f64, y0: &[f64; N]) -> Option<Event> {
+    let specs = p.events();
+    let mut g = vec![0.0; specs.len()];
+    p.event_values(t0_s, y0, &mut g);
+    let past = |dir: Direction, v: f64| match dir {
+        Direction::Falling => v <= 0.0,
+        Direction::Rising => v >= 0.0,
+        Direction::Either => v == 0.0,
+    };
+    let i = specs.iter().zip(&g).position(|(s, &v)| s.terminal && past(s.direction, v))?;
+    Some(p.event(i))
+}
+
+/// Runs `phase` from `(t0, y0)` to the end time or its first terminal event. The row at `t0`
+/// is recorded if `record_start` (the first phase; later phases start on the row of the event
+/// that handed over).
+pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
+    phase: &P,
+    t0_s: f64,
+    y0: [f64; N],
+    span: &Span,
+    record_start: bool,
+    rec: &mut Recorder,
+) -> Result<PhaseEnd<N>, RunError> {
+    if record_start {
+        phase.record(t0_s, &y0, rec);
+    }
+    let mut record = PhaseRecord { phase: phase.kind(), start_s: t0_s, end_s: t0_s, ended_by: None };
+    if let Some(event) = event_at_start(phase, t0_s, &y0) {
+        return stop(phase, event, t0_s, y0, record, rec);
+    }
+    if t0_s >= span.t_end_s {
+        rec.phases.push(record);
+        return Ok(PhaseEnd { t_s: t0_s, y: y0, ended: Ended::Finished });
+    }
+    let s = &span.solver;
+    let tstops = phase.tstops_s().into_iter().filter(|&t| t > t0_s).collect();
+    let opts = Options::<N>::new(s.method, s.rtol, s.atol).max_step(s.max_step_s).tstops(tstops);
+    let mut stepper = SampledStepper::starting_at(phase, opts, t0_s, y0, span.t_end_s, span.output_rate_hz)
+        .map_err(RunError::from)?;
+    let outcome = loop {
+        let outcome = stepper.step();
+        let outcome = match outcome {
+            Ok(o) => o,
+            Err(e) => {
+                add_stats(rec, &stepper);
+                return Err(e.into());
+            }
+        };
+        for (t, y) in stepper.states() {
+            phase.record(*t, y, rec);
+        }
+        for hit in stepper.hits().iter().filter(|h| !h.terminal) {
+            rec.event(phase.event(hit.index), hit.t_s);
+        }
+        match outcome {
+            StepOutcome::Internal => {}
+            StepOutcome::TstopReached(t) => rec.event(Event::ThrustChange, t),
+            StepOutcome::Finished => break None,
+            StepOutcome::Terminal(hit) => break Some((phase.event(hit.index), hit.t_s)),
+        }
+    };
+    add_stats(rec, &stepper);
+    match outcome {
+        None => {
+            record.end_s = stepper.t_s();
+            rec.phases.push(record);
+            Ok(PhaseEnd { t_s: stepper.t_s(), y: *stepper.state(), ended: Ended::Finished })
+        }
+        Some((event, t_s)) => stop(phase, event, t_s, *stepper.state(), record, rec),
+    }
+}
+
+fn add_stats<P: OdeSystem<N>, const N: usize>(rec: &mut Recorder, stepper: &SampledStepper<'_, P, N>) {
+    let s = stepper.stats();
+    rec.stats.rhs_evals += s.rhs_evals;
+    rec.stats.steps_accepted += s.steps_accepted;
+    rec.stats.steps_rejected += s.steps_rejected;
+    rec.integrating += stepper.integrating();
+}
+
+/// Ends a phase on a terminal event: recorded, and an error if the model has no answer there.
+fn stop<P: Phase<N>, const N: usize>(
+    phase: &P,
+    event: Event,
+    t_s: f64,
+    y: [f64; N],
+    mut record: PhaseRecord,
+    rec: &mut Recorder,
+) -> Result<PhaseEnd<N>, RunError> {
+    rec.event(event, t_s);
+    record.end_s = t_s;
+    record.ended_by = Some(event);
+    rec.phases.push(record);
+    if event.meaning() == Meaning::ModelLimit {
+        return Err(phase.model_limit(event, t_s, &y));
+    }
+    Ok(PhaseEnd { t_s, y, ended: Ended::Stopped(event) })
+}

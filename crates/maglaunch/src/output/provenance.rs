@@ -1,0 +1,200 @@
+//! Provenance of an output directory and its publication as one unit.
+//!
+//! Every output directory (run, envelope, fit, paper) gets `provenance.json`: the program, its
+//! version and commit, the command, the scenario's origin and overrides, the time (UTC) and
+//! the wall time of the work; and, where a scenario was run, `scenario.toml` as resolved
+//! (after `--set`, every default written out), so that `maglaunch run DIR/scenario.toml`
+//! reproduces the directory's data byte for byte (`provenance.json` aside: its time and wall
+//! time are those of the new run).
+//!
+//! A directory is written into a temporary sibling and renamed into place when complete: an
+//! interrupted run leaves the old directory or none, never half of one. A non-empty target is
+//! replaced only when the caller says so (`--force`).
+
+use serde::Serialize;
+use std::io;
+use std::path::{Path, PathBuf};
+use std::time::{SystemTime, UNIX_EPOCH};
+
+/// The commit the library was built from (see `build.rs`).
+pub const COMMIT: &str = env!("MAGLAUNCH_COMMIT");
+
+/// What produced an output directory.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Provenance {
+    pub program: &'static str,
+    pub version: &'static str,
+    pub commit: &'static str,
+    /// The subcommand and its main argument, e.g. `run paper-takeoff-calm`.
+    pub command: String,
+    /// Where the scenario came from (`preset NAME` or a path), if one was run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub scenario_origin: Option<String>,
+    pub overrides: Vec<String>,
+    /// When the directory was written, UTC, ISO 8601.
+    pub created_utc: String,
+    /// Seconds of work (integration for a run, the whole command otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall_s: Option<f64>,
+}
+
+impl Provenance {
+    pub fn new(command: impl Into<String>) -> Self {
+        Self {
+            program: "maglaunch",
+            version: env!("CARGO_PKG_VERSION"),
+            commit: COMMIT,
+            command: command.into(),
+            scenario_origin: None,
+            overrides: Vec::new(),
+            created_utc: utc_now(),
+            wall_s: None,
+        }
+    }
+
+    /// The provenance of running a loaded scenario.
+    pub fn of_scenario(command: impl Into<String>, scenario: &crate::scenario::Scenario) -> Self {
+        Self {
+            scenario_origin: Some(scenario.origin.clone()),
+            overrides: scenario.overrides.clone(),
+            ..Self::new(command)
+        }
+    }
+}
+
+/// Why an output directory could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error("output directory {0} is not empty; pass --force to replace it")]
+    NotEmpty(String),
+    #[error("writing {path}: {source}")]
+    Io { path: String, source: io::Error },
+}
+
+fn io_err(path: &Path) -> impl FnOnce(io::Error) -> OutputError + '_ {
+    move |source| OutputError::Io { path: path.display().to_string(), source }
+}
+
+/// Whether `dir` may be written: absent, empty, or replaced by request.
+pub fn check_target(dir: &Path, force: bool) -> Result<(), OutputError> {
+    let occupied = std::fs::read_dir(dir).is_ok_and(|mut d| d.next().is_some());
+    if occupied && !force {
+        return Err(OutputError::NotEmpty(dir.display().to_string()));
+    }
+    Ok(())
+}
+
+/// Writes a directory as one unit: `fill` writes into a temporary sibling, which then
+/// replaces `dir`. Returns the paths of the files written (under `dir`).
+pub fn publish_dir(
+    dir: &Path,
+    force: bool,
+    fill: impl FnOnce(&Path) -> io::Result<()>,
+) -> Result<Vec<PathBuf>, OutputError> {
+    check_target(dir, force)?;
+    let name = dir.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+    let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    std::fs::create_dir_all(parent).map_err(io_err(parent))?;
+    let staging = parent.join(format!(".{name}.partial{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&staging);
+    std::fs::create_dir_all(&staging).map_err(io_err(&staging))?;
+    if let Err(e) = fill(&staging) {
+        let _ = std::fs::remove_dir_all(&staging);
+        return Err(io_err(dir)(e));
+    }
+    let files = list_files(&staging).map_err(io_err(&staging))?;
+    replace_dir(dir, &staging, parent, &name)?;
+    Ok(files.into_iter().map(|f| dir.join(f)).collect())
+}
+
+/// Renames `staging` to `dir`, moving an existing `dir` aside first and deleting it after.
+fn replace_dir(dir: &Path, staging: &Path, parent: &Path, name: &str) -> Result<(), OutputError> {
+    let old = parent.join(format!(".{name}.old{}", std::process::id()));
+    let had_old = dir.exists();
+    if had_old {
+        std::fs::rename(dir, &old).map_err(io_err(dir))?;
+    }
+    std::fs::rename(staging, dir).map_err(io_err(dir))?;
+    if had_old {
+        std::fs::remove_dir_all(&old).map_err(io_err(&old))?;
+    }
+    Ok(())
+}
+
+/// Relative paths of the files under `root`, sorted.
+fn list_files(root: &Path) -> io::Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    let mut stack = vec![PathBuf::new()];
+    while let Some(rel) = stack.pop() {
+        for entry in std::fs::read_dir(root.join(&rel))? {
+            let entry = entry?;
+            let path = rel.join(entry.file_name());
+            if entry.file_type()?.is_dir() {
+                stack.push(path);
+            } else {
+                out.push(path);
+            }
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// The current time, UTC, as `YYYY-MM-DDTHH:MM:SSZ`.
+pub fn utc_now() -> String {
+    let secs = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs());
+    utc_string(secs)
+}
+
+/// Seconds since the Unix epoch as ISO 8601 UTC (Hinnant's days-to-civil algorithm).
+fn utc_string(secs: u64) -> String {
+    let (days, rem) = (secs / 86_400, secs % 86_400);
+    let z = days as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z", rem / 3600, rem % 3600 / 60, rem % 60)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn xval_utc_strings_match_known_dates() {
+        // `date -u -d @SECS +%FT%TZ`
+        assert_eq!(utc_string(0), "1970-01-01T00:00:00Z");
+        assert_eq!(utc_string(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(utc_string(1_797_435_600), "2026-12-16T15:40:00Z");
+    }
+
+    #[test]
+    fn regress_publish_refuses_a_full_directory_and_replaces_it_on_force() {
+        let root = std::env::temp_dir().join(format!("maglaunch-publish-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let dir = root.join("run");
+        let write = |name: &'static str| move |d: &Path| std::fs::write(d.join(name), name);
+        publish_dir(&dir, false, write("a.txt")).unwrap();
+        assert!(matches!(publish_dir(&dir, false, write("b.txt")), Err(OutputError::NotEmpty(_))));
+        assert!(dir.join("a.txt").exists(), "refused: the old directory is untouched");
+        let files = publish_dir(&dir, true, write("b.txt")).unwrap();
+        assert_eq!(files, vec![dir.join("b.txt")]);
+        assert!(!dir.join("a.txt").exists(), "replaced as a whole");
+        let failed = publish_dir(&dir, true, |d| {
+            std::fs::write(d.join("half.csv"), "t_s\n1")?;
+            Err(io::Error::other("interrupted"))
+        });
+        assert!(failed.is_err());
+        assert!(
+            dir.join("b.txt").exists() && !dir.join("half.csv").exists(),
+            "a failed write changes nothing"
+        );
+        assert_eq!(std::fs::read_dir(&root).unwrap().count(), 1, "no staging directory left behind");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
+}

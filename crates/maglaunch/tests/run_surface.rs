@@ -1,0 +1,224 @@
+//! The one run surface: every run kind through the same phases, events and status rules,
+//! and the takeoff faults it removed (each test fails on the code before the phase machine).
+
+use maglaunch::analysis::metrics::CartMetrics;
+use maglaunch::launch::{Event, PhaseKind, Plan, RunError, RunResult, RunStatus};
+use maglaunch::magnetics::field_map::FieldMap;
+use maglaunch::magnetics::support_table::{SupportFieldTable, SupportGeometry, TableRange};
+use maglaunch::models::SUPPORT_COUNT;
+use maglaunch::output::{channels_of, Exporter, TimeseriesCsv};
+use maglaunch::scenario::{support_table_of, Resources, Scenario};
+use std::sync::Arc;
+
+fn run(preset: &str, set: &[&str]) -> RunResult {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    Scenario::load(preset, &set).unwrap().build().unwrap().run().unwrap()
+}
+
+fn failed_with(r: &RunResult) -> Option<&'static str> {
+    match r.status {
+        RunStatus::Completed => None,
+        RunStatus::Failed { event, .. } => Some(event.name()),
+    }
+}
+
+#[test]
+fn regress_takeoff_thrust_segments_are_those_applied() {
+    // 50 N until separation, then the default brake (-20 N) until the cart stops: never the
+    // profile's 50 N for the whole 6 s.
+    let r = run("paper-takeoff-calm", &[]);
+    let sep = r.separation.unwrap();
+    let segs = CartMetrics::of(&r).unwrap().thrust_segments;
+    assert_eq!(segs.len(), 2, "{segs:?}");
+    assert_eq!((segs[0].start_s, segs[0].end_s, segs[0].thrust_n), (0.0, sep.t_s, 50.0));
+    assert_eq!((segs[1].start_s, segs[1].thrust_n), (sep.t_s, -20.0));
+    // Braking from the separation speed with the empty cart's mass takes v m / F without
+    // drag; the drag (CdA 0.036 m^2) shortens it.
+    let no_drag = sep.t_s + sep.ground_speed_m_s * 2.80 / 20.0;
+    assert!(
+        segs[1].end_s < no_drag && segs[1].end_s > sep.t_s + 0.5 * (no_drag - sep.t_s),
+        "{}",
+        segs[1].end_s
+    );
+    assert!(segs[1].mean_accel_m_s2 < -20.0 / 2.80, "braking harder than the motor alone: drag");
+    // The acceleration while attached is the assembly's: under 50 N over 4.07 kg (drag).
+    let a = segs[0].mean_accel_m_s2;
+    assert!(a < 50.0 / 4.07 && a > 0.85 * 50.0 / 4.07, "{a}");
+    let cut = run("paper-takeoff-calm", &["uav.separation.cart_thrust_after=\"cut\""]);
+    let segs = CartMetrics::of(&cut).unwrap().thrust_segments;
+    assert_eq!(segs.len(), 1, "cut: thrust ends at separation");
+    assert_eq!(segs[0].end_s, cut.separation.unwrap().t_s);
+}
+
+#[test]
+fn regress_the_cart_brakes_and_stops_on_its_track() {
+    let r = run("paper-takeoff-calm", &[]);
+    let last = r.cart.last().unwrap();
+    assert!(last.state.position_t_m.x < 100.0, "stays on the 100 m track: {}", last.state.position_t_m.x);
+    assert!(last.velocity_t_m_s.x.abs() < 1e-3, "stopped: {} m/s", last.velocity_t_m_s.x);
+    assert!(
+        last.thrust_n.abs() < 1.0,
+        "the brake holds the stopped cart with little force: {}",
+        last.thrust_n
+    );
+    assert_eq!(r.status, RunStatus::Completed);
+}
+
+#[test]
+fn regress_track_end_is_a_failure_and_the_uav_flies_on() {
+    // Thrust cut at separation, no brake: the cart coasts into the end of a 40 m track.
+    let r = run("paper-takeoff-calm", &["track.length_m=40", "uav.separation.cart_thrust_after=\"cut\""]);
+    assert_eq!(failed_with(&r), Some("track_end"));
+    let RunStatus::Failed { t_s: t_end_track, .. } = r.status else { unreachable!() };
+    let x_at_end = r.cart.last().unwrap().state.position_t_m.x;
+    assert!((x_at_end - 40.0).abs() < 1e-6, "the cart's record ends at the track end: {x_at_end}");
+    assert_eq!(r.cart.last().unwrap().t_s, t_end_track);
+    // The UAV's record goes on to the end time, in its own phase.
+    assert_eq!(r.uav.last().unwrap().obs.t_s, 6.0);
+    let kinds: Vec<PhaseKind> = r.phases.iter().map(|p| p.phase).collect();
+    assert_eq!(kinds, [PhaseKind::Attached, PhaseKind::Separated, PhaseKind::UavAlone]);
+    assert_eq!(r.phases[1].ended_by, Some(Event::TrackEnd));
+    assert!(r.uav.len() > r.cart.len() + 3000, "{} UAV rows, {} cart rows", r.uav.len(), r.cart.len());
+    // The UAV alone is the same flight as with the cart still running (bodies independent).
+    let free = run("paper-takeoff-calm", &["uav.separation.cart_thrust_after=\"cut\""]);
+    let (a, b) = (&r.uav.last().unwrap().obs, &free.uav.last().unwrap().obs);
+    assert!((a.state.position_t_m - b.state.position_t_m).norm() < 1e-6);
+}
+
+#[test]
+fn regress_the_same_event_means_the_same_status_for_every_kind() {
+    // Rail contact, stop model: a failure for the cart alone and for a takeoff.
+    let cart = run("paper-longitudinal", &["cart.com.x_m=0.1", "track.contact_clearance_m=0.0055"]);
+    let takeoff = run("paper-takeoff-calm", &["cart.com.x_m=0.1", "track.contact_clearance_m=0.003"]);
+    assert_eq!(failed_with(&cart), Some("rail_contact"));
+    assert_eq!(failed_with(&takeoff), Some("rail_contact"));
+    // The penalty model: contacts are recorded, and neither run fails.
+    let penalty = "track.on_contact=\"penalty\"";
+    let cart = run("paper-longitudinal", &["cart.com.x_m=0.1", "track.contact_clearance_m=0.0055", penalty]);
+    let takeoff =
+        run("paper-takeoff-calm", &["cart.com.x_m=0.1", "track.contact_clearance_m=0.003", penalty]);
+    for r in [&cart, &takeoff] {
+        assert_eq!(r.status, RunStatus::Completed, "{}", r.name);
+        assert!(r.events.iter().any(|e| matches!(e.event, Event::RailContact { .. })), "{}", r.name);
+    }
+    assert!(takeoff.separation.is_some(), "the penalty takeoff separates and flies on");
+}
+
+#[test]
+fn regress_takeoffs_check_their_events_at_the_start() {
+    // The lift-off gap below the starting height: the supports are off the rails at t = 0.
+    for preset in ["paper-longitudinal", "paper-takeoff-calm"] {
+        let r = run(preset, &["track.lift_off_gap_m=0.003", "initial.height_m=0.00328"]);
+        assert_eq!(failed_with(&r), Some("lift_off"), "{preset}");
+        assert_eq!(r.events[0].t_s, 0.0, "{preset}");
+        assert_eq!(r.len(), 1, "{preset}: only the initial row");
+    }
+}
+
+#[test]
+fn regress_a_takeoff_leaving_the_field_table_is_an_error_as_for_the_cart() {
+    let set: Vec<String> =
+        ["levitation.model=\"field\"", "levitation.field.table_g_max_m=0.0045"].map(String::from).to_vec();
+    let sim = Scenario::load("paper-takeoff-calm", &set).unwrap().build().unwrap();
+    let err = sim.run().unwrap_err();
+    assert!(matches!(err, RunError::OutsideFieldModel { .. }), "{err}");
+}
+
+/// Per-support damping ratio of the closed-form law for the mass `m_kg` on four supports.
+fn damping_ratio(sim: &maglaunch::launch::Simulation, m_kg: f64) -> f64 {
+    let cart = sim.cart().unwrap();
+    let lev = cart.models.levitation.closed_form().unwrap();
+    let quarter = m_kg * cart.models.gravity.g_m_s2 / SUPPORT_COUNT as f64;
+    let k = lev.law.stiffness_n_m(lev.law.equilibrium_gap_m(quarter).unwrap());
+    lev.damping_n_s_m / (k * m_kg).sqrt()
+}
+
+#[test]
+fn regress_takeoff_damping_ratio_is_that_of_the_loaded_assembly() {
+    // parameters.md: zeta = 0.061 for the takeoff configuration (cart 2.80 kg + UAV 1.27 kg).
+    let sim = Scenario::load("paper-takeoff-calm", &[]).unwrap().build().unwrap();
+    let Plan::Takeoff(tk) = &sim.plan else { panic!("a takeoff") };
+    assert_eq!(tk.assembly().cart.mass.mass_kg, 4.07);
+    assert!((damping_ratio(&sim, 4.07) - 0.061).abs() < 1e-9, "{}", damping_ratio(&sim, 4.07));
+    // The cart alone keeps its ratio as before.
+    let lon = Scenario::load("paper-longitudinal", &[]).unwrap().build().unwrap();
+    let m = lon.cart().unwrap().cart.mass.mass_kg;
+    assert!((damping_ratio(&lon, m) - 0.061).abs() < 1e-9);
+}
+
+/// A field map CSV of a uniform-gradient field scaled by `scale`.
+fn map_csv(scale: f64) -> String {
+    let mut csv = String::from("y_m,z_m,by_t,bz_t\n");
+    for j in 0..=120 {
+        for i in -120..=120 {
+            let (y, z) = (f64::from(i) * 0.25e-3, 1e-3 + f64::from(j) * 0.25e-3);
+            let (by, bz) = (scale * y * 20.0, scale * (0.5 - 10.0 * z));
+            csv += &format!("{y},{z},{by},{bz}\n");
+        }
+    }
+    csv
+}
+
+#[test]
+fn regress_the_table_cache_is_keyed_by_content_not_address() {
+    let loaded = Scenario::load("paper-lateral", &[]).unwrap();
+    let cfg = loaded.launch().unwrap().clone();
+    let mut cfg = cfg;
+    cfg.levitation.field.map_file = Some("rail.csv".into());
+    cfg.levitation.field.table_g_max_m = 10e-3;
+    cfg.levitation.field.table_u_max_m = 10e-3;
+    let f = &cfg.levitation.field;
+    let geometry = SupportGeometry {
+        plane_height_m: f.plane_height_m,
+        width_m: f.support_width_m,
+        meissner_volume_m3: f.meissner_volume_m3,
+    };
+    let range = TableRange {
+        u_max_m: f.table_u_max_m,
+        g_min_m: f.table_g_min_m,
+        g_max_m: f.table_g_max_m,
+        step_m: f.table_step_m,
+    };
+    let probe = |t: &SupportFieldTable| t.eval(1e-3, 5e-3).unwrap().bw_t;
+    // Map A, its table cached, then dropped; map B (other values, same size) is allocated
+    // next, usually at A's address. B must get B's table.
+    let a = Arc::new(FieldMap::from_csv(&map_csv(1.0), "a").unwrap());
+    let address_a = Arc::as_ptr(&a) as usize;
+    let table_a = support_table_of(&cfg, &Resources { field_map: Some(a) }).unwrap();
+    let value_a = probe(&table_a);
+    drop(table_a);
+    let b = Arc::new(FieldMap::from_csv(&map_csv(2.0), "b").unwrap());
+    let reused = Arc::as_ptr(&b) as usize == address_a;
+    let fresh_b = probe(&SupportFieldTable::build(&*b, geometry, range).unwrap());
+    let table_b = support_table_of(&cfg, &Resources { field_map: Some(b) }).unwrap();
+    assert_eq!(probe(&table_b), fresh_b, "B's own table (address reused: {reused})");
+    assert!((fresh_b / value_a - 2.0).abs() < 1e-9, "the two maps differ: {value_a} {fresh_b}");
+    // The same content from another allocation is served from the cache.
+    let c = Arc::new(FieldMap::from_csv(&map_csv(2.0), "c").unwrap());
+    let table_c = support_table_of(&cfg, &Resources { field_map: Some(c) }).unwrap();
+    assert!(Arc::ptr_eq(&table_b, &table_c), "equal content shares one table");
+}
+
+#[test]
+fn xval_csv_values_read_back_bit_identical_to_the_run_in_memory() {
+    for preset in ["paper-takeoff-calm", "free-flight-glide", "paper-lateral"] {
+        let r = run(preset, &[]);
+        let mut bytes = Vec::new();
+        TimeseriesCsv.write(&r, &mut bytes).unwrap();
+        let text = String::from_utf8(bytes).unwrap();
+        let mut lines = text.lines();
+        let channels = channels_of(&r);
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(header, channels.iter().map(|c| c.name).collect::<Vec<_>>());
+        let mut n = 0;
+        for (i, line) in lines.enumerate() {
+            for (c, cell) in channels.iter().zip(line.split(',')) {
+                let want = c.value(&r, i).map(|v| (v + 0.0).to_bits());
+                let got = (!cell.is_empty()).then(|| cell.parse::<f64>().unwrap().to_bits());
+                assert_eq!(got, want, "{preset} row {i} {}: `{cell}`", c.name);
+                n += 1;
+            }
+        }
+        assert_eq!(n, r.len() * channels.len(), "{preset}: every cell checked");
+    }
+}
