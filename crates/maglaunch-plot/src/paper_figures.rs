@@ -136,7 +136,7 @@ fn fig11(sim: &Simulation, t: &RunTable) -> Result<Figure, PlotError> {
     let time = col(t, "t_s", 1.0)?;
     let weight = d.cart.mass.mass_kg * d.models.gravity.g_m_s2;
     let lev = col(t, "lev_force_n", 1.0)?;
-    let a = d.cart.supports_b_m[0].x;
+    let a = d.cart.supports_b_m()[0].x;
     let (fl, fr, rl, rr) =
         (col(t, "fz_fl_n", 1.0)?, col(t, "fz_fr_n", 1.0)?, col(t, "fz_rl_n", 1.0)?, col(t, "fz_rr_n", 1.0)?);
     let lev_moment: Vec<f64> = (0..time.len()).map(|i| a * (fl[i] + fr[i] - rl[i] - rr[i])).collect();

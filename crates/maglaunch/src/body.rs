@@ -118,10 +118,17 @@ impl BodyState {
     }
 }
 
-/// Writes the state derivative: kinematics (Eqs. 4-6) and the accelerations.
-pub fn state_derivative(y: &[f64], s: &BodyState, acc: (Vector3<f64>, Vector3<f64>), dy: &mut [f64]) {
-    let r_dot = s.velocity_t_m_s();
-    dy[..3].copy_from_slice(r_dot.as_slice());
+/// Writes the state derivative: kinematics (Eqs. 4-6, with `velocity_t` the reference point's
+/// velocity in track axes, `R v_B`, which the caller has) and the accelerations.
+#[inline]
+pub fn state_derivative(
+    y: &[f64],
+    s: &BodyState,
+    velocity_t: &Vector3<f64>,
+    acc: (Vector3<f64>, Vector3<f64>),
+    dy: &mut [f64],
+) {
+    dy[..3].copy_from_slice(velocity_t.as_slice());
     dy[3..7].copy_from_slice(&quaternion_rate(&y[3..7], &s.omega_b_rad_s));
     dy[7..10].copy_from_slice(acc.0.as_slice());
     dy[10..13].copy_from_slice(acc.1.as_slice());
@@ -154,6 +161,6 @@ impl maglaunch_ode::OdeSystem<BODY_STATE_LEN> for FreeBody {
         let weight_t = Vector3::new(0.0, 0.0, self.mass.mass_kg * self.gravity_m_s2);
         let load = Wrench::at_point(s.attitude.inverse() * weight_t, &self.mass.com_b_m);
         let acc = self.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
-        state_derivative(y, &s, acc, dydt);
+        state_derivative(y, &s, &s.velocity_t_m_s(), acc, dydt);
     }
 }

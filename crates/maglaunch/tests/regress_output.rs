@@ -2,8 +2,13 @@
 //! a takeoff and a free flight, every 50th row, all channels of the channel table.
 //! Regenerate after an intended change of the physics with
 //! `MAGLAUNCH_BLESS=1 cargo test -p maglaunch --test regress_output` and say why in the commit.
-//! Tolerance `1e-8 + 1e-6 |value|`: far above solver noise at rtol 1e-8 between builds
-//! (~1e-10), far below any change of the model (a 1e-4 change in any parameter shows).
+//! Tolerance `1e-8 + 1e-6 |value|`: far above solver noise at rtol 1e-8 between builds of the
+//! same arithmetic (~1e-10), far below any change of the model (a 1e-4 change in any parameter
+//! shows). A change of floating-point evaluation order (a faster RHS) changes the step
+//! sequence and with it the solution by up to the solver's own global error, which for the
+//! lateral oscillation reaches 1e-8 m and 3e-6 m/s^2: re-bless then, after checking at
+//! `solver.rtol=1e-12` that old and new agree far closer (2e-11 m when the track-frame load sum
+//! came in).
 
 use maglaunch::launch::RunResult;
 use maglaunch::output::{channels_of, Channel};

@@ -18,7 +18,7 @@ use crate::models::payload::MountedUav;
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
 use crate::models::wind::WindField;
-use crate::models::{ForceContext, ForceModel, SUPPORT_COUNT};
+use crate::models::{ForceContext, ForceModel, LoadSum, SUPPORT_COUNT};
 use crate::vehicle::cart::Cart;
 use crate::wrench::Wrench;
 use maglaunch_ode::{EventSpec, OdeSystem};
@@ -59,13 +59,17 @@ impl CartModels {
     /// model inlines into the right-hand side).
     #[inline]
     fn wrench_sum(&self, ctx: &ForceContext) -> Wrench {
-        self.gravity.wrench(ctx)
-            + self.levitation.wrench(ctx)
-            + self.contact.wrench(ctx)
-            + self.motor.wrench(ctx)
-            + self.drag.wrench(ctx)
-            + self.stator.wrench(ctx)
-            + self.payload.as_ref().map_or(Wrench::ZERO, |p| p.wrench(ctx))
+        let mut sum = LoadSum::default();
+        self.gravity.accumulate(ctx, &mut sum);
+        self.levitation.accumulate(ctx, &mut sum);
+        self.contact.accumulate(ctx, &mut sum);
+        self.motor.accumulate(ctx, &mut sum);
+        self.drag.accumulate(ctx, &mut sum);
+        self.stator.accumulate(ctx, &mut sum);
+        if let Some(p) = &self.payload {
+            p.accumulate(ctx, &mut sum);
+        }
+        sum.total(ctx)
     }
 }
 
@@ -126,31 +130,32 @@ impl CartDynamics {
     }
 
     /// The force-model context at `(t, y)`, wind included: built once per RHS call.
+    #[inline]
     pub fn context(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> ForceContext {
         let mut ctx = self.cart.context(t_s, BodyState::from_slice(y), &self.rail_y_m);
         ctx.wind_t_m_s = self.models.wind.velocity_t_m_s(t_s);
         ctx
     }
 
-    /// The context and the total wrench at `(t, y)`.
-    fn loads(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> (ForceContext, Wrench) {
-        let ctx = self.context(t_s, y);
-        let total = self.models.wrench_sum(&ctx);
-        (ctx, total)
-    }
-
     /// All outputs at `(t, y)`; costs one RHS evaluation.
     pub fn observe(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> Observation {
-        let (ctx, load) = self.loads(t_s, y);
+        self.observe_in(&self.context(t_s, y)).0
+    }
+
+    /// The outputs in the context `ctx`, with the body accelerations `(v', w')` of the
+    /// state derivative (for outputs that need them, such as the mount force).
+    pub fn observe_in(&self, ctx: &ForceContext) -> (Observation, (Vector3<f64>, Vector3<f64>)) {
+        let t_s = ctx.t_s;
+        let load = self.models.wrench_sum(ctx);
         let s = &ctx.state;
-        let (v_dot, _) = self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
+        let (v_dot, w_dot) = self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
         let accel_b = v_dot + s.omega_b_rad_s.cross(&s.velocity_b_m_s);
-        let loads = self.models.levitation.support_loads(&ctx);
+        let loads = self.models.levitation.support_loads(ctx);
         let support_forces_n = std::array::from_fn(|i| {
             let k = &ctx.supports[i];
             loads[i].up_n + self.models.contact.support_force_n(k.gap_m, k.gap_rate_m_s)
         });
-        Observation {
+        let obs = Observation {
             t_s,
             state: *s,
             velocity_t_m_s: ctx.velocity_t_m_s,
@@ -161,14 +166,15 @@ impl CartDynamics {
             support_forces_n,
             lateral_forces_n: loads.map(|l| l.lateral_n),
             thrust_n: self.models.motor.thrust_n(t_s, ctx.velocity_t_m_s.x),
-        }
+        };
+        (obs, (v_dot, w_dot))
     }
 
     /// Gaps and lateral offsets (from the rails) of the four supports at state `y`.
     pub fn support_positions_m(&self, y: &[f64; CART_STATE_LEN]) -> [(f64, f64); SUPPORT_COUNT] {
         let s = BodyState::from_slice(y);
         std::array::from_fn(|i| {
-            let p = s.position_t_m + s.attitude * self.cart.supports_b_m[i];
+            let p = s.position_t_m + s.attitude * self.cart.supports_b_m()[i];
             (-p.z, p.y - self.rail_y_m[i])
         })
     }
@@ -176,10 +182,11 @@ impl CartDynamics {
 
 impl OdeSystem<CART_STATE_LEN> for CartDynamics {
     fn rhs(&self, t_s: f64, y: &[f64; CART_STATE_LEN], dydt: &mut [f64; CART_STATE_LEN]) {
-        let (ctx, load) = self.loads(t_s, y);
+        let ctx = self.context(t_s, y);
+        let load = self.models.wrench_sum(&ctx);
         let s = &ctx.state;
         let acc = self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
-        state_derivative(y, s, acc, dydt);
+        state_derivative(y, s, &ctx.velocity_t_m_s, acc, dydt);
     }
 
     fn events(&self) -> &[EventSpec] {

@@ -73,15 +73,22 @@ impl FreeFlight {
         ForceContext::free_body(t_s, s, &self.uav.mass, self.wind.velocity_t_m_s(t_s))
     }
 
-    /// The total wrench about the CoM, in the documented order.
-    fn wrench_sum(&self, ctx: &ForceContext) -> Wrench {
-        self.gravity.wrench(ctx) + self.aero.wrench(ctx) + self.thrust.wrench(ctx)
+    /// The total wrench about the CoM, in the documented order, and the aerodynamic state
+    /// it was made with.
+    fn wrench_sum(&self, ctx: &ForceContext) -> (Wrench, AeroLoads) {
+        let aero = self.aero.loads(ctx);
+        let aero_w = Wrench { force_n: aero.force_b_n, moment_n_m: aero.moment_b_n_m };
+        (self.gravity.wrench(ctx) + aero_w + self.thrust.wrench(ctx), aero)
     }
 
     pub fn observe(&self, t_s: f64, y: &[f64; BODY_STATE_LEN]) -> UavObservation {
         let ctx = self.context(t_s, y);
-        let s = ctx.state;
-        let aero = self.aero.loads(&ctx);
+        self.observe_in(&ctx, self.aero.loads(&ctx))
+    }
+
+    /// The observation in the context `ctx` with the aerodynamic state `aero` there.
+    fn observe_in(&self, ctx: &ForceContext, aero: AeroLoads) -> UavObservation {
+        let (t_s, s) = (ctx.t_s, ctx.state);
         let v_t = ctx.velocity_t_m_s;
         UavObservation {
             t_s,
@@ -95,17 +102,19 @@ impl FreeFlight {
         }
     }
 
-    /// The output row of the free UAV: its observation and its longitudinal acceleration.
+    /// The output row of the free UAV: its observation and its longitudinal acceleration
+    /// (one context, one aerodynamic evaluation).
     pub fn row(&self, t_s: f64, y: &[f64; BODY_STATE_LEN]) -> UavRow {
-        let mut dy = [0.0; BODY_STATE_LEN];
-        self.rhs(t_s, y, &mut dy);
-        let s = BodyState::from_slice(y);
-        let a_b = Vector3::new(dy[7], dy[8], dy[9]) + s.omega_b_rad_s.cross(&s.velocity_b_m_s);
+        let ctx = self.context(t_s, y);
+        let (w, aero) = self.wrench_sum(&ctx);
+        let s = &ctx.state;
+        let (v_dot, _) = self.uav.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &w);
+        let a_b = v_dot + s.omega_b_rad_s.cross(&s.velocity_b_m_s);
         UavRow {
-            obs: self.observe(t_s, y),
+            obs: self.observe_in(&ctx, aero),
             attached: false,
             mount_normal_force_n: 0.0,
-            ax_m_s2: (s.attitude * a_b).x,
+            ax_m_s2: (ctx.rot_b_to_t * a_b).x,
         }
     }
 }
@@ -113,10 +122,10 @@ impl FreeFlight {
 impl OdeSystem<BODY_STATE_LEN> for FreeFlight {
     fn rhs(&self, t_s: f64, y: &[f64; BODY_STATE_LEN], dydt: &mut [f64; BODY_STATE_LEN]) {
         let ctx = self.context(t_s, y);
-        let w = self.wrench_sum(&ctx);
+        let (w, _) = self.wrench_sum(&ctx);
         let s = &ctx.state;
         let acc = self.uav.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &w);
-        state_derivative(y, s, acc, dydt);
+        state_derivative(y, s, &ctx.velocity_t_m_s, acc, dydt);
     }
 
     fn events(&self) -> &[EventSpec] {

@@ -34,6 +34,7 @@ use super::run::{RunError, UavRow};
 use crate::body::{BodyState, MassProperties, SingularMass, BODY_STATE_LEN};
 use crate::models::motor::Brake;
 use crate::models::payload::MountedUav;
+use crate::models::ForceContext;
 use crate::vehicle::uav::Uav;
 use maglaunch_ode::{Direction, EventSpec, OdeSystem};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -204,11 +205,18 @@ impl Takeoff {
         y: &[f64; CART_STATE_LEN],
         dy: &[f64; CART_STATE_LEN],
     ) -> (f64, f64) {
-        let s = BodyState::from_slice(y);
-        let (v_dot, w_dot) = (Vector3::new(dy[7], dy[8], dy[9]), Vector3::new(dy[10], dy[11], dy[12]));
+        let acc = (Vector3::new(dy[7], dy[8], dy[9]), Vector3::new(dy[10], dy[11], dy[12]));
+        self.mount_force_in(&self.assembly.context(t_s, y), acc)
+    }
+
+    /// The mount force in the assembly's context `ctx` with its body accelerations `acc`.
+    fn mount_force_in(&self, ctx: &ForceContext, acc: (Vector3<f64>, Vector3<f64>)) -> (f64, f64) {
+        let s = &ctx.state;
+        let (v_dot, w_dot) = acc;
         let (w, r) = (s.omega_b_rad_s, self.mount.position_b_m);
         let a_uav_b = v_dot + w.cross(&s.velocity_b_m_s) + w_dot.cross(&r) + w.cross(&w.cross(&r));
-        let aero_b = self.uav_to_cart * self.mounted_aero(t_s, y).force_b_n;
+        let payload = self.assembly.models.payload.as_ref().expect("the assembly carries the UAV");
+        let aero_b = self.uav_to_cart * payload.loads(ctx).force_b_n;
         let m_u = self.uav.mass.mass_kg;
         let weight_b = s.attitude.inverse() * Vector3::new(0.0, 0.0, m_u * self.cart.models.gravity.g_m_s2);
         let f_mount = m_u * a_uav_b - aero_b - weight_b;
@@ -350,10 +358,10 @@ impl Phase<CART_STATE_LEN> for Attached<'_> {
 
     fn record(&self, t_s: f64, y: &[f64; CART_STATE_LEN], rec: &mut Recorder) {
         let tk = self.0;
-        let mut dy = [0.0; CART_STATE_LEN];
-        tk.assembly.rhs(t_s, y, &mut dy);
-        let (normal, ax) = tk.mount_force_with(t_s, y, &dy);
-        rec.cart.push(tk.assembly.observe(t_s, y));
+        let ctx = tk.assembly.context(t_s, y);
+        let (obs, acc) = tk.assembly.observe_in(&ctx);
+        let (normal, ax) = tk.mount_force_in(&ctx, acc);
+        rec.cart.push(obs);
         rec.uav.push(UavRow {
             obs: tk.free.observe(t_s, &tk.uav_state(y)),
             attached: true,

@@ -9,7 +9,7 @@
 //! WARNING: quadratic drag and lift with constant areas; no moments, no ground effect of the
 //! cart body close to the track.
 
-use super::{ForceContext, ForceModel};
+use super::{ForceContext, ForceModel, LoadSum};
 use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
@@ -26,10 +26,25 @@ impl ForceModel for CartDrag {
         if self.cda_m2 == 0.0 && self.cla_m2 == 0.0 {
             return Wrench::ZERO;
         }
+        ctx.track_force_at(self.force_t_n(ctx), &ctx.com_b_m)
+    }
+
+    #[inline]
+    fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
+        if self.cda_m2 == 0.0 && self.cla_m2 == 0.0 {
+            return;
+        }
+        sum.add_track_force(self.force_t_n(ctx), &ctx.com_arm_t_m);
+    }
+}
+
+impl CartDrag {
+    /// Drag against the air-relative velocity and lift up, track axes, at the CoM.
+    #[inline]
+    fn force_t_n(&self, ctx: &ForceContext) -> Vector3<f64> {
         let v_air = ctx.velocity_t_m_s - ctx.wind_t_m_s;
         let q = 0.5 * self.air_density_kg_m3 * v_air.norm();
         let lift_t = Vector3::new(0.0, 0.0, -q * self.cla_m2 * v_air.norm());
-        let force_t = -q * self.cda_m2 * v_air + lift_t;
-        ctx.track_force_at(force_t, &ctx.com_b_m)
+        -q * self.cda_m2 * v_air + lift_t
     }
 }

@@ -13,7 +13,7 @@
 //! WARNING: the penalty model is a numerical convenience (a stiff, lossy bumper), not a model
 //! of the cryostat striking the magnets; its stiffness shortens the integrator's steps.
 
-use super::{ForceContext, ForceModel};
+use super::{ForceContext, ForceModel, LoadSum};
 use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
@@ -53,16 +53,21 @@ impl RailContact {
 
 impl ForceModel for RailContact {
     fn wrench(&self, ctx: &ForceContext) -> Wrench {
+        let mut sum = LoadSum::default();
+        self.accumulate(ctx, &mut sum);
+        sum.total(ctx)
+    }
+
+    #[inline]
+    fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
         if self.response == ContactResponse::Stop {
-            return Wrench::ZERO;
+            return;
         }
-        let mut w = Wrench::ZERO;
         for s in &ctx.supports {
             let f = self.support_force_n(s.gap_m, s.gap_rate_m_s);
             if f > 0.0 {
-                w += ctx.track_force_at(Vector3::new(0.0, 0.0, -f), &s.point_b_m);
+                sum.add_track_force(Vector3::new(0.0, 0.0, -f), &s.arm_t_m);
             }
         }
-        w
     }
 }

@@ -32,19 +32,16 @@ pub const SUPPORT_COUNT: usize = 4;
 /// Kinematics of one support bottom, computed once per RHS call.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SupportKinematics {
-    /// Support-bottom point relative to O, body axes.
-    pub point_b_m: Vector3<f64>,
-    /// The same point in the track frame.
-    pub point_t_m: Vector3<f64>,
+    /// Support-bottom point relative to O, in track axes (`R p_B`): the lever arm of the
+    /// support's forces for moments about O taken in track axes.
+    pub arm_t_m: Vector3<f64>,
     /// Height of the support bottom above the rail top (positive up).
     pub gap_m: f64,
     /// d(gap)/dt.
     pub gap_rate_m_s: f64,
-    /// Lateral position of the support bottom in T (y, right positive).
-    pub lateral_t_m: f64,
-    /// Lateral offset of the support bottom from its rail's centre line.
+    /// Lateral offset of the support bottom from its rail's centre line (track y).
     pub offset_m: f64,
-    /// d(lateral)/dt.
+    /// d(lateral position)/dt (track y).
     pub lateral_rate_m_s: f64,
 }
 
@@ -60,6 +57,10 @@ pub struct ForceContext {
     pub com_b_m: Vector3<f64>,
     /// Velocity of O in track axes.
     pub velocity_t_m_s: Vector3<f64>,
+    /// Angular velocity in track axes (`R w_B`).
+    pub omega_t_rad_s: Vector3<f64>,
+    /// The CoM relative to O in track axes (`R r_G`): the arm of gravity and drag.
+    pub com_arm_t_m: Vector3<f64>,
     pub supports: [SupportKinematics; SUPPORT_COUNT],
     /// Wind velocity (air relative to the ground) at this instant, track axes.
     pub wind_t_m_s: Vector3<f64>,
@@ -82,6 +83,8 @@ impl ForceContext {
             mass_kg: mass.mass_kg,
             com_b_m: mass.com_b_m,
             velocity_t_m_s: rot * state.velocity_b_m_s,
+            omega_t_rad_s: rot * state.omega_b_rad_s,
+            com_arm_t_m: rot * mass.com_b_m,
             supports: [SupportKinematics::default(); SUPPORT_COUNT],
             wind_t_m_s,
         }
@@ -104,6 +107,14 @@ impl ForceContext {
     pub fn track_force_at(&self, force_t: Vector3<f64>, p_b: &Vector3<f64>) -> Wrench {
         Wrench::at_point(self.to_body(&force_t), p_b)
     }
+
+    /// A force and a moment about O, both in track axes, as a body wrench: models with
+    /// several application points sum in track axes (`M_T = sum r_T x F_T`) and turn the
+    /// total once, instead of turning every force.
+    #[inline]
+    pub fn track_wrench(&self, force_t: Vector3<f64>, moment_t: Vector3<f64>) -> Wrench {
+        Wrench { force_n: self.to_body(&force_t), moment_n_m: self.to_body(&moment_t) }
+    }
 }
 
 /// What one support exerts: vertical (up) and lateral (track y) force at its bottom point,
@@ -115,7 +126,43 @@ pub struct SupportLoad {
     pub moment_t_n_m: Vector3<f64>,
 }
 
-/// A force model: reads the context, returns its wrench about O in body axes.
+/// The total load of one body in the making: each model adds its part in the frame it has it
+/// in (a support's force is vertical in track axes, an aerodynamic force is given in body
+/// axes), and [`total`](Self::total) turns the track-frame part to body axes once.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LoadSum {
+    /// Forces and moments about O given in body axes.
+    pub body: Wrench,
+    /// Forces in track axes.
+    pub force_t_n: Vector3<f64>,
+    /// Moments about O in track axes (`r_T x F_T` for a force at arm `r_T = R p_B`).
+    pub moment_t_n_m: Vector3<f64>,
+}
+
+impl LoadSum {
+    /// Adds a track-frame force `f_t` acting at the track-frame arm `arm_t` from O.
+    #[inline]
+    pub fn add_track_force(&mut self, f_t: Vector3<f64>, arm_t: &Vector3<f64>) {
+        self.force_t_n += f_t;
+        self.moment_t_n_m += arm_t.cross(&f_t);
+    }
+
+    /// The total wrench about O in body axes.
+    #[inline]
+    pub fn total(&self, ctx: &ForceContext) -> Wrench {
+        self.body + ctx.track_wrench(self.force_t_n, self.moment_t_n_m)
+    }
+}
+
+/// A force model: reads the context, gives its wrench about O.
 pub trait ForceModel {
+    /// The model's wrench about O in body axes.
     fn wrench(&self, ctx: &ForceContext) -> Wrench;
+
+    /// Adds the model's load to `sum`; models whose forces are natural in track axes override
+    /// it to skip a frame change per force (the right-hand side calls this one).
+    #[inline]
+    fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
+        sum.body += self.wrench(ctx);
+    }
 }

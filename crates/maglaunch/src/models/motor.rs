@@ -16,7 +16,7 @@
 //! WARNING: a real linear motor's force depends on speed, mover position and current limits;
 //! this is the paper's idealised force source (+20 N / -20 N).
 
-use super::{ForceContext, ForceModel};
+use super::{ForceContext, ForceModel, LoadSum};
 use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
@@ -110,6 +110,19 @@ impl ForceModel for Motor {
             return Wrench::ZERO;
         }
         ctx.track_force_at(Vector3::new(thrust, 0.0, 0.0), &self.point_b_m)
+    }
+
+    /// `(T, 0, 0)` at arm `r_T = R p_B`: the moment `(0, r_z T, -r_y T)`.
+    #[inline]
+    fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
+        let thrust = self.thrust_n(ctx.t_s, ctx.velocity_t_m_s.x);
+        if thrust == 0.0 {
+            return;
+        }
+        let arm_t = ctx.rot_b_to_t * self.point_b_m;
+        sum.force_t_n.x += thrust;
+        sum.moment_t_n_m.y += arm_t.z * thrust;
+        sum.moment_t_n_m.z -= arm_t.y * thrust;
     }
 }
 

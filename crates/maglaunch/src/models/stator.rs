@@ -16,7 +16,7 @@
 //! (2e4 N/m per shoe, a ~17 Hz lateral mode) keeps lateral motion to micrometres under the
 //! loads of this problem while leaving the explicit integrator's steps long.
 
-use super::{ForceContext, ForceModel};
+use super::{ForceContext, ForceModel, LoadSum};
 use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
@@ -31,16 +31,26 @@ pub struct StatorGuide {
 
 impl ForceModel for StatorGuide {
     fn wrench(&self, ctx: &ForceContext) -> Wrench {
+        let mut sum = LoadSum::default();
+        self.accumulate(ctx, &mut sum);
+        sum.total(ctx)
+    }
+
+    /// In track axes: the lateral force `F_y` at arm `r_T` gives `r_T x (0, F_y, 0) =
+    /// (-r_z F_y, 0, r_x F_y)`, written out.
+    #[inline]
+    fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
         if !self.coupled {
-            return Wrench::ZERO;
+            return;
         }
-        let mut w = Wrench::ZERO;
         for p_b in &self.shoes_b_m {
-            let p_t = ctx.state.position_t_m + ctx.rot_b_to_t * p_b;
-            let v_t = ctx.point_velocity_t(p_b);
-            let f_y = -self.stiffness_n_m * p_t.y - self.damping_n_s_m * v_t.y;
-            w += ctx.track_force_at(Vector3::new(0.0, f_y, 0.0), p_b);
+            let arm_t = ctx.rot_b_to_t * p_b;
+            let y = ctx.state.position_t_m.y + arm_t.y;
+            let vy = ctx.velocity_t_m_s.y + ctx.omega_t_rad_s.z * arm_t.x - ctx.omega_t_rad_s.x * arm_t.z;
+            let f_y = -self.stiffness_n_m * y - self.damping_n_s_m * vy;
+            sum.force_t_n.y += f_y;
+            sum.moment_t_n_m.x -= arm_t.z * f_y;
+            sum.moment_t_n_m.z += arm_t.x * f_y;
         }
-        w
     }
 }

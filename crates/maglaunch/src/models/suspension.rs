@@ -3,7 +3,7 @@
 
 use super::field_levitation::FieldLevitation;
 use super::levitation::{Levitation, LevitationLaw};
-use super::{ForceContext, ForceModel, SupportLoad, SUPPORT_COUNT};
+use super::{ForceContext, ForceModel, LoadSum, SupportLoad, SUPPORT_COUNT};
 use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
@@ -50,15 +50,30 @@ impl Suspension {
 
 impl ForceModel for Suspension {
     fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        let up_b = ctx.to_body(&Vector3::new(0.0, 0.0, -1.0));
-        let right_b = ctx.to_body(&Vector3::new(0.0, 1.0, 0.0));
-        let mut w = Wrench::ZERO;
-        for (s, load) in ctx.supports.iter().zip(self.support_loads(ctx)) {
-            w += Wrench::at_point(up_b * load.up_n + right_b * load.lateral_n, &s.point_b_m);
-            if load.moment_t_n_m != Vector3::zeros() {
-                w += Wrench::pure_moment(ctx.to_body(&load.moment_t_n_m));
+        let mut sum = LoadSum::default();
+        self.accumulate(ctx, &mut sum);
+        sum.total(ctx)
+    }
+
+    /// Summed in track axes: `F_T = sum (0, F_lat, -F_up)`, `M_T = sum r_T x F + M_support`.
+    #[inline]
+    fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
+        match self {
+            Suspension::ClosedForm(l) => {
+                // Vertical forces only: the cross product written out (no multiplications by
+                // the zero components).
+                for (s, up) in ctx.supports.iter().zip(l.support_forces_n(ctx)) {
+                    sum.force_t_n.z -= up;
+                    sum.moment_t_n_m.x -= s.arm_t_m.y * up;
+                    sum.moment_t_n_m.y += s.arm_t_m.x * up;
+                }
+            }
+            Suspension::Field(f) => {
+                for (s, load) in ctx.supports.iter().zip(f.support_loads(ctx)) {
+                    sum.add_track_force(Vector3::new(0.0, load.lateral_n, -load.up_n), &s.arm_t_m);
+                    sum.moment_t_n_m += load.moment_t_n_m;
+                }
             }
         }
-        w
     }
 }

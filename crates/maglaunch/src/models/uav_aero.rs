@@ -122,11 +122,17 @@ pub struct AeroLoads {
 impl AeroCoefficients {
     /// Lift coefficient with the stall blend.
     pub fn lift_coefficient(&self, alpha: f64, q_hat: f64, de: f64) -> f64 {
+        self.lift_coefficient_sc(alpha, alpha.sin(), alpha.cos(), q_hat, de)
+    }
+
+    /// As [`lift_coefficient`](Self::lift_coefficient) with `sin(alpha)` and `cos(alpha)`
+    /// given (the loads have them from the velocity components, without trigonometry).
+    fn lift_coefficient_sc(&self, alpha: f64, sin_a: f64, cos_a: f64, q_hat: f64, de: f64) -> f64 {
         let (m, a0) = (self.stall_blend_per_rad, self.stall_alpha_rad);
         let (e1, e2) = ((-m * (alpha - a0)).exp(), (m * (alpha + a0)).exp());
         let sigma = (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2));
         let linear = self.cl0 + self.cl_alpha * alpha + self.cl_q * q_hat + self.cl_de * de;
-        let plate = 2.0 * alpha.signum() * alpha.sin().powi(2) * alpha.cos();
+        let plate = 2.0 * alpha.signum() * sin_a * sin_a * cos_a;
         (1.0 - sigma) * linear + sigma * plate
     }
 
@@ -137,11 +143,14 @@ impl AeroCoefficients {
             return AeroLoads::default();
         }
         let alpha = v_air_b.z.atan2(v_air_b.x);
+        // sin and cos of alpha = atan2(w, u) from the components themselves.
+        let uw = v_air_b.x.hypot(v_air_b.z);
+        let (sin_a, cos_a) = if uw > 0.0 { (v_air_b.z / uw, v_air_b.x / uw) } else { (0.0, 1.0) };
         let beta = (v_air_b.y / speed).clamp(-1.0, 1.0).asin();
         let (b, ch) = (self.span_m, self.chord_m);
         let (p_hat, q_hat, r_hat) =
             (omega_b.x * b / (2.0 * speed), omega_b.y * ch / (2.0 * speed), omega_b.z * b / (2.0 * speed));
-        let cl = self.lift_coefficient(alpha, q_hat, c.elevator_rad);
+        let cl = self.lift_coefficient_sc(alpha, sin_a, cos_a, q_hat, c.elevator_rad);
         let cd = self.cd0 + self.k_induced * cl * cl + self.cd_de2 * c.elevator_rad * c.elevator_rad;
         let cy = self.cy_beta * beta;
         let cm = self.cm0 + self.cm_alpha * alpha + self.cm_q * q_hat + self.cm_de * c.elevator_rad;
@@ -150,7 +159,7 @@ impl AeroCoefficients {
         let cn = self.cn_beta * beta + self.cn_p * p_hat + self.cn_r * r_hat + self.cn_da * c.aileron_rad;
         let qs = 0.5 * rho * speed * speed * self.wing_area_m2;
         let v_hat = v_air_b / speed;
-        let lift_dir = Vector3::new(alpha.sin(), 0.0, -alpha.cos());
+        let lift_dir = Vector3::new(sin_a, 0.0, -cos_a);
         let force = qs * (-cd * v_hat + cl * lift_dir + cy * Vector3::y());
         AeroLoads {
             airspeed_m_s: speed,

@@ -1,5 +1,5 @@
 //! `timeseries.csv`: a header of the run's channel names, one row per output sample, each
-//! value in its shortest round-trip representation (`ryu`: reading the file back gives the
+//! value in its shortest round-trip representation (`zmij`, the shortest-round-trip formatter serde_json uses: reading the file back gives the
 //! bits in memory), `-0.0` written as `0` (a sign on zero is noise in a data file), and an
 //! empty cell where a channel's body has no row (the cart after its phase ended).
 //!
@@ -23,7 +23,7 @@ impl Exporter for TimeseriesCsv {
         out.write_all(header.join(",").as_bytes())?;
         out.write_all(b"\n")?;
         let mut line = Vec::with_capacity(24 * channels.len());
-        let mut num = ryu::Buffer::new();
+        let mut num = zmij::Buffer::new();
         for i in 0..run.len() {
             line.clear();
             write_row(&mut line, &mut num, &channels, run, i);
@@ -33,7 +33,7 @@ impl Exporter for TimeseriesCsv {
     }
 }
 
-fn write_row(line: &mut Vec<u8>, num: &mut ryu::Buffer, channels: &[&Channel], run: &RunResult, i: usize) {
+fn write_row(line: &mut Vec<u8>, num: &mut zmij::Buffer, channels: &[&Channel], run: &RunResult, i: usize) {
     for (k, c) in channels.iter().enumerate() {
         if k > 0 {
             line.push(b',');
@@ -46,7 +46,7 @@ fn write_row(line: &mut Vec<u8>, num: &mut ryu::Buffer, channels: &[&Channel], r
 }
 
 /// Shortest round-trip text of `v`, with `-0.0` as `0` and integers without a fraction.
-fn format_value(num: &mut ryu::Buffer, v: f64) -> &str {
+fn format_value(num: &mut zmij::Buffer, v: f64) -> &str {
     let text = num.format(v + 0.0);
     text.strip_suffix(".0").unwrap_or(text)
 }
@@ -57,7 +57,7 @@ mod tests {
 
     #[test]
     fn analytic_values_read_back_bit_identical() {
-        let mut num = ryu::Buffer::new();
+        let mut num = zmij::Buffer::new();
         for v in [0.1, -2.5e-300, 1e22, 123456789.125, f64::MIN_POSITIVE, 1.0 / 3.0, 7.0, -0.0] {
             let text = format_value(&mut num, v).to_owned();
             let back: f64 = text.parse().unwrap();

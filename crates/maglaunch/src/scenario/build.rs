@@ -134,7 +134,7 @@ pub(super) fn free_flight(cfg: &FreeFlightConfig) -> Result<Simulation, BuildErr
 fn cart(c: &CartConfig) -> Result<Cart, BuildError> {
     let mass = MassProperties::new(c.mass_kg, body_point(&c.com), c.inertia_kg_m2.tensor())
         .map_err(|e| BuildError::MassProperties { body: "cart", reason: format!("{e:?}") })?;
-    Ok(Cart { mass, supports_b_m: Cart::support_layout(c.half_wheelbase_m, c.half_gauge_m) })
+    Ok(Cart::new(mass, c.half_wheelbase_m, c.half_gauge_m))
 }
 
 /// The closed-form law (validation guarantees its parameters for that model).

@@ -16,11 +16,23 @@ pub const SUPPORT_NAMES: [&str; SUPPORT_COUNT] = ["fl", "fr", "rl", "rr"];
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cart {
     pub mass: MassProperties,
-    /// Support-bottom points relative to O, body axes.
-    pub supports_b_m: [Vector3<f64>; SUPPORT_COUNT],
+    /// Half-wheelbase `a` and half-gauge `b`: the supports sit at `(+-a, +-b, 0)`.
+    half_wheelbase_m: f64,
+    half_gauge_m: f64,
+    supports_b_m: [Vector3<f64>; SUPPORT_COUNT],
 }
 
 impl Cart {
+    pub fn new(mass: MassProperties, half_wheelbase_m: f64, half_gauge_m: f64) -> Self {
+        let supports_b_m = Self::support_layout(half_wheelbase_m, half_gauge_m);
+        Self { mass, half_wheelbase_m, half_gauge_m, supports_b_m }
+    }
+
+    /// Support-bottom points relative to O, body axes, in the order of [`SUPPORT_NAMES`].
+    pub fn supports_b_m(&self) -> &[Vector3<f64>; SUPPORT_COUNT] {
+        &self.supports_b_m
+    }
+
     /// The support layout for a half-wheelbase and half-gauge.
     pub fn support_layout(half_wheelbase_m: f64, half_gauge_m: f64) -> [Vector3<f64>; SUPPORT_COUNT] {
         let (a, b) = (half_wheelbase_m, half_gauge_m);
@@ -34,21 +46,27 @@ impl Cart {
 
     /// Builds the context every force model reads, once per RHS call; `rail_y_m` is the track
     /// y of the rail centre line under each support.
+    #[inline]
     pub fn context(&self, t_s: f64, state: BodyState, rail_y_m: &[f64; SUPPORT_COUNT]) -> ForceContext {
         let rot = *state.attitude.to_rotation_matrix().matrix();
         let velocity_t = rot * state.velocity_b_m_s;
-        // A plain loop: `array::map` with a closure compiles to a slower copy-heavy form here.
+        let omega_t = rot * state.omega_b_rad_s;
+        // The layout is symmetric, `(+-a, +-b, 0)`: the arms `R p_B` are `+-A +- B` with
+        // `A = a R x_B`, `B = b R y_B`, and `w x R p_B = +-(w x A) +-(w x B)` (half the work
+        // of four general rotations and cross products; this runs in every RHS call).
+        let arm_a = rot.column(0) * self.half_wheelbase_m;
+        let arm_b = rot.column(1) * self.half_gauge_m;
+        let (w_a, w_b) = (omega_t.cross(&arm_a), omega_t.cross(&arm_b));
+        let signs = [(1.0, -1.0), (1.0, 1.0), (-1.0, -1.0), (-1.0, 1.0)];
         let mut supports = [SupportKinematics::default(); SUPPORT_COUNT];
-        for ((k, p_b), rail_y) in supports.iter_mut().zip(&self.supports_b_m).zip(rail_y_m) {
-            let point_t = state.position_t_m + rot * p_b;
-            let v_t = velocity_t + rot * state.omega_b_rad_s.cross(p_b);
+        for ((k, (sa, sb)), rail_y) in supports.iter_mut().zip(signs).zip(rail_y_m) {
+            let arm_t = arm_a * sa + arm_b * sb;
+            let v_t = velocity_t + w_a * sa + w_b * sb;
             *k = SupportKinematics {
-                point_b_m: *p_b,
-                point_t_m: point_t,
-                gap_m: -point_t.z,
+                arm_t_m: arm_t,
+                gap_m: -(state.position_t_m.z + arm_t.z),
                 gap_rate_m_s: -v_t.z,
-                lateral_t_m: point_t.y,
-                offset_m: point_t.y - rail_y,
+                offset_m: state.position_t_m.y + arm_t.y - rail_y,
                 lateral_rate_m_s: v_t.y,
             };
         }
@@ -59,6 +77,8 @@ impl Cart {
             mass_kg: self.mass.mass_kg,
             com_b_m: self.mass.com_b_m,
             velocity_t_m_s: velocity_t,
+            omega_t_rad_s: omega_t,
+            com_arm_t_m: rot * self.mass.com_b_m,
             supports,
             wind_t_m_s: Vector3::zeros(),
         }
