@@ -222,3 +222,43 @@ fn xval_csv_values_read_back_bit_identical_to_the_run_in_memory() {
         assert_eq!(n, r.len() * channels.len(), "{preset}: every cell checked");
     }
 }
+
+#[test]
+fn analytic_thrust_lag_follows_the_first_order_step_response() {
+    // paper-longitudinal: +20 N for 1 s, then -20 N. With a 50 ms lag the applied thrust is
+    // T(t) = 20 (1 - e^(-t/tau)), then -20 + (T(1) + 20) e^(-(t - 1)/tau): the model's own state,
+    // integrated with the body states (14 in all).
+    let tau = 0.05;
+    let r = run("paper-longitudinal", &["motor.thrust_lag_s=0.05"]);
+    assert_eq!(r.status, RunStatus::Completed);
+    let at_switch = 20.0 * (1.0 - (-1.0_f64 / tau).exp());
+    let expected = |t: f64| {
+        if t < 1.0 {
+            20.0 * (1.0 - (-t / tau).exp())
+        } else {
+            -20.0 + (at_switch + 20.0) * (-(t - 1.0) / tau).exp()
+        }
+    };
+    let mut checked = 0;
+    for o in r.cart.iter().filter(|o| o.t_s > 0.0) {
+        assert!(
+            (o.thrust_n - expected(o.t_s)).abs() < 1e-6,
+            "t = {}: {} vs {}",
+            o.t_s,
+            o.thrust_n,
+            expected(o.t_s)
+        );
+        checked += 1;
+    }
+    assert!(checked > 1900, "{checked} rows");
+    // The lag costs speed: about F tau / m less at the end of the driven second.
+    let plain = run("paper-longitudinal", &[]);
+    let v_at = |r: &RunResult, t: f64| r.cart.iter().find(|o| o.t_s >= t).unwrap().velocity_t_m_s.x;
+    let deficit = v_at(&plain, 1.0) - v_at(&r, 1.0);
+    let m = 1.408;
+    assert!((deficit / (20.0 * tau / m) - 1.0).abs() < 0.02, "speed deficit {deficit} m/s");
+    // A takeoff with the lag runs through all its phases with the extra state.
+    let tk = run("paper-takeoff-calm", &["motor.thrust_lag_s=0.05"]);
+    assert!(tk.separation.is_some() && tk.status == RunStatus::Completed);
+    assert!(tk.separation.unwrap().t_s > run("paper-takeoff-calm", &[]).separation.unwrap().t_s);
+}

@@ -24,7 +24,8 @@ use crate::wrench::Wrench;
 use maglaunch_ode::{EventSpec, OdeSystem};
 use nalgebra::Vector3;
 
-/// Length of the cart's state vector (one rigid body).
+/// Length of the cart's body state (one rigid body); the states its models own follow
+/// (`CartDynamics::state_len`).
 pub const CART_STATE_LEN: usize = BODY_STATE_LEN;
 
 /// The cart and its force models: everything the RHS needs, immutable during a run.
@@ -106,13 +107,18 @@ impl CartDynamics {
         Self { cart, models, rail_y_m, track_length_m, event_specs, event_kinds }
     }
 
+    /// The event functions' directions and terminal flags (the same for every state length).
+    pub fn event_specs(&self) -> &[EventSpec] {
+        &self.event_specs
+    }
+
     /// What event `index` of [`OdeSystem::events`] stands for.
     pub fn event_kind(&self, index: usize) -> Event {
         self.event_kinds[index]
     }
 
     /// The error a `field_range` event stands for: where the support left the table.
-    pub fn outside_field_model(&self, event: Event, t_s: f64, y: &[f64; CART_STATE_LEN]) -> RunError {
+    pub fn outside_field_model(&self, event: Event, t_s: f64, y: &[f64]) -> RunError {
         let (Some(support), Some(field)) = (event.support(), self.models.levitation.field()) else {
             return RunError::ModelLimit { event: event.name(), t_s, state: y.to_vec() };
         };
@@ -129,16 +135,47 @@ impl CartDynamics {
         }
     }
 
-    /// The force-model context at `(t, y)`, wind included: built once per RHS call.
+    /// The cart's state length: its 13 body states and the states its models own.
+    pub fn state_len(&self) -> usize {
+        CART_STATE_LEN + self.models.motor.state_len()
+    }
+
+    /// The full initial state from the body's: the models' own states start at zero (a
+    /// thrust lag's applied thrust starts from rest).
+    pub fn initial_state<const N: usize>(&self, body: &[f64; CART_STATE_LEN]) -> [f64; N] {
+        let mut y = [0.0; N];
+        y[..CART_STATE_LEN].copy_from_slice(body);
+        y
+    }
+
+    /// The force-model context at `(t, y)` (body states, then the models' own), wind
+    /// included: built once per RHS call.
     #[inline]
-    pub fn context(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> ForceContext {
+    pub fn context(&self, t_s: f64, y: &[f64]) -> ForceContext {
         let mut ctx = self.cart.context(t_s, BodyState::from_slice(y), &self.rail_y_m);
         ctx.wind_t_m_s = self.models.wind.velocity_t_m_s(t_s);
+        // The models' own states (none for most carts: no copy then).
+        for (slot, v) in ctx.model_states.iter_mut().zip(&y[CART_STATE_LEN..]) {
+            *slot = *v;
+        }
         ctx
     }
 
+    /// `dy/dt` at `(t, y)`, for any state length (`y.len() == self.state_len()`).
+    #[inline]
+    pub fn rhs_slice(&self, t_s: f64, y: &[f64], dydt: &mut [f64]) {
+        let ctx = self.context(t_s, y);
+        let load = self.models.wrench_sum(&ctx);
+        let s = &ctx.state;
+        let acc = self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
+        state_derivative(y, s, &ctx.velocity_t_m_s, acc, dydt);
+        if y.len() > CART_STATE_LEN {
+            self.models.motor.state_derivative(&ctx, &mut dydt[CART_STATE_LEN..]);
+        }
+    }
+
     /// All outputs at `(t, y)`; costs one RHS evaluation.
-    pub fn observe(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> Observation {
+    pub fn observe(&self, t_s: f64, y: &[f64]) -> Observation {
         self.observe_in(&self.context(t_s, y)).0
     }
 
@@ -165,13 +202,13 @@ impl CartDynamics {
             offsets_m: ctx.supports.map(|k| k.offset_m),
             support_forces_n,
             lateral_forces_n: loads.map(|l| l.lateral_n),
-            thrust_n: self.models.motor.thrust_n(t_s, ctx.velocity_t_m_s.x),
+            thrust_n: self.models.motor.applied_thrust_n(ctx),
         };
         (obs, (v_dot, w_dot))
     }
 
     /// Gaps and lateral offsets (from the rails) of the four supports at state `y`.
-    pub fn support_positions_m(&self, y: &[f64; CART_STATE_LEN]) -> [(f64, f64); SUPPORT_COUNT] {
+    pub fn support_positions_m(&self, y: &[f64]) -> [(f64, f64); SUPPORT_COUNT] {
         let s = BodyState::from_slice(y);
         std::array::from_fn(|i| {
             let p = s.position_t_m + s.attitude * self.cart.supports_b_m()[i];
@@ -180,20 +217,25 @@ impl CartDynamics {
     }
 }
 
-impl OdeSystem<CART_STATE_LEN> for CartDynamics {
-    fn rhs(&self, t_s: f64, y: &[f64; CART_STATE_LEN], dydt: &mut [f64; CART_STATE_LEN]) {
-        let ctx = self.context(t_s, y);
-        let load = self.models.wrench_sum(&ctx);
-        let s = &ctx.state;
-        let acc = self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
-        state_derivative(y, s, &ctx.velocity_t_m_s, acc, dydt);
+/// The cart with `N = state_len()` states (13, or more with models that own states).
+impl<const N: usize> OdeSystem<N> for CartDynamics {
+    #[inline]
+    fn rhs(&self, t_s: f64, y: &[f64; N], dydt: &mut [f64; N]) {
+        self.rhs_slice(t_s, y, dydt);
     }
 
     fn events(&self) -> &[EventSpec] {
         &self.event_specs
     }
 
-    fn event_values(&self, _t_s: f64, y: &[f64; CART_STATE_LEN], out: &mut [f64]) {
+    fn event_values(&self, _t_s: f64, y: &[f64; N], out: &mut [f64]) {
+        self.event_values_slice(y, out);
+    }
+}
+
+impl CartDynamics {
+    /// The event functions at state `y` (any state length).
+    pub(crate) fn event_values_slice(&self, y: &[f64], out: &mut [f64]) {
         let positions = self.support_positions_m(y);
         for (i, (gap, _)) in positions.iter().enumerate() {
             out[i] = gap - self.models.contact.clearance_m;
@@ -211,7 +253,7 @@ impl OdeSystem<CART_STATE_LEN> for CartDynamics {
     }
 }
 
-impl Phase<CART_STATE_LEN> for CartDynamics {
+impl<const N: usize> Phase<N> for CartDynamics {
     fn kind(&self) -> PhaseKind {
         PhaseKind::Cart
     }
@@ -220,7 +262,7 @@ impl Phase<CART_STATE_LEN> for CartDynamics {
         self.event_kind(index)
     }
 
-    fn record(&self, t_s: f64, y: &[f64; CART_STATE_LEN], rec: &mut Recorder) {
+    fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder) {
         rec.cart.push(self.observe(t_s, y));
     }
 
@@ -228,7 +270,7 @@ impl Phase<CART_STATE_LEN> for CartDynamics {
         self.models.motor.profile.switch_times_s()
     }
 
-    fn model_limit(&self, event: Event, t_s: f64, y: &[f64; CART_STATE_LEN]) -> RunError {
+    fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
         self.outside_field_model(event, t_s, y)
     }
 }

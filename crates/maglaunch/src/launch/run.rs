@@ -7,7 +7,7 @@
 //! same status and exit code for every kind. Integration time (`wall_s`) counts the steps and
 //! dense-output evaluations only, not the observation of outputs.
 
-use super::dynamics::{CartDynamics, Observation, CART_STATE_LEN};
+use super::dynamics::{CartDynamics, Observation};
 use super::events::{Event, EventRecord, Meaning};
 use super::free_flight::{FreeFlight, UavObservation};
 use super::phase::{run_phase, Ended, PhaseRecord, Recorder, Span};
@@ -170,6 +170,11 @@ impl From<OdeError> for RunError {
     }
 }
 
+/// A cart whose models own more states than a run supports (none today can).
+fn unsupported_len(n: usize) -> RunError {
+    RunError::ModelLimit { event: "state_length", t_s: 0.0, state: vec![n as f64] }
+}
+
 /// The thrust profile a motor applied over the rows `cart`: its segments, and a brake as one
 /// segment of its full force from its start until the cart's speed first falls within the
 /// brake's band (or the cart's last row).
@@ -215,14 +220,28 @@ impl Simulation {
         let span = self.span();
         let (thrust_profile, separation) = match &self.plan {
             Plan::Cart(cart) => {
-                run_phase(cart.as_ref(), 0.0, self.initial_state, &span, true, &mut rec)?;
+                match cart.state_len() {
+                    13 => self.run_cart::<13>(cart, &span, &mut rec)?,
+                    14 => self.run_cart::<14>(cart, &span, &mut rec)?,
+                    15 => self.run_cart::<15>(cart, &span, &mut rec)?,
+                    16 => self.run_cart::<16>(cart, &span, &mut rec)?,
+                    17 => self.run_cart::<17>(cart, &span, &mut rec)?,
+                    n => return Err(unsupported_len(n)),
+                }
                 (cart.models.motor.profile.clone(), None)
             }
             Plan::FreeFlight(uav) => {
                 run_phase(uav.as_ref(), 0.0, self.initial_state, &span, true, &mut rec)?;
                 (ThrustProfile::default(), None)
             }
-            Plan::Takeoff(tk) => self.run_takeoff(tk, &span, &mut rec)?,
+            Plan::Takeoff(tk) => match tk.assembly().state_len() {
+                13 => self.run_takeoff::<13, 26>(tk, &span, &mut rec)?,
+                14 => self.run_takeoff::<14, 27>(tk, &span, &mut rec)?,
+                15 => self.run_takeoff::<15, 28>(tk, &span, &mut rec)?,
+                16 => self.run_takeoff::<16, 29>(tk, &span, &mut rec)?,
+                17 => self.run_takeoff::<17, 30>(tk, &span, &mut rec)?,
+                n => return Err(unsupported_len(n)),
+            },
         };
         let status = status_of(&rec.phases);
         let s = &self.solver;
@@ -247,28 +266,40 @@ impl Simulation {
         })
     }
 
-    /// Attached until separation; then cart and UAV together until the end or a terminal
-    /// event; if that event is the cart's, the UAV flies on alone.
-    fn run_takeoff(
+    /// The cart alone with `N` states (its 13 body states and its models' own).
+    fn run_cart<const N: usize>(
+        &self,
+        cart: &CartDynamics,
+        span: &Span,
+        rec: &mut Recorder,
+    ) -> Result<(), RunError> {
+        run_phase::<CartDynamics, N>(cart, 0.0, cart.initial_state(&self.initial_state), span, true, rec)?;
+        Ok(())
+    }
+
+    /// Attached (`NA` states) until separation; then cart and UAV together (`NS = NA + 13`)
+    /// until the end or a terminal event; if that event is the cart's, the UAV flies on alone.
+    fn run_takeoff<const NA: usize, const NS: usize>(
         &self,
         tk: &Takeoff,
         span: &Span,
         rec: &mut Recorder,
     ) -> Result<(ThrustProfile, Option<Separation>), RunError> {
         let attached = tk.attached();
-        let end = run_phase(&attached, 0.0, self.initial_state, span, true, rec)?;
+        let y0: [f64; NA] = tk.assembly().initial_state(&self.initial_state);
+        let end = run_phase(&attached, 0.0, y0, span, true, rec)?;
         let Ended::Stopped(Event::Separation { reason }) = end.ended else {
             return Ok((tk.cart.models.motor.profile.clone(), None));
         };
         let separation = tk.separation_report(&rec.uav, &rec.cart, end.t_s, reason);
         let separated = tk.separated(end.t_s);
-        let y0 = separated.initial_state(&end.y, &tk.uav_state(&end.y));
+        let y0: [f64; NS] = separated.initial_state(&end.y, &tk.uav_state(&end.y));
         let after = run_phase(&separated, end.t_s, y0, span, false, rec)?;
         let applied = applied_thrust(&separated.cart.models.motor, &rec.cart);
         if let Ended::Stopped(event) = after.ended {
             if event.is_cart_event() {
                 let mut uav = [0.0; BODY_STATE_LEN];
-                uav.copy_from_slice(&after.y[CART_STATE_LEN..]);
+                uav.copy_from_slice(&after.y[NA..]);
                 run_phase(tk.alone(), after.t_s, uav, span, false, rec)?;
             }
         }

@@ -34,7 +34,7 @@ use super::run::{RunError, UavRow};
 use crate::body::{BodyState, MassProperties, SingularMass, BODY_STATE_LEN};
 use crate::models::motor::Brake;
 use crate::models::payload::MountedUav;
-use crate::models::ForceContext;
+use crate::models::{ForceContext, MAX_MODEL_STATES};
 use crate::vehicle::uav::Uav;
 use maglaunch_ode::{Direction, EventSpec, OdeSystem};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -145,7 +145,7 @@ impl Takeoff {
             uav_to_cart,
             site_altitude_m,
         });
-        let mut attached_events = assembly.events().to_vec();
+        let mut attached_events = assembly.event_specs().to_vec();
         attached_events.push(EventSpec { direction: Direction::Falling, terminal: true });
         attached_events.extend([EventSpec { direction: Direction::Rising, terminal: true }; 2]);
         let free = FreeFlight::new(
@@ -175,7 +175,7 @@ impl Takeoff {
     }
 
     /// The UAV's own state, rigidly carried by the assembly at cart state `y`.
-    pub fn uav_state(&self, y: &[f64; CART_STATE_LEN]) -> [f64; BODY_STATE_LEN] {
+    pub fn uav_state(&self, y: &[f64]) -> [f64; BODY_STATE_LEN] {
         let s = BodyState::from_slice(y);
         let to_uav = self.uav_to_cart.inverse();
         let u = BodyState {
@@ -191,20 +191,16 @@ impl Takeoff {
 
     /// Normal force of the mount on the UAV (pressing it up positive) and the UAV's
     /// longitudinal acceleration, at assembly state `y` (costs one RHS evaluation).
-    pub fn mount_force(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> (f64, f64) {
-        let mut dy = [0.0; CART_STATE_LEN];
-        self.assembly.rhs(t_s, y, &mut dy);
-        self.mount_force_with(t_s, y, &dy)
+    pub fn mount_force(&self, t_s: f64, y: &[f64]) -> (f64, f64) {
+        let mut dy = [0.0; CART_STATE_LEN + MAX_MODEL_STATES];
+        let dy = &mut dy[..y.len()];
+        self.assembly.rhs_slice(t_s, y, dy);
+        self.mount_force_with(t_s, y, dy)
     }
 
     /// As [`mount_force`](Self::mount_force), with the assembly's derivative at `(t, y)`
     /// known: only the UAV's aerodynamics are evaluated.
-    pub fn mount_force_with(
-        &self,
-        t_s: f64,
-        y: &[f64; CART_STATE_LEN],
-        dy: &[f64; CART_STATE_LEN],
-    ) -> (f64, f64) {
+    pub fn mount_force_with(&self, t_s: f64, y: &[f64], dy: &[f64]) -> (f64, f64) {
         let acc = (Vector3::new(dy[7], dy[8], dy[9]), Vector3::new(dy[10], dy[11], dy[12]));
         self.mount_force_in(&self.assembly.context(t_s, y), acc)
     }
@@ -227,7 +223,7 @@ impl Takeoff {
     }
 
     /// The UAV's aerodynamic state while it rides the assembly at state `y` (UAV axes).
-    fn mounted_aero(&self, t_s: f64, y: &[f64; CART_STATE_LEN]) -> crate::models::uav_aero::AeroLoads {
+    fn mounted_aero(&self, t_s: f64, y: &[f64]) -> crate::models::uav_aero::AeroLoads {
         let payload = self.assembly.models.payload.as_ref().expect("the assembly carries the UAV");
         let ctx = self.assembly.context(t_s, y);
         payload.loads(&ctx)
@@ -241,7 +237,7 @@ impl Takeoff {
     /// The separated phase from separation at `t_sep`.
     pub(crate) fn separated(&self, t_sep: f64) -> Separated<'_> {
         let cart = self.cart_after(t_sep);
-        let mut events = cart.events().to_vec();
+        let mut events = cart.event_specs().to_vec();
         events.extend_from_slice(self.free.events());
         Separated { cart, uav: &self.free, events }
     }
@@ -299,64 +295,53 @@ impl Takeoff {
     }
 }
 
-/// The attached phase as an ODE system: the assembly plus the separation events.
+/// The attached phase as an ODE system: the assembly (its 13 body states and its models'
+/// own, `N` in all) plus the separation events.
 pub(crate) struct Attached<'a>(&'a Takeoff);
 
 impl Attached<'_> {
-    fn separation_values(
-        &self,
-        t_s: f64,
-        y: &[f64; CART_STATE_LEN],
-        normal_n: impl FnOnce() -> f64,
-        out: &mut [f64],
-    ) {
+    fn separation_values(&self, t_s: f64, y: &[f64], normal_n: impl FnOnce() -> f64, out: &mut [f64]) {
         let tk = self.0;
-        let n = tk.assembly.events().len();
-        tk.assembly.event_values(t_s, y, &mut out[..n]);
+        let n = tk.assembly.event_specs().len();
+        tk.assembly.event_values_slice(y, &mut out[..n]);
         out[n] = if tk.rule.on_lift { normal_n() + tk.mount.latch_force_n } else { 1.0 };
         out[n + 1] = tk.rule.airspeed_m_s.map_or(-1.0, |v| tk.mounted_aero(t_s, y).airspeed_m_s - v);
         out[n + 2] = tk.rule.track_length_m.map_or(-1.0, |l| y[0] - l);
     }
 }
 
-impl OdeSystem<CART_STATE_LEN> for Attached<'_> {
-    fn rhs(&self, t_s: f64, y: &[f64; CART_STATE_LEN], dydt: &mut [f64; CART_STATE_LEN]) {
-        self.0.assembly.rhs(t_s, y, dydt);
+impl<const N: usize> OdeSystem<N> for Attached<'_> {
+    fn rhs(&self, t_s: f64, y: &[f64; N], dydt: &mut [f64; N]) {
+        self.0.assembly.rhs_slice(t_s, y, dydt);
     }
 
     fn events(&self) -> &[EventSpec] {
         &self.0.attached_events
     }
 
-    fn event_values(&self, t_s: f64, y: &[f64; CART_STATE_LEN], out: &mut [f64]) {
+    fn event_values(&self, t_s: f64, y: &[f64; N], out: &mut [f64]) {
         self.separation_values(t_s, y, || self.0.mount_force(t_s, y).0, out);
     }
 
-    fn event_values_with_derivative(
-        &self,
-        t_s: f64,
-        y: &[f64; CART_STATE_LEN],
-        dydt: &[f64; CART_STATE_LEN],
-        out: &mut [f64],
-    ) {
+    fn event_values_with_derivative(&self, t_s: f64, y: &[f64; N], dydt: &[f64; N], out: &mut [f64]) {
         self.separation_values(t_s, y, || self.0.mount_force_with(t_s, y, dydt).0, out);
     }
 }
 
-impl Phase<CART_STATE_LEN> for Attached<'_> {
+impl<const N: usize> Phase<N> for Attached<'_> {
     fn kind(&self) -> PhaseKind {
         PhaseKind::Attached
     }
 
     fn event(&self, index: usize) -> Event {
-        let n = self.0.assembly.events().len();
+        let n = self.0.assembly.event_specs().len();
         match index.checked_sub(n) {
             None => self.0.assembly.event_kind(index),
             Some(k) => Event::Separation { reason: SEPARATION_REASONS[k] },
         }
     }
 
-    fn record(&self, t_s: f64, y: &[f64; CART_STATE_LEN], rec: &mut Recorder) {
+    fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder) {
         let tk = self.0;
         let ctx = tk.assembly.context(t_s, y);
         let (obs, acc) = tk.assembly.observe_in(&ctx);
@@ -374,44 +359,40 @@ impl Phase<CART_STATE_LEN> for Attached<'_> {
         self.0.assembly.models.motor.profile.switch_times_s()
     }
 
-    fn model_limit(&self, event: Event, t_s: f64, y: &[f64; CART_STATE_LEN]) -> RunError {
+    fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
         self.0.assembly.outside_field_model(event, t_s, y)
     }
 }
 
-/// The separated phase: cart alone (states 0..13) and free UAV (13..26).
+/// The separated phase: the cart alone (its `n_c = cart.state_len()` states first) and the
+/// free UAV (the last 13), `N = n_c + 13` in all.
 pub(crate) struct Separated<'a> {
     pub cart: CartDynamics,
     uav: &'a FreeFlight,
     events: Vec<EventSpec>,
 }
 
-const SEPARATED_LEN: usize = CART_STATE_LEN + BODY_STATE_LEN;
-
 impl Separated<'_> {
-    /// The phase's state from the cart's and the UAV's.
-    pub fn initial_state(
-        &self,
-        cart: &[f64; CART_STATE_LEN],
-        uav: &[f64; BODY_STATE_LEN],
-    ) -> [f64; SEPARATED_LEN] {
-        let mut y = [0.0; SEPARATED_LEN];
-        y[..CART_STATE_LEN].copy_from_slice(cart);
-        y[CART_STATE_LEN..].copy_from_slice(uav);
+    /// The phase's state from the cart's (all its states) and the UAV's.
+    pub fn initial_state<const N: usize>(&self, cart: &[f64], uav: &[f64; BODY_STATE_LEN]) -> [f64; N] {
+        let mut y = [0.0; N];
+        y[..cart.len()].copy_from_slice(cart);
+        y[cart.len()..].copy_from_slice(uav);
         y
     }
 
-    fn split(y: &[f64; SEPARATED_LEN]) -> (&[f64; CART_STATE_LEN], &[f64; BODY_STATE_LEN]) {
-        let (c, u) = y.split_at(CART_STATE_LEN);
-        (c.try_into().expect("13 cart states"), u.try_into().expect("13 UAV states"))
+    /// The cart's states and the UAV's.
+    fn split<'y>(&self, y: &'y [f64]) -> (&'y [f64], &'y [f64; BODY_STATE_LEN]) {
+        let (c, u) = y.split_at(self.cart.state_len());
+        (c, u.try_into().expect("13 UAV states after the cart's"))
     }
 }
 
-impl OdeSystem<SEPARATED_LEN> for Separated<'_> {
-    fn rhs(&self, t_s: f64, y: &[f64; SEPARATED_LEN], dydt: &mut [f64; SEPARATED_LEN]) {
-        let (c, u) = Self::split(y);
-        let (dc, du) = dydt.split_at_mut(CART_STATE_LEN);
-        self.cart.rhs(t_s, c, dc.try_into().expect("13 cart states"));
+impl<const N: usize> OdeSystem<N> for Separated<'_> {
+    fn rhs(&self, t_s: f64, y: &[f64; N], dydt: &mut [f64; N]) {
+        let (c, u) = self.split(y);
+        let (dc, du) = dydt.split_at_mut(c.len());
+        self.cart.rhs_slice(t_s, c, dc);
         self.uav.rhs(t_s, u, du.try_into().expect("13 UAV states"));
     }
 
@@ -419,29 +400,29 @@ impl OdeSystem<SEPARATED_LEN> for Separated<'_> {
         &self.events
     }
 
-    fn event_values(&self, t_s: f64, y: &[f64; SEPARATED_LEN], out: &mut [f64]) {
-        let (c, u) = Self::split(y);
-        let n = self.cart.events().len();
-        self.cart.event_values(t_s, c, &mut out[..n]);
+    fn event_values(&self, t_s: f64, y: &[f64; N], out: &mut [f64]) {
+        let (c, u) = self.split(y);
+        let n = self.cart.event_specs().len();
+        self.cart.event_values_slice(c, &mut out[..n]);
         self.uav.event_values(t_s, u, &mut out[n..]);
     }
 }
 
-impl Phase<SEPARATED_LEN> for Separated<'_> {
+impl<const N: usize> Phase<N> for Separated<'_> {
     fn kind(&self) -> PhaseKind {
         PhaseKind::Separated
     }
 
     fn event(&self, index: usize) -> Event {
-        let n = self.cart.events().len();
+        let n = self.cart.event_specs().len();
         match index.checked_sub(n) {
             None => self.cart.event_kind(index),
             Some(k) => self.uav.event(k),
         }
     }
 
-    fn record(&self, t_s: f64, y: &[f64; SEPARATED_LEN], rec: &mut Recorder) {
-        let (c, u) = Self::split(y);
+    fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder) {
+        let (c, u) = self.split(y);
         rec.cart.push(self.cart.observe(t_s, c));
         rec.uav.push(self.uav.row(t_s, u));
     }
@@ -450,7 +431,7 @@ impl Phase<SEPARATED_LEN> for Separated<'_> {
         self.cart.models.motor.profile.switch_times_s()
     }
 
-    fn model_limit(&self, event: Event, t_s: f64, y: &[f64; SEPARATED_LEN]) -> RunError {
-        self.cart.outside_field_model(event, t_s, Self::split(y).0)
+    fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
+        self.cart.outside_field_model(event, t_s, self.split(y).0)
     }
 }

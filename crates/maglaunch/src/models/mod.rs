@@ -18,6 +18,7 @@ pub mod motor;
 pub mod payload;
 pub mod stator;
 pub mod suspension;
+pub mod thrust_lag;
 pub mod uav_aero;
 pub mod uav_thrust;
 pub mod wind;
@@ -28,6 +29,9 @@ use nalgebra::{Matrix3, Vector3};
 
 /// Number of superconducting supports on the cart.
 pub const SUPPORT_COUNT: usize = 4;
+
+/// Most states the models of one body may own together (appended to its 13 body states).
+pub const MAX_MODEL_STATES: usize = 4;
 
 /// Kinematics of one support bottom, computed once per RHS call.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -64,6 +68,9 @@ pub struct ForceContext {
     pub supports: [SupportKinematics; SUPPORT_COUNT],
     /// Wind velocity (air relative to the ground) at this instant, track axes.
     pub wind_t_m_s: Vector3<f64>,
+    /// The states the models own (a thrust lag's applied thrust), in their offsets' order;
+    /// the unused tail is zero.
+    pub model_states: [f64; MAX_MODEL_STATES],
 }
 
 impl ForceContext {
@@ -87,6 +94,7 @@ impl ForceContext {
             com_arm_t_m: rot * mass.com_b_m,
             supports: [SupportKinematics::default(); SUPPORT_COUNT],
             wind_t_m_s,
+            model_states: [0.0; MAX_MODEL_STATES],
         }
     }
 

@@ -16,6 +16,7 @@
 //! WARNING: a real linear motor's force depends on speed, mover position and current limits;
 //! this is the paper's idealised force source (+20 N / -20 N).
 
+use super::thrust_lag::ThrustLag;
 use super::{ForceContext, ForceModel, LoadSum};
 use crate::wrench::Wrench;
 use nalgebra::Vector3;
@@ -90,10 +91,12 @@ pub struct Motor {
     /// Where the thrust acts, body axes relative to O.
     pub point_b_m: Vector3<f64>,
     pub brake: Option<Brake>,
+    /// The applied thrust lags the command (`models::thrust_lag`, a state of its own).
+    pub lag: Option<ThrustLag>,
 }
 
 impl Motor {
-    /// The thrust at time `t_s` with the cart moving at `vx_m_s` along the track.
+    /// The commanded thrust at time `t_s` with the cart moving at `vx_m_s` along the track.
     #[inline]
     pub fn thrust_n(&self, t_s: f64, vx_m_s: f64) -> f64 {
         match self.brake {
@@ -101,11 +104,33 @@ impl Motor {
             _ => self.profile.thrust_n(t_s),
         }
     }
+
+    /// The thrust the motor applies in the context: the command, or the lag's state.
+    #[inline]
+    pub fn applied_thrust_n(&self, ctx: &ForceContext) -> f64 {
+        match &self.lag {
+            Some(lag) => lag.applied_n(ctx),
+            None => self.thrust_n(ctx.t_s, ctx.velocity_t_m_s.x),
+        }
+    }
+
+    /// States the motor owns (the lag's).
+    pub fn state_len(&self) -> usize {
+        self.lag.map_or(0, |_| ThrustLag::STATES)
+    }
+
+    /// Writes the derivatives of the motor's own states into `d`, indexed as the context's.
+    #[inline]
+    pub fn state_derivative(&self, ctx: &ForceContext, d: &mut [f64]) {
+        if let Some(lag) = &self.lag {
+            d[lag.state_index] = lag.derivative(ctx, self.thrust_n(ctx.t_s, ctx.velocity_t_m_s.x));
+        }
+    }
 }
 
 impl ForceModel for Motor {
     fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        let thrust = self.thrust_n(ctx.t_s, ctx.velocity_t_m_s.x);
+        let thrust = self.applied_thrust_n(ctx);
         if thrust == 0.0 {
             return Wrench::ZERO;
         }
@@ -115,7 +140,7 @@ impl ForceModel for Motor {
     /// `(T, 0, 0)` at arm `r_T = R p_B`: the moment `(0, r_z T, -r_y T)`.
     #[inline]
     fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
-        let thrust = self.thrust_n(ctx.t_s, ctx.velocity_t_m_s.x);
+        let thrust = self.applied_thrust_n(ctx);
         if thrust == 0.0 {
             return;
         }
@@ -151,7 +176,12 @@ mod tests {
     #[test]
     fn analytic_brake_opposes_the_motion_and_holds_at_standstill() {
         let brake = Brake { from_s: 1.0, thrust_n: 20.0, speed_band_m_s: 0.05 };
-        let m = Motor { profile: ThrustProfile::default(), point_b_m: Vector3::zeros(), brake: Some(brake) };
+        let m = Motor {
+            profile: ThrustProfile::default(),
+            point_b_m: Vector3::zeros(),
+            brake: Some(brake),
+            lag: None,
+        };
         assert_eq!(m.thrust_n(0.5, 10.0), 0.0, "not yet braking");
         assert_eq!(m.thrust_n(1.0, 10.0), -20.0);
         assert_eq!(m.thrust_n(2.0, -10.0), 20.0, "pushes back a cart rolling backwards");

@@ -23,6 +23,7 @@ use crate::models::levitation::{Levitation, LevitationLaw};
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
+use crate::models::thrust_lag::ThrustLag;
 use crate::models::uav_aero::Controls;
 use crate::models::wind::{dryden, Gust, GustShape, WindField};
 use crate::models::SUPPORT_COUNT;
@@ -281,7 +282,13 @@ fn contact(t: &TrackConfig) -> RailContact {
 fn motor(m: &MotorConfig) -> Motor {
     let segments =
         m.thrust_profile.iter().map(|s| ThrustSegment { until_s: s.until_s, thrust_n: s.thrust_n }).collect();
-    Motor { profile: ThrustProfile { segments }, point_b_m: body_point(&m.application_point), brake: None }
+    let lag = m.thrust_lag_s.map(|tau| ThrustLag { time_constant_s: tau, state_index: 0 });
+    Motor {
+        profile: ThrustProfile { segments },
+        point_b_m: body_point(&m.application_point),
+        brake: None,
+        lag,
+    }
 }
 
 fn stator(s: &StatorConfig) -> StatorGuide {

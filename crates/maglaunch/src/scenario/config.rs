@@ -226,6 +226,10 @@ pub struct MotorConfig {
     /// Where the thrust acts (default: the reference point).
     #[serde(default)]
     pub application_point: PointConfig,
+    /// Time constant of a first-order lag of the applied thrust behind the commanded one
+    /// (`models::thrust_lag`); absent: the thrust follows the profile at once (the paper).
+    #[serde(default)]
+    pub thrust_lag_s: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -266,6 +266,9 @@ fn check_motor(c: &mut Checker, m: &MotorConfig) {
         );
     }
     c.point("motor.application_point", &m.application_point);
+    if let Some(tau) = m.thrust_lag_s {
+        c.within("motor.thrust_lag_s", tau, 1e-4, 10.0, "finite and in [1e-4, 10] s");
+    }
 }
 
 fn check_stator(c: &mut Checker, s: &StatorConfig) {

@@ -81,6 +81,7 @@ impl Cart {
             com_arm_t_m: rot * self.mass.com_b_m,
             supports,
             wind_t_m_s: Vector3::zeros(),
+            model_states: [0.0; crate::models::MAX_MODEL_STATES],
         }
     }
 }
