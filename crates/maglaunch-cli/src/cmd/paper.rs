@@ -37,8 +37,26 @@ const TAKEOFFS: [&str; 5] = [
     "paper-gust-tailwind",
 ];
 
+/// Runs everything into a staging directory published as `out` when complete (an
+/// interrupted `paper` leaves the previous `out` or none), then prints the claims.
 pub fn execute(out: &Path, force: bool) -> anyhow::Result<Outcome> {
     maglaunch::output::check_target(out, force)?;
+    let mut produced = None;
+    maglaunch::output::publish_dir(out, force, |staging| {
+        produced = Some(produce(staging).map_err(std::io::Error::other)?);
+        Ok(())
+    })?;
+    let Some((claims, unrepro, figures)) = produced else { anyhow::bail!("paper produced nothing") };
+    print_claims(&claims);
+    print_unreproducible(&unrepro);
+    println!("\nwrote {figures} paper figures, report.md, report.html and claims.json in {}", out.display());
+    let reproduced = claims.iter().filter(|c| c.reproduced()).count();
+    println!("{reproduced} of {} claims reproduced", claims.len());
+    Ok(Outcome::Ok)
+}
+
+/// Every run, search, figure and report of `paper`, written into `out`.
+fn produce(out: &Path) -> anyhow::Result<(Vec<Claim>, Vec<Unreproducible>, usize)> {
     let started = std::time::Instant::now();
     let bar = progress::bar(7 + TAKEOFFS.len() as u64, "paper");
     bar.set_message("paper-longitudinal");
@@ -81,16 +99,7 @@ pub fn execute(out: &Path, force: bool) -> anyhow::Result<Outcome> {
     write_provenance(out, &provenance, None)?;
     bar.inc(1);
     bar.finish_and_clear();
-    print_claims(&claims);
-    print_unreproducible(&unrepro);
-    println!(
-        "\nwrote {} paper figures, report.md, report.html and claims.json in {}",
-        figures.len(),
-        out.display()
-    );
-    let reproduced = claims.iter().filter(|c| c.reproduced()).count();
-    println!("{reproduced} of {} claims reproduced", claims.len());
-    Ok(Outcome::Ok)
+    Ok((claims, unrepro, figures.len()))
 }
 
 /// The paper's figures in `out`, and each run's standard figures in its own directory.
