@@ -3,9 +3,13 @@
 //!
 //! Architecture (see `docs/model.md`): `frames` and `body` (6-DOF rigid body, the paper's
 //! Eqs. 1-6), `wrench` (force at a point -> force and moment), `models` (one file per force
-//! model), `vehicle` (the cart), `launch` (the coupled system and its run loop), `scenario`
-//! (file types, validation, presets), `output` (CSV and JSON exporters), `analysis`
-//! (metrics, the paper's claims). The library prints nothing; the CLI owns the terminal.
+//! model, cart and UAV on one context type), `vehicle` (the cart and the UAV), `magnetics`
+//! (the rail's field and the support tables), `launch` (the phases of a run and the one loop
+//! that drives them), `scenario` (load -> validate -> build), `output` (the channel table,
+//! CSV and JSON exporters, provenance), `analysis` (metrics, envelopes, the paper's claims),
+//! `identification` (fitting the levitation law). One path for every run kind:
+//! `Scenario::load(..)?.build()?.run()?`. The library prints nothing; the CLI owns the
+//! terminal.
 
 pub mod analysis;
 pub mod body;

@@ -4,10 +4,10 @@
 use maglaunch::analysis::metrics::CartMetrics;
 use maglaunch::launch::{Event, PhaseKind, Plan, RunError, RunResult, RunStatus};
 use maglaunch::magnetics::field_map::FieldMap;
-use maglaunch::magnetics::support_table::{SupportFieldTable, SupportGeometry, TableRange};
+use maglaunch::magnetics::support_table::SupportFieldTable;
 use maglaunch::models::SUPPORT_COUNT;
 use maglaunch::output::{channels_of, Exporter, TimeseriesCsv};
-use maglaunch::scenario::{support_table_of, Resources, Scenario};
+use maglaunch::scenario::{support_table_of, table_inputs, Resources, Scenario};
 use std::sync::Arc;
 
 fn run(preset: &str, set: &[&str]) -> RunResult {
@@ -162,23 +162,11 @@ fn map_csv(scale: f64) -> String {
 #[test]
 fn regress_the_table_cache_is_keyed_by_content_not_address() {
     let loaded = Scenario::load("paper-lateral", &[]).unwrap();
-    let cfg = loaded.launch().unwrap().clone();
-    let mut cfg = cfg;
+    let mut cfg = loaded.launch().unwrap().clone();
     cfg.levitation.field.map_file = Some("rail.csv".into());
     cfg.levitation.field.table_g_max_m = 10e-3;
     cfg.levitation.field.table_u_max_m = 10e-3;
-    let f = &cfg.levitation.field;
-    let geometry = SupportGeometry {
-        plane_height_m: f.plane_height_m,
-        width_m: f.support_width_m,
-        meissner_volume_m3: f.meissner_volume_m3,
-    };
-    let range = TableRange {
-        u_max_m: f.table_u_max_m,
-        g_min_m: f.table_g_min_m,
-        g_max_m: f.table_g_max_m,
-        step_m: f.table_step_m,
-    };
+    let (geometry, range) = table_inputs(&cfg.levitation.field);
     let probe = |t: &SupportFieldTable| t.eval(1e-3, 5e-3).unwrap().bw_t;
     // Map A, its table cached, then dropped; map B (other values, same size) is allocated
     // next, usually at A's address. B must get B's table.

@@ -100,21 +100,12 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
 /// A free flight: the UAV alone from its `[free_flight]` start.
 pub(super) fn free_flight(cfg: &FreeFlightConfig) -> Result<Simulation, BuildError> {
     let s = &cfg.free_flight;
-    let attitude = EulerAngles {
-        roll_rad: s.roll_deg.to_radians(),
-        pitch_rad: s.pitch_deg.to_radians(),
-        yaw_rad: s.yaw_deg.to_radians(),
-    }
-    .to_quaternion();
-    let [vx, vy, vh] = s.velocity_m_s;
-    let state = BodyState {
-        position_t_m: Vector3::new(s.x_m, s.y_m, -s.height_m),
-        attitude,
-        velocity_b_m_s: attitude.inverse() * Vector3::new(vx, vy, -vh),
-        omega_b_rad_s: Vector3::from(s.rates_deg_s.map(f64::to_radians)),
-    };
-    let mut y0 = [0.0; BODY_STATE_LEN];
-    state.write(&mut y0);
+    let y0 = body_state(
+        Vector3::new(s.x_m, s.y_m, -s.height_m),
+        [s.roll_deg, s.pitch_deg, s.yaw_deg],
+        s.velocity_m_s,
+        s.rates_deg_s,
+    );
     let sim = &cfg.simulation;
     let system = FreeFlight::new(
         uav(&cfg.uav)?,
@@ -187,9 +178,8 @@ fn field_source(f: &FieldConfig, res: &Resources) -> (Arc<dyn FieldSource>, Stri
     (Arc::new(layout), key)
 }
 
-/// The support table for the scenario's rail and support geometry (cached per geometry).
-pub(crate) fn support_table(f: &FieldConfig, res: &Resources) -> Result<Arc<SupportFieldTable>, TableError> {
-    let (source, key) = field_source(f, res);
+/// The support geometry and table range the field configuration gives.
+pub fn table_inputs(f: &FieldConfig) -> (SupportGeometry, TableRange) {
     let geometry = SupportGeometry {
         plane_height_m: f.plane_height_m,
         width_m: f.support_width_m,
@@ -201,6 +191,13 @@ pub(crate) fn support_table(f: &FieldConfig, res: &Resources) -> Result<Arc<Supp
         g_max_m: f.table_g_max_m,
         step_m: f.table_step_m,
     };
+    (geometry, range)
+}
+
+/// The support table for the scenario's rail and support geometry (cached per geometry).
+pub(crate) fn support_table(f: &FieldConfig, res: &Resources) -> Result<Arc<SupportFieldTable>, TableError> {
+    let (source, key) = field_source(f, res);
+    let (geometry, range) = table_inputs(f);
     support_table::cached(format!("{key} {geometry:?} {range:?}"), || {
         SupportFieldTable::build(&*source, geometry, range)
     })
@@ -302,21 +299,35 @@ fn stator(s: &StatorConfig) -> StatorGuide {
 }
 
 fn initial_state(i: &InitialConfig) -> [f64; CART_STATE_LEN] {
+    body_state(
+        Vector3::new(i.x_m, i.lateral_offset_m, -i.height_m),
+        [i.roll_deg, i.pitch_deg, i.yaw_deg],
+        i.velocity_m_s,
+        i.rates_deg_s,
+    )
+}
+
+/// A body state from a track position (z down), Euler angles in degrees, a track velocity
+/// `[x, y, up]` and body rates in deg/s.
+fn body_state(
+    position_t_m: Vector3<f64>,
+    [roll_deg, pitch_deg, yaw_deg]: [f64; 3],
+    [vx, vy, v_up]: [f64; 3],
+    rates_deg_s: [f64; 3],
+) -> [f64; BODY_STATE_LEN] {
     let attitude = EulerAngles {
-        roll_rad: i.roll_deg.to_radians(),
-        pitch_rad: i.pitch_deg.to_radians(),
-        yaw_rad: i.yaw_deg.to_radians(),
+        roll_rad: roll_deg.to_radians(),
+        pitch_rad: pitch_deg.to_radians(),
+        yaw_rad: yaw_deg.to_radians(),
     }
     .to_quaternion();
-    let [vx, vy, vh] = i.velocity_m_s;
-    let velocity_t = Vector3::new(vx, vy, -vh);
     let state = BodyState {
-        position_t_m: Vector3::new(i.x_m, i.lateral_offset_m, -i.height_m),
+        position_t_m,
         attitude,
-        velocity_b_m_s: attitude.inverse() * velocity_t,
-        omega_b_rad_s: Vector3::from(i.rates_deg_s.map(f64::to_radians)),
+        velocity_b_m_s: attitude.inverse() * Vector3::new(vx, vy, -v_up),
+        omega_b_rad_s: Vector3::from(rates_deg_s.map(f64::to_radians)),
     };
-    let mut y = [0.0; CART_STATE_LEN];
+    let mut y = [0.0; BODY_STATE_LEN];
     state.write(&mut y);
     y
 }

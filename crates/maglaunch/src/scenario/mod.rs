@@ -10,43 +10,27 @@
 //!
 //! [`Scenario::load`] reads the file (or preset) once and parses it once, merging an included
 //! support model (`levitation_file`) and applying the overrides before the text is typed.
-//! The layers import downward only: `config` <- `validate` <- `build` <- this module.
+//! The layers import downward only: `config` <- `validate`, `resources` <- `build` <- `error`
+//! (the one error type, gathering theirs) <- this module and `overrides`.
 
 mod build;
 pub mod config;
+mod error;
 mod overrides;
 pub mod presets;
 mod resources;
 mod validate;
 
-pub use build::BuildError;
+pub use build::{table_inputs, BuildError};
 pub use config::{FreeFlightConfig, ScenarioConfig};
+pub use error::ScenarioError;
 pub use overrides::apply_override;
-pub use resources::Resources;
+pub use resources::{ResourceError, Resources};
 pub use validate::{Problem, ValidationError};
 
 use crate::launch::Simulation;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
-
-/// Why a scenario could not be loaded or built.
-#[derive(Debug, thiserror::Error)]
-pub enum ScenarioError {
-    #[error("cannot read scenario file {path}: {source}")]
-    Read { path: String, source: std::io::Error },
-    #[error("scenario {origin} is not valid TOML for a scenario: {message}")]
-    Parse { origin: String, message: String },
-    #[error("bad override `{assignment}`: {reason}")]
-    Override { assignment: String, reason: String },
-    #[error("unknown preset `{0}` (see `maglaunch presets`)")]
-    UnknownPreset(String),
-    #[error("scenario {origin} has {} problem(s):\n{problems}", problems.problems.len())]
-    Invalid { origin: String, problems: ValidationError },
-    #[error("cannot read field map {path}: {message}")]
-    FieldMap { path: String, message: String },
-    #[error(transparent)]
-    Build(#[from] BuildError),
-}
 
 /// A scenario's configuration, of either kind.
 #[derive(Debug, Clone, PartialEq)]

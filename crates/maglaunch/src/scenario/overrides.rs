@@ -6,7 +6,7 @@
 //! element). `value` is a TOML value (`1.5`, `true`, `"dopri5"`, `[1, 2, 3]`); a bare word that
 //! is not valid TOML is taken as a string (`solver.method=dopri5`).
 
-use super::ScenarioError;
+use super::error::ScenarioError;
 use toml::{Table, Value};
 
 /// Sets one `path=value` in `table`; missing intermediate tables are created.

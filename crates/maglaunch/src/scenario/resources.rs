@@ -4,10 +4,17 @@
 //! configuration's text instead (it is scenario data, not a resource).
 
 use super::config::ScenarioConfig;
-use super::ScenarioError;
 use crate::magnetics::field_map::FieldMap;
 use std::path::Path;
 use std::sync::Arc;
+
+/// A file a scenario names that could not be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("cannot read field map {path}: {message}")]
+pub struct ResourceError {
+    pub path: String,
+    pub message: String,
+}
 
 /// What a scenario's files hold, loaded.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -18,11 +25,11 @@ pub struct Resources {
 
 impl Resources {
     /// Reads the files `cfg` names, relative to `base_dir` (the scenario file's directory).
-    pub fn load(cfg: &ScenarioConfig, base_dir: Option<&Path>) -> Result<Self, ScenarioError> {
+    pub fn load(cfg: &ScenarioConfig, base_dir: Option<&Path>) -> Result<Self, ResourceError> {
         let Some(name) = &cfg.levitation.field.map_file else { return Ok(Self::default()) };
         let path = base_dir.unwrap_or(Path::new(".")).join(name);
         let shown = path.display().to_string();
-        let map_err = |message: String| ScenarioError::FieldMap { path: shown.clone(), message };
+        let map_err = |message: String| ResourceError { path: shown.clone(), message };
         let text = std::fs::read_to_string(&path).map_err(|e| map_err(e.to_string()))?;
         let map = FieldMap::from_csv(&text, &shown).map_err(|e| map_err(e.to_string()))?;
         Ok(Self { field_map: Some(Arc::new(map)) })
