@@ -74,12 +74,14 @@ impl MassProperties {
         load: &Wrench,
     ) -> (Vector3<f64>, Vector3<f64>) {
         let m = self.mass_kg;
-        let r = &self.com_b_m;
+        let mr = self.com_b_m * m;
         let wxv = w_b.cross(v_b);
-        let f = load.force_n - m * wxv - m * w_b.cross(&w_b.cross(r));
-        let mo = load.moment_n_m - w_b.cross(&(self.inertia_ref_kg_m2 * w_b)) - m * r.cross(&wxv);
+        let f = load.force_n - m * wxv - w_b.cross(&w_b.cross(&mr));
+        let mo = load.moment_n_m - w_b.cross(&(self.inertia_ref_kg_m2 * w_b)) - mr.cross(&wxv);
         let rhs = Vector6::new(f.x, f.y, f.z, mo.x, mo.y, mo.z);
-        let acc = self.mass_matrix_inv * rhs;
+        // Into a result in place: `matrix * vector` would copy the 6x6 matrix per call.
+        let mut acc = Vector6::zeros();
+        self.mass_matrix_inv.mul_to(&rhs, &mut acc);
         (Vector3::new(acc[0], acc[1], acc[2]), Vector3::new(acc[3], acc[4], acc[5]))
     }
 }

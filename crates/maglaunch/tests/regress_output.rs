@@ -7,8 +7,9 @@
 //! shows). A change of floating-point evaluation order (a faster RHS) changes the step
 //! sequence and with it the solution by up to the solver's own global error, which for the
 //! lateral oscillation reaches 1e-8 m and 3e-6 m/s^2: re-bless then, after checking at
-//! `solver.rtol=1e-12` that old and new agree far closer (2e-11 m when the track-frame load sum
-//! came in).
+//! `solver.rtol=1e-12` that old and new agree far closer (2e-11 m in lateral position against
+//! the code before the run surface, 3fbf551, when the track-frame load sum and the rearranged
+//! rigid-body accelerations came in).
 
 use maglaunch::launch::RunResult;
 use maglaunch::output::{channels_of, Channel};

@@ -34,6 +34,7 @@ pub fn levitation(
         overrides: Vec::new(),
         ..Provenance::of_scenario(format!("fit levitation {origin} --scenario {scenario}"), &loaded)
     };
+    let resolved = loaded.resolved_toml()?;
     let files = publish_dir(out, force, |d| {
         write_atomically(&d.join("fit.json"), |w| {
             serde_json::to_writer_pretty(&mut *w, &fit)?;
@@ -43,7 +44,8 @@ pub fn levitation(
             w.write_all(fit.support_model_toml(&origin).as_bytes())
         })?;
         maglaunch_plot::render(&figure(&curves, &fit), &d.join("fit.png")).map_err(std::io::Error::other)?;
-        write_provenance(d, &provenance, None)
+        // The scenario whose rail and supports gave the field gradient.
+        write_provenance(d, &provenance, Some(&resolved))
     })?;
     for f in files {
         println!("  wrote {}", f.display());

@@ -18,7 +18,7 @@ use crate::models::payload::MountedUav;
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
 use crate::models::wind::WindField;
-use crate::models::{ForceContext, ForceModel, LoadSum, SUPPORT_COUNT};
+use crate::models::{ForceContext, ForceModel, LoadSum, SupportLoad, SUPPORT_COUNT};
 use crate::vehicle::cart::Cart;
 use crate::wrench::Wrench;
 use maglaunch_ode::{EventSpec, OdeSystem};
@@ -63,14 +63,30 @@ impl CartModels {
         let mut sum = LoadSum::default();
         self.gravity.accumulate(ctx, &mut sum);
         self.levitation.accumulate(ctx, &mut sum);
-        self.contact.accumulate(ctx, &mut sum);
-        self.motor.accumulate(ctx, &mut sum);
-        self.drag.accumulate(ctx, &mut sum);
-        self.stator.accumulate(ctx, &mut sum);
-        if let Some(p) = &self.payload {
-            p.accumulate(ctx, &mut sum);
-        }
+        self.others(ctx, &mut sum);
         sum.total(ctx)
+    }
+
+    /// The total wrench and each support's levitation load (the outputs report them), in the
+    /// same order.
+    fn wrench_and_supports(&self, ctx: &ForceContext) -> (Wrench, [SupportLoad; SUPPORT_COUNT]) {
+        let mut sum = LoadSum::default();
+        self.gravity.accumulate(ctx, &mut sum);
+        let supports = self.levitation.accumulate_loads(ctx, &mut sum);
+        self.others(ctx, &mut sum);
+        (sum.total(ctx), supports)
+    }
+
+    /// The models after the levitation, in their order.
+    #[inline]
+    fn others(&self, ctx: &ForceContext, sum: &mut LoadSum) {
+        self.contact.accumulate(ctx, sum);
+        self.motor.accumulate(ctx, sum);
+        self.drag.accumulate(ctx, sum);
+        self.stator.accumulate(ctx, sum);
+        if let Some(p) = &self.payload {
+            p.accumulate(ctx, sum);
+        }
     }
 }
 
@@ -183,11 +199,10 @@ impl CartDynamics {
     /// state derivative (for outputs that need them, such as the mount force).
     pub fn observe_in(&self, ctx: &ForceContext) -> (Observation, (Vector3<f64>, Vector3<f64>)) {
         let t_s = ctx.t_s;
-        let load = self.models.wrench_sum(ctx);
+        let (load, loads) = self.models.wrench_and_supports(ctx);
         let s = &ctx.state;
         let (v_dot, w_dot) = self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
         let accel_b = v_dot + s.omega_b_rad_s.cross(&s.velocity_b_m_s);
-        let loads = self.models.levitation.support_loads(ctx);
         let support_forces_n = std::array::from_fn(|i| {
             let k = &ctx.supports[i];
             loads[i].up_n + self.models.contact.support_force_n(k.gap_m, k.gap_rate_m_s)

@@ -48,6 +48,25 @@ impl Suspension {
     }
 }
 
+impl Suspension {
+    /// Adds the four supports' load to `sum` and returns each support's (for the outputs).
+    #[inline]
+    pub fn accumulate_loads(&self, ctx: &ForceContext, sum: &mut LoadSum) -> [SupportLoad; SUPPORT_COUNT] {
+        let loads = self.support_loads(ctx);
+        for (s, load) in ctx.supports.iter().zip(&loads) {
+            add_support_load(sum, &s.arm_t_m, load);
+        }
+        loads
+    }
+}
+
+/// One support's load in track axes: `F_T = (0, F_lat, -F_up)`, `M_T = r_T x F + M_support`.
+#[inline]
+fn add_support_load(sum: &mut LoadSum, arm_t: &Vector3<f64>, load: &SupportLoad) {
+    sum.add_track_force(Vector3::new(0.0, load.lateral_n, -load.up_n), arm_t);
+    sum.moment_t_n_m += load.moment_t_n_m;
+}
+
 impl ForceModel for Suspension {
     fn wrench(&self, ctx: &ForceContext) -> Wrench {
         let mut sum = LoadSum::default();
@@ -55,13 +74,12 @@ impl ForceModel for Suspension {
         sum.total(ctx)
     }
 
-    /// Summed in track axes: `F_T = sum (0, F_lat, -F_up)`, `M_T = sum r_T x F + M_support`.
+    /// The right-hand side's path: the closed-form law's forces are vertical, so its cross
+    /// products are written out (no multiplications by zero components, no load records).
     #[inline]
     fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
         match self {
             Suspension::ClosedForm(l) => {
-                // Vertical forces only: the cross product written out (no multiplications by
-                // the zero components).
                 for (s, up) in ctx.supports.iter().zip(l.support_forces_n(ctx)) {
                     sum.force_t_n.z -= up;
                     sum.moment_t_n_m.x -= s.arm_t_m.y * up;
@@ -69,9 +87,8 @@ impl ForceModel for Suspension {
                 }
             }
             Suspension::Field(f) => {
-                for (s, load) in ctx.supports.iter().zip(f.support_loads(ctx)) {
-                    sum.add_track_force(Vector3::new(0.0, load.lateral_n, -load.up_n), &s.arm_t_m);
-                    sum.moment_t_n_m += load.moment_t_n_m;
+                for (s, load) in ctx.supports.iter().zip(&f.support_loads(ctx)) {
+                    add_support_load(sum, &s.arm_t_m, load);
                 }
             }
         }
