@@ -67,6 +67,8 @@ impl Provenance {
 pub enum OutputError {
     #[error("output directory {0} is not empty; pass --force to replace it")]
     NotEmpty(String),
+    #[error("output path {0} is not a directory that can be written as a whole: give a new or existing directory by name")]
+    NotADirectory(String),
     #[error("writing {path}: {source}")]
     Io { path: String, source: io::Error },
 }
@@ -77,6 +79,9 @@ fn io_err(path: &Path) -> impl FnOnce(io::Error) -> OutputError + '_ {
 
 /// Whether `dir` may be written: absent, empty, or replaced by request.
 pub fn check_target(dir: &Path, force: bool) -> Result<(), OutputError> {
+    if dir.exists() && !dir.is_dir() || dir.file_name().is_none() {
+        return Err(OutputError::NotADirectory(dir.display().to_string()));
+    }
     let occupied = std::fs::read_dir(dir).is_ok_and(|mut d| d.next().is_some());
     if occupied && !force {
         return Err(OutputError::NotEmpty(dir.display().to_string()));
@@ -102,9 +107,14 @@ pub fn publish_dir(
         let _ = std::fs::remove_dir_all(&staging);
         return Err(io_err(dir)(e));
     }
-    let files = list_files(&staging).map_err(io_err(&staging))?;
-    replace_dir(dir, &staging, parent, &name)?;
-    Ok(files.into_iter().map(|f| dir.join(f)).collect())
+    let published = list_files(&staging).map_err(io_err(&staging)).and_then(|files| {
+        replace_dir(dir, &staging, parent, &name)?;
+        Ok(files)
+    });
+    if published.is_err() {
+        let _ = std::fs::remove_dir_all(&staging);
+    }
+    Ok(published?.into_iter().map(|f| dir.join(f)).collect())
 }
 
 /// Renames `staging` to `dir`, moving an existing `dir` aside first and deleting it after.
@@ -195,6 +205,11 @@ mod tests {
             "a failed write changes nothing"
         );
         assert_eq!(std::fs::read_dir(&root).unwrap().count(), 1, "no staging directory left behind");
+        let file = root.join("a-file");
+        std::fs::write(&file, "keep me").unwrap();
+        assert!(matches!(publish_dir(&file, true, write("c.txt")), Err(OutputError::NotADirectory(_))));
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep me", "a file is never replaced");
+        assert!(matches!(check_target(Path::new(".."), true), Err(OutputError::NotADirectory(_))));
         std::fs::remove_dir_all(&root).unwrap();
     }
 }
