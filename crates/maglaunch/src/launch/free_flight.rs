@@ -86,6 +86,17 @@ impl FreeFlight {
         self.observe_in(&ctx, self.aero.loads(&ctx))
     }
 
+    /// The observation at `(t, y)` with the aerodynamic state `aero` known (a mounted UAV's,
+    /// evaluated in the assembly's motion).
+    pub(crate) fn observe_with_aero(
+        &self,
+        t_s: f64,
+        y: &[f64; BODY_STATE_LEN],
+        aero: AeroLoads,
+    ) -> UavObservation {
+        self.observe_in(&self.context(t_s, y), aero)
+    }
+
     /// The observation in the context `ctx` with the aerodynamic state `aero` there.
     fn observe_in(&self, ctx: &ForceContext, aero: AeroLoads) -> UavObservation {
         let (t_s, s) = (ctx.t_s, ctx.state);

@@ -34,6 +34,7 @@ use super::run::{RunError, UavRow};
 use crate::body::{BodyState, MassProperties, SingularMass, BODY_STATE_LEN};
 use crate::models::motor::Brake;
 use crate::models::payload::MountedUav;
+use crate::models::uav_aero::AeroLoads;
 use crate::models::{ForceContext, MAX_MODEL_STATES};
 use crate::vehicle::uav::Uav;
 use maglaunch_ode::{Direction, EventSpec, OdeSystem};
@@ -202,17 +203,27 @@ impl Takeoff {
     /// known: only the UAV's aerodynamics are evaluated.
     pub fn mount_force_with(&self, t_s: f64, y: &[f64], dy: &[f64]) -> (f64, f64) {
         let acc = (Vector3::new(dy[7], dy[8], dy[9]), Vector3::new(dy[10], dy[11], dy[12]));
-        self.mount_force_in(&self.assembly.context(t_s, y), acc)
+        let ctx = self.assembly.context(t_s, y);
+        self.mount_force_in(&ctx, acc, &self.payload().loads(&ctx))
     }
 
-    /// The mount force in the assembly's context `ctx` with its body accelerations `acc`.
-    fn mount_force_in(&self, ctx: &ForceContext, acc: (Vector3<f64>, Vector3<f64>)) -> (f64, f64) {
+    fn payload(&self) -> &MountedUav {
+        self.assembly.models.payload.as_ref().expect("the assembly carries the UAV")
+    }
+
+    /// The mount force in the assembly's context `ctx` with its body accelerations `acc` and
+    /// the UAV's aerodynamic loads `aero` there (UAV axes).
+    fn mount_force_in(
+        &self,
+        ctx: &ForceContext,
+        acc: (Vector3<f64>, Vector3<f64>),
+        aero: &AeroLoads,
+    ) -> (f64, f64) {
         let s = &ctx.state;
         let (v_dot, w_dot) = acc;
         let (w, r) = (s.omega_b_rad_s, self.mount.position_b_m);
         let a_uav_b = v_dot + w.cross(&s.velocity_b_m_s) + w_dot.cross(&r) + w.cross(&w.cross(&r));
-        let payload = self.assembly.models.payload.as_ref().expect("the assembly carries the UAV");
-        let aero_b = self.uav_to_cart * payload.loads(ctx).force_b_n;
+        let aero_b = self.uav_to_cart * aero.force_b_n;
         let m_u = self.uav.mass.mass_kg;
         let weight_b = s.attitude.inverse() * Vector3::new(0.0, 0.0, m_u * self.cart.models.gravity.g_m_s2);
         let f_mount = m_u * a_uav_b - aero_b - weight_b;
@@ -223,10 +234,8 @@ impl Takeoff {
     }
 
     /// The UAV's aerodynamic state while it rides the assembly at state `y` (UAV axes).
-    fn mounted_aero(&self, t_s: f64, y: &[f64]) -> crate::models::uav_aero::AeroLoads {
-        let payload = self.assembly.models.payload.as_ref().expect("the assembly carries the UAV");
-        let ctx = self.assembly.context(t_s, y);
-        payload.loads(&ctx)
+    fn mounted_aero(&self, t_s: f64, y: &[f64]) -> AeroLoads {
+        self.payload().loads(&self.assembly.context(t_s, y))
     }
 
     /// The attached phase.
@@ -345,10 +354,13 @@ impl<const N: usize> Phase<N> for Attached<'_> {
         let tk = self.0;
         let ctx = tk.assembly.context(t_s, y);
         let (obs, acc) = tk.assembly.observe_in(&ctx);
-        let (normal, ax) = tk.mount_force_in(&ctx, acc);
+        // One evaluation of the UAV's aerodynamics serves the mount force and its outputs (the
+        // same airflow: the mount point is the UAV's CoM).
+        let aero = tk.payload().loads(&ctx);
+        let (normal, ax) = tk.mount_force_in(&ctx, acc, &aero);
         rec.cart.push(obs);
         rec.uav.push(UavRow {
-            obs: tk.free.observe(t_s, &tk.uav_state(y)),
+            obs: tk.free.observe_with_aero(t_s, &tk.uav_state(y), aero),
             attached: true,
             mount_normal_force_n: normal,
             ax_m_s2: ax,

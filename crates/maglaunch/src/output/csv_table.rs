@@ -5,7 +5,7 @@
 //!
 //! Rows are built into one reused byte buffer: no allocation per value or per row.
 
-use super::channels::{channels_of, Channel};
+use super::channels::{channels_of, Channel, Source};
 use super::Exporter;
 use crate::launch::RunResult;
 use std::io;
@@ -34,11 +34,18 @@ impl Exporter for TimeseriesCsv {
 }
 
 fn write_row(line: &mut Vec<u8>, num: &mut zmij::Buffer, channels: &[&Channel], run: &RunResult, i: usize) {
+    // The row's bodies looked up once, not per value.
+    let (t, cart, uav) = (run.t_s(i), run.cart.get(i), run.uav.get(i));
     for (k, c) in channels.iter().enumerate() {
         if k > 0 {
             line.push(b',');
         }
-        if let Some(v) = c.value(run, i) {
+        let value = match c.source {
+            Source::Time => Some(t),
+            Source::Cart(f) => cart.map(f),
+            Source::Uav(f) => uav.map(f),
+        };
+        if let Some(v) = value {
             line.extend_from_slice(format_value(num, v).as_bytes());
         }
     }
