@@ -4,7 +4,7 @@
 use crate::Outcome;
 use anyhow::{bail, Context};
 use maglaunch::analysis::envelope::{find_limit, EnvelopeResult, EnvelopeSpec};
-use maglaunch::output::{publish_dir, write_atomically, write_provenance, Provenance};
+use maglaunch::output::{publish_dir, write_json_atomically, write_provenance, Provenance};
 use maglaunch::scenario::{Config, Scenario};
 use std::path::Path;
 
@@ -50,10 +50,7 @@ pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
     };
     let resolved = base.resolved_toml()?;
     publish_dir(a.out, a.force, |d| {
-        write_atomically(&d.join("envelope.json"), |w| {
-            serde_json::to_writer_pretty(&mut *w, &result)?;
-            w.write_all(b"\n")
-        })?;
+        write_json_atomically(&d.join("envelope.json"), &result)?;
         write_provenance(d, &provenance, Some(&resolved))
     })?;
     let path = a.out.join("envelope.json");

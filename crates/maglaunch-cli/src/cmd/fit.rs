@@ -4,7 +4,7 @@
 use crate::Outcome;
 use anyhow::Context;
 use maglaunch::identification::{fit_levitation, measurements, Estimate, LevitationFit};
-use maglaunch::output::{publish_dir, write_atomically, write_provenance, Provenance};
+use maglaunch::output::{publish_dir, write_atomically, write_json_atomically, write_provenance, Provenance};
 use maglaunch::scenario::Scenario;
 use maglaunch_plot::{Figure, Panel, Series};
 use std::path::Path;
@@ -31,15 +31,11 @@ pub fn levitation(
     print(&fit);
     let provenance = Provenance {
         wall_s: Some(started.elapsed().as_secs_f64()),
-        overrides: Vec::new(),
         ..Provenance::of_scenario(format!("fit levitation {origin} --scenario {scenario}"), &loaded)
     };
     let resolved = loaded.resolved_toml()?;
     let files = publish_dir(out, force, |d| {
-        write_atomically(&d.join("fit.json"), |w| {
-            serde_json::to_writer_pretty(&mut *w, &fit)?;
-            w.write_all(b"\n")
-        })?;
+        write_json_atomically(&d.join("fit.json"), &fit)?;
         write_atomically(&d.join("support-model.toml"), |w| {
             w.write_all(fit.support_model_toml(&origin).as_bytes())
         })?;

@@ -10,7 +10,7 @@ use maglaunch::analysis::paper::{
     Claim, TakeoffRuns, Unreproducible,
 };
 use maglaunch::launch::{RunResult, Simulation};
-use maglaunch::output::{write_atomically, write_provenance, write_run, Provenance};
+use maglaunch::output::{write_atomically, write_json_atomically, write_provenance, write_run, Provenance};
 use maglaunch::scenario::Scenario;
 use maglaunch_plot::figures::{standard, STANDARD};
 use maglaunch_plot::paper_figures::{paper_figures, PaperInputs, MISSING};
@@ -40,7 +40,7 @@ const TAKEOFFS: [&str; 5] = [
 /// Runs everything into a staging directory published as `out` when complete (an
 /// interrupted `paper` leaves the previous `out` or none), then prints the claims.
 pub fn execute(out: &Path, force: bool) -> anyhow::Result<Outcome> {
-    maglaunch::output::check_target(out, force)?;
+    // `publish_dir` refuses a full `out` before any of the work runs.
     let mut produced = None;
     maglaunch::output::publish_dir(out, force, |staging| {
         produced = Some(produce(staging).map_err(std::io::Error::other)?);
@@ -137,10 +137,7 @@ fn write_reports(
     figures: &[(String, String)],
 ) -> anyhow::Result<()> {
     let json = serde_json::json!({ "claims": claims, "unreproducible": unrepro });
-    write_atomically(&out.join("claims.json"), |w| {
-        serde_json::to_writer_pretty(&mut *w, &json)?;
-        w.write_all(b"\n")
-    })?;
+    write_json_atomically(&out.join("claims.json"), &json)?;
     let md = markdown(&ReportInputs { claims, unreproducible: unrepro, figures, missing: &MISSING });
     write_atomically(&out.join("report.md"), |w| w.write_all(md.as_bytes()))?;
     let page = html(&md, out)?;

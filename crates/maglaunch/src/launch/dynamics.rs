@@ -1,9 +1,11 @@
-//! The cart's right-hand side (the [`PhaseKind::Cart`] phase, and the attached assembly's): context -> force models in a fixed order -> Newton-Euler.
+//! The cart's right-hand side (the [`PhaseKind::Cart`] phase, and the attached assembly's):
+//! context -> force models in a fixed order -> Newton-Euler.
 //!
 //! Order of the models (JSBSim-style, documented so that outputs are reproducible): gravity,
 //! levitation, rail contact, motor, aerodynamic drag, stator guide, and the mounted UAV's
-//! aerodynamics while it rides the cart. Their wrenches about O are summed and [`MassProperties::accelerations`](crate::body::MassProperties::accelerations)
-//! solves the paper's Eq. 1 (standard signs).
+//! aerodynamics while it rides the cart. Their wrenches about O are summed and
+//! [`MassProperties::accelerations`](crate::body::MassProperties::accelerations) solves the
+//! paper's Eq. 1 (standard signs).
 
 use super::events::{self, Event};
 use super::phase::{Phase, PhaseKind, Recorder};
@@ -177,14 +179,20 @@ impl CartDynamics {
         ctx
     }
 
+    /// The body accelerations `(v', w')` in the context `ctx` (body axes).
+    #[inline]
+    pub fn accelerations_in(&self, ctx: &ForceContext) -> (Vector3<f64>, Vector3<f64>) {
+        let load = self.models.wrench_sum(ctx);
+        let s = &ctx.state;
+        self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load)
+    }
+
     /// `dy/dt` at `(t, y)`, for any state length (`y.len() == self.state_len()`).
     #[inline]
     pub fn rhs_slice(&self, t_s: f64, y: &[f64], dydt: &mut [f64]) {
         let ctx = self.context(t_s, y);
-        let load = self.models.wrench_sum(&ctx);
-        let s = &ctx.state;
-        let acc = self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
-        state_derivative(y, s, &ctx.velocity_t_m_s, acc, dydt);
+        let acc = self.accelerations_in(&ctx);
+        state_derivative(y, &ctx.state, &ctx.velocity_t_m_s, acc, dydt);
         if y.len() > CART_STATE_LEN {
             self.models.motor.state_derivative(&ctx, &mut dydt[CART_STATE_LEN..]);
         }

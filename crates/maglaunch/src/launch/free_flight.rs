@@ -63,10 +63,6 @@ impl FreeFlight {
         Self { uav, wind, gravity: Gravity { g_m_s2: gravity_m_s2 }, aero, thrust, events }
     }
 
-    pub fn gravity_m_s2(&self) -> f64 {
-        self.gravity.g_m_s2
-    }
-
     /// The context at `(t, y)`: one per RHS call, wind included.
     fn context(&self, t_s: f64, y: &[f64; BODY_STATE_LEN]) -> ForceContext {
         let s = BodyState::from_slice(y);
@@ -77,8 +73,7 @@ impl FreeFlight {
     /// it was made with.
     fn wrench_sum(&self, ctx: &ForceContext) -> (Wrench, AeroLoads) {
         let aero = self.aero.loads(ctx);
-        let aero_w = Wrench { force_n: aero.force_b_n, moment_n_m: aero.moment_b_n_m };
-        (self.gravity.wrench(ctx) + aero_w + self.thrust.wrench(ctx), aero)
+        (self.gravity.wrench(ctx) + aero.wrench() + self.thrust.wrench(ctx), aero)
     }
 
     pub fn observe(&self, t_s: f64, y: &[f64; BODY_STATE_LEN]) -> UavObservation {

@@ -148,11 +148,9 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     let s = &span.solver;
     let tstops = phase.tstops_s().into_iter().filter(|&t| t > t0_s).collect();
     let opts = Options::<N>::new(s.method, s.rtol, s.atol).max_step(s.max_step_s).tstops(tstops);
-    let mut stepper = SampledStepper::starting_at(phase, opts, t0_s, y0, span.t_end_s, span.output_rate_hz)
-        .map_err(RunError::from)?;
+    let mut stepper = SampledStepper::starting_at(phase, opts, t0_s, y0, span.t_end_s, span.output_rate_hz)?;
     let outcome = loop {
-        let outcome = stepper.step();
-        let outcome = match outcome {
+        let outcome = match stepper.step() {
             Ok(o) => o,
             Err(e) => {
                 add_stats(rec, &stepper);

@@ -26,7 +26,7 @@
 //! then holds it; the summary lists it as a segment of `-F_brake` from separation until the
 //! cart's speed first falls within the brake's speed band.
 
-use super::dynamics::{CartDynamics, Observation, CART_STATE_LEN};
+use super::dynamics::{CartDynamics, Observation};
 use super::events::{Event, SeparationReason};
 use super::free_flight::FreeFlight;
 use super::phase::{Phase, PhaseKind, Recorder};
@@ -35,7 +35,7 @@ use crate::body::{BodyState, MassProperties, SingularMass, BODY_STATE_LEN};
 use crate::models::motor::Brake;
 use crate::models::payload::MountedUav;
 use crate::models::uav_aero::AeroLoads;
-use crate::models::{ForceContext, MAX_MODEL_STATES};
+use crate::models::ForceContext;
 use crate::vehicle::uav::Uav;
 use maglaunch_ode::{Direction, EventSpec, OdeSystem};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -193,10 +193,8 @@ impl Takeoff {
     /// Normal force of the mount on the UAV (pressing it up positive) and the UAV's
     /// longitudinal acceleration, at assembly state `y` (costs one RHS evaluation).
     pub fn mount_force(&self, t_s: f64, y: &[f64]) -> (f64, f64) {
-        let mut dy = [0.0; CART_STATE_LEN + MAX_MODEL_STATES];
-        let dy = &mut dy[..y.len()];
-        self.assembly.rhs_slice(t_s, y, dy);
-        self.mount_force_with(t_s, y, dy)
+        let ctx = self.assembly.context(t_s, y);
+        self.mount_force_in(&ctx, self.assembly.accelerations_in(&ctx), &self.payload().loads(&ctx))
     }
 
     /// As [`mount_force`](Self::mount_force), with the assembly's derivative at `(t, y)`

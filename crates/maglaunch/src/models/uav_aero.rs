@@ -119,6 +119,13 @@ pub struct AeroLoads {
     pub moment_b_n_m: Vector3<f64>,
 }
 
+impl AeroLoads {
+    /// The loads as a wrench about the CoM (UAV body axes).
+    pub fn wrench(&self) -> Wrench {
+        Wrench { force_n: self.force_b_n, moment_n_m: self.moment_b_n_m }
+    }
+}
+
 impl AeroCoefficients {
     /// Lift coefficient with the stall blend.
     pub fn lift_coefficient(&self, alpha: f64, q_hat: f64, de: f64) -> f64 {
@@ -196,8 +203,7 @@ impl UavAerodynamics {
 
 impl ForceModel for UavAerodynamics {
     fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        let l = self.loads(ctx);
-        Wrench { force_n: l.force_b_n, moment_n_m: l.moment_b_n_m }
+        self.loads(ctx).wrench()
     }
 }
 

@@ -5,6 +5,14 @@ use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::Path;
 
+/// Writes `value` to `path` as pretty JSON with a final newline, atomically.
+pub fn write_json_atomically(path: &Path, value: &impl serde::Serialize) -> io::Result<()> {
+    write_atomically(path, |w| {
+        serde_json::to_writer_pretty(&mut *w, value)?;
+        w.write_all(b"\n")
+    })
+}
+
 /// Writes `path` through `fill`, atomically.
 pub fn write_atomically(path: &Path, fill: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> io::Result<()> {
     let file_name = path.file_name().ok_or_else(|| io::Error::other("output path has no file name"))?;

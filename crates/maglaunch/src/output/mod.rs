@@ -9,7 +9,7 @@ mod csv_table;
 mod provenance;
 mod summary;
 
-pub use atomic::write_atomically;
+pub use atomic::{write_atomically, write_json_atomically};
 pub use channels::{channel, channels_of, Channel, Source, CART_CHANNELS, TIME, UAV_CHANNELS};
 pub use csv_table::TimeseriesCsv;
 pub use provenance::{check_target, publish_dir, utc_now, OutputError, Provenance, COMMIT};
@@ -41,10 +41,7 @@ pub fn write_provenance(dir: &Path, provenance: &Provenance, scenario_toml: Opti
     if let Some(text) = scenario_toml {
         write_atomically(&dir.join("scenario.toml"), |w| w.write_all(text.as_bytes()))?;
     }
-    write_atomically(&dir.join("provenance.json"), |w| {
-        serde_json::to_writer_pretty(&mut *w, provenance)?;
-        w.write_all(b"\n")
-    })
+    write_json_atomically(&dir.join("provenance.json"), provenance)
 }
 
 /// Publishes a run directory as one unit: `timeseries.csv`, `summary.json`, the resolved
