@@ -19,6 +19,7 @@ use crate::models::motor::Motor;
 use crate::models::payload::MountedUav;
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
+use crate::models::uav_aero::AeroLoads;
 use crate::models::wind::WindField;
 use crate::models::{ForceContext, ForceModel, LoadSum, SupportLoad, SUPPORT_COUNT};
 use crate::vehicle::cart::Cart;
@@ -69,27 +70,53 @@ impl CartModels {
         sum.total(ctx)
     }
 
-    /// The total wrench and each support's levitation load (the outputs report them), in the
-    /// same order.
-    fn wrench_and_supports(&self, ctx: &ForceContext) -> (Wrench, [SupportLoad; SUPPORT_COUNT]) {
+    /// The loads the outputs report, summed in the same order as the right-hand side's.
+    fn output_loads(&self, ctx: &ForceContext) -> OutputLoads {
         let mut sum = LoadSum::default();
         self.gravity.accumulate(ctx, &mut sum);
         let supports = self.levitation.accumulate_loads(ctx, &mut sum);
-        self.others(ctx, &mut sum);
-        (sum.total(ctx), supports)
+        self.track_models(ctx, &mut sum);
+        let payload = self.payload.as_ref().map(|p| {
+            let loads = p.loads(ctx);
+            sum.body += p.wrench_of(&loads);
+            loads
+        });
+        OutputLoads { total: sum.total(ctx), supports, payload }
     }
 
     /// The models after the levitation, in their order.
     #[inline]
     fn others(&self, ctx: &ForceContext, sum: &mut LoadSum) {
-        self.contact.accumulate(ctx, sum);
-        self.motor.accumulate(ctx, sum);
-        self.drag.accumulate(ctx, sum);
-        self.stator.accumulate(ctx, sum);
+        self.track_models(ctx, sum);
         if let Some(p) = &self.payload {
             p.accumulate(ctx, sum);
         }
     }
+
+    /// Contact, motor, drag and guide, in their order.
+    #[inline]
+    fn track_models(&self, ctx: &ForceContext, sum: &mut LoadSum) {
+        self.contact.accumulate(ctx, sum);
+        self.motor.accumulate(ctx, sum);
+        self.drag.accumulate(ctx, sum);
+        self.stator.accumulate(ctx, sum);
+    }
+}
+
+/// The total wrench with the parts the outputs report: each support's levitation load and
+/// the mounted UAV's aerodynamics (UAV axes), if it rides the cart.
+struct OutputLoads {
+    total: Wrench,
+    supports: [SupportLoad; SUPPORT_COUNT],
+    payload: Option<AeroLoads>,
+}
+
+/// The outputs at one instant with what other outputs are computed from: the body
+/// accelerations `(v', w')` of the state derivative and the mounted UAV's aerodynamics.
+pub struct Observed {
+    pub obs: Observation,
+    pub acc: (Vector3<f64>, Vector3<f64>),
+    pub payload: Option<AeroLoads>,
 }
 
 /// Everything the outputs report at one instant.
@@ -200,14 +227,13 @@ impl CartDynamics {
 
     /// All outputs at `(t, y)`; costs one RHS evaluation.
     pub fn observe(&self, t_s: f64, y: &[f64]) -> Observation {
-        self.observe_in(&self.context(t_s, y)).0
+        self.observe_in(&self.context(t_s, y)).obs
     }
 
-    /// The outputs in the context `ctx`, with the body accelerations `(v', w')` of the
-    /// state derivative (for outputs that need them, such as the mount force).
-    pub fn observe_in(&self, ctx: &ForceContext) -> (Observation, (Vector3<f64>, Vector3<f64>)) {
+    /// The outputs in the context `ctx`, with what the mount force is computed from.
+    pub fn observe_in(&self, ctx: &ForceContext) -> Observed {
         let t_s = ctx.t_s;
-        let (load, loads) = self.models.wrench_and_supports(ctx);
+        let OutputLoads { total: load, supports: loads, payload } = self.models.output_loads(ctx);
         let s = &ctx.state;
         let (v_dot, w_dot) = self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
         let accel_b = v_dot + s.omega_b_rad_s.cross(&s.velocity_b_m_s);
@@ -227,7 +253,7 @@ impl CartDynamics {
             lateral_forces_n: loads.map(|l| l.lateral_n),
             thrust_n: self.models.motor.applied_thrust_n(ctx),
         };
-        (obs, (v_dot, w_dot))
+        Observed { obs, acc: (v_dot, w_dot), payload }
     }
 
     /// Gaps and lateral offsets (from the rails) of the four supports at state `y`.

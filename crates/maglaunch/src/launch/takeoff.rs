@@ -351,12 +351,12 @@ impl<const N: usize> Phase<N> for Attached<'_> {
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder) {
         let tk = self.0;
         let ctx = tk.assembly.context(t_s, y);
-        let (obs, acc) = tk.assembly.observe_in(&ctx);
-        // One evaluation of the UAV's aerodynamics serves the mount force and its outputs (the
-        // same airflow: the mount point is the UAV's CoM).
-        let aero = tk.payload().loads(&ctx);
-        let (normal, ax) = tk.mount_force_in(&ctx, acc, &aero);
-        rec.cart.push(obs);
+        let observed = tk.assembly.observe_in(&ctx);
+        // One evaluation of the UAV's aerodynamics serves the assembly's load, the mount force
+        // and the UAV's outputs (the same airflow: the mount point is the UAV's CoM).
+        let aero = observed.payload.expect("the assembly carries the UAV");
+        let (normal, ax) = tk.mount_force_in(&ctx, observed.acc, &aero);
+        rec.cart.push(observed.obs);
         rec.uav.push(UavRow {
             obs: tk.free.observe_with_aero(t_s, &tk.uav_state(y), aero),
             attached: true,

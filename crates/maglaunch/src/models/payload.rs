@@ -36,11 +36,17 @@ impl MountedUav {
     }
 }
 
-impl ForceModel for MountedUav {
-    fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        let l = self.loads(ctx);
+impl MountedUav {
+    /// The wrench about O (cart body axes) of the UAV's loads `l` (UAV axes, at its CoM).
+    pub fn wrench_of(&self, l: &AeroLoads) -> Wrench {
         let force_b = self.uav_to_cart * l.force_b_n;
         let moment_b = self.uav_to_cart * l.moment_b_n_m;
         Wrench::at_point(force_b, &self.mount_b_m) + Wrench::pure_moment(moment_b)
+    }
+}
+
+impl ForceModel for MountedUav {
+    fn wrench(&self, ctx: &ForceContext) -> Wrench {
+        self.wrench_of(&self.loads(ctx))
     }
 }

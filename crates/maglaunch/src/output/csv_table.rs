@@ -45,8 +45,11 @@ fn write_row(line: &mut Vec<u8>, num: &mut zmij::Buffer, channels: &[&Channel], 
             Source::Cart(f) => cart.map(f),
             Source::Uav(f) => uav.map(f),
         };
-        if let Some(v) = value {
-            line.extend_from_slice(format_value(num, v).as_bytes());
+        match value {
+            // Exact zeros (either sign) are common: a symmetric run's lateral channels.
+            Some(0.0) => line.push(b'0'),
+            Some(v) => line.extend_from_slice(format_value(num, v).as_bytes()),
+            None => {}
         }
     }
     line.push(b'\n');
