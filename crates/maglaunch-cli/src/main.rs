@@ -71,6 +71,47 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Run a scenario over a grid or list of inputs: runs.parquet, runs.csv, sweep.json and
+    /// report.md (one row per run: its inputs, then its metrics).
+    Sweep {
+        scenario: String,
+        /// A full-factorial axis PATH=LO:HI:N (repeatable; the last varies fastest).
+        #[arg(long = "grid", value_name = "PATH=LO:HI:N")]
+        grids: Vec<String>,
+        /// A CSV file: a header of scenario paths, one run per line.
+        #[arg(long)]
+        list: Option<PathBuf>,
+        #[command(flatten)]
+        batch: BatchArgs,
+    },
+    /// Monte Carlo dispersions from the scenario's [montecarlo] table: runs table, statistics
+    /// (mc.json) and report.md; with --shard I/N only that block of runs (for job arrays).
+    #[command(args_conflicts_with_subcommands = true)]
+    Mc {
+        #[command(subcommand)]
+        plan: Option<McCommand>,
+        scenario: Option<String>,
+        /// A file with a [montecarlo] table (instead of the scenario's).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Run only shard I of N (0-based) and write DIR/shard-IIII-of-NNNN.parquet.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<maglaunch::batch::shards::Shard>,
+        #[command(flatten)]
+        batch: BatchArgs,
+    },
+    /// Merge the shards of DIR into the files an unsharded `mc` writes.
+    Merge {
+        dir: PathBuf,
+        /// The number of runs the shards must hold together (each exactly once).
+        #[arg(long)]
+        expect: u64,
+        /// Publish into this directory instead of DIR.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long)]
+        force: bool,
+    },
     /// Plot the standard figures of run directories (several overlay in one figure).
     Plot {
         /// Run directories (each with timeseries.csv and summary.json).
@@ -102,6 +143,47 @@ enum Command {
     },
 }
 
+/// Options of every batch command.
+#[derive(clap::Args)]
+struct BatchArgs {
+    /// Override a scenario field of every run (repeatable).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    overrides: Vec<String>,
+    /// Output directory (default: out/sweep-NAME or out/mc-NAME).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Replace a non-empty output directory.
+    #[arg(long)]
+    force: bool,
+    /// Worker threads (default: SLURM_CPUS_PER_TASK, else every core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Rate of the rows each run's metrics are taken from.
+    #[arg(long, default_value_t = 100.0)]
+    sample_rate_hz: f64,
+}
+
+#[derive(Subcommand)]
+enum McCommand {
+    /// Write the resolved scenario and scripts that run it as N shards and merge them.
+    Plan {
+        scenario: String,
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Number of shards (job array tasks).
+        #[arg(long)]
+        shards: u64,
+        /// Slurm scripts: a job array and an afterok merge job (else a shell script).
+        #[arg(long)]
+        slurm: bool,
+        /// CPUs per array task.
+        #[arg(long, default_value_t = 1)]
+        cpus_per_task: usize,
+        #[command(flatten)]
+        batch: BatchArgs,
+    },
+}
+
 #[derive(Subcommand)]
 enum FitCommand {
     /// Fit the levitation force law to force-gap measurements (CSV: gap_mm or gap_m, force_n,
@@ -120,6 +202,19 @@ enum FitCommand {
         #[arg(long)]
         force: bool,
     },
+}
+
+impl BatchArgs {
+    fn common<'a>(&'a self, scenario: &'a str) -> cmd::batch::Common<'a> {
+        cmd::batch::Common {
+            scenario,
+            overrides: &self.overrides,
+            out: self.out.clone(),
+            force: self.force,
+            threads: self.threads,
+            sample_rate_hz: self.sample_rate_hz,
+        }
+    }
 }
 
 /// Outcome of a subcommand, mapped to the documented exit codes.
@@ -143,6 +238,20 @@ fn main() -> ExitCode {
         Command::Fit { what: FitCommand::Levitation { measurements, fc_height, scenario, out, force } } => {
             cmd::fit::levitation(&measurements, fc_height, &scenario, &out, force)
         }
+        Command::Sweep { scenario, grids, list, batch } => {
+            cmd::batch::sweep(batch.common(&scenario), &grids, list.as_deref())
+        }
+        Command::Mc {
+            plan: Some(McCommand::Plan { scenario, config, shards, slurm, cpus_per_task, batch }),
+            ..
+        } => cmd::batch::plan(batch.common(&scenario), config.as_deref(), shards, slurm, cpus_per_task),
+        Command::Mc { plan: None, scenario: Some(scenario), config, shard, batch } => {
+            cmd::batch::mc(batch.common(&scenario), config.as_deref(), shard)
+        }
+        Command::Mc { plan: None, scenario: None, .. } => {
+            Err(anyhow::anyhow!("give a SCENARIO (or `mc plan SCENARIO`)"))
+        }
+        Command::Merge { dir, expect, out, force } => cmd::batch::merge(&dir, expect, out.as_deref(), force),
         Command::Envelope { scenario, param, lo, hi, tol, points, overrides, out, force } => {
             cmd::envelope::execute(cmd::envelope::Args {
                 scenario: &scenario,

@@ -12,6 +12,7 @@
 //! terminal.
 
 pub mod analysis;
+pub mod batch;
 pub mod body;
 pub mod frames;
 pub mod identification;

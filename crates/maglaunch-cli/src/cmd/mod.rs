@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod batch;
 pub mod envelope;
 pub mod fit;
 pub mod paper;

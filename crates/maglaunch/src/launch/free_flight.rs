@@ -53,6 +53,18 @@ pub struct UavObservation {
 const EVENTS: [Event; 2] = [Event::GroundContact, Event::Stall];
 
 impl FreeFlight {
+    /// The UAV's 1 g stall speed at the site: `sqrt(2 m g / (rho S CL_max))`, with the
+    /// density of the standard atmosphere at the site altitude and `CL_max` at its elevator.
+    pub fn stall_speed_m_s(&self) -> f64 {
+        let a = &self.aero.coefficients;
+        let rho = crate::models::atmosphere::isa_density_kg_m3(self.aero.site_altitude_m);
+        let weight_n = self.uav.mass.mass_kg * self.gravity.g_m_s2;
+        (2.0 * weight_n / (rho * a.wing_area_m2 * a.max_lift_coefficient(self.aero.controls.elevator_rad)))
+            .sqrt()
+    }
+}
+
+impl FreeFlight {
     pub fn new(uav: Uav, wind: WindField, gravity_m_s2: f64, site_altitude_m: f64) -> Self {
         let events = [
             EventSpec { direction: Direction::Falling, terminal: true },

@@ -210,6 +210,15 @@ impl Simulation {
         }
     }
 
+    /// The UAV in flight (takeoffs and free flights), if the run has one.
+    pub fn uav(&self) -> Option<&FreeFlight> {
+        match &self.plan {
+            Plan::Cart(_) => None,
+            Plan::Takeoff(t) => Some(t.alone()),
+            Plan::FreeFlight(f) => Some(f),
+        }
+    }
+
     fn span(&self) -> Span {
         Span { t_end_s: self.t_end_s, output_rate_hz: self.output_rate_hz, solver: self.solver }
     }

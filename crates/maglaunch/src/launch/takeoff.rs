@@ -250,7 +250,7 @@ impl Takeoff {
     }
 
     /// The UAV alone (after the cart's phase ended).
-    pub(crate) fn alone(&self) -> &FreeFlight {
+    pub fn alone(&self) -> &FreeFlight {
         &self.free
     }
 

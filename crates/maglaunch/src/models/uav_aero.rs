@@ -132,6 +132,34 @@ impl AeroCoefficients {
         self.lift_coefficient_sc(alpha, alpha.sin(), alpha.cos(), q_hat, de)
     }
 
+    /// The largest lift coefficient below the stall angle (no pitch rate, elevator `de`):
+    /// the stall speed's `CL_max`. The blend lowers it below the linear law's value at the
+    /// stall angle (the flat plate's higher lift in deep stall, near 55 deg, is not a
+    /// flyable maximum). A scan at 0.05 deg, refined by golden sections to 1e-9 rad.
+    pub fn max_lift_coefficient(&self, de: f64) -> f64 {
+        let cl = |a: f64| self.lift_coefficient(a, 0.0, de);
+        let step = 0.05f64.to_radians();
+        let n = (self.stall_alpha_rad / step).ceil().max(1.0) as usize;
+        let best = (0..=n).map(|i| (i as f64 * step).min(self.stall_alpha_rad)).fold(0.0, |b, a| {
+            if cl(a) > cl(b) {
+                a
+            } else {
+                b
+            }
+        });
+        let (mut lo, mut hi) = ((best - step).max(0.0), (best + step).min(self.stall_alpha_rad));
+        let r = 0.5 * (5f64.sqrt() - 1.0);
+        while hi - lo > 1e-9 {
+            let (a, b) = (hi - r * (hi - lo), lo + r * (hi - lo));
+            if cl(a) < cl(b) {
+                lo = a;
+            } else {
+                hi = b;
+            }
+        }
+        cl(0.5 * (lo + hi)).max(cl(best))
+    }
+
     /// As [`lift_coefficient`](Self::lift_coefficient) with `sin(alpha)` and `cos(alpha)`
     /// given (the loads have them from the velocity components, without trigonometry).
     fn lift_coefficient_sc(&self, alpha: f64, sin_a: f64, cos_a: f64, q_hat: f64, de: f64) -> f64 {
@@ -210,6 +238,17 @@ impl ForceModel for UavAerodynamics {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn analytic_max_lift_coefficient_is_the_scan_maximum() {
+        let a = AeroCoefficients::bullit();
+        let fine = (0..=15_000).map(|i| a.lift_coefficient((i as f64 * 1e-3).to_radians(), 0.0, 0.0));
+        let scanned = fine.fold(f64::NEG_INFINITY, f64::max);
+        let cl_max = a.max_lift_coefficient(0.0);
+        assert!(cl_max >= scanned - 1e-12 && cl_max - scanned < 1e-6, "{cl_max} vs {scanned}");
+        // The regression below: 0.617 at 12.6 deg.
+        assert!((cl_max - 0.617).abs() < 1e-3, "{cl_max}");
+    }
 
     #[test]
     fn regress_bullit_stall_blend() {

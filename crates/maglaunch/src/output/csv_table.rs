@@ -48,7 +48,7 @@ fn write_row(line: &mut Vec<u8>, num: &mut zmij::Buffer, channels: &[&Channel], 
         match value {
             // Exact zeros (either sign) are common: a symmetric run's lateral channels.
             Some(0.0) => line.push(b'0'),
-            Some(v) => line.extend_from_slice(format_value(num, v).as_bytes()),
+            Some(v) => line.extend_from_slice(format_number(num, v).as_bytes()),
             None => {}
         }
     }
@@ -56,7 +56,7 @@ fn write_row(line: &mut Vec<u8>, num: &mut zmij::Buffer, channels: &[&Channel], 
 }
 
 /// Shortest round-trip text of `v`, with `-0.0` as `0` and integers without a fraction.
-fn format_value(num: &mut zmij::Buffer, v: f64) -> &str {
+pub fn format_number(num: &mut zmij::Buffer, v: f64) -> &str {
     let text = num.format(v + 0.0);
     text.strip_suffix(".0").unwrap_or(text)
 }
@@ -69,11 +69,11 @@ mod tests {
     fn analytic_values_read_back_bit_identical() {
         let mut num = zmij::Buffer::new();
         for v in [0.1, -2.5e-300, 1e22, 123456789.125, f64::MIN_POSITIVE, 1.0 / 3.0, 7.0, -0.0] {
-            let text = format_value(&mut num, v).to_owned();
+            let text = format_number(&mut num, v).to_owned();
             let back: f64 = text.parse().unwrap();
             assert_eq!(back.to_bits(), (v + 0.0).to_bits(), "{v} -> {text}");
         }
-        assert_eq!(format_value(&mut num, -0.0), "0");
-        assert_eq!(format_value(&mut num, 20.0), "20");
+        assert_eq!(format_number(&mut num, -0.0), "0");
+        assert_eq!(format_number(&mut num, 20.0), "20");
     }
 }

@@ -11,7 +11,7 @@ mod summary;
 
 pub use atomic::{write_atomically, write_json_atomically};
 pub use channels::{channel, channels_of, Channel, Source, CART_CHANNELS, TIME, UAV_CHANNELS};
-pub use csv_table::TimeseriesCsv;
+pub use csv_table::{format_number, TimeseriesCsv};
 pub use provenance::{check_target, publish_dir, utc_now, OutputError, Provenance, COMMIT};
 pub use summary::{Summary, SummaryJson};
 

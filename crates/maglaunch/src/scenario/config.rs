@@ -39,6 +39,73 @@ pub struct ScenarioConfig {
     /// The envelope search's default parameter and bracket for this scenario.
     #[serde(default)]
     pub envelope: Option<EnvelopeConfig>,
+    /// Dispersions for `maglaunch mc` (ignored by a single run).
+    #[serde(default)]
+    pub montecarlo: Option<MonteCarloConfig>,
+    /// The default grid of `maglaunch sweep` (ignored by a single run).
+    #[serde(default)]
+    pub sweep: Option<SweepConfig>,
+}
+
+/// `[sweep]`: grid axes `PATH=LO:HI:N`, as `--grid` takes them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepConfig {
+    pub grid: Vec<String>,
+}
+
+/// `[montecarlo]`: how many runs, the seed of their streams, and what scatters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MonteCarloConfig {
+    pub runs: u64,
+    pub seed: u64,
+    #[serde(default, rename = "dispersion")]
+    pub dispersions: Vec<DispersionConfig>,
+}
+
+/// `[[montecarlo.dispersion]]`: a scenario path and the distribution its value is drawn
+/// from, e.g. `{ path = "uav.mass_kg", normal = { sd = 0.038 } }`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DispersionConfig {
+    pub path: String,
+    #[serde(flatten)]
+    pub distribution: DistributionConfig,
+}
+
+/// The distributions a dispersion may use (one key of the dispersion's table).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DistributionConfig {
+    /// Normal with standard deviation `sd` about `mean` (default: the scenario's value),
+    /// optionally truncated to `[lo, hi]` (by rejection).
+    Normal {
+        #[serde(default)]
+        mean: Option<f64>,
+        sd: f64,
+        #[serde(default)]
+        lo: Option<f64>,
+        #[serde(default)]
+        hi: Option<f64>,
+    },
+    Uniform {
+        lo: f64,
+        hi: f64,
+    },
+    Triangular {
+        lo: f64,
+        mode: f64,
+        hi: f64,
+    },
+    /// A whole number, uniform over `lo..=hi` (e.g. a turbulence seed per run).
+    Integer {
+        lo: i64,
+        hi: i64,
+    },
+    /// One of `values` (any scenario values), with equal chances.
+    Choice {
+        values: Vec<toml::Value>,
+    },
 }
 
 /// Default parameter (a `--set` path) and bracket of `maglaunch envelope` for this scenario.
@@ -586,4 +653,7 @@ pub struct FreeFlightConfig {
     pub simulation: SimulationConfig,
     #[serde(default)]
     pub solver: SolverConfig,
+    /// Dispersions for `maglaunch mc` (ignored by a single run).
+    #[serde(default)]
+    pub montecarlo: Option<MonteCarloConfig>,
 }

@@ -24,7 +24,7 @@ mod validate;
 pub use build::{table_inputs, BuildError};
 pub use config::{FreeFlightConfig, ScenarioConfig};
 pub use error::ScenarioError;
-pub use overrides::apply_override;
+pub use overrides::{apply_override, apply_override_value};
 pub use resources::{ResourceError, Resources};
 pub use validate::{Problem, ValidationError};
 

@@ -13,12 +13,22 @@ use toml::{Table, Value};
 pub fn apply_override(table: &mut Table, assignment: &str) -> Result<(), ScenarioError> {
     let bad = |reason: String| ScenarioError::Override { assignment: assignment.to_owned(), reason };
     let (path, raw) = assignment.split_once('=').ok_or_else(|| bad("expected path=value".into()))?;
+    apply_override_value(table, path, parse_value(raw.trim())).map_err(|e| match e {
+        ScenarioError::Override { reason, .. } => bad(reason),
+        other => other,
+    })
+}
+
+/// Sets the typed `value` at `path` in `table` (no text involved); missing intermediate
+/// tables are created.
+pub fn apply_override_value(table: &mut Table, path: &str, value: Value) -> Result<(), ScenarioError> {
+    let bad = |reason: String| ScenarioError::Override { assignment: format!("{path}={value}"), reason };
     let keys: Vec<&str> = path.trim().split('.').collect();
     if keys.iter().any(|k| k.is_empty()) {
         return Err(bad("the path has an empty key".into()));
     }
     let mut root = Value::Table(std::mem::take(table));
-    let result = set_path(&mut root, &keys, parse_value(raw.trim()));
+    let result = set_path(&mut root, &keys, value.clone());
     if let Value::Table(t) = root {
         *table = t;
     }

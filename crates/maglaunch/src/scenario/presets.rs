@@ -34,6 +34,14 @@ pub const PRESETS: &[Preset] = &[
     preset!("paper-takeoff-tailwind", "paper 5.1: UAV takeoff with a 5 m/s tailwind, 6 s"),
     preset!("paper-gust-headwind", "paper 5.2: UAV takeoff in a half-sine 5 m/s headwind gust at 2.3 s, 6 s"),
     preset!("paper-gust-tailwind", "paper 5.2: UAV takeoff in a half-sine 5 m/s tailwind gust at 2.3 s, 6 s"),
+    preset!(
+        "mc-takeoff-dispersions",
+        "Monte Carlo of the calm takeoff: mass, CoM, incidence, thrust, height, wind scatter"
+    ),
+    preset!(
+        "sweep-com-thrust",
+        "sweep of the calm takeoff over cart CoM offset (-20..20 mm) and thrust (40..60 N)"
+    ),
     preset!("free-flight-glide", "the Bullit alone, gliding from 100 m near trim in calm air, 20 s"),
 ];
 

@@ -1,0 +1,377 @@
+//! `maglaunch sweep`, `mc`, `mc plan` and `merge`: batches of runs reduced to a runs table
+//! (runs.parquet, runs.csv), statistics (sweep.json / mc.json) and report.md.
+//!
+//! Progress goes to stderr: a bar with an ETA on a terminal, a plain line every 5 s
+//! otherwise (a log file, a Slurm task). Runs that fail are rows of the table, so a batch
+//! exits 0 when it produced its table, whatever its runs did.
+
+use crate::Outcome;
+use anyhow::{bail, Context};
+use maglaunch::batch::montecarlo::{config_of, MonteCarlo};
+use maglaunch::batch::report::write_batch;
+use maglaunch::batch::shards::{self, Shard};
+use maglaunch::batch::sweep::{Grid, RunList, Sweep};
+use maglaunch::batch::{self, Base, BatchInfo, BatchOptions, BatchSummary, Progress, Table};
+use maglaunch::output::{publish_dir, write_provenance, Provenance};
+use maglaunch::scenario::config::MonteCarloConfig;
+use maglaunch::scenario::Scenario;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+/// Settings shared by the batch commands.
+pub struct Common<'a> {
+    pub scenario: &'a str,
+    pub overrides: &'a [String],
+    pub out: Option<PathBuf>,
+    pub force: bool,
+    pub threads: Option<usize>,
+    pub sample_rate_hz: f64,
+}
+
+impl Common<'_> {
+    fn base(&self) -> anyhow::Result<Base> {
+        Ok(Base::new(Scenario::load(self.scenario, self.overrides)?)?)
+    }
+
+    fn options(&self) -> anyhow::Result<BatchOptions> {
+        let r = self.sample_rate_hz;
+        if !(r.is_finite() && (1.0..=100_000.0).contains(&r)) {
+            bail!("--sample-rate-hz = {r}: must be 1 to 100000 Hz");
+        }
+        Ok(BatchOptions { sample_rate_hz: r })
+    }
+
+    /// Threads: `--threads`, else Slurm's `SLURM_CPUS_PER_TASK`, else every core.
+    fn pool(&self) -> anyhow::Result<rayon::ThreadPool> {
+        let from_slurm = std::env::var("SLURM_CPUS_PER_TASK").ok().and_then(|s| s.parse().ok());
+        let n = self.threads.or(from_slurm).unwrap_or(0);
+        Ok(rayon::ThreadPoolBuilder::new().num_threads(n).build()?)
+    }
+}
+
+/// Runs `work` on the pool while a reporter shows `progress` out of `total`.
+fn with_progress<T: Send>(
+    pool: &rayon::ThreadPool,
+    what: &str,
+    total: u64,
+    progress: &Progress,
+    work: impl FnOnce() -> T + Send,
+) -> T {
+    let started = Instant::now();
+    let terminal = std::io::stderr().is_terminal();
+    let bar = terminal.then(|| {
+        let bar = indicatif::ProgressBar::new(total);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{prefix} [{bar:30}] {pos}/{len} runs, {per_sec}, ETA {eta}",
+        ) {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar.set_prefix(what.to_owned());
+        bar
+    });
+    let finished = std::sync::atomic::AtomicBool::new(false);
+    std::thread::scope(|s| {
+        s.spawn(|| {
+            let mut last_line = Instant::now();
+            while !finished.load(Ordering::Relaxed) {
+                std::thread::sleep(Duration::from_millis(100));
+                let done = progress.done.load(Ordering::Relaxed) as u64;
+                if let Some(bar) = &bar {
+                    bar.set_position(done);
+                } else if last_line.elapsed() >= Duration::from_secs(5) {
+                    last_line = Instant::now();
+                    let rate = done as f64 / started.elapsed().as_secs_f64();
+                    let eta = if rate > 0.0 {
+                        format!("{:.0} s", (total - done) as f64 / rate)
+                    } else {
+                        "-".into()
+                    };
+                    eprintln!("{what}: {done}/{total} runs ({rate:.1} runs/s, ETA {eta})");
+                }
+            }
+        });
+        let out = pool.install(work);
+        finished.store(true, Ordering::Relaxed);
+        if let Some(bar) = &bar {
+            bar.finish_and_clear();
+        }
+        out
+    })
+}
+
+/// Publishes a batch's files (and the resolved scenario, provenance) as one directory.
+fn publish(
+    out: &Path,
+    force: bool,
+    table: &Table,
+    info: BatchInfo,
+    base: &Base,
+    command: String,
+    started: Instant,
+) -> anyhow::Result<()> {
+    let summary = BatchSummary::of(info, table);
+    let provenance = Provenance {
+        wall_s: Some(started.elapsed().as_secs_f64()),
+        ..Provenance::of_scenario(command, base.scenario())
+    };
+    let resolved = base.scenario().resolved_toml()?;
+    publish_dir(out, force, |d| {
+        write_batch(d, table, &summary).map_err(std::io::Error::other)?;
+        write_provenance(d, &provenance, Some(&resolved))
+    })?;
+    print_summary(&summary, out);
+    Ok(())
+}
+
+fn print_summary(s: &BatchSummary, out: &Path) {
+    let st = &s.stats;
+    println!("{} of {}: {} runs, {} completed", s.info.kind.name(), s.info.scenario, st.runs, st.completed);
+    for f in &st.failures {
+        println!(
+            "  {:<22} {:>6} runs  p = {:.4}  (95 % Wilson [{:.4}, {:.4}])",
+            f.kind, f.count, f.probability, f.wilson95[0], f.wilson95[1]
+        );
+    }
+    for name in ["sep_t_s", "sep_airspeed_over_stall", "peak_accel_g", "min_gap_m", "cart_max_speed_m_s"] {
+        if let Some(m) = st.metrics.get(name).filter(|m| m.count > 0) {
+            let p = |k: &str| m.percentiles.get(k).copied().unwrap_or(f64::NAN);
+            println!(
+                "  {name:<24} mean {:.5}  sd {:.5}  p5 {:.5}  p95 {:.5}",
+                m.mean.unwrap_or(f64::NAN),
+                m.sd.unwrap_or(0.0),
+                p("p5"),
+                p("p95")
+            );
+        }
+    }
+    println!("  wrote {}", out.display());
+}
+
+/// `maglaunch sweep`.
+pub fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result<Outcome> {
+    let started = Instant::now();
+    let base = c.base()?;
+    let list = match list {
+        Some(p) => {
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("cannot read --list {}", p.display()))?;
+            Some(RunList::parse(&base, &p.display().to_string(), &text)?)
+        }
+        None => None,
+    };
+    // The scenario's own [sweep] grid unless the command line gives one.
+    let default_grid = base.scenario().launch().and_then(|c| c.sweep.as_ref()).map(|s| s.grid.clone());
+    let grids = match (grids, &list) {
+        ([], None) => default_grid.unwrap_or_default(),
+        _ => grids.to_vec(),
+    };
+    let grids = grids.iter().map(|g| Grid::parse(&base, g)).collect::<Result<Vec<_>, _>>()?;
+    if grids.is_empty() && list.is_none() {
+        bail!("give at least one --grid PATH=LO:HI:N or a --list FILE (or a [sweep] table in the scenario)");
+    }
+    let sweep = Sweep { list, grids };
+    let total = sweep.len().context("the sweep has too many runs")? as u64;
+    let out = c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/sweep-{}", base.scenario().name())));
+    maglaunch::output::check_target(&out, c.force)?;
+    let (opts, pool, progress) = (c.options()?, c.pool()?, Progress::default());
+    let table = with_progress(&pool, "sweep", total, &progress, || {
+        batch::sweep_table(&base, &sweep, &opts, &progress)
+    })?;
+    let info = BatchInfo::of(&table).context("the sweep's table describes itself")?;
+    publish(&out, c.force, &table, info, &base, format!("sweep {}", c.scenario), started)?;
+    Ok(Outcome::Ok)
+}
+
+fn monte_carlo(base: &Base, config: Option<&Path>) -> anyhow::Result<MonteCarlo> {
+    let cfg: MonteCarloConfig = match config {
+        Some(path) => {
+            #[derive(serde::Deserialize)]
+            struct File {
+                montecarlo: MonteCarloConfig,
+            }
+            let text =
+                std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+            toml::from_str::<File>(&text)
+                .with_context(|| format!("{}: a [montecarlo] table", path.display()))?
+                .montecarlo
+        }
+        None => config_of(base).cloned().with_context(|| {
+            format!(
+                "scenario `{}` has no [montecarlo] table: add one, or give --config FILE",
+                base.scenario().name()
+            )
+        })?,
+    };
+    Ok(MonteCarlo::new(base, &cfg)?)
+}
+
+/// `maglaunch mc`: all runs, or one shard's block with `--shard I/N`.
+pub fn mc(c: Common<'_>, config: Option<&Path>, shard: Option<Shard>) -> anyhow::Result<Outcome> {
+    let started = Instant::now();
+    let base = c.base()?;
+    let mc = monte_carlo(&base, config)?;
+    let (opts, pool, progress) = (c.options()?, c.pool()?, Progress::default());
+    let Some(shard) = shard else {
+        let out =
+            c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/mc-{}", base.scenario().name())));
+        maglaunch::output::check_target(&out, c.force)?;
+        let table = with_progress(&pool, "mc", mc.runs, &progress, || {
+            batch::montecarlo_table(&base, &mc, 0..mc.runs, &opts, &progress)
+        })?;
+        let info = batch::montecarlo_info(&base, &mc);
+        publish(&out, c.force, &table, info, &base, format!("mc {}", c.scenario), started)?;
+        return Ok(Outcome::Ok);
+    };
+    let dir = c.out.clone().context("--shard needs --out DIR (the directory every shard writes into)")?;
+    let block = shard.block(mc.runs);
+    let path = dir.join(shard.file_name());
+    if shards::is_complete(&path, &block) {
+        println!(
+            "shard {}/{} (runs {}..{}) is already complete: {}",
+            shard.index,
+            shard.count,
+            block.start,
+            block.end,
+            path.display()
+        );
+        return Ok(Outcome::Ok);
+    }
+    let what = format!("mc shard {}/{}", shard.index, shard.count);
+    let n = block.end - block.start;
+    let table = with_progress(&pool, &what, n, &progress, || {
+        batch::montecarlo_table(&base, &mc, block.clone(), &opts, &progress)
+    })?;
+    let path = shards::write_shard(&dir, &shard, &table)?;
+    println!(
+        "{what}: runs {}..{} in {:.1} s, wrote {}",
+        block.start,
+        block.end,
+        started.elapsed().as_secs_f64(),
+        path.display()
+    );
+    Ok(Outcome::Ok)
+}
+
+/// `maglaunch merge DIR --expect N`: the shards' table and the unsharded run's files.
+pub fn merge(dir: &Path, expect: u64, out: Option<&Path>, force: bool) -> anyhow::Result<Outcome> {
+    let table = shards::merge(dir, expect)?;
+    let info = BatchInfo::of(&table)
+        .context("the shards do not describe their batch (not written by `mc --shard`)")?;
+    if info.runs != expect {
+        bail!("the shards belong to a batch of {} runs, not --expect {expect}", info.runs);
+    }
+    let summary = BatchSummary::of(info, &table);
+    match out {
+        Some(out) => {
+            publish_dir(out, force, |d| write_batch(d, &table, &summary).map_err(std::io::Error::other))?;
+            print_summary(&summary, out);
+        }
+        None => {
+            write_batch(dir, &table, &summary)?;
+            print_summary(&summary, dir);
+        }
+    }
+    Ok(Outcome::Ok)
+}
+
+/// `maglaunch mc plan`: the resolved scenario and the scripts that run it as `shards` tasks
+/// and merge them (a Slurm job array with an `afterok` merge job, or a plain shell loop).
+pub fn plan(
+    c: Common<'_>,
+    config: Option<&Path>,
+    shards: u64,
+    slurm: bool,
+    cpus_per_task: usize,
+) -> anyhow::Result<Outcome> {
+    let base = c.base()?;
+    let mc = monte_carlo(&base, config)?;
+    if !(1..=mc.runs.min(1_000_000)).contains(&shards) {
+        bail!("--shards = {shards}: must be 1 to the number of runs ({}, at most 1000000)", mc.runs);
+    }
+    let dir = c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/mc-{}", base.scenario().name())));
+    std::fs::create_dir_all(&dir)?;
+    let dir = std::fs::canonicalize(&dir)?;
+    let exe = std::env::current_exe()?;
+    // The scenario as resolved, with its [montecarlo] table: every shard runs the same input.
+    let mut resolved = base.scenario().clone();
+    if let Some(cfg) = config {
+        let text = std::fs::read_to_string(cfg)?;
+        let mut table: toml::Table = resolved.resolved_toml()?.parse()?;
+        let extra: toml::Table = text.parse()?;
+        table.insert(
+            "montecarlo".into(),
+            extra.get("montecarlo").cloned().context("--config has no [montecarlo]")?,
+        );
+        resolved = Scenario::from_toml(&toml::to_string(&table)?, "plan", &[], None)?;
+    }
+    let scenario = dir.join("scenario.toml");
+    let text = resolved.resolved_toml()?;
+    maglaunch::output::write_atomically(&scenario, |w| w.write_all(text.as_bytes()))
+        .with_context(|| format!("cannot write {}", scenario.display()))?;
+    let q = |p: &Path| format!("'{}'", p.display().to_string().replace('\'', "'\\''"));
+    let shard_cmd = |i: &str| {
+        format!(
+            "{} mc {} --shard \"{i}/{shards}\" --out {} --sample-rate-hz {}",
+            q(&exe),
+            q(&scenario),
+            q(&dir),
+            c.sample_rate_hz
+        )
+    };
+    let merge_cmd = format!("{} merge {} --expect {}", q(&exe), q(&dir), mc.runs);
+    let files = if slurm {
+        let sd = dir.join("slurm");
+        std::fs::create_dir_all(&sd)?;
+        let name = base.scenario().name();
+        let array = format!(
+            "#!/bin/bash\n#SBATCH --job-name=mc-{name}\n#SBATCH --array=0-{last}\n#SBATCH --cpus-per-task={cpus_per_task}\n\
+             #SBATCH --output={log}/shard-%a.log\nset -euo pipefail\n\
+             # Threads per task: SLURM_CPUS_PER_TASK (maglaunch reads it).\n\
+             exec {cmd}\n",
+            last = shards - 1,
+            log = sd.display(),
+            cmd = shard_cmd("${SLURM_ARRAY_TASK_ID}")
+        );
+        let merge = format!(
+            "#!/bin/bash\n#SBATCH --job-name=mc-{name}-merge\n#SBATCH --output={log}/merge.log\nset -euo pipefail\nexec {merge_cmd}\n",
+            log = sd.display()
+        );
+        let submit = format!(
+            "#!/bin/bash\n# Submits the shards as a job array and the merge after all of them succeeded.\nset -euo pipefail\ncd {d}\n\
+             jid=$(sbatch --parsable shards.sbatch)\nmid=$(sbatch --parsable --dependency=afterok:${{jid%%;*}} merge.sbatch)\necho \"$jid $mid\"\n",
+            d = q(&sd)
+        );
+        vec![
+            (sd.join("shards.sbatch"), array),
+            (sd.join("merge.sbatch"), merge),
+            (sd.join("submit.sh"), submit),
+        ]
+    } else {
+        let script = format!(
+            "#!/bin/bash\n# The shards one after another (any may run anywhere, in any order), then the merge.\nset -euo pipefail\n\
+             for i in $(seq 0 {last}); do\n  {cmd}\ndone\n{merge_cmd}\n",
+            last = shards - 1,
+            cmd = shard_cmd("$i")
+        );
+        vec![(dir.join("plan.sh"), script)]
+    };
+    for (path, text) in &files {
+        maglaunch::output::write_atomically(path, |w| w.write_all(text.as_bytes()))?;
+        set_executable(path)?;
+        println!("  wrote {}", path.display());
+    }
+    println!(
+        "{} runs in {shards} shards of about {} runs; scenario {}",
+        mc.runs,
+        mc.runs.div_ceil(shards),
+        scenario.display()
+    );
+    Ok(Outcome::Ok)
+}
+
+fn set_executable(path: &Path) -> std::io::Result<()> {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o755))
+}

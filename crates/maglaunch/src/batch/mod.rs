@@ -1,0 +1,205 @@
+//! Batch work over the one run surface: many runs of one scenario with different inputs,
+//! each reduced to one row of metrics, in parallel.
+//!
+//! - `params`: the inputs (scenario paths and values), applied to the parsed scenario;
+//! - `metrics`: one run -> one row (a failed run is a row with its failure);
+//! - `table`: the runs table and its CSV and Parquet forms;
+//! - `sweep`: full-factorial grids and lists of runs;
+//! - `montecarlo`: dispersions drawn from counter-based streams keyed by (seed, run index);
+//! - `stats`: percentiles, failure probabilities with Wilson intervals, rank correlations;
+//! - `shards`: contiguous blocks of run indices, their files and their merge.
+//!
+//! Every run is independent and its inputs depend only on its index, so a batch gives the
+//! same table for any number of threads or shards. A run that panics (a defect, never an
+//! input's fault) is a row with the error `panic`, so one run cannot take a batch down.
+
+pub mod metrics;
+pub mod montecarlo;
+pub mod params;
+pub mod report;
+pub mod shards;
+pub mod stats;
+pub mod sweep;
+pub mod table;
+
+pub use metrics::{Metric, Outcome, RunMetrics, METRICS};
+pub use params::{Base, ParamPath, ParamValue};
+pub use report::{BatchInfo, BatchKind, BatchSummary};
+pub use table::{Column, Table, TableError, Values};
+
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+/// One run of a batch: its index and the values of its inputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunInputs {
+    pub index: u64,
+    pub values: Vec<(ParamPath, ParamValue)>,
+}
+
+/// Settings shared by every run of a batch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BatchOptions {
+    /// The rate of the rows a run records for its metrics (see `metrics`).
+    pub sample_rate_hz: f64,
+}
+
+impl Default for BatchOptions {
+    fn default() -> Self {
+        Self { sample_rate_hz: 100.0 }
+    }
+}
+
+/// Shared with whoever watches a batch: how many runs are done, and a request to stop.
+#[derive(Debug, Default)]
+pub struct Progress {
+    pub done: AtomicUsize,
+    pub cancel: AtomicBool,
+}
+
+/// The batch was cancelled (through [`Progress::cancel`]) before it finished.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("the batch was cancelled")]
+pub struct Cancelled;
+
+/// Runs one set of inputs to its metrics (never panics: a panic becomes an error row).
+pub fn run_one(base: &Base, values: &[(ParamPath, ParamValue)], opts: &BatchOptions) -> RunMetrics {
+    let attempt = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let mut sim = match base.with(values).and_then(|s| s.build()) {
+            Ok(sim) => sim,
+            Err(e) => return RunMetrics::of_scenario_error(&e),
+        };
+        sim.output_rate_hz = opts.sample_rate_hz;
+        match sim.run() {
+            Ok(run) => RunMetrics::of(&sim, &run),
+            Err(e) => RunMetrics::of_run_error(&e),
+        }
+    }));
+    attempt.unwrap_or_else(|panic| {
+        let text = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        RunMetrics::error("panic", None, text)
+    })
+}
+
+/// Runs every input set in parallel (rayon's current pool), the rows in the inputs' order.
+pub fn run_all(
+    base: &Base,
+    inputs: &[RunInputs],
+    opts: &BatchOptions,
+    progress: &Progress,
+) -> Result<Vec<RunMetrics>, Cancelled> {
+    inputs
+        .par_iter()
+        .map(|run| {
+            if progress.cancel.load(Ordering::Relaxed) {
+                return Err(Cancelled);
+            }
+            let m = run_one(base, &run.values, opts);
+            progress.done.fetch_add(1, Ordering::Relaxed);
+            Ok(m)
+        })
+        .collect()
+}
+
+/// The runs table: `run`, the inputs (numbers, or text for choices), then the outcome and
+/// the metrics, then the error message.
+pub fn runs_table(paths: &[ParamPath], inputs: &[RunInputs], rows: &[RunMetrics]) -> Table {
+    let float = |name: &str, f: &dyn Fn(&RunMetrics) -> Option<f64>| Column {
+        name: name.to_owned(),
+        values: Values::Float(rows.iter().map(f).collect()),
+    };
+    let text = |name: &str, f: &dyn Fn(&RunMetrics) -> Option<String>| Column {
+        name: name.to_owned(),
+        values: Values::Text(rows.iter().map(f).collect()),
+    };
+    let mut columns = vec![Column {
+        name: "run".into(),
+        values: Values::Int(inputs.iter().map(|r| r.index as i64).collect()),
+    }];
+    for (k, path) in paths.iter().enumerate() {
+        let cells: Vec<&ParamValue> = inputs.iter().map(|r| &r.values[k].1).collect();
+        let values = if cells.iter().all(|v| v.as_f64().is_some()) {
+            Values::Float(cells.iter().map(|v| v.as_f64()).collect())
+        } else {
+            Values::Text(cells.iter().map(|v| Some(v.to_text())).collect())
+        };
+        columns.push(Column { name: path.to_string(), values });
+    }
+    columns.push(text("status", &|m| Some(m.outcome.name().to_owned())));
+    columns.push(text("failure", &|m| m.failure.map(str::to_owned)));
+    columns.push(float("failure_t_s", &|m| m.failure_t_s));
+    columns.push(text("final_event", &|m| m.final_event.map(str::to_owned)));
+    for (i, metric) in METRICS.iter().enumerate() {
+        columns.push(float(metric.name, &|m| m.values[i]));
+    }
+    columns.push(text("message", &|m| m.message.clone()));
+    Table { columns, metadata: Vec::new() }
+}
+
+/// The names of the runs table's columns that are not inputs (for readers of the table).
+pub fn output_columns() -> impl Iterator<Item = &'static str> {
+    ["run", "status", "failure", "failure_t_s", "final_event", "message"]
+        .into_iter()
+        .chain(METRICS.iter().map(|m| m.name))
+}
+
+/// Why a batch did not give its table.
+#[derive(Debug, thiserror::Error)]
+pub enum BatchError {
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
+    #[error(transparent)]
+    Cancelled(#[from] Cancelled),
+    #[error(transparent)]
+    Shard(#[from] shards::ShardError),
+    #[error(transparent)]
+    Table(#[from] TableError),
+}
+
+/// The table of a sweep's runs, described for its files.
+pub fn sweep_table(
+    base: &Base,
+    sweep: &sweep::Sweep,
+    opts: &BatchOptions,
+    progress: &Progress,
+) -> Result<Table, BatchError> {
+    let inputs = sweep.runs()?;
+    let paths = sweep.paths();
+    let rows = run_all(base, &inputs, opts, progress)?;
+    let info = BatchInfo {
+        kind: BatchKind::Sweep,
+        scenario: base.scenario().name().to_owned(),
+        inputs: paths.iter().map(ToString::to_string).collect(),
+        runs: inputs.len() as u64,
+        seed: None,
+    };
+    Ok(Table { metadata: info.metadata(), ..runs_table(&paths, &inputs, &rows) })
+}
+
+/// The table of a Monte Carlo's runs `range` (all of them, or a shard's block).
+pub fn montecarlo_table(
+    base: &Base,
+    mc: &montecarlo::MonteCarlo,
+    range: std::ops::Range<u64>,
+    opts: &BatchOptions,
+    progress: &Progress,
+) -> Result<Table, BatchError> {
+    let inputs = mc.runs_in(range);
+    let rows = run_all(base, &inputs, opts, progress)?;
+    Ok(Table { metadata: montecarlo_info(base, mc).metadata(), ..runs_table(mc.paths(), &inputs, &rows) })
+}
+
+/// The description of a Monte Carlo's table.
+pub fn montecarlo_info(base: &Base, mc: &montecarlo::MonteCarlo) -> BatchInfo {
+    BatchInfo {
+        kind: BatchKind::Montecarlo,
+        scenario: base.scenario().name().to_owned(),
+        inputs: mc.paths().iter().map(ToString::to_string).collect(),
+        runs: mc.runs,
+        seed: Some(mc.seed),
+    }
+}

@@ -1,0 +1,207 @@
+//! A batch's inputs: scenario paths and the values each run gives them, applied to the
+//! already parsed scenario (its configuration as a typed tree), never through TOML text.
+//!
+//! The base scenario is turned into a table once (every default written out); a run's
+//! values are set in a copy of that table at their paths and the copy is typed again
+//! (`toml::Value` -> `ScenarioConfig`, no text parse), so every run of a batch is validated and
+//! built exactly as `maglaunch run --set PATH=VALUE` would be. The loaded resources (a field
+//! map) are shared, and the support tables are cached by their geometry's content
+//! (`scenario::build`), so a batch builds each distinct table once.
+//!
+//! A path must name a field of the scenario: its parent table must exist in the base
+//! (a sweep over `uav.mass_kg` of a cart-only scenario is an error, not a silent new UAV),
+//! and the leaf must be a field the configuration knows (checked once, before any run).
+
+use crate::scenario::{apply_override_value, Config, Scenario, ScenarioError};
+use serde::Serialize;
+
+/// One input of a batch: a scenario path (`cart.com.x_m`, `motor.thrust_profile.0.thrust_n`).
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize)]
+#[serde(transparent)]
+pub struct ParamPath(String);
+
+impl ParamPath {
+    pub fn as_str(&self) -> &str {
+        &self.0
+    }
+
+    fn keys(&self) -> Vec<&str> {
+        self.0.split('.').collect()
+    }
+}
+
+impl std::fmt::Display for ParamPath {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// A value one run gives one input: a number (grids, dispersions) or any scenario value
+/// (a choice from a list: a string, a boolean, a number).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParamValue {
+    Number(f64),
+    Other(toml::Value),
+}
+
+impl ParamValue {
+    fn to_toml(&self) -> toml::Value {
+        match self {
+            ParamValue::Number(x) => toml::Value::Float(*x),
+            ParamValue::Other(v) => v.clone(),
+        }
+    }
+
+    /// The number, if the value is one (integers included).
+    pub fn as_f64(&self) -> Option<f64> {
+        match self {
+            ParamValue::Number(x) => Some(*x),
+            ParamValue::Other(toml::Value::Integer(i)) => Some(*i as f64),
+            ParamValue::Other(toml::Value::Float(x)) => Some(*x),
+            ParamValue::Other(_) => None,
+        }
+    }
+
+    /// The value as a table cell's text (strings without quotes).
+    pub fn to_text(&self) -> String {
+        match self {
+            ParamValue::Number(x) => x.to_string(),
+            ParamValue::Other(toml::Value::String(s)) => s.clone(),
+            ParamValue::Other(v) => v.to_string(),
+        }
+    }
+}
+
+/// The base of a batch: the scenario as a typed tree, and what it was loaded with.
+#[derive(Debug, Clone)]
+pub struct Base {
+    scenario: Scenario,
+    table: toml::Table,
+}
+
+/// Paths that name files the scenario loaded at load time: a batch cannot vary them.
+const LOAD_TIME_PATHS: [&str; 2] = ["levitation_file", "levitation.field.map_file"];
+
+impl Base {
+    pub fn new(scenario: Scenario) -> Result<Self, ScenarioError> {
+        let table = match &scenario.config {
+            Config::Launch(c) => toml::Table::try_from(c.as_ref()),
+            Config::FreeFlight(c) => toml::Table::try_from(c.as_ref()),
+        }
+        .map_err(|e| ScenarioError::Parse { origin: scenario.origin.clone(), message: e.to_string() })?;
+        Ok(Self { scenario, table })
+    }
+
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Checks that `path` names a field of this scenario (see the module docs).
+    pub fn path(&self, path: &str) -> Result<ParamPath, ScenarioError> {
+        let bad = |reason: String| ScenarioError::Override { assignment: path.to_owned(), reason };
+        let p = ParamPath(path.trim().to_owned());
+        if LOAD_TIME_PATHS.iter().any(|l| p.0 == *l || p.0.starts_with(&format!("{l}."))) {
+            return Err(bad("names a file read at load time; a batch cannot vary it".into()));
+        }
+        let keys = p.keys();
+        let parent = keys.split_last().map_or(&[][..], |(_, parent)| parent);
+        let mut node = &toml::Value::Table(self.table.clone());
+        for (i, key) in parent.iter().enumerate() {
+            let child = match node {
+                toml::Value::Table(t) => t.get(*key),
+                toml::Value::Array(a) => key.parse::<usize>().ok().and_then(|k| a.get(k)),
+                _ => None,
+            };
+            node = child.ok_or_else(|| {
+                bad(format!("the scenario has no `{}` (set it in the scenario first)", keys[..=i].join(".")))
+            })?;
+        }
+        // The leaf: a field the configuration knows (set to its own value, or a number).
+        let probe = self.value_at(&p).unwrap_or(toml::Value::Float(0.0));
+        self.config_with(&[(&p, probe)]).map_err(|e| bad(e.to_string()))?;
+        Ok(p)
+    }
+
+    /// The base's value at `path`, if it has one.
+    pub fn value_at(&self, path: &ParamPath) -> Option<toml::Value> {
+        let mut node = &toml::Value::Table(self.table.clone());
+        for key in path.keys() {
+            node = match node {
+                toml::Value::Table(t) => t.get(key)?,
+                toml::Value::Array(a) => a.get(key.parse::<usize>().ok()?)?,
+                _ => return None,
+            };
+        }
+        Some(node.clone())
+    }
+
+    /// The base's number at `path` (integers included), if it is one.
+    pub fn number_at(&self, path: &ParamPath) -> Option<f64> {
+        match self.value_at(path)? {
+            toml::Value::Float(x) => Some(x),
+            toml::Value::Integer(i) => Some(i as f64),
+            _ => None,
+        }
+    }
+
+    /// The scenario with `values` set (not yet validated: [`Scenario::build`] does that).
+    pub fn with(&self, values: &[(ParamPath, ParamValue)]) -> Result<Scenario, ScenarioError> {
+        let typed: Vec<(&ParamPath, toml::Value)> = values.iter().map(|(p, v)| (p, v.to_toml())).collect();
+        let config = self.config_with(&typed)?;
+        let overrides = values.iter().map(|(p, v)| format!("{p}={}", v.to_text())).collect();
+        Ok(Scenario { config, overrides, ..self.scenario.clone() })
+    }
+
+    fn config_with(&self, values: &[(&ParamPath, toml::Value)]) -> Result<Config, ScenarioError> {
+        let mut table = self.table.clone();
+        for (path, value) in values {
+            apply_override_value(&mut table, path.as_str(), value.clone())?;
+        }
+        let origin = self.scenario.origin.clone();
+        let typed_err = |e: toml::de::Error| ScenarioError::Parse { origin, message: e.message().to_owned() };
+        let value = toml::Value::Table(table);
+        Ok(match self.scenario.config {
+            Config::Launch(_) => Config::Launch(Box::new(value.try_into().map_err(typed_err)?)),
+            Config::FreeFlight(_) => Config::FreeFlight(Box::new(value.try_into().map_err(typed_err)?)),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn base(preset: &str) -> Base {
+        Base::new(Scenario::load(preset, &[]).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn regress_values_by_path_equal_the_same_overrides() {
+        let b = base("paper-takeoff-calm");
+        let (com, thrust) =
+            (b.path("cart.com.x_m").unwrap(), b.path("motor.thrust_profile.0.thrust_n").unwrap());
+        let by_path =
+            b.with(&[(com, ParamValue::Number(0.004)), (thrust, ParamValue::Number(47.5))]).unwrap();
+        let by_text = Scenario::load(
+            "paper-takeoff-calm",
+            &["cart.com.x_m=0.004".into(), "motor.thrust_profile.0.thrust_n=47.5".into()],
+        )
+        .unwrap();
+        assert_eq!(by_path.config, by_text.config);
+        assert_eq!(by_path.build().unwrap(), by_text.build().unwrap());
+    }
+
+    #[test]
+    fn analytic_unknown_and_absent_paths_are_refused_before_any_run() {
+        let cart_only = base("paper-longitudinal");
+        let err = cart_only.path("uav.mass_kg").unwrap_err().to_string();
+        assert!(err.contains("no `uav`"), "{err}");
+        let err = cart_only.path("cart.mass_kgg").unwrap_err().to_string();
+        assert!(err.contains("mass_kgg"), "{err}");
+        assert!(cart_only.path("levitation.field.map_file").is_err());
+        assert!(cart_only.path("motor.thrust_profile.5.thrust_n").is_err());
+        // An optional field the base leaves out is still a field.
+        assert!(base("paper-takeoff-calm").path("uav.separation.airspeed_m_s").is_ok());
+        assert_eq!(cart_only.number_at(&cart_only.path("cart.mass_kg").unwrap()), Some(1.408));
+    }
+}

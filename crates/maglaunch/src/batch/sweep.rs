@@ -1,0 +1,200 @@
+//! Sweeps: a full-factorial grid over scenario paths (`PATH=LO:HI:N`, `N` equally spaced
+//! values from `LO` to `HI` inclusive; the last grid varies fastest), a list of runs (a CSV
+//! file whose header names the paths and whose rows are the runs' values), or a list crossed
+//! with a grid.
+
+use super::params::{Base, ParamPath, ParamValue};
+use super::RunInputs;
+use crate::scenario::ScenarioError;
+
+/// One grid axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    pub path: ParamPath,
+    pub lo: f64,
+    pub hi: f64,
+    pub n: usize,
+}
+
+impl Grid {
+    /// Parses `PATH=LO:HI:N` against the base scenario.
+    pub fn parse(base: &Base, spec: &str) -> Result<Self, ScenarioError> {
+        let bad =
+            |reason: &str| ScenarioError::Override { assignment: spec.to_owned(), reason: reason.to_owned() };
+        let (path, range) = spec.split_once('=').ok_or_else(|| bad("expected PATH=LO:HI:N"))?;
+        let parts: Vec<&str> = range.split(':').map(str::trim).collect();
+        let [lo, hi, n] = parts[..] else { return Err(bad("expected PATH=LO:HI:N")) };
+        let number = |s: &str| s.parse::<f64>().ok().filter(|x| x.is_finite());
+        let (Some(lo), Some(hi)) = (number(lo), number(hi)) else {
+            return Err(bad("LO and HI must be finite numbers"));
+        };
+        let n: usize = n.parse().map_err(|_| bad("N must be a whole number"))?;
+        if !(1..=1_000_000).contains(&n) {
+            return Err(bad("N must be 1 to 1000000"));
+        }
+        if n > 1 && hi == lo {
+            return Err(bad("LO and HI are equal: use N = 1 for one value"));
+        }
+        Ok(Self { path: base.path(path)?, lo, hi, n })
+    }
+
+    /// The `i`-th value (`LO` for a grid of one).
+    pub fn value(&self, i: usize) -> f64 {
+        if self.n == 1 {
+            self.lo
+        } else if i + 1 == self.n {
+            self.hi
+        } else {
+            self.lo + (self.hi - self.lo) * i as f64 / (self.n - 1) as f64
+        }
+    }
+}
+
+/// A list of runs: the paths (the header) and each run's values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunList {
+    pub paths: Vec<ParamPath>,
+    pub rows: Vec<Vec<ParamValue>>,
+}
+
+impl RunList {
+    /// Parses CSV text: a header of paths, then one line of values per run (numbers, or
+    /// any TOML value such as `"brake"` or `true`; a bare word is a string).
+    pub fn parse(base: &Base, origin: &str, text: &str) -> Result<Self, ScenarioError> {
+        let bad = |message: String| ScenarioError::Parse { origin: origin.to_owned(), message };
+        let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
+        let header = reader.headers().map_err(|e| bad(e.to_string()))?.clone();
+        let paths = header.iter().map(|h| base.path(h)).collect::<Result<Vec<_>, _>>()?;
+        if paths.is_empty() {
+            return Err(bad("the list has no columns".into()));
+        }
+        let mut rows = Vec::new();
+        for (line, record) in reader.records().enumerate() {
+            let record = record.map_err(|e| bad(format!("row {}: {e}", line + 1)))?;
+            rows.push(record.iter().map(cell_value).collect());
+        }
+        if rows.is_empty() {
+            return Err(bad("the list has no runs".into()));
+        }
+        Ok(Self { paths, rows })
+    }
+}
+
+fn cell_value(cell: &str) -> ParamValue {
+    if let Ok(x) = cell.parse::<f64>() {
+        return ParamValue::Number(x);
+    }
+    match format!("v = {cell}").parse::<toml::Table>() {
+        Ok(mut t) => ParamValue::Other(t.remove("v").unwrap_or_else(|| toml::Value::String(cell.to_owned()))),
+        Err(_) => ParamValue::Other(toml::Value::String(cell.to_owned())),
+    }
+}
+
+/// A sweep: an optional list crossed with grids.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Sweep {
+    pub list: Option<RunList>,
+    pub grids: Vec<Grid>,
+}
+
+/// More runs than a sweep may have (a typo such as `:1e9` should not fill memory).
+pub const MAX_RUNS: usize = 10_000_000;
+
+impl Sweep {
+    /// The inputs' paths: the list's, then the grids'.
+    pub fn paths(&self) -> Vec<ParamPath> {
+        let list = self.list.iter().flat_map(|l| l.paths.iter().cloned());
+        list.chain(self.grids.iter().map(|g| g.path.clone())).collect()
+    }
+
+    /// The number of runs, if within [`MAX_RUNS`].
+    pub fn len(&self) -> Option<usize> {
+        let list = self.list.as_ref().map_or(1, |l| l.rows.len());
+        self.grids.iter().try_fold(list, |n, g| n.checked_mul(g.n)).filter(|&n| n <= MAX_RUNS)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == Some(0)
+    }
+
+    /// Every run's inputs, in order (the last grid fastest).
+    pub fn runs(&self) -> Result<Vec<RunInputs>, ScenarioError> {
+        let total = self.len().ok_or_else(|| ScenarioError::Override {
+            assignment: "--grid".into(),
+            reason: format!("the sweep has more than {MAX_RUNS} runs"),
+        })?;
+        let paths = self.paths();
+        let per_list_row: usize = self.grids.iter().map(|g| g.n).product();
+        Ok((0..total)
+            .map(|index| {
+                let mut values = Vec::with_capacity(paths.len());
+                if let Some(list) = &self.list {
+                    values.extend(
+                        list.paths.iter().cloned().zip(list.rows[index / per_list_row].iter().cloned()),
+                    );
+                }
+                let mut rest = index % per_list_row;
+                let mut grid_values = Vec::with_capacity(self.grids.len());
+                for g in self.grids.iter().rev() {
+                    grid_values.push((g.path.clone(), ParamValue::Number(g.value(rest % g.n))));
+                    rest /= g.n;
+                }
+                values.extend(grid_values.into_iter().rev());
+                RunInputs { index: index as u64, values }
+            })
+            .collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    fn base() -> Base {
+        Base::new(Scenario::load("paper-longitudinal", &[]).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn analytic_grid_is_full_factorial_with_the_last_axis_fastest() {
+        let b = base();
+        let sweep = Sweep {
+            list: None,
+            grids: vec![
+                Grid::parse(&b, "cart.com.x_m=0:0.01:3").unwrap(),
+                Grid::parse(&b, "cart.mass_kg=1:2:2").unwrap(),
+            ],
+        };
+        let runs = sweep.runs().unwrap();
+        let pairs: Vec<(f64, f64)> =
+            runs.iter().map(|r| (r.values[0].1.as_f64().unwrap(), r.values[1].1.as_f64().unwrap())).collect();
+        assert_eq!(pairs, [(0.0, 1.0), (0.0, 2.0), (0.005, 1.0), (0.005, 2.0), (0.01, 1.0), (0.01, 2.0)]);
+        assert_eq!(runs.iter().map(|r| r.index).collect::<Vec<_>>(), [0, 1, 2, 3, 4, 5]);
+    }
+
+    #[test]
+    fn analytic_list_rows_cross_the_grid_and_bad_specs_name_themselves() {
+        let b = base();
+        let list =
+            RunList::parse(&b, "list.csv", "cart.mass_kg, track.on_contact\n1.4, penalty\n1.5, stop\n")
+                .unwrap();
+        let sweep =
+            Sweep { list: Some(list), grids: vec![Grid::parse(&b, "cart.com.x_m=0:0.002:2").unwrap()] };
+        let runs = sweep.runs().unwrap();
+        assert_eq!(runs.len(), 4);
+        assert_eq!(runs[3].values[1].1, ParamValue::Other(toml::Value::String("stop".into())));
+        assert_eq!(runs[3].values[2].1, ParamValue::Number(0.002));
+        for bad in [
+            "cart.com.x_m=0:1",
+            "cart.com.x_m=0:1:0",
+            "cart.com.x_m=a:1:2",
+            "cart.nope=0:1:2",
+            "cart.com.x_m=1:1:3",
+        ] {
+            let e = Grid::parse(&b, bad).unwrap_err().to_string();
+            assert!(e.contains("cart."), "{bad}: {e}");
+        }
+        let huge = Sweep { list: None, grids: vec![Grid::parse(&b, "cart.mass_kg=1:2:1000000").unwrap(); 2] };
+        assert!(huge.runs().is_err());
+    }
+}

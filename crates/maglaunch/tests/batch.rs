@@ -1,0 +1,140 @@
+//! Batch work: Monte Carlo determinism across threads and shards, its statistics against
+//! closed forms, and the failure probability on a case whose rate is known.
+
+use maglaunch::analysis::envelope::{find_limit, EnvelopeSpec};
+use maglaunch::batch::montecarlo::MonteCarlo;
+use maglaunch::batch::shards::{self, Shard};
+use maglaunch::batch::stats::{batch_stats, mean_sd};
+use maglaunch::batch::{self, Base, BatchOptions, Progress, Values};
+use maglaunch::scenario::config::{DispersionConfig, DistributionConfig, MonteCarloConfig};
+use maglaunch::scenario::Scenario;
+
+fn base(preset: &str) -> Base {
+    Base::new(Scenario::load(preset, &[]).unwrap()).unwrap()
+}
+
+fn mc(base: &Base, runs: u64, dispersions: Vec<(&str, DistributionConfig)>) -> MonteCarlo {
+    let dispersions =
+        dispersions.into_iter().map(|(p, d)| DispersionConfig { path: p.into(), distribution: d }).collect();
+    MonteCarlo::new(base, &MonteCarloConfig { runs, seed: 11, dispersions }).unwrap()
+}
+
+fn table_in_pool(threads: usize, base: &Base, m: &MonteCarlo, range: std::ops::Range<u64>) -> batch::Table {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        batch::montecarlo_table(base, m, range, &BatchOptions::default(), &Progress::default()).unwrap()
+    })
+}
+
+#[test]
+fn regress_montecarlo_is_bit_identical_for_threads_and_shards() {
+    let b = base("paper-takeoff-calm");
+    let m = mc(
+        &b,
+        12,
+        vec![
+            ("uav.mass_kg", DistributionConfig::Normal { mean: None, sd: 0.02, lo: None, hi: None }),
+            ("cart.com.x_m", DistributionConfig::Uniform { lo: -0.01, hi: 0.01 }),
+            ("wind.constant_m_s.0", DistributionConfig::Triangular { lo: -5.0, mode: 0.0, hi: 5.0 }),
+        ],
+    );
+    let one = table_in_pool(1, &b, &m, 0..12);
+    let two = table_in_pool(2, &b, &m, 0..12);
+    assert_eq!(one.rows(), 12);
+    assert_eq!(one.to_parquet().unwrap(), two.to_parquet().unwrap(), "1 and 2 threads");
+    // Not a table of identical rows: the inputs and the separation times differ run to run.
+    let sep = one.column("sep_t_s").and_then(Values::floats).unwrap();
+    let distinct: std::collections::BTreeSet<u64> = sep.iter().flatten().map(|t| t.to_bits()).collect();
+    assert_eq!(distinct.len(), 12, "{sep:?}");
+
+    let dir = std::env::temp_dir().join(format!("maglaunch-mc-shards-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for index in 0..4 {
+        let shard = Shard { index, count: 4 };
+        let part = table_in_pool(2, &b, &m, shard.block(12));
+        shards::write_shard(&dir, &shard, &part).unwrap();
+    }
+    let merged = shards::merge(&dir, 12).unwrap();
+    assert_eq!(merged.to_parquet().unwrap(), one.to_parquet().unwrap(), "4 shards merged");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn xval_top_speed_statistics_follow_the_thrust_dispersion() {
+    // paper-longitudinal: the cart alone under +T for 1 s, then -20 N. Nothing else pushes
+    // it along the track (no drag), so its top speed is T * 1 s / m: linear in the thrust,
+    // and its sample mean and standard deviation are the thrust's times 1 s / m.
+    let b = base("paper-longitudinal");
+    let (mean_n, sd_n, runs) = (20.0, 2.0, 200);
+    let m = mc(
+        &b,
+        runs,
+        vec![(
+            "motor.thrust_profile.0.thrust_n",
+            DistributionConfig::Normal { mean: Some(mean_n), sd: sd_n, lo: None, hi: None },
+        )],
+    );
+    let table = table_in_pool(2, &b, &m, 0..runs);
+    let thrust: Vec<f64> = table
+        .column("motor.thrust_profile.0.thrust_n")
+        .and_then(Values::floats)
+        .unwrap()
+        .iter()
+        .flatten()
+        .copied()
+        .collect();
+    let stats = batch_stats(&table, &["motor.thrust_profile.0.thrust_n".into()]);
+    let speed = &stats.metrics["cart_max_speed_m_s"];
+    assert_eq!(speed.count, runs as usize);
+    let k = 1.0 / 1.408; // 1 s over the cart's mass
+    let (t_mean, t_sd) = mean_sd(&thrust);
+    let (t_mean, t_sd) = (t_mean.unwrap(), t_sd.unwrap());
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    assert!(rel(speed.mean.unwrap(), k * t_mean) < 1e-5, "{:?} vs {}", speed.mean, k * t_mean);
+    assert!(rel(speed.sd.unwrap(), k * t_sd) < 1e-4, "{:?} vs {}", speed.sd, k * t_sd);
+    assert!(
+        rel(speed.percentiles["p50"], k * maglaunch::batch::stats::percentile(&sorted(&thrust), 50.0)) < 1e-5
+    );
+    // The draws themselves: within 4 standard errors of the distribution's moments.
+    assert!((t_mean - mean_n).abs() < 4.0 * sd_n / (runs as f64).sqrt(), "{t_mean}");
+    assert!((t_sd - sd_n).abs() < 4.0 * sd_n / (2.0 * runs as f64).sqrt(), "{t_sd}");
+    // The input drives the speed monotonically: rank correlation 1.
+    let rho = stats.sensitivity["cart_max_speed_m_s"]["motor.thrust_profile.0.thrust_n"].unwrap();
+    assert!((rho - 1.0).abs() < 1e-12, "{rho}");
+}
+
+fn sorted(x: &[f64]) -> Vec<f64> {
+    let mut v = x.to_vec();
+    v.sort_by(f64::total_cmp);
+    v
+}
+
+#[test]
+fn xval_failure_probability_matches_the_fraction_beyond_the_envelope_limit() {
+    // The CoM limit of paper-longitudinal (envelope search), then a uniform CoM offset that
+    // straddles it: the failure rate is the fraction of the interval beyond the limit.
+    let load = |o: &[String]| Scenario::load("paper-longitudinal", o);
+    let spec =
+        EnvelopeSpec { param: "cart.com.x_m".into(), lo: 0.0, hi: 0.5, tol: 1e-4, points_per_round: 3 };
+    let limit = find_limit(&load, &[], &spec).unwrap().limit;
+    let (lo, hi) = (limit - 0.03, limit + 0.01);
+    let true_rate = (hi - limit) / (hi - lo);
+    let b = base("paper-longitudinal");
+    let runs = 400;
+    let m = mc(&b, runs, vec![("cart.com.x_m", DistributionConfig::Uniform { lo, hi })]);
+    let table = table_in_pool(2, &b, &m, 0..runs);
+    let stats = batch_stats(&table, &["cart.com.x_m".into()]);
+    assert_eq!(stats.failures.len(), 1, "{:?}", stats.failures);
+    let f = &stats.failures[0];
+    assert!(f.wilson95[0] <= true_rate && true_rate <= f.wilson95[1], "{true_rate} outside {:?}", f.wilson95);
+    // Each failing run is one beyond the limit (to the envelope's bracket), and vice versa.
+    let x = table.column("cart.com.x_m").and_then(Values::floats).unwrap();
+    let Some(Values::Text(status)) = table.column("status") else { panic!("status column") };
+    for (x, s) in x.iter().zip(status) {
+        let (x, failed) = (x.unwrap(), s.as_deref() == Some("failed"));
+        if (x - limit).abs() > 1e-4 {
+            assert_eq!(failed, x > limit, "x = {x}, limit {limit}");
+        }
+    }
+    assert_eq!(f.count, status.iter().filter(|s| s.as_deref() == Some("failed")).count());
+}
