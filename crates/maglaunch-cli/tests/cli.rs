@@ -306,3 +306,143 @@ fn regress_plot_draws_a_free_flight() {
     assert!(!out.join("trajectory.png").exists(), "no cart figure without a cart");
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+#[test]
+fn regress_sweep_writes_one_row_per_grid_point_with_inputs_then_metrics() {
+    let out = temp_dir("sweep");
+    let o = maglaunch(&[
+        "sweep",
+        "paper-longitudinal",
+        "--grid",
+        "cart.com.x_m=0:0.3:4",
+        "--grid",
+        "motor.thrust_profile.0.thrust_n=15:25:2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    assert!(
+        header.starts_with("run,cart.com.x_m,motor.thrust_profile.0.thrust_n,status,failure,"),
+        "{header}"
+    );
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 8);
+    // 0.3 m forward is beyond the CoM limit: the rear supports lift off; failures are rows.
+    assert!(rows[6].starts_with("6,0.3,15,failed,lift_off,"), "{}", rows[6]);
+    assert!(rows[0].starts_with("0,0,15,completed,,"), "{}", rows[0]);
+    for f in ["runs.parquet", "sweep.json", "report.md", "scenario.toml", "provenance.json"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(stats["runs"], 8);
+    assert_eq!(stats["failures"][0]["kind"], "lift_off");
+    assert_eq!(stats["failures"][0]["count"], 2);
+    // A path that is not the scenario's is refused before any run, naming it.
+    let bad = maglaunch(&[
+        "sweep",
+        "paper-longitudinal",
+        "--grid",
+        "cart.com.xx_m=0:1:2",
+        "--out",
+        out.to_str().unwrap(),
+        "--force",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(text(&bad.stderr).contains("cart.com.xx_m"), "{}", text(&bad.stderr));
+}
+
+#[test]
+fn regress_mc_shards_resume_and_merge_to_the_unsharded_files() {
+    let dir = temp_dir("mc");
+    let config = dir.with_extension("toml");
+    std::fs::write(
+        &config,
+        "[montecarlo]\nruns = 9\nseed = 5\n[[montecarlo.dispersion]]\npath = \"cart.com.x_m\"\nuniform = { lo = 0.0, hi = 0.2 }\n",
+    )
+    .unwrap();
+    let cfg = config.to_str().unwrap();
+    let shards = dir.join("shards");
+    for i in 0..3 {
+        let shard = format!("{i}/3");
+        let o = maglaunch(&[
+            "mc",
+            "paper-longitudinal",
+            "--config",
+            cfg,
+            "--shard",
+            &shard,
+            "--out",
+            shards.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    }
+    // A finished shard is not run again.
+    let again = maglaunch(&[
+        "mc",
+        "paper-longitudinal",
+        "--config",
+        cfg,
+        "--shard",
+        "1/3",
+        "--out",
+        shards.to_str().unwrap(),
+    ]);
+    assert!(text(&again.stdout).contains("already complete"), "{}", text(&again.stdout));
+    // Too few runs expected: refused.
+    let wrong = maglaunch(&["merge", shards.to_str().unwrap(), "--expect", "10"]);
+    assert_eq!(wrong.status.code(), Some(2), "{}", text(&wrong.stdout));
+    let merged = maglaunch(&["merge", shards.to_str().unwrap(), "--expect", "9"]);
+    assert_eq!(merged.status.code(), Some(0), "{}", text(&merged.stderr));
+    let whole = dir.join("whole");
+    let o = maglaunch(&[
+        "mc",
+        "paper-longitudinal",
+        "--config",
+        cfg,
+        "--threads",
+        "1",
+        "--out",
+        whole.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    for f in ["runs.parquet", "runs.csv", "mc.json", "report.md"] {
+        assert_eq!(std::fs::read(shards.join(f)).unwrap(), std::fs::read(whole.join(f)).unwrap(), "{f}");
+    }
+    let csv = std::fs::read_to_string(whole.join("runs.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 10);
+    // A scenario without [montecarlo] and no --config: a clear error.
+    let none = maglaunch(&["mc", "paper-longitudinal", "--out", dir.join("none").to_str().unwrap()]);
+    assert_eq!(none.status.code(), Some(2));
+    assert!(text(&none.stderr).contains("[montecarlo]"), "{}", text(&none.stderr));
+    let _ = std::fs::remove_file(&config);
+}
+
+#[test]
+fn regress_mc_plan_writes_a_job_array_and_an_afterok_merge() {
+    let dir = temp_dir("plan");
+    let o = maglaunch(&[
+        "mc",
+        "plan",
+        "mc-takeoff-dispersions",
+        "--shards",
+        "8",
+        "--slurm",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let array = std::fs::read_to_string(dir.join("slurm/shards.sbatch")).unwrap();
+    assert!(array.contains("#SBATCH --array=0-7"), "{array}");
+    assert!(array.contains("--shard \"${SLURM_ARRAY_TASK_ID}/8\""), "{array}");
+    let submit = std::fs::read_to_string(dir.join("slurm/submit.sh")).unwrap();
+    assert!(submit.contains("--dependency=afterok:"), "{submit}");
+    let merge = std::fs::read_to_string(dir.join("slurm/merge.sbatch")).unwrap();
+    assert!(merge.contains("merge") && merge.contains("--expect 1000"), "{merge}");
+    // The resolved scenario every task runs keeps its [montecarlo] table.
+    let scenario = std::fs::read_to_string(dir.join("scenario.toml")).unwrap();
+    assert!(scenario.contains("[montecarlo]") && scenario.contains("runs = 1000"), "{scenario}");
+}
