@@ -112,6 +112,35 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Search the thrust and track length (and optionally the first segment's end) that give
+    /// the lowest peak acceleration while safe in every wind case; writes design.toml.
+    Design {
+        scenario: String,
+        /// Bounds of the motor thrust (N).
+        #[arg(long, default_value = "20:80", value_name = "LO:HI")]
+        thrust: String,
+        /// Bounds of the track length (m).
+        #[arg(long, default_value = "40:150", value_name = "LO:HI")]
+        track: String,
+        /// Bounds of the thrust profile's first switch time (s); not varied if absent.
+        #[arg(long, value_name = "LO:HI")]
+        switch: Option<String>,
+        /// An extra case NAME:PATH=VALUE[;PATH=VALUE] (repeatable).
+        #[arg(long = "case")]
+        cases: Vec<String>,
+        /// Only calm air (default: calm, 5 m/s head and tail wind, the paper's gusts).
+        #[arg(long)]
+        calm_only: bool,
+        /// Least separation airspeed over stall speed.
+        #[arg(long, default_value_t = 1.3)]
+        airspeed_factor: f64,
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        overrides: Vec<String>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long)]
+        force: bool,
+    },
     /// Plot the standard figures of run directories (several overlay in one figure).
     Plot {
         /// Run directories (each with timeseries.csv and summary.json).
@@ -251,6 +280,29 @@ fn main() -> ExitCode {
         Command::Mc { plan: None, scenario: None, .. } => {
             Err(anyhow::anyhow!("give a SCENARIO (or `mc plan SCENARIO`)"))
         }
+        Command::Design {
+            scenario,
+            thrust,
+            track,
+            switch,
+            cases,
+            calm_only,
+            airspeed_factor,
+            overrides,
+            out,
+            force,
+        } => cmd::design::execute(cmd::design::Args {
+            scenario: &scenario,
+            overrides: &overrides,
+            thrust: &thrust,
+            track: &track,
+            switch: switch.as_deref(),
+            cases: &cases,
+            calm_only,
+            airspeed_factor,
+            out,
+            force,
+        }),
         Command::Merge { dir, expect, out, force } => cmd::batch::merge(&dir, expect, out.as_deref(), force),
         Command::Envelope { scenario, param, lo, hi, tol, points, overrides, out, force } => {
             cmd::envelope::execute(cmd::envelope::Args {

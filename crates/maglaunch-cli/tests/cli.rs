@@ -446,3 +446,21 @@ fn regress_mc_plan_writes_a_job_array_and_an_afterok_merge() {
     let scenario = std::fs::read_to_string(dir.join("scenario.toml")).unwrap();
     assert!(scenario.contains("[montecarlo]") && scenario.contains("runs = 1000"), "{scenario}");
 }
+
+#[test]
+fn regress_design_writes_a_scenario_that_run_accepts() {
+    let out = temp_dir("design");
+    let o = maglaunch(&["design", "paper-takeoff-calm", "--calm-only", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", text(&o.stdout), text(&o.stderr));
+    let stdout = text(&o.stdout);
+    assert!(stdout.contains("safe in every case") && stdout.contains("active constraints"), "{stdout}");
+    let design: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("design.json")).unwrap()).unwrap();
+    let thrust = design["optimum"][0].as_f64().unwrap();
+    assert!((20.0..80.0).contains(&thrust), "{thrust}");
+    let run = out.join("run");
+    let r = maglaunch(&["run", out.join("design.toml").to_str().unwrap(), "--out", run.to_str().unwrap()]);
+    assert_eq!(r.status.code(), Some(0), "{}", text(&r.stderr));
+    let scenario = std::fs::read_to_string(out.join("design.toml")).unwrap();
+    assert!(scenario.contains(&format!("thrust_n = {thrust}")), "the design's thrust is in design.toml");
+}

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod batch;
+pub mod design;
 pub mod envelope;
 pub mod fit;
 pub mod paper;

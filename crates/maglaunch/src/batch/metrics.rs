@@ -26,7 +26,7 @@ const fn m(name: &'static str, meaning: &'static str) -> Metric {
 }
 
 /// The metric columns, in the order of [`RunMetrics::values`].
-pub const METRICS: [Metric; 17] = [
+pub const METRICS: [Metric; 18] = [
     m("sep_t_s", "separation time"),
     m("sep_ground_speed_m_s", "UAV ground speed at separation"),
     m("sep_airspeed_m_s", "UAV airspeed at separation"),
@@ -40,6 +40,7 @@ pub const METRICS: [Metric; 17] = [
     m("max_abs_pitch_rad", "largest cart pitch magnitude"),
     m("cart_max_speed_m_s", "cart top speed"),
     m("cart_final_x_m", "cart position at its last row"),
+    m("cart_final_speed_m_s", "cart speed at its last row"),
     m("uav_height_sep2s_m", "UAV height 2 s after separation"),
     m("uav_airspeed_sep2s_m_s", "UAV airspeed 2 s after separation"),
     m("uav_max_load_factor", "UAV peak normal load factor"),
@@ -152,6 +153,7 @@ fn values(sim: &Simulation, run: &RunResult) -> [Option<f64>; METRICS.len()] {
         max_over(cart, |o| o.euler.pitch_rad.abs()),
         max_over(cart, |o| o.velocity_t_m_s.norm()),
         cart.last().map(|o| o.state.position_t_m.x),
+        cart.last().map(|o| o.velocity_t_m_s.norm()),
         after(2.0, |r| -r.obs.state.position_t_m.z),
         after(2.0, |r| r.obs.aero.airspeed_m_s),
         max_over(&run.uav, |r| r.obs.load_factor),

@@ -1,0 +1,131 @@
+//! `maglaunch design`: the gentlest thrust and shortest track that are safe in every wind
+//! case (analysis::design); prints the optimum, its active constraints and the cases, and
+//! writes design.json and design.toml (the scenario at the optimum, which `run` accepts).
+
+use crate::Outcome;
+use anyhow::{bail, Context};
+use maglaunch::analysis::design::{
+    default_cases, design_scenario, find_design, Case, DesignResult, DesignSpec, Variable,
+};
+use maglaunch::batch::{Base, BatchOptions, ParamValue};
+use maglaunch::output::{publish_dir, write_atomically, write_json_atomically, write_provenance, Provenance};
+use maglaunch::scenario::Scenario;
+use std::path::{Path, PathBuf};
+
+pub struct Args<'a> {
+    pub scenario: &'a str,
+    pub overrides: &'a [String],
+    pub thrust: &'a str,
+    pub track: &'a str,
+    pub switch: Option<&'a str>,
+    pub cases: &'a [String],
+    pub calm_only: bool,
+    pub airspeed_factor: f64,
+    pub out: Option<PathBuf>,
+    pub force: bool,
+}
+
+fn range(flag: &str, text: &str) -> anyhow::Result<(f64, f64)> {
+    let (lo, hi) = text.split_once(':').with_context(|| format!("--{flag} {text}: expected LO:HI"))?;
+    let (lo, hi): (f64, f64) = (lo.trim().parse()?, hi.trim().parse()?);
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        bail!("--{flag} {text}: need finite LO < HI");
+    }
+    Ok((lo, hi))
+}
+
+/// `NAME:PATH=VALUE;PATH=VALUE` (values as in --set).
+fn case(base: &Base, text: &str) -> anyhow::Result<Case> {
+    let (name, sets) =
+        text.split_once(':').with_context(|| format!("--case {text}: expected NAME:PATH=VALUE[;...]"))?;
+    let mut values = Vec::new();
+    for set in sets.split(';').filter(|s| !s.trim().is_empty()) {
+        let (path, value) =
+            set.split_once('=').with_context(|| format!("--case {text}: `{set}` is not PATH=VALUE"))?;
+        let value = match value.trim().parse::<f64>() {
+            Ok(x) => ParamValue::Number(x),
+            Err(_) => ParamValue::Other(
+                format!("v = {value}").parse::<toml::Table>()?.remove("v").context("a value")?,
+            ),
+        };
+        values.push((base.path(path)?, value));
+    }
+    Ok(Case { name: name.trim().to_owned(), values })
+}
+
+pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
+    let started = std::time::Instant::now();
+    let base = Base::new(Scenario::load(a.scenario, a.overrides)?)?;
+    let out =
+        a.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/design-{}", base.scenario().name())));
+    maglaunch::output::check_target(&out, a.force)?;
+    let var = |path: &str, text: &str, flag: &str| -> anyhow::Result<Variable> {
+        let (lo, hi) = range(flag, text)?;
+        Ok(Variable { path: base.path(path)?, lo, hi })
+    };
+    let mut variables = vec![
+        var("motor.thrust_profile.0.thrust_n", a.thrust, "thrust")?,
+        var("track.length_m", a.track, "track")?,
+    ];
+    if let Some(s) = a.switch {
+        variables.push(var("motor.thrust_profile.0.until_s", s, "switch")?);
+    }
+    let mut cases =
+        if a.calm_only { vec![Case { name: "calm".into(), values: vec![] }] } else { default_cases(&base)? };
+    for c in a.cases {
+        cases.push(case(&base, c)?);
+    }
+    let spec = DesignSpec { variables, cases, airspeed_factor: a.airspeed_factor, max_iterations: 200 };
+    let result = find_design(&base, &spec, BatchOptions::default())?;
+    print(&result);
+    let scenario = design_scenario(&base, &result)?;
+    let text = scenario.resolved_toml()?;
+    let provenance = Provenance {
+        wall_s: Some(started.elapsed().as_secs_f64()),
+        ..Provenance::of_scenario(format!("design {}", a.scenario), base.scenario())
+    };
+    let resolved = base.scenario().resolved_toml()?;
+    publish_dir(&out, a.force, |d| {
+        write_json_atomically(&d.join("design.json"), &result)?;
+        write_atomically(&d.join("design.toml"), |w| w.write_all(text.as_bytes()))?;
+        write_provenance(d, &provenance, Some(&resolved))
+    })?;
+    println!(
+        "  wrote {} (run the design: maglaunch run {})",
+        out.display(),
+        Path::new(&out).join("design.toml").display()
+    );
+    Ok(if result.feasible { Outcome::Ok } else { Outcome::FailureEvent })
+}
+
+fn print(r: &DesignResult) {
+    let verdict = if r.feasible { "safe in every case" } else { "NO SAFE DESIGN FOUND within the bounds" };
+    println!(
+        "design: peak {:.3} g, {verdict} ({} evaluations, {} iterations)",
+        r.peak_accel_g, r.evaluations, r.iterations
+    );
+    for (v, x) in r.variables.iter().zip(&r.optimum) {
+        println!("  {:<34} {x:>10.4}   (bounds {} .. {})", v.path.as_str(), v.lo, v.hi);
+    }
+    println!("  active constraints:");
+    for a in &r.active {
+        println!("    {a}");
+    }
+    println!(
+        "  {:<18} {:>10} {:>8} {:>10} {:>9} {:>11} {:>10}",
+        "case", "status", "sep s", "V/Vstall", "peak g", "cart stop m", "cart m/s"
+    );
+    let f = |x: Option<f64>, p: usize| x.map_or_else(|| "-".into(), |v| format!("{v:.p$}"));
+    for c in &r.cases {
+        let status = c.failure.map_or_else(|| c.status.to_owned(), |f| format!("{}: {f}", c.status));
+        println!(
+            "  {:<18} {status:>10} {:>8} {:>10} {:>9} {:>11} {:>10}",
+            c.case,
+            f(c.sep_t_s, 3),
+            f(c.sep_airspeed_over_stall, 3),
+            f(c.peak_accel_g, 3),
+            f(c.cart_final_x_m, 2),
+            f(c.cart_final_speed_m_s, 3)
+        );
+    }
+}
