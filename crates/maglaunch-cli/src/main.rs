@@ -35,6 +35,9 @@ enum Command {
         /// Replace a non-empty output directory.
         #[arg(long)]
         force: bool,
+        /// Time-series format: csv, parquet (timeseries.parquet), or both.
+        #[arg(long, default_value = "csv", value_parser = ["csv", "parquet", "both"])]
+        format: String,
     },
     /// List the built-in presets.
     Presets,
@@ -255,8 +258,13 @@ pub enum Outcome {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { scenario, out, overrides, force } => {
-            cmd::run::execute(&scenario, out.as_deref(), &overrides, force)
+        Command::Run { scenario, out, overrides, force, format } => {
+            let format = match format.as_str() {
+                "parquet" => maglaunch::output::SeriesFormat::Parquet,
+                "both" => maglaunch::output::SeriesFormat::Both,
+                _ => maglaunch::output::SeriesFormat::Csv,
+            };
+            cmd::run::execute(&scenario, out.as_deref(), &overrides, force, format)
         }
         Command::Presets => cmd::presets::execute(),
         Command::Validate { scenario, overrides } => cmd::validate::execute(&scenario, &overrides),

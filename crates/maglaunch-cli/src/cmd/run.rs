@@ -6,7 +6,7 @@ use crate::Outcome;
 use anyhow::Context;
 use maglaunch::analysis::metrics::{CartMetrics, UavMetrics};
 use maglaunch::launch::{RunResult, RunStatus};
-use maglaunch::output::{write_run, Provenance};
+use maglaunch::output::{write_run_as, Provenance, SeriesFormat};
 use maglaunch::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -15,6 +15,7 @@ pub fn execute(
     out: Option<&Path>,
     overrides: &[String],
     force: bool,
+    format: SeriesFormat,
 ) -> anyhow::Result<Outcome> {
     let loaded = Scenario::load(scenario, overrides)?;
     let out: PathBuf = out.map_or_else(|| Path::new("out").join(loaded.name()), Path::to_path_buf);
@@ -23,7 +24,7 @@ pub fn execute(
     let sim = loaded.build()?;
     let run = sim.run().with_context(|| format!("running `{}`", sim.name))?;
     let provenance = Provenance::of_scenario(format!("run {scenario}"), &loaded);
-    let files = write_run(&out, &run, &provenance, &loaded.resolved_toml()?, force)?;
+    let files = write_run_as(&out, &run, &provenance, &loaded.resolved_toml()?, force, format)?;
     print_summary(&run);
     for f in files {
         println!("  wrote {}", f.display());

@@ -6,12 +6,14 @@
 mod atomic;
 pub mod channels;
 mod csv_table;
+mod parquet_table;
 mod provenance;
 mod summary;
 
 pub use atomic::{write_atomically, write_json_atomically};
 pub use channels::{channel, channels_of, Channel, Source, CART_CHANNELS, TIME, UAV_CHANNELS};
 pub use csv_table::{format_number, TimeseriesCsv};
+pub use parquet_table::{timeseries_table, TimeseriesParquet};
 pub use provenance::{check_target, publish_dir, utc_now, OutputError, Provenance, COMMIT};
 pub use summary::{Summary, SummaryJson};
 
@@ -25,12 +27,33 @@ pub trait Exporter {
     fn write(&self, run: &RunResult, out: &mut dyn io::Write) -> io::Result<()>;
 }
 
-/// The exporters of a run directory.
-pub const RUN_EXPORTERS: [&dyn Exporter; 2] = [&TimeseriesCsv, &SummaryJson];
+/// The time-series formats of a run directory (`summary.json` is always written).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SeriesFormat {
+    #[default]
+    Csv,
+    Parquet,
+    Both,
+}
+
+impl SeriesFormat {
+    fn exporters(self) -> Vec<&'static dyn Exporter> {
+        match self {
+            SeriesFormat::Csv => vec![&TimeseriesCsv],
+            SeriesFormat::Parquet => vec![&TimeseriesParquet],
+            SeriesFormat::Both => vec![&TimeseriesCsv, &TimeseriesParquet],
+        }
+    }
+}
 
 /// Writes a run's files into `dir` (no provenance): `timeseries.csv` and `summary.json`.
 pub fn write_run_files(dir: &Path, run: &RunResult) -> io::Result<()> {
-    for e in RUN_EXPORTERS {
+    write_run_files_as(dir, run, SeriesFormat::Csv)
+}
+
+/// As [`write_run_files`], the time series in `format`.
+pub fn write_run_files_as(dir: &Path, run: &RunResult, format: SeriesFormat) -> io::Result<()> {
+    for e in format.exporters().into_iter().chain([&SummaryJson as &dyn Exporter]) {
         write_atomically(&dir.join(e.file_name()), |w| e.write(run, w))?;
     }
     Ok(())
@@ -53,9 +76,21 @@ pub fn write_run(
     scenario_toml: &str,
     force: bool,
 ) -> Result<Vec<PathBuf>, OutputError> {
+    write_run_as(dir, run, provenance, scenario_toml, force, SeriesFormat::Csv)
+}
+
+/// As [`write_run`], the time series in `format`.
+pub fn write_run_as(
+    dir: &Path,
+    run: &RunResult,
+    provenance: &Provenance,
+    scenario_toml: &str,
+    force: bool,
+    format: SeriesFormat,
+) -> Result<Vec<PathBuf>, OutputError> {
     let provenance = Provenance { wall_s: Some(run.solver.wall_s), ..provenance.clone() };
     publish_dir(dir, force, |d| {
-        write_run_files(d, run)?;
+        write_run_files_as(d, run, format)?;
         write_provenance(d, &provenance, Some(scenario_toml))
     })
 }
