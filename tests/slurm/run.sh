@@ -111,8 +111,8 @@ done
 for log in "$S"/array/slurm/*.log; do echo "--- $(basename "$log")"; cat "$log"; done
 
 "$BIN" mc paper-takeoff-calm --config "$S/mc.toml" --out "$S/unsharded" >/dev/null
-for f in runs.parquet runs.csv mc.json report.md; do
+for f in runs.parquet runs.csv mc.json report.md figures/histograms.png figures/margin_cdf.png figures/scatter.png; do
   cmp "$S/array/$f" "$S/unsharded/$f" || { echo "slurm test: $f differs between the job array and the unsharded run"; exit 1; }
 done
 ls "$S/array"/shard-*.parquet | wc -l | grep -qx 4 || { echo "slurm test: expected 4 shard files"; exit 1; }
-echo "slurm test: PASSED: 4 array tasks + afterok merge; runs.parquet, runs.csv, mc.json and report.md identical to the unsharded run"
+echo "slurm test: PASSED: 4 array tasks + afterok merge; runs.parquet, runs.csv, mc.json, report.md and its figures identical to the unsharded run"

@@ -5,6 +5,7 @@
 //! via plotters with its pure-Rust text rendering (ab_glyph) and a bundled DejaVu Sans
 //! (`assets/`, Bitstream Vera licence): no C font stack, nothing fetched.
 
+pub mod batch_figures;
 mod chart;
 pub mod figures;
 mod font;

@@ -118,11 +118,31 @@ fn publish(
     };
     let resolved = base.scenario().resolved_toml()?;
     publish_dir(out, force, |d| {
-        write_batch(d, table, &summary).map_err(std::io::Error::other)?;
+        write_files(d, table, &summary)?;
         write_provenance(d, &provenance, Some(&resolved))
     })?;
     print_summary(&summary, out);
     Ok(())
+}
+
+/// The figures (figures/*.png) and then the table, statistics and report linking them.
+fn write_files(dir: &Path, table: &Table, summary: &BatchSummary) -> std::io::Result<()> {
+    use maglaunch_plot::batch_figures::{histograms, margin_cdf, scatter};
+    let figures_dir = dir.join("figures");
+    std::fs::create_dir_all(&figures_dir)?;
+    let drawn = [
+        ("Distributions of the key metrics", "histograms.png", histograms(table)),
+        ("CDF of the separation airspeed margin", "margin_cdf.png", margin_cdf(table, 1.3)),
+        ("Key metric against each input", "scatter.png", scatter(table, &summary.info.inputs)),
+    ];
+    let mut links = Vec::new();
+    for (caption, file, figure) in drawn {
+        if let Some(figure) = figure {
+            maglaunch_plot::render(&figure, &figures_dir.join(file)).map_err(std::io::Error::other)?;
+            links.push((caption.to_owned(), format!("figures/{file}")));
+        }
+    }
+    write_batch(dir, table, summary, &links).map_err(std::io::Error::other)
 }
 
 fn print_summary(s: &BatchSummary, out: &Path) {
@@ -265,11 +285,11 @@ pub fn merge(dir: &Path, expect: u64, out: Option<&Path>, force: bool) -> anyhow
     let summary = BatchSummary::of(info, &table);
     match out {
         Some(out) => {
-            publish_dir(out, force, |d| write_batch(d, &table, &summary).map_err(std::io::Error::other))?;
+            publish_dir(out, force, |d| write_files(d, &table, &summary))?;
             print_summary(&summary, out);
         }
         None => {
-            write_batch(dir, &table, &summary)?;
+            write_files(dir, &table, &summary)?;
             print_summary(&summary, dir);
         }
     }

@@ -93,15 +93,21 @@ impl BatchSummary {
 }
 
 /// Writes the runs table, the statistics and the report into `dir` (a staging directory
-/// that the caller publishes).
-pub fn write_batch(dir: &Path, table: &Table, summary: &BatchSummary) -> Result<(), TableError> {
+/// that the caller publishes); `figures` are (caption, path relative to `dir`) of figures
+/// already drawn there, linked from the report.
+pub fn write_batch(
+    dir: &Path,
+    table: &Table,
+    summary: &BatchSummary,
+    figures: &[(String, String)],
+) -> Result<(), TableError> {
     let parquet = table.to_parquet()?;
     crate::output::write_atomically(&dir.join("runs.parquet"), |w| w.write_all(&parquet))?;
     let mut csv = Vec::new();
     table.write_csv(&mut csv)?;
     crate::output::write_atomically(&dir.join("runs.csv"), |w| w.write_all(&csv))?;
     crate::output::write_json_atomically(&dir.join(summary.info.kind.stats_file()), summary)?;
-    let md = report_md(summary);
+    let md = report_md(summary, figures);
     crate::output::write_atomically(&dir.join("report.md"), |w| w.write_all(md.as_bytes()))?;
     Ok(())
 }
@@ -112,7 +118,7 @@ fn num(x: Option<f64>) -> String {
 
 /// A readable report: the runs, the failures with their intervals, every metric's spread,
 /// and the strongest input-metric rank correlations.
-pub fn report_md(s: &BatchSummary) -> String {
+pub fn report_md(s: &BatchSummary, figures: &[(String, String)]) -> String {
     let mut md = String::new();
     let (info, st) = (&s.info, &s.stats);
     let _ = writeln!(
@@ -174,6 +180,12 @@ pub fn report_md(s: &BatchSummary) -> String {
     let _ = writeln!(md, "\n## Sensitivity (Spearman rank correlation, strongest first)\n\n| metric | input | rho |\n|---|---|---|");
     for (metric, input, rho) in strongest.iter().take(20) {
         let _ = writeln!(md, "| {metric} | {input} | {rho:+.3} |");
+    }
+    if !figures.is_empty() {
+        let _ = writeln!(md, "\n## Figures\n");
+        for (caption, path) in figures {
+            let _ = writeln!(md, "![{caption}]({path})\n");
+        }
     }
     md
 }
