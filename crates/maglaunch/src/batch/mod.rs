@@ -13,6 +13,7 @@
 //! same table for any number of threads or shards. A run that panics (a defect, never an
 //! input's fault) is a row with the error `panic`, so one run cannot take a batch down.
 
+pub mod arrow_schema;
 pub mod metrics;
 pub mod montecarlo;
 pub mod params;

@@ -7,8 +7,11 @@
 //! in the column names (`sep_airspeed_m_s`), as in `timeseries.csv`. Parquet files are
 //! written with Snappy compression (pure Rust), one row group, a fixed `created_by` and the
 //! batch's description in the file's key-value metadata, so that the same table always
-//! gives the same bytes: a merged sharded run is bit-identical to an unsharded one.
+//! gives the same bytes: a merged sharded run is bit-identical to an unsharded one. The file
+//! also carries its Arrow schema (`arrow_schema`), so that Arrow readers (pandas, polars,
+//! MATLAB) see each column's unit in its field metadata.
 
+use super::arrow_schema::{base64, schema_message, unit_from_name};
 use parquet::basic::{Compression, LogicalType, Repetition, Type as PhysicalType};
 use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
 use parquet::file::metadata::KeyValue;
@@ -19,6 +22,9 @@ use parquet::record::Field;
 use parquet::schema::types::Type;
 use std::io::{self, Write};
 use std::sync::Arc;
+
+/// The file metadata key of the Arrow schema (written on every write, dropped on reading).
+const ARROW_SCHEMA: &str = "ARROW:schema";
 
 /// One column's values.
 #[derive(Debug, Clone, PartialEq)]
@@ -171,7 +177,13 @@ impl Table {
     pub fn to_parquet(&self) -> Result<Vec<u8>, TableError> {
         let fields = self.columns.iter().map(|c| parquet_field(c).map(Arc::new)).collect::<Result<_, _>>()?;
         let schema = Type::group_type_builder("runs").with_fields(fields).build()?;
-        let metadata = self.metadata.iter().map(|(k, v)| KeyValue::new(k.clone(), v.clone())).collect();
+        let mut metadata: Vec<KeyValue> = self
+            .metadata
+            .iter()
+            .filter(|(k, _)| k != ARROW_SCHEMA)
+            .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+            .collect();
+        metadata.push(KeyValue::new(ARROW_SCHEMA.to_owned(), self.arrow_schema()));
         let props = WriterProperties::builder()
             .set_compression(Compression::SNAPPY)
             .set_created_by(format!("maglaunch {}", env!("CARGO_PKG_VERSION")))
@@ -190,13 +202,27 @@ impl Table {
         Ok(writer.into_inner()?)
     }
 
+    /// The Arrow schema (base64), each field's `unit` from the `maglaunch.units` metadata
+    /// (a JSON map) when it names the column, else from the column name's suffix.
+    fn arrow_schema(&self) -> String {
+        let units: std::collections::BTreeMap<String, String> =
+            self.meta("maglaunch.units").and_then(|u| serde_json::from_str(u).ok()).unwrap_or_default();
+        let unit = |name: &str| units.get(name).cloned().or_else(|| unit_from_name(name).map(str::to_owned));
+        base64(&schema_message(self, unit))
+    }
+
     /// Reads a table that [`to_parquet`](Self::to_parquet) wrote.
     pub fn read_parquet(bytes: Vec<u8>) -> Result<Table, TableError> {
         let reader = SerializedFileReader::new(bytes::Bytes::from(bytes))?;
         let meta = reader.metadata().file_metadata();
         let metadata = meta
             .key_value_metadata()
-            .map(|kv| kv.iter().map(|k| (k.key.clone(), k.value.clone().unwrap_or_default())).collect())
+            .map(|kv| {
+                kv.iter()
+                    .filter(|k| k.key != ARROW_SCHEMA)
+                    .map(|k| (k.key.clone(), k.value.clone().unwrap_or_default()))
+                    .collect()
+            })
             .unwrap_or_default();
         let mut columns: Vec<Column> = meta
             .schema_descr()

@@ -1,9 +1,9 @@
 //! `timeseries.parquet`: the same channels as `timeseries.csv` (the one channel table), as
 //! 64-bit float columns, a missing body row a null. The units are in the column names, as in
 //! the CSV, and once more as a JSON map `{"cart_x_m": "m", ...}` under the file's key-value
-//! metadata key `maglaunch.units`. Snappy-compressed, one row group (`batch::table`).
-//! WARNING: the units are not Arrow field metadata (that needs the Arrow schema, which this
-//! writer does not produce): readers see them in the names and the file metadata.
+//! metadata key `maglaunch.units`, and as each field's `unit` in the file's Arrow schema
+//! (pandas, polars and MATLAB read it as field metadata). Snappy-compressed, one row group
+//! (`batch::table`).
 
 use super::channels::{channels_of, Source};
 use super::Exporter;
