@@ -141,13 +141,6 @@ pub fn runs_table(paths: &[ParamPath], inputs: &[RunInputs], rows: &[RunMetrics]
     Table { columns, metadata: Vec::new() }
 }
 
-/// The names of the runs table's columns that are not inputs (for readers of the table).
-pub fn output_columns() -> impl Iterator<Item = &'static str> {
-    ["run", "status", "failure", "failure_t_s", "final_event", "message"]
-        .into_iter()
-        .chain(METRICS.iter().map(|m| m.name))
-}
-
 /// Why a batch did not give its table.
 #[derive(Debug, thiserror::Error)]
 pub enum BatchError {
