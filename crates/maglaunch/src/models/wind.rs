@@ -112,24 +112,17 @@ pub fn dryden_low_altitude(h_m: f64, w20_m_s: f64) -> ((f64, f64, f64), (f64, f6
     ((sigma_uv, sigma_uv, sigma_w), (l_uv, l_uv, l_w))
 }
 
-/// A seeded normal stream (xorshift64* and Box-Muller): deterministic, no dependency.
-struct NormalStream(u64);
+/// The seeded standard-normal stream of a turbulence series: ChaCha8 keyed by the seed
+/// (`rand_chacha`, the same stream on any machine) through `rand_distr`'s normal sampler.
+struct NormalStream(rand_chacha::ChaCha8Rng);
 
 impl NormalStream {
     fn new(seed: u64) -> Self {
-        Self(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        Self(rand::SeedableRng::seed_from_u64(seed))
     }
 
     fn normal(&mut self) -> f64 {
-        let (u1, u2) = (self.uniform(), self.uniform());
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        rand_distr::Distribution::sample(&rand_distr::StandardNormal, &mut self.0)
     }
 }
 
