@@ -137,12 +137,8 @@ enum Command {
         /// Least separation airspeed over stall speed.
         #[arg(long, default_value_t = 1.3)]
         airspeed_factor: f64,
-        #[arg(long = "set", value_name = "PATH=VALUE")]
-        overrides: Vec<String>,
-        #[arg(long)]
-        out: Option<PathBuf>,
-        #[arg(long)]
-        force: bool,
+        #[command(flatten)]
+        batch: BatchArgs,
     },
     /// Plot the standard figures of run directories (several overlay in one figure).
     Plot {
@@ -181,7 +177,7 @@ struct BatchArgs {
     /// Override a scenario field of every run (repeatable).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     overrides: Vec<String>,
-    /// Output directory (default: out/sweep-NAME or out/mc-NAME).
+    /// Output directory (default: out/sweep-NAME, out/mc-NAME or out/design-NAME).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Replace a non-empty output directory.
@@ -288,29 +284,17 @@ fn main() -> ExitCode {
         Command::Mc { plan: None, scenario: None, .. } => {
             Err(anyhow::anyhow!("give a SCENARIO (or `mc plan SCENARIO`)"))
         }
-        Command::Design {
-            scenario,
-            thrust,
-            track,
-            switch,
-            cases,
-            calm_only,
-            airspeed_factor,
-            overrides,
-            out,
-            force,
-        } => cmd::design::execute(cmd::design::Args {
-            scenario: &scenario,
-            overrides: &overrides,
-            thrust: &thrust,
-            track: &track,
-            switch: switch.as_deref(),
-            cases: &cases,
-            calm_only,
-            airspeed_factor,
-            out,
-            force,
-        }),
+        Command::Design { scenario, thrust, track, switch, cases, calm_only, airspeed_factor, batch } => {
+            cmd::design::execute(cmd::design::Args {
+                common: batch.common(&scenario),
+                thrust: &thrust,
+                track: &track,
+                switch: switch.as_deref(),
+                cases: &cases,
+                calm_only,
+                airspeed_factor,
+            })
+        }
         Command::Merge { dir, expect, out, force } => cmd::batch::merge(&dir, expect, out.as_deref(), force),
         Command::Envelope { scenario, param, lo, hi, tol, points, overrides, out, force } => {
             cmd::envelope::execute(cmd::envelope::Args {

@@ -14,7 +14,7 @@ use maglaunch::batch::sweep::{Grid, RunList, Sweep};
 use maglaunch::batch::{self, Base, BatchInfo, BatchOptions, BatchSummary, Progress, Table};
 use maglaunch::output::{publish_dir, write_provenance, Provenance};
 use maglaunch::scenario::config::MonteCarloConfig;
-use maglaunch::scenario::Scenario;
+use maglaunch::scenario::{Config, Scenario};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
@@ -31,11 +31,11 @@ pub struct Common<'a> {
 }
 
 impl Common<'_> {
-    fn base(&self) -> anyhow::Result<Base> {
+    pub(crate) fn base(&self) -> anyhow::Result<Base> {
         Ok(Base::new(Scenario::load(self.scenario, self.overrides)?)?)
     }
 
-    fn options(&self) -> anyhow::Result<BatchOptions> {
+    pub(crate) fn options(&self) -> anyhow::Result<BatchOptions> {
         let r = self.sample_rate_hz;
         if !(r.is_finite() && (1.0..=100_000.0).contains(&r)) {
             bail!("--sample-rate-hz = {r}: must be 1 to 100000 Hz");
@@ -44,7 +44,7 @@ impl Common<'_> {
     }
 
     /// Threads: `--threads`, else Slurm's `SLURM_CPUS_PER_TASK`, else every core.
-    fn pool(&self) -> anyhow::Result<rayon::ThreadPool> {
+    pub(crate) fn pool(&self) -> anyhow::Result<rayon::ThreadPool> {
         let from_slurm = std::env::var("SLURM_CPUS_PER_TASK").ok().and_then(|s| s.parse().ok());
         let n = self.threads.or(from_slurm).unwrap_or(0);
         Ok(rayon::ThreadPoolBuilder::new().num_threads(n).build()?)
@@ -199,13 +199,21 @@ pub fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Re
     let table = with_progress(&pool, "sweep", total, &progress, || {
         batch::sweep_table(&base, &sweep, &opts, &progress)
     })?;
-    let info = BatchInfo::of(&table).context("the sweep's table describes itself")?;
-    publish(&out, c.force, &table, info, &base, format!("sweep {}", c.scenario), started)?;
+    publish(
+        &out,
+        c.force,
+        &table,
+        batch::sweep_info(&base, &sweep),
+        &base,
+        format!("sweep {}", c.scenario),
+        started,
+    )?;
     Ok(Outcome::Ok)
 }
 
-fn monte_carlo(base: &Base, config: Option<&Path>) -> anyhow::Result<MonteCarlo> {
-    let cfg: MonteCarloConfig = match config {
+/// The Monte Carlo's table: from `--config FILE`, else the scenario's own.
+fn montecarlo_config(base: &Base, config: Option<&Path>) -> anyhow::Result<MonteCarloConfig> {
+    Ok(match config {
         Some(path) => {
             #[derive(serde::Deserialize)]
             struct File {
@@ -223,8 +231,11 @@ fn monte_carlo(base: &Base, config: Option<&Path>) -> anyhow::Result<MonteCarlo>
                 base.scenario().name()
             )
         })?,
-    };
-    Ok(MonteCarlo::new(base, &cfg)?)
+    })
+}
+
+fn monte_carlo(base: &Base, config: Option<&Path>) -> anyhow::Result<MonteCarlo> {
+    Ok(MonteCarlo::new(base, &montecarlo_config(base, config)?)?)
 }
 
 /// `maglaunch mc`: all runs, or one shard's block with `--shard I/N`.
@@ -306,7 +317,8 @@ pub fn plan(
     cpus_per_task: usize,
 ) -> anyhow::Result<Outcome> {
     let base = c.base()?;
-    let mc = monte_carlo(&base, config)?;
+    let cfg = montecarlo_config(&base, config)?;
+    let mc = MonteCarlo::new(&base, &cfg)?;
     if !(1..=mc.runs.min(1_000_000)).contains(&shards) {
         bail!("--shards = {shards}: must be 1 to the number of runs ({}, at most 1000000)", mc.runs);
     }
@@ -316,15 +328,9 @@ pub fn plan(
     let exe = std::env::current_exe()?;
     // The scenario as resolved, with its [montecarlo] table: every shard runs the same input.
     let mut resolved = base.scenario().clone();
-    if let Some(cfg) = config {
-        let text = std::fs::read_to_string(cfg)?;
-        let mut table: toml::Table = resolved.resolved_toml()?.parse()?;
-        let extra: toml::Table = text.parse()?;
-        table.insert(
-            "montecarlo".into(),
-            extra.get("montecarlo").cloned().context("--config has no [montecarlo]")?,
-        );
-        resolved = Scenario::from_toml(&toml::to_string(&table)?, "plan", &[], None)?;
+    match &mut resolved.config {
+        Config::Launch(s) => s.montecarlo = Some(cfg),
+        Config::FreeFlight(s) => s.montecarlo = Some(cfg),
     }
     let scenario = dir.join("scenario.toml");
     let text = resolved.resolved_toml()?;

@@ -7,22 +7,19 @@ use anyhow::{bail, Context};
 use maglaunch::analysis::design::{
     default_cases, design_scenario, find_design, Case, DesignResult, DesignSpec, Variable,
 };
-use maglaunch::batch::{Base, BatchOptions, ParamValue};
+use maglaunch::batch::{Base, ParamValue};
 use maglaunch::output::{publish_dir, write_atomically, write_json_atomically, write_provenance, Provenance};
-use maglaunch::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
 pub struct Args<'a> {
-    pub scenario: &'a str,
-    pub overrides: &'a [String],
+    /// The scenario, overrides, output, threads and sample rate, as the batch commands take them.
+    pub common: crate::cmd::batch::Common<'a>,
     pub thrust: &'a str,
     pub track: &'a str,
     pub switch: Option<&'a str>,
     pub cases: &'a [String],
     pub calm_only: bool,
     pub airspeed_factor: f64,
-    pub out: Option<PathBuf>,
-    pub force: bool,
 }
 
 fn range(flag: &str, text: &str) -> anyhow::Result<(f64, f64)> {
@@ -42,23 +39,21 @@ fn case(base: &Base, text: &str) -> anyhow::Result<Case> {
     for set in sets.split(';').filter(|s| !s.trim().is_empty()) {
         let (path, value) =
             set.split_once('=').with_context(|| format!("--case {text}: `{set}` is not PATH=VALUE"))?;
-        let value = match value.trim().parse::<f64>() {
-            Ok(x) => ParamValue::Number(x),
-            Err(_) => ParamValue::Other(
-                format!("v = {value}").parse::<toml::Table>()?.remove("v").context("a value")?,
-            ),
-        };
-        values.push((base.path(path)?, value));
+        let value = (base.path(path)?, ParamValue::parse(value));
+        // A value of the wrong type is an error now, not an infeasible case later.
+        base.with(std::slice::from_ref(&value))?;
+        values.push(value);
     }
     Ok(Case { name: name.trim().to_owned(), values })
 }
 
 pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
     let started = std::time::Instant::now();
-    let base = Base::new(Scenario::load(a.scenario, a.overrides)?)?;
+    let c = &a.common;
+    let base = c.base()?;
     let out =
-        a.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/design-{}", base.scenario().name())));
-    maglaunch::output::check_target(&out, a.force)?;
+        c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/design-{}", base.scenario().name())));
+    maglaunch::output::check_target(&out, c.force)?;
     let var = |path: &str, text: &str, flag: &str| -> anyhow::Result<Variable> {
         let (lo, hi) = range(flag, text)?;
         Ok(Variable { path: base.path(path)?, lo, hi })
@@ -76,16 +71,17 @@ pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
         cases.push(case(&base, c)?);
     }
     let spec = DesignSpec { variables, cases, airspeed_factor: a.airspeed_factor, max_iterations: 200 };
-    let result = find_design(&base, &spec, BatchOptions::default())?;
+    let opts = c.options()?;
+    let result = c.pool()?.install(|| find_design(&base, &spec, opts))?;
     print(&result);
     let scenario = design_scenario(&base, &result)?;
     let text = scenario.resolved_toml()?;
     let provenance = Provenance {
         wall_s: Some(started.elapsed().as_secs_f64()),
-        ..Provenance::of_scenario(format!("design {}", a.scenario), base.scenario())
+        ..Provenance::of_scenario(format!("design {}", c.scenario), base.scenario())
     };
     let resolved = base.scenario().resolved_toml()?;
-    publish_dir(&out, a.force, |d| {
+    publish_dir(&out, c.force, |d| {
         write_json_atomically(&d.join("design.json"), &result)?;
         write_atomically(&d.join("design.toml"), |w| w.write_all(text.as_bytes()))?;
         write_provenance(d, &provenance, Some(&resolved))

@@ -153,7 +153,7 @@ impl CostFunction for Problem<'_> {
         let outside: f64 = u.iter().map(|&u| (u.clamp(0.0, 1.0) - u).powi(2)).sum();
         let x = self.physical(u);
         let cases = self.cases_at(&x);
-        let peak = cases.iter().filter_map(|c| c.peak_accel_g).fold(0.0, f64::max);
+        let peak = worst_peak_g(&cases);
         let violation: f64 = cases.iter().map(|c| c.violation).sum();
         let track = self.spec.variables.get(1).map_or(0.0, |v| 0.01 * x[1] / v.hi);
         Ok(peak + track + 100.0 * violation + 1e3 * outside)
@@ -197,7 +197,7 @@ pub fn find_design(base: &Base, spec: &DesignSpec, opts: BatchOptions) -> Result
     let optimum = problem.physical(&best_u);
     let cases = problem.cases_at(&optimum);
     let feasible = cases.iter().all(|c| c.violation == 0.0);
-    let peak = cases.iter().filter_map(|c| c.peak_accel_g).fold(0.0, f64::max);
+    let peak = worst_peak_g(&cases);
     let evaluations = problem.evaluations.load(std::sync::atomic::Ordering::Relaxed);
     Ok(DesignResult {
         variables: spec.variables.clone(),
@@ -209,6 +209,11 @@ pub fn find_design(base: &Base, spec: &DesignSpec, opts: BatchOptions) -> Result
         evaluations,
         iterations,
     })
+}
+
+/// The largest peak acceleration over the cases (the objective).
+fn worst_peak_g(cases: &[CaseResult]) -> f64 {
+    cases.iter().filter_map(|c| c.peak_accel_g).fold(0.0, f64::max)
 }
 
 /// The constraints within 1 % of their limits (and variables at their bounds).

@@ -162,16 +162,19 @@ pub fn sweep_table(
     progress: &Progress,
 ) -> Result<Table, BatchError> {
     let inputs = sweep.runs()?;
-    let paths = sweep.paths();
     let rows = run_all(base, &inputs, opts, progress)?;
-    let info = BatchInfo {
+    Ok(Table { metadata: sweep_info(base, sweep).metadata(), ..runs_table(&sweep.paths(), &inputs, &rows) })
+}
+
+/// The description of a sweep's table.
+pub fn sweep_info(base: &Base, sweep: &sweep::Sweep) -> BatchInfo {
+    BatchInfo {
         kind: BatchKind::Sweep,
         scenario: base.scenario().name().to_owned(),
-        inputs: paths.iter().map(ToString::to_string).collect(),
-        runs: inputs.len() as u64,
+        inputs: sweep.paths().iter().map(ToString::to_string).collect(),
+        runs: sweep.len().unwrap_or(0) as u64,
         seed: None,
-    };
-    Ok(Table { metadata: info.metadata(), ..runs_table(&paths, &inputs, &rows) })
+    }
 }
 
 /// The table of a Monte Carlo's runs `range` (all of them, or a shard's block).

@@ -52,6 +52,15 @@ impl ParamValue {
         }
     }
 
+    /// A value as a user writes it (a list cell, a `--case` value): a number, else as `--set`
+    /// reads it (any TOML value, or a bare string).
+    pub fn parse(text: &str) -> Self {
+        match text.trim().parse::<f64>() {
+            Ok(x) => ParamValue::Number(x),
+            Err(_) => ParamValue::Other(crate::scenario::parse_value(text.trim())),
+        }
+    }
+
     /// The number, if the value is one (integers included).
     pub fn as_f64(&self) -> Option<f64> {
         match self {
@@ -105,16 +114,11 @@ impl Base {
         }
         let keys = p.keys();
         let parent = keys.split_last().map_or(&[][..], |(_, parent)| parent);
-        let mut node = &toml::Value::Table(self.table.clone());
-        for (i, key) in parent.iter().enumerate() {
-            let child = match node {
-                toml::Value::Table(t) => t.get(*key),
-                toml::Value::Array(a) => key.parse::<usize>().ok().and_then(|k| a.get(k)),
-                _ => None,
-            };
-            node = child.ok_or_else(|| {
-                bad(format!("the scenario has no `{}` (set it in the scenario first)", keys[..=i].join(".")))
-            })?;
+        if !parent.is_empty() {
+            if let Err(missing) = self.lookup(parent) {
+                let at = keys[..=missing].join(".");
+                return Err(bad(format!("the scenario has no `{at}` (set it in the scenario first)")));
+            }
         }
         // The leaf: a field the configuration knows (set to its own value, or a number).
         let probe = self.value_at(&p).unwrap_or(toml::Value::Float(0.0));
@@ -124,15 +128,23 @@ impl Base {
 
     /// The base's value at `path`, if it has one.
     pub fn value_at(&self, path: &ParamPath) -> Option<toml::Value> {
-        let mut node = &toml::Value::Table(self.table.clone());
-        for key in path.keys() {
-            node = match node {
-                toml::Value::Table(t) => t.get(key)?,
-                toml::Value::Array(a) => a.get(key.parse::<usize>().ok()?)?,
-                _ => return None,
+        self.lookup(&path.keys()).ok().cloned()
+    }
+
+    /// The base table's node at `keys`; on a miss, the index of the first key that is not
+    /// there (0 for no keys). A key indexes a table, a number an array.
+    fn lookup(&self, keys: &[&str]) -> Result<&toml::Value, usize> {
+        let (first, rest) = keys.split_first().ok_or(0usize)?;
+        let mut node = self.table.get(*first).ok_or(0usize)?;
+        for (i, key) in rest.iter().enumerate() {
+            let child = match node {
+                toml::Value::Table(t) => t.get(*key),
+                toml::Value::Array(a) => key.parse::<usize>().ok().and_then(|k| a.get(k)),
+                _ => None,
             };
+            node = child.ok_or(i + 1)?;
         }
-        Some(node.clone())
+        Ok(node)
     }
 
     /// The base's number at `path` (integers included), if it is one.

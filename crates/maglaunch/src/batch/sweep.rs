@@ -71,22 +71,12 @@ impl RunList {
         let mut rows = Vec::new();
         for (line, record) in reader.records().enumerate() {
             let record = record.map_err(|e| bad(format!("row {}: {e}", line + 1)))?;
-            rows.push(record.iter().map(cell_value).collect());
+            rows.push(record.iter().map(ParamValue::parse).collect());
         }
         if rows.is_empty() {
             return Err(bad("the list has no runs".into()));
         }
         Ok(Self { paths, rows })
-    }
-}
-
-fn cell_value(cell: &str) -> ParamValue {
-    if let Ok(x) = cell.parse::<f64>() {
-        return ParamValue::Number(x);
-    }
-    match format!("v = {cell}").parse::<toml::Table>() {
-        Ok(mut t) => ParamValue::Other(t.remove("v").unwrap_or_else(|| toml::Value::String(cell.to_owned()))),
-        Err(_) => ParamValue::Other(toml::Value::String(cell.to_owned())),
     }
 }
 

@@ -62,9 +62,7 @@ impl FreeFlight {
         (2.0 * weight_n / (rho * a.wing_area_m2 * a.max_lift_coefficient(self.aero.controls.elevator_rad)))
             .sqrt()
     }
-}
 
-impl FreeFlight {
     pub fn new(uav: Uav, wind: WindField, gravity_m_s2: f64, site_altitude_m: f64) -> Self {
         let events = [
             EventSpec { direction: Direction::Falling, terminal: true },

@@ -140,13 +140,10 @@ impl AeroCoefficients {
         let cl = |a: f64| self.lift_coefficient(a, 0.0, de);
         let step = 0.05f64.to_radians();
         let n = (self.stall_alpha_rad / step).ceil().max(1.0) as usize;
-        let best = (0..=n).map(|i| (i as f64 * step).min(self.stall_alpha_rad)).fold(0.0, |b, a| {
-            if cl(a) > cl(b) {
-                a
-            } else {
-                b
-            }
-        });
+        let (best, _) = (0..=n)
+            .map(|i| (i as f64 * step).min(self.stall_alpha_rad))
+            .map(|a| (a, cl(a)))
+            .fold((0.0, cl(0.0)), |b, a| if a.1 > b.1 { a } else { b });
         let (mut lo, mut hi) = ((best - step).max(0.0), (best + step).min(self.stall_alpha_rad));
         let r = 0.5 * (5f64.sqrt() - 1.0);
         while hi - lo > 1e-9 {

@@ -5,7 +5,7 @@
 //! (pandas, polars and MATLAB read it as field metadata). Snappy-compressed, one row group
 //! (`batch::table`).
 
-use super::channels::{channels_of, Source};
+use super::channels::channels_of;
 use super::Exporter;
 use crate::batch::{Column, Table, Values};
 use crate::launch::RunResult;
@@ -19,13 +19,7 @@ pub fn timeseries_table(run: &RunResult) -> Table {
     let columns = channels
         .iter()
         .map(|c| {
-            let values = (0..run.len())
-                .map(|i| match c.source {
-                    Source::Time => Some(run.t_s(i)),
-                    Source::Cart(f) => run.cart.get(i).map(f),
-                    Source::Uav(f) => run.uav.get(i).map(f),
-                })
-                .collect();
+            let values = (0..run.len()).map(|i| c.value(run, i)).collect();
             Column { name: c.name.to_owned(), values: Values::Float(values) }
         })
         .collect();
@@ -65,12 +59,7 @@ mod tests {
         for c in channels_of(&run) {
             let Some(Values::Float(col)) = back.column(c.name) else { panic!("no column {}", c.name) };
             for (i, v) in col.iter().enumerate() {
-                let expected = match c.source {
-                    Source::Time => Some(run.t_s(i)),
-                    Source::Cart(f) => run.cart.get(i).map(f),
-                    Source::Uav(f) => run.uav.get(i).map(f),
-                };
-                assert_eq!(v.map(f64::to_bits), expected.map(f64::to_bits), "{} row {i}", c.name);
+                assert_eq!(v.map(f64::to_bits), c.value(&run, i).map(f64::to_bits), "{} row {i}", c.name);
             }
         }
         let units: serde_json::Value = serde_json::from_str(back.meta("maglaunch.units").unwrap()).unwrap();

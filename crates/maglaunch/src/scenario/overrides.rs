@@ -59,7 +59,9 @@ fn set_path(node: &mut Value, keys: &[&str], value: Value) -> Result<(), String>
     set_path(child, rest, value)
 }
 
-fn parse_value(raw: &str) -> Value {
+/// A `--set` value: any TOML value (`1.5`, `true`, `[0.0, 1.0]`, `{ ... }`); anything else is
+/// a bare string (`dopri5`).
+pub(crate) fn parse_value(raw: &str) -> Value {
     match format!("v = {raw}").parse::<Table>() {
         Ok(mut t) => t.remove("v").unwrap_or_else(|| Value::String(raw.to_owned())),
         Err(_) => Value::String(raw.to_owned()),
