@@ -79,10 +79,58 @@ fn regress_track_end_is_a_failure_and_the_uav_flies_on() {
     assert_eq!(kinds, [PhaseKind::Attached, PhaseKind::Separated, PhaseKind::UavAlone]);
     assert_eq!(r.phases[1].ended_by, Some(Event::TrackEnd));
     assert!(r.uav.len() > r.cart.len() + 3000, "{} UAV rows, {} cart rows", r.uav.len(), r.cart.len());
-    // The UAV alone is the same flight as with the cart still running (bodies independent).
+    // The UAV's flight is its own phase, with its own steps: bit for bit the flight it makes
+    // with the cart still running, but for its extra row at the cart's `track_end` instant.
     let free = run("paper-takeoff-calm", &["uav.separation.cart_thrust_after=\"cut\""]);
-    let (a, b) = (&r.uav.last().unwrap().obs, &free.uav.last().unwrap().obs);
-    assert!((a.state.position_t_m - b.state.position_t_m).norm() < 1e-6);
+    let without_extra: Vec<_> = r.uav.iter().filter(|u| u.obs.t_s != t_end_track).cloned().collect();
+    assert_eq!(without_extra.len() + 1, r.uav.len(), "one extra UAV row, at the cart's event");
+    assert!(without_extra == free.uav, "the UAV's rows do not depend on the cart after separation");
+}
+
+/// Cart and UAV rows share one time grid: row `i` of each is the same instant (bit for bit),
+/// and every event with a root has a row in each body whose phase covers it.
+fn assert_one_row_grid(r: &RunResult) {
+    assert!(!r.cart.is_empty() && r.uav.len() >= r.cart.len(), "{}", r.name);
+    for (i, (c, u)) in r.cart.iter().zip(&r.uav).enumerate() {
+        assert_eq!(
+            c.t_s.to_bits(),
+            u.obs.t_s.to_bits(),
+            "{}: row {i}: cart {} s, UAV {} s",
+            r.name,
+            c.t_s,
+            u.obs.t_s
+        );
+    }
+    let cart_end = r.cart.last().unwrap().t_s;
+    for e in r.events.iter().filter(|e| e.event != Event::ThrustChange) {
+        assert!(r.uav.iter().any(|u| u.obs.t_s == e.t_s), "{}: no UAV row at {:?}", r.name, e);
+        if e.t_s <= cart_end {
+            assert!(r.cart.iter().any(|c| c.t_s == e.t_s), "{}: no cart row at {:?}", r.name, e);
+        }
+    }
+}
+
+#[test]
+fn regress_separated_cart_and_uav_keep_one_row_grid() {
+    // A UAV stall (non-terminal) and the cart's track end (terminal) after separation.
+    let stall = run("paper-takeoff-calm", &["uav.elevator_deg=-15"]);
+    let names: Vec<&str> = stall.events.iter().map(|e| e.event.name()).collect();
+    assert_eq!(names, ["separation", "stall", "track_end"], "the case this test needs");
+    assert_one_row_grid(&stall);
+    // The UAV's ground contact ends the run: the cart's phase ends at the same instant.
+    let fall =
+        run("paper-takeoff-calm", &["uav.separation.on_lift=false", "uav.separation.track_length_m=4"]);
+    assert_eq!(failed_with(&fall), Some("ground_contact"));
+    assert_one_row_grid(&fall);
+    let ground = fall.events.last().unwrap().t_s;
+    assert_eq!(fall.cart.last().unwrap().t_s, ground);
+    assert_eq!(fall.uav.last().unwrap().obs.t_s, ground);
+    assert_eq!(fall.cart.len(), fall.uav.len());
+    let cart_phase = fall.phases.iter().find(|p| p.phase == PhaseKind::Separated).unwrap();
+    assert_eq!((cart_phase.end_s, cart_phase.ended_by), (ground, None), "ended with the run");
+    for preset in ["paper-takeoff-calm", "paper-gust-headwind", "paper-takeoff-tailwind"] {
+        assert_one_row_grid(&run(preset, &[]));
+    }
 }
 
 #[test]

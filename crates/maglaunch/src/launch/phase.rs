@@ -2,7 +2,8 @@
 //!
 //! A run is a sequence of phases, each an [`OdeSystem`] with its own state size and its own
 //! typed events ([`Phase::event`]): the cart alone (13 states), the attached assembly (13),
-//! the separated cart and UAV (26) and the UAV alone (13). [`run_phase`] steps any of them
+//! the separated cart (13) and the UAV alone (13), the last two side by side over the same
+//! output grid. [`run_phase`] steps any of them
 //! with the shared sampler, records output rows and events, and returns how the phase ended;
 //! the plan ([`Simulation::run`](super::Simulation::run)) hands the state over to the next
 //! phase. What differs between phases is only the system, how a state becomes a row
@@ -28,9 +29,9 @@ pub enum PhaseKind {
     Cart,
     /// Cart and UAV as one rigid assembly, until separation.
     Attached,
-    /// Cart and UAV after separation, integrated together.
+    /// The cart after separation (the UAV flies beside it, in its own phase).
     Separated,
-    /// The UAV alone: a free flight, or the UAV after its cart's phase ended.
+    /// The UAV alone: a free flight, or the UAV after separation.
     UavAlone,
 }
 
@@ -66,6 +67,37 @@ pub(crate) struct Recorder {
 }
 
 impl Recorder {
+    /// The instants of the recorded events that have rows: every event found as a root (a
+    /// thrust change is a planned restart of the integrator, with no row of its own).
+    pub fn event_row_times_s(&self) -> Vec<f64> {
+        self.events.iter().filter(|e| e.event != Event::ThrustChange).map(|e| e.t_s).collect()
+    }
+
+    /// Takes over `other`'s rows, events, phases and work (a phase run beside this run's).
+    pub fn absorb(&mut self, other: Recorder) {
+        self.cart.extend(other.cart);
+        self.uav.extend(other.uav);
+        self.events.extend(other.events);
+        self.phases.extend(other.phases);
+        self.add_work(other.stats, other.integrating);
+    }
+
+    /// Counts integration work done for this run (also work whose rows were not kept).
+    pub fn add_work(&mut self, stats: Stats, integrating: Duration) {
+        self.stats.rhs_evals += stats.rhs_evals;
+        self.stats.steps_accepted += stats.steps_accepted;
+        self.stats.steps_rejected += stats.steps_rejected;
+        self.integrating += integrating;
+    }
+
+    /// Phases by start time (phases that start together: the cart's first) and events by
+    /// time, after phases that ran side by side (the separated cart and the UAV alone).
+    pub fn in_time_order(&mut self) {
+        self.phases
+            .sort_by(|a, b| a.start_s.total_cmp(&b.start_s).then((a.phase as u8).cmp(&(b.phase as u8))));
+        self.events.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
+    }
+
     fn event(&mut self, event: Event, t_s: f64) {
         self.events.push(EventRecord { event, t_s });
     }
@@ -123,15 +155,16 @@ fn event_at_start<P: Phase<N>, const N: usize>(p: &P, t0_s: f64, y0: &[f64; N]) 
     Some(p.event(i))
 }
 
-/// Runs `phase` from `(t0, y0)` to the end time or its first terminal event. The row at `t0`
-/// is recorded if `record_start` (the first phase; later phases start on the row of the event
-/// that handed over).
+/// Runs `phase` from `(t0, y0)` to the end time or its first terminal event, with rows on the
+/// run's grid, at its events and at the instants `also_at_s`. The row at `t0` is recorded if
+/// `record_start` (the first phase; later phases start on the row of the event that handed
+/// over).
 pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     phase: &P,
-    t0_s: f64,
-    y0: [f64; N],
+    (t0_s, y0): (f64, [f64; N]),
     span: &Span,
     record_start: bool,
+    also_at_s: &[f64],
     rec: &mut Recorder,
 ) -> Result<PhaseEnd<N>, RunError> {
     if record_start {
@@ -148,7 +181,8 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     let s = &span.solver;
     let tstops = phase.tstops_s().into_iter().filter(|&t| t > t0_s).collect();
     let opts = Options::<N>::new(s.method, s.rtol, s.atol).max_step(s.max_step_s).tstops(tstops);
-    let mut stepper = SampledStepper::starting_at(phase, opts, t0_s, y0, span.t_end_s, span.output_rate_hz)?;
+    let (t_end_s, rate_hz) = (span.t_end_s, span.output_rate_hz);
+    let mut stepper = SampledStepper::starting_at(phase, opts, (t0_s, y0), t_end_s, rate_hz, also_at_s)?;
     let outcome = loop {
         let outcome = match stepper.step() {
             Ok(o) => o,
@@ -182,11 +216,7 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
 }
 
 fn add_stats<P: OdeSystem<N>, const N: usize>(rec: &mut Recorder, stepper: &SampledStepper<'_, P, N>) {
-    let s = stepper.stats();
-    rec.stats.rhs_evals += s.rhs_evals;
-    rec.stats.steps_accepted += s.steps_accepted;
-    rec.stats.steps_rejected += s.steps_rejected;
-    rec.integrating += stepper.integrating();
+    rec.add_work(stepper.stats(), stepper.integrating());
 }
 
 /// Ends a phase on a terminal event: recorded, and an error if the model has no answer there.

@@ -1,6 +1,6 @@
 //! A ready-to-run [`Simulation`] (an immutable template, run as often as wanted) and its
-//! plan of phases: the cart alone; a takeoff (attached -> separated -> UAV alone if the cart's
-//! phase ends first); a free flight (the UAV alone).
+//! plan of phases: the cart alone; a takeoff (attached, then the UAV alone beside the
+//! separated cart); a free flight (the UAV alone).
 //!
 //! Every plan runs through the one loop ([`phase::run_phase`](super::phase)); the run's status
 //! is decided in one place ([`status_of`]) from the typed events, so the same event means the
@@ -11,7 +11,7 @@ use super::dynamics::{CartDynamics, Observation};
 use super::events::{Event, EventRecord, Meaning};
 use super::free_flight::{FreeFlight, UavObservation};
 use super::phase::{run_phase, Ended, PhaseRecord, Recorder, Span};
-use super::takeoff::{Separation, Takeoff};
+use super::takeoff::{SeparatedCart, Separation, Takeoff};
 use crate::body::BODY_STATE_LEN;
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
 use maglaunch_ode::{Method, OdeError};
@@ -190,13 +190,14 @@ fn applied_thrust(motor: &Motor, cart: &[Observation]) -> ThrustProfile {
     profile
 }
 
-/// The status of a run from its phases: failed at the first failure event that stopped a
+/// The status of a run from its phases: failed at the earliest failure event that stopped a
 /// phase, else completed (a non-terminal event, such as a penalty-model rail contact, is
 /// recorded but fails nothing).
 pub fn status_of(phases: &[PhaseRecord]) -> RunStatus {
     phases
         .iter()
-        .find_map(|p| p.ended_by.filter(|e| e.meaning() == Meaning::Failure).map(|e| (e, p.end_s)))
+        .filter_map(|p| p.ended_by.filter(|e| e.meaning() == Meaning::Failure).map(|e| (e, p.end_s)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(RunStatus::Completed, |(event, t_s)| RunStatus::Failed { event, t_s })
 }
 
@@ -240,15 +241,15 @@ impl Simulation {
                 (cart.models.motor.profile.clone(), None)
             }
             Plan::FreeFlight(uav) => {
-                run_phase(uav.as_ref(), 0.0, self.initial_state, &span, true, &mut rec)?;
+                run_phase(uav.as_ref(), (0.0, self.initial_state), &span, true, &[], &mut rec)?;
                 (ThrustProfile::default(), None)
             }
             Plan::Takeoff(tk) => match tk.assembly().state_len() {
-                13 => self.run_takeoff::<13, 26>(tk, &span, &mut rec)?,
-                14 => self.run_takeoff::<14, 27>(tk, &span, &mut rec)?,
-                15 => self.run_takeoff::<15, 28>(tk, &span, &mut rec)?,
-                16 => self.run_takeoff::<16, 29>(tk, &span, &mut rec)?,
-                17 => self.run_takeoff::<17, 30>(tk, &span, &mut rec)?,
+                13 => self.run_takeoff::<13>(tk, &span, &mut rec)?,
+                14 => self.run_takeoff::<14>(tk, &span, &mut rec)?,
+                15 => self.run_takeoff::<15>(tk, &span, &mut rec)?,
+                16 => self.run_takeoff::<16>(tk, &span, &mut rec)?,
+                17 => self.run_takeoff::<17>(tk, &span, &mut rec)?,
                 n => return Err(unsupported_len(n)),
             },
         };
@@ -282,36 +283,66 @@ impl Simulation {
         span: &Span,
         rec: &mut Recorder,
     ) -> Result<(), RunError> {
-        run_phase::<CartDynamics, N>(cart, 0.0, cart.initial_state(&self.initial_state), span, true, rec)?;
+        run_phase::<CartDynamics, N>(
+            cart,
+            (0.0, cart.initial_state(&self.initial_state)),
+            span,
+            true,
+            &[],
+            rec,
+        )?;
         Ok(())
     }
 
-    /// Attached (`NA` states) until separation; then cart and UAV together (`NS = NA + 13`)
-    /// until the end or a terminal event; if that event is the cart's, the UAV flies on alone.
-    fn run_takeoff<const NA: usize, const NS: usize>(
+    /// Attached (`N` states) until separation; then the UAV alone and the separated cart
+    /// (`N` states) side by side: the UAV to the end or its terminal event, the cart to the
+    /// same time or its own terminal event.
+    fn run_takeoff<const N: usize>(
         &self,
         tk: &Takeoff,
         span: &Span,
         rec: &mut Recorder,
     ) -> Result<(ThrustProfile, Option<Separation>), RunError> {
         let attached = tk.attached();
-        let y0: [f64; NA] = tk.assembly().initial_state(&self.initial_state);
-        let end = run_phase(&attached, 0.0, y0, span, true, rec)?;
+        let y0: [f64; N] = tk.assembly().initial_state(&self.initial_state);
+        let end = run_phase(&attached, (0.0, y0), span, true, &[], rec)?;
         let Ended::Stopped(Event::Separation { reason }) = end.ended else {
             return Ok((tk.cart.models.motor.profile.clone(), None));
         };
         let separation = tk.separation_report(&rec.uav, &rec.cart, end.t_s, reason);
-        let separated = tk.separated(end.t_s);
-        let y0: [f64; NS] = separated.initial_state(&end.y, &tk.uav_state(&end.y));
-        let after = run_phase(&separated, end.t_s, y0, span, false, rec)?;
-        let applied = applied_thrust(&separated.cart.models.motor, &rec.cart);
-        if let Ended::Stopped(event) = after.ended {
-            if event.is_cart_event() {
-                let mut uav = [0.0; BODY_STATE_LEN];
-                uav.copy_from_slice(&after.y[NA..]);
-                run_phase(tk.alone(), after.t_s, uav, span, false, rec)?;
-            }
+        let cart = tk.separated_cart(end.t_s);
+        self.side_by_side(tk, &cart, (end.t_s, end.y), span, rec)?;
+        Ok((applied_thrust(&cart.0.models.motor, &rec.cart), Some(separation)))
+    }
+
+    /// The UAV alone and the separated cart from the separation `(t, y)` (the assembly's
+    /// state), on one row grid: each body also has a row at every event instant of the other.
+    /// The UAV runs first (its ground contact ends the run, so the cart's phase too); the cart
+    /// then runs with rows at the UAV's events; if the cart had events of its own, the UAV is
+    /// run again (the same steps: rows do not change them) with rows at those too.
+    fn side_by_side<const N: usize>(
+        &self,
+        tk: &Takeoff,
+        cart: &SeparatedCart,
+        (t_sep_s, y_sep): (f64, [f64; N]),
+        span: &Span,
+        rec: &mut Recorder,
+    ) -> Result<(), RunError> {
+        let uav0 = (t_sep_s, tk.uav_state(&y_sep));
+        let mut uav_rec = Recorder::default();
+        let flight = run_phase(tk.alone(), uav0, span, false, &[], &mut uav_rec)?;
+        let mut cart_rec = Recorder::default();
+        let cart_span = Span { t_end_s: flight.t_s, ..*span };
+        run_phase(cart, (t_sep_s, y_sep), &cart_span, false, &uav_rec.event_row_times_s(), &mut cart_rec)?;
+        let cart_events = cart_rec.event_row_times_s();
+        if !cart_events.is_empty() {
+            let first = std::mem::take(&mut uav_rec);
+            rec.add_work(first.stats, first.integrating);
+            run_phase(tk.alone(), uav0, span, false, &cart_events, &mut uav_rec)?;
         }
-        Ok((applied, Some(separation)))
+        rec.absorb(cart_rec);
+        rec.absorb(uav_rec);
+        rec.in_time_order();
+        Ok(())
     }
 }

@@ -1,6 +1,7 @@
 //! Stepping with fixed-rate output: the integrator takes its own steps; after each one, the
-//! dense output is sampled at every output instant inside the step and at every event root,
-//! in time order. Used by the one run loop (`phase::run_phase`), which then turns states into rows
+//! dense output is sampled at every output instant inside the step, at every event root and
+//! at every extra instant given (the events of a phase running beside this one, so that both
+//! keep one row grid), in time order. Used by the one run loop (`phase::run_phase`), which then turns states into rows
 //! and events into records.
 
 use maglaunch_ode::{EventHit, Integrator, OdeError, OdeSystem, Options, Stats, StepOutcome};
@@ -11,6 +12,9 @@ pub(crate) struct SampledStepper<'a, S, const N: usize> {
     it: Integrator<N>,
     dt_s: f64,
     next_index: u64,
+    /// Extra output instants after `t0`, in time order, and the first not yet sampled.
+    extra_s: Vec<f64>,
+    next_extra: usize,
     instants: Vec<f64>,
     states: Vec<(f64, [f64; N])>,
     hits: Vec<EventHit>,
@@ -18,22 +22,27 @@ pub(crate) struct SampledStepper<'a, S, const N: usize> {
 }
 
 impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
-    /// Starts at `t0_s`; output instants stay on the run's grid `k / rate_hz`, after `t0_s`.
+    /// Starts at `t0_s`; output instants stay on the run's grid `k / rate_hz`, after `t0_s`,
+    /// with the instants `extra_s` after `t0_s` besides.
     pub fn starting_at(
         sys: &'a S,
         opts: Options<N>,
-        t0_s: f64,
-        y0: [f64; N],
+        (t0_s, y0): (f64, [f64; N]),
         t_end_s: f64,
         rate_hz: f64,
+        extra_s: &[f64],
     ) -> Result<Self, OdeError> {
         let started = Instant::now();
         let it = Integrator::new(sys, opts, t0_s, y0, t_end_s)?;
+        let mut extra_s: Vec<f64> = extra_s.iter().copied().filter(|&t| t > t0_s).collect();
+        extra_s.sort_by(f64::total_cmp);
         Ok(Self {
             sys,
             it,
             dt_s: 1.0 / rate_hz,
             next_index: (t0_s * rate_hz).floor() as u64 + 1,
+            extra_s,
+            next_extra: 0,
             instants: Vec::new(),
             states: Vec::new(),
             hits: Vec::new(),
@@ -53,6 +62,10 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
         while (self.next_index as f64) * self.dt_s <= self.it.t_s() {
             self.instants.push(self.next_index as f64 * self.dt_s);
             self.next_index += 1;
+        }
+        while let Some(&t) = self.extra_s.get(self.next_extra).filter(|&&t| t <= self.it.t_s()) {
+            self.instants.push(t);
+            self.next_extra += 1;
         }
         self.instants.sort_by(f64::total_cmp);
         self.states.clear();

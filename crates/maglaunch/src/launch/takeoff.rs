@@ -11,11 +11,14 @@
 //!
 //! **Separation** is a terminal event, the first of: the normal force falling below minus the
 //! latch force (lift reaching weight), a commanded airspeed, the release point along the
-//! track. Both bodies continue from the same state; **separated**, the cart (its own mass
-//! again) and the free UAV ([`FreeFlight`]) are integrated together (26 states), the cart's
-//! thrust braking to a stop (the default), cut or continuing as the scenario says. The two
-//! bodies keep their own events: a terminal cart event (a rail contact, `track_end`) ends the
-//! separated phase and the UAV flies on **alone**; the UAV's ground contact ends the run.
+//! track. Both bodies continue from the same state and no longer act on each other, so each
+//! is a phase of its own, integrated with its own steps over the same output grid: the UAV
+//! **alone** ([`FreeFlight`], 13 states) and the **separated** cart (its own mass again, its
+//! thrust braking to a stop (the default), cut or continuing as the scenario says). The UAV
+//! runs first: its ground contact ends the run, so the cart's phase ends there too; a
+//! terminal cart event (a rail contact, `track_end`) ends only the cart's phase.
+//! (Integrated together, the UAV's steps were cut to the cart's, whose levitation modes set
+//! them: 26 states at the cart's step cost twice the work of the two phases apart.)
 //!
 //! Support damping: the scenario's damping ratio is that of the loaded assembly (built from
 //! the assembly's mass and stiffness, `scenario::build`); the coefficient stays with the
@@ -241,15 +244,12 @@ impl Takeoff {
         Attached(self)
     }
 
-    /// The separated phase from separation at `t_sep`.
-    pub(crate) fn separated(&self, t_sep: f64) -> Separated<'_> {
-        let cart = self.cart_after(t_sep);
-        let mut events = cart.event_specs().to_vec();
-        events.extend_from_slice(self.free.events());
-        Separated { cart, uav: &self.free, events }
+    /// The cart's phase after separation at `t_sep`.
+    pub(crate) fn separated_cart(&self, t_sep: f64) -> SeparatedCart {
+        SeparatedCart(self.cart_after(t_sep))
     }
 
-    /// The UAV alone (after the cart's phase ended).
+    /// The UAV in free flight (after separation).
     pub fn alone(&self) -> &FreeFlight {
         &self.free
     }
@@ -374,74 +374,44 @@ impl<const N: usize> Phase<N> for Attached<'_> {
     }
 }
 
-/// The separated phase: the cart alone (its `n_c = cart.state_len()` states first) and the
-/// free UAV (the last 13), `N = n_c + 13` in all.
-pub(crate) struct Separated<'a> {
-    pub cart: CartDynamics,
-    uav: &'a FreeFlight,
-    events: Vec<EventSpec>,
-}
+/// The cart after separation: its own mass again, its motor as [`Takeoff::cart_after`] set it.
+/// The UAV flies its own phase ([`FreeFlight`]) beside it: the two bodies no longer interact,
+/// so each is integrated with its own steps (the UAV's are not cut to the cart's).
+pub(crate) struct SeparatedCart(pub CartDynamics);
 
-impl Separated<'_> {
-    /// The phase's state from the cart's (all its states) and the UAV's.
-    pub fn initial_state<const N: usize>(&self, cart: &[f64], uav: &[f64; BODY_STATE_LEN]) -> [f64; N] {
-        let mut y = [0.0; N];
-        y[..cart.len()].copy_from_slice(cart);
-        y[cart.len()..].copy_from_slice(uav);
-        y
-    }
-
-    /// The cart's states and the UAV's.
-    fn split<'y>(&self, y: &'y [f64]) -> (&'y [f64], &'y [f64; BODY_STATE_LEN]) {
-        let (c, u) = y.split_at(self.cart.state_len());
-        (c, u.try_into().expect("13 UAV states after the cart's"))
-    }
-}
-
-impl<const N: usize> OdeSystem<N> for Separated<'_> {
+impl<const N: usize> OdeSystem<N> for SeparatedCart {
+    #[inline]
     fn rhs(&self, t_s: f64, y: &[f64; N], dydt: &mut [f64; N]) {
-        let (c, u) = self.split(y);
-        let (dc, du) = dydt.split_at_mut(c.len());
-        self.cart.rhs_slice(t_s, c, dc);
-        self.uav.rhs(t_s, u, du.try_into().expect("13 UAV states"));
+        self.0.rhs_slice(t_s, y, dydt);
     }
 
     fn events(&self) -> &[EventSpec] {
-        &self.events
+        self.0.event_specs()
     }
 
-    fn event_values(&self, t_s: f64, y: &[f64; N], out: &mut [f64]) {
-        let (c, u) = self.split(y);
-        let n = self.cart.event_specs().len();
-        self.cart.event_values_slice(c, &mut out[..n]);
-        self.uav.event_values(t_s, u, &mut out[n..]);
+    fn event_values(&self, _t_s: f64, y: &[f64; N], out: &mut [f64]) {
+        self.0.event_values_slice(y, out);
     }
 }
 
-impl<const N: usize> Phase<N> for Separated<'_> {
+impl<const N: usize> Phase<N> for SeparatedCart {
     fn kind(&self) -> PhaseKind {
         PhaseKind::Separated
     }
 
     fn event(&self, index: usize) -> Event {
-        let n = self.cart.event_specs().len();
-        match index.checked_sub(n) {
-            None => self.cart.event_kind(index),
-            Some(k) => self.uav.event(k),
-        }
+        self.0.event_kind(index)
     }
 
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder) {
-        let (c, u) = self.split(y);
-        rec.cart.push(self.cart.observe(t_s, c));
-        rec.uav.push(self.uav.row(t_s, u));
+        rec.cart.push(self.0.observe(t_s, y));
     }
 
     fn tstops_s(&self) -> Vec<f64> {
-        self.cart.models.motor.profile.switch_times_s()
+        self.0.models.motor.profile.switch_times_s()
     }
 
     fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
-        self.cart.outside_field_model(event, t_s, self.split(y).0)
+        self.0.outside_field_model(event, t_s, y)
     }
 }
