@@ -1,0 +1,250 @@
+"""maglaunch: magnetic-levitation UAV launcher simulation, from Python.
+
+A thin layer over the Rust library (the extension module ``maglaunch._native``): every
+number comes from the same code as the ``maglaunch`` command line, and nothing here
+reimplements it. Quick start::
+
+    import maglaunch
+    run = maglaunch.run("paper-takeoff-calm")
+    run.summary["separation"]["t_s"]          # 2.1708... s, as summary.json says
+    run.timeseries["uav_vx_m_s"]              # numpy float64 array, one value per row
+    df = run.to_pandas()                      # columns named with their units, as the CSV
+
+    sc = maglaunch.load("paper-takeoff-calm")
+    sc["cart.com.x_m"] = 0.012                # any scenario path, typed and checked
+    runs, stats = maglaunch.mc(sc, runs=200, seed=1,
+                               dispersions=[{"path": "uav.mass_kg", "normal": {"sd": 0.0127}}])
+
+Errors: ``ScenarioError`` (a ``ValueError``) lists every problem of a scenario in its
+``problems`` attribute; ``SimulationError`` is a run that could not finish (a numerical
+failure or a model limit); ``InternalError`` is a fault inside maglaunch (a Rust panic,
+caught before it reaches Python). Long calls release the GIL; Ctrl-C stops a batch with
+``KeyboardInterrupt`` and writes no file.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _native
+from ._native import InternalError, Scenario, ScenarioError, SimulationError
+
+__version__ = _native.__version__
+__all__ = [
+    "InternalError",
+    "Run",
+    "Scenario",
+    "ScenarioError",
+    "SimulationError",
+    "envelope",
+    "load",
+    "mc",
+    "presets",
+    "run",
+    "sweep",
+]
+
+ScenarioLike = Union[str, "os.PathLike[str]", Scenario]
+
+
+def presets() -> Dict[str, str]:
+    """The built-in scenarios: name -> one-line description (``maglaunch presets``)."""
+    return dict(_native.presets())
+
+
+def load(preset_or_path: Union[str, "os.PathLike[str]"], set: Optional[Mapping[str, Any]] = None) -> Scenario:
+    """Loads a preset by name or a scenario file by path, then sets ``set``'s values by path.
+
+    ``set={"cart.com.x_m": 0.12}`` is ``--set cart.com.x_m=0.12``, but typed: a value of the
+    wrong type, or a path the scenario does not have, raises ``ScenarioError`` at once. The
+    scenario is validated when it runs (or by ``Scenario.validate()``), with every problem
+    listed in one ``ScenarioError``.
+    """
+    scenario = _native.load(os.fspath(preset_or_path))
+    for path, value in (set or {}).items():
+        scenario[path] = value
+    return scenario
+
+
+def _scenario(scenario: ScenarioLike, set: Optional[Mapping[str, Any]]) -> Scenario:
+    if isinstance(scenario, Scenario):
+        if not set:
+            return scenario
+        scenario = scenario.copy()
+        for path, value in set.items():
+            scenario[path] = value
+        return scenario
+    return load(scenario, set)
+
+
+class Run:
+    """A finished run.
+
+    ``timeseries``: dict of numpy float64 arrays by channel name (the CSV's columns, units in
+    the names; NaN where the channel's body has no row, e.g. the cart's channels after a cart
+    failure while the UAV flies on). ``units``: channel name -> unit. ``summary``: the dict
+    of ``summary.json``. ``events``: list of ``{"name", "t_s", "detail"}``. ``status``:
+    ``"completed"`` or ``"failed"``.
+    """
+
+    def __init__(self, data: "_native.RunData") -> None:
+        self._data = data
+        channels = data.channels()
+        self.timeseries: Dict[str, np.ndarray] = {name: values for name, _, values in channels}
+        self.units: Dict[str, str] = {name: unit for name, unit, _ in channels}
+        self.summary: Dict[str, Any] = json.loads(data.summary_json())
+        self.events: List[Dict[str, Any]] = self.summary["events"]
+        self.status: str = data.status
+
+    def __len__(self) -> int:
+        return len(self._data)
+
+    def __repr__(self) -> str:
+        return f"<maglaunch.Run {self.summary['scenario']}: {self.status}, {len(self)} rows>"
+
+    def to_pandas(self):
+        """The time series as a pandas DataFrame (columns as in timeseries.csv)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.timeseries)
+
+    def write(self, out: Union[str, "os.PathLike[str]"], force: bool = False, format: str = "csv") -> List[str]:
+        """Writes the run's files into the directory ``out`` as ``maglaunch run --out`` does
+        (published as one unit; ``format``: csv, parquet or both). Returns the files."""
+        return [os.fspath(p) for p in self._data.write(os.fspath(out), force, format)]
+
+
+def run(
+    scenario: ScenarioLike,
+    set: Optional[Mapping[str, Any]] = None,
+    output_rate_hz: Optional[float] = None,
+    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+    force: bool = False,
+) -> Run:
+    """Runs a scenario (a ``Scenario``, a preset name or a file path).
+
+    ``set``: values by path for this run only; ``output_rate_hz``: the rows' rate (the
+    scenario's ``simulation.output_rate_hz``, 1 kHz by default); ``out``: also write the
+    run's files there. Raises ``ScenarioError`` (every problem listed) or
+    ``SimulationError`` (a run that could not finish). A run that ends on a failure event
+    (``status == "failed"``) is a result, not an exception.
+    """
+    sc = _scenario(scenario, set)
+    if output_rate_hz is not None:
+        sc = sc.copy() if sc is scenario else sc
+        sc["simulation.output_rate_hz"] = float(output_rate_hz)
+    result = Run(_native.run(sc))
+    if out is not None:
+        result.write(out, force)
+    return result
+
+
+def _table(columns: Sequence[Tuple[str, Any]]):
+    """A runs table: a pandas DataFrame when pandas is installed, else a dict of arrays."""
+    table = {name: values for name, values in columns}
+    try:
+        import pandas as pd
+    except ImportError:
+        return table
+    return pd.DataFrame(table)
+
+
+def sweep(
+    scenario: ScenarioLike,
+    grid: Union[Mapping[str, Tuple[float, float, int]], Iterable[str], None] = None,
+    list: Optional[Union[str, "os.PathLike[str]"]] = None,
+    set: Optional[Mapping[str, Any]] = None,
+    threads: Optional[int] = None,
+    sample_rate_hz: float = 100.0,
+    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+    force: bool = False,
+):
+    """A parameter sweep (``maglaunch sweep``): returns ``(runs, stats)``.
+
+    ``grid``: ``{"cart.com.x_m": (-0.02, 0.02, 9), ...}`` or ``["cart.com.x_m=-0.02:0.02:9"]``
+    (full factorial); ``list``: a CSV file whose header names paths, one run per row.
+    ``runs``: one row per run (its inputs, outcome and metrics) as a DataFrame, or a dict of
+    arrays without pandas; ``stats``: the dict of sweep.json. ``out``: also write
+    runs.parquet, runs.csv, sweep.json and report.md there.
+    """
+    sc = _scenario(scenario, set)
+    if grid is None:
+        specs: List[str] = []
+    elif isinstance(grid, Mapping):
+        specs = [f"{p}={lo!r}:{hi!r}:{int(n)}" for p, (lo, hi, n) in grid.items()]
+    else:
+        specs = [str(g) for g in grid]
+    text = None
+    if list is not None:
+        with open(os.fspath(list), encoding="utf-8") as f:
+            text = f.read()
+    out = None if out is None else os.fspath(out)
+    columns, stats = _native.sweep(sc, specs, text, threads, float(sample_rate_hz), out, force)
+    return _table(columns), json.loads(stats)
+
+
+def mc(
+    scenario: ScenarioLike,
+    runs: Optional[int] = None,
+    seed: Optional[int] = None,
+    dispersions: Optional[Sequence[Mapping[str, Any]]] = None,
+    config: Optional[Union[Mapping[str, Any], str, "os.PathLike[str]"]] = None,
+    set: Optional[Mapping[str, Any]] = None,
+    threads: Optional[int] = None,
+    sample_rate_hz: float = 100.0,
+    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+    force: bool = False,
+):
+    """A Monte Carlo (``maglaunch mc``): returns ``(runs, stats)``.
+
+    The ``[montecarlo]`` table comes from ``config`` (a dict of it, or a TOML file with a
+    ``[montecarlo]`` table, as ``mc --config``), else the scenario's own; ``runs``, ``seed``
+    and ``dispersions`` (a list of ``{"path": ..., "normal": {"sd": ...}}``, as the TOML's
+    ``[[montecarlo.dispersion]]``) replace its fields. The same seed gives the same table as
+    the command line, for any thread count. ``stats``: the dict of mc.json (statistics,
+    failure probabilities with Wilson intervals, Spearman sensitivities).
+    """
+    sc = _scenario(scenario, set)
+    table: Optional[Dict[str, Any]] = None
+    if isinstance(config, Mapping):
+        table = dict(config)
+    elif config is not None:
+        table = _native.read_montecarlo(os.fspath(config))
+    if table is None and (runs is not None or seed is not None or dispersions is not None):
+        table = _native_montecarlo_of(sc)
+    if table is not None:
+        if runs is not None:
+            table["runs"] = int(runs)
+        if seed is not None:
+            table["seed"] = int(seed)
+        if dispersions is not None:
+            table["dispersion"] = [dict(d) for d in dispersions]
+    out = None if out is None else os.fspath(out)
+    columns, stats = _native.mc(sc, table, threads, float(sample_rate_hz), out, force)
+    return _table(columns), json.loads(stats)
+
+
+def _native_montecarlo_of(sc: Scenario) -> Dict[str, Any]:
+    """The scenario's own [montecarlo] table, or an empty one to fill."""
+    if "montecarlo" in sc:
+        return dict(sc["montecarlo"])
+    return {"runs": 100, "seed": 0, "dispersion": []}
+
+
+def envelope(
+    scenario: ScenarioLike,
+    param: str,
+    lo: float,
+    hi: float,
+    tol: Optional[float] = None,
+    points: int = 3,
+    set: Optional[Mapping[str, Any]] = None,
+) -> Dict[str, Any]:
+    """The largest ``param`` in ``[lo, hi]`` for which the run ends without a failure event
+    (``maglaunch envelope``): the dict of envelope.json (``limit``, ``bracket``, ``runs``)."""
+    sc = _scenario(scenario, set)
+    return json.loads(_native.envelope(sc, param, float(lo), float(hi), tol, int(points)))

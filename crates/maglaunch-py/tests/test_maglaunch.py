@@ -1,0 +1,273 @@
+"""The Python package against the command line (the same Rust, two doors).
+
+Run by tests/run.sh: the wheel built with maturin and installed into a fresh virtual
+environment; MAGLAUNCH_CLI names the `maglaunch` binary the results are compared with.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import maglaunch
+
+CLI = os.environ.get("MAGLAUNCH_CLI", "maglaunch")
+
+MC_CONFIG = """
+[montecarlo]
+runs = 16
+seed = 5
+
+[[montecarlo.dispersion]]
+path = "motor.thrust_profile.0.thrust_n"
+normal = { sd = 2.0, lo = 44.0, hi = 56.0 }
+
+[[montecarlo.dispersion]]
+path = "uav.mass_kg"
+uniform = { lo = 1.2, hi = 1.34 }
+
+[[montecarlo.dispersion]]
+path = "uav.separation.cart_thrust_after"
+choice = { values = ["brake", "cut"] }
+"""
+
+
+def cli(*args, cwd=None):
+    return subprocess.run([CLI, *map(str, args)], check=True, capture_output=True, text=True, cwd=cwd)
+
+
+def test_the_package_is_the_installed_wheel():
+    # Not the source tree: the extension module is a built shared library.
+    native = Path(maglaunch._native.__file__)
+    assert native.suffix == ".so" and "site-packages" in native.parts, native
+    assert (native.parent / "py.typed").exists() and (native.parent / "_native.pyi").exists()
+
+
+def test_presets_are_the_clis():
+    listed = cli("presets").stdout
+    names = maglaunch.presets()
+    assert "paper-takeoff-calm" in names and len(names) >= 10
+    for name, summary in names.items():
+        assert name in listed and summary in listed
+
+
+def test_calm_takeoff_summary_equals_the_clis_bit_for_bit(tmp_path):
+    cli("run", "paper-takeoff-calm", "--out", tmp_path / "x")
+    from_cli = json.loads((tmp_path / "x" / "summary.json").read_text())
+    run = maglaunch.run("paper-takeoff-calm")
+    t_py, t_cli = run.summary["separation"]["t_s"], from_cli["separation"]["t_s"]
+    assert t_py.hex() == t_cli.hex(), (t_py, t_cli)
+    assert abs(t_py - 2.17) < 0.01  # the paper's 2.2 s, our 2.1708 s
+    assert run.summary == from_cli
+    assert run.status == "completed" and run.events == from_cli["events"]
+
+
+def test_timeseries_equals_the_clis_csv_with_dtype_and_length(tmp_path):
+    cli("run", "paper-takeoff-calm", "--out", tmp_path / "x")
+    csv = pd.read_csv(tmp_path / "x" / "timeseries.csv")
+    run = maglaunch.run("paper-takeoff-calm")
+    assert list(run.timeseries) == list(csv.columns)
+    assert len(run) == len(csv) == 6002  # 6 s at 1 kHz, the t = 0 row and the separation row
+    for name, values in run.timeseries.items():
+        assert values.dtype == np.float64 and values.ndim == 1 and len(values) == len(run), name
+        assert np.array_equal(values, csv[name].to_numpy(dtype=np.float64), equal_nan=True), name
+    assert run.units["cart_x_m"] == "m" and run.units["t_s"] == "s"
+    df = run.to_pandas()
+    assert df.shape == csv.shape and list(df.columns) == list(csv.columns)
+
+
+def test_output_rate_sets_the_rows():
+    run = maglaunch.run("paper-takeoff-calm", output_rate_hz=100)
+    assert len(run) == 602  # 6 s at 100 Hz, the t = 0 row and the separation row
+    assert run.timeseries["t_s"][1] == pytest.approx(0.01)
+
+
+def test_a_scenario_error_lists_every_problem():
+    sc = maglaunch.load("paper-takeoff-calm")
+    sc["cart.mass_kg"] = -1.0
+    sc["solver.rtol"] = 5.0
+    sc["uav.mass_kg"] = float("nan")
+    with pytest.raises(maglaunch.ScenarioError) as err:
+        maglaunch.run(sc)
+    assert isinstance(err.value, ValueError)
+    paths = sorted(p["path"] for p in err.value.problems)
+    assert paths == ["cart.mass_kg", "solver.rtol", "uav.mass_kg"], err.value.problems
+    for p in err.value.problems:
+        assert p["allowed"] and p["value"] and p["path"] in p["message"]
+    # The same problems as the command line reports.
+    out = subprocess.run(
+        [CLI, "validate", "paper-takeoff-calm", "--set", "cart.mass_kg=-1", "--set", "solver.rtol=5",
+         "--set", "uav.mass_kg=nan"],
+        capture_output=True, text=True,
+    )
+    assert out.returncode != 0
+    for path in paths:
+        assert path in out.stdout + out.stderr
+
+
+def test_setting_a_value_checks_path_and_type_at_once():
+    sc = maglaunch.load("paper-takeoff-calm")
+    with pytest.raises(maglaunch.ScenarioError) as err:
+        sc["cart.com.x_m"] = "forward"
+    (p,) = err.value.problems
+    assert p["path"] == "cart.com.x_m" and p["value"] == "forward" and "f64" in p["allowed"]
+    with pytest.raises(maglaunch.ScenarioError):
+        sc["cart.no_such_field"] = 1.0
+    with pytest.raises(KeyError):
+        sc["cart.no_such_field"]
+    assert sc["cart.com.x_m"] == 0.0, "a failed assignment changes nothing"
+    sc["cart.mass_kg"] = 3  # an int where the scenario holds a float
+    assert sc["cart.mass_kg"] == 3.0 and isinstance(sc["cart.mass_kg"], float)
+
+
+def test_an_override_by_path_changes_the_result_as_the_cli_set_does(tmp_path):
+    base = maglaunch.run("paper-takeoff-calm").summary["separation"]
+    sc = maglaunch.load("paper-takeoff-calm")
+    sc["motor.thrust_profile.0.thrust_n"] = 60.0
+    assert sc.overrides == ["motor.thrust_profile.0.thrust_n=60"]
+    faster = maglaunch.run(sc).summary
+    assert faster["separation"]["t_s"] < base["t_s"] - 0.1  # more thrust: earlier lift-off
+    cli("run", "paper-takeoff-calm", "--set", "motor.thrust_profile.0.thrust_n=60", "--out", tmp_path / "x")
+    assert faster == json.loads((tmp_path / "x" / "summary.json").read_text())
+    # `set=` is for one run: the scenario itself is unchanged.
+    again = maglaunch.run(sc, set={"motor.thrust_profile.0.thrust_n": 50.0}).summary["separation"]
+    assert again == base and sc["motor.thrust_profile.0.thrust_n"] == 60.0
+
+
+def test_to_toml_runs_again_on_the_cli(tmp_path):
+    sc = maglaunch.load("paper-takeoff-calm", set={"cart.com.x_m": 0.004})
+    path = tmp_path / "sc.toml"
+    path.write_text(sc.to_toml())
+    cli("run", path, "--out", tmp_path / "x")
+    assert maglaunch.run(sc).summary["separation"] == json.loads(
+        (tmp_path / "x" / "summary.json").read_text()
+    )["separation"]
+
+
+def test_mc_table_equals_the_clis_runs_table(tmp_path):
+    config = tmp_path / "mc.toml"
+    config.write_text(MC_CONFIG)
+    cli("mc", "paper-takeoff-calm", "--config", config, "--out", tmp_path / "mc")
+    from_cli = pd.read_csv(tmp_path / "mc" / "runs.csv", keep_default_na=False, na_values=[""])
+    runs, stats = maglaunch.mc("paper-takeoff-calm", config=config)
+    assert list(runs.columns) == list(from_cli.columns)
+    assert len(runs) == 16 and runs["run"].dtype == np.int64
+    for name in runs.columns:
+        ours, theirs = runs[name], from_cli[name]
+        if ours.dtype == np.float64:
+            assert np.array_equal(ours.to_numpy(), theirs.to_numpy(dtype=np.float64), equal_nan=True), name
+        else:
+            assert [None if pd.isna(x) else x for x in ours] == [
+                None if pd.isna(x) else (x if isinstance(x, str) else int(x)) for x in theirs
+            ], name
+    assert stats == json.loads((tmp_path / "mc" / "mc.json").read_text())
+    # The same table from a dict config, on one thread.
+    table = maglaunch._native.read_montecarlo(str(config))
+    one_thread, _ = maglaunch.mc("paper-takeoff-calm", config=table, threads=1)
+    pd.testing.assert_frame_equal(one_thread, runs)
+
+
+def test_mc_arguments_replace_the_tables_fields():
+    runs, stats = maglaunch.mc(
+        "paper-takeoff-calm", runs=12, seed=9,
+        dispersions=[{"path": "uav.mass_kg", "normal": {"sd": 0.0127}}],
+    )
+    assert len(runs) == 12 and stats["seed"] == 9 and stats["inputs"] == ["uav.mass_kg"]
+    masses = runs["uav.mass_kg"].to_numpy()
+    assert masses.dtype == np.float64 and len(set(masses)) == 12  # every run its own draw
+    assert abs(masses.mean() - 1.27) < 3 * 0.0127 / np.sqrt(12) * 2
+
+
+def test_sweep_is_a_full_factorial():
+    runs, stats = maglaunch.sweep(
+        "paper-takeoff-calm", grid={"cart.com.x_m": (-0.01, 0.01, 3), "motor.thrust_profile.0.thrust_n": (45, 55, 2)}
+    )
+    assert len(runs) == 6 and stats["kind"] == "sweep"
+    pairs = set(zip(runs["cart.com.x_m"], runs["motor.thrust_profile.0.thrust_n"]))
+    assert pairs == {(x, t) for x in (-0.01, 0.0, 0.01) for t in (45.0, 55.0)}
+    # Separation comes later with less thrust, in every CoM column.
+    for x in (-0.01, 0.0, 0.01):
+        rows = runs[runs["cart.com.x_m"] == x].sort_values("motor.thrust_profile.0.thrust_n")
+        assert rows["sep_t_s"].iloc[0] > rows["sep_t_s"].iloc[1]
+
+
+def test_envelope_equals_the_clis(tmp_path):
+    args = ["paper-longitudinal", "--param", "cart.com.x_m", "--lo", "0", "--hi", "0.5", "--tol", "0.01"]
+    cli("envelope", *args, "--out", tmp_path / "e")
+    from_cli = json.loads((tmp_path / "e" / "envelope.json").read_text())
+    ours = maglaunch.envelope("paper-longitudinal", "cart.com.x_m", 0.0, 0.5, tol=0.01)
+    assert ours == from_cli and 0.0 < ours["limit"] < 0.5
+
+
+def test_no_panic_escapes():
+    # A panic inside Rust is an InternalError (a RuntimeError), never pyo3's PanicException
+    # (a BaseException that `except Exception` would not catch).
+    with pytest.raises(maglaunch.InternalError, match="deliberate panic"):
+        maglaunch._native._panic_for_test()
+    assert issubclass(maglaunch.InternalError, RuntimeError)
+
+
+def test_a_run_that_cannot_finish_is_a_simulation_error():
+    # A support leaves the field model's table: a model limit, with time and state.
+    set = {"levitation.model": "field", "levitation.field.table_g_max_m": 0.0045}
+    with pytest.raises(maglaunch.SimulationError, match="left the field model"):
+        maglaunch.run("paper-takeoff-calm", set=set)
+
+
+def test_the_gil_is_released_while_rust_runs():
+    ticks = []
+    done = threading.Event()
+
+    def batch():
+        maglaunch.mc("paper-takeoff-calm", runs=60, seed=1,
+                     dispersions=[{"path": "uav.mass_kg", "uniform": {"lo": 1.2, "hi": 1.3}}])
+        done.set()
+
+    worker = threading.Thread(target=batch)
+    started = time.perf_counter()
+    worker.start()
+    while not done.is_set():
+        ticks.append(time.perf_counter())
+        time.sleep(0.005)
+    worker.join()
+    elapsed = time.perf_counter() - started
+    # Python ran beside the batch: about one tick per 5 ms, not a handful at the end.
+    assert elapsed > 0.1 and len(ticks) > 0.3 * elapsed / 0.005, (len(ticks), elapsed)
+
+
+def test_ctrl_c_stops_a_batch_with_keyboard_interrupt_and_writes_nothing(tmp_path):
+    out = tmp_path / "mc"
+    script = textwrap.dedent(f"""
+        import maglaunch, sys
+        print("started", flush=True)
+        try:
+            maglaunch.mc("mc-takeoff-dispersions", runs=400, out={str(out)!r})
+        except KeyboardInterrupt:
+            print("KeyboardInterrupt", flush=True)
+            sys.exit(3)
+        print("finished", flush=True)
+    """)
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().strip() == "started"
+    time.sleep(1.5)
+    proc.send_signal(signal.SIGINT)
+    sent = time.perf_counter()
+    rest, _ = proc.communicate(timeout=60)
+    assert proc.returncode == 3 and "KeyboardInterrupt" in rest, (proc.returncode, rest)
+    assert time.perf_counter() - sent < 20, "the runs in flight finish, the rest are not started"
+    assert not out.exists() and list(tmp_path.iterdir()) == [], list(tmp_path.iterdir())
+
+
+def test_help_explains():
+    assert "summary.json" in maglaunch.Run.__doc__ and "ScenarioError" in maglaunch.run.__doc__
+    assert "problems" in maglaunch.ScenarioError.__doc__
+    assert "path" in (maglaunch.Scenario.__doc__ or "")
