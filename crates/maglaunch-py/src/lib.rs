@@ -249,43 +249,50 @@ impl PyScenario {
     }
 
     fn __getitem__<'py>(&self, py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyAny>> {
-        let p = self.base.path(path).map_err(|_| PyKeyError::new_err(path.to_owned()))?;
-        match self.base.value_at(&p) {
-            Some(v) => toml_to_py(py, &v),
-            None => Err(PyKeyError::new_err(format!(
-                "{path} (a field the scenario leaves at its default or unset)"
-            ))),
-        }
+        guarded(|| {
+            let p = self.base.path(path).map_err(|_| PyKeyError::new_err(path.to_owned()))?;
+            match self.base.value_at(&p) {
+                Some(v) => toml_to_py(py, &v),
+                None => Err(PyKeyError::new_err(format!(
+                    "{path} (a field the scenario leaves at its default or unset)"
+                ))),
+            }
+        })
     }
 
-    fn __contains__(&self, path: &str) -> bool {
-        self.base.path(path).ok().and_then(|p| self.base.value_at(&p)).is_some()
+    fn __contains__(&self, path: &str) -> PyResult<bool> {
+        guarded(|| Ok(self.base.path(path).ok().and_then(|p| self.base.value_at(&p)).is_some()))
     }
 
     fn __setitem__(&mut self, py: Python<'_>, path: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        let p = self.base.path(path).map_err(|e| scenario_error(py, &e))?;
-        let mut v = py_to_toml(value, path)?;
-        // An int where the scenario holds a float is that float (`sc["cart.mass_kg"] = 3`).
-        if let (toml::Value::Integer(i), Some(toml::Value::Float(_))) = (&v, self.base.value_at(&p)) {
-            v = toml::Value::Float(*i as f64);
-        }
-        let value = match v {
-            toml::Value::Float(x) => ParamValue::Number(x),
-            other => ParamValue::Other(other),
-        };
-        let text = value.to_text();
-        let mut changed = self.base.with(&[(p, value)]).map_err(|e| {
-            let reason = match &e {
-                CoreScenarioError::Parse { message, .. } => message.clone(),
-                other => other.to_string(),
+        guarded(|| {
+            let p = self.base.path(path).map_err(|e| scenario_error(py, &e))?;
+            let mut v = py_to_toml(value, path)?;
+            // An int where the scenario holds a float is that float (`sc["cart.mass_kg"] = 3`).
+            if let (toml::Value::Integer(i), Some(toml::Value::Float(_))) = (&v, self.base.value_at(&p)) {
+                v = toml::Value::Float(*i as f64);
+            }
+            let value = match v {
+                toml::Value::Float(x) => ParamValue::Number(x),
+                other => ParamValue::Other(other),
             };
-            scenario_error(py, &CoreScenarioError::Override { assignment: format!("{path}={text}"), reason })
-        })?;
-        let mut overrides = self.scenario().overrides.clone();
-        overrides.append(&mut changed.overrides);
-        changed.overrides = overrides;
-        self.base = Base::new(changed).map_err(|e| scenario_error(py, &e))?;
-        Ok(())
+            let text = value.to_text();
+            let mut changed = self.base.with(&[(p, value)]).map_err(|e| {
+                let reason = match &e {
+                    CoreScenarioError::Parse { message, .. } => message.clone(),
+                    other => other.to_string(),
+                };
+                scenario_error(
+                    py,
+                    &CoreScenarioError::Override { assignment: format!("{path}={text}"), reason },
+                )
+            })?;
+            let mut overrides = self.scenario().overrides.clone();
+            overrides.append(&mut changed.overrides);
+            changed.overrides = overrides;
+            self.base = Base::new(changed).map_err(|e| scenario_error(py, &e))?;
+            Ok(())
+        })
     }
 
     /// Checks the scenario; raises `ScenarioError` listing every problem.
@@ -296,7 +303,7 @@ impl PyScenario {
     /// The scenario as TOML with every default written out (what `run` writes as
     /// `scenario.toml`; `maglaunch run FILE` runs it again).
     fn to_toml(&self, py: Python<'_>) -> PyResult<String> {
-        self.scenario().resolved_toml().map_err(|e| scenario_error(py, &e))
+        guarded(|| self.scenario().resolved_toml().map_err(|e| scenario_error(py, &e)))
     }
 
     /// A copy to change independently.
@@ -360,7 +367,9 @@ impl PyRun {
 
     /// `summary.json` exactly as `maglaunch run` writes it (same serializer).
     fn summary_json(&self) -> PyResult<String> {
-        serde_json::to_string(&Summary::of(&self.run)).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+        guarded(|| {
+            serde_json::to_string(&Summary::of(&self.run)).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+        })
     }
 
     /// Every channel as `(name with unit, unit, float64 array)`, in the CSV's column order;
@@ -369,32 +378,37 @@ impl PyRun {
         &self,
         py: Python<'py>,
     ) -> PyResult<Vec<(&'static str, &'static str, Bound<'py, PyAny>)>> {
-        let n = self.run.len();
-        let mut out = Vec::new();
-        for c in channels_of(&self.run) {
-            let values: Vec<f64> = (0..n).map(|i| c.value(&self.run, i).unwrap_or(f64::NAN)).collect();
-            out.push((c.name, c.unit, values.into_pyarray(py).into_any()));
-        }
-        Ok(out)
+        guarded(|| {
+            let n = self.run.len();
+            let mut out = Vec::new();
+            for c in channels_of(&self.run) {
+                let values: Vec<f64> = (0..n).map(|i| c.value(&self.run, i).unwrap_or(f64::NAN)).collect();
+                out.push((c.name, c.unit, values.into_pyarray(py).into_any()));
+            }
+            Ok(out)
+        })
     }
 
     /// Writes the run's files into the directory `out` as `maglaunch run --out` does (one
     /// unit: an interrupted write leaves nothing behind); `format` is csv, parquet or both.
     #[pyo3(signature = (out, force=false, format="csv"))]
     fn write(&self, py: Python<'_>, out: PathBuf, force: bool, format: &str) -> PyResult<Vec<PathBuf>> {
-        let format = match format {
-            "csv" => SeriesFormat::Csv,
-            "parquet" => SeriesFormat::Parquet,
-            "both" => SeriesFormat::Both,
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "format = {other:?}: must be csv, parquet or both"
-                )))
-            }
-        };
-        let resolved = self.scenario.resolved_toml().map_err(|e| scenario_error(py, &e))?;
-        let provenance = Provenance::of_scenario(String::from("python run"), &self.scenario);
-        py.detach(|| write_run_as(&out, &self.run, &provenance, &resolved, force, format)).map_err(io_error)
+        guarded(|| {
+            let format = match format {
+                "csv" => SeriesFormat::Csv,
+                "parquet" => SeriesFormat::Parquet,
+                "both" => SeriesFormat::Both,
+                other => {
+                    return Err(PyValueError::new_err(format!(
+                        "format = {other:?}: must be csv, parquet or both"
+                    )))
+                }
+            };
+            let resolved = self.scenario.resolved_toml().map_err(|e| scenario_error(py, &e))?;
+            let provenance = Provenance::of_scenario(String::from("python run"), &self.scenario);
+            py.detach(|| write_run_as(&out, &self.run, &provenance, &resolved, force, format))
+                .map_err(io_error)
+        })
     }
 }
 
