@@ -2,7 +2,8 @@
 //! load -> validate -> build -> run -> export; the library does the work.
 //!
 //! Exit codes: 0 ok; 1 a run ended on a failure event (e.g. `rail_contact`); 2 bad input or
-//! any other error (invalid scenario, unreadable file, numerical failure).
+//! any other error (invalid scenario, unreadable file, numerical failure); 130 interrupted
+//! (SIGINT or SIGTERM; every output directory left as it was).
 
 mod cmd;
 
@@ -13,7 +14,9 @@ use std::process::ExitCode;
 /// Simulate UAV launches from a superconducting maglev launcher cart.
 #[derive(Parser)]
 #[command(name = "maglaunch", version, about, long_about = None)]
-#[command(after_help = "Exit codes: 0 ok, 1 a run hit a failure event, 2 bad input or error.")]
+#[command(
+    after_help = "Exit codes: 0 ok, 1 a run hit a failure event, 2 bad input or error, 130 interrupted (outputs left as they were)."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -251,7 +254,23 @@ pub enum Outcome {
     FailureEvent,
 }
 
+/// Ctrl-C (SIGINT) and SIGTERM: every output directory being written is left as it was (its
+/// staging directory removed), and the process exits with 130.
+fn exit_cleanly_on_interrupt() {
+    let installed = ctrlc::set_handler(|| {
+        let removed = maglaunch::output::abandon_publishes();
+        eprintln!("interrupted: {removed} unfinished output director(ies) removed, nothing half-written");
+        std::process::exit(130);
+    });
+    if let Err(e) = installed {
+        eprintln!(
+            "warning: no interrupt handler ({e}): an interrupted run may leave a .NAME.partial directory"
+        );
+    }
+}
+
 fn main() -> ExitCode {
+    exit_cleanly_on_interrupt();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run { scenario, out, overrides, force, format } => {

@@ -1,5 +1,5 @@
 //! The `maglaunch` binary as a user runs it: outputs, messages and exit codes
-//! (0 ok, 1 failure event, 2 bad input or error).
+//! (0 ok, 1 failure event, 2 bad input or error, 130 interrupted).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -463,4 +463,49 @@ fn regress_design_writes_a_scenario_that_run_accepts() {
     assert_eq!(r.status.code(), Some(0), "{}", text(&r.stderr));
     let scenario = std::fs::read_to_string(out.join("design.toml")).unwrap();
     assert!(scenario.contains(&format!("thrust_n = {thrust}")), "the design's thrust is in design.toml");
+}
+
+#[test]
+fn regress_an_interrupted_paper_leaves_its_output_directory_as_it_was() {
+    // SIGINT (Ctrl-C) and SIGTERM (a scheduler's kill) in the middle of `paper`, which works
+    // in a staging directory for its whole run: exit 130, the earlier output untouched, no
+    // staging directory left behind.
+    for signal in ["INT", "TERM"] {
+        let dir = temp_dir(&format!("interrupt-{signal}"));
+        let out = dir.join("paper");
+        std::fs::create_dir_all(&out).unwrap();
+        std::fs::write(out.join("earlier.txt"), "the earlier output").unwrap();
+        let child = Command::new(env!("CARGO_BIN_EXE_maglaunch"))
+            .args(["paper", "--out", out.to_str().unwrap(), "--force"])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let staging = || {
+            std::fs::read_dir(&dir)
+                .unwrap()
+                .filter_map(|e| e.ok())
+                .any(|e| e.file_name().to_string_lossy().starts_with(".paper.partial"))
+        };
+        let waited = std::time::Instant::now();
+        while !staging() && waited.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        assert!(staging(), "SIG{signal}: paper never started writing");
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        let kill =
+            Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status().unwrap();
+        assert!(kill.success());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(130), "SIG{signal}: {}", text(&o.stderr));
+        assert!(text(&o.stderr).contains("interrupted"), "{}", text(&o.stderr));
+        let left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(left, ["paper"], "SIG{signal}: only the earlier output is left");
+        let kept: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(kept, ["earlier.txt"], "SIG{signal}: the earlier output is untouched");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
