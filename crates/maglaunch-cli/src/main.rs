@@ -258,8 +258,8 @@ pub enum Outcome {
 /// staging directory removed), and the process exits with 130.
 fn exit_cleanly_on_interrupt() {
     let installed = ctrlc::set_handler(|| {
-        let removed = maglaunch::output::abandon_publishes();
-        eprintln!("interrupted: {removed} unfinished output director(ies) removed, nothing half-written");
+        let removed = maglaunch::output::abandon_unfinished_writes();
+        eprintln!("interrupted: {removed} unfinished output(s) removed, nothing half-written");
         std::process::exit(130);
     });
     if let Err(e) = installed {

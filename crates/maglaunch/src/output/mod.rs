@@ -10,13 +10,11 @@ mod parquet_table;
 mod provenance;
 mod summary;
 
-pub use atomic::{write_atomically, write_json_atomically};
+pub use atomic::{abandon_unfinished_writes, write_atomically, write_json_atomically};
 pub use channels::{channel, channels_of, Channel, Source, CART_CHANNELS, TIME, UAV_CHANNELS};
 pub use csv_table::{format_number, TimeseriesCsv};
 pub use parquet_table::{timeseries_table, TimeseriesParquet};
-pub use provenance::{
-    abandon_publishes, check_target, publish_dir, utc_now, OutputError, Provenance, COMMIT,
-};
+pub use provenance::{check_target, publish_dir, utc_now, OutputError, Provenance, COMMIT};
 pub use summary::{Summary, SummaryJson};
 
 use crate::launch::RunResult;

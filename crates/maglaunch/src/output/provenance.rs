@@ -11,10 +11,10 @@
 //! interrupted run leaves the old directory or none, never half of one. A non-empty target is
 //! replaced only when the caller says so (`--force`).
 
+use super::atomic::unfinished;
 use serde::Serialize;
 use std::io;
 use std::path::{Path, PathBuf};
-use std::sync::{Mutex, MutexGuard};
 use std::time::{SystemTime, UNIX_EPOCH};
 
 /// The commit the library was built from (see `build.rs`).
@@ -90,35 +90,9 @@ pub fn check_target(dir: &Path, force: bool) -> Result<(), OutputError> {
     Ok(())
 }
 
-/// Staging directories of the publishes in progress in this process: what an interrupted
-/// process removes before it exits ([`abandon_publishes`]).
-static IN_PROGRESS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
-
-fn in_progress() -> MutexGuard<'static, Vec<PathBuf>> {
-    IN_PROGRESS.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
-}
-
-/// Removes the staging directory of every publish in progress and blocks any further
-/// publish (the lock is kept): for a signal handler (SIGINT, SIGTERM) just before the
-/// process exits, so that an interrupted command leaves each output directory as it was.
-/// A publish is atomic with respect to this: its target is either replaced whole or
-/// untouched. Returns how many directories were removed.
-pub fn abandon_publishes() -> usize {
-    let guard = in_progress();
-    let mut removed = 0;
-    for staging in guard.iter() {
-        if std::fs::remove_dir_all(staging).is_ok() {
-            removed += 1;
-        }
-    }
-    // Kept locked until the process exits: no publish may start or finish after this.
-    std::mem::forget(guard);
-    removed
-}
-
 /// Writes a directory as one unit: `fill` writes into a temporary sibling, which then
 /// replaces `dir`. Returns the paths of the files written (under `dir`). An interrupted
-/// process ([`abandon_publishes`]) leaves `dir` as it was.
+/// process ([`abandon_unfinished_writes`](super::abandon_unfinished_writes)) leaves `dir` as it was.
 pub fn publish_dir(
     dir: &Path,
     force: bool,
@@ -130,9 +104,9 @@ pub fn publish_dir(
     std::fs::create_dir_all(parent).map_err(io_err(parent))?;
     let staging = parent.join(format!(".{name}.partial{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&staging);
-    in_progress().push(staging.clone());
+    unfinished().push(staging.clone());
     let published = stage_and_publish(dir, &staging, parent, &name, fill);
-    let mut tracked = in_progress();
+    let mut tracked = unfinished();
     if published.is_err() {
         let _ = std::fs::remove_dir_all(&staging);
     }
@@ -140,8 +114,8 @@ pub fn publish_dir(
     Ok(published?.into_iter().map(|f| dir.join(f)).collect())
 }
 
-/// Fills `staging` and renames it to `dir`; the rename under the lock of the publishes in
-/// progress, so that an interruption sees it either before or after.
+/// Fills `staging` and renames it to `dir`; the rename under the lock of the unfinished
+/// writes, so that an interruption sees it either before or after.
 fn stage_and_publish(
     dir: &Path,
     staging: &Path,
@@ -152,7 +126,7 @@ fn stage_and_publish(
     std::fs::create_dir_all(staging).map_err(io_err(staging))?;
     fill(staging).map_err(io_err(dir))?;
     let files = list_files(staging).map_err(io_err(staging))?;
-    let mut tracked = in_progress();
+    let mut tracked = unfinished();
     replace_dir(dir, staging, parent, name)?;
     tracked.retain(|p| p != staging);
     Ok(files)
