@@ -208,7 +208,7 @@ fn regress_bad_input_exits_2_with_every_problem() {
     assert!(text(&o.stderr).contains("solver.rtol = NaN"), "{}", text(&o.stderr));
     let o = maglaunch(&["run", "no-such-preset"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o.stderr).contains("unknown preset"));
+    assert!(text(&o.stderr).contains("no preset or file `no-such-preset`"));
 }
 
 #[test]

@@ -5,11 +5,11 @@ use thiserror::Error;
 
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum OdeError {
-    #[error("step size collapsed to {h_s:.3e} s at t = {t_s} s (the problem is stiff or singular there)")]
+    #[error("step size collapsed to {h_s:.3e} s at t = {t_s:?} s (the problem is stiff or singular there)")]
     StepTooSmall { t_s: f64, h_s: f64, state: Vec<f64> },
-    #[error("non-finite state or derivative at t = {t_s} s")]
+    #[error("non-finite state or derivative at t = {t_s:?} s")]
     NonFinite { t_s: f64, state: Vec<f64> },
-    #[error("more than {max_steps} steps before t = {t_s} s")]
+    #[error("more than {max_steps} steps before t = {t_s:?} s")]
     TooManySteps { t_s: f64, max_steps: usize, state: Vec<f64> },
     #[error("invalid integrator option {field} = {value}: {allowed}")]
     InvalidOption { field: &'static str, value: String, allowed: &'static str },

@@ -49,7 +49,13 @@ fn state(t: &Trim, extra_speed: f64, q: f64) -> [f64; BODY_STATE_LEN] {
 
 /// The free flight of `sys` from `y0` through the one run loop, as any scenario runs.
 fn fly(sys: &FreeFlight, y0: [f64; BODY_STATE_LEN], t_end_s: f64, rate_hz: f64) -> RunResult {
-    let solver = SolverSettings { method: Method::Dop853, rtol: 1e-10, atol: 1e-12, max_step_s: 0.05 };
+    let solver = SolverSettings {
+        method: Method::Dop853,
+        rtol: 1e-10,
+        atol: 1e-12,
+        max_step_s: 0.05,
+        max_steps: 1_000_000,
+    };
     let sim = Simulation {
         name: "flight-test".into(),
         plan: Plan::FreeFlight(Box::new(sys.clone())),

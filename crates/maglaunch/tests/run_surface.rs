@@ -40,9 +40,9 @@ fn regress_takeoff_thrust_segments_are_those_applied() {
         "{}",
         segs[1].end_s
     );
-    assert!(segs[1].mean_accel_m_s2 < -20.0 / 2.80, "braking harder than the motor alone: drag");
+    assert!(segs[1].mean_accel_m_s2.unwrap() < -20.0 / 2.80, "braking harder than the motor alone: drag");
     // The acceleration while attached is the assembly's: under 50 N over 4.07 kg (drag).
-    let a = segs[0].mean_accel_m_s2;
+    let a = segs[0].mean_accel_m_s2.unwrap();
     assert!(a < 50.0 / 4.07 && a > 0.85 * 50.0 / 4.07, "{a}");
     let cut = run("paper-takeoff-calm", &["uav.separation.cart_thrust_after=\"cut\""]);
     let segs = CartMetrics::of(&cut).unwrap().thrust_segments;
@@ -297,4 +297,41 @@ fn analytic_thrust_lag_follows_the_first_order_step_response() {
     let tk = run("paper-takeoff-calm", &["motor.thrust_lag_s=0.05"]);
     assert!(tk.separation.is_some() && tk.status == RunStatus::Completed);
     assert!(tk.separation.unwrap().t_s > run("paper-takeoff-calm", &[]).separation.unwrap().t_s);
+}
+
+#[test]
+fn regress_the_last_row_is_the_state_at_the_end_time_between_output_instants() {
+    // 0.1005 s at 1 kHz: the grid ends at 0.100 s; the state at 0.1005 s is a row of its own.
+    let r = run("paper-longitudinal", &["simulation.t_end_s=0.1005"]);
+    let times: Vec<f64> = r.cart.iter().map(|o| o.t_s).collect();
+    assert_eq!(*times.last().unwrap(), 0.1005);
+    assert!((times[times.len() - 2] - 0.1).abs() < 1e-12, "{:?}", &times[times.len() - 3..]);
+    // On the grid, no extra row: 2 s at 1 kHz is 2001 rows.
+    assert_eq!(run("paper-longitudinal", &[]).cart.len(), 2001);
+}
+
+#[test]
+fn regress_overrides_reach_one_key_of_a_defaulted_table_and_an_array_element() {
+    // The calm takeoff's file leaves uav.inertia_kg_m2 and initial.velocity_m_s at their
+    // defaults: --set changes one key of them and keeps the rest.
+    let s = Scenario::load("paper-takeoff-calm", &["uav.inertia_kg_m2.xx=0.07".into()]).unwrap();
+    let u = s.launch().unwrap().uav.as_ref().unwrap();
+    assert_eq!(u.inertia_kg_m2.xx, 0.07);
+    assert_eq!(
+        u.inertia_kg_m2.yy,
+        Scenario::load("paper-takeoff-calm", &[])
+            .unwrap()
+            .launch()
+            .unwrap()
+            .uav
+            .as_ref()
+            .unwrap()
+            .inertia_kg_m2
+            .yy
+    );
+    let s = Scenario::load("paper-longitudinal", &["initial.velocity_m_s.0=2.0".into()]).unwrap();
+    assert_eq!(s.launch().unwrap().initial.velocity_m_s, [2.0, 0.0, 0.0]);
+    // A table given as an array is refused, not read positionally.
+    let e = Scenario::load("paper-longitudinal", &["cart.com=[0.1]".into()]).unwrap_err().to_string();
+    assert!(e.contains("cart.com: expected a table"), "{e}");
 }

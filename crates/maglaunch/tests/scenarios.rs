@@ -82,7 +82,7 @@ fn problems(e: &ScenarioError) -> Vec<(String, String)> {
 fn regress_negative_mass_names_the_field_value_and_range() {
     let e = bad("negative-mass.toml");
     assert_eq!(problems(&e), vec![("cart.mass_kg".into(), "-1.408".into())]);
-    assert!(e.to_string().contains("> 0"), "{e}");
+    assert!(e.to_string().contains("in [1e-3, 1e5] kg"), "{e}");
 }
 
 #[test]
@@ -117,5 +117,5 @@ fn regress_overrides_are_validated_like_file_values() {
     assert_eq!(problems(&e).len(), 2, "{e}");
     let e = Scenario::load("paper-longitudinal", &["cart.mass_gk=2".into()]).unwrap_err();
     assert!(e.to_string().contains("mass_gk"), "{e}");
-    assert!(matches!(Scenario::load("no-such-preset", &[]), Err(ScenarioError::UnknownPreset(_))));
+    assert!(matches!(Scenario::load("no-such-preset", &[]), Err(ScenarioError::UnknownPreset { .. })));
 }

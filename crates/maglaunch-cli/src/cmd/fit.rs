@@ -18,13 +18,19 @@ pub fn levitation(
 ) -> anyhow::Result<Outcome> {
     maglaunch::output::check_target(out, force)?;
     let started = std::time::Instant::now();
-    let text = std::fs::read_to_string(csv).with_context(|| format!("reading {}", csv.display()))?;
+    let text = maglaunch::scenario::typing::read_limited(csv)
+        .map_err(|message| anyhow::anyhow!("cannot read {}: {message}", csv.display()))?;
     let origin = csv.display().to_string();
     let curves = measurements::parse(&text, &origin, fc_height_mm.map(|mm| mm * 1e-3))?;
     let loaded = Scenario::load(scenario, &[])?;
     let Some(cfg) = loaded.launch() else {
         anyhow::bail!("`{scenario}` is a free flight: it has no supports")
     };
+    // The geometry must be valid before a field table is built from it.
+    loaded.validate().map_err(|problems| maglaunch::scenario::ScenarioError::Invalid {
+        origin: format!("`{}`", loaded.name()),
+        problems,
+    })?;
     let table = maglaunch::scenario::support_table_of(cfg, &loaded.resources)
         .context("building the field model for the gradient")?;
     let fit = fit_levitation(&curves, &table)?;

@@ -2,7 +2,7 @@
 //! figure to a chosen file; `--diff` draws the runs after the first as differences from it.
 
 use crate::Outcome;
-use anyhow::bail;
+use anyhow::{bail, Context};
 use maglaunch_plot::figures::{standard, STANDARD};
 use maglaunch_plot::{render, RunTable};
 use std::path::{Path, PathBuf};
@@ -31,12 +31,17 @@ pub fn execute(
         let path = match (figure, out) {
             (Some(_), Some(file)) => file.to_path_buf(),
             (None, Some(dir)) => {
-                std::fs::create_dir_all(dir)?;
+                std::fs::create_dir_all(dir).with_context(|| {
+                    format!(
+                        "cannot create the figure directory {} (-o names a directory without --figure)",
+                        dir.display()
+                    )
+                })?;
                 dir.join(format!("{name}.png"))
             }
             (_, None) => dirs[0].join(format!("{name}{}.png", if diff { "_diff" } else { "" })),
         };
-        render(&fig, &path)?;
+        render(&fig, &path).with_context(|| format!("cannot write {}", path.display()))?;
         println!("wrote {}", path.display());
     }
     Ok(Outcome::Ok)

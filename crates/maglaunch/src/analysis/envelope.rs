@@ -49,7 +49,7 @@ pub struct EnvelopeResult {
 
 #[derive(Debug, thiserror::Error)]
 pub enum EnvelopeError {
-    #[error("scenario error at {param} = {value}: {source}")]
+    #[error("scenario error at {param} = {value:?}: {source}")]
     Scenario { param: String, value: f64, source: ScenarioError },
     #[error("{param} = {lo} (the bracket's lower end) already fails: {outcome}")]
     LowerFails { param: String, lo: f64, outcome: String },
@@ -84,23 +84,50 @@ fn trial(
     Ok(EnvelopeRun { value, passed, outcome })
 }
 
+/// Most points a round runs (each a full simulation, in parallel).
+pub const MAX_POINTS_PER_ROUND: usize = 64;
+
+/// The finest bracket a search may ask for, relative to the initial one: about 20 rounds of
+/// 3 points (each round divides the bracket by `points + 1`).
+pub const MIN_RELATIVE_TOL: f64 = 1e-9;
+
+/// Every problem of a search spec at once, each naming its setting, value and range.
+fn check_spec(spec: &EnvelopeSpec) -> Result<(), String> {
+    let mut problems = Vec::new();
+    let width = spec.hi - spec.lo;
+    if !(spec.lo.is_finite() && spec.hi.is_finite() && width > 0.0 && width.is_finite()) {
+        problems.push(format!("lo = {:?}, hi = {:?}: must be finite, with lo < hi", spec.lo, spec.hi));
+    } else if !(spec.tol.is_finite() && spec.tol >= MIN_RELATIVE_TOL * width && spec.tol < width) {
+        problems.push(format!(
+            "tol = {:?}: must be finite, at least {MIN_RELATIVE_TOL:e} of the bracket hi - lo = {width:?} \
+             (i.e. >= {:e}) and smaller than it",
+            spec.tol,
+            MIN_RELATIVE_TOL * width
+        ));
+    }
+    if !(1..=MAX_POINTS_PER_ROUND).contains(&spec.points_per_round) {
+        problems.push(format!("points = {}: must be in 1..={MAX_POINTS_PER_ROUND}", spec.points_per_round));
+    }
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(problems.join("; "))
+    }
+}
+
 /// Finds the limit of `spec.param` for the scenario that `load` gives (with its overrides).
 pub fn find_limit(
     load: &(dyn Fn(&[String]) -> Result<Scenario, ScenarioError> + Sync),
     overrides: &[String],
     spec: &EnvelopeSpec,
 ) -> Result<EnvelopeResult, EnvelopeError> {
-    if !(spec.lo.is_finite() && spec.hi.is_finite() && spec.hi > spec.lo) {
-        return Err(EnvelopeError::Invalid(format!("need finite lo < hi, got {} and {}", spec.lo, spec.hi)));
-    }
-    if !(spec.tol.is_finite() && spec.tol > 0.0) || spec.points_per_round == 0 {
-        return Err(EnvelopeError::Invalid(format!(
-            "need tol > 0 and at least one point per round, got {} and {}",
-            spec.tol, spec.points_per_round
-        )));
-    }
+    check_spec(spec).map_err(EnvelopeError::Invalid)?;
     let run_all = |values: Vec<f64>| -> Result<Vec<EnvelopeRun>, EnvelopeError> {
-        values.into_par_iter().map(|v| trial(load, overrides, &spec.param, v)).collect()
+        // Every trial's result, then the first error in value order: the same message
+        // whichever thread fails first.
+        let results: Vec<_> =
+            values.into_par_iter().map(|v| trial(load, overrides, &spec.param, v)).collect();
+        results.into_iter().collect()
     };
     let ends = run_all(vec![spec.lo, spec.hi])?;
     let mut runs = ends.clone();
@@ -118,6 +145,9 @@ pub fn find_limit(
     while hi - lo > spec.tol {
         let k = spec.points_per_round;
         let values: Vec<f64> = (1..=k).map(|i| lo + (hi - lo) * i as f64 / (k + 1) as f64).collect();
+        if values.iter().all(|&v| v <= lo || v >= hi) {
+            break; // lo and hi are adjacent floats: the bracket cannot shrink further.
+        }
         let round = run_all(values)?;
         let first_fail = round.iter().position(|r| !r.passed);
         let new_lo = match first_fail {

@@ -15,7 +15,9 @@ pub struct SegmentMetrics {
     pub start_s: f64,
     pub end_s: f64,
     pub thrust_n: f64,
-    pub mean_accel_m_s2: f64,
+    /// Mean track-x acceleration over the middle 90 % of the segment; `None` (`null` in
+    /// summary.json) when no output row falls there (a segment shorter than the output step).
+    pub mean_accel_m_s2: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -59,13 +61,13 @@ fn max_of(samples: &[Observation], f: impl Fn(&Observation) -> f64) -> f64 {
     samples.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
 }
 
-fn mean_of<'a>(samples: impl Iterator<Item = &'a Observation>, f: impl Fn(&Observation) -> f64) -> f64 {
+/// The mean of `f` over `samples`, `None` for no samples.
+fn mean_of<'a>(
+    samples: impl Iterator<Item = &'a Observation>,
+    f: impl Fn(&Observation) -> f64,
+) -> Option<f64> {
     let (sum, n) = samples.fold((0.0, 0usize), |(s, n), o| (s + f(o), n + 1));
-    if n == 0 {
-        f64::NAN
-    } else {
-        sum / n as f64
-    }
+    (n > 0).then(|| sum / n as f64)
 }
 
 impl CartMetrics {
@@ -87,7 +89,8 @@ impl CartMetrics {
             min_height_m: -max_of(s, |o| -height(o)),
             final_height_m: height(last),
             min_gap_m: -max_of(s, |o| -o.gaps_m.iter().copied().fold(f64::INFINITY, f64::min)),
-            settled_pitch_rad: mean_of(s.iter().filter(|o| o.t_s >= 0.75 * t_end), |o| o.euler.pitch_rad),
+            settled_pitch_rad: mean_of(s.iter().filter(|o| o.t_s >= 0.75 * t_end), |o| o.euler.pitch_rad)
+                .unwrap_or(last.euler.pitch_rad),
             max_abs_pitch_rad: max_of(s, |o| o.euler.pitch_rad.abs()),
             max_abs_roll_rad: max_of(s, |o| o.euler.roll_rad.abs()),
             max_abs_vertical_speed_m_s: max_of(s, |o| o.velocity_t_m_s.z.abs()),

@@ -77,7 +77,7 @@ pub struct Unreproducible {
 /// Section 4.1 (paper-longitudinal): the claims a faithful reconstruction reproduces.
 pub fn longitudinal_claims(sim: &Simulation, run: &RunResult) -> Vec<Claim> {
     let (Some(m), Some(d)) = (CartMetrics::of(run), sim.cart()) else { return Vec::new() };
-    let accel = |i: usize| m.thrust_segments.get(i).map_or(f64::NAN, |s| s.mean_accel_m_s2);
+    let accel = |i: usize| m.thrust_segments.get(i).and_then(|s| s.mean_accel_m_s2).unwrap_or(f64::NAN);
     let quarter_weight = d.cart.mass.mass_kg * d.models.gravity.g_m_s2 / SUPPORT_COUNT as f64;
     let equilibrium = d
         .models

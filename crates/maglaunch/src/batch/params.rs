@@ -12,6 +12,7 @@
 //! (a sweep over `uav.mass_kg` of a cart-only scenario is an error, not a silent new UAV),
 //! and the leaf must be a field the configuration knows (checked once, before any run).
 
+use crate::scenario::typing::{self, Kind};
 use crate::scenario::{apply_override_value, Config, Scenario, ScenarioError};
 use serde::Serialize;
 
@@ -169,13 +170,9 @@ impl Base {
         for (path, value) in values {
             apply_override_value(&mut table, path.as_str(), value.clone())?;
         }
-        let origin = self.scenario.origin.clone();
-        let typed_err = |e: toml::de::Error| ScenarioError::Parse { origin, message: e.message().to_owned() };
-        let value = toml::Value::Table(table);
-        Ok(match self.scenario.config {
-            Config::Launch(_) => Config::Launch(Box::new(value.try_into().map_err(typed_err)?)),
-            Config::FreeFlight(_) => Config::FreeFlight(Box::new(value.try_into().map_err(typed_err)?)),
-        })
+        let kind = Kind::of(&self.scenario.config);
+        typing::typed_fields(&toml::Value::Table(table), kind)
+            .map_err(|message| ScenarioError::Parse { origin: self.scenario.origin.clone(), message })
     }
 }
 

@@ -180,7 +180,8 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     }
     let s = &span.solver;
     let tstops = phase.tstops_s().into_iter().filter(|&t| t > t0_s).collect();
-    let opts = Options::<N>::new(s.method, s.rtol, s.atol).max_step(s.max_step_s).tstops(tstops);
+    let mut opts = Options::<N>::new(s.method, s.rtol, s.atol).max_step(s.max_step_s).tstops(tstops);
+    opts.max_steps = s.max_steps;
     let (t_end_s, rate_hz) = (span.t_end_s, span.output_rate_hz);
     let mut stepper = SampledStepper::starting_at(phase, opts, (t0_s, y0), t_end_s, rate_hz, also_at_s)?;
     let outcome = loop {

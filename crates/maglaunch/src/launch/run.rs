@@ -25,6 +25,7 @@ pub struct SolverSettings {
     pub rtol: f64,
     pub atol: f64,
     pub max_step_s: f64,
+    pub max_steps: usize,
 }
 
 /// What a run integrates, from its first phase on.
@@ -142,11 +143,11 @@ pub struct UavRow {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RunError {
     /// The integrator failed at `t_s` from `state` (the last finite state).
-    #[error("numerical failure at t = {t_s} s: {source}; last finite state {state:?}")]
+    #[error("numerical failure: {source}; last finite state {state:?}")]
     Numerical { t_s: f64, state: Vec<f64>, source: OdeError },
     /// A support left the field model's table: the model has no field there.
     #[error(
-        "support {support} left the field model at t = {t_s} s (gap {gap_m} m, lateral offset {offset_m} m; \
+        "support {support} left the field model at t = {t_s:?} s (gap {gap_m:?} m, lateral offset {offset_m:?} m; \
          the table covers gaps {g_min_m}..{g_max_m} m and offsets +-{u_max_m} m)"
     )]
     OutsideFieldModel {
@@ -159,7 +160,7 @@ pub enum RunError {
         u_max_m: f64,
     },
     /// Another model limit was reached.
-    #[error("the model has no answer past `{event}` at t = {t_s} s; state {state:?}")]
+    #[error("the model has no answer past `{event}` at t = {t_s:?} s; state {state:?}")]
     ModelLimit { event: &'static str, t_s: f64, state: Vec<f64> },
 }
 

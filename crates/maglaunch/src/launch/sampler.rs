@@ -35,7 +35,14 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
         let started = Instant::now();
         let it = Integrator::new(sys, opts, t0_s, y0, t_end_s)?;
         let mut extra_s: Vec<f64> = extra_s.iter().copied().filter(|&t| t > t0_s).collect();
+        // The state at the end time is part of the output even between two output instants.
+        let dt_s = 1.0 / rate_hz;
+        let last_on_grid_s = (t_end_s * rate_hz + 1e-9).floor() * dt_s;
+        if t_end_s - last_on_grid_s > 1e-9 * dt_s && t_end_s > t0_s {
+            extra_s.push(t_end_s);
+        }
         extra_s.sort_by(f64::total_cmp);
+        extra_s.dedup(); // the end time may also be an instant the caller asked for
         Ok(Self {
             sys,
             it,

@@ -36,7 +36,7 @@ use std::sync::Arc;
 /// Why a validated scenario could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BuildError {
-    #[error("the field model cannot be built: {0}")]
+    #[error("the field model (levitation.field, levitation.field_cooling_height_m) cannot be built: {0}")]
     FieldModel(#[from] TableError),
     /// Validation checks each body's inertia; a combination (the assembly) can still fail.
     #[error("the {body} mass properties are not those of a rigid body: {reason}")]
@@ -402,5 +402,6 @@ fn solver_settings(s: &SolverConfig) -> SolverSettings {
         rtol: s.rtol,
         atol: s.atol,
         max_step_s: s.max_step_s,
+        max_steps: usize::try_from(s.max_steps).unwrap_or(usize::MAX),
     }
 }

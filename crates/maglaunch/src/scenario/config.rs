@@ -429,6 +429,14 @@ pub struct SimulationConfig {
     /// Altitude of the launcher above sea level (air density of the standard atmosphere).
     #[serde(default)]
     pub site_altitude_m: f64,
+    /// Most output rows a run may write (`t_end_s * output_rate_hz`): a larger output is
+    /// refused up front unless this is raised (to at most 1e8).
+    #[serde(default = "default_max_rows")]
+    pub max_rows: u64,
+}
+
+fn default_max_rows() -> u64 {
+    1_000_000
 }
 
 fn default_rate() -> f64 {
@@ -454,11 +462,14 @@ pub struct SolverConfig {
     pub rtol: f64,
     pub atol: f64,
     pub max_step_s: f64,
+    /// Most steps one phase may take: a run that needs more stops with a numerical failure
+    /// (its time and state), and a step cap that would need more is refused up front.
+    pub max_steps: u64,
 }
 
 impl Default for SolverConfig {
     fn default() -> Self {
-        Self { method: MethodConfig::Dop853, rtol: 1e-8, atol: 1e-10, max_step_s: 0.01 }
+        Self { method: MethodConfig::Dop853, rtol: 1e-8, atol: 1e-10, max_step_s: 0.01, max_steps: 1_000_000 }
     }
 }
 

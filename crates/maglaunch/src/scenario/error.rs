@@ -8,14 +8,19 @@ use super::validate::ValidationError;
 /// Why a scenario could not be loaded or built.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    #[error("cannot read scenario file {path}: {source}")]
-    Read { path: String, source: std::io::Error },
+    #[error("cannot read {path}: {message}")]
+    Read { path: String, message: String },
     #[error("scenario {origin} is not valid TOML for a scenario: {message}")]
     Parse { origin: String, message: String },
+    #[error("levitation_file {path}: {message}")]
+    Include { path: String, message: String },
     #[error("bad override `{assignment}`: {reason}")]
     Override { assignment: String, reason: String },
-    #[error("unknown preset `{0}` (see `maglaunch presets`)")]
-    UnknownPreset(String),
+    #[error(
+        "no preset or file `{name}`{}; `maglaunch presets` lists the presets",
+        suggestion.as_ref().map_or(String::new(), |s| format!(" (did you mean `{s}`?)"))
+    )]
+    UnknownPreset { name: String, suggestion: Option<String> },
     #[error("scenario {origin} has {} problem(s):\n{problems}", problems.problems.len())]
     Invalid { origin: String, problems: ValidationError },
     #[error(transparent)]

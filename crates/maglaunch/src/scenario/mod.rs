@@ -19,6 +19,7 @@ mod error;
 mod overrides;
 pub mod presets;
 mod resources;
+pub mod typing;
 mod validate;
 
 pub use build::{table_inputs, BuildError};
@@ -32,6 +33,7 @@ pub use validate::{Problem, ValidationError};
 use crate::launch::Simulation;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
+use typing::Kind;
 
 /// A scenario's configuration, of either kind.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,16 +65,23 @@ impl Scenario {
         }
         let path = Path::new(preset_or_path);
         if !path.exists() && !preset_or_path.contains(['/', '.']) {
-            return Err(ScenarioError::UnknownPreset(preset_or_path.to_owned()));
+            return Err(ScenarioError::UnknownPreset {
+                name: preset_or_path.to_owned(),
+                suggestion: presets::closest(preset_or_path).map(str::to_owned),
+            });
         }
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| ScenarioError::Read { path: preset_or_path.to_owned(), source })?;
+        let text = typing::read_limited(path)
+            .map_err(|message| ScenarioError::Read { path: preset_or_path.to_owned(), message })?;
         // Relative paths in the file (a field map, a support model) are the file's neighbours.
         Self::from_toml(&text, preset_or_path, overrides, path.parent())
     }
 
     /// Parses scenario TOML (once), merging an included support model and applying the
     /// overrides; relative paths resolve against `base_dir`; `origin` names the source.
+    ///
+    /// The overrides are applied to the scenario as resolved (every default written out), so
+    /// that `--set` can change one key of a table or one element of an array the file leaves
+    /// at its default; `--set levitation_file=...` is applied first, before the merge.
     pub fn from_toml(
         text: &str,
         origin: &str,
@@ -80,35 +89,33 @@ impl Scenario {
         base_dir: Option<&Path>,
     ) -> Result<Self, ScenarioError> {
         let parse_err = |message: String| ScenarioError::Parse { origin: origin.to_owned(), message };
-        // The one parse: spans kept, so that errors point at the user's own lines.
+        if let Some(line) = typing::too_deep(text) {
+            let max = typing::MAX_NESTING;
+            return Err(parse_err(format!("line {line}: arrays or tables nested more than {max} deep")));
+        }
         let root = toml::de::DeTable::parse(text).map_err(|e| parse_err(located(text, &e)))?;
-        let has = |key: &str| root.get_ref().iter().any(|(k, _)| k.get_ref().as_ref() == key);
-        let free_flight = has("free_flight");
-        let config = if overrides.is_empty() && !has("levitation_file") {
-            let de = || toml::de::Deserializer::from(root.clone());
-            let located_err = |e: toml::de::Error| parse_err(located(text, &e));
-            if free_flight {
-                Config::FreeFlight(Box::new(FreeFlightConfig::deserialize(de()).map_err(located_err)?))
-            } else {
-                Config::Launch(Box::new(ScenarioConfig::deserialize(de()).map_err(located_err)?))
+        let mut table = toml::Table::deserialize(toml::de::Deserializer::from(root))
+            .map_err(|e| parse_err(located(text, &e)))?;
+        let kind = if table.contains_key("free_flight") { Kind::FreeFlight } else { Kind::Launch };
+        let (file_overrides, overrides_rest): (Vec<&String>, Vec<&String>) =
+            overrides.iter().partition(|o| o.split('=').next().map(str::trim) == Some("levitation_file"));
+        for assignment in file_overrides {
+            apply_override(&mut table, assignment)?;
+        }
+        if table.contains_key("levitation_file") {
+            merge_levitation_file(&mut table, base_dir)?;
+        }
+        let mut config = typing::typed(&toml::Value::Table(table), kind).map_err(parse_err)?;
+        if !overrides_rest.is_empty() {
+            let mut resolved = resolved_table(&config).map_err(parse_err)?;
+            for assignment in &overrides_rest {
+                apply_override(&mut resolved, assignment)?;
             }
-        } else {
-            let mut table = toml::Table::deserialize(toml::de::Deserializer::from(root))
-                .map_err(|e| parse_err(located(text, &e)))?;
-            if table.contains_key("levitation_file") {
-                merge_levitation_file(&mut table, base_dir)?;
-            }
-            for assignment in overrides {
-                apply_override(&mut table, assignment)?;
-            }
-            let value = toml::Value::Table(table);
-            let typed_err = |e: toml::de::Error| parse_err(e.message().to_owned());
-            if free_flight {
-                Config::FreeFlight(Box::new(value.try_into().map_err(typed_err)?))
-            } else {
-                Config::Launch(Box::new(value.try_into().map_err(typed_err)?))
-            }
-        };
+            let list: Vec<&str> = overrides_rest.iter().map(|s| s.as_str()).collect();
+            config = typing::typed(&toml::Value::Table(resolved), kind).map_err(|message| {
+                ScenarioError::Parse { origin: format!("{origin} with --set {}", list.join(" ")), message }
+            })?;
+        }
         let resources = match &config {
             Config::Launch(c) => Resources::load(c, base_dir)?,
             Config::FreeFlight(_) => Resources::default(),
@@ -194,30 +201,71 @@ fn located(text: &str, e: &toml::de::Error) -> String {
 }
 
 /// Merges the `[levitation]` table of the file that `levitation_file` names (e.g. the support
-/// model `maglaunch fit levitation` writes) under the scenario's own `[levitation]` keys,
-/// which take precedence.
+/// model `maglaunch fit levitation` writes) into the scenario's. A key both define is refused
+/// (naming each), since which one the run used would otherwise be silent; `--set` is the way
+/// to change one value of an included model.
 fn merge_levitation_file(table: &mut toml::Table, base_dir: Option<&Path>) -> Result<(), ScenarioError> {
     let Some(toml::Value::String(name)) = table.get("levitation_file").cloned() else {
-        return Err(ScenarioError::Parse {
-            origin: "levitation_file".into(),
-            message: "must be a file path".into(),
-        });
+        let message = "must be a file path (a string)".into();
+        return Err(ScenarioError::Include { path: "(not a string)".into(), message });
     };
     let path = base_dir.unwrap_or(Path::new(".")).join(&name);
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(&path)
-        .map_err(|source| ScenarioError::Read { path: shown.clone(), source })?;
-    let parse_err =
-        |e: toml::de::Error| ScenarioError::Parse { origin: shown.clone(), message: e.to_string() };
-    let file: toml::Table = text.parse().map_err(parse_err)?;
+    let text = typing::read_limited(&path)
+        .map_err(|message| ScenarioError::Read { path: shown.clone(), message })?;
+    // Describe, never quote: the file may be anything the user named (a system file).
+    let not_model = |what: String| ScenarioError::Include {
+        path: shown.clone(),
+        message: format!("{what}; expected a support model with a [levitation] table"),
+    };
+    if typing::too_deep(&text).is_some() {
+        return Err(not_model("nests arrays or tables too deep".into()));
+    }
+    let file: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        let line = e.span().map_or(1, |s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+        not_model(format!("is not TOML (first fault on line {line})"))
+    })?;
     let Some(toml::Value::Table(mut merged)) = file.get("levitation").cloned() else {
-        return Err(ScenarioError::Parse { origin: shown, message: "has no [levitation] table".into() });
+        return Err(not_model("has no [levitation] table".into()));
     };
     if let Some(toml::Value::Table(own)) = table.get("levitation") {
+        let mut both = Vec::new();
+        shared_keys(&merged, own, "levitation", &mut both);
+        if !both.is_empty() {
+            return Err(ScenarioError::Include {
+                path: shown.clone(),
+                message: format!(
+                    "{} given both here and in the scenario: remove one (or change it with --set)",
+                    both.join(", ")
+                ),
+            });
+        }
         deep_merge(&mut merged, own);
     }
     table.insert("levitation".into(), toml::Value::Table(merged));
     Ok(())
+}
+
+/// The leaf paths `a` and `b` both hold.
+fn shared_keys(a: &toml::Table, b: &toml::Table, path: &str, out: &mut Vec<String>) {
+    for (k, bv) in b {
+        match (a.get(k), bv) {
+            (Some(toml::Value::Table(at)), toml::Value::Table(bt)) => {
+                shared_keys(at, bt, &format!("{path}.{k}"), out)
+            }
+            (Some(_), _) => out.push(format!("{path}.{k}")),
+            (None, _) => {}
+        }
+    }
+}
+
+/// A configuration as a TOML table with every default written out.
+fn resolved_table(config: &Config) -> Result<toml::Table, String> {
+    match config {
+        Config::Launch(c) => toml::Table::try_from(c.as_ref()),
+        Config::FreeFlight(c) => toml::Table::try_from(c.as_ref()),
+    }
+    .map_err(|e| e.to_string())
 }
 
 /// `over`'s keys replace `base`'s, recursing into tables.

@@ -48,3 +48,13 @@ pub const PRESETS: &[Preset] = &[
 pub fn find(name: &str) -> Option<&'static Preset> {
     PRESETS.iter().find(|p| p.name == name)
 }
+
+/// The preset whose name is nearest `name`, if one is near enough to be a misspelling.
+pub fn closest(name: &str) -> Option<&'static str> {
+    PRESETS
+        .iter()
+        .map(|p| (strsim::damerau_levenshtein(name, p.name), p.name))
+        .filter(|(d, p)| *d <= 3.max(p.len() / 5))
+        .min()
+        .map(|(_, p)| p)
+}

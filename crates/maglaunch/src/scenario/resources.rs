@@ -30,7 +30,7 @@ impl Resources {
         let path = base_dir.unwrap_or(Path::new(".")).join(name);
         let shown = path.display().to_string();
         let map_err = |message: String| ResourceError { path: shown.clone(), message };
-        let text = std::fs::read_to_string(&path).map_err(|e| map_err(e.to_string()))?;
+        let text = super::typing::read_limited(&path).map_err(map_err)?;
         let map = FieldMap::from_csv(&text, &shown).map_err(|e| map_err(e.to_string()))?;
         Ok(Self { field_map: Some(Arc::new(map)) })
     }

@@ -42,16 +42,14 @@ struct Checker {
 impl Checker {
     fn check(&mut self, path: &str, value: impl fmt::Display, ok: bool, allowed: &str) {
         if !ok {
-            self.problems.push(Problem {
-                path: path.to_owned(),
-                value: value.to_string(),
-                allowed: allowed.to_owned(),
-            });
+            // Numbers in their shortest form: 1e300, not three hundred digits.
+            let text = value.to_string();
+            let value = match text.parse::<f64>() {
+                Ok(v) if format!("{v:?}").len() < text.len() => format!("{v:?}"),
+                _ => text,
+            };
+            self.problems.push(Problem { path: path.to_owned(), value, allowed: allowed.to_owned() });
         }
-    }
-
-    fn finite(&mut self, path: &str, v: f64) {
-        self.check(path, v, v.is_finite(), "a finite number");
     }
 
     fn positive(&mut self, path: &str, v: f64) {
@@ -66,10 +64,32 @@ impl Checker {
         self.check(path, v, v.is_finite() && (lo..=hi).contains(&v), allowed);
     }
 
+    /// A point of a body: within 100 m of its origin (bodies here are a few metres).
     fn point(&mut self, path: &str, p: &PointConfig) {
-        self.finite(&format!("{path}.x_m"), p.x_m);
-        self.finite(&format!("{path}.y_m"), p.y_m);
-        self.finite(&format!("{path}.height_m"), p.height_m);
+        for (k, v) in [("x_m", p.x_m), ("y_m", p.y_m), ("height_m", p.height_m)] {
+            self.within(&format!("{path}.{k}"), v, -100.0, 100.0, "finite and within +-100 m");
+        }
+    }
+
+    /// `0 <= v <= hi` (a physically meaningful bound, so that a typo of exponent is refused
+    /// rather than run for hours as an extremely stiff system).
+    fn up_to(&mut self, path: &str, v: f64, hi: f64, unit: &str) {
+        self.within(path, v, 0.0, hi, &format!("finite and in [0, {hi:e}] {unit}"));
+    }
+
+    /// `0 < v <= hi`.
+    fn positive_up_to(&mut self, path: &str, v: f64, hi: f64, unit: &str) {
+        self.check(
+            path,
+            v,
+            v.is_finite() && v > 0.0 && v <= hi,
+            &format!("finite, > 0 and <= {hi:e} {unit}"),
+        );
+    }
+
+    /// At most `max` entries in a list.
+    fn count(&mut self, path: &str, n: usize, max: usize) {
+        self.check(path, format!("{n} entries"), n <= max, &format!("at most {max} entries"));
     }
 }
 
@@ -81,9 +101,9 @@ impl ScenarioConfig {
         check_cart(&mut c, &self.cart);
         check_levitation(&mut c, &self.levitation);
         check_motor(&mut c, &self.motor);
-        c.non_negative("aero.cda_m2", self.aero.cda_m2);
-        c.finite("aero.cla_m2", self.aero.cla_m2);
-        c.positive("aero.air_density_kg_m3", self.aero.air_density_kg_m3);
+        c.up_to("aero.cda_m2", self.aero.cda_m2, 100.0, "m^2");
+        c.within("aero.cla_m2", self.aero.cla_m2, -100.0, 100.0, "finite and within +-100 m^2");
+        c.positive_up_to("aero.air_density_kg_m3", self.aero.air_density_kg_m3, 100.0, "kg/m^3");
         check_stator(&mut c, &self.stator);
         check_track(&mut c, &self.track);
         check_initial(&mut c, &self.initial, &self.track);
@@ -123,10 +143,10 @@ impl ScenarioConfig {
 }
 
 fn check_cart(c: &mut Checker, cart: &CartConfig) {
-    c.within("cart.mass_kg", cart.mass_kg, f64::MIN_POSITIVE, 1e5, "finite, > 0 and <= 1e5 kg");
+    c.within("cart.mass_kg", cart.mass_kg, 1e-3, 1e5, "finite and in [1e-3, 1e5] kg");
     c.point("cart.com", &cart.com);
-    c.positive("cart.half_wheelbase_m", cart.half_wheelbase_m);
-    c.positive("cart.half_gauge_m", cart.half_gauge_m);
+    c.within("cart.half_wheelbase_m", cart.half_wheelbase_m, 1e-3, 10.0, "finite and in [0.001, 10] m");
+    c.within("cart.half_gauge_m", cart.half_gauge_m, 1e-3, 10.0, "finite and in [0.001, 10] m");
     check_inertia(c, "cart.inertia_kg_m2", &cart.inertia_kg_m2);
 }
 
@@ -136,8 +156,9 @@ fn check_inertia(c: &mut Checker, path: &str, i: &InertiaConfig) {
     let parts = [("xx", i.xx), ("yy", i.yy), ("zz", i.zz), ("xy", i.xy), ("xz", i.xz), ("yz", i.yz)];
     let mut all_finite = true;
     for (k, v) in parts {
-        c.finite(&format!("{path}.{k}"), v);
-        all_finite &= v.is_finite();
+        let ok = v.is_finite() && v.abs() <= 1e6;
+        c.check(&format!("{path}.{k}"), v, ok, "finite and within +-1e6 kg m^2");
+        all_finite &= ok;
     }
     if !all_finite {
         return;
@@ -159,7 +180,7 @@ fn check_inertia(c: &mut Checker, path: &str, i: &InertiaConfig) {
 fn check_levitation(c: &mut Checker, l: &LevitationConfig) {
     let closed_form = l.model == LevitationModel::ClosedForm;
     match (l.f0_n, closed_form) {
-        (Some(f0), _) => c.positive("levitation.f0_n", f0),
+        (Some(f0), _) => c.positive_up_to("levitation.f0_n", f0, 1e7, "N"),
         (None, true) => c.check("levitation.f0_n", "missing", false, "given for model = \"closed_form\""),
         (None, false) => {}
     }
@@ -170,14 +191,27 @@ fn check_levitation(c: &mut Checker, l: &LevitationConfig) {
         }
         (None, false) => {}
     }
-    c.non_negative("levitation.lateral_damping_n_s_m", l.lateral_damping_n_s_m);
+    c.up_to("levitation.lateral_damping_n_s_m", l.lateral_damping_n_s_m, 1e6, "N s/m");
     if !closed_form {
         check_field(c, &l.field);
     }
     if let Some(d) = l.field_cooling_height_m {
-        c.non_negative("levitation.field_cooling_height_m", d);
+        c.up_to("levitation.field_cooling_height_m", d, 1.0, "m");
+        // The field model knows the field over its support table's gaps only.
+        let top = l.field.table_g_max_m - l.image_offset_m;
+        if !closed_form && d.is_finite() && d > top {
+            c.check(
+                "levitation.field_cooling_height_m",
+                d,
+                false,
+                &format!(
+                    "at most levitation.field.table_g_max_m - levitation.image_offset_m = {top} m \
+                     (the field model has no field above its table; raise table_g_max_m)"
+                ),
+            );
+        }
     }
-    c.non_negative("levitation.image_offset_m", l.image_offset_m);
+    c.up_to("levitation.image_offset_m", l.image_offset_m, 1.0, "m");
     match (l.damping_ratio, l.damping_n_s_m) {
         (Some(_), Some(_)) => c.check(
             "levitation.damping_ratio",
@@ -186,7 +220,7 @@ fn check_levitation(c: &mut Checker, l: &LevitationConfig) {
             "given alone: set damping_ratio or damping_n_s_m, not both",
         ),
         (Some(z), None) => c.within("levitation.damping_ratio", z, 0.0, 10.0, "finite and in [0, 10]"),
-        (None, Some(d)) => c.non_negative("levitation.damping_n_s_m", d),
+        (None, Some(d)) => c.up_to("levitation.damping_n_s_m", d, 1e6, "N s/m"),
         (None, None) => {}
     }
 }
@@ -201,14 +235,15 @@ fn check_field(c: &mut Checker, f: &FieldConfig) {
             "given alone: a rail is bars or a map, not both",
         );
     }
-    for (i, b) in f.bars.iter().flatten().enumerate() {
+    c.count(&p("bars"), f.bars.as_ref().map_or(0, Vec::len), 64);
+    for (i, b) in f.bars.iter().flatten().enumerate().take(64) {
         let q = |k: &str| format!("levitation.field.bars[{i}].{k}");
-        c.finite(&q("y_min_m"), b.y_min_m);
+        c.within(&q("y_min_m"), b.y_min_m, -1.0, 1.0, "finite and within +-1 m");
         c.check(
             &q("y_max_m"),
             b.y_max_m,
-            b.y_max_m.is_finite() && b.y_max_m > b.y_min_m,
-            "finite and > y_min_m",
+            b.y_max_m.is_finite() && b.y_max_m > b.y_min_m && b.y_max_m <= 1.0,
+            "finite, > y_min_m and <= 1 m",
         );
         c.within(&q("height_m"), b.height_m, 1e-5, 1.0, "finite and in [1e-5, 1] m");
         c.within(&q("remanence_t"), b.remanence_t, 1e-3, 3.0, "finite and in [0.001, 3] T");
@@ -216,11 +251,11 @@ fn check_field(c: &mut Checker, f: &FieldConfig) {
     if f.bars.as_ref().is_some_and(|b| b.is_empty()) {
         c.check(&p("bars"), "[]", false, "at least one bar");
     }
-    c.non_negative(&p("plane_height_m"), f.plane_height_m);
+    c.up_to(&p("plane_height_m"), f.plane_height_m, 0.2, "m");
     c.within(&p("support_width_m"), f.support_width_m, 1e-4, 1.0, "finite and in [1e-4, 1] m");
-    c.positive(&p("meissner_volume_m3"), f.meissner_volume_m3);
-    c.non_negative(&p("frozen_moment_a_m2"), f.frozen_moment_a_m2);
-    c.non_negative(&p("moment_reference_cooling_height_m"), f.moment_reference_cooling_height_m);
+    c.positive_up_to(&p("meissner_volume_m3"), f.meissner_volume_m3, 1.0, "m^3");
+    c.up_to(&p("frozen_moment_a_m2"), f.frozen_moment_a_m2, 1e6, "A m^2");
+    c.up_to(&p("moment_reference_cooling_height_m"), f.moment_reference_cooling_height_m, 1.0, "m");
     c.within(&p("table_step_m"), f.table_step_m, 1e-5, 2e-3, "finite and in [1e-5, 2e-3] m");
     c.within(&p("table_u_max_m"), f.table_u_max_m, 1e-3, 0.2, "finite and in [0.001, 0.2] m");
     c.check(
@@ -246,7 +281,8 @@ fn check_field(c: &mut Checker, f: &FieldConfig) {
 
 fn check_motor(c: &mut Checker, m: &MotorConfig) {
     let mut previous = 0.0;
-    for (i, s) in m.thrust_profile.iter().enumerate() {
+    c.count("motor.thrust_profile", m.thrust_profile.len(), 10_000);
+    for (i, s) in m.thrust_profile.iter().enumerate().take(10_000) {
         let path = format!("motor.thrust_profile[{i}].until_s");
         c.check(
             &path,
@@ -272,15 +308,15 @@ fn check_motor(c: &mut Checker, m: &MotorConfig) {
 }
 
 fn check_stator(c: &mut Checker, s: &StatorConfig) {
-    c.positive("stator.shoe_half_spacing_m", s.shoe_half_spacing_m);
-    c.finite("stator.shoe_height_m", s.shoe_height_m);
-    c.non_negative("stator.stiffness_n_m", s.stiffness_n_m);
-    c.non_negative("stator.damping_n_s_m", s.damping_n_s_m);
+    c.positive_up_to("stator.shoe_half_spacing_m", s.shoe_half_spacing_m, 10.0, "m");
+    c.within("stator.shoe_height_m", s.shoe_height_m, -10.0, 10.0, "finite and within +-10 m");
+    c.up_to("stator.stiffness_n_m", s.stiffness_n_m, 1e9, "N/m");
+    c.up_to("stator.damping_n_s_m", s.damping_n_s_m, 1e7, "N s/m");
 }
 
 fn check_track(c: &mut Checker, t: &TrackConfig) {
     if let Some(s) = t.rail_half_spacing_m {
-        c.positive("track.rail_half_spacing_m", s);
+        c.positive_up_to("track.rail_half_spacing_m", s, 10.0, "m");
     }
     c.within("track.contact_clearance_m", t.contact_clearance_m, 0.0, 0.1, "finite and in [0, 0.1] m");
     c.check(
@@ -291,8 +327,8 @@ fn check_track(c: &mut Checker, t: &TrackConfig) {
     );
     c.within("track.length_m", t.length_m, f64::MIN_POSITIVE, 1e5, "finite, > 0 and <= 1e5 m");
     if t.on_contact == OnContact::Penalty {
-        c.positive("track.contact_stiffness_n_m", t.contact_stiffness_n_m);
-        c.non_negative("track.contact_damping_n_s_m", t.contact_damping_n_s_m);
+        c.positive_up_to("track.contact_stiffness_n_m", t.contact_stiffness_n_m, 1e10, "N/m");
+        c.up_to("track.contact_damping_n_s_m", t.contact_damping_n_s_m, 1e8, "N s/m");
     }
 }
 
@@ -300,10 +336,10 @@ fn check_initial(c: &mut Checker, i: &InitialConfig, t: &TrackConfig) {
     c.check(
         "initial.x_m",
         i.x_m,
-        i.x_m.is_finite() && i.x_m < t.length_m,
-        &format!("finite and before the end of the track (track.length_m = {} m)", t.length_m),
+        i.x_m.is_finite() && i.x_m >= -1e5 && i.x_m < t.length_m,
+        &format!("finite, >= -1e5 m and before the end of the track (track.length_m = {} m)", t.length_m),
     );
-    c.finite("initial.lateral_offset_m", i.lateral_offset_m);
+    c.within("initial.lateral_offset_m", i.lateral_offset_m, -1.0, 1.0, "finite and within +-1 m");
     let floor = t.contact_clearance_m;
     c.check(
         "initial.height_m",
@@ -324,13 +360,18 @@ fn check_simulation(c: &mut Checker, s: &SimulationConfig) {
         1e6,
         "finite, > 0 and <= 1e6 Hz",
     );
+    c.check("simulation.max_rows", s.max_rows, (1..=100_000_000).contains(&s.max_rows), "in 1..=1e8 rows");
     let rows = s.t_end_s * s.output_rate_hz;
     if rows.is_finite() && s.t_end_s > 0.0 && s.output_rate_hz > 0.0 {
         c.check(
             "simulation.output_rate_hz",
             s.output_rate_hz,
-            rows <= 1e7,
-            "such that t_end_s * output_rate_hz <= 1e7 rows",
+            rows <= s.max_rows as f64,
+            &format!(
+                "such that t_end_s * output_rate_hz <= simulation.max_rows = {} rows (here {rows:.0}; \
+                 raise simulation.max_rows, up to 1e8, to write more)",
+                s.max_rows
+            ),
         );
     }
     c.within("simulation.gravity_m_s2", s.gravity_m_s2, 0.0, 100.0, "finite and in [0, 100] m/s^2");
@@ -346,15 +387,31 @@ fn check_solver(c: &mut Checker, s: &SolverConfig, t_end_s: f64) {
         s.max_step_s.is_finite() && s.max_step_s > 0.0 && s.max_step_s <= cap,
         "finite, > 0 and <= simulation.t_end_s",
     );
+    c.check("solver.max_steps", s.max_steps, (1_000..=100_000_000).contains(&s.max_steps), "in 1e3..=1e8");
+    let needed = t_end_s / s.max_step_s;
+    if needed.is_finite() && needed > s.max_steps as f64 && s.max_step_s > 0.0 {
+        c.check(
+            "solver.max_step_s",
+            s.max_step_s,
+            false,
+            &format!(
+                "at least simulation.t_end_s / solver.max_steps = {:e} s: a cap of {:e} s needs {needed:.3e} \
+                 steps, more than solver.max_steps = {}",
+                t_end_s / s.max_steps as f64,
+                s.max_step_s,
+                s.max_steps
+            ),
+        );
+    }
 }
 
 fn check_uav(c: &mut Checker, u: &UavConfig) {
-    c.within("uav.mass_kg", u.mass_kg, f64::MIN_POSITIVE, 1e4, "finite, > 0 and <= 1e4 kg");
+    c.within("uav.mass_kg", u.mass_kg, 1e-3, 1e4, "finite and in [1e-3, 1e4] kg");
     check_inertia(c, "uav.inertia_kg_m2", &u.inertia_kg_m2);
     let a = &u.aero;
-    c.positive("uav.aero.wing_area_m2", a.wing_area_m2);
-    c.positive("uav.aero.span_m", a.span_m);
-    c.positive("uav.aero.chord_m", a.chord_m);
+    c.positive_up_to("uav.aero.wing_area_m2", a.wing_area_m2, 1000.0, "m^2");
+    c.positive_up_to("uav.aero.span_m", a.span_m, 100.0, "m");
+    c.positive_up_to("uav.aero.chord_m", a.chord_m, 100.0, "m");
     let coefficients = [
         ("cl0", a.cl0),
         ("cl_alpha", a.cl_alpha),
@@ -378,30 +435,30 @@ fn check_uav(c: &mut Checker, u: &UavConfig) {
         ("cn_da", a.cn_da),
     ];
     for (k, v) in coefficients {
-        c.finite(&format!("uav.aero.{k}"), v);
+        c.within(&format!("uav.aero.{k}"), v, -1e3, 1e3, "finite and within +-1000");
     }
     c.non_negative("uav.aero.cd0", a.cd0);
     c.within("uav.aero.stall_alpha_rad", a.stall_alpha_rad, 0.02, 1.0, "finite and in [0.02, 1] rad");
-    c.positive("uav.aero.stall_blend_per_rad", a.stall_blend_per_rad);
+    c.positive_up_to("uav.aero.stall_blend_per_rad", a.stall_blend_per_rad, 1e4, "1/rad");
     c.within("uav.elevator_deg", u.elevator_deg, -45.0, 45.0, "finite and in [-45, 45] deg");
     c.within("uav.aileron_deg", u.aileron_deg, -45.0, 45.0, "finite and in [-45, 45] deg");
-    c.finite("uav.thrust_n", u.thrust_n);
+    c.within("uav.thrust_n", u.thrust_n, -1e5, 1e5, "finite and within +-1e5 N");
     c.point("uav.mount.position", &u.mount.position);
     c.within("uav.mount.incidence_deg", u.mount.incidence_deg, -30.0, 30.0, "finite and in [-30, 30] deg");
-    c.non_negative("uav.mount.latch_force_n", u.mount.latch_force_n);
+    c.up_to("uav.mount.latch_force_n", u.mount.latch_force_n, 1e6, "N");
     let s = &u.separation;
     if let Some(v) = s.airspeed_m_s {
-        c.positive("uav.separation.airspeed_m_s", v);
+        c.positive_up_to("uav.separation.airspeed_m_s", v, 1000.0, "m/s");
     }
     if let Some(l) = s.track_length_m {
-        c.positive("uav.separation.track_length_m", l);
+        c.positive_up_to("uav.separation.track_length_m", l, 1e5, "m");
     }
     if s.cart_thrust_after == AfterSeparationConfig::Brake {
-        c.positive("uav.separation.brake_thrust_n", s.brake_thrust_n);
+        c.positive_up_to("uav.separation.brake_thrust_n", s.brake_thrust_n, 1e6, "N");
     } else {
-        c.non_negative("uav.separation.brake_thrust_n", s.brake_thrust_n);
+        c.up_to("uav.separation.brake_thrust_n", s.brake_thrust_n, 1e6, "N");
     }
-    c.positive("uav.separation.catapult_peak_g", s.catapult_peak_g);
+    c.positive_up_to("uav.separation.catapult_peak_g", s.catapult_peak_g, 1000.0, "g");
     if !s.on_lift && s.airspeed_m_s.is_none() && s.track_length_m.is_none() {
         c.check(
             "uav.separation.on_lift",
@@ -416,11 +473,12 @@ fn check_wind(c: &mut Checker, w: &WindConfig) {
     for (k, v) in w.constant_m_s.iter().enumerate() {
         c.within(&format!("wind.constant_m_s[{k}]"), *v, -100.0, 100.0, "finite and within +-100 m/s");
     }
-    for (i, g) in w.gusts.iter().enumerate() {
+    c.count("wind.gusts", w.gusts.len(), 1000);
+    for (i, g) in w.gusts.iter().enumerate().take(1000) {
         let p = |k: &str| format!("wind.gusts[{i}].{k}");
         c.within(&p("amplitude_m_s"), g.amplitude_m_s, -100.0, 100.0, "finite and within +-100 m/s");
-        c.finite(&p("start_s"), g.start_s);
-        c.positive(&p("duration_s"), g.duration_s);
+        c.within(&p("start_s"), g.start_s, -1e5, 1e5, "finite and within +-1e5 s");
+        c.positive_up_to(&p("duration_s"), g.duration_s, 1e5, "s");
         c.check(
             &p("axis"),
             format!("{:?}", g.axis),
@@ -430,8 +488,8 @@ fn check_wind(c: &mut Checker, w: &WindConfig) {
     }
     if let Some(t) = &w.turbulence {
         c.within("wind.turbulence.w20_m_s", t.w20_m_s, 0.0, 50.0, "finite and in [0, 50] m/s");
-        c.positive("wind.turbulence.height_m", t.height_m);
-        c.positive("wind.turbulence.airspeed_m_s", t.airspeed_m_s);
+        c.positive_up_to("wind.turbulence.height_m", t.height_m, 1e4, "m");
+        c.positive_up_to("wind.turbulence.airspeed_m_s", t.airspeed_m_s, 1000.0, "m/s");
     }
 }
 
@@ -451,10 +509,10 @@ fn check_motion_start(
     );
     c.within(&format!("{table}.yaw_deg"), yaw, -360.0, 360.0, "finite and in [-360, 360] deg");
     for (k, v) in velocity.iter().enumerate() {
-        c.finite(&format!("{table}.velocity_m_s[{k}]"), *v);
+        c.within(&format!("{table}.velocity_m_s[{k}]"), *v, -1000.0, 1000.0, "finite and within +-1000 m/s");
     }
     for (k, v) in rates.iter().enumerate() {
-        c.finite(&format!("{table}.rates_deg_s[{k}]"), *v);
+        c.within(&format!("{table}.rates_deg_s[{k}]"), *v, -3600.0, 3600.0, "finite and within +-3600 deg/s");
     }
 }
 
@@ -470,8 +528,8 @@ fn check_free_flight(f: &FreeFlightConfig) -> Result<(), ValidationError> {
     let mut c = Checker::default();
     c.check("name", format!("{:?}", f.name), !f.name.trim().is_empty(), "a non-empty string");
     let s = &f.free_flight;
-    c.finite("free_flight.x_m", s.x_m);
-    c.finite("free_flight.y_m", s.y_m);
+    c.within("free_flight.x_m", s.x_m, -1e6, 1e6, "finite and within +-1e6 m");
+    c.within("free_flight.y_m", s.y_m, -1e6, 1e6, "finite and within +-1e6 m");
     c.within("free_flight.height_m", s.height_m, f64::MIN_POSITIVE, 11_000.0, "finite, > 0 and <= 11000 m");
     for (k, v) in s.velocity_m_s.iter().enumerate() {
         c.within(&format!("free_flight.velocity_m_s[{k}]"), *v, -300.0, 300.0, "finite and within +-300 m/s");
