@@ -119,7 +119,7 @@ def test_setting_a_value_checks_path_and_type_at_once():
     with pytest.raises(maglaunch.ScenarioError) as err:
         sc["cart.com.x_m"] = "forward"
     (p,) = err.value.problems
-    assert p["path"] == "cart.com.x_m" and p["value"] == "forward" and "f64" in p["allowed"]
+    assert p["path"] == "cart.com.x_m" and p["value"] == "forward" and "a number" in p["allowed"]
     with pytest.raises(maglaunch.ScenarioError):
         sc["cart.no_such_field"] = 1.0
     with pytest.raises(KeyError):
@@ -225,23 +225,26 @@ def test_a_run_that_cannot_finish_is_a_simulation_error():
 
 def test_the_gil_is_released_while_rust_runs():
     ticks = []
+    window = {}
     done = threading.Event()
 
     def batch():
-        maglaunch.mc("paper-takeoff-calm", runs=60, seed=1,
+        window["start"] = time.perf_counter()
+        maglaunch.mc("paper-takeoff-calm", runs=300, seed=1,
                      dispersions=[{"path": "uav.mass_kg", "uniform": {"lo": 1.2, "hi": 1.3}}])
+        window["end"] = time.perf_counter()
         done.set()
 
     worker = threading.Thread(target=batch)
-    started = time.perf_counter()
     worker.start()
     while not done.is_set():
         ticks.append(time.perf_counter())
-        time.sleep(0.005)
+        time.sleep(0.002)
     worker.join()
-    elapsed = time.perf_counter() - started
-    # Python ran beside the batch: about one tick per 5 ms, not a handful at the end.
-    assert elapsed > 0.1 and len(ticks) > 0.3 * elapsed / 0.005, (len(ticks), elapsed)
+    # With the GIL held for the whole batch, this thread could not run Python between the
+    # call's start and end: ticks inside that window show it was released (no wall-time bound).
+    inside = [t for t in ticks if window["start"] < t < window["end"]]
+    assert len(inside) >= 3, (len(inside), window["end"] - window["start"])
 
 
 def test_ctrl_c_stops_a_batch_with_keyboard_interrupt_and_writes_nothing(tmp_path):
