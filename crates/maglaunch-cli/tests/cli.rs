@@ -509,3 +509,41 @@ fn regress_an_interrupted_paper_leaves_its_output_directory_as_it_was() {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
+
+#[test]
+#[cfg(target_os = "linux")]
+fn regress_what_a_sigkilled_paper_left_is_removed_by_the_next_run() {
+    // SIGKILL gives no chance to clean up: the staging directory stays until the next
+    // command that writes the same output sees that its writer is gone and removes it.
+    let dir = temp_dir("sigkill");
+    let out = dir.join("paper");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_maglaunch"))
+        .args(["paper", "--out", out.to_str().unwrap()])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let staging = || {
+        std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .any(|e| e.file_name().to_string_lossy().starts_with(".paper.partial"))
+    };
+    let waited = std::time::Instant::now();
+    while !staging() && waited.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    assert!(staging(), "paper never started writing");
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    assert!(staging(), "a SIGKILLed writer leaves its staging directory (the case this test needs)");
+    let o = maglaunch(&["run", "paper-longitudinal", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(left, ["paper"], "the dead writer's staging directory is gone");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

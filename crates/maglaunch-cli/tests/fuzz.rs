@@ -41,6 +41,7 @@ const NULLABLE_SUMMARY_KEYS: &[&str] = &[
     "reason",
     "mean_accel_m_s2",
     "two_term",
+    "runs_z",
 ];
 
 fn scenario_dir() -> PathBuf {
@@ -89,6 +90,9 @@ enum NewValue {
     Special(usize),
     /// The old number times 10^k.
     Scaled(i32),
+    /// The old number times 0.2 * 1.6^k (0.2 to 5.4): mostly still valid, so that the
+    /// combinations that validate and then run are explored too.
+    Nudged(i32),
     Negated,
     /// A value of another type.
     WrongType(usize),
@@ -178,6 +182,7 @@ fn new_value() -> impl Strategy<Value = NewValue> {
     prop_oneof![
         4 => (0..SPECIALS.len()).prop_map(NewValue::Special),
         4 => (-12i32..=12).prop_map(NewValue::Scaled),
+        6 => (0i32..=7).prop_map(NewValue::Nudged),
         1 => Just(NewValue::Negated),
         3 => (0..WRONG_TYPES.len()).prop_map(NewValue::WrongType),
         1 => prop_oneof![Just(5usize), Just(100_000)].prop_map(NewValue::LongArray),
@@ -234,6 +239,7 @@ fn value_text(old: &Value, v: &NewValue) -> String {
         NewValue::Special(i) => SPECIALS[*i].to_owned(),
         NewValue::Scaled(k) => float(number.unwrap_or(1.0) * 10f64.powi(*k)),
         NewValue::Negated => float(-number.unwrap_or(1.0)),
+        NewValue::Nudged(k) => float(number.unwrap_or(1.0) * 0.2 * 1.6f64.powi(*k)),
         NewValue::WrongType(i) => WRONG_TYPES[*i].to_owned(),
         NewValue::LongArray(n) => format!("[{}]", vec!["0.5"; *n].join(", ")),
         NewValue::Deep(n) => format!("{}1.0{}", "[".repeat(*n), "]".repeat(*n)),
@@ -327,6 +333,9 @@ enum Outcome {
     Completed,
     FailureEvent,
     RefusedNamingField,
+    /// Ran, and stopped on a numerical failure with its time, state and the model it is
+    /// traced to.
+    NumericalFailureNamingModel,
     // The defects:
     RefusedNamingNoField,
     NonFiniteOutput(String),
@@ -344,6 +353,7 @@ impl Outcome {
             Self::Completed => "exit 0",
             Self::FailureEvent => "exit 1 (failure event)",
             Self::RefusedNamingField => "exit 2, naming a field",
+            Self::NumericalFailureNamingModel => "exit 2, numerical failure naming its time and model",
             Self::RefusedNamingNoField => "DEFECT exit 2 naming no field it changed",
             Self::NonFiniteOutput(_) => "DEFECT non-finite or null output",
             Self::Crash(_) => "DEFECT panic, abort or other exit code",
@@ -543,6 +553,9 @@ fn outcome(case: &Case, seeds: &[(String, Table)], index: usize) -> (Outcome, St
             None => Outcome::FailureEvent,
         },
         Some(2) if names_a_touched_field(&done.stderr, &p.touched) => Outcome::RefusedNamingField,
+        Some(2) if done.stderr.contains("numerical failure") && done.stderr.contains("; model `") => {
+            Outcome::NumericalFailureNamingModel
+        }
         Some(2) => Outcome::RefusedNamingNoField,
         other => Outcome::Crash(format!("{other:?}")),
     };

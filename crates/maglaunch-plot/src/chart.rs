@@ -87,10 +87,16 @@ impl Figure {
     }
 }
 
-/// Finite range of all series along one axis, padded by 5 % (a flat line gets a band).
+/// Largest magnitude an axis spans: beyond it the padded span would overflow to infinity and
+/// the tick search would never end; such values are drawn clipped at the axis edge.
+const AXIS_LIMIT: f64 = 1e300;
+
+/// Finite range of all series along one axis, padded by 5 % (a flat line gets a band),
+/// within +-[`AXIS_LIMIT`].
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
+        .map(|v| v.clamp(-AXIS_LIMIT, AXIS_LIMIT))
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     if !lo.is_finite() {
         return (0.0, 1.0);
@@ -182,4 +188,17 @@ pub fn render(fig: &Figure, path: &Path) -> Result<(), PlotError> {
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn analytic_an_axis_over_the_whole_float_range_stays_finite() {
+        // +-1e308 spans 2e308 = inf: the padded range was infinite and plotting never ended.
+        let (lo, hi) = range([-1e308, 1e308, f64::MAX, f64::NAN].into_iter());
+        assert!(lo.is_finite() && hi.is_finite() && lo < -1e299 && hi > 1e299, "{lo} {hi}");
+        assert_eq!(range([f64::NAN].into_iter()), (0.0, 1.0));
+    }
 }

@@ -60,7 +60,10 @@ fn xval_fit_recovers_known_parameters_within_their_confidence_intervals() {
         f0 += usize::from(r.zfc.f0_n.covers(F0));
         lam += usize::from(r.zfc.decay_length_m.covers(LAM));
         z0 += usize::from(r.fc[0].image_distance_m.covers(Z0));
-        assert!(r.zfc.two_term.is_none() || r.zfc.runs_z < -2.0, "two-term only when structured");
+        assert!(
+            r.zfc.two_term.is_none() || r.zfc.runs_z.is_some_and(|z| z < -2.0),
+            "two-term only when structured"
+        );
     }
     assert!(f0 >= 16 && lam >= 16 && z0 >= 16, "coverage F0 {f0}/20, lambda {lam}/20, z0 {z0}/20");
 }
@@ -94,7 +97,7 @@ fn xval_structured_residuals_call_for_the_two_term_form() {
         &mut noise,
     );
     let r = fit(&[c]);
-    assert!(r.zfc.runs_z < -2.0, "runs z {}", r.zfc.runs_z);
+    assert!(r.zfc.runs_z.unwrap() < -2.0, "runs z {:?}", r.zfc.runs_z);
     let t = r.zfc.two_term.expect("two-term fit");
     let (p, q) = if t.l1_m.value < t.l2_m.value {
         ((&t.a1_n, &t.l1_m), (&t.a2_n, &t.l2_m))
@@ -105,7 +108,7 @@ fn xval_structured_residuals_call_for_the_two_term_form() {
     for (e, truth) in [(p.0, a1), (p.1, l1), (q.0, a2), (q.1, l2)] {
         assert!((e.value - truth).abs() < 3.0 * e.std_error, "{} vs {truth} (se {})", e.value, e.std_error);
     }
-    assert!(t.runs_z > -2.0, "the two-term residuals look like noise: z {}", t.runs_z);
+    assert!(t.runs_z.unwrap() > -2.0, "the two-term residuals look like noise: z {:?}", t.runs_z);
 }
 
 #[test]
@@ -146,4 +149,18 @@ fn regress_a_scenario_uses_the_fitted_support_model_file() {
     let run = loaded.build().unwrap().run().unwrap();
     assert_eq!(run.status, maglaunch::launch::RunStatus::Completed);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn regress_an_exact_fit_has_an_undefined_runs_test_not_a_nan() {
+    // Three points on one exponential: every residual is (nearly) zero or of one sign, so the
+    // runs test has no z. It was NaN (written as an accidental `null`); now `None` by rule,
+    // and the estimates stay finite.
+    let text = "gap_mm,force_n\n3,10\n4,8\n5,6.4\n";
+    let curves = measurements::parse(text, "exact", None).unwrap();
+    let r = fit(&curves);
+    assert_eq!(r.zfc.runs_z, None);
+    assert!(r.zfc.f0_n.value.is_finite() && r.zfc.f0_n.std_error.is_finite());
+    let json = serde_json::to_value(&r).unwrap();
+    assert!(json["zfc"]["runs_z"].is_null() && json["zfc"]["f0_n"]["std_error"].is_number());
 }

@@ -101,16 +101,11 @@ fn print(f: &LevitationFit) {
     println!("ZFC ({} points): F = F0 exp(-g / lambda)", z.points);
     println!("  F0     = {}", est(&z.f0_n, 1.0, "N"));
     println!("  lambda = {}", est(&z.decay_length_m, 1e3, "mm"));
-    println!(
-        "  residual sigma {:.4} N, runs-test z {:+.2}{}",
-        z.residual_sigma_n,
-        z.runs_z,
-        if z.runs_z < -2.0 { " (structured)" } else { "" }
-    );
+    println!("  residual sigma {:.4} N, runs-test z {}", z.residual_sigma_n, runs(z.runs_z));
     if let Some(t) = &z.two_term {
         println!("  two-term: A1 = {}, l1 = {}", est(&t.a1_n, 1.0, "N"), est(&t.l1_m, 1e3, "mm"));
         println!("            A2 = {}, l2 = {}", est(&t.a2_n, 1.0, "N"), est(&t.l2_m, 1e3, "mm"));
-        println!("            residual sigma {:.4} N, runs-test z {:+.2}", t.residual_sigma_n, t.runs_z);
+        println!("            residual sigma {:.4} N, runs-test z {}", t.residual_sigma_n, runs(t.runs_z));
     }
     for c in &f.fc {
         println!("FC at {:.2} mm ({} points):", c.cooling_height_m * 1e3, c.points);
@@ -121,5 +116,14 @@ fn print(f: &LevitationFit) {
             est(&c.image_distance_m, 1e3, "mm"),
             c.residual_sigma_n
         );
+    }
+}
+
+/// A runs-test z for people: its value and whether it flags structure, or why it has none.
+fn runs(z: Option<f64>) -> String {
+    match z {
+        Some(z) if z < -2.0 => format!("{z:+.2} (structured)"),
+        Some(z) => format!("{z:+.2}"),
+        None => "undefined (an exact fit, or every residual of one sign)".into(),
     }
 }

@@ -107,6 +107,9 @@ pub fn levenberg_marquardt(residuals: &dyn Fn(&[f64]) -> Vec<f64>, p0: &[f64]) -
     let dof = r.len() - p.len();
     let s2 = rss(&r) / dof as f64;
     let std_errors: Vec<f64> = (0..p.len()).map(|k| (s2 * cov_unscaled[(k, k)]).sqrt()).collect();
+    if std_errors.iter().any(|s| !s.is_finite()) {
+        return None; // nearly singular normal equations: no usable uncertainty
+    }
     let t = t975(dof);
     let covariance =
         (0..p.len()).map(|a| (0..p.len()).map(|b| s2 * cov_unscaled[(a, b)]).collect()).collect();
@@ -123,19 +126,22 @@ pub fn levenberg_marquardt(residuals: &dyn Fn(&[f64]) -> Vec<f64>, p0: &[f64]) -
 }
 
 /// Wald-Wolfowitz runs test on the signs of residuals in data order: the z-score of the
-/// number of runs (strongly negative: too few runs, the residuals have structure).
-pub fn runs_test_z(residuals: &[f64]) -> f64 {
+/// number of runs (strongly negative: too few runs, the residuals have structure). `None`
+/// where the test is undefined: no residual of one of the two signs (an exact fit, or every
+/// point on one side), or too few residuals for a variance.
+pub fn runs_test_z(residuals: &[f64]) -> Option<f64> {
     let signs: Vec<bool> = residuals.iter().filter(|r| **r != 0.0).map(|r| *r > 0.0).collect();
     let (n1, n2) =
         (signs.iter().filter(|s| **s).count() as f64, signs.iter().filter(|s| !**s).count() as f64);
     if n1 == 0.0 || n2 == 0.0 {
-        return f64::NEG_INFINITY;
+        return None;
     }
     let runs = 1.0 + signs.windows(2).filter(|w| w[0] != w[1]).count() as f64;
     let n = n1 + n2;
     let mean = 2.0 * n1 * n2 / n + 1.0;
     let var = 2.0 * n1 * n2 * (2.0 * n1 * n2 - n) / (n * n * (n - 1.0));
-    (runs - mean) / var.sqrt()
+    let z = (runs - mean) / var.sqrt();
+    z.is_finite().then_some(z)
 }
 
 #[cfg(test)]

@@ -49,8 +49,9 @@ pub struct ZfcFit {
     pub f0_n: Estimate,
     pub decay_length_m: Estimate,
     pub residual_sigma_n: f64,
-    /// Runs-test z of the residual signs (< -2: structured residuals).
-    pub runs_z: f64,
+    /// Runs-test z of the residual signs (< -2: structured residuals); `None` (`null` in
+    /// fit.json) where the test is undefined (an exact fit, or every residual of one sign).
+    pub runs_z: Option<f64>,
     /// The two-term fit, when the single exponential leaves structure.
     pub two_term: Option<TwoTermFit>,
 }
@@ -62,7 +63,8 @@ pub struct TwoTermFit {
     pub a2_n: Estimate,
     pub l2_m: Estimate,
     pub residual_sigma_n: f64,
-    pub runs_z: f64,
+    /// As the single fit's `runs_z`.
+    pub runs_z: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -129,7 +131,9 @@ fn zfc_fit(c: &Curve) -> Result<ZfcFit, FitError> {
     let no_conv = |what: &str| FitError::NoConvergence { what: what.into(), points: c.gap_m.len() };
     let single = fit_exponential(c).ok_or_else(|| no_conv("ZFC exponential"))?;
     let runs_z = runs_test_z(&single.residuals);
-    let two_term = if runs_z < -2.0 {
+    // Structure: too few runs, or every residual on one side of the curve.
+    let one_sided = runs_z.is_none() && single.residuals.iter().filter(|r| **r != 0.0).count() >= 4;
+    let two_term = if runs_z.is_some_and(|z| z < -2.0) || one_sided {
         fit_two_term(c, &single).map(|t| TwoTermFit {
             a1_n: Estimate::of(&t, 0, 1.0),
             l1_m: Estimate::of(&t, 1, 1e-3),

@@ -93,6 +93,34 @@ impl CartModels {
         }
     }
 
+    /// Each model's force magnitude (N) in the context `ctx`, in evaluation order: what a
+    /// numerical failure is traced to.
+    fn forces_n(&self, ctx: &ForceContext) -> Vec<(&'static str, f64)> {
+        let one = |model: &dyn ForceModel| {
+            let mut sum = LoadSum::default();
+            model.accumulate(ctx, &mut sum);
+            let w = sum.total(ctx);
+            let finite = w.force_n.iter().chain(w.moment_n_m.iter()).all(|v| v.is_finite());
+            if finite {
+                w.force_n.norm()
+            } else {
+                f64::NAN
+            }
+        };
+        let mut out = vec![
+            ("gravity", one(&self.gravity)),
+            ("levitation", one(&self.levitation)),
+            ("rail contact", one(&self.contact)),
+            ("motor", one(&self.motor)),
+            ("cart drag", one(&self.drag)),
+            ("stator guide", one(&self.stator)),
+        ];
+        if let Some(p) = &self.payload {
+            out.push(("UAV aerodynamics (mounted)", one(p)));
+        }
+        out
+    }
+
     /// Contact, motor, drag and guide, in their order.
     #[inline]
     fn track_models(&self, ctx: &ForceContext, sum: &mut LoadSum) {
@@ -225,6 +253,11 @@ impl CartDynamics {
         }
     }
 
+    /// Each force model's force magnitude (N) at `(t, y)`, in evaluation order.
+    pub fn model_forces_n(&self, t_s: f64, y: &[f64]) -> Vec<(&'static str, f64)> {
+        self.models.forces_n(&self.context(t_s, y))
+    }
+
     /// All outputs at `(t, y)`; costs one RHS evaluation.
     pub fn observe(&self, t_s: f64, y: &[f64]) -> Observation {
         self.observe_in(&self.context(t_s, y)).obs
@@ -313,6 +346,10 @@ impl<const N: usize> Phase<N> for CartDynamics {
 
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder) {
         rec.cart.push(self.observe(t_s, y));
+    }
+
+    fn model_forces_n(&self, t_s: f64, y: &[f64; N]) -> Vec<(&'static str, f64)> {
+        CartDynamics::model_forces_n(self, t_s, y)
     }
 
     fn tstops_s(&self) -> Vec<f64> {

@@ -116,6 +116,29 @@ pub(crate) trait Phase<const N: usize>: OdeSystem<N> {
     fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
         RunError::ModelLimit { event: event.name(), t_s, state: y.to_vec() }
     }
+    /// Each force model's force magnitude (N) at `(t, y)`, in evaluation order: what a
+    /// numerical failure is traced to ([`culprit`]).
+    fn model_forces_n(&self, t_s: f64, y: &[f64; N]) -> Vec<(&'static str, f64)>;
+}
+
+/// Forces above this (N) are far beyond any launcher's: the model giving one is the likely
+/// cause of a numerical failure even while it is still finite.
+const IMPLAUSIBLE_FORCE_N: f64 = 1e7;
+
+/// The model a numerical failure at the last finite state `(t, y)` is traced to: the first
+/// whose force there is non-finite, else the largest if it is implausibly large; `None` if
+/// every force is finite and moderate (the cause is then the state or the integration).
+pub(crate) fn culprit<const N: usize, P: Phase<N> + ?Sized>(
+    phase: &P,
+    t_s: f64,
+    y: &[f64; N],
+) -> Option<String> {
+    let forces = phase.model_forces_n(t_s, y);
+    if let Some((model, _)) = forces.iter().find(|(_, f)| !f.is_finite()) {
+        return Some(format!("model `{model}` gives a non-finite force there"));
+    }
+    let (model, f) = forces.into_iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
+    (f > IMPLAUSIBLE_FORCE_N).then(|| format!("model `{model}` gives {f:.3e} N there"))
 }
 
 /// How a phase ended.
@@ -185,11 +208,20 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     let (t_end_s, rate_hz) = (span.t_end_s, span.output_rate_hz);
     let mut stepper = SampledStepper::starting_at(phase, opts, (t0_s, y0), t_end_s, rate_hz, also_at_s)?;
     let outcome = loop {
-        let outcome = match stepper.step() {
+        let step = stepper.step();
+        super::run::note_progress(stepper.t_s());
+        let outcome = match step {
             Ok(o) => o,
             Err(e) => {
                 add_stats(rec, &stepper);
-                return Err(e.into());
+                let culprit = match e.state() {
+                    Some(state) if state.len() == N => {
+                        let y: [f64; N] = state.try_into().expect("length checked");
+                        culprit(phase, e.time_s().unwrap_or(t0_s), &y)
+                    }
+                    _ => None,
+                };
+                return Err(RunError::numerical(e, culprit));
             }
         };
         for (t, y) in stepper.states() {
@@ -237,4 +269,32 @@ fn stop<P: Phase<N>, const N: usize>(
         return Err(phase.model_limit(event, t_s, &y));
     }
     Ok(PhaseEnd { t_s, y, ended: Ended::Stopped(event) })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::body::BODY_STATE_LEN;
+    use crate::launch::{CartDynamics, Plan};
+    use crate::scenario::Scenario;
+
+    #[test]
+    fn regress_a_numerical_failure_is_traced_to_the_model_that_caused_it() {
+        let sim = Scenario::load("paper-takeoff-calm", &[]).unwrap().build().unwrap();
+        let Plan::Takeoff(tk) = &sim.plan else { panic!("a takeoff") };
+        let cart = tk.assembly();
+        let mut y = sim.initial_state;
+        // At rest on its supports every force is moderate: nothing to blame.
+        assert_eq!(culprit::<BODY_STATE_LEN, CartDynamics>(cart, 0.0, &y), None);
+        // 1e5 m/s along the track: the cart's drag (0.5 rho CdA v^2, about 2e8 N) dwarfs
+        // every other force.
+        y[7] = 1e5;
+        let c = culprit::<BODY_STATE_LEN, CartDynamics>(cart, 0.0, &y).unwrap();
+        assert!(c.starts_with("model `cart drag` gives 2."), "{c}");
+        // A non-finite body rate: the first model it reaches is named.
+        y[7] = 0.0;
+        y[10] = f64::NAN;
+        let c = culprit::<BODY_STATE_LEN, CartDynamics>(cart, 0.0, &y).unwrap();
+        assert!(c.contains("non-finite force"), "{c}");
+    }
 }

@@ -18,6 +18,21 @@ use maglaunch_ode::{Method, OdeError};
 use serde::ser::SerializeStruct;
 use serde::Serialize;
 
+/// The simulated time (f64 bits) the latest step of a run in this process reached: for a
+/// front end's progress line on one long run (`maglaunch run`); batches, which run many at
+/// once, do not read it. One relaxed store per step, negligible beside the step.
+static LATEST_STEP_T_S: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+pub(crate) fn note_progress(t_s: f64) {
+    LATEST_STEP_T_S.store(t_s.to_bits(), std::sync::atomic::Ordering::Relaxed);
+}
+
+/// The simulated time (s) the latest integration step in this process reached (of the phase
+/// being integrated: a takeoff integrates the UAV's flight, then the separated cart's).
+pub fn latest_step_t_s() -> f64 {
+    f64::from_bits(LATEST_STEP_T_S.load(std::sync::atomic::Ordering::Relaxed))
+}
+
 /// Integrator settings as the scenario gives them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
@@ -143,8 +158,11 @@ pub struct UavRow {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RunError {
     /// The integrator failed at `t_s` from `state` (the last finite state).
-    #[error("numerical failure: {source}; last finite state {state:?}")]
-    Numerical { t_s: f64, state: Vec<f64>, source: OdeError },
+    #[error(
+        "numerical failure: {source}{}; last finite state {state:?}",
+        culprit.as_ref().map_or(String::new(), |c| format!("; {c}"))
+    )]
+    Numerical { t_s: f64, state: Vec<f64>, source: OdeError, culprit: Option<String> },
     /// A support left the field model's table: the model has no field there.
     #[error(
         "support {support} left the field model at t = {t_s:?} s (gap {gap_m:?} m, lateral offset {offset_m:?} m; \
@@ -166,8 +184,15 @@ pub enum RunError {
 
 impl From<OdeError> for RunError {
     fn from(source: OdeError) -> Self {
+        Self::numerical(source, None)
+    }
+}
+
+impl RunError {
+    /// An integrator failure, with the model it is traced to where one is.
+    pub(crate) fn numerical(source: OdeError, culprit: Option<String>) -> Self {
         let (t_s, state) = (source.time_s().unwrap_or(0.0), source.state().unwrap_or(&[]).to_vec());
-        RunError::Numerical { t_s, state, source }
+        RunError::Numerical { t_s, state, source, culprit }
     }
 }
 

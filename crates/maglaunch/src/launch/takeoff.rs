@@ -365,6 +365,10 @@ impl<const N: usize> Phase<N> for Attached<'_> {
         });
     }
 
+    fn model_forces_n(&self, t_s: f64, y: &[f64; N]) -> Vec<(&'static str, f64)> {
+        self.0.assembly.model_forces_n(t_s, y)
+    }
+
     fn tstops_s(&self) -> Vec<f64> {
         self.0.assembly.models.motor.profile.switch_times_s()
     }
@@ -405,6 +409,10 @@ impl<const N: usize> Phase<N> for SeparatedCart {
 
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder) {
         rec.cart.push(self.0.observe(t_s, y));
+    }
+
+    fn model_forces_n(&self, t_s: f64, y: &[f64; N]) -> Vec<(&'static str, f64)> {
+        self.0.model_forces_n(t_s, y)
     }
 
     fn tstops_s(&self) -> Vec<f64> {

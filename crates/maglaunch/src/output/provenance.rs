@@ -98,9 +98,10 @@ pub fn publish_dir(
     force: bool,
     fill: impl FnOnce(&Path) -> io::Result<()>,
 ) -> Result<Vec<PathBuf>, OutputError> {
-    check_target(dir, force)?;
     let name = dir.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
     let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    recover_from_killed_writers(dir, parent, &name);
+    check_target(dir, force)?;
     std::fs::create_dir_all(parent).map_err(io_err(parent))?;
     let staging = parent.join(format!(".{name}.partial{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&staging);
@@ -112,6 +113,52 @@ pub fn publish_dir(
     }
     tracked.retain(|p| p != &staging);
     Ok(published?.into_iter().map(|f| dir.join(f)).collect())
+}
+
+/// What a process killed without a chance to clean up (SIGKILL, power loss) left beside `dir`:
+/// its staging directory `.NAME.partialPID` is removed, and its `.NAME.oldPID` (the previous
+/// `dir`, moved aside just before the new one was renamed in) is put back if `dir` is
+/// missing, else removed. Only for processes that are no longer running (Linux `/proc`;
+/// elsewhere nothing is touched, as liveness cannot be told).
+fn recover_from_killed_writers(dir: &Path, parent: &Path, name: &str) {
+    let Ok(entries) = std::fs::read_dir(parent) else { return };
+    for entry in entries.flatten() {
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let Some(rest) = file.strip_prefix(&format!(".{name}.")) else { continue };
+        let (kind, pid) = rest.split_at(rest.find(|c: char| c.is_ascii_digit()).unwrap_or(rest.len()));
+        let Ok(pid) = pid.parse::<u32>() else { continue };
+        if pid == std::process::id() || !writer_is_gone(pid) {
+            continue;
+        }
+        let path = entry.path();
+        match kind {
+            "partial" => {
+                let _ = std::fs::remove_dir_all(&path);
+            }
+            "old" if !dir.exists() => {
+                let _ = std::fs::rename(&path, dir);
+            }
+            "old" => {
+                let _ = std::fs::remove_dir_all(&path);
+            }
+            _ => {}
+        }
+    }
+}
+
+/// Whether process `pid` has certainly ended (absent, or a zombie not yet reaped).
+fn writer_is_gone(pid: u32) -> bool {
+    let proc_fs = Path::new("/proc");
+    if !proc_fs.join("self").exists() {
+        return false;
+    }
+    match std::fs::read_to_string(proc_fs.join(pid.to_string()).join("stat")) {
+        // `pid (comm) S ...`: the state follows the last `)`.
+        Ok(stat) => stat
+            .rsplit_once(')')
+            .is_some_and(|(_, rest)| matches!(rest.trim_start().chars().next(), Some('Z' | 'X'))),
+        Err(_) => true,
+    }
 }
 
 /// Fills `staging` and renames it to `dir`; the rename under the lock of the unfinished
@@ -196,6 +243,33 @@ mod tests {
         assert_eq!(utc_string(0), "1970-01-01T00:00:00Z");
         assert_eq!(utc_string(951_782_400), "2000-02-29T00:00:00Z");
         assert_eq!(utc_string(1_797_435_600), "2026-12-16T15:40:00Z");
+    }
+
+    #[test]
+    fn regress_what_a_killed_writer_left_is_cleaned_or_restored() {
+        if !Path::new("/proc/self").exists() {
+            eprintln!("SKIPPED: no /proc to tell whether a process is running");
+            return;
+        }
+        let root = std::env::temp_dir().join(format!("maglaunch-killed-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        // A writer killed between its two renames: `run` moved aside, the new one staged.
+        let dead = 4_000_000_000u32; // above any pid_max: never a running process
+        std::fs::create_dir_all(root.join(format!(".run.old{dead}"))).unwrap();
+        std::fs::write(root.join(format!(".run.old{dead}/summary.json")), "old").unwrap();
+        std::fs::create_dir_all(root.join(format!(".run.partial{dead}"))).unwrap();
+        // A live writer's staging (pid 1 runs on every Linux) is not touched.
+        std::fs::create_dir_all(root.join(".run.partial1")).unwrap();
+        let dir = root.join("run");
+        // The old output is back, so without --force the directory is refused as full...
+        assert!(publish_dir(&dir, false, |_| Ok(())).is_err());
+        assert_eq!(std::fs::read_to_string(dir.join("summary.json")).unwrap(), "old");
+        assert!(!root.join(format!(".run.partial{dead}")).exists());
+        assert!(root.join(".run.partial1").exists());
+        // ...and replaced with it.
+        publish_dir(&dir, true, |d| std::fs::write(d.join("summary.json"), "new")).unwrap();
+        assert_eq!(std::fs::read_to_string(dir.join("summary.json")).unwrap(), "new");
+        std::fs::remove_dir_all(&root).unwrap();
     }
 
     #[test]

@@ -374,7 +374,9 @@ fn check_simulation(c: &mut Checker, s: &SimulationConfig) {
             ),
         );
     }
-    c.within("simulation.gravity_m_s2", s.gravity_m_s2, 0.0, 100.0, "finite and in [0, 100] m/s^2");
+    // Weight is what the supports carry and what the load factor and stall speed are
+    // measured against: zero gravity would make them undefined (inf in the outputs).
+    c.within("simulation.gravity_m_s2", s.gravity_m_s2, 0.1, 100.0, "finite and in [0.1, 100] m/s^2");
 }
 
 fn check_solver(c: &mut Checker, s: &SolverConfig, t_end_s: f64) {
