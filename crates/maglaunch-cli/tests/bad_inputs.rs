@@ -5,7 +5,8 @@
 //! case's own temporary directory, the working directory, and `{repo}` the repository),
 //! optional `setup` (command lines run first) and optional `[files]` written into `{dir}`
 //! first. A file's text may be `@bytes:HEX ...` (raw bytes) or `@preset:NAME` followed by
-//! `@set:PATH=VALUE` lines (the preset's TOML with those values set).
+//! `@set:PATH=VALUE` lines (the preset's TOML with those values set; a VALUE of
+//! `@repeat:N:ELEMENT` is an array of N such elements).
 //!
 //! `BLESS=1 cargo test -p maglaunch-cli --test bad_inputs` rewrites the snapshots; review
 //! them with `git diff` before committing.
@@ -58,9 +59,17 @@ fn file_bytes(text: &str) -> Vec<u8> {
     let mut table: toml::Table = preset.toml.parse().unwrap();
     for line in lines {
         let assignment = line.strip_prefix("@set:").expect("@set:PATH=VALUE lines after @preset");
-        maglaunch::scenario::apply_override(&mut table, assignment).unwrap();
+        maglaunch::scenario::apply_override(&mut table, &repeated(assignment)).unwrap();
     }
     toml::to_string(&table).unwrap().into_bytes()
+}
+
+/// `PATH=@repeat:N:ELEMENT` as `PATH=[ELEMENT, ELEMENT, ...]` (N of them): a huge array
+/// without a huge file in the repository.
+fn repeated(assignment: &str) -> String {
+    let Some((path, spec)) = assignment.split_once("=@repeat:") else { return assignment.to_owned() };
+    let (n, element) = spec.split_once(':').unwrap();
+    format!("{path}=[{}]", vec![element; n.parse().unwrap()].join(", "))
 }
 
 /// Runs the case in a fresh directory; returns the snapshot text (exit code and stderr, the

@@ -87,9 +87,15 @@ impl Checker {
         );
     }
 
-    /// At most `max` entries in a list.
-    fn count(&mut self, path: &str, n: usize, max: usize) {
+    /// At most `max` entries in a list; how many of its entries to check one by one (none of
+    /// an over-long list: one problem for it, not one per entry).
+    fn count(&mut self, path: &str, n: usize, max: usize) -> usize {
         self.check(path, format!("{n} entries"), n <= max, &format!("at most {max} entries"));
+        if n <= max {
+            n
+        } else {
+            0
+        }
     }
 }
 
@@ -133,6 +139,9 @@ impl ScenarioConfig {
                 e.lo.is_finite() && e.hi.is_finite() && e.hi > e.lo,
                 "finite and > envelope.lo",
             );
+            if let Some(p) = e.paper_limit {
+                c.check("envelope.paper_limit", p, p.is_finite(), "a finite number");
+            }
         }
         if c.problems.is_empty() {
             Ok(())
@@ -235,8 +244,8 @@ fn check_field(c: &mut Checker, f: &FieldConfig) {
             "given alone: a rail is bars or a map, not both",
         );
     }
-    c.count(&p("bars"), f.bars.as_ref().map_or(0, Vec::len), 64);
-    for (i, b) in f.bars.iter().flatten().enumerate().take(64) {
+    let checked = c.count(&p("bars"), f.bars.as_ref().map_or(0, Vec::len), 64);
+    for (i, b) in f.bars.iter().flatten().enumerate().take(checked) {
         let q = |k: &str| format!("levitation.field.bars[{i}].{k}");
         c.within(&q("y_min_m"), b.y_min_m, -1.0, 1.0, "finite and within +-1 m");
         c.check(
@@ -281,8 +290,8 @@ fn check_field(c: &mut Checker, f: &FieldConfig) {
 
 fn check_motor(c: &mut Checker, m: &MotorConfig) {
     let mut previous = 0.0;
-    c.count("motor.thrust_profile", m.thrust_profile.len(), 10_000);
-    for (i, s) in m.thrust_profile.iter().enumerate().take(10_000) {
+    let checked = c.count("motor.thrust_profile", m.thrust_profile.len(), 10_000);
+    for (i, s) in m.thrust_profile.iter().enumerate().take(checked) {
         let path = format!("motor.thrust_profile[{i}].until_s");
         c.check(
             &path,
@@ -475,8 +484,8 @@ fn check_wind(c: &mut Checker, w: &WindConfig) {
     for (k, v) in w.constant_m_s.iter().enumerate() {
         c.within(&format!("wind.constant_m_s[{k}]"), *v, -100.0, 100.0, "finite and within +-100 m/s");
     }
-    c.count("wind.gusts", w.gusts.len(), 1000);
-    for (i, g) in w.gusts.iter().enumerate().take(1000) {
+    let checked = c.count("wind.gusts", w.gusts.len(), 1000);
+    for (i, g) in w.gusts.iter().enumerate().take(checked) {
         let p = |k: &str| format!("wind.gusts[{i}].{k}");
         c.within(&p("amplitude_m_s"), g.amplitude_m_s, -100.0, 100.0, "finite and within +-100 m/s");
         c.within(&p("start_s"), g.start_s, -1e5, 1e5, "finite and within +-1e5 s");
