@@ -152,7 +152,8 @@ impl Scenario {
         }
     }
 
-    /// Every problem of the scenario at once.
+    /// Every problem of the scenario's fields at once (the quantities derived from them are
+    /// checked by [`build`](Self::build), which `maglaunch validate` runs).
     pub fn validate(&self) -> Result<(), ValidationError> {
         match &self.config {
             Config::Launch(c) => c.validate(),
@@ -160,14 +161,42 @@ impl Scenario {
         }
     }
 
-    /// Validates, then builds the runtime simulation.
+    /// Validates, then builds the runtime simulation. What the build derives (the field
+    /// model's support table over the rail's field, the mass properties of each body and of
+    /// the assembly) is checked as it is built: a failure there is a validation problem
+    /// naming the fields it comes from, like any other.
     pub fn build(&self) -> Result<Simulation, ScenarioError> {
-        self.validate()
-            .map_err(|problems| ScenarioError::Invalid { origin: format!("`{}`", self.name()), problems })?;
-        Ok(match &self.config {
-            Config::Launch(c) => build::simulation(c, &self.resources)?,
-            Config::FreeFlight(c) => build::free_flight(c)?,
-        })
+        let invalid = |problems| ScenarioError::Invalid { origin: format!("`{}`", self.name()), problems };
+        self.validate().map_err(invalid)?;
+        let built = match &self.config {
+            Config::Launch(c) => build::simulation(c, &self.resources),
+            Config::FreeFlight(c) => build::free_flight(c),
+        };
+        built.map_err(|e| invalid(ValidationError { problems: vec![self.derived_problem(e)] }))
+    }
+
+    /// A build failure as the problem of the fields it derives from.
+    fn derived_problem(&self, e: BuildError) -> Problem {
+        match e {
+            BuildError::FieldModel(e) => {
+                let map = self.launch().and_then(|c| c.levitation.field.map_file.clone());
+                let (path, value) = match map {
+                    Some(m) => ("levitation.field.map_file".to_owned(), format!("{m:?}")),
+                    None => ("levitation.field".to_owned(), "the rail's field".to_owned()),
+                };
+                Problem { path, value, allowed: format!("a field source covering the support table: {e}") }
+            }
+            BuildError::MassProperties { body, reason } => Problem {
+                path: match body {
+                    "cart" => "cart.inertia_kg_m2",
+                    "UAV" => "uav.inertia_kg_m2",
+                    _ => "uav.mount.position",
+                }
+                .to_owned(),
+                value: format!("the {body}'s mass properties ({reason})"),
+                allowed: "those of a rigid body (positive definite inertia)".to_owned(),
+            },
+        }
     }
 
     /// The scenario as resolved: overrides applied, every default written out, an included
