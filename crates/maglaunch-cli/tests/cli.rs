@@ -547,3 +547,62 @@ fn regress_what_a_sigkilled_paper_left_is_removed_by_the_next_run() {
     assert_eq!(left, ["paper"], "the dead writer's staging directory is gone");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn regress_an_interrupted_batch_or_envelope_leaves_its_output_directory_as_it_was() {
+    // SIGINT and SIGTERM 0.15 s into a sweep and an envelope (each needs about a second or
+    // more, even on a release build): exit 130,
+    // the earlier output untouched, nothing half-written beside it.
+    let cases: [(&str, &[&str]); 2] = [
+        (
+            "sweep",
+            &["sweep", "paper-takeoff-calm", "--grid", "cart.com.x_m=-0.02:0.02:400", "--threads", "1"],
+        ),
+        (
+            "envelope",
+            &[
+                "envelope",
+                "paper-takeoff-calm",
+                "--param",
+                "uav.mass_kg",
+                "--lo",
+                "1",
+                "--hi",
+                "30",
+                "--tol",
+                "3e-8",
+                "--set",
+                "solver.rtol=1e-12",
+                "--set",
+                "solver.atol=1e-14",
+            ],
+        ),
+    ];
+    for ((name, args), signal) in cases.iter().zip(["INT", "TERM"]) {
+        let dir = temp_dir(&format!("interrupt-{name}"));
+        let out = dir.join("out");
+        std::fs::create_dir_all(&out).unwrap();
+        std::fs::write(out.join("earlier.txt"), "the earlier output").unwrap();
+        let child = Command::new(env!("CARGO_BIN_EXE_maglaunch"))
+            .args(*args)
+            .args(["--out", out.to_str().unwrap(), "--force"])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        let kill =
+            Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status().unwrap();
+        assert!(kill.success());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(130), "{name} SIG{signal} (still running?): {}", text(&o.stderr));
+        let left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(left, ["out"], "{name}: only the earlier output is left");
+        let kept: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(kept, ["earlier.txt"], "{name}: the earlier output is untouched");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
