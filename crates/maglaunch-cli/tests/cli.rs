@@ -465,6 +465,52 @@ fn regress_design_writes_a_scenario_that_run_accepts() {
     assert!(scenario.contains(&format!("thrust_n = {thrust}")), "the design's thrust is in design.toml");
 }
 
+/// `maglaunch ARGS` started in the background (stderr kept for the assertions).
+fn spawn(args: &[&str]) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_maglaunch"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// The names of the entries of `dir`.
+fn names_in(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect()
+}
+
+/// Waits (up to 60 s) until `dir` holds a staging directory `.PREFIX.partial*`; whether it does.
+fn staging_appears(dir: &Path, prefix: &str) -> bool {
+    let has = || names_in(dir).iter().any(|n| n.starts_with(&format!(".{prefix}.partial")));
+    let waited = std::time::Instant::now();
+    while !has() && waited.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    has()
+}
+
+/// A directory `DIR/NAME` holding one earlier file, for a command to replace with --force.
+fn earlier_output(dir: &Path, name: &str) -> PathBuf {
+    let out = dir.join(name);
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("earlier.txt"), "the earlier output").unwrap();
+    out
+}
+
+/// Sends SIG`signal` to `child`; then it must exit 130 and leave `out` (in `dir`) as it was,
+/// with nothing beside it.
+fn assert_interrupted_leaving(child: std::process::Child, signal: &str, dir: &Path, out: &Path, what: &str) {
+    let kill = Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status().unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{what} SIG{signal} (still running?): {}", text(&o.stderr));
+    assert!(text(&o.stderr).contains("interrupted"), "{}", text(&o.stderr));
+    let name = out.file_name().unwrap().to_string_lossy().into_owned();
+    assert_eq!(names_in(dir), [name], "{what} SIG{signal}: only the earlier output is left");
+    assert_eq!(names_in(out), ["earlier.txt"], "{what} SIG{signal}: the earlier output is untouched");
+}
+
 #[test]
 fn regress_an_interrupted_paper_leaves_its_output_directory_as_it_was() {
     // SIGINT (Ctrl-C) and SIGTERM (a scheduler's kill) in the middle of `paper`, which works
@@ -472,40 +518,11 @@ fn regress_an_interrupted_paper_leaves_its_output_directory_as_it_was() {
     // staging directory left behind.
     for signal in ["INT", "TERM"] {
         let dir = temp_dir(&format!("interrupt-{signal}"));
-        let out = dir.join("paper");
-        std::fs::create_dir_all(&out).unwrap();
-        std::fs::write(out.join("earlier.txt"), "the earlier output").unwrap();
-        let child = Command::new(env!("CARGO_BIN_EXE_maglaunch"))
-            .args(["paper", "--out", out.to_str().unwrap(), "--force"])
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap();
-        let staging = || {
-            std::fs::read_dir(&dir)
-                .unwrap()
-                .filter_map(|e| e.ok())
-                .any(|e| e.file_name().to_string_lossy().starts_with(".paper.partial"))
-        };
-        let waited = std::time::Instant::now();
-        while !staging() && waited.elapsed().as_secs() < 60 {
-            std::thread::sleep(std::time::Duration::from_millis(10));
-        }
-        assert!(staging(), "SIG{signal}: paper never started writing");
+        let out = earlier_output(&dir, "paper");
+        let child = spawn(&["paper", "--out", out.to_str().unwrap(), "--force"]);
+        assert!(staging_appears(&dir, "paper"), "SIG{signal}: paper never started writing");
         std::thread::sleep(std::time::Duration::from_millis(300));
-        let kill =
-            Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status().unwrap();
-        assert!(kill.success());
-        let o = child.wait_with_output().unwrap();
-        assert_eq!(o.status.code(), Some(130), "SIG{signal}: {}", text(&o.stderr));
-        assert!(text(&o.stderr).contains("interrupted"), "{}", text(&o.stderr));
-        let left: Vec<String> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        assert_eq!(left, ["paper"], "SIG{signal}: only the earlier output is left");
-        let kept: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
-        assert_eq!(kept, ["earlier.txt"], "SIG{signal}: the earlier output is untouched");
+        assert_interrupted_leaving(child, signal, &dir, &out, "paper");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
@@ -518,91 +535,50 @@ fn regress_what_a_sigkilled_paper_left_is_removed_by_the_next_run() {
     let dir = temp_dir("sigkill");
     let out = dir.join("paper");
     std::fs::create_dir_all(&dir).unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_maglaunch"))
-        .args(["paper", "--out", out.to_str().unwrap()])
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    let staging = || {
-        std::fs::read_dir(&dir)
-            .unwrap()
-            .filter_map(|e| e.ok())
-            .any(|e| e.file_name().to_string_lossy().starts_with(".paper.partial"))
-    };
-    let waited = std::time::Instant::now();
-    while !staging() && waited.elapsed().as_secs() < 60 {
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    assert!(staging(), "paper never started writing");
+    let mut child = spawn(&["paper", "--out", out.to_str().unwrap()]);
+    assert!(staging_appears(&dir, "paper"), "paper never started writing");
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
-    assert!(staging(), "a SIGKILLed writer leaves its staging directory (the case this test needs)");
+    assert!(
+        staging_appears(&dir, "paper"),
+        "a SIGKILLed writer leaves its staging directory (the case this test needs)"
+    );
     let o = maglaunch(&["run", "paper-longitudinal", "--out", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
-    let left: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    assert_eq!(left, ["paper"], "the dead writer's staging directory is gone");
+    assert_eq!(names_in(&dir), ["paper"], "the dead writer's staging directory is gone");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn regress_an_interrupted_batch_or_envelope_leaves_its_output_directory_as_it_was() {
     // SIGINT and SIGTERM 0.15 s into a sweep and an envelope (each needs about a second or
-    // more, even on a release build): exit 130,
-    // the earlier output untouched, nothing half-written beside it.
-    let cases: [(&str, &[&str]); 2] = [
-        (
-            "sweep",
-            &["sweep", "paper-takeoff-calm", "--grid", "cart.com.x_m=-0.02:0.02:400", "--threads", "1"],
-        ),
-        (
-            "envelope",
-            &[
-                "envelope",
-                "paper-takeoff-calm",
-                "--param",
-                "uav.mass_kg",
-                "--lo",
-                "1",
-                "--hi",
-                "30",
-                "--tol",
-                "3e-8",
-                "--set",
-                "solver.rtol=1e-12",
-                "--set",
-                "solver.atol=1e-14",
-            ],
-        ),
+    // more, even on a release build): exit 130, the earlier output untouched, nothing
+    // half-written beside it.
+    let sweep: &[&str] =
+        &["sweep", "paper-takeoff-calm", "--grid", "cart.com.x_m=-0.02:0.02:400", "--threads", "1"];
+    let envelope: &[&str] = &[
+        "envelope",
+        "paper-takeoff-calm",
+        "--param",
+        "uav.mass_kg",
+        "--lo",
+        "1",
+        "--hi",
+        "30",
+        "--tol",
+        "3e-8",
+        "--set",
+        "solver.rtol=1e-12",
+        "--set",
+        "solver.atol=1e-14",
     ];
-    for ((name, args), signal) in cases.iter().zip(["INT", "TERM"]) {
+    for ((name, args), signal) in [("sweep", sweep), ("envelope", envelope)].into_iter().zip(["INT", "TERM"])
+    {
         let dir = temp_dir(&format!("interrupt-{name}"));
-        let out = dir.join("out");
-        std::fs::create_dir_all(&out).unwrap();
-        std::fs::write(out.join("earlier.txt"), "the earlier output").unwrap();
-        let child = Command::new(env!("CARGO_BIN_EXE_maglaunch"))
-            .args(*args)
-            .args(["--out", out.to_str().unwrap(), "--force"])
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap();
-        std::thread::sleep(std::time::Duration::from_millis(300));
-        let kill =
-            Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status().unwrap();
-        assert!(kill.success());
-        let o = child.wait_with_output().unwrap();
-        assert_eq!(o.status.code(), Some(130), "{name} SIG{signal} (still running?): {}", text(&o.stderr));
-        let left: Vec<String> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        assert_eq!(left, ["out"], "{name}: only the earlier output is left");
-        let kept: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
-        assert_eq!(kept, ["earlier.txt"], "{name}: the earlier output is untouched");
+        let out = earlier_output(&dir, "out");
+        let child = spawn(&[args, &["--out", out.to_str().unwrap(), "--force"]].concat());
+        std::thread::sleep(std::time::Duration::from_millis(150));
+        assert_interrupted_leaving(child, signal, &dir, &out, name);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

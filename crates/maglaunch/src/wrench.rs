@@ -27,6 +27,16 @@ impl Wrench {
     pub fn pure_moment(moment_b: Vector3<f64>) -> Self {
         Self { force_n: Vector3::zeros(), moment_n_m: moment_b }
     }
+
+    /// |F| (N), or NaN if any force or moment component is not finite: how large a model's
+    /// load is, for tracing a numerical failure to it.
+    pub fn force_norm_if_finite(&self) -> f64 {
+        if self.force_n.iter().chain(self.moment_n_m.iter()).all(|v| v.is_finite()) {
+            self.force_n.norm()
+        } else {
+            f64::NAN
+        }
+    }
 }
 
 impl Add for Wrench {

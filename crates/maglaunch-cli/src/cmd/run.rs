@@ -25,6 +25,7 @@ pub fn execute(
     maglaunch::output::check_target(&out, force)?;
     let sim = loaded.build()?;
     let done = AtomicBool::new(false);
+    maglaunch::launch::track_progress(true);
     let run = std::thread::scope(|s| {
         s.spawn(|| progress_lines(&done, &sim.name, sim.t_end_s));
         let run = sim.run();

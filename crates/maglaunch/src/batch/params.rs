@@ -94,11 +94,8 @@ const LOAD_TIME_PATHS: [&str; 2] = ["levitation_file", "levitation.field.map_fil
 
 impl Base {
     pub fn new(scenario: Scenario) -> Result<Self, ScenarioError> {
-        let table = match &scenario.config {
-            Config::Launch(c) => toml::Table::try_from(c.as_ref()),
-            Config::FreeFlight(c) => toml::Table::try_from(c.as_ref()),
-        }
-        .map_err(|e| ScenarioError::Parse { origin: scenario.origin.clone(), message: e.to_string() })?;
+        let table = typing::resolved_table(&scenario.config)
+            .map_err(|message| ScenarioError::Parse { origin: scenario.origin.clone(), message })?;
         Ok(Self { scenario, table })
     }
 

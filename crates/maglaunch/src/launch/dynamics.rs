@@ -99,13 +99,7 @@ impl CartModels {
         let one = |model: &dyn ForceModel| {
             let mut sum = LoadSum::default();
             model.accumulate(ctx, &mut sum);
-            let w = sum.total(ctx);
-            let finite = w.force_n.iter().chain(w.moment_n_m.iter()).all(|v| v.is_finite());
-            if finite {
-                w.force_n.norm()
-            } else {
-                f64::NAN
-            }
+            sum.total(ctx).force_norm_if_finite()
         };
         let mut out = vec![
             ("gravity", one(&self.gravity)),

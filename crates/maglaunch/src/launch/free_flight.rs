@@ -170,18 +170,10 @@ impl Phase<BODY_STATE_LEN> for FreeFlight {
 
     fn model_forces_n(&self, t_s: f64, y: &[f64; BODY_STATE_LEN]) -> Vec<(&'static str, f64)> {
         let ctx = self.context(t_s, y);
-        let magnitude = |w: Wrench| {
-            let finite = w.force_n.iter().chain(w.moment_n_m.iter()).all(|v| v.is_finite());
-            if finite {
-                w.force_n.norm()
-            } else {
-                f64::NAN
-            }
-        };
         vec![
-            ("gravity", magnitude(self.gravity.wrench(&ctx))),
-            ("UAV aerodynamics", magnitude(self.aero.loads(&ctx).wrench())),
-            ("UAV thrust", magnitude(self.thrust.wrench(&ctx))),
+            ("gravity", self.gravity.wrench(&ctx).force_norm_if_finite()),
+            ("UAV aerodynamics", self.aero.loads(&ctx).wrench().force_norm_if_finite()),
+            ("UAV thrust", self.thrust.wrench(&ctx).force_norm_if_finite()),
         ]
     }
 

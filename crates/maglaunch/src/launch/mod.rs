@@ -18,6 +18,6 @@ pub use dynamics::{CartDynamics, CartModels, Observation, CART_STATE_LEN};
 pub use events::{Event, EventRecord, Meaning, SeparationReason};
 pub use phase::{PhaseKind, PhaseRecord};
 pub use run::{
-    latest_step_t_s, status_of, Plan, RunError, RunResult, RunStatus, Simulation, SolverReport,
-    SolverSettings, UavRow,
+    latest_step_t_s, status_of, track_progress, Plan, RunError, RunResult, RunStatus, Simulation,
+    SolverReport, SolverSettings, UavRow,
 };

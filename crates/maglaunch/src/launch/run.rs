@@ -17,20 +17,34 @@ use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
 use maglaunch_ode::{Method, OdeError};
 use serde::ser::SerializeStruct;
 use serde::Serialize;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-/// The simulated time (f64 bits) the latest step of a run in this process reached: for a
-/// front end's progress line on one long run (`maglaunch run`); batches, which run many at
-/// once, do not read it. One relaxed store per step, negligible beside the step.
-static LATEST_STEP_T_S: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+/// Whether steps report their time to [`latest_step_t_s`]: off unless a front end asks
+/// ([`track_progress`]), so that a batch's threads, running many runs at once, do not all
+/// write one shared cache line every step.
+static TRACKING: AtomicBool = AtomicBool::new(false);
 
+/// The simulated time (f64 bits) the latest step reached, while [`TRACKING`].
+static LATEST_STEP_T_S: AtomicU64 = AtomicU64::new(0);
+
+/// Starts (or stops) recording each step's time for [`latest_step_t_s`]: for a progress line
+/// on one long run (`maglaunch run`).
+pub fn track_progress(on: bool) {
+    TRACKING.store(on, Ordering::Relaxed);
+}
+
+#[inline]
 pub(crate) fn note_progress(t_s: f64) {
-    LATEST_STEP_T_S.store(t_s.to_bits(), std::sync::atomic::Ordering::Relaxed);
+    if TRACKING.load(Ordering::Relaxed) {
+        LATEST_STEP_T_S.store(t_s.to_bits(), Ordering::Relaxed);
+    }
 }
 
 /// The simulated time (s) the latest integration step in this process reached (of the phase
-/// being integrated: a takeoff integrates the UAV's flight, then the separated cart's).
+/// being integrated: a takeoff integrates the UAV's flight, then the separated cart's), while
+/// progress is tracked.
 pub fn latest_step_t_s() -> f64 {
-    f64::from_bits(LATEST_STEP_T_S.load(std::sync::atomic::Ordering::Relaxed))
+    f64::from_bits(LATEST_STEP_T_S.load(Ordering::Relaxed))
 }
 
 /// Integrator settings as the scenario gives them.

@@ -105,14 +105,14 @@ impl Scenario {
         if table.contains_key("levitation_file") {
             merge_levitation_file(&mut table, base_dir)?;
         }
-        let mut config = typing::typed(&toml::Value::Table(table), kind).map_err(parse_err)?;
+        let (mut config, mut resolved) =
+            typing::typed(&toml::Value::Table(table), kind).map_err(parse_err)?;
         if !overrides_rest.is_empty() {
-            let mut resolved = resolved_table(&config).map_err(parse_err)?;
             for assignment in &overrides_rest {
                 apply_override(&mut resolved, assignment)?;
             }
             let list: Vec<&str> = overrides_rest.iter().map(|s| s.as_str()).collect();
-            config = typing::typed(&toml::Value::Table(resolved), kind).map_err(|message| {
+            (config, _) = typing::typed(&toml::Value::Table(resolved), kind).map_err(|message| {
                 ScenarioError::Parse { origin: format!("{origin} with --set {}", list.join(" ")), message }
             })?;
         }
@@ -222,11 +222,16 @@ impl Scenario {
 
 /// A TOML error with its line and column in `text`.
 fn located(text: &str, e: &toml::de::Error) -> String {
-    let Some(span) = e.span() else { return e.message().to_owned() };
-    let before = &text[..span.start.min(text.len())];
+    let Some((line, column)) = line_and_column(text, e) else { return e.message().to_owned() };
+    format!("line {line}, column {column}: {}", e.message())
+}
+
+/// Where in `text` (1-based line and column) a TOML error is, if it has a span.
+fn line_and_column(text: &str, e: &toml::de::Error) -> Option<(usize, usize)> {
+    let before = &text[..e.span()?.start.min(text.len())];
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    format!("line {line}, column {column}: {}", e.message())
+    Some((line, column))
 }
 
 /// Merges the `[levitation]` table of the file that `levitation_file` names (e.g. the support
@@ -251,7 +256,7 @@ fn merge_levitation_file(table: &mut toml::Table, base_dir: Option<&Path>) -> Re
         return Err(not_model("nests arrays or tables too deep".into()));
     }
     let file: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-        let line = e.span().map_or(1, |s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+        let line = line_and_column(&text, &e).map_or(1, |(line, _)| line);
         not_model(format!("is not TOML (first fault on line {line})"))
     })?;
     let Some(toml::Value::Table(mut merged)) = file.get("levitation").cloned() else {
@@ -286,15 +291,6 @@ fn shared_keys(a: &toml::Table, b: &toml::Table, path: &str, out: &mut Vec<Strin
             (None, _) => {}
         }
     }
-}
-
-/// A configuration as a TOML table with every default written out.
-fn resolved_table(config: &Config) -> Result<toml::Table, String> {
-    match config {
-        Config::Launch(c) => toml::Table::try_from(c.as_ref()),
-        Config::FreeFlight(c) => toml::Table::try_from(c.as_ref()),
-    }
-    .map_err(|e| e.to_string())
 }
 
 /// `over`'s keys replace `base`'s, recursing into tables.

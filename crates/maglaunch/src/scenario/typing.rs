@@ -15,7 +15,7 @@
 use super::config::{FreeFlightConfig, ScenarioConfig};
 use super::Config;
 use serde::de::DeserializeOwned;
-use toml::Value;
+use toml::{Table, Value};
 
 /// Largest input file read (a scenario, a support model, a field map): real ones are a few
 /// kilobytes; a field map of 10^5 rows is about 4 MB.
@@ -41,21 +41,27 @@ impl Kind {
 }
 
 /// Types `value` as a configuration of `kind`, refusing shapes serde would misread; the error
-/// lists every problem, each with its path.
-pub fn typed(value: &Value, kind: Kind) -> Result<Config, String> {
+/// lists every problem, each with its path. Returns the configuration and its
+/// [`resolved_table`] (what the shape check compared against).
+pub fn typed(value: &Value, kind: Kind) -> Result<(Config, Table), String> {
     let config = typed_fields(value, kind)?;
-    let canonical = match &config {
-        Config::Launch(c) => Value::try_from(c.as_ref()),
-        Config::FreeFlight(c) => Value::try_from(c.as_ref()),
-    }
-    .map_err(|e| e.to_string())?;
+    let resolved = resolved_table(&config)?;
     let mut problems = Vec::new();
-    shape_problems(value, &canonical, "", &mut problems);
+    shape_problems(value, &Value::Table(resolved.clone()), "", &mut problems);
     if problems.is_empty() {
-        Ok(config)
+        Ok((config, resolved))
     } else {
         Err(problems.join("; "))
     }
+}
+
+/// A configuration as a TOML table with every default written out.
+pub fn resolved_table(config: &Config) -> Result<Table, String> {
+    match config {
+        Config::Launch(c) => Table::try_from(c.as_ref()),
+        Config::FreeFlight(c) => Table::try_from(c.as_ref()),
+    }
+    .map_err(|e| e.to_string())
 }
 
 /// Types `value` field by field (the first error, with its path), without the shape check:
