@@ -148,7 +148,8 @@ enum Command {
         /// Run directories (each with timeseries.csv and summary.json).
         #[arg(required = true)]
         runs: Vec<PathBuf>,
-        /// One figure only: trajectory, speeds, accelerations, attitude, gaps, forces, lateral.
+        /// One figure only: trajectory, speeds, accelerations, attitude, gaps, forces, lateral,
+        /// takeoff.
         #[arg(long)]
         figure: Option<String>,
         /// Output file (.png or .svg) with --figure, else a directory (default: the first run's).
@@ -157,6 +158,13 @@ enum Command {
         /// Draw the runs after the first as their difference from the first.
         #[arg(long)]
         diff: bool,
+        /// Label of a run in legends and file names (once per run, in order; default: the
+        /// directory's name).
+        #[arg(long = "label")]
+        labels: Vec<String>,
+        /// Angles (attitude, angle of attack) in degrees instead of radians.
+        #[arg(long)]
+        degrees: bool,
     },
     /// Identify a model from measurements.
     Fit {
@@ -284,8 +292,14 @@ fn main() -> ExitCode {
         Command::Presets => cmd::presets::execute(),
         Command::Validate { scenario, overrides } => cmd::validate::execute(&scenario, &overrides),
         Command::Paper { out, force } => cmd::paper::execute(&out, force),
-        Command::Plot { runs, figure, out, diff } => {
-            cmd::plot::execute(&runs, figure.as_deref(), out.as_deref(), diff)
+        Command::Plot { runs, figure, out, diff, labels, degrees } => {
+            cmd::plot::execute(&cmd::plot::PlotArgs {
+                dirs: &runs,
+                figure: figure.as_deref(),
+                out: out.as_deref(),
+                labels: &labels,
+                options: maglaunch_plot::figures::Options { diff, degrees },
+            })
         }
         Command::Fit { what: FitCommand::Levitation { measurements, fc_height, scenario, out, force } } => {
             cmd::fit::levitation(&measurements, fc_height, &scenario, &out, force)

@@ -152,13 +152,71 @@ fn regress_plot_draws_the_standard_figures_and_overlays() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
-    let o = maglaunch(&["plot", a.to_str().unwrap(), b.to_str().unwrap(), "--diff"]);
+    // An overlay never replaces a run's own figures: it is named after the other runs.
+    let own = std::fs::read(a.join("gaps.png")).unwrap();
+    let o = maglaunch(&["plot", a.to_str().unwrap(), b.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
-    assert!(a.join("speeds_diff.png").exists());
+    let b_name = b.file_name().unwrap().to_string_lossy().into_owned();
+    assert!(a.join(format!("gaps_vs_{b_name}.png")).exists(), "{}", text(&o.stdout));
+    assert_eq!(std::fs::read(a.join("gaps.png")).unwrap(), own, "the overlay overwrote a's gaps.png");
+    let o = maglaunch(&[
+        "plot",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--diff",
+        "--label",
+        "base",
+        "--label",
+        "aft",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(a.join("speeds_diff_vs_aft.png").exists() && a.join("trajectory_diff_vs_aft.png").exists());
     let o = maglaunch(&["plot", a.to_str().unwrap(), "--figure", "nonsense"]);
     assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("the figures are: trajectory, speeds, accelerations"),
+        "{}",
+        text(&o.stderr)
+    );
+    let o = maglaunch(&["plot", a.to_str().unwrap(), b.to_str().unwrap(), "--label", "one"]);
+    assert_eq!(o.status.code(), Some(2), "one label for two runs");
+    let o = maglaunch(&[
+        "plot",
+        a.to_str().unwrap(),
+        "--figure",
+        "attitude",
+        "--degrees",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("roll [deg]"));
     std::fs::remove_dir_all(&a).unwrap();
     std::fs::remove_dir_all(&b).unwrap();
+}
+
+#[test]
+fn regress_plot_refuses_an_empty_run_and_a_directory_that_is_not_a_run() {
+    let (empty, not_run) = (temp_dir("plot-empty"), temp_dir("plot-not-a-run"));
+    std::fs::create_dir_all(&not_run).unwrap();
+    std::fs::write(not_run.join("notes.txt"), "hello").unwrap();
+    let o = maglaunch(&["plot", not_run.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("is not a run directory"), "{}", text(&o.stderr));
+    assert!(!not_run.join("trajectory.png").exists());
+    assert_eq!(
+        maglaunch(&["run", "paper-longitudinal", "--out", empty.to_str().unwrap()]).status.code(),
+        Some(0)
+    );
+    let csv = std::fs::read_to_string(empty.join("timeseries.csv")).unwrap();
+    std::fs::write(empty.join("timeseries.csv"), csv.lines().next().unwrap()).unwrap();
+    std::fs::remove_file(empty.join("trajectory.png")).ok();
+    let o = maglaunch(&["plot", empty.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stdout));
+    assert!(text(&o.stderr).contains("has no rows"), "{}", text(&o.stderr));
+    assert!(!empty.join("trajectory.png").exists(), "no empty figure");
+    std::fs::remove_dir_all(&empty).unwrap();
+    std::fs::remove_dir_all(&not_run).unwrap();
 }
 
 #[test]
@@ -230,12 +288,50 @@ fn xval_paper_command_prints_claims_and_unreproducible_ones() {
         stdout.contains("lateral oscillation period") && stdout.contains("separation time, calm air"),
         "{stdout}"
     );
-    // The headline count: at least the 27 of 32 this reconstruction reproduces.
-    let line =
-        stdout.lines().find(|l| l.ends_with(" claims reproduced")).unwrap_or_else(|| panic!("{stdout}"));
+    // The headline counts predicted claims only: at least the 14 of 15 reproduced today.
+    let line = stdout
+        .lines()
+        .find(|l| l.contains(" predicted claims reproduced"))
+        .unwrap_or_else(|| panic!("{stdout}"));
     let words: Vec<&str> = line.split_whitespace().collect();
     let (reproduced, total): (usize, usize) = (words[0].parse().unwrap(), words[2].parse().unwrap());
-    assert!(total >= 32 && reproduced >= 27, "{line}");
+    assert!(total >= 15 && reproduced >= 14, "{line}");
+    assert!(line.contains("fit targets") && line.contains("inputs"), "{line}");
+    // claims.json: each claim's kind and verdict; the verdict is the tolerance's.
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("claims.json")).unwrap()).unwrap();
+    let claims = json["claims"].as_array().unwrap();
+    assert!(claims.len() >= 32);
+    for c in claims {
+        let kind = c["kind"].as_str().unwrap();
+        assert!(["input", "fitted", "predicted"].contains(&kind), "{c}");
+        if !c["sign_only"].as_bool().unwrap() {
+            let (p, o, t) =
+                (c["paper"].as_f64().unwrap(), c["ours"].as_f64().unwrap(), c["tolerance"].as_f64().unwrap());
+            assert_eq!(c["reproduced"].as_bool().unwrap(), (o - p).abs() <= t, "{c}");
+        }
+    }
+    let predicted = claims.iter().filter(|c| c["kind"] == "predicted").count();
+    assert_eq!(predicted, total, "the headline counts exactly the predicted claims");
+    let kind_of = |needle: &str| {
+        claims.iter().find(|c| c["claim"].as_str().unwrap().contains(needle)).unwrap()["kind"].clone()
+    };
+    assert_eq!(kind_of("maximum height"), "fitted", "the damping ratio is fitted to 7.16 mm");
+    assert_eq!(kind_of("lateral amplitude"), "input", "the run starts 2 mm off centre");
+    assert_eq!(kind_of("distance travelled after 2 s"), "predicted");
+    // The roll phase is one claim (read in words), not also an unreproducible one.
+    let roll: Vec<&serde_json::Value> =
+        claims.iter().filter(|c| c["claim"].as_str().unwrap().contains("antiphase")).collect();
+    assert_eq!(roll.len(), 1);
+    assert!(roll[0]["claim"].as_str().unwrap().contains("the side the cart moves toward"));
+    assert!(json["unreproducible"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|u| !u["claim"].as_str().unwrap().contains("antiphase")));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("with \\|y\\|") && !md.contains("with |y|"), "`|y|` escaped in the table");
+    assert!(md.contains("| tolerance | kind |") && md.contains("+-0.05 (2.3 %)"), "tolerances shown");
     assert!(!stdout.contains("Not simulated yet"), "every section is simulated");
     assert!(stdout.contains("17.3 mm") && stdout.contains("16 cm"));
     assert!(out.join("claims.json").exists() && out.join("paper-longitudinal/summary.json").exists());
@@ -244,7 +340,10 @@ fn xval_paper_command_prints_claims_and_unreproducible_ones() {
         "report.html",
         "fig07_position_velocity.png",
         "fig13_lateral_motion.png",
+        "fig13_lateral_motion.svg",
+        "fig17_gust.svg",
         "paper-lateral/lateral.png",
+        "paper-lateral/lateral.svg",
     ] {
         assert!(out.join(f).exists(), "missing {f}");
     }

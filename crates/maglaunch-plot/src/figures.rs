@@ -1,9 +1,20 @@
 //! The standard figures of one or several runs: trajectory, speeds, accelerations, attitude,
 //! gaps, forces and, when the cart moves sideways, the lateral motion. Several runs overlay in
 //! each panel (one series per run); with `diff`, the runs after the first are drawn as their
-//! difference from the first, at the first's times.
+//! difference from the first at the first's times (against the first's x on panels whose x
+//! axis is not time: the trajectory's height differences along the track). Every time axis
+//! carries the runs' markers (events, thrust switches, gust windows).
 
-use crate::{Figure, Panel, PlotError, RunTable, Series};
+use crate::{timeline, Figure, Panel, PlotError, RunTable, Series};
+
+/// How the standard figures are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Options {
+    /// Runs after the first as differences from the first.
+    pub diff: bool,
+    /// Angles in degrees (attitude, angle of attack); radians otherwise.
+    pub degrees: bool,
+}
 
 /// Names of the standard figures, in the order they are made.
 pub const STANDARD: [&str; 8] =
@@ -22,15 +33,17 @@ fn interpolate(x: &[f64], y: &[f64], at: f64) -> f64 {
     y[i - 1] + t.clamp(0.0, 1.0) * (y[i] - y[i - 1])
 }
 
-fn label(runs: &[RunTable], run: &RunTable, q: &str, several_quantities: bool) -> String {
+fn label(runs: &[RunTable], run: &RunTable, q: &str, several_quantities: bool, diff: bool) -> String {
+    let name = if diff { format!("{} - {}", run.name, runs[0].name) } else { run.name.clone() };
     match (runs.len() > 1, several_quantities) {
-        (true, true) => format!("{}: {q}", run.name),
-        (true, false) => run.name.clone(),
+        (true, true) => format!("{name}: {q}"),
+        (true, false) => name,
         (false, _) => q.to_owned(),
     }
 }
 
-/// A panel of quantities against `x_col` for every run (or differences from the first).
+/// A panel of quantities against `x` for every run (or, with `diff`, each later run's
+/// difference from the first at the first's times, against the first's `x`).
 fn panel(
     runs: &[RunTable],
     title: &str,
@@ -45,23 +58,30 @@ fn panel(
         if diff { format!("difference from {}: {y_label}", runs[0].name) } else { y_label.to_owned() },
     );
     let base = &runs[0];
+    let base_t = base.column("t_s")?;
     for (k, run) in runs.iter().enumerate() {
         if diff && k == 0 {
             continue;
         }
+        let t = run.column("t_s")?;
         for (j, q) in qs.iter().enumerate() {
-            let xs = run.scaled(x.0, x.2)?;
             let ys = run.scaled(q.0, q.2)?;
-            let color = k * qs.len() + j;
+            let name = label(runs, run, q.1, qs.len() > 1, diff);
             let s = if diff {
-                let (bx, by) = (base.scaled(x.0, x.2)?, base.scaled(q.0, q.2)?);
-                let d: Vec<f64> = bx.iter().zip(&by).map(|(t, b)| interpolate(&xs, &ys, *t) - b).collect();
-                Series::line(label(runs, run, q.1, qs.len() > 1), bx, d)
+                let by = base.scaled(q.0, q.2)?;
+                let d: Vec<f64> =
+                    base_t.iter().zip(&by).map(|(tb, b)| interpolate(t, &ys, *tb) - b).collect();
+                Series::line(name, base.scaled(x.0, x.2)?, d)
             } else {
-                Series::line(label(runs, run, q.1, qs.len() > 1), xs, ys)
+                Series::line(name, run.scaled(x.0, x.2)?, ys)
             };
-            p.series.push(s.color(color));
+            p.series.push(s.color(k * qs.len() + j));
         }
+    }
+    if x.0 == T.0 {
+        let marks: Vec<(&[crate::Marker], usize)> =
+            runs.iter().enumerate().map(|(k, r)| (r.markers.as_slice(), k * qs.len())).collect();
+        p.markers = timeline::merged(&marks);
     }
     Ok(p)
 }
@@ -74,7 +94,9 @@ fn moves_sideways(runs: &[RunTable]) -> bool {
 
 /// The standard figure `name` of `runs`; `None` for the lateral figure of runs that never
 /// move sideways.
-pub fn standard(name: &str, runs: &[RunTable], diff: bool) -> Result<Option<Figure>, PlotError> {
+pub fn standard(name: &str, runs: &[RunTable], opts: Options) -> Result<Option<Figure>, PlotError> {
+    let diff = opts.diff;
+    let (deg, unit) = if opts.degrees { (180.0 / std::f64::consts::PI, "deg") } else { (1.0, "rad") };
     let title = |what: &str| {
         let names: Vec<&str> = runs.iter().map(|r| r.name.as_str()).collect();
         format!("{what}: {}", names.join(" vs "))
@@ -97,7 +119,7 @@ pub fn standard(name: &str, runs: &[RunTable], diff: bool) -> Result<Option<Figu
                     ("gap_fl_m", "front-left support", 1e3),
                     ("gap_rl_m", "rear-left support", 1e3),
                 ],
-                false,
+                diff,
             )?],
         ),
         "speeds" => Figure::new(
@@ -122,19 +144,26 @@ pub fn standard(name: &str, runs: &[RunTable], diff: bool) -> Result<Option<Figu
                     runs,
                     "roll (right side down > 0)",
                     T,
-                    "roll [rad]",
-                    &[("cart_roll_rad", "roll", 1.0)],
+                    &format!("roll [{unit}]"),
+                    &[("cart_roll_rad", "roll", deg)],
                     diff,
                 )?,
                 panel(
                     runs,
                     "pitch (nose up > 0)",
                     T,
-                    "pitch [rad]",
-                    &[("cart_pitch_rad", "pitch", 1.0)],
+                    &format!("pitch [{unit}]"),
+                    &[("cart_pitch_rad", "pitch", deg)],
                     diff,
                 )?,
-                panel(runs, "yaw (nose right > 0)", T, "yaw [rad]", &[("cart_yaw_rad", "yaw", 1.0)], diff)?,
+                panel(
+                    runs,
+                    "yaw (nose right > 0)",
+                    T,
+                    &format!("yaw [{unit}]"),
+                    &[("cart_yaw_rad", "yaw", deg)],
+                    diff,
+                )?,
             ],
         ),
         "gaps" => Figure::new(
@@ -189,7 +218,7 @@ pub fn standard(name: &str, runs: &[RunTable], diff: bool) -> Result<Option<Figu
                     ("cart_y_m", "lateral position y [mm]", 1e3),
                     "height [mm]",
                     &[("cart_h_m", "centre height", 1e3)],
-                    false,
+                    diff,
                 )?,
             ],
         ),
@@ -203,7 +232,7 @@ pub fn standard(name: &str, runs: &[RunTable], diff: bool) -> Result<Option<Figu
                     ("uav_x_m", "x [m]", 1.0),
                     "height [m]",
                     &[("uav_h_m", "UAV", 1.0)],
-                    false,
+                    diff,
                 )?,
                 panel(
                     runs,
@@ -213,7 +242,14 @@ pub fn standard(name: &str, runs: &[RunTable], diff: bool) -> Result<Option<Figu
                     &[("uav_airspeed_m_s", "airspeed", 1.0), ("uav_vx_m_s", "ground speed v_x", 1.0)],
                     diff,
                 )?,
-                panel(runs, "angle of attack", T, "alpha [rad]", &[("uav_alpha_rad", "alpha", 1.0)], diff)?,
+                panel(
+                    runs,
+                    "angle of attack",
+                    T,
+                    &format!("alpha [{unit}]"),
+                    &[("uav_alpha_rad", "alpha", deg)],
+                    diff,
+                )?,
                 panel(
                     runs,
                     "lift and mount normal force",
@@ -225,12 +261,7 @@ pub fn standard(name: &str, runs: &[RunTable], diff: bool) -> Result<Option<Figu
             ],
         ),
         "takeoff" => return Ok(None),
-        other => {
-            return Err(PlotError::Read {
-                dir: other.into(),
-                message: format!("unknown figure `{other}`; known: {}", STANDARD.join(", ")),
-            })
-        }
+        other => return Err(PlotError::UnknownFigure { name: other.into(), known: STANDARD.join(", ") }),
     };
     Ok(Some(fig))
 }

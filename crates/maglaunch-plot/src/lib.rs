@@ -12,8 +12,11 @@ mod font;
 pub mod paper_figures;
 pub mod report;
 mod table;
+pub mod timeline;
 
-pub use chart::{render, Figure, Panel, Series};
+pub use chart::{
+    render, Figure, LegendPlace, Marker, MarkerKind, Panel, PanelReport, Rect, Secondary, Series,
+};
 pub use table::RunTable;
 
 /// Why a figure or report could not be made.
@@ -27,6 +30,8 @@ pub enum PlotError {
     Draw { path: String, message: String },
     #[error("unknown output format of {0}: use .png or .svg")]
     Format(String),
+    #[error("unknown figure `{name}`; the figures are: {known}")]
+    UnknownFigure { name: String, known: String },
     #[error("{0}")]
     Io(#[from] std::io::Error),
 }

@@ -2,7 +2,7 @@
 //! same axes. Figures whose scenario this build does not simulate are listed as missing with
 //! the reason, never drawn from anything else.
 
-use crate::{Figure, Panel, PlotError, RunTable, Series};
+use crate::{timeline, Figure, Marker, Panel, PlotError, RunTable, Secondary, Series};
 use maglaunch::launch::{CartDynamics, Simulation};
 use maglaunch::models::levitation::LevitationLaw;
 
@@ -39,7 +39,14 @@ fn time_panel(
     for (c, label, scale) in cols {
         p.series.push(Series::line(*label, time.clone(), col(t, c, *scale)?));
     }
-    Ok(p)
+    Ok(p.with_markers(&t.markers))
+}
+
+/// The markers of several runs (shared ones once).
+fn markers_of(runs: &[&RunTable]) -> Vec<Marker> {
+    let marks: Vec<(&[Marker], usize)> =
+        runs.iter().enumerate().map(|(k, r)| (r.markers.as_slice(), k)).collect();
+    timeline::merged(&marks)
 }
 
 /// The cart of a paper run (every paper figure's run has one).
@@ -143,14 +150,16 @@ fn fig11(sim: &Simulation, t: &RunTable) -> Result<Figure, PlotError> {
     let grav_moment = -d.cart.mass.com_b_m.x * weight;
     let forces = Panel::new("vertical forces (up positive)", "time t [s]", "force [N]")
         .with(Series::line("levitation (four supports)", time.clone(), lev))
-        .with(Series::line("gravity", time.clone(), vec![-weight; time.len()]));
+        .with(Series::line("gravity", time.clone(), vec![-weight; time.len()]))
+        .with_markers(&t.markers);
     let moments = Panel::new(
         "pitching moments about the geometric centre (nose up positive)",
         "time t [s]",
         "moment [N m]",
     )
     .with(Series::line("levitation", time.clone(), lev_moment))
-    .with(Series::line("gravity", time.clone(), vec![grav_moment; time.len()]));
+    .with(Series::line("gravity", time.clone(), vec![grav_moment; time.len()]))
+    .with_markers(&t.markers);
     Ok(Figure::new("Fig. 11: forces (a) and pitching moments (b) on the cart", vec![forces, moments]))
 }
 
@@ -207,6 +216,9 @@ fn overlay(
     for (k, r) in runs.iter().enumerate() {
         p.series.push(Series::line(r.name.clone(), col(r, x.0, x.2)?, col(r, y.0, y.2)?).color(k));
     }
+    if x.0 == T.0 {
+        p.markers = markers_of(runs);
+    }
     Ok(p)
 }
 
@@ -245,10 +257,12 @@ fn fig16(calm: &RunTable) -> Result<Figure, PlotError> {
     let t = col(calm, "t_s", 1.0)?;
     let climb = Panel::new("(a) climb rate", "time t [s]", "v_h [m/s]")
         .with(Series::line("cart", t.clone(), col(calm, "cart_vh_m_s", 1.0)?))
-        .with(Series::line("UAV", t.clone(), col(calm, "uav_vh_m_s", 1.0)?));
+        .with(Series::line("UAV", t.clone(), col(calm, "uav_vh_m_s", 1.0)?))
+        .with_markers(&calm.markers);
     let pitch = Panel::new("(b) pitch angle", "time t [s]", "pitch [rad]")
         .with(Series::line("cart", t.clone(), col(calm, "cart_pitch_rad", 1.0)?))
-        .with(Series::line("UAV", t, col(calm, "uav_pitch_rad", 1.0)?));
+        .with(Series::line("UAV", t, col(calm, "uav_pitch_rad", 1.0)?))
+        .with_markers(&calm.markers);
     Ok(Figure::new(
         "Fig. 16: climb rate (a) and pitch angle (b) of the cart and the UAV, calm air",
         vec![climb, pitch],
@@ -260,11 +274,29 @@ fn fig17(runs: &[&RunTable]) -> Result<Figure, PlotError> {
         "Fig. 17: influence of a 5 m/s half-sine gust at 2.3 s (Eq. 9)",
         vec![
             uav_path(runs)?,
-            overlay(runs, "(b) levitation force of the launch cart", T, ("lev_force_n", "force [N]", 1.0))?,
+            with_wind(
+                overlay(
+                    runs,
+                    "(b) levitation force of the launch cart",
+                    T,
+                    ("lev_force_n", "force [N]", 1.0),
+                )?,
+                runs,
+            )?,
             overlay(runs, "(c) UAV longitudinal velocity", T, ("uav_vx_m_s", "v_x [m/s]", 1.0))?,
             overlay(runs, "(d) UAV vertical velocity", T, ("uav_vh_m_s", "v_h [m/s]", 1.0))?,
         ],
     ))
+}
+
+/// `p` with the runs' wind along the track on a right-hand axis (dashed, in each run's colour).
+fn with_wind(p: Panel, runs: &[&RunTable]) -> Result<Panel, PlotError> {
+    let mut series = Vec::new();
+    for (k, r) in runs.iter().enumerate() {
+        series.push(Series::line("", col(r, "t_s", 1.0)?, col(r, "wind_x_m_s", 1.0)?).color(k).dashed());
+    }
+    let legend = Some("wind along x, each run's colour".to_owned());
+    Ok(p.with_secondary(Secondary { y_label: "wind (+ tail) [m/s]".into(), series, legend }))
 }
 
 /// Every paper figure this build can make, with its file stem.

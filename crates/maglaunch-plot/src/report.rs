@@ -3,7 +3,7 @@
 //! inconsistencies and unreproducible claims with the reason for each.
 
 use crate::paper_figures::Missing;
-use maglaunch::analysis::paper::{Claim, Unreproducible};
+use maglaunch::analysis::paper::{Claim, ClaimKind, Tally, Unreproducible};
 use std::fmt::Write;
 use std::path::Path;
 
@@ -49,6 +49,19 @@ fn deviation(c: &Claim) -> String {
     }
 }
 
+/// `text` safe inside a Markdown table cell (`|y|` would split the cell).
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
+fn kind(k: ClaimKind) -> &'static str {
+    match k {
+        ClaimKind::Input => "input",
+        ClaimKind::Fitted => "fitted",
+        ClaimKind::Predicted => "predicted",
+    }
+}
+
 fn in_section(stem: &str, prefixes: &[&str]) -> bool {
     prefixes.iter().any(|p| stem.starts_with(p))
 }
@@ -57,23 +70,33 @@ fn in_section(stem: &str, prefixes: &[&str]) -> bool {
 pub fn markdown(r: &ReportInputs<'_>) -> String {
     let mut s = String::from("# The GABRIEL launcher paper, reproduced by maglaunch\n\n");
     s += "Electronics 2023, 12, 2883. Every number under *ours* comes from the runs of this report; \
-          a claim is reproduced when ours lies within the paper's printed precision (at least 1 %).\n\n";
+          a claim is reproduced when ours lies within its tolerance: half the paper's last printed digit, \
+          at least 1 % of the paper's value. Each claim's *kind* says what it tests: *predicted* claims \
+          test the model; *fitted* ones are targets a parameter of parameters.md was chosen to hit, \
+          *inputs* are set by the scenario. The headline counts predicted claims only.\n\n";
     for (sec, heading, figs) in SECTIONS {
         let _ = writeln!(s, "## {heading}\n");
         let claims: Vec<&Claim> = r.claims.iter().filter(|c| c.section == sec).collect();
         if !claims.is_empty() {
-            s += "| claim | unit | paper | ours | deviation | reproduced |\n|---|---|---|---|---|---|\n";
-            for c in claims {
+            s += "| claim | unit | paper | ours | deviation | tolerance | kind | reproduced |\n\
+                  |---|---|---|---|---|---|---|---|\n";
+            for c in &claims {
                 let _ = writeln!(
                     s,
-                    "| {} | {} | {} | {} | {} | {} |",
-                    c.claim,
+                    "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                    cell(c.claim),
                     c.unit,
                     fmt(c.paper),
                     fmt(c.ours),
                     deviation(c),
+                    c.tolerance_text(),
+                    kind(c.kind),
                     if c.reproduced() { "yes" } else { "**no**" }
                 );
+            }
+            s += "\n";
+            for c in claims.iter().filter(|c| c.note.is_some()) {
+                let _ = writeln!(s, "- *{}*: {}.", cell(c.claim), c.note.unwrap_or_default());
             }
             s += "\n";
         }
@@ -91,8 +114,7 @@ pub fn markdown(r: &ReportInputs<'_>) -> String {
         let _ =
             writeln!(s, "- **[{}] {}** (paper: {}).{ours} Why: {}.", u.section, u.claim, u.paper, u.reason);
     }
-    let n = r.claims.iter().filter(|c| c.reproduced()).count();
-    let _ = writeln!(s, "\n{n} of {} claims reproduced.", r.claims.len());
+    let _ = writeln!(s, "\n{}.", Tally::of(r.claims).headline());
     s
 }
 

@@ -1,14 +1,18 @@
-//! A run's time series as named columns: from a run directory (`timeseries.csv`, and the
-//! scenario name from `summary.json`) or from a run in memory.
+//! A run's time series as named columns, with its time-axis markers: from a run directory
+//! (`timeseries.csv`, `summary.json`, `scenario.toml`) or from a run in memory.
 
-use crate::PlotError;
-use maglaunch::launch::RunResult;
+use crate::{timeline, Marker, PlotError};
+use maglaunch::launch::{RunResult, Simulation};
 use maglaunch::output::channels_of;
 use std::path::Path;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunTable {
+    /// The run's label in legends and titles: the directory's name (or `--label`), the
+    /// scenario's name for a run in memory.
     pub name: String,
+    /// Events, thrust switches and gust windows, in time order.
+    pub markers: Vec<Marker>,
     pub columns: Vec<String>,
     /// Column-major: `data[c][i]` is column `c` at row `i`.
     pub data: Vec<Vec<f64>>,
@@ -23,15 +27,38 @@ impl RunTable {
             .iter()
             .map(|c| (0..run.len()).map(|i| c.value(run, i).unwrap_or(f64::NAN)).collect())
             .collect();
-        Self { name: run.name.clone(), columns: channels.iter().map(|c| c.name.to_owned()).collect(), data }
+        Self {
+            name: run.name.clone(),
+            markers: timeline::of_run(run, None),
+            columns: channels.iter().map(|c| c.name.to_owned()).collect(),
+            data,
+        }
     }
 
-    /// Reads `dir/timeseries.csv`; the run is named by `dir/summary.json`'s scenario (or the
-    /// directory name).
+    /// [`RunTable::from_run`] with the markers of `sim`'s wind (its gust windows) too.
+    pub fn from_simulation_run(sim: &Simulation, run: &RunResult) -> Self {
+        Self { markers: timeline::of_run(run, Some(sim)), ..Self::from_run(run) }
+    }
+
+    /// Reads a run directory: `timeseries.csv` (at least one row), the events and thrust
+    /// segments of `summary.json` and the gusts of `scenario.toml`. The run is labelled by the
+    /// directory's name.
     pub fn read_dir(dir: &Path) -> Result<Self, PlotError> {
         let err = |message: String| PlotError::Read { dir: dir.display().to_string(), message };
-        let text = std::fs::read_to_string(dir.join("timeseries.csv"))
-            .map_err(|e| err(format!("timeseries.csv: {e}")))?;
+        if !dir.exists() {
+            return Err(err("does not exist".into()));
+        }
+        if !dir.is_dir() {
+            return Err(err("is not a directory".into()));
+        }
+        let csv_path = dir.join("timeseries.csv");
+        if !csv_path.is_file() {
+            return Err(err(
+                "is not a run directory: it has no timeseries.csv (`maglaunch run --out DIR` writes one)"
+                    .into(),
+            ));
+        }
+        let text = std::fs::read_to_string(&csv_path).map_err(|e| err(format!("timeseries.csv: {e}")))?;
         let mut rdr = csv::Reader::from_reader(text.as_bytes());
         let columns: Vec<String> =
             rdr.headers().map_err(|e| err(e.to_string()))?.iter().map(str::to_owned).collect();
@@ -44,12 +71,24 @@ impl RunTable {
                 col.push(value.map_err(|_| err(format!("row {}: `{v}` is not a number", n + 2)))?);
             }
         }
-        let name = std::fs::read_to_string(dir.join("summary.json"))
+        if data.first().is_none_or(Vec::is_empty) {
+            return Err(err("timeseries.csv has no rows: there is nothing to plot".into()));
+        }
+        let summary = std::fs::read_to_string(dir.join("summary.json"))
             .ok()
             .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
-            .and_then(|v| v["scenario"].as_str().map(str::to_owned))
-            .unwrap_or_else(|| dir.file_name().map_or("run".into(), |n| n.to_string_lossy().into_owned()));
-        Ok(Self { name, columns, data })
+            .unwrap_or(serde_json::Value::Null);
+        let scenario = std::fs::read_to_string(dir.join("scenario.toml"))
+            .ok()
+            .and_then(|s| s.parse::<toml::Table>().ok());
+        let t_end = data[0].last().copied().unwrap_or(0.0);
+        let markers = timeline::of_dir(&summary, scenario.as_ref(), t_end);
+        let name = dir
+            .canonicalize()
+            .ok()
+            .and_then(|d| d.file_name().map(|n| n.to_string_lossy().into_owned()))
+            .unwrap_or_else(|| "run".into());
+        Ok(Self { name, markers, columns, data })
     }
 
     pub fn column(&self, name: &str) -> Result<&[f64], PlotError> {

@@ -2,10 +2,10 @@
 //! self-contained.
 
 use maglaunch::scenario::load_simulation;
-use maglaunch_plot::figures::{standard, STANDARD};
+use maglaunch_plot::figures::{standard, Options, STANDARD};
 use maglaunch_plot::paper_figures::{paper_figures, PaperInputs, MISSING};
 use maglaunch_plot::report::{html, markdown, ReportInputs};
-use maglaunch_plot::{render, Figure, RunTable};
+use maglaunch_plot::{render, Figure, LegendPlace, MarkerKind, RunTable};
 use std::path::{Path, PathBuf};
 
 fn temp(name: &str) -> PathBuf {
@@ -24,10 +24,31 @@ fn png_size(path: &Path) -> (u32, u32) {
     (be(16), be(20))
 }
 
+/// Renders `fig` and checks the image, and that no panel's legend covers what it draws.
 fn check_png(fig: &Figure, path: &Path) {
-    render(fig, path).unwrap();
+    let reports = render(fig, path).unwrap();
     assert_eq!(png_size(path), fig.size_px(), "{}", path.display());
     assert!(std::fs::metadata(path).unwrap().len() > 10_000, "{} looks empty", path.display());
+    assert_eq!(reports.len(), fig.panels.len());
+    for (panel, r) in fig.panels.iter().zip(&reports) {
+        let labelled = panel.series.iter().any(|s| !s.label.is_empty());
+        assert_eq!(labelled, r.legend != LegendPlace::None, "{}: {}", path.display(), panel.title);
+        assert!(r.drawn_px > 100, "{}: {}: placement saw nothing drawn", path.display(), panel.title);
+        assert_eq!(
+            r.covered_px,
+            0,
+            "{}: {}: the legend covers data at {:?}",
+            path.display(),
+            panel.title,
+            r.legend
+        );
+    }
+}
+
+fn run_table(preset: &str, set: &[&str]) -> RunTable {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let sim = load_simulation(preset, &set).unwrap();
+    RunTable::from_simulation_run(&sim, &sim.run().unwrap())
 }
 
 #[test]
@@ -36,13 +57,14 @@ fn regress_every_standard_figure_of_a_run_renders() {
     let run = load_simulation("paper-lateral", &[]).unwrap().run().unwrap();
     let t = [RunTable::from_run(&run)];
     for name in STANDARD.iter().filter(|n| **n != "takeoff") {
-        let fig = standard(name, &t, false).unwrap().expect("the lateral run has every cart figure");
+        let fig =
+            standard(name, &t, Options::default()).unwrap().expect("the lateral run has every cart figure");
         check_png(&fig, &dir.join(format!("{name}.png")));
     }
-    assert!(standard("takeoff", &t, false).unwrap().is_none(), "no UAV, no takeoff figure");
+    assert!(standard("takeoff", &t, Options::default()).unwrap().is_none(), "no UAV, no takeoff figure");
     let takeoff = [RunTable::from_run(&load_simulation("paper-takeoff-calm", &[]).unwrap().run().unwrap())];
-    check_png(&standard("takeoff", &takeoff, false).unwrap().unwrap(), &dir.join("takeoff.png"));
-    let fig = standard("speeds", &t, false).unwrap().unwrap();
+    check_png(&standard("takeoff", &takeoff, Options::default()).unwrap().unwrap(), &dir.join("takeoff.png"));
+    let fig = standard("speeds", &t, Options::default()).unwrap().unwrap();
     render(&fig, &dir.join("speeds.svg")).unwrap();
     assert!(std::fs::read_to_string(dir.join("speeds.svg")).unwrap().contains("<svg"));
     assert!(std::fs::read_dir(&dir).unwrap().all(|e| !e
@@ -61,14 +83,14 @@ fn regress_overlay_and_difference_plots_render() {
         &load_simulation("paper-longitudinal", &["cart.com.x_m=0.15".into()]).unwrap().run().unwrap(),
     );
     let runs = [a, b];
-    let overlay = standard("gaps", &runs, false).unwrap().unwrap();
+    let overlay = standard("gaps", &runs, Options::default()).unwrap().unwrap();
     assert_eq!(overlay.panels[0].series.len(), 8, "four gaps of each run");
     check_png(&overlay, &dir.join("gaps.png"));
-    let diff = standard("speeds", &runs, true).unwrap().unwrap();
+    let diff = standard("speeds", &runs, Options { diff: true, ..Options::default() }).unwrap().unwrap();
     assert_eq!(diff.panels[0].series.len(), 1, "one difference series");
     check_png(&diff, &dir.join("speeds_diff.png"));
     assert!(
-        standard("lateral", &runs[..1], false).unwrap().is_none(),
+        standard("lateral", &runs[..1], Options::default()).unwrap().is_none(),
         "no lateral figure without lateral motion"
     );
     std::fs::remove_dir_all(&dir).unwrap();
@@ -88,7 +110,7 @@ fn regress_paper_figures_and_a_self_contained_report() {
         "paper-gust-headwind",
         "paper-gust-tailwind",
     ]
-    .map(|p| RunTable::from_run(&load_simulation(p, &[]).unwrap().run().unwrap()));
+    .map(|p| run_table(p, &[]));
     let figs = paper_figures(&PaperInputs {
         longitudinal: (&lon_sim, &lon),
         lateral: (&lat_sim, &lat),
@@ -112,4 +134,91 @@ fn regress_paper_figures_and_a_self_contained_report() {
         assert!(!page.contains(external), "the report must need no network: found {external}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn regress_time_axes_mark_separation_thrust_switches_and_the_gust() {
+    let calm = run_table("paper-takeoff-calm", &[]);
+    let speeds = standard("takeoff", std::slice::from_ref(&calm), Options::default()).unwrap().unwrap();
+    let labels: Vec<&str> = speeds.panels[1].markers.iter().map(|m| m.label.as_str()).collect();
+    assert!(labels.contains(&"separation (lift)") && labels.contains(&"thrust 50 -> -20 N"), "{labels:?}");
+    let sep = speeds.panels[1].markers.iter().find(|m| m.label.starts_with("separation")).unwrap();
+    assert!((sep.t_s - 2.17).abs() < 0.05, "the paper's 2.2 s separation: {}", sep.t_s);
+    assert!(speeds.panels[0].markers.is_empty(), "the UAV path's x axis is distance: no time markers");
+    // A failure is a failure marker: the cart alone with the CoM far aft touches the rails.
+    let failed = run_table("paper-longitudinal", &["cart.com.x_m=0.6"]);
+    let gaps = standard("gaps", std::slice::from_ref(&failed), Options::default()).unwrap().unwrap();
+    assert!(
+        gaps.panels[0].markers.iter().any(|m| m.kind == MarkerKind::Failure),
+        "{:?}",
+        gaps.panels[0].markers
+    );
+    // Fig. 17 (b): the gust window, and the wind itself on a right-hand axis.
+    let lon_sim = load_simulation("paper-longitudinal", &[]).unwrap();
+    let lat_sim = load_simulation("paper-lateral", &[]).unwrap();
+    let (lon, lat) = (run_table("paper-longitudinal", &[]), run_table("paper-lateral", &[]));
+    let t = [
+        "paper-takeoff-calm",
+        "paper-takeoff-headwind",
+        "paper-takeoff-tailwind",
+        "paper-gust-headwind",
+        "paper-gust-tailwind",
+    ]
+    .map(|p| run_table(p, &[]));
+    let figs = paper_figures(&PaperInputs {
+        longitudinal: (&lon_sim, &lon),
+        lateral: (&lat_sim, &lat),
+        takeoff: Some(t.each_ref()),
+    })
+    .unwrap();
+    let fig17 = &figs.iter().find(|(s, _)| *s == "fig17_gust").unwrap().1;
+    let force = &fig17.panels[1];
+    let window = force.markers.iter().find(|m| m.kind == MarkerKind::Window).expect("the gust window");
+    assert_eq!((window.t_s, window.end_s), (2.3, Some(3.3)));
+    let wind = force.secondary.as_ref().expect("the wind on a second axis");
+    let peak = |k: usize| wind.series[k].y.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    assert_eq!(wind.series.len(), 3);
+    assert!(
+        peak(0) < 1e-12 && (peak(1) - 5.0).abs() < 0.01 && (peak(2) - 5.0).abs() < 0.01,
+        "{} {} {}",
+        peak(0),
+        peak(1),
+        peak(2)
+    );
+}
+
+#[test]
+fn regress_a_difference_figure_shows_differences_also_along_the_track() {
+    let a = run_table("paper-longitudinal", &[]);
+    let b = run_table("paper-longitudinal", &["cart.com.x_m=0.15"]);
+    let runs = [a.clone(), b.clone()];
+    let diff = Options { diff: true, ..Options::default() };
+    let overlay = standard("trajectory", &runs, Options::default()).unwrap().unwrap();
+    let d = standard("trajectory", &runs, diff).unwrap().unwrap();
+    assert_ne!(overlay, d, "the diff trajectory was the overlay");
+    let s = &d.panels[0].series;
+    assert_eq!(s.len(), 3, "one difference series per quantity of the second run");
+    // At the base's times the difference is b - a (the runs share their time grid).
+    let (ha, hb) = (a.column("cart_h_m").unwrap(), b.column("cart_h_m").unwrap());
+    for i in [0, 500, 1500] {
+        assert!((s[0].y[i] - 1e3 * (hb[i] - ha[i])).abs() < 1e-9, "row {i}");
+    }
+    assert!(s[0].y.iter().any(|v| v.abs() > 0.01), "the CoM change moves the cart by more than 10 um");
+    let same = standard("trajectory", &[a.clone(), a], diff).unwrap().unwrap();
+    assert!(
+        same.panels[0].series.iter().all(|s| s.y.iter().all(|v| *v == 0.0)),
+        "a run minus itself is zero"
+    );
+}
+
+#[test]
+fn regress_degrees_turn_attitude_axes_into_degrees() {
+    let lat = run_table("paper-lateral", &[]);
+    let runs = std::slice::from_ref(&lat);
+    let rad = standard("attitude", runs, Options::default()).unwrap().unwrap();
+    let deg = standard("attitude", runs, Options { degrees: true, ..Options::default() }).unwrap().unwrap();
+    assert!(rad.panels[0].y_label.ends_with("[rad]") && deg.panels[0].y_label.ends_with("[deg]"));
+    let (r, d) = (&rad.panels[0].series[0].y, &deg.panels[0].series[0].y);
+    let i = r.iter().position(|v| v.abs() > 1e-4).unwrap();
+    assert!((d[i] / r[i] - 180.0 / std::f64::consts::PI).abs() < 1e-9);
 }

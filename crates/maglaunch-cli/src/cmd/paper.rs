@@ -7,12 +7,12 @@ use crate::Outcome;
 use anyhow::Context;
 use maglaunch::analysis::paper::{
     envelope_claims, lateral_claims, levitation_claims, longitudinal_claims, takeoff_claims, unreproducible,
-    Claim, TakeoffRuns, Unreproducible,
+    Claim, TakeoffRuns, Tally, Unreproducible,
 };
 use maglaunch::launch::{RunResult, Simulation};
 use maglaunch::output::{write_atomically, write_json_atomically, write_provenance, write_run, Provenance};
 use maglaunch::scenario::Scenario;
-use maglaunch_plot::figures::{standard, STANDARD};
+use maglaunch_plot::figures::{standard, Options, STANDARD};
 use maglaunch_plot::paper_figures::{paper_figures, PaperInputs, MISSING};
 use maglaunch_plot::report::{html, markdown, ReportInputs};
 use maglaunch_plot::{render, RunTable};
@@ -50,8 +50,7 @@ pub fn execute(out: &Path, force: bool) -> anyhow::Result<Outcome> {
     print_claims(&claims);
     print_unreproducible(&unrepro);
     println!("\nwrote {figures} paper figures, report.md, report.html and claims.json in {}", out.display());
-    let reproduced = claims.iter().filter(|c| c.reproduced()).count();
-    println!("{reproduced} of {} claims reproduced", claims.len());
+    println!("{}", Tally::of(&claims).headline());
     Ok(Outcome::Ok)
 }
 
@@ -76,21 +75,23 @@ fn produce(out: &Path) -> anyhow::Result<(Vec<Claim>, Vec<Unreproducible>, usize
     let mut takeoffs = Vec::new();
     for name in TAKEOFFS {
         bar.set_message(name);
-        takeoffs.push(run_preset(name, out)?.1);
+        takeoffs.push(run_preset(name, out)?);
         bar.inc(1);
     }
     let t = TakeoffRuns {
-        calm: &takeoffs[0],
-        headwind: &takeoffs[1],
-        tailwind: &takeoffs[2],
-        gust_headwind: &takeoffs[3],
-        gust_tailwind: &takeoffs[4],
+        calm: &takeoffs[0].1,
+        headwind: &takeoffs[1].1,
+        tailwind: &takeoffs[2].1,
+        gust_headwind: &takeoffs[3].1,
+        gust_tailwind: &takeoffs[4].1,
     };
     claims.extend(takeoff_claims(&t));
     let unrepro = unreproducible(Some(&lon), Some(&lat));
     bar.set_message("figures");
-    let tables = [RunTable::from_run(&lon), RunTable::from_run(&lat)];
-    let takeoff_tables: Vec<RunTable> = takeoffs.iter().map(RunTable::from_run).collect();
+    let tables =
+        [RunTable::from_simulation_run(&lon_sim, &lon), RunTable::from_simulation_run(&lat_sim, &lat)];
+    let takeoff_tables: Vec<RunTable> =
+        takeoffs.iter().map(|(sim, run)| RunTable::from_simulation_run(sim, run)).collect();
     let figures = draw_figures(out, &lon_sim, &lat_sim, &tables, &takeoff_tables)?;
     bar.inc(2);
     bar.set_message("report");
@@ -116,14 +117,17 @@ fn draw_figures(
     };
     let inputs = PaperInputs { longitudinal: (lon, &tables[0]), lateral: (lat, &tables[1]), takeoff };
     let mut written = Vec::new();
+    // Every figure as PNG (for the report and a quick look) and SVG (vector, for print).
     for (stem, fig) in paper_figures(&inputs)? {
         render(&fig, &out.join(format!("{stem}.png")))?;
+        render(&fig, &out.join(format!("{stem}.svg")))?;
         written.push((stem.to_owned(), fig.title.clone()));
     }
     for t in tables.iter().chain(takeoffs) {
         for name in STANDARD {
-            if let Some(fig) = standard(name, std::slice::from_ref(t), false)? {
+            if let Some(fig) = standard(name, std::slice::from_ref(t), Options::default())? {
                 render(&fig, &out.join(&t.name).join(format!("{name}.png")))?;
+                render(&fig, &out.join(&t.name).join(format!("{name}.svg")))?;
             }
         }
     }
@@ -155,7 +159,10 @@ fn print_unreproducible(unrepro: &[Unreproducible]) {
 }
 
 fn print_claims(claims: &[Claim]) {
-    println!("{:<5} {:<72} {:>10} {:>12} {:>9}  reproduced", "sec", "claim", "paper", "ours", "dev");
+    println!(
+        "{:<5} {:<72} {:>10} {:>12} {:>9} {:>20}  {:<9}  reproduced",
+        "sec", "claim", "paper", "ours", "dev", "tolerance", "kind"
+    );
     for c in claims {
         let dev = if c.sign_only {
             "-".to_owned()
@@ -164,15 +171,22 @@ fn print_claims(claims: &[Claim]) {
         } else {
             format!("{:+.2}%", 100.0 * c.deviation())
         };
+        let kind =
+            serde_json::to_value(c.kind).ok().and_then(|v| v.as_str().map(str::to_owned)).unwrap_or_default();
         println!(
-            "{:<5} {:<72} {:>10} {:>12} {:>9}  {}",
+            "{:<5} {:<72} {:>10} {:>12} {:>9} {:>20}  {:<9}  {}",
             c.section,
             format!("{} [{}]", c.claim, c.unit),
             fmt_num(c.paper),
             fmt_num(c.ours),
             dev,
+            c.tolerance_text(),
+            kind,
             if c.reproduced() { "yes" } else { "NO" }
         );
+        if let Some(note) = c.note {
+            println!("      note: {note}");
+        }
     }
 }
 

@@ -1,30 +1,82 @@
 //! `maglaunch plot RUN_DIR...`: the standard figures of one or several runs (overlaid), or one
 //! figure to a chosen file; `--diff` draws the runs after the first as differences from it.
+//!
+//! Runs are labelled by their directory's name (or `--label`, one per run). One run's figures
+//! go into its directory as `NAME.png`; an overlay's as `NAME_vs_OTHER.png` (`NAME_diff_vs_...`
+//! for differences), so an overlay never replaces a run's own figures.
 
 use crate::Outcome;
 use anyhow::{bail, Context};
-use maglaunch_plot::figures::{standard, STANDARD};
+use maglaunch_plot::figures::{standard, Options, STANDARD};
 use maglaunch_plot::{render, RunTable};
 use std::path::{Path, PathBuf};
 
-pub fn execute(
-    dirs: &[PathBuf],
-    figure: Option<&str>,
-    out: Option<&Path>,
-    diff: bool,
-) -> anyhow::Result<Outcome> {
-    if diff && dirs.len() < 2 {
+/// What `plot` was asked for.
+pub struct PlotArgs<'a> {
+    pub dirs: &'a [PathBuf],
+    pub figure: Option<&'a str>,
+    pub out: Option<&'a Path>,
+    pub labels: &'a [String],
+    pub options: Options,
+}
+
+/// The runs, each labelled by `--label` or its directory's name (made unique).
+fn read_runs(dirs: &[PathBuf], labels: &[String]) -> anyhow::Result<Vec<RunTable>> {
+    if !labels.is_empty() && labels.len() != dirs.len() {
+        bail!(
+            "--label was given {} times for {} run directories: give one per run, or none",
+            labels.len(),
+            dirs.len()
+        );
+    }
+    let mut runs = dirs.iter().map(|d| RunTable::read_dir(d)).collect::<Result<Vec<_>, _>>()?;
+    for (k, run) in runs.iter_mut().enumerate() {
+        if let Some(l) = labels.get(k) {
+            run.name.clone_from(l);
+        }
+    }
+    // Two directories of one name (a/x, b/x): number them, so legends tell them apart.
+    let names: Vec<String> = runs.iter().map(|r| r.name.clone()).collect();
+    for (k, run) in runs.iter_mut().enumerate() {
+        if names.iter().filter(|n| **n == names[k]).count() > 1 {
+            run.name = format!("{} [{}]", names[k], k + 1);
+        }
+    }
+    Ok(runs)
+}
+
+/// The file a figure goes to when no `-o FILE` names it.
+fn default_path(dir: &Path, name: &str, runs: &[RunTable], diff: bool) -> PathBuf {
+    let others: Vec<String> = runs[1..].iter().map(|r| file_safe(&r.name)).collect();
+    let stem = match (others.is_empty(), diff) {
+        (true, _) => name.to_owned(),
+        (false, false) => format!("{name}_vs_{}", others.join("_")),
+        (false, true) => format!("{name}_diff_vs_{}", others.join("_")),
+    };
+    dir.join(format!("{stem}.png"))
+}
+
+fn file_safe(label: &str) -> String {
+    label.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '.' { c } else { '_' }).collect()
+}
+
+pub fn execute(args: &PlotArgs<'_>) -> anyhow::Result<Outcome> {
+    let PlotArgs { dirs, figure, out, labels, options } = *args;
+    if options.diff && dirs.len() < 2 {
         bail!("--diff needs at least two run directories");
     }
-    let runs = dirs.iter().map(|d| RunTable::read_dir(d)).collect::<Result<Vec<_>, _>>()?;
-    let names: Vec<&str> = match figure {
-        Some(f) => vec![f],
-        None => STANDARD.to_vec(),
-    };
+    if let Some(f) = figure {
+        if !STANDARD.contains(&f) {
+            bail!("unknown figure `{f}`; the figures are: {}", STANDARD.join(", "));
+        }
+    }
+    let runs = read_runs(dirs, labels)?;
+    let names: Vec<&str> = figure.map_or_else(|| STANDARD.to_vec(), |f| vec![f]);
+    let mut written = 0;
     for name in names {
-        let Some(fig) = standard(name, &runs, diff)? else {
+        let Some(fig) = standard(name, &runs, options)? else {
             if figure.is_some() {
-                bail!("figure `{name}` does not apply to these runs (no lateral motion, or no UAV)");
+                bail!("figure `{name}` does not apply to these runs (no lateral motion, no UAV, or no cart)");
             }
             continue;
         };
@@ -37,12 +89,16 @@ pub fn execute(
                         dir.display()
                     )
                 })?;
-                dir.join(format!("{name}.png"))
+                default_path(dir, name, &runs, options.diff)
             }
-            (_, None) => dirs[0].join(format!("{name}{}.png", if diff { "_diff" } else { "" })),
+            (_, None) => default_path(&dirs[0], name, &runs, options.diff),
         };
         render(&fig, &path).with_context(|| format!("cannot write {}", path.display()))?;
         println!("wrote {}", path.display());
+        written += 1;
+    }
+    if written == 0 {
+        bail!("no standard figure applies to these runs");
     }
     Ok(Outcome::Ok)
 }

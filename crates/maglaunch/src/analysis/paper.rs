@@ -14,7 +14,7 @@ use crate::scenario::Scenario;
 use serde::Serialize;
 
 /// One quantitative claim of the paper and our value.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Claim {
     pub section: &'static str,
     pub claim: &'static str,
@@ -25,6 +25,41 @@ pub struct Claim {
     pub tolerance: f64,
     /// A qualitative claim: `paper` is +1 or -1 and only the sign of `ours` is judged.
     pub sign_only: bool,
+    pub kind: ClaimKind,
+    /// What the reader needs beside the numbers (a condition, how a claim is read).
+    pub note: Option<&'static str>,
+}
+
+/// What a claim is to the reconstruction (the tags of parameters.md): only a *predicted*
+/// claim tests the model; an input or a fit target comes out because a value was chosen so.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ClaimKind {
+    /// The scenario sets it (an initial condition) or it is computed from paper numbers alone.
+    Input,
+    /// A parameter of parameters.md was fitted ([F], [D]) so that this number comes out.
+    Fitted,
+    /// Nothing was fitted to it.
+    Predicted,
+}
+
+impl Serialize for Claim {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("Claim", 12)?;
+        st.serialize_field("section", self.section)?;
+        st.serialize_field("claim", self.claim)?;
+        st.serialize_field("unit", self.unit)?;
+        st.serialize_field("paper", &self.paper)?;
+        st.serialize_field("ours", &self.ours)?;
+        st.serialize_field("tolerance", &self.tolerance)?;
+        st.serialize_field("tolerance_text", &self.tolerance_text())?;
+        st.serialize_field("sign_only", &self.sign_only)?;
+        st.serialize_field("kind", &self.kind)?;
+        st.serialize_field("reproduced", &self.reproduced())?;
+        st.serialize_field("note", &self.note)?;
+        st.end()
+    }
 }
 
 impl Claim {
@@ -37,12 +72,50 @@ impl Claim {
         ours: f64,
     ) -> Self {
         let tolerance = (0.5 * printed_step).max(0.01 * paper.abs());
-        Self { section, claim, unit, paper, ours, tolerance, sign_only: false }
+        let kind = ClaimKind::Predicted;
+        Self { section, claim, unit, paper, ours, tolerance, sign_only: false, kind, note: None }
     }
 
     /// A claim about a direction (rises, antiphase): `expected` is +1 or -1.
     fn sign(section: &'static str, claim: &'static str, expected: f64, ours: f64) -> Self {
-        Self { section, claim, unit: "sign", paper: expected, ours, tolerance: 0.0, sign_only: true }
+        let kind = ClaimKind::Predicted;
+        Self {
+            section,
+            claim,
+            unit: "sign",
+            paper: expected,
+            ours,
+            tolerance: 0.0,
+            sign_only: true,
+            kind,
+            note: None,
+        }
+    }
+
+    fn fitted(self) -> Self {
+        Self { kind: ClaimKind::Fitted, ..self }
+    }
+
+    fn input(self) -> Self {
+        Self { kind: ClaimKind::Input, ..self }
+    }
+
+    fn note(self, note: &'static str) -> Self {
+        Self { note: Some(note), ..self }
+    }
+
+    /// The tolerance in words: `+-0.05 s (2.3 %)`, half the paper's last printed digit or 1 %
+    /// of its value, whichever is larger; `sign` for a claim about a direction.
+    pub fn tolerance_text(&self) -> String {
+        if self.sign_only {
+            return "sign".into();
+        }
+        let tol = format!("+-{}", short(self.tolerance));
+        if self.paper == 0.0 {
+            tol
+        } else {
+            format!("{tol} ({:.1} %)", 100.0 * self.tolerance / self.paper.abs())
+        }
     }
 
     /// `(ours - paper) / |paper|`, or the absolute difference where the paper says 0.
@@ -60,6 +133,48 @@ impl Claim {
         } else {
             (self.ours - self.paper).abs() <= self.tolerance
         }
+    }
+}
+
+/// A number in at most four significant digits, without trailing zeros.
+fn short(v: f64) -> String {
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s.is_empty() || s == "-" {
+        "0".into()
+    } else {
+        s.to_owned()
+    }
+}
+
+/// Reproduced and total claims of each kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Tally {
+    pub predicted: (usize, usize),
+    pub fitted: (usize, usize),
+    pub input: (usize, usize),
+}
+
+impl Tally {
+    pub fn of(claims: &[Claim]) -> Self {
+        let count = |k: ClaimKind| {
+            let of_kind = claims.iter().filter(|c| c.kind == k);
+            (of_kind.clone().filter(|c| c.reproduced()).count(), of_kind.count())
+        };
+        Self {
+            predicted: count(ClaimKind::Predicted),
+            fitted: count(ClaimKind::Fitted),
+            input: count(ClaimKind::Input),
+        }
+    }
+
+    /// The headline: predicted claims only, the others beside them.
+    pub fn headline(&self) -> String {
+        let (p, f, i) = (self.predicted, self.fitted, self.input);
+        format!(
+            "{} of {} predicted claims reproduced (besides them, {} of {} fit targets and {} of {} inputs come out as set)",
+            p.0, p.1, f.0, f.1, i.0, i.1
+        )
     }
 }
 
@@ -96,12 +211,13 @@ pub fn longitudinal_claims(sim: &Simulation, run: &RunResult) -> Vec<Claim> {
             0.1,
             m.max_speed_m_s,
         ),
-        Claim::new("4.1", "acceleration while driven (0-1 s)", "m/s^2", 14.2, 0.1, accel(0)),
-        Claim::new("4.1", "acceleration while braking (1-2 s)", "m/s^2", -14.2, 0.1, accel(1)),
-        Claim::new("4.1", "settled pitch angle", "rad", -0.005, 0.001, m.settled_pitch_rad),
-        Claim::new("4.1", "equilibrium gap (weight / 4 per support)", "mm", 6.6, 0.1, equilibrium * mm),
-        Claim::new("4.1", "initial height", "mm", 6.6, 0.1, m.initial_height_m * mm),
-        Claim::new("4.1", "maximum height", "mm", 7.16, 0.01, m.max_height_m * mm),
+        Claim::new("4.1", "acceleration while driven (0-1 s)", "m/s^2", 14.2, 0.1, accel(0)).fitted(),
+        Claim::new("4.1", "acceleration while braking (1-2 s)", "m/s^2", -14.2, 0.1, accel(1)).fitted(),
+        Claim::new("4.1", "settled pitch angle", "rad", -0.005, 0.001, m.settled_pitch_rad).fitted(),
+        Claim::new("4.1", "equilibrium gap (weight / 4 per support)", "mm", 6.6, 0.1, equilibrium * mm)
+            .fitted(),
+        Claim::new("4.1", "initial height", "mm", 6.6, 0.1, m.initial_height_m * mm).input(),
+        Claim::new("4.1", "maximum height", "mm", 7.16, 0.01, m.max_height_m * mm).fitted(),
         Claim::new("4.1", "rail contacts", "count", 0.0, 0.0, m.rail_contacts as f64),
     ]
 }
@@ -112,8 +228,10 @@ pub fn lateral_claims(run: &RunResult) -> Vec<Claim> {
     let lat = m.lateral;
     let get = |f: fn(&LateralMetrics) -> f64| lat.as_ref().map_or(f64::NAN, f);
     vec![
-        Claim::new("4.2", "lateral oscillation period", "s", 0.45, 0.01, get(|l| l.period_s)),
-        Claim::new("4.2", "lateral amplitude", "mm", 2.0, 1.0, get(|l| l.amplitude_m) * 1e3),
+        Claim::new("4.2", "lateral oscillation period", "s", 0.45, 0.01, get(|l| l.period_s)).fitted(),
+        Claim::new("4.2", "lateral amplitude", "mm", 2.0, 1.0, get(|l| l.amplitude_m) * 1e3)
+            .input()
+            .note("the run starts 2 mm off centre and the lateral motion is undamped"),
         Claim::new("4.2", "derailments at a 2 mm offset", "count", 0.0, 0.0, m.derailments as f64),
         Claim::sign(
             "4.2",
@@ -123,11 +241,29 @@ pub fn lateral_claims(run: &RunResult) -> Vec<Claim> {
         ),
         Claim::sign(
             "4.2",
-            "roll and lateral motion in antiphase (corr. of roll with y)",
-            -1.0,
-            get(|l| l.roll_correlation),
-        ),
+            "roll and lateral motion in antiphase: the side the cart moves toward rises (corr. of right-minus-left support height with y)",
+            1.0,
+            side_rise_correlation(run),
+        )
+        .note(ROLL_PHASE_NOTE),
     ]
+}
+
+/// How the roll-phase claim is read and why ours differs.
+const ROLL_PHASE_NOTE: &str = "read without a sign convention: the paper says the tilt keeps the centre of mass over the rail centre, so the side the cart moves toward rises and the cart leans back; ours sinks on that side, because the centring force acts at the support bottoms, below the CoM, and the aligning torque adds to it (antiphase holds for roll and y only if one of the paper's axes is reversed against ours, e.g. z up)";
+
+/// The condition under which the longitudinal limit is the paper's.
+const LONGITUDINAL_LIMIT_NOTE: &str = "with track.contact_clearance_m = 4 mm, the clearance fitted so that 16 cm comes out; with the default clearance the cart keeps equilibrium beyond 20 cm (22 cm, where the rear supports lift off)";
+
+/// Correlation of the cart's lateral position with the height of its right supports over its
+/// left ones (gaps, so no roll sign convention enters): > 0 when the side it moves toward
+/// rises.
+fn side_rise_correlation(run: &RunResult) -> f64 {
+    // Supports in SUPPORT_NAMES order: front-left, front-right, rear-left, rear-right.
+    let y: Vec<f64> = run.cart.iter().map(|o| o.state.position_t_m.y).collect();
+    let rise: Vec<f64> =
+        run.cart.iter().map(|o| (o.gaps_m[1] + o.gaps_m[3]) - (o.gaps_m[0] + o.gaps_m[2])).collect();
+    correlation(&y, &rise)
 }
 
 /// Section 3: the levitation force and the flux-pinning identification, from the field model.
@@ -137,8 +273,8 @@ pub fn levitation_claims(field: &FieldLevitation) -> Vec<Claim> {
     let fc_over_zfc = field.vertical_force_n(1e-3).unwrap_or(f64::NAN) / meissner(1e-3);
     let gradient = at(5.2e-3).map_or(f64::NAN, |f| f.dbw_dg_t_m.abs());
     vec![
-        Claim::new("3", "Meissner force at 5.2 mm (ZFC)", "N", 5.4, 0.1, meissner(5.2e-3)),
-        Claim::new("3", "vertical field gradient at 5.2 mm", "T/m", 20.6, 0.1, gradient),
+        Claim::new("3", "Meissner force at 5.2 mm (ZFC)", "N", 5.4, 0.1, meissner(5.2e-3)).fitted(),
+        Claim::new("3", "vertical field gradient at 5.2 mm", "T/m", 20.6, 0.1, gradient).fitted(),
         Claim::new(
             "3",
             "frozen moment m = F_M / (dB/dz) at the 5.2 mm balance",
@@ -146,7 +282,8 @@ pub fn levitation_claims(field: &FieldLevitation) -> Vec<Claim> {
             0.26,
             0.01,
             meissner(5.2e-3) / gradient,
-        ),
+        )
+        .fitted(),
         Claim::new(
             "3",
             "FC (d_FC = 3 mm) over ZFC force at small gap (1 mm): almost half",
@@ -154,7 +291,8 @@ pub fn levitation_claims(field: &FieldLevitation) -> Vec<Claim> {
             0.5,
             0.2,
             fc_over_zfc,
-        ),
+        )
+        .fitted(),
     ]
 }
 
@@ -207,9 +345,11 @@ pub fn takeoff_claims(r: &TakeoffRuns<'_>) -> Vec<Claim> {
         correlation(&wind, &lev)
     };
     vec![
-        Claim::new("5.1", "separation time, calm air", "s", 2.2, 0.1, get(calm, |s| s.t_s)),
-        Claim::new("5.1", "separation speed, calm air", "m/s", 24.0, 1.0, get(calm, |s| s.ground_speed_m_s)),
-        Claim::new("5.1", "separation distance, calm air", "m", 28.0, 1.0, get(calm, |s| s.distance_m)),
+        Claim::new("5.1", "separation time, calm air", "s", 2.2, 0.1, get(calm, |s| s.t_s)).fitted(),
+        Claim::new("5.1", "separation speed, calm air", "m/s", 24.0, 1.0, get(calm, |s| s.ground_speed_m_s))
+            .fitted(),
+        Claim::new("5.1", "separation distance, calm air", "m", 28.0, 1.0, get(calm, |s| s.distance_m))
+            .fitted(),
         Claim::sign(
             "5.1",
             "a headwind shortens the takeoff run (distance headwind - calm)",
@@ -269,7 +409,8 @@ pub fn envelope_claims() -> Result<Vec<Claim>, EnvelopeError> {
     let clearance = ["track.contact_clearance_m=0.004".to_string()];
     let longitudinal = search("paper-longitudinal", &clearance, "cart.com.x_m", 0.5, 1e-3)?;
     Ok(vec![
-        Claim::new("6", "lateral offset beyond which the cart derails", "mm", 5.4, 0.1, lateral * 1e3),
+        Claim::new("6", "lateral offset beyond which the cart derails", "mm", 5.4, 0.1, lateral * 1e3)
+            .fitted(),
         Claim::new(
             "6",
             "longitudinal CoM offset limit (with a 4 mm contact clearance)",
@@ -277,7 +418,9 @@ pub fn envelope_claims() -> Result<Vec<Claim>, EnvelopeError> {
             16.0,
             1.0,
             longitudinal * 1e2,
-        ),
+        )
+        .fitted()
+        .note(LONGITUDINAL_LIMIT_NOTE),
     ])
 }
 
@@ -308,13 +451,6 @@ pub fn unreproducible(longitudinal: Option<&RunResult>, lateral: Option<&RunResu
             paper: "5 mm",
             ours: ours_lat(&|m| m.lateral.map_or("no oscillation".into(), |l| format!("{:.2} mm", l.height_at_centre_m * 1e3))),
             reason: "needs supports about 20 times softer than the measured force curve (the FC law settles near 2.9 mm)",
-        },
-        Unreproducible {
-            section: "4.2",
-            claim: "roll and lateral motion in antiphase",
-            paper: "antiphase",
-            ours: ours_lat(&|m| m.lateral.map_or("no oscillation".into(), |l| format!("correlation of roll with y {:+.2}", l.roll_correlation))),
-            reason: "the centring force acts at the support bottoms, below the CoM, and the aligning torque adds to it: the top leans outward, roll in phase with y for roll > 0 right side down and y > 0 right; antiphase holds if one of the two axes is reversed (e.g. z up), and the paper does not state its signs",
         },
         Unreproducible {
             section: "6",

@@ -131,6 +131,25 @@ impl Event {
         }
     }
 
+    /// One event of each kind (support 0, the lift rule): every name the summary can hold.
+    pub const KINDS: [Event; 9] = [
+        Event::RailContact { support: 0 },
+        Event::LiftOff { support: 0 },
+        Event::Derail { support: 0 },
+        Event::FieldRange { support: 0 },
+        Event::TrackEnd,
+        Event::ThrustChange,
+        Event::Separation { reason: SeparationReason::Lift },
+        Event::GroundContact,
+        Event::Stall,
+    ];
+
+    /// What the event named `name` (as `summary.json` writes it) means; `None` for a name no
+    /// event has.
+    pub fn meaning_of_name(name: &str) -> Option<Meaning> {
+        Self::KINDS.iter().find(|e| e.name() == name).map(|e| e.meaning())
+    }
+
     /// Whether the event belongs to the cart (it ends the cart's phase after separation).
     pub fn is_cart_event(self) -> bool {
         !matches!(self, Event::Separation { .. } | Event::GroundContact | Event::Stall)
