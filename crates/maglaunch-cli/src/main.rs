@@ -166,6 +166,18 @@ enum Command {
         #[arg(long)]
         degrees: bool,
     },
+    /// Write a self-contained HTML replay of a run in 3-D with linked time plots.
+    View {
+        /// A run directory (timeseries.csv, summary.json, scenario.toml).
+        run: PathBuf,
+        /// Output file (default: RUN/replay.html).
+        #[arg(short = 'o', long)]
+        out: Option<PathBuf>,
+        /// Factor the cart's heights, lateral offsets and angles are drawn at (they are
+        /// millimetres; changeable in the page).
+        #[arg(long, default_value_t = 50.0)]
+        exaggeration: f64,
+    },
     /// Identify a model from measurements.
     Fit {
         #[command(subcommand)]
@@ -292,6 +304,7 @@ fn main() -> ExitCode {
         Command::Presets => cmd::presets::execute(),
         Command::Validate { scenario, overrides } => cmd::validate::execute(&scenario, &overrides),
         Command::Paper { out, force } => cmd::paper::execute(&out, force),
+        Command::View { run, out, exaggeration } => cmd::view::execute(&run, out.as_deref(), exaggeration),
         Command::Plot { runs, figure, out, diff, labels, degrees } => {
             cmd::plot::execute(&cmd::plot::PlotArgs {
                 dirs: &runs,

@@ -196,6 +196,36 @@ fn regress_plot_draws_the_standard_figures_and_overlays() {
 }
 
 #[test]
+fn regress_view_writes_one_self_contained_replay_page() {
+    let run = temp_dir("view");
+    assert_eq!(
+        maglaunch(&["run", "paper-gust-headwind", "--out", run.to_str().unwrap()]).status.code(),
+        Some(0)
+    );
+    let o = maglaunch(&["view", run.to_str().unwrap(), "--exaggeration", "20"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let page = std::fs::read_to_string(run.join("replay.html")).unwrap();
+    // The libraries and the data are inlined: scripts without src, no stylesheet links.
+    assert!(page.contains("window.THREE={") && page.contains("var uPlot="), "three.js and uPlot inlined");
+    assert!(!page.contains("<script src") && !page.contains("<link"), "nothing loaded from elsewhere");
+    let data = &page[page.find("id=\"run-data\"").unwrap()..];
+    let data = &data[data.find('>').unwrap() + 1..data.find("</script>").unwrap()];
+    let v: serde_json::Value = serde_json::from_str(data).unwrap();
+    assert_eq!(v["exaggeration"], 20.0);
+    assert!((v["separation_t_s"].as_f64().unwrap() - 2.17).abs() < 0.05);
+    assert_eq!(v["geometry"]["track_length_m"], 100.0);
+    let wind = v["columns"]["wind_x_m_s"].as_array().unwrap();
+    assert_eq!(wind.len(), v["columns"]["t_s"].as_array().unwrap().len());
+    assert!(wind.iter().any(|w| w.as_f64().unwrap() < -4.9), "the gust's wind is in the data");
+    let o = maglaunch(&["view", run.to_str().unwrap(), "--exaggeration", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("--exaggeration 0 is out of range"), "{}", text(&o.stderr));
+    let o = maglaunch(&["view", run.join("timeseries.csv").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "a file is not a run directory");
+    std::fs::remove_dir_all(&run).unwrap();
+}
+
+#[test]
 fn regress_plot_refuses_an_empty_run_and_a_directory_that_is_not_a_run() {
     let (empty, not_run) = (temp_dir("plot-empty"), temp_dir("plot-not-a-run"));
     std::fs::create_dir_all(&not_run).unwrap();

@@ -431,25 +431,43 @@ fn text_box(font: (&str, u32), text: &str) -> (i32, i32) {
     f.box_size(text).map_or((7 * text.len() as i32, font.1 as i32), |(w, h)| (w as i32, h as i32))
 }
 
-/// The legend's entries: (label, colour, dashed), primary series first, then the right
-/// axis's (one entry for all of them where it has a shared legend).
-fn legend_entries(p: &Panel) -> Vec<(String, RGBColor, bool)> {
-    let mut out: Vec<(String, RGBColor, bool)> = p
+/// How a legend entry's swatch is drawn.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Swatch {
+    Line,
+    Dashed,
+    Points,
+}
+
+fn swatch(s: &Series) -> Swatch {
+    match (s.points, s.dashed) {
+        (true, _) => Swatch::Points,
+        (false, true) => Swatch::Dashed,
+        (false, false) => Swatch::Line,
+    }
+}
+
+type Entry = (String, RGBColor, Swatch);
+
+/// The legend's entries, primary series first, then the right axis's (one entry for all of
+/// them where it has a shared legend).
+fn legend_entries(p: &Panel) -> Vec<Entry> {
+    let mut out: Vec<Entry> = p
         .series
         .iter()
         .enumerate()
         .filter(|(_, s)| !s.label.is_empty())
-        .map(|(k, s)| (s.label.clone(), series_color(s, k), s.dashed))
+        .map(|(k, s)| (s.label.clone(), series_color(s, k), swatch(s)))
         .collect();
     if let Some(sec) = &p.secondary {
         match &sec.legend {
-            Some(l) => out.push((format!("{l} (right axis)"), BLACK, true)),
+            Some(l) => out.push((format!("{l} (right axis)"), BLACK, Swatch::Dashed)),
             None => out.extend(
                 sec.series
                     .iter()
                     .enumerate()
                     .filter(|(_, s)| !s.label.is_empty())
-                    .map(|(k, s)| (format!("{} (right axis)", s.label), series_color(s, k), s.dashed)),
+                    .map(|(k, s)| (format!("{} (right axis)", s.label), series_color(s, k), swatch(s))),
             ),
         }
     }
@@ -460,7 +478,7 @@ fn series_color(s: &Series, k: usize) -> RGBColor {
     PALETTE[s.color.unwrap_or(k) % PALETTE.len()]
 }
 
-fn legend_size(entries: &[(String, RGBColor, bool)]) -> (i32, i32) {
+fn legend_size(entries: &[Entry]) -> (i32, i32) {
     let text_w = entries.iter().map(|(l, _, _)| text_box(LEGEND_FONT, l).0).max().unwrap_or(0);
     (text_w + LEGEND_SWATCH_PX + 18, LEGEND_ROW_PX * entries.len() as i32 + 8)
 }
@@ -709,20 +727,23 @@ fn draw_markers<DB: DrawingBackend>(
 
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    entries: &[(String, RGBColor, bool)],
+    entries: &[Entry],
     r: Rect,
 ) -> Result<(), Err> {
     let screen = area.use_screen_coord();
     screen.draw(&Rectangle::new([(r.x0, r.y0), (r.x1, r.y1)], WHITE.mix(0.9).filled())).map_err(e2s)?;
     screen.draw(&Rectangle::new([(r.x0, r.y0), (r.x1, r.y1)], RGBColor(180, 180, 180))).map_err(e2s)?;
-    for (k, (label, color, dashed)) in entries.iter().enumerate() {
+    for (k, (label, color, kind)) in entries.iter().enumerate() {
         let y = r.y0 + 4 + LEGEND_ROW_PX * k as i32 + LEGEND_ROW_PX / 2;
         let style = ShapeStyle { color: color.to_rgba(), filled: true, stroke_width: 2 };
         let swatch = vec![(r.x0 + 6, y), (r.x0 + 6 + LEGEND_SWATCH_PX, y)];
-        if *dashed {
-            screen.draw(&DashedPathElement::new(swatch, 6, 4, style)).map_err(e2s)?;
-        } else {
-            screen.draw(&PathElement::new(swatch, style)).map_err(e2s)?;
+        match kind {
+            Swatch::Dashed => screen.draw(&DashedPathElement::new(swatch, 6, 4, style)).map_err(e2s)?,
+            Swatch::Line => screen.draw(&PathElement::new(swatch, style)).map_err(e2s)?,
+            Swatch::Points => {
+                let mid = (r.x0 + 6 + LEGEND_SWATCH_PX / 2, y);
+                screen.draw(&Circle::new(mid, 3, style)).map_err(e2s)?;
+            }
         }
         let (_, h) = text_box(LEGEND_FONT, label);
         let at = (r.x0 + 12 + LEGEND_SWATCH_PX, y - h / 2);

@@ -13,6 +13,7 @@ pub mod paper_figures;
 pub mod report;
 mod table;
 pub mod timeline;
+pub mod viewer;
 
 pub use chart::{
     render, Figure, LegendPlace, Marker, MarkerKind, Panel, PanelReport, Rect, Secondary, Series,

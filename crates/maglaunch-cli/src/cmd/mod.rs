@@ -10,3 +10,4 @@ pub mod presets;
 pub mod progress;
 pub mod run;
 pub mod validate;
+pub mod view;

@@ -1,0 +1,45 @@
+//! `maglaunch view RUN_DIR [--out FILE]`: a self-contained HTML replay of a run in 3-D with
+//! linked time plots (default `RUN_DIR/replay.html`), written atomically.
+
+use crate::Outcome;
+use anyhow::{bail, Context};
+use maglaunch::output::write_atomically;
+use maglaunch_plot::viewer::{html, Geometry, Replay};
+use maglaunch_plot::RunTable;
+use std::path::Path;
+
+/// Accepted exaggerations of the cart's millimetre motion.
+const EXAGGERATION: std::ops::RangeInclusive<f64> = 1.0..=1000.0;
+
+pub fn execute(dir: &Path, out: Option<&Path>, exaggeration: f64) -> anyhow::Result<Outcome> {
+    if !EXAGGERATION.contains(&exaggeration) {
+        bail!(
+            "--exaggeration {exaggeration} is out of range: it must be in [{}, {}]",
+            EXAGGERATION.start(),
+            EXAGGERATION.end()
+        );
+    }
+    let run = RunTable::read_dir(dir)?;
+    let summary: serde_json::Value = std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|s| serde_json::from_str(&s).ok())
+        .unwrap_or(serde_json::Value::Null);
+    let scenario =
+        std::fs::read_to_string(dir.join("scenario.toml")).ok().and_then(|s| s.parse::<toml::Table>().ok());
+    let replay = Replay {
+        run: &run,
+        geometry: Geometry::of_scenario(scenario.as_ref()),
+        separation_t_s: summary["separation"]["t_s"].as_f64(),
+        exaggeration,
+    };
+    let page = html(&replay)?;
+    let path = out.map_or_else(|| dir.join("replay.html"), Path::to_path_buf);
+    write_atomically(&path, |w| w.write_all(page.as_bytes()))
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    println!(
+        "wrote {} ({:.1} MB; open it in a browser, no network needed)",
+        path.display(),
+        page.len() as f64 / 1e6
+    );
+    Ok(Outcome::Ok)
+}

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The 3-D replay in a real browser: writes `maglaunch view` pages of a takeoff in a gust (cart,
+# UAV, wind) and of the lateral cart run (cart alone), opens each in Debian's headless
+# Chromium through playwright-core (tests/viewer/check.mjs) and checks that the scene is drawn,
+# that no console error is logged, that nothing is fetched, and that the slider and play move
+# the replay. Installs Chromium (apt) and playwright-core (npm, pinned in package-lock.json) if
+# absent; where either cannot be installed it prints SKIPPED and why, and exits 0 without
+# claiming a pass. Usage: tests/viewer/run.sh [path/to/maglaunch]
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+bin="${1:-$here/../../target/release/maglaunch}"
+skip() { echo "viewer test SKIPPED: $*"; exit 0; }
+
+if [ ! -x /usr/bin/chromium ]; then
+  if command -v apt-get >/dev/null && [ "$(id -u)" = 0 ]; then
+    echo "installing Debian's chromium"
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium >/tmp/maglaunch-viewer-apt.log 2>&1 \
+      || { apt-get update -q >/dev/null 2>&1 && DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium >/tmp/maglaunch-viewer-apt.log 2>&1; } \
+      || skip "chromium could not be installed (see /tmp/maglaunch-viewer-apt.log)"
+  else
+    skip "no /usr/bin/chromium, and apt-get as root is not available to install it"
+  fi
+fi
+command -v node >/dev/null || skip "no Node.js to drive the browser"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cp "$here/package.json" "$here/package-lock.json" "$here/check.mjs" "$work/"
+(cd "$work" && npm ci --no-audit --no-fund --silent >/dev/null 2>&1) || skip "playwright-core could not be installed from npm"
+
+status=0
+for preset in paper-gust-headwind paper-lateral; do
+  "$bin" run "$preset" --out "$work/$preset" >/dev/null
+  "$bin" view "$work/$preset" --out "$work/$preset.html"
+  mkdir -p "$work/shots-$preset"
+  echo "== $preset"
+  (cd "$work" && timeout 180 node check.mjs "$work/$preset.html" "$work/shots-$preset") || status=1
+done
+if [ "$status" = 0 ]; then echo "viewer test PASSED"; else echo "viewer test FAILED"; fi
+exit "$status"
