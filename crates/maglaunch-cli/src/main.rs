@@ -69,6 +69,14 @@ enum Command {
         /// Simulations per round, run in parallel.
         #[arg(long, default_value_t = 3)]
         points: usize,
+        /// Values of the first scan over [lo, hi]: every change of outcome it finds is refined
+        /// and reported (the outcome need not be monotone).
+        #[arg(long, default_value_t = maglaunch::analysis::envelope::DEFAULT_SCAN_POINTS)]
+        scan: usize,
+        /// Length of each run in seconds (default: the scenario's simulation.t_end_s); the
+        /// limit depends on it.
+        #[arg(long = "run-length")]
+        run_length_s: Option<f64>,
         #[arg(long = "set", value_name = "PATH=VALUE")]
         overrides: Vec<String>,
         #[arg(long, default_value = "out/envelope")]
@@ -165,6 +173,19 @@ enum Command {
         /// Angles (attitude, angle of attack) in degrees instead of radians.
         #[arg(long)]
         degrees: bool,
+    },
+    /// The cart's trim and the modes of its linearised dynamics (frequency, damping, motion).
+    Modes {
+        /// Preset name or scenario file.
+        scenario: String,
+        /// Time whose thrust and wind the trim is taken under (s).
+        #[arg(long, default_value_t = 0.0)]
+        at: f64,
+        /// The report as JSON (trim, modes, state matrix).
+        #[arg(long)]
+        json: bool,
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        overrides: Vec<String>,
     },
     /// Write a self-contained HTML replay of a run in 3-D with linked time plots.
     View {
@@ -304,6 +325,9 @@ fn main() -> ExitCode {
         Command::Presets => cmd::presets::execute(),
         Command::Validate { scenario, overrides } => cmd::validate::execute(&scenario, &overrides),
         Command::Paper { out, force } => cmd::paper::execute(&out, force),
+        Command::Modes { scenario, at, json, overrides } => {
+            cmd::modes::execute(&scenario, &overrides, at, json)
+        }
         Command::View { run, out, exaggeration } => cmd::view::execute(&run, out.as_deref(), exaggeration),
         Command::Plot { runs, figure, out, diff, labels, degrees } => {
             cmd::plot::execute(&cmd::plot::PlotArgs {
@@ -342,19 +366,31 @@ fn main() -> ExitCode {
             })
         }
         Command::Merge { dir, expect, out, force } => cmd::batch::merge(&dir, expect, out.as_deref(), force),
-        Command::Envelope { scenario, param, lo, hi, tol, points, overrides, out, force } => {
-            cmd::envelope::execute(cmd::envelope::Args {
-                scenario: &scenario,
-                param,
-                lo,
-                hi,
-                tol,
-                points,
-                overrides: &overrides,
-                out: &out,
-                force,
-            })
-        }
+        Command::Envelope {
+            scenario,
+            param,
+            lo,
+            hi,
+            tol,
+            points,
+            scan,
+            run_length_s,
+            overrides,
+            out,
+            force,
+        } => cmd::envelope::execute(cmd::envelope::Args {
+            scenario: &scenario,
+            param,
+            lo,
+            hi,
+            tol,
+            points,
+            scan,
+            run_length_s,
+            overrides: &overrides,
+            out: &out,
+            force,
+        }),
     };
     match result {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,

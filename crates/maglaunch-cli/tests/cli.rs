@@ -94,6 +94,12 @@ fn regress_lateral_offset_of_7_mm_derails_with_exit_1() {
 fn regress_envelope_writes_the_limit_beside_the_papers() {
     let out = temp_dir("envelope");
     let o = maglaunch(&["envelope", "paper-lateral", "--tol", "1e-4", "--out", out.to_str().unwrap()]);
+    assert!(
+        text(&o.stdout).contains("changes of outcome found by a scan every 0.000500"),
+        "{}",
+        text(&o.stdout)
+    );
+    assert!(text(&o.stdout).contains("runs of 2 s"), "{}", text(&o.stdout));
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let stdout = text(&o.stdout);
     assert!(
@@ -193,6 +199,27 @@ fn regress_plot_draws_the_standard_figures_and_overlays() {
     assert!(std::fs::read_to_string(&svg).unwrap().contains("roll [deg]"));
     std::fs::remove_dir_all(&a).unwrap();
     std::fs::remove_dir_all(&b).unwrap();
+}
+
+#[test]
+fn regress_modes_prints_the_trim_and_the_modes_and_refuses_what_it_cannot_do() {
+    let o = maglaunch(&["modes", "paper-longitudinal", "--at", "2.5"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    assert!(out.contains("pitch -0.00") && out.contains("heave") && out.contains("zeta"), "{out}");
+    let o =
+        maglaunch(&["modes", "paper-lateral", "--json", "--set", "levitation.field.lateral_pinning=full"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&text(&o.stdout)).unwrap();
+    let sway = v["modes"].as_array().unwrap().iter().find(|m| m["dominant"][0][0] == "sway").unwrap();
+    assert!((sway["frequency_hz"].as_f64().unwrap() - 8.46).abs() < 0.05, "{sway}");
+    assert_eq!(v["a_matrix"].as_array().unwrap().len(), 12);
+    let o = maglaunch(&["modes", "paper-takeoff-calm"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("not yet supported"), "{}", text(&o.stderr));
+    let o = maglaunch(&["modes", "paper-lateral", "--at=-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("--at -1 is out of range"), "{}", text(&o.stderr));
 }
 
 #[test]

@@ -608,8 +608,10 @@ fn envelope(
         let s = scenario.scenario();
         let (origin, base_dir) = (s.origin.clone(), s.base_dir.clone());
         let load = move |o: &[String]| Scenario::from_toml(&resolved, &origin, o, base_dir.as_deref());
-        let spec =
-            EnvelopeSpec { param, lo, hi, tol: tol.unwrap_or(1e-3 * (hi - lo)), points_per_round: points };
+        let spec = EnvelopeSpec {
+            points_per_round: points,
+            ..EnvelopeSpec::new(param, lo, hi, tol.unwrap_or(1e-3 * (hi - lo)))
+        };
         let result = py.detach(|| catch_unwind(AssertUnwindSafe(|| find_limit(&load, &[], &spec))));
         match result {
             Ok(Ok(r)) => serde_json::to_string(&r).map_err(|e| PyRuntimeError::new_err(e.to_string())),

@@ -114,8 +114,7 @@ fn xval_failure_probability_matches_the_fraction_beyond_the_envelope_limit() {
     // The CoM limit of paper-longitudinal (envelope search), then a uniform CoM offset that
     // straddles it: the failure rate is the fraction of the interval beyond the limit.
     let load = |o: &[String]| Scenario::load("paper-longitudinal", o);
-    let spec =
-        EnvelopeSpec { param: "cart.com.x_m".into(), lo: 0.0, hi: 0.5, tol: 1e-4, points_per_round: 3 };
+    let spec = EnvelopeSpec::new("cart.com.x_m", 0.0, 0.5, 1e-4);
     let limit = find_limit(&load, &[], &spec).unwrap().limit;
     let (lo, hi) = (limit - 0.03, limit + 0.01);
     let true_rate = (hi - limit) / (hi - lo);

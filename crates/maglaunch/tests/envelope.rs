@@ -8,7 +8,7 @@ fn loader(name: &'static str) -> impl Fn(&[String]) -> Result<Scenario, Scenario
 }
 
 fn spec(param: &str, lo: f64, hi: f64, tol: f64) -> EnvelopeSpec {
-    EnvelopeSpec { param: param.into(), lo, hi, tol, points_per_round: 3 }
+    EnvelopeSpec::new(param, lo, hi, tol)
 }
 
 #[test]
@@ -58,4 +58,57 @@ fn regress_brackets_that_do_not_bracket_are_errors() {
     assert!(matches!(e, EnvelopeError::UpperPasses { .. }), "{e}");
     let e = find_limit(&loader("paper-lateral"), &[], &spec("cart.mass_kgg", 0.0, 1.0, 1e-2)).unwrap_err();
     assert!(matches!(e, EnvelopeError::Scenario { .. }) && e.to_string().contains("mass_kgg"), "{e}");
+}
+
+#[test]
+fn regress_the_lateral_limit_is_not_monotone_and_the_scan_reports_every_change() {
+    // 2 s runs of the detached cart derail in a narrow band (4.375-4.427 mm), pass again
+    // above it, and derail for good beyond 5.607 mm. A bisection from 0..8 mm sees only the
+    // last; a scan every 0.025 mm finds all three changes, each refined to 1 um.
+    use maglaunch::analysis::envelope::TransitionKind::{FailToPass, PassToFail};
+    let s = EnvelopeSpec { scan_points: 81, ..spec("initial.lateral_offset_m", 0.004, 0.006, 1e-6) };
+    let r = find_limit(&loader("paper-lateral"), &[], &s).unwrap();
+    let kinds: Vec<_> = r.transitions.iter().map(|t| t.kind).collect();
+    assert_eq!(kinds, [PassToFail, FailToPass, PassToFail], "{:#?}", r.transitions);
+    let at = |k: usize| r.transitions[k].bracket;
+    assert!(
+        (at(0)[0] - 4.375e-3).abs() < 5e-6 && (at(1)[1] - 4.427e-3).abs() < 5e-6,
+        "{:?} {:?}",
+        at(0),
+        at(1)
+    );
+    assert!((at(2)[0] - 5.607e-3).abs() < 5e-6, "{:?}", at(2));
+    assert!(r.transitions.iter().all(|t| t.bracket[1] - t.bracket[0] <= 1e-6));
+    assert_eq!(r.limit, at(0)[0], "the limit is the first value beyond which a run fails");
+    assert!((r.scan_spacing - 2.5e-5).abs() < 1e-12 && r.run_length_s == 2.0);
+    // The default scan (every 0.5 mm over 0..8 mm) misses the band, and says how coarse it was.
+    let coarse =
+        find_limit(&loader("paper-lateral"), &[], &spec("initial.lateral_offset_m", 0.0, 0.008, 1e-5))
+            .unwrap();
+    assert_eq!(coarse.transitions.len(), 1);
+    assert!((coarse.scan_spacing - 5e-4).abs() < 1e-12);
+}
+
+#[test]
+fn regress_the_limit_is_found_for_the_stated_run_length() {
+    // A slow yaw instability: over 20 s the cart derails from 4.36 mm, below the 2 s band.
+    let s = |t: f64| EnvelopeSpec {
+        scan_points: 11,
+        run_length_s: Some(t),
+        ..spec("initial.lateral_offset_m", 0.004, 0.0045, 1e-5)
+    };
+    let long = find_limit(&loader("paper-lateral"), &[], &s(20.0)).unwrap();
+    let short = find_limit(&loader("paper-lateral"), &[], &s(2.0)).unwrap();
+    assert_eq!((long.run_length_s, short.run_length_s), (20.0, 2.0));
+    assert!((long.limit - 4.356e-3).abs() < 2e-5, "20 s: {}", long.limit);
+    assert!((short.limit - 4.375e-3).abs() < 2e-5, "2 s: {}", short.limit);
+    assert!(long.limit < short.limit);
+    let late = long
+        .runs
+        .iter()
+        .filter(|r| !r.passed)
+        .any(|r| r.outcome.contains("derail at") && !r.outcome.contains("at 1."));
+    assert!(late, "the 20 s runs fail after 2 s: {:?}", long.runs);
+    let e = find_limit(&loader("paper-lateral"), &[], &s(-1.0)).unwrap_err();
+    assert!(e.to_string().contains("run length = -1.0 s"), "{e}");
 }

@@ -64,14 +64,11 @@ fn total_energy_j(sim: &Simulation, t: f64, y: &[f64; 13]) -> f64 {
     kinetic_energy_j(&d.cart.mass, &s) + gravity + magnetic
 }
 
-#[test]
-fn analytic_undamped_field_model_conserves_energy() {
-    // With full pinning (lateral part on) the support forces are -grad(U - m.B) and the torque
-    // m x B: all from one potential, so with no damping and no thrust the total energy is
-    // constant; the splines make the interpolated model exactly conservative, so only the
-    // integrator's error (rtol 1e-10) shows. Tolerance: 1e-6 of the oscillation's energy.
+/// Largest drift of the total energy over an undamped, unpowered 1 s run, and the largest
+/// kinetic energy of the motion.
+fn energy_drift(pinning: &str) -> (f64, f64) {
     let sim = lateral(&[
-        "levitation.field.lateral_pinning=true",
+        &format!("levitation.field.lateral_pinning={pinning}"),
         "levitation.damping_ratio=0.0",
         "motor.thrust_profile=[]",
         "solver.rtol=1e-10",
@@ -96,6 +93,16 @@ fn analytic_undamped_field_model_conserves_energy() {
         .map(|o| kinetic_energy_j(&sim.cart().unwrap().cart.mass, &o.state))
         .fold(0.0, f64::max);
     let drift = energies.iter().map(|e| (e - energies[0]).abs()).fold(0.0, f64::max);
+    (drift, max_kinetic)
+}
+
+#[test]
+fn analytic_undamped_field_model_conserves_energy() {
+    // With full pinning (lateral part on) the support forces are -grad(U - m.B) and the torque
+    // m x B: all from one potential, so with no damping and no thrust the total energy is
+    // constant; the splines make the interpolated model exactly conservative, so only the
+    // integrator's error (rtol 1e-10) shows. Tolerance: 1e-6 of the oscillation's energy.
+    let (drift, max_kinetic) = energy_drift("full");
     assert!(max_kinetic > 1e-6, "the cart must move: {max_kinetic:e} J");
     assert!(drift < 1e-6 * max_kinetic, "energy drift {drift:e} J against {max_kinetic:e} J of motion");
 }

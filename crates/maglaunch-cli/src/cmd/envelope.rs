@@ -3,7 +3,7 @@
 
 use crate::Outcome;
 use anyhow::{bail, Context};
-use maglaunch::analysis::envelope::{find_limit, EnvelopeResult, EnvelopeSpec};
+use maglaunch::analysis::envelope::{find_limit, EnvelopeResult, EnvelopeSpec, TransitionKind};
 use maglaunch::output::{publish_dir, write_json_atomically, write_provenance, Provenance};
 use maglaunch::scenario::{Config, Scenario};
 use std::path::Path;
@@ -16,6 +16,8 @@ pub struct Args<'a> {
     pub hi: Option<f64>,
     pub tol: Option<f64>,
     pub points: usize,
+    pub scan: usize,
+    pub run_length_s: Option<f64>,
     pub overrides: &'a [String],
     pub out: &'a Path,
     pub force: bool,
@@ -39,8 +41,12 @@ pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
     };
     let lo = pick(a.lo, defaults.as_ref().map(|e| e.lo), "lo")?;
     let hi = pick(a.hi, defaults.as_ref().map(|e| e.hi), "hi")?;
-    let spec =
-        EnvelopeSpec { param, lo, hi, tol: a.tol.unwrap_or(1e-3 * (hi - lo)), points_per_round: a.points };
+    let spec = EnvelopeSpec {
+        points_per_round: a.points,
+        scan_points: a.scan,
+        run_length_s: a.run_length_s,
+        ..EnvelopeSpec::new(param, lo, hi, a.tol.unwrap_or(1e-3 * (hi - lo)))
+    };
     let scenario = a.scenario.to_owned();
     let load = move |o: &[String]| Scenario::load(&scenario, o);
     let result = find_limit(&load, a.overrides, &spec)?;
@@ -61,15 +67,27 @@ pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
 
 fn print(r: &EnvelopeResult, paper: Option<(f64, Option<String>)>) {
     println!(
-        "{}: limit {:.6} (passes at {:.6}, fails at {:.6}; {} runs)",
+        "{}: limit {:.6} (passes at {:.6}, fails at {:.6}; runs of {} s; {} runs)",
         r.param,
         r.limit,
         r.bracket[0],
         r.bracket[1],
+        r.run_length_s,
         r.runs.len()
     );
     if let Some(first_fail) = r.runs.iter().find(|run| !run.passed && run.value == r.bracket[1]) {
         println!("  at the failing end: {}", first_fail.outcome);
+    }
+    println!(
+        "  changes of outcome found by a scan every {:.6} (a narrower band can be missed; --scan N refines):",
+        r.scan_spacing
+    );
+    for t in &r.transitions {
+        let what = match t.kind {
+            TransitionKind::PassToFail => "passes below, fails above",
+            TransitionKind::FailToPass => "fails below, passes again above",
+        };
+        println!("    {:.6} .. {:.6}: {what} ({})", t.bracket[0], t.bracket[1], t.upper_outcome);
     }
     if let Some((p, note)) = paper {
         println!(

@@ -4,6 +4,7 @@ pub mod batch;
 pub mod design;
 pub mod envelope;
 pub mod fit;
+pub mod modes;
 pub mod paper;
 pub mod plot;
 pub mod presets;

@@ -1,14 +1,27 @@
-//! Stability limits: the largest value of one scenario parameter for which a full run ends
-//! without a failure, found by parallel multisection over full simulations.
+//! Stability limits: where one scenario parameter's runs turn from passing to failing, found
+//! by a scan and parallel multisection over full simulations.
 //!
 //! A run *fails* when a failure event stops it (`rail_contact`, `lift_off`, `derail`,
 //! `track_end`, the UAV's `ground_contact`) or it cannot finish
-//! (non-finite state, a support leaving the field model); otherwise it passes. The search
-//! assumes one transition in the bracket (passing below the limit, failing above): each round
-//! runs `points_per_round` equally spaced values inside the bracket in parallel and keeps the
-//! sub-interval between the last pass and the first failure, until it is narrower than `tol`.
-//! The points of a round do not depend on the number of threads, so the result is the same on
-//! any machine.
+//! (non-finite state, a support leaving the field model); otherwise it passes.
+//!
+//! The outcome need not be monotone in the parameter (the detached cart derails at 4.38-4.42
+//! mm of lateral offset but passes 2 s at 4.44-5.60 mm), so the search first *scans*
+//! `scan_points` equally spaced values over `[lo, hi]` and takes every adjacent pair whose
+//! outcomes differ as a *transition* (pass to fail, or fail to pass: the runs pass again
+//! above). Each transition is then refined by multisection: every round runs
+//! `points_per_round` equally spaced values inside its bracket in parallel and keeps the
+//! sub-interval around the first change of outcome, until it is narrower than `tol`. The
+//! *limit* is the lower end of the first pass-to-fail transition: every scanned value below it
+//! passed. A transition narrower than the scan's spacing can be missed; the result says the
+//! spacing, and a finer scan (`--scan`) finds more.
+//!
+//! The run length is part of the question (the same cart's limit shrinks from 5.6 to 4.35 mm
+//! between 2 s and 20 s: a slow yaw instability), so the search takes it as a stated
+//! parameter (`run_length_s`, the scenario's `simulation.t_end_s` when absent) and reports it.
+//!
+//! The points of a round do not depend on the number of threads, so the result is the same
+//! on any machine.
 
 use crate::launch::{RunError, RunStatus};
 use crate::scenario::{Scenario, ScenarioError};
@@ -25,6 +38,47 @@ pub struct EnvelopeSpec {
     /// Stop when the bracket is narrower than this.
     pub tol: f64,
     pub points_per_round: usize,
+    /// Values of the first, scanning pass over `[lo, hi]` (both ends included).
+    pub scan_points: usize,
+    /// Length of each run (`simulation.t_end_s`); `None`: the scenario's.
+    pub run_length_s: Option<f64>,
+}
+
+/// Scan points when none are asked for: a spacing of 1/16 of the bracket.
+pub const DEFAULT_SCAN_POINTS: usize = 17;
+
+impl EnvelopeSpec {
+    /// A search with the default round size (3), scan (17 points) and the scenario's run
+    /// length.
+    pub fn new(param: impl Into<String>, lo: f64, hi: f64, tol: f64) -> Self {
+        Self {
+            param: param.into(),
+            lo,
+            hi,
+            tol,
+            points_per_round: 3,
+            scan_points: DEFAULT_SCAN_POINTS,
+            run_length_s: None,
+        }
+    }
+}
+
+/// A change of outcome between two neighbouring values, refined to `tol`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Transition {
+    /// `pass_to_fail` (a limit) or `fail_to_pass` (the runs pass again above it).
+    pub kind: TransitionKind,
+    /// The last value with the lower side's outcome, the first with the upper side's.
+    pub bracket: [f64; 2],
+    /// The outcome at the bracket's upper end (the failure, for a limit).
+    pub upper_outcome: String,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TransitionKind {
+    PassToFail,
+    FailToPass,
 }
 
 /// One full simulation of the search.
@@ -44,6 +98,12 @@ pub struct EnvelopeResult {
     pub limit: f64,
     /// Last pass and first failure.
     pub bracket: [f64; 2],
+    /// Every change of outcome the scan found, in order of the parameter, each refined.
+    pub transitions: Vec<Transition>,
+    /// Spacing of the scan: a transition narrower than this can be missed.
+    pub scan_spacing: f64,
+    /// The run length every run used, s.
+    pub run_length_s: f64,
     pub runs: Vec<EnvelopeRun>,
 }
 
@@ -87,6 +147,9 @@ fn trial(
 /// Most points a round runs (each a full simulation, in parallel).
 pub const MAX_POINTS_PER_ROUND: usize = 64;
 
+/// Most values of the scan (each a full simulation).
+pub const MAX_SCAN_POINTS: usize = 4096;
+
 /// The finest bracket a search may ask for, relative to the initial one: about 20 rounds of
 /// 3 points (each round divides the bracket by `points + 1`).
 pub const MIN_RELATIVE_TOL: f64 = 1e-9;
@@ -108,6 +171,14 @@ fn check_spec(spec: &EnvelopeSpec) -> Result<(), String> {
     if !(1..=MAX_POINTS_PER_ROUND).contains(&spec.points_per_round) {
         problems.push(format!("points = {}: must be in 1..={MAX_POINTS_PER_ROUND}", spec.points_per_round));
     }
+    if !(2..=MAX_SCAN_POINTS).contains(&spec.scan_points) {
+        problems.push(format!("scan = {}: must be in 2..={MAX_SCAN_POINTS}", spec.scan_points));
+    }
+    if let Some(t) = spec.run_length_s {
+        if !(t.is_finite() && t > 0.0) {
+            problems.push(format!("run length = {t:?} s: must be finite and > 0"));
+        }
+    }
     if problems.is_empty() {
         Ok(())
     } else {
@@ -115,33 +186,96 @@ fn check_spec(spec: &EnvelopeSpec) -> Result<(), String> {
     }
 }
 
-/// Finds the limit of `spec.param` for the scenario that `load` gives (with its overrides).
+/// Finds the limit of `spec.param` (and every other change of outcome the scan sees) for the
+/// scenario that `load` gives (with its overrides).
 pub fn find_limit(
     load: &(dyn Fn(&[String]) -> Result<Scenario, ScenarioError> + Sync),
     overrides: &[String],
     spec: &EnvelopeSpec,
 ) -> Result<EnvelopeResult, EnvelopeError> {
     check_spec(spec).map_err(EnvelopeError::Invalid)?;
+    let mut overrides = overrides.to_vec();
+    if let Some(t) = spec.run_length_s {
+        overrides.push(format!("simulation.t_end_s={t:e}"));
+    }
+    let run_length_s = match spec.run_length_s {
+        Some(t) => t,
+        None => run_length_of(load, &overrides, &spec.param, spec.lo)?,
+    };
     let run_all = |values: Vec<f64>| -> Result<Vec<EnvelopeRun>, EnvelopeError> {
         // Every trial's result, then the first error in value order: the same message
         // whichever thread fails first.
         let results: Vec<_> =
-            values.into_par_iter().map(|v| trial(load, overrides, &spec.param, v)).collect();
+            values.into_par_iter().map(|v| trial(load, &overrides, &spec.param, v)).collect();
         results.into_iter().collect()
     };
-    let ends = run_all(vec![spec.lo, spec.hi])?;
-    let mut runs = ends.clone();
-    if !ends[0].passed {
+    let n = spec.scan_points;
+    let width = spec.hi - spec.lo;
+    let scan_values: Vec<f64> = (0..n)
+        .map(|i| if i + 1 == n { spec.hi } else { spec.lo + width * i as f64 / (n - 1) as f64 })
+        .collect();
+    let scan = run_all(scan_values)?;
+    if !scan[0].passed {
         return Err(EnvelopeError::LowerFails {
             param: spec.param.clone(),
             lo: spec.lo,
-            outcome: ends[0].outcome.clone(),
+            outcome: scan[0].outcome.clone(),
         });
     }
-    if ends[1].passed {
-        return Err(EnvelopeError::UpperPasses { param: spec.param.clone(), hi: spec.hi, runs });
+    if scan.iter().all(|r| r.passed) {
+        return Err(EnvelopeError::UpperPasses { param: spec.param.clone(), hi: spec.hi, runs: scan });
     }
-    let (mut lo, mut hi) = (spec.lo, spec.hi);
+    let mut runs = scan.clone();
+    let mut transitions = Vec::new();
+    for pair in scan.windows(2).filter(|w| w[0].passed != w[1].passed) {
+        let (bracket, upper, refinement) = refine(&run_all, &pair[0], &pair[1], spec)?;
+        runs.extend(refinement);
+        let kind = if pair[0].passed { TransitionKind::PassToFail } else { TransitionKind::FailToPass };
+        transitions.push(Transition { kind, bracket, upper_outcome: upper });
+    }
+    runs.sort_by(|a, b| a.value.total_cmp(&b.value));
+    let first = transitions
+        .iter()
+        .find(|t| t.kind == TransitionKind::PassToFail)
+        .map_or([spec.lo, spec.hi], |t| t.bracket);
+    Ok(EnvelopeResult {
+        param: spec.param.clone(),
+        limit: first[0],
+        bracket: first,
+        transitions,
+        scan_spacing: width / (n - 1) as f64,
+        run_length_s,
+        runs,
+    })
+}
+
+/// The scenario's own run length (with `param = value` applied).
+fn run_length_of(
+    load: &(dyn Fn(&[String]) -> Result<Scenario, ScenarioError> + Sync),
+    overrides: &[String],
+    param: &str,
+    value: f64,
+) -> Result<f64, EnvelopeError> {
+    let mut all = overrides.to_vec();
+    all.push(format!("{param}={value:e}"));
+    let scenario_err = |source| EnvelopeError::Scenario { param: param.to_owned(), value, source };
+    let sim = load(&all).and_then(|c| c.build()).map_err(scenario_err)?;
+    Ok(sim.t_end_s)
+}
+
+type RunAll<'a> = dyn Fn(Vec<f64>) -> Result<Vec<EnvelopeRun>, EnvelopeError> + 'a;
+
+/// Multisection of one change of outcome between `below` and `above` (neighbours of the
+/// scan), to `spec.tol`: the bracket, the outcome at its upper end, and the runs it took.
+fn refine(
+    run_all: &RunAll<'_>,
+    below: &EnvelopeRun,
+    above: &EnvelopeRun,
+    spec: &EnvelopeSpec,
+) -> Result<([f64; 2], String, Vec<EnvelopeRun>), EnvelopeError> {
+    let lower_side = below.passed;
+    let (mut lo, mut hi, mut upper) = (below.value, above.value, above.outcome.clone());
+    let mut runs = Vec::new();
     while hi - lo > spec.tol {
         let k = spec.points_per_round;
         let values: Vec<f64> = (1..=k).map(|i| lo + (hi - lo) * i as f64 / (k + 1) as f64).collect();
@@ -149,16 +283,19 @@ pub fn find_limit(
             break; // lo and hi are adjacent floats: the bracket cannot shrink further.
         }
         let round = run_all(values)?;
-        let first_fail = round.iter().position(|r| !r.passed);
-        let new_lo = match first_fail {
+        // The first value whose outcome differs from the lower side's.
+        let change = round.iter().position(|r| r.passed != lower_side);
+        let new_lo = match change {
             Some(0) => lo,
             Some(i) => round[i - 1].value,
             None => round[k - 1].value,
         };
-        hi = first_fail.map_or(hi, |i| round[i].value);
+        if let Some(i) = change {
+            hi = round[i].value;
+            upper.clone_from(&round[i].outcome);
+        }
         lo = new_lo;
         runs.extend(round);
     }
-    runs.sort_by(|a, b| a.value.total_cmp(&b.value));
-    Ok(EnvelopeResult { param: spec.param.clone(), limit: lo, bracket: [lo, hi], runs })
+    Ok(([lo, hi], upper, runs))
 }

@@ -4,4 +4,5 @@
 pub mod design;
 pub mod envelope;
 pub mod metrics;
+pub mod modes;
 pub mod paper;

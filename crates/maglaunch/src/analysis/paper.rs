@@ -402,7 +402,7 @@ pub fn takeoff_claims(r: &TakeoffRuns<'_>) -> Vec<Claim> {
 pub fn envelope_claims() -> Result<Vec<Claim>, EnvelopeError> {
     let search = |name: &'static str, overrides: &[String], param: &str, hi: f64, tol: f64| {
         let load = move |o: &[String]| Scenario::load(name, o);
-        let spec = EnvelopeSpec { param: param.into(), lo: 0.0, hi, tol, points_per_round: 3 };
+        let spec = EnvelopeSpec::new(param, 0.0, hi, tol);
         find_limit(&load, overrides, &spec).map(|r| r.limit)
     };
     let lateral = search("paper-lateral", &[], "initial.lateral_offset_m", 0.008, 1e-5)?;

@@ -320,7 +320,7 @@ impl CartDynamics {
         if let Some(field) = self.models.levitation.field() {
             let (u_min, u_max, g_min, g_max) = field.table.range_m();
             for (i, (gap, u)) in positions.into_iter().enumerate() {
-                let (lo, hi) = field.table.lateral_limits_m(gap);
+                let (lo, hi) = field.lateral_limits.at(gap);
                 out[2 * SUPPORT_COUNT + i] = (hi - u).min(u - lo);
                 out[3 * SUPPORT_COUNT + i] = (u - u_min).min(u_max - u).min(gap - g_min).min(g_max - gap);
             }

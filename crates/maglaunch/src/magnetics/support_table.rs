@@ -132,7 +132,7 @@ impl SupportFieldTable {
         }
         let grid = Bicubic::spline(ua, ga, [&cols[0], &cols[1], &cols[2]]);
         let mut table = Self { geometry, grid, limits: Vec::new() };
-        table.limits = (0..ng).map(|j| table.limits_at_node(ga.node(j))).collect();
+        table.limits = (0..ng).map(|j| table.limits_at_node(ga.node(j), 0.0)).collect();
         Ok(table)
     }
 
@@ -168,24 +168,40 @@ impl SupportFieldTable {
         (l0.0 + t * (l1.0 - l0.0), l0.1 + t * (l1.1 - l0.1))
     }
 
-    /// Meissner lateral force `-dU/du` at (u, g).
-    fn lateral_force(&self, u: f64, g: f64) -> f64 {
-        self.grid.eval(u, g).map_or(0.0, |[e, _, _]| -e.d_dx)
+    /// Lateral force of a level support at (u, g): Meissner `-dU/du`, plus the lateral pinning
+    /// `m_up d<B_w>/du` of a frozen moment `m_up` (0: Meissner only).
+    fn lateral_force(&self, u: f64, g: f64, moment_up_a_m2: f64) -> f64 {
+        self.grid.eval(u, g).map_or(0.0, |[e, _, bw]| -e.d_dx + moment_up_a_m2 * bw.d_dx)
+    }
+
+    /// The lateral limits at every gap node where the restoring force is Meissner's plus the
+    /// lateral pinning of `moment_up_a_m2` (the full pinning model's derailment limits).
+    pub fn lateral_limits_with_pinning(&self, moment_up_a_m2: f64) -> LateralLimits {
+        let ga = self.grid.y;
+        LateralLimits {
+            gap: ga,
+            nodes: (0..ga.n).map(|j| self.limits_at_node(ga.node(j), moment_up_a_m2)).collect(),
+        }
+    }
+
+    /// The Meissner-only lateral limits (the reduced pinning model's).
+    pub fn meissner_lateral_limits(&self) -> LateralLimits {
+        LateralLimits { gap: self.grid.y, nodes: self.limits.clone() }
     }
 
     /// First sign change of the restoring lateral force on each side of u = 0, refined by
     /// bisection on the interpolant; the table edge if the force restores all the way.
-    fn limits_at_node(&self, g: f64) -> (f64, f64) {
+    fn limits_at_node(&self, g: f64, moment_up_a_m2: f64) -> (f64, f64) {
         let ua = self.grid.x;
         let side = |sign: f64| {
             let steps = ua.n / 2;
             for k in 1..=steps {
                 let u = sign * k as f64 * ua.step;
-                if sign * self.lateral_force(u, g) >= 0.0 {
+                if sign * self.lateral_force(u, g, moment_up_a_m2) >= 0.0 {
                     let (mut lo, mut hi) = ((k - 1) as f64 * ua.step, k as f64 * ua.step);
                     for _ in 0..50 {
                         let mid = 0.5 * (lo + hi);
-                        if sign * self.lateral_force(sign * mid, g) >= 0.0 {
+                        if sign * self.lateral_force(sign * mid, g, moment_up_a_m2) >= 0.0 {
                             hi = mid;
                         } else {
                             lo = mid;
@@ -206,6 +222,26 @@ impl SupportFieldTable {
         let (p, m) = (energy(u, g + h)?, energy(u, g - h)?);
         let (r, l) = (energy(u + h, g)?, energy(u - h, g)?);
         Some(((p.d_dy - m.d_dy) / (2.0 * h), (r.d_dx - l.d_dx) / (2.0 * h)))
+    }
+}
+
+/// Lateral limits `(u_b-, u_b+)` per gap node, where a support's restoring lateral force
+/// first vanishes on either side of its rail's centre: past them it derails.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LateralLimits {
+    gap: Axis,
+    nodes: Vec<(f64, f64)>,
+}
+
+impl LateralLimits {
+    /// `(u_b-, u_b+)` at gap `g` (linear between gap nodes).
+    pub fn at(&self, g_m: f64) -> (f64, f64) {
+        let a = self.gap;
+        let r = ((g_m - a.start) / a.step).clamp(0.0, (a.n - 1) as f64);
+        let j = (r.floor() as usize).min(a.n - 2);
+        let t = r - j as f64;
+        let (l0, l1) = (self.nodes[j], self.nodes[j + 1]);
+        (l0.0 + t * (l1.0 - l0.0), l0.1 + t * (l1.1 - l0.1))
     }
 }
 

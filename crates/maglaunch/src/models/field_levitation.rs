@@ -19,9 +19,19 @@
 //! `m_ref = 0.262 A m^2` at `d_ref = 3 mm` (5.4 N / 20.6 T/m, paper section 3); it points along
 //! the field at the cooling position, which makes pinning attract. Zero-field cooling: `m = 0`.
 //!
-//! By default only the vertical component of the pinning force acts, as the paper's 0.45 s
-//! lateral period implies; `lateral_pinning` adds `F_y = d(m . B)/du` (real field-cooled
-//! maglev's strong guidance, ~1245 N/m at 2.88 mm: a ~0.11 s lateral period).
+//! `lateral_pinning = "reduced"` (the default) keeps only the vertical component of the
+//! pinning force, as the paper's 0.45 s lateral period implies, but keeps the whole aligning
+//! torque `m x <B>`. That pair derives from no potential: the force is `grad(m . B)` without
+//! its lateral part while the torque is the full `m x B`, so around a closed path in (y, roll)
+//! the loads do net work and an undamped reduced cart does not conserve energy (measured in
+//! `tests/field_model.rs`: its total energy wanders by about 1 % of the motion's over 1 s
+//! where the full model holds it to 1e-6). `lateral_pinning = "full"` adds
+//! `F_y = d(m . B)/du`: the frozen dipole's whole potential `-m . B`, conservative, with real
+//! field-cooled maglev's strong guidance (~1,200 N/m per support at 2.9 mm against ~85 N/m of
+//! Meissner centring: a ~0.12 s lateral period instead of 0.45 s). Its derailment limits are
+//! where Meissner *and* lateral pinning together stop centring a support
+//! ([`SupportFieldTable::lateral_limits_with_pinning`]), not the Meissner-only `u_b` of the
+//! reduced model.
 //!
 //! Frames: forces are applied at the support bottom, in track axes (vertical and lateral);
 //! the torque is a pure moment. Validity: gaps and offsets inside the table (a support that
@@ -32,7 +42,7 @@
 //! left out as in the fit), and the vertical-only pinning default is a reproduction choice.
 
 use super::{ForceContext, SupportLoad, SUPPORT_COUNT};
-use crate::magnetics::support_table::SupportFieldTable;
+use crate::magnetics::support_table::{LateralLimits, SupportFieldTable};
 use nalgebra::Vector3;
 use std::sync::Arc;
 
@@ -44,6 +54,9 @@ pub struct FieldLevitation {
     pub lateral_pinning: bool,
     pub vertical_damping_n_s_m: f64,
     pub lateral_damping_n_s_m: f64,
+    /// Where a support derails: Meissner-only limits for the reduced model, Meissner plus
+    /// lateral pinning for the full one ([`FieldLevitation::derailment_limits`]).
+    pub lateral_limits: LateralLimits,
 }
 
 impl FieldLevitation {
@@ -64,6 +77,19 @@ impl FieldLevitation {
                 moment_t_n_m: m_t.cross(&b_t),
             }
         })
+    }
+
+    /// The derailment limits that go with the pinning model.
+    pub fn derailment_limits(
+        table: &SupportFieldTable,
+        moment_up_a_m2: f64,
+        lateral_pinning: bool,
+    ) -> LateralLimits {
+        if lateral_pinning {
+            table.lateral_limits_with_pinning(moment_up_a_m2)
+        } else {
+            table.meissner_lateral_limits()
+        }
     }
 
     /// Vertical force of one centred, level, still support at gap `g` (Meissner + pinning).

@@ -231,10 +231,13 @@ fn field_levitation(
 ) -> Result<FieldLevitation, TableError> {
     let l = &cfg.levitation;
     let table = support_table(&l.field, res)?;
+    let moment_up_a_m2 = frozen_moment(l, &table)?;
+    let lateral_pinning = l.field.lateral_pinning == crate::scenario::config::LateralPinning::Full;
     let mut model = FieldLevitation {
-        moment_up_a_m2: frozen_moment(l, &table)?,
+        lateral_limits: FieldLevitation::derailment_limits(&table, moment_up_a_m2, lateral_pinning),
+        moment_up_a_m2,
         table,
-        lateral_pinning: l.field.lateral_pinning,
+        lateral_pinning,
         vertical_damping_n_s_m: 0.0,
         lateral_damping_n_s_m: l.lateral_damping_n_s_m,
     };

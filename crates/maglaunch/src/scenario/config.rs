@@ -232,6 +232,44 @@ pub struct BarConfig {
     pub remanence_t: f64,
 }
 
+/// Which part of the flux-pinning force `grad(m . B)` the field model applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum LateralPinning {
+    /// The vertical part only (with the full aligning torque): what reproduces the paper's
+    /// 0.45 s lateral period; not conservative.
+    #[default]
+    Reduced,
+    /// Both parts: the frozen dipole's whole potential `-m . B` (~1,200 N/m of lateral
+    /// stiffness per support at 2.9 mm, a ~0.11 s lateral period); conservative.
+    Full,
+}
+
+impl<'de> Deserialize<'de> for LateralPinning {
+    /// `"reduced"` or `"full"`; the booleans of earlier scenario files (`false` = reduced,
+    /// `true` = full) are read too.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = LateralPinning;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("\"reduced\" or \"full\"")
+            }
+            fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<LateralPinning, E> {
+                Ok(if v { LateralPinning::Full } else { LateralPinning::Reduced })
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<LateralPinning, E> {
+                match v {
+                    "reduced" => Ok(LateralPinning::Reduced),
+                    "full" => Ok(LateralPinning::Full),
+                    other => Err(E::invalid_value(serde::de::Unexpected::Str(other), &self)),
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
 /// The field-based support model. The rail is the effective GABRIEL rail of parameters.md
 /// section 3 unless `bars` or `map_file` (a CSV grid `y_m, z_m, by_t, bz_t`, path relative to
 /// the scenario file) says otherwise.
@@ -246,8 +284,9 @@ pub struct FieldConfig {
     /// Frozen moment at the reference cooling height.
     pub frozen_moment_a_m2: f64,
     pub moment_reference_cooling_height_m: f64,
-    /// Add the lateral pinning force (off: the paper's model).
-    pub lateral_pinning: bool,
+    /// Which part of the pinning force acts: `reduced` (vertical only, the paper's model) or
+    /// `full` (the energy-conserving field-cooled bulk).
+    pub lateral_pinning: LateralPinning,
     pub table_step_m: f64,
     pub table_u_max_m: f64,
     pub table_g_min_m: f64,
@@ -264,7 +303,7 @@ impl Default for FieldConfig {
             meissner_volume_m3: 2.0e-6,
             frozen_moment_a_m2: 0.262,
             moment_reference_cooling_height_m: 3e-3,
-            lateral_pinning: false,
+            lateral_pinning: LateralPinning::Reduced,
             table_step_m: 0.25e-3,
             table_u_max_m: 20e-3,
             table_g_min_m: -2e-3,

@@ -1,0 +1,61 @@
+//! `maglaunch modes SCENARIO [--at T] [--json]`: the cart's trim (static gaps, pitch and roll
+//! under its CoM offset) and the modes of its dynamics linearised there.
+
+use crate::Outcome;
+use maglaunch::analysis::modes::{cart_modes, ModesReport};
+use maglaunch::scenario::Scenario;
+
+pub fn execute(scenario: &str, overrides: &[String], at_t_s: f64, json: bool) -> anyhow::Result<Outcome> {
+    if !(at_t_s.is_finite() && at_t_s >= 0.0) {
+        anyhow::bail!("--at {at_t_s} is out of range: it must be a finite time >= 0 s");
+    }
+    let sim = Scenario::load(scenario, overrides)?.build()?;
+    let report = cart_modes(&sim, at_t_s)?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print(&report);
+    }
+    Ok(Outcome::Ok)
+}
+
+fn print(r: &ModesReport) {
+    let t = &r.trim;
+    println!(
+        "{}: trim at t = {} s ({} Newton iterations, residual {:.1e})",
+        r.scenario, t.at_t_s, t.iterations, t.residual
+    );
+    println!(
+        "  height {:.4} mm, pitch {:.6} rad, roll {:.6} rad, lateral {:.4} mm; gaps fl {:.4}, fr {:.4}, rl {:.4}, rr {:.4} mm",
+        t.height_m * 1e3,
+        t.pitch_rad,
+        t.roll_rad,
+        t.lateral_m * 1e3,
+        t.gaps_m[0] * 1e3,
+        t.gaps_m[1] * 1e3,
+        t.gaps_m[2] * 1e3,
+        t.gaps_m[3] * 1e3
+    );
+    if t.track_accel_m_s2.abs() > 1e-9 {
+        println!("  (accelerating along the track at {:.4} m/s^2: a quasi-steady trim)", t.track_accel_m_s2);
+    }
+    println!(
+        "  {:<12} {:>10} {:>10} {:>10} {:>12}  dominant motion (share of displacement)",
+        "mode", "f [Hz]", "period [s]", "zeta", "tau [s]"
+    );
+    for m in &r.modes {
+        let dominant: Vec<String> =
+            m.dominant.iter().map(|(n, s)| format!("{n} {:.0} %", 100.0 * s)).collect();
+        let period = if m.frequency_hz > 0.0 { format!("{:.4}", 1.0 / m.frequency_hz) } else { "-".into() };
+        let tau = m.time_constant_s.map_or("-".into(), |t| format!("{t:.4}"));
+        println!(
+            "  {:<12} {:>10.4} {:>10} {:>10.4} {:>12}  {}",
+            m.kind,
+            m.frequency_hz,
+            period,
+            m.damping_ratio,
+            tau,
+            dominant.join(", ")
+        );
+    }
+}

@@ -1,0 +1,339 @@
+//! Trim and modes of the cart: the static equilibrium under its loads (gaps, pitch and roll
+//! from its CoM offset), the dynamics linearised there, and each mode's frequency, damping
+//! and dominant motion.
+//!
+//! **Trim.** Unknowns: lateral position `y`, height (`z`, down), roll, pitch, yaw, and the
+//! states the models own (a thrust lag's applied thrust); fixed: `x`, zero velocities and
+//! rates. Residuals: the track-frame lateral and vertical accelerations of the reference
+//! point, the three angular accelerations, and the models' state derivatives. The track-wise
+//! acceleration is left free: a driven cart has no static equilibrium along the track, and
+//! its trim is then the quasi-steady attitude under the thrust (`--at T` picks the thrust).
+//! Newton's method with a finite-difference Jacobian solved by SVD (directions with no
+//! restoring force, e.g. yaw on a closed-form law, stay where they start).
+//!
+//! **Linearisation.** Minimal state `x = [r_t (3), dtheta (3), v_b (3), w_b (3), model
+//! states]` with the attitude `q = q_trim (x) exp(dtheta)` (a rotation vector in body axes,
+//! not the quaternion's four components, whose unit norm would add a spurious mode); at the
+//! trim (`w = 0`) `dtheta' = w` to first order. `A = df/dx` by central differences of the
+//! full RHS, steps 1e-7 (m, rad) and 1e-6 (m/s, rad/s).
+//!
+//! **Modes.** The eigenvalues of `A` (Schur); each complex pair is one oscillatory mode with
+//! `f = |Im lambda| / 2 pi` and `zeta = -Re lambda / |lambda|`; a real eigenvalue is a
+//! subsidence (time constant `-1 / lambda`) or, near zero, a neutral direction (the cart's
+//! position along the track, free in the model). The eigenvector (inverse iteration) says
+//! which motion dominates: its displacement parts as lengths, surge `x`, sway `y`, heave `z`,
+//! roll `phi * half-gauge`, pitch `theta * half-wheelbase`, yaw `psi * half-wheelbase` (each
+//! angle as the motion it gives at the supports).
+//!
+//! Units SI; frequencies in Hz. Validity: small motions about the trim; where the support
+//! law is not smooth (contact, a support off the field table) the linearisation means nothing.
+//!
+//! WARNING: the UAV's modes (short period, phugoid, Dutch roll, spiral, roll subsidence) and
+//! the attached assembly's are not computed yet: only the cart alone (`Plan::Cart`).
+
+use crate::launch::{CartDynamics, Plan, Simulation, CART_STATE_LEN};
+use nalgebra::{Complex, DMatrix, DVector, UnitQuaternion, Vector3};
+use serde::Serialize;
+
+/// Why modes cannot be computed.
+#[derive(Debug, thiserror::Error)]
+pub enum ModesError {
+    #[error(
+        "modes are computed for the cart alone; `{0}` is a takeoff or a free flight (not yet supported)"
+    )]
+    Unsupported(String),
+    #[error("no trim found: after {iterations} Newton iterations the largest residual acceleration is {residual:e} (m/s^2 or rad/s^2)")]
+    NoTrim { iterations: usize, residual: f64 },
+    #[error("the linearised dynamics have no eigenvalues (the Schur decomposition did not converge)")]
+    NoEigenvalues,
+}
+
+/// The equilibrium found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Trim {
+    pub at_t_s: f64,
+    pub lateral_m: f64,
+    /// Height of the reference point above the magnets (up).
+    pub height_m: f64,
+    pub roll_rad: f64,
+    pub pitch_rad: f64,
+    pub yaw_rad: f64,
+    /// Support gaps fl, fr, rl, rr.
+    pub gaps_m: [f64; 4],
+    /// Largest residual acceleration left.
+    pub residual: f64,
+    pub iterations: usize,
+    /// Acceleration along the track (the thrust's; not a residual).
+    pub track_accel_m_s2: f64,
+}
+
+/// One mode of the linearised cart.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Mode {
+    /// `oscillatory`, `subsidence` (real, decaying), `divergence` (real, growing) or `neutral`.
+    pub kind: &'static str,
+    pub eigenvalue_re: f64,
+    pub eigenvalue_im: f64,
+    /// Damped frequency `|Im lambda| / 2 pi`.
+    pub frequency_hz: f64,
+    /// Undamped natural frequency `|lambda| / 2 pi`.
+    pub natural_frequency_hz: f64,
+    pub damping_ratio: f64,
+    /// `-1 / Re lambda` for a real mode.
+    pub time_constant_s: Option<f64>,
+    /// The motions that make up at least 10 % of the mode's displacement, largest first.
+    pub dominant: Vec<(String, f64)>,
+}
+
+impl Mode {
+    /// The largest motion: `heave`, `pitch`, `roll`, `sway`, `yaw` or `surge`.
+    pub fn main_motion(&self) -> &str {
+        self.dominant.first().map_or("", |(n, _)| n.as_str())
+    }
+}
+
+/// The trim, the linear model and its modes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModesReport {
+    pub scenario: String,
+    pub trim: Trim,
+    pub modes: Vec<Mode>,
+    /// The state matrix, row-major, minimal state order (see the module docs).
+    pub state_names: Vec<String>,
+    pub a_matrix: Vec<Vec<f64>>,
+}
+
+/// Trim, linearise and analyse the cart of `sim` at time `at_t_s` (for its thrust and wind).
+pub fn cart_modes(sim: &Simulation, at_t_s: f64) -> Result<ModesReport, ModesError> {
+    let Plan::Cart(d) = &sim.plan else { return Err(ModesError::Unsupported(sim.name.clone())) };
+    let trim_state = trim(d, &sim.initial_state, at_t_s)?;
+    let (trim_report, y0) = trim_state;
+    let a = linearise(d, &y0, at_t_s);
+    let modes = modes_of(&a, d)?;
+    let mut names: Vec<String> =
+        ["x", "y", "z", "dtheta_x", "dtheta_y", "dtheta_z", "u", "v", "w", "p", "q", "r"]
+            .map(String::from)
+            .to_vec();
+    names.extend((CART_STATE_LEN..d.state_len()).map(|i| format!("model_state_{}", i - CART_STATE_LEN)));
+    let a_matrix = (0..a.nrows()).map(|i| a.row(i).iter().copied().collect()).collect();
+    Ok(ModesReport { scenario: sim.name.clone(), trim: trim_report, modes, state_names: names, a_matrix })
+}
+
+/// Full state from the trim unknowns `[y, z, roll, pitch, yaw, model states...]`.
+fn trim_state(base: &[f64], unknowns: &[f64]) -> Vec<f64> {
+    let mut y = base.to_vec();
+    y[1] = unknowns[0];
+    y[2] = unknowns[1];
+    let q = UnitQuaternion::from_euler_angles(unknowns[2], unknowns[3], unknowns[4]);
+    y[3..7].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+    y[7..13].fill(0.0);
+    y[CART_STATE_LEN..].copy_from_slice(&unknowns[5..]);
+    y
+}
+
+/// Residuals at a trim candidate: track-frame lateral and vertical accelerations, the angular
+/// accelerations, the models' state derivatives.
+fn trim_residual(d: &CartDynamics, t_s: f64, y: &[f64]) -> (Vec<f64>, f64) {
+    let mut dy = vec![0.0; y.len()];
+    d.rhs_slice(t_s, y, &mut dy);
+    let q = crate::frames::attitude_from_components(&y[3..7]);
+    let a_t = q * Vector3::new(dy[7], dy[8], dy[9]);
+    let mut r = vec![a_t.y, a_t.z, dy[10], dy[11], dy[12]];
+    r.extend_from_slice(&dy[CART_STATE_LEN..]);
+    (r, a_t.x)
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+fn trim(d: &CartDynamics, initial: &[f64], t_s: f64) -> Result<(Trim, Vec<f64>), ModesError> {
+    let n_extra = d.state_len() - CART_STATE_LEN;
+    let mut base = vec![0.0; d.state_len()];
+    base[..CART_STATE_LEN].copy_from_slice(&initial[..CART_STATE_LEN]);
+    let e = crate::frames::EulerAngles::from_rotation(
+        crate::frames::attitude_from_components(&initial[3..7]).to_rotation_matrix().matrix(),
+    );
+    let mut x: Vec<f64> = vec![initial[1], initial[2], e.roll_rad, e.pitch_rad, e.yaw_rad];
+    x.extend(std::iter::repeat_n(0.0, n_extra));
+    let n = x.len();
+    let mut iterations = 0;
+    let (mut r, _) = trim_residual(d, t_s, &trim_state(&base, &x));
+    while max_abs(&r) > 1e-10 && iterations < 60 {
+        iterations += 1;
+        let mut jac = DMatrix::zeros(r.len(), n);
+        for j in 0..n {
+            let h = if j < 5 { 1e-8 } else { 1e-6 * x[j].abs().max(1.0) };
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[j] += h;
+            xm[j] -= h;
+            let (rp, _) = trim_residual(d, t_s, &trim_state(&base, &xp));
+            let (rm, _) = trim_residual(d, t_s, &trim_state(&base, &xm));
+            for i in 0..r.len() {
+                jac[(i, j)] = (rp[i] - rm[i]) / (2.0 * h);
+            }
+        }
+        let rhs = DVector::from_column_slice(&r);
+        let svd = jac.svd(true, true);
+        let smax = svd.singular_values.max();
+        let Ok(step) = svd.solve(&rhs, 1e-9 * smax.max(f64::MIN_POSITIVE)) else { break };
+        // Damped step: halve until the residual falls (the support law is strongly nonlinear).
+        let mut lambda = 1.0;
+        let current = max_abs(&r);
+        loop {
+            let cand: Vec<f64> = x.iter().zip(step.iter()).map(|(xi, s)| xi - lambda * s).collect();
+            let (rc, _) = trim_residual(d, t_s, &trim_state(&base, &cand));
+            if max_abs(&rc) < current || lambda < 1e-4 {
+                x = cand;
+                r = rc;
+                break;
+            }
+            lambda *= 0.5;
+        }
+    }
+    let residual = max_abs(&r);
+    // A NaN residual (a model with no answer there) is no trim either.
+    if residual.is_nan() || residual > 1e-8 {
+        return Err(ModesError::NoTrim { iterations, residual });
+    }
+    let y = trim_state(&base, &x);
+    let (_, track_accel_m_s2) = trim_residual(d, t_s, &y);
+    let gaps = d.support_positions_m(&y).map(|(g, _)| g);
+    Ok((
+        Trim {
+            at_t_s: t_s,
+            lateral_m: x[0],
+            height_m: -x[1],
+            roll_rad: x[2],
+            pitch_rad: x[3],
+            yaw_rad: x[4],
+            gaps_m: gaps,
+            residual,
+            iterations,
+            track_accel_m_s2,
+        },
+        y,
+    ))
+}
+
+/// Full state at the minimal perturbation `dx` of the trim `y0`.
+fn perturbed(y0: &[f64], dx: &[f64]) -> Vec<f64> {
+    let mut y = y0.to_vec();
+    for k in 0..3 {
+        y[k] += dx[k];
+    }
+    let q0 = crate::frames::attitude_from_components(&y0[3..7]);
+    let q = q0 * UnitQuaternion::from_scaled_axis(Vector3::new(dx[3], dx[4], dx[5]));
+    y[3..7].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+    for k in 6..dx.len() {
+        y[k + 1] += dx[k];
+    }
+    y
+}
+
+/// Minimal-state derivative at the perturbation `dx`: `[r', dtheta' = w, v', w', models']`.
+fn minimal_rhs(d: &CartDynamics, t_s: f64, y0: &[f64], dx: &[f64]) -> Vec<f64> {
+    let y = perturbed(y0, dx);
+    let mut dy = vec![0.0; y.len()];
+    d.rhs_slice(t_s, &y, &mut dy);
+    let mut f = Vec::with_capacity(dx.len());
+    f.extend_from_slice(&dy[..3]);
+    f.extend_from_slice(&y[10..13]);
+    f.extend_from_slice(&dy[7..13]);
+    f.extend_from_slice(&dy[CART_STATE_LEN..]);
+    f
+}
+
+fn linearise(d: &CartDynamics, y0: &[f64], t_s: f64) -> DMatrix<f64> {
+    let n = d.state_len() - 1;
+    let mut a = DMatrix::zeros(n, n);
+    for j in 0..n {
+        let h = if j < 6 { 1e-7 } else { 1e-6 };
+        let mut dp = vec![0.0; n];
+        dp[j] = h;
+        let mut dm = vec![0.0; n];
+        dm[j] = -h;
+        let (fp, fm) = (minimal_rhs(d, t_s, y0, &dp), minimal_rhs(d, t_s, y0, &dm));
+        for i in 0..n {
+            a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    a
+}
+
+/// An eigenvector of `a` for the eigenvalue `lambda`, by inverse iteration.
+fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> DVector<Complex<f64>> {
+    let n = a.nrows();
+    let shift = lambda + Complex::new(1e-9 * lambda.norm().max(1e-6), 1e-9 * lambda.norm().max(1e-6));
+    let m = DMatrix::from_fn(n, n, |i, j| {
+        Complex::new(a[(i, j)], 0.0) - if i == j { shift } else { Complex::new(0.0, 0.0) }
+    });
+    let lu = m.lu();
+    let mut v = DVector::from_fn(n, |i, _| Complex::new(1.0 + 0.1 * i as f64, 0.05 * i as f64));
+    for _ in 0..4 {
+        let Some(next) = lu.solve(&v) else { break };
+        let norm = next.norm();
+        if !(norm.is_finite() && norm > 0.0) {
+            break;
+        }
+        v = next / Complex::new(norm, 0.0);
+    }
+    v
+}
+
+/// The displacement motions of an eigenvector, as lengths at the supports.
+fn motions(v: &DVector<Complex<f64>>, d: &CartDynamics) -> Vec<(String, f64)> {
+    let arms = d.cart.supports_b_m();
+    let half_wheelbase = arms.iter().map(|p| p.x.abs()).fold(0.0, f64::max);
+    let half_gauge = arms.iter().map(|p| p.y.abs()).fold(0.0, f64::max);
+    let parts = [
+        ("surge", v[0].norm()),
+        ("sway", v[1].norm()),
+        ("heave", v[2].norm()),
+        ("roll", v[3].norm() * half_gauge),
+        ("pitch", v[4].norm() * half_wheelbase),
+        ("yaw", v[5].norm() * half_wheelbase),
+    ];
+    let total: f64 = parts.iter().map(|(_, a)| a * a).sum::<f64>().sqrt().max(f64::MIN_POSITIVE);
+    let mut out: Vec<(String, f64)> = parts
+        .iter()
+        .map(|(n, a)| ((*n).to_owned(), a * a / (total * total)))
+        .filter(|(_, s)| *s >= 0.1)
+        .collect();
+    out.sort_by(|a, b| b.1.total_cmp(&a.1));
+    out
+}
+
+fn modes_of(a: &DMatrix<f64>, d: &CartDynamics) -> Result<Vec<Mode>, ModesError> {
+    let eig = a.clone().try_schur(1e-14, 10_000).ok_or(ModesError::NoEigenvalues)?.complex_eigenvalues();
+    // A scale for "near zero": the largest eigenvalue's size.
+    let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max).max(1e-12);
+    let mut modes = Vec::new();
+    for l in eig.iter().filter(|l| l.im >= 0.0) {
+        let neutral = l.norm() < 1e-7 * scale;
+        let oscillatory = l.im > 1e-9 * scale;
+        let v = eigenvector(a, *l);
+        let kind = match (neutral, oscillatory) {
+            (true, _) => "neutral",
+            (false, true) => "oscillatory",
+            (false, false) if l.re < 0.0 => "subsidence",
+            (false, false) => "divergence",
+        };
+        modes.push(Mode {
+            kind,
+            eigenvalue_re: l.re,
+            eigenvalue_im: l.im,
+            frequency_hz: l.im / (2.0 * std::f64::consts::PI),
+            natural_frequency_hz: l.norm() / (2.0 * std::f64::consts::PI),
+            damping_ratio: if neutral { 0.0 } else { -l.re / l.norm() },
+            time_constant_s: (!oscillatory && !neutral).then(|| -1.0 / l.re),
+            dominant: motions(&v, d),
+        });
+    }
+    modes.sort_by(|a, b| {
+        (a.kind == "neutral")
+            .cmp(&(b.kind == "neutral"))
+            .then(b.frequency_hz.total_cmp(&a.frequency_hz).reverse())
+    });
+    Ok(modes)
+}
