@@ -42,6 +42,32 @@ pub struct CartMetrics {
     /// Lateral oscillation of the cart's centre: period (from the crossings of its mean, both
     /// ways), amplitude (largest excursion from the mean) and how roll and height follow it.
     pub lateral: Option<LateralMetrics>,
+    /// What the lateral stabiliser did (absent without one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stabiliser: Option<StabiliserMetrics>,
+}
+
+/// The lateral stabiliser's effort and effect.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StabiliserMetrics {
+    /// Largest force of either actuator, N.
+    pub peak_force_n: f64,
+    /// The last time the centre's lateral offset was outside 5 % of its largest value: after
+    /// it the offset stays within that band (the run's end if it never settles).
+    pub settling_time_s: f64,
+    /// Largest lateral offset over the last 10 % of the run.
+    pub final_lateral_m: f64,
+}
+
+fn stabiliser(s: &[Observation]) -> Option<StabiliserMetrics> {
+    s.first()?.stabiliser_n?;
+    let peak_force_n = max_of(s, |o| o.stabiliser_n.map_or(0.0, |f| f[0].abs().max(f[1].abs())));
+    let y = |o: &Observation| o.state.position_t_m.y.abs();
+    let band = 0.05 * max_of(s, y);
+    let settling_time_s = s.iter().rev().find(|o| y(o) > band).map_or(0.0, |o| o.t_s);
+    let t_end = s.last()?.t_s;
+    let final_lateral_m = max_of(&s[s.partition_point(|o| o.t_s < 0.9 * t_end)..], y);
+    Some(StabiliserMetrics { peak_force_n, settling_time_s, final_lateral_m })
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -98,6 +124,7 @@ impl CartMetrics {
             rail_contacts: run.events.iter().filter(|e| matches!(e.event, Event::RailContact { .. })).count(),
             derailments: run.events.iter().filter(|e| matches!(e.event, Event::Derail { .. })).count(),
             lateral: lateral(s),
+            stabiliser: stabiliser(s),
         })
     }
 }

@@ -17,6 +17,7 @@ use crate::models::contact::{ContactResponse, RailContact};
 use crate::models::gravity::Gravity;
 use crate::models::motor::Motor;
 use crate::models::payload::MountedUav;
+use crate::models::stabiliser::LateralStabiliser;
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
 use crate::models::uav_aero::AeroLoads;
@@ -53,6 +54,8 @@ pub struct CartModels {
     pub motor: Motor,
     pub drag: CartDrag,
     pub stator: StatorGuide,
+    /// Active lateral stabilisation (two lateral actuators with states of their own).
+    pub stabiliser: Option<LateralStabiliser>,
     pub wind: WindField,
     /// The UAV's aerodynamics while it rides the cart (takeoffs).
     pub payload: Option<MountedUav>,
@@ -109,6 +112,9 @@ impl CartModels {
             ("cart drag", one(&self.drag)),
             ("stator guide", one(&self.stator)),
         ];
+        if let Some(s) = &self.stabiliser {
+            out.push(("lateral stabiliser", one(s)));
+        }
         if let Some(p) = &self.payload {
             out.push(("UAV aerodynamics (mounted)", one(p)));
         }
@@ -122,6 +128,23 @@ impl CartModels {
         self.motor.accumulate(ctx, sum);
         self.drag.accumulate(ctx, sum);
         self.stator.accumulate(ctx, sum);
+        if let Some(s) = &self.stabiliser {
+            s.accumulate(ctx, sum);
+        }
+    }
+
+    /// States the models own: the motor's lag, then the stabiliser's forces.
+    fn state_len(&self) -> usize {
+        self.motor.state_len() + self.stabiliser.as_ref().map_or(0, |_| LateralStabiliser::STATES)
+    }
+
+    /// The derivatives of the models' own states, indexed as the context's.
+    #[inline]
+    fn state_derivative(&self, ctx: &ForceContext, d: &mut [f64]) {
+        self.motor.state_derivative(ctx, d);
+        if let Some(s) = &self.stabiliser {
+            s.state_derivative(ctx, d);
+        }
     }
 }
 
@@ -158,6 +181,8 @@ pub struct Observation {
     /// Lateral force of each support (track y).
     pub lateral_forces_n: [f64; SUPPORT_COUNT],
     pub thrust_n: f64,
+    /// The stabiliser's front and rear lateral forces (track y), if the cart has one.
+    pub stabiliser_n: Option<[f64; 2]>,
 }
 
 impl Observation {
@@ -204,7 +229,7 @@ impl CartDynamics {
 
     /// The cart's state length: its 13 body states and the states its models own.
     pub fn state_len(&self) -> usize {
-        CART_STATE_LEN + self.models.motor.state_len()
+        CART_STATE_LEN + self.models.state_len()
     }
 
     /// The full initial state from the body's: the models' own states start at zero (a
@@ -243,7 +268,7 @@ impl CartDynamics {
         let acc = self.accelerations_in(&ctx);
         state_derivative(y, &ctx.state, &ctx.velocity_t_m_s, acc, dydt);
         if y.len() > CART_STATE_LEN {
-            self.models.motor.state_derivative(&ctx, &mut dydt[CART_STATE_LEN..]);
+            self.models.state_derivative(&ctx, &mut dydt[CART_STATE_LEN..]);
         }
     }
 
@@ -279,6 +304,7 @@ impl CartDynamics {
             support_forces_n,
             lateral_forces_n: loads.map(|l| l.lateral_n),
             thrust_n: self.models.motor.applied_thrust_n(ctx),
+            stabiliser_n: self.models.stabiliser.as_ref().map(|s| s.applied_n(ctx)),
         };
         Observed { obs, acc: (v_dot, w_dot), payload }
     }

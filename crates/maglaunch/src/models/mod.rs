@@ -16,6 +16,7 @@ pub mod gravity;
 pub mod levitation;
 pub mod motor;
 pub mod payload;
+pub mod stabiliser;
 pub mod stator;
 pub mod suspension;
 pub mod thrust_lag;

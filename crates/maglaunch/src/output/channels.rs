@@ -101,6 +101,12 @@ pub const CART_CHANNELS: &[Channel] = channels![Cart:
     "fy_rr_n" "N" |o| o.lateral_forces_n[3];
 ];
 
+/// The lateral stabiliser's actuator forces (track y), for carts that have one.
+pub const STABILISER_CHANNELS: &[Channel] = channels![Cart:
+    "stab_fy_front_n" "N" |o| o.stabiliser_n.map_or(f64::NAN, |f| f[0]);
+    "stab_fy_rear_n" "N" |o| o.stabiliser_n.map_or(f64::NAN, |f| f[1]);
+];
+
 /// The UAV's channels, in file order (track frame, h up; the UAV's CoM).
 pub const UAV_CHANNELS: &[Channel] = channels![Uav:
     "attached" "1" |r| f64::from(u8::from(r.attached));
@@ -134,6 +140,9 @@ pub fn channels_of(run: &RunResult) -> Vec<&'static Channel> {
     if !run.cart.is_empty() {
         c.extend(CART_CHANNELS);
     }
+    if run.cart.first().is_some_and(|o| o.stabiliser_n.is_some()) {
+        c.extend(STABILISER_CHANNELS);
+    }
     if !run.uav.is_empty() {
         c.extend(UAV_CHANNELS);
     }
@@ -142,7 +151,11 @@ pub fn channels_of(run: &RunResult) -> Vec<&'static Channel> {
 
 /// Looks a channel up by name.
 pub fn channel(name: &str) -> Option<&'static Channel> {
-    std::iter::once(&TIME).chain(CART_CHANNELS).chain(UAV_CHANNELS).find(|c| c.name == name)
+    std::iter::once(&TIME)
+        .chain(CART_CHANNELS)
+        .chain(STABILISER_CHANNELS)
+        .chain(UAV_CHANNELS)
+        .find(|c| c.name == name)
 }
 
 #[cfg(test)]
@@ -151,7 +164,11 @@ mod tests {
 
     #[test]
     fn regress_channel_names_are_unique_and_carry_their_unit() {
-        let all: Vec<&Channel> = std::iter::once(&TIME).chain(CART_CHANNELS).chain(UAV_CHANNELS).collect();
+        let all: Vec<&Channel> = std::iter::once(&TIME)
+            .chain(CART_CHANNELS)
+            .chain(STABILISER_CHANNELS)
+            .chain(UAV_CHANNELS)
+            .collect();
         let mut names: Vec<&str> = all.iter().map(|c| c.name).collect();
         names.sort_unstable();
         names.dedup();

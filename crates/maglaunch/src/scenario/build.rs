@@ -21,6 +21,7 @@ use crate::models::field_levitation::FieldLevitation;
 use crate::models::gravity::Gravity;
 use crate::models::levitation::{Levitation, LevitationLaw};
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
+use crate::models::stabiliser::LateralStabiliser;
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
 use crate::models::thrust_lag::ThrustLag;
@@ -79,6 +80,11 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
             air_density_kg_m3: cfg.aero.air_density_kg_m3,
         },
         stator: stator(&cfg.stator),
+        // The stabiliser's states follow the motor's.
+        stabiliser: cfg
+            .stabiliser
+            .as_ref()
+            .map(|s| stabiliser(s, usize::from(cfg.motor.thrust_lag_s.is_some()))),
         wind: wind_field(&cfg.wind, cfg.simulation.t_end_s),
         payload: None,
     };
@@ -288,6 +294,18 @@ fn motor(m: &MotorConfig) -> Motor {
         point_b_m: body_point(&m.application_point),
         brake: None,
         lag,
+    }
+}
+
+fn stabiliser(s: &StabiliserConfig, state_index: usize) -> LateralStabiliser {
+    let point = |x: f64| Vector3::new(x, 0.0, -s.height_m);
+    LateralStabiliser {
+        points_b_m: [point(s.half_spacing_m), point(-s.half_spacing_m)],
+        kp_n_m: s.kp_n_m,
+        kd_n_s_m: s.kd_n_s_m,
+        force_limit_n: s.force_limit_n,
+        time_constant_s: 1.0 / (2.0 * std::f64::consts::PI * s.bandwidth_hz),
+        state_index,
     }
 }
 

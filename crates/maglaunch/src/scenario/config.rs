@@ -24,6 +24,9 @@ pub struct ScenarioConfig {
     pub aero: AeroConfig,
     #[serde(default)]
     pub stator: StatorConfig,
+    /// Active lateral stabilisation by the linear motor (absent: none, as in the paper).
+    #[serde(default)]
+    pub stabiliser: Option<StabiliserConfig>,
     #[serde(default)]
     pub track: TrackConfig,
     #[serde(default)]
@@ -45,6 +48,34 @@ pub struct ScenarioConfig {
     /// The default grid of `maglaunch sweep` (ignored by a single run).
     #[serde(default)]
     pub sweep: Option<SweepConfig>,
+}
+
+/// `[stabiliser]`: two lateral actuators at `+-half_spacing_m` along the cart's centre line
+/// (at `height_m` above the support bottoms) under a PD law on their lateral positions
+/// (`models::stabiliser`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StabiliserConfig {
+    /// Proportional gain, N/m of an actuator point's lateral offset.
+    pub kp_n_m: f64,
+    /// Derivative gain, N s/m.
+    pub kd_n_s_m: f64,
+    /// Force limit of each actuator, N.
+    pub force_limit_n: f64,
+    /// The drive's bandwidth (a first-order lag of time constant 1 / (2 pi f)), Hz.
+    pub bandwidth_hz: f64,
+    #[serde(default = "default_actuator_half_spacing")]
+    pub half_spacing_m: f64,
+    #[serde(default = "default_actuator_height")]
+    pub height_m: f64,
+}
+
+fn default_actuator_half_spacing() -> f64 {
+    0.2
+}
+
+fn default_actuator_height() -> f64 {
+    0.033
 }
 
 /// `[sweep]`: grid axes `PATH=LO:HI:N`, as `--grid` takes them.

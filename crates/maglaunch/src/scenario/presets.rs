@@ -29,6 +29,10 @@ pub const PRESETS: &[Preset] = &[
         "paper-lateral",
         "paper 4.2: detached from the stator, field-cooled at 3 mm, 2 mm lateral offset, 2 s"
     ),
+    preset!(
+        "lateral-stabilised",
+        "beyond the paper: 4.2's 2 mm lateral case with active lateral stabilisation by the linear motor, 2 s"
+    ),
     preset!("paper-takeoff-calm", "paper 5.1: UAV takeoff in calm air (50 N, separation on lift), 6 s"),
     preset!("paper-takeoff-headwind", "paper 5.1: UAV takeoff into a 5 m/s headwind, 6 s"),
     preset!("paper-takeoff-tailwind", "paper 5.1: UAV takeoff with a 5 m/s tailwind, 6 s"),

@@ -111,6 +111,9 @@ impl ScenarioConfig {
         c.within("aero.cla_m2", self.aero.cla_m2, -100.0, 100.0, "finite and within +-100 m^2");
         c.positive_up_to("aero.air_density_kg_m3", self.aero.air_density_kg_m3, 100.0, "kg/m^3");
         check_stator(&mut c, &self.stator);
+        if let Some(s) = &self.stabiliser {
+            check_stabiliser(&mut c, s);
+        }
         check_track(&mut c, &self.track);
         check_initial(&mut c, &self.initial, &self.track);
         check_simulation(&mut c, &self.simulation);
@@ -314,6 +317,15 @@ fn check_motor(c: &mut Checker, m: &MotorConfig) {
     if let Some(tau) = m.thrust_lag_s {
         c.within("motor.thrust_lag_s", tau, 1e-4, 10.0, "finite and in [1e-4, 10] s");
     }
+}
+
+fn check_stabiliser(c: &mut Checker, s: &StabiliserConfig) {
+    c.within("stabiliser.kp_n_m", s.kp_n_m, 0.0, 1e6, "finite and in [0, 1e6] N/m");
+    c.within("stabiliser.kd_n_s_m", s.kd_n_s_m, 0.0, 1e4, "finite and in [0, 1e4] N s/m");
+    c.within("stabiliser.force_limit_n", s.force_limit_n, 1e-3, 1e4, "finite and in [1e-3, 1e4] N");
+    c.within("stabiliser.bandwidth_hz", s.bandwidth_hz, 0.1, 1e4, "finite and in [0.1, 1e4] Hz");
+    c.positive_up_to("stabiliser.half_spacing_m", s.half_spacing_m, 10.0, "m");
+    c.within("stabiliser.height_m", s.height_m, -1.0, 1.0, "finite and within +-1 m");
 }
 
 fn check_stator(c: &mut Checker, s: &StatorConfig) {

@@ -1,0 +1,130 @@
+//! Active lateral stabilisation by the linear motor: two lateral actuators (front and rear,
+//! on the cart's centre line at the motor's height) push the cart sideways under a PD law on
+//! their own lateral positions, which controls the cart's lateral offset and its yaw together.
+//!
+//! ```text
+//!   y_k   = (r_T + R p_k).y                  lateral position of actuator point k (track y)
+//!   F_c,k = -(k_p y_k + k_d dy_k/dt)         commanded force, clipped to +-F_max
+//!   dF_k/dt = (F_c,k - F_k) / tau             the drive's bandwidth as a first-order lag
+//! ```
+//!
+//! `F_k` (N, track y, positive to the right) acts at `p_k` (body axes, relative to O); the two
+//! forces are states of their own (appended to the cart's body states, after the motor's). The
+//! sum of the two is a lateral force, their difference a yaw moment `2 a F` for actuators at
+//! `+-a`, so the law on `y_front` and `y_rear` is a PD on `y` and on `a psi`. `tau = 1 / (2 pi
+//! f_b)` for a drive of bandwidth `f_b`.
+//!
+//! Validity: a linear drive within its force limit (the clip is the only nonlinearity), fed
+//! with the true lateral positions (an ideal sensor: WARNING, no noise, no delay beyond the
+//! lag). The gains are the user's (`[stabiliser]`); an LQR design from `maglaunch modes` is not
+//! offered yet.
+
+use super::{ForceContext, ForceModel, LoadSum};
+use crate::wrench::Wrench;
+use nalgebra::Vector3;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct LateralStabiliser {
+    /// Front and rear actuator points, body axes relative to O.
+    pub points_b_m: [Vector3<f64>; 2],
+    /// Proportional gain on an actuator point's lateral position, N/m.
+    pub kp_n_m: f64,
+    /// Derivative gain, N s/m.
+    pub kd_n_s_m: f64,
+    /// Force limit of each actuator, N.
+    pub force_limit_n: f64,
+    /// The drive's time constant, s.
+    pub time_constant_s: f64,
+    /// Index of the front actuator's state among the cart's model states (the rear's follows).
+    pub state_index: usize,
+}
+
+impl LateralStabiliser {
+    /// Number of states the model owns (the two applied forces).
+    pub const STATES: usize = 2;
+
+    /// The forces the actuators apply (their states), N.
+    #[inline]
+    pub fn applied_n(&self, ctx: &ForceContext) -> [f64; 2] {
+        [ctx.model_states[self.state_index], ctx.model_states[self.state_index + 1]]
+    }
+
+    /// The commanded forces of the PD law, clipped to the limit.
+    pub fn commanded_n(&self, ctx: &ForceContext) -> [f64; 2] {
+        self.points_b_m.map(|p| {
+            let y = ctx.state.position_t_m.y + (ctx.rot_b_to_t * p).y;
+            let vy = ctx.point_velocity_t(&p).y;
+            (-(self.kp_n_m * y + self.kd_n_s_m * vy)).clamp(-self.force_limit_n, self.force_limit_n)
+        })
+    }
+
+    /// Writes `dF_k/dt` into `d`, indexed as the context's model states.
+    #[inline]
+    pub fn state_derivative(&self, ctx: &ForceContext, d: &mut [f64]) {
+        let (applied, commanded) = (self.applied_n(ctx), self.commanded_n(ctx));
+        for k in 0..2 {
+            d[self.state_index + k] = (commanded[k] - applied[k]) / self.time_constant_s;
+        }
+    }
+}
+
+impl ForceModel for LateralStabiliser {
+    fn wrench(&self, ctx: &ForceContext) -> Wrench {
+        let mut sum = LoadSum::default();
+        self.accumulate(ctx, &mut sum);
+        sum.total(ctx)
+    }
+
+    #[inline]
+    fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
+        let forces = self.applied_n(ctx);
+        for (p, f) in self.points_b_m.iter().zip(forces) {
+            sum.add_track_force(Vector3::new(0.0, f, 0.0), &(ctx.rot_b_to_t * p));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::body::{BodyState, MassProperties};
+    use nalgebra::Matrix3;
+
+    fn ctx(y_m: f64, vy_m_s: f64, states: [f64; 2]) -> ForceContext {
+        let mass = MassProperties::new(1.0, Vector3::zeros(), Matrix3::identity()).unwrap();
+        let mut s = [0.0; 13];
+        s[3] = 1.0;
+        s[1] = y_m;
+        s[8] = vy_m_s;
+        let mut c = ForceContext::free_body(0.0, BodyState::from_slice(&s), &mass, Vector3::zeros());
+        c.model_states[..2].copy_from_slice(&states);
+        c
+    }
+
+    fn stabiliser() -> LateralStabiliser {
+        LateralStabiliser {
+            points_b_m: [Vector3::new(0.2, 0.0, 0.0), Vector3::new(-0.2, 0.0, 0.0)],
+            kp_n_m: 1000.0,
+            kd_n_s_m: 20.0,
+            force_limit_n: 3.0,
+            time_constant_s: 0.01,
+            state_index: 0,
+        }
+    }
+
+    #[test]
+    fn analytic_the_law_pushes_back_within_its_limit_and_lags() {
+        let s = stabiliser();
+        // 1 mm to the right, still: -1 N at each actuator; moving right at 0.1 m/s: clipped.
+        assert_eq!(s.commanded_n(&ctx(1e-3, 0.0, [0.0; 2])), [-1.0, -1.0]);
+        assert_eq!(s.commanded_n(&ctx(1e-3, 0.1, [0.0; 2])), [-3.0, -3.0]);
+        let mut d = [0.0; 2];
+        s.state_derivative(&ctx(1e-3, 0.0, [0.5, 0.5]), &mut d);
+        assert!((d[0] + 150.0).abs() < 1e-9 && (d[1] + 150.0).abs() < 1e-9, "(-1 - 0.5) / 0.01");
+        // Equal forces: a pure lateral force; opposite: a pure yaw moment 2 a F.
+        let w = s.wrench(&ctx(0.0, 0.0, [1.0, 1.0]));
+        assert!((w.force_n.y - 2.0).abs() < 1e-12 && w.moment_n_m.norm() < 1e-12);
+        let w = s.wrench(&ctx(0.0, 0.0, [1.0, -1.0]));
+        assert!(w.force_n.norm() < 1e-12 && (w.moment_n_m.z - 0.4).abs() < 1e-12);
+    }
+}
