@@ -310,7 +310,18 @@ fn exit_cleanly_on_interrupt() {
     }
 }
 
+/// `maglaunch ... | head` closes the pipe before the output ends: stop quietly there, as Unix
+/// tools do (the default action of SIGPIPE), instead of panicking in `println!` on EPIPE.
+fn stop_quietly_on_a_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: restoring a signal's default disposition at start-up, before any thread runs.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    stop_quietly_on_a_closed_pipe();
     exit_cleanly_on_interrupt();
     let cli = Cli::parse();
     let result = match cli.command {

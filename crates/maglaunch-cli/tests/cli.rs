@@ -214,12 +214,34 @@ fn regress_modes_prints_the_trim_and_the_modes_and_refuses_what_it_cannot_do() {
     let sway = v["modes"].as_array().unwrap().iter().find(|m| m["dominant"][0][0] == "sway").unwrap();
     assert!((sway["frequency_hz"].as_f64().unwrap() - 8.46).abs() < 0.05, "{sway}");
     assert_eq!(v["a_matrix"].as_array().unwrap().len(), 12);
+    let o = maglaunch(&["modes", "free-flight-glide"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    for name in ["steady glide", "short_period", "phugoid", "dutch_roll", "roll_subsidence", "spiral"] {
+        assert!(out.contains(name), "{name}: {out}");
+    }
     let o = maglaunch(&["modes", "paper-takeoff-calm"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("not yet supported"), "{}", text(&o.stderr));
     let o = maglaunch(&["modes", "paper-lateral", "--at=-1"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("--at -1 is out of range"), "{}", text(&o.stderr));
+}
+
+#[test]
+fn regress_a_closed_output_pipe_ends_the_program_quietly() {
+    // `maglaunch modes ... | head -1`: the reader is gone before the output is written.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_maglaunch"))
+        .args(["modes", "free-flight-glide"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let stderr = text(&o.stderr);
+    assert!(!stderr.contains("panicked") && !stderr.contains("Broken pipe"), "{stderr}");
+    assert_ne!(o.status.code(), Some(101), "a panic's exit code");
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! time responses of the full nonlinear model.
 
 use maglaunch::analysis::metrics::CartMetrics;
-use maglaunch::analysis::modes::{cart_modes, Mode};
+use maglaunch::analysis::modes::{modes, Mode};
 use maglaunch::scenario::load_simulation;
 use std::f64::consts::PI;
 
@@ -24,7 +24,7 @@ fn analytic_heave_frequency_is_the_support_laws_and_its_damping_the_scenarios() 
     // decoupled, with four supports of stiffness k = F0/lambda exp(-g/lambda) at the trimmed
     // gap: f_n = sqrt(4 k / m) / (2 pi); the damping coefficient was set for zeta = 0.061.
     let s = sim("paper-longitudinal", &["cart.com.x_m=0.0"]);
-    let r = cart_modes(&s, 2.5).unwrap();
+    let r = modes(&s, 2.5).unwrap();
     let g = r.trim.gaps_m[0];
     assert!(r.trim.gaps_m.iter().all(|x| (x - g).abs() < 1e-9), "level: {:?}", r.trim.gaps_m);
     let (f0, lambda) = (28.42, 3.131e-3);
@@ -46,7 +46,7 @@ fn analytic_heave_frequency_is_the_support_laws_and_its_damping_the_scenarios() 
 #[test]
 fn analytic_the_trim_carries_the_offset_com_as_the_paper_says() {
     // The paper's settled pitch under a 0.1 m forward CoM: -0.005 rad, front supports lower.
-    let r = cart_modes(&sim("paper-longitudinal", &[]), 2.5).unwrap();
+    let r = modes(&sim("paper-longitudinal", &[]), 2.5).unwrap();
     assert!((r.trim.pitch_rad / -0.005 - 1.0).abs() < 0.02, "pitch {}", r.trim.pitch_rad);
     assert!(r.trim.gaps_m[0] < r.trim.gaps_m[2]);
     assert!(r.trim.residual < 1e-9 && r.trim.iterations > 0);
@@ -69,7 +69,7 @@ fn xval_lateral_modes_match_small_time_responses_of_the_nonlinear_model() {
             "motor.thrust_profile=[]",
             "initial.lateral_offset_m=0.0001",
         ];
-        let r = cart_modes(&sim("paper-lateral", &set), 0.0).unwrap();
+        let r = modes(&sim("paper-lateral", &set), 0.0).unwrap();
         let sway = mode(&r.modes, "sway");
         let linear = 1.0 / sway.frequency_hz;
         let response = period_of_lateral("paper-lateral", &set);
@@ -82,8 +82,8 @@ fn regress_reduced_pinning_has_a_slowly_growing_mode_and_full_pinning_none() {
     // Under the 20 N of the lateral run's first second, the reduced model (not conservative)
     // has one growing mode, the yaw-sway one (zeta -1.4e-4); the full model's modes all decay
     // (zeta >= 0.008) through their coupling with the damped heave.
-    let reduced = cart_modes(&sim("paper-lateral", &[]), 0.0).unwrap();
-    let full = cart_modes(&sim("paper-lateral", &["levitation.field.lateral_pinning=full"]), 0.0).unwrap();
+    let reduced = modes(&sim("paper-lateral", &[]), 0.0).unwrap();
+    let full = modes(&sim("paper-lateral", &["levitation.field.lateral_pinning=full"]), 0.0).unwrap();
     let growing = |r: &maglaunch::analysis::modes::ModesReport| {
         r.modes.iter().filter(|m| m.kind == "oscillatory" && m.damping_ratio < 0.0).count()
     };
@@ -101,7 +101,7 @@ fn regress_reduced_pinning_has_a_slowly_growing_mode_and_full_pinning_none() {
 /// it is that potential's Hessian: symmetric.
 fn stiffness(set: &[&str]) -> nalgebra::Matrix6<f64> {
     let s = sim("paper-lateral", set);
-    let r = cart_modes(&s, 3.0).unwrap();
+    let r = modes(&s, 3.0).unwrap();
     let body = &s.cart().unwrap().cart.mass;
     let (m, rg) = (body.mass_kg, body.com_b_m);
     let mut m6 = nalgebra::Matrix6::zeros();
@@ -138,4 +138,112 @@ fn analytic_full_pinning_is_conservative_and_reduced_pinning_is_not() {
     let reduced = lateral_asymmetry(&stiffness(&["levitation.field.lateral_pinning=reduced"]));
     assert!(full < 1e-5, "full: asymmetry {full:e}");
     assert!(reduced > 0.05, "reduced: asymmetry {reduced:e}");
+}
+
+/// The free flight started from the UAV's trim, with body rates `rates_deg_s`.
+fn glide_from_trim(
+    r: &maglaunch::analysis::modes::ModesReport,
+    rates_deg_s: [f64; 3],
+    t_end_s: f64,
+) -> maglaunch::launch::RunResult {
+    let (v, alpha, theta) = (r.trim.airspeed_m_s.unwrap(), r.trim.alpha_rad.unwrap(), r.trim.pitch_rad);
+    let (u, w) = (v * alpha.cos(), v * alpha.sin());
+    let (vx, vh) = (theta.cos() * u + theta.sin() * w, theta.sin() * u - theta.cos() * w);
+    let set = [
+        format!("free_flight.velocity_m_s=[{vx}, 0.0, {vh}]"),
+        format!("free_flight.pitch_deg={}", theta.to_degrees()),
+        format!("free_flight.rates_deg_s=[{}, {}, {}]", rates_deg_s[0], rates_deg_s[1], rates_deg_s[2]),
+        format!("simulation.t_end_s={t_end_s}"),
+        "simulation.output_rate_hz=100".to_string(),
+    ];
+    load_simulation("free-flight-glide", &set).unwrap().run().unwrap()
+}
+
+#[test]
+fn xval_uav_modes_against_time_responses_of_the_nonlinear_glide() {
+    let s = sim("free-flight-glide", &[]);
+    let r = modes(&s, 0.0).unwrap();
+    let named = |n: &str| {
+        r.modes.iter().find(|m| m.name == Some(n)).unwrap_or_else(|| panic!("no {n}: {:#?}", r.modes))
+    };
+    for n in ["short_period", "phugoid", "dutch_roll", "roll_subsidence", "spiral"] {
+        named(n);
+    }
+    // A glide from the trim holds it: the trim is the nonlinear model's equilibrium (an
+    // angle of attack 0.01 rad off would start a short period of ~0.01 rad/s).
+    let still = glide_from_trim(&r, [0.0; 3], 5.0);
+    let last = still.uav.last().unwrap();
+    let v = last.obs.state.velocity_b_m_s;
+    // (Only the density's rise over the 10 m of descent moves it: 5e-4 in speed.)
+    assert!((v.norm() / r.trim.airspeed_m_s.unwrap() - 1.0).abs() < 1e-3, "{}", v.norm());
+    assert!(last.obs.state.omega_b_rad_s.norm() < 1e-4);
+    // A small pitch and roll rate kick: the body velocities and rates of the nonlinear run
+    // against x' = drift + A x (RK4; the drift is the glide's descent, through which the
+    // density rises) from the same start, over 20 s, within 3 % of each one's swing.
+    let kick = [2.0, 2.0, 0.0];
+    let run = glide_from_trim(&r, kick, 20.0);
+    let n = r.a_matrix.len();
+    let a = nalgebra::DMatrix::from_fn(n, n, |i, j| r.a_matrix[i][j]);
+    let drift = nalgebra::DVector::from_column_slice(&r.drift);
+    let mut x = nalgebra::DVector::zeros(n);
+    x[9] = kick[0].to_radians();
+    x[10] = kick[1].to_radians();
+    let v0 = r.trim.airspeed_m_s.unwrap();
+    let trim_b = [v0 * r.trim.alpha_rad.unwrap().cos(), 0.0, v0 * r.trim.alpha_rad.unwrap().sin()];
+    let (h, mut k) = (1e-3, 0usize);
+    let mut worst = [0.0_f64; 6];
+    let mut swing = [0.0_f64; 6];
+    for row in &run.uav {
+        while (k as f64) * h < row.obs.t_s - 1e-12 {
+            let f = |x: &nalgebra::DVector<f64>| &drift + &a * x;
+            let k1 = f(&x);
+            let k2 = f(&(&x + &k1 * (h / 2.0)));
+            let k3 = f(&(&x + &k2 * (h / 2.0)));
+            let k4 = f(&(&x + &k3 * h));
+            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+            k += 1;
+        }
+        let s = &row.obs.state;
+        let got = [
+            s.velocity_b_m_s.x - trim_b[0],
+            s.velocity_b_m_s.y,
+            s.velocity_b_m_s.z - trim_b[2],
+            s.omega_b_rad_s.x,
+            s.omega_b_rad_s.y,
+            s.omega_b_rad_s.z,
+        ];
+        for i in 0..6 {
+            worst[i] = worst[i].max((got[i] - x[6 + i]).abs());
+            swing[i] = swing[i].max(x[6 + i].abs());
+        }
+    }
+    for i in 0..6 {
+        assert!(
+            worst[i] < 0.03 * swing[i],
+            "state {}: {:e} against a swing of {:e}",
+            6 + i,
+            worst[i],
+            swing[i]
+        );
+    }
+    // The phugoid's period in the nonlinear speed: the kicked glide's speed less the unkicked
+    // one's (which drifts with the density), its crossings over 40 s.
+    let long = glide_from_trim(&r, [0.0, 2.0, 0.0], 40.0);
+    let base = glide_from_trim(&r, [0.0; 3], 40.0);
+    assert_eq!(long.uav.len(), base.uav.len());
+    let t: Vec<f64> = long.uav.iter().map(|u| u.obs.t_s).collect();
+    let du: Vec<f64> = long
+        .uav
+        .iter()
+        .zip(&base.uav)
+        .map(|(k, b)| k.obs.state.velocity_b_m_s.norm() - b.obs.state.velocity_b_m_s.norm())
+        .collect();
+    let crossings: Vec<f64> = (1..du.len())
+        .filter(|&i| t[i] > 2.0 && du[i - 1] * du[i] < 0.0)
+        .map(|i| t[i - 1] + (t[i] - t[i - 1]) * du[i - 1] / (du[i - 1] - du[i]))
+        .collect();
+    assert!(crossings.len() >= 6, "{crossings:?}");
+    let period = 2.0 * (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let phugoid = 1.0 / named("phugoid").frequency_hz;
+    assert!((period / phugoid - 1.0).abs() < 0.03, "phugoid: response {period} s, mode {phugoid} s");
 }

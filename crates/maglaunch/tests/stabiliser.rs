@@ -5,7 +5,7 @@
 
 use maglaunch::analysis::envelope::{find_limit, EnvelopeSpec};
 use maglaunch::analysis::metrics::CartMetrics;
-use maglaunch::analysis::modes::cart_modes;
+use maglaunch::analysis::modes::modes;
 use maglaunch::launch::RunStatus;
 use maglaunch::scenario::{load_simulation, Scenario};
 
@@ -48,7 +48,7 @@ fn xval_the_linearised_closed_loop_predicts_a_small_nonlinear_response() {
     // a fitted single frequency would not).
     let set = ["motor.thrust_profile=[]", "simulation.output_rate_hz=1000"];
     let sim = load_simulation("lateral-stabilised", &set.map(String::from)).unwrap();
-    let r = cart_modes(&sim, 0.0).unwrap();
+    let r = modes(&sim, 0.0).unwrap();
     let dy = 1e-4;
     let start = [
         format!("initial.height_m={}", r.trim.height_m),

@@ -2,7 +2,7 @@
 //! under its CoM offset) and the modes of its dynamics linearised there.
 
 use crate::Outcome;
-use maglaunch::analysis::modes::{cart_modes, ModesReport};
+use maglaunch::analysis::modes::{modes, ModesReport};
 use maglaunch::scenario::Scenario;
 
 pub fn execute(scenario: &str, overrides: &[String], at_t_s: f64, json: bool) -> anyhow::Result<Outcome> {
@@ -10,7 +10,7 @@ pub fn execute(scenario: &str, overrides: &[String], at_t_s: f64, json: bool) ->
         anyhow::bail!("--at {at_t_s} is out of range: it must be a finite time >= 0 s");
     }
     let sim = Scenario::load(scenario, overrides)?.build()?;
-    let report = cart_modes(&sim, at_t_s)?;
+    let report = modes(&sim, at_t_s)?;
     if json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
@@ -25,6 +25,39 @@ fn print(r: &ModesReport) {
         "{}: trim at t = {} s ({} Newton iterations, residual {:.1e})",
         r.scenario, t.at_t_s, t.iterations, t.residual
     );
+    if let (Some(v), Some(alpha)) = (t.airspeed_m_s, t.alpha_rad) {
+        println!(
+            "  steady glide at {:.1} m: airspeed {v:.4} m/s, alpha {alpha:.6} rad, pitch {:.6} rad, flight path {:.6} rad",
+            t.height_m,
+            t.pitch_rad,
+            t.pitch_rad - alpha
+        );
+    } else {
+        print_cart_trim(t);
+    }
+    println!(
+        "  {:<16} {:<12} {:>10} {:>10} {:>10} {:>12}  dominant motion (share of displacement)",
+        "mode", "kind", "f [Hz]", "period [s]", "zeta", "tau [s]"
+    );
+    for m in &r.modes {
+        let dominant: Vec<String> =
+            m.dominant.iter().map(|(n, s)| format!("{n} {:.0} %", 100.0 * s)).collect();
+        let period = if m.frequency_hz > 0.0 { format!("{:.4}", 1.0 / m.frequency_hz) } else { "-".into() };
+        let tau = m.time_constant_s.map_or("-".into(), |t| format!("{t:.4}"));
+        println!(
+            "  {:<16} {:<12} {:>10.4} {:>10} {:>10.4} {:>12}  {}",
+            m.name.unwrap_or("-"),
+            m.kind,
+            m.frequency_hz,
+            period,
+            m.damping_ratio,
+            tau,
+            dominant.join(", ")
+        );
+    }
+}
+
+fn print_cart_trim(t: &maglaunch::analysis::modes::Trim) {
     println!(
         "  height {:.4} mm, pitch {:.6} rad, roll {:.6} rad, lateral {:.4} mm; gaps fl {:.4}, fr {:.4}, rl {:.4}, rr {:.4} mm",
         t.height_m * 1e3,
@@ -38,24 +71,5 @@ fn print(r: &ModesReport) {
     );
     if t.track_accel_m_s2.abs() > 1e-9 {
         println!("  (accelerating along the track at {:.4} m/s^2: a quasi-steady trim)", t.track_accel_m_s2);
-    }
-    println!(
-        "  {:<12} {:>10} {:>10} {:>10} {:>12}  dominant motion (share of displacement)",
-        "mode", "f [Hz]", "period [s]", "zeta", "tau [s]"
-    );
-    for m in &r.modes {
-        let dominant: Vec<String> =
-            m.dominant.iter().map(|(n, s)| format!("{n} {:.0} %", 100.0 * s)).collect();
-        let period = if m.frequency_hz > 0.0 { format!("{:.4}", 1.0 / m.frequency_hz) } else { "-".into() };
-        let tau = m.time_constant_s.map_or("-".into(), |t| format!("{t:.4}"));
-        println!(
-            "  {:<12} {:>10.4} {:>10} {:>10.4} {:>12}  {}",
-            m.kind,
-            m.frequency_hz,
-            period,
-            m.damping_ratio,
-            tau,
-            dominant.join(", ")
-        );
     }
 }

@@ -1,6 +1,6 @@
-//! Trim and modes of the cart: the static equilibrium under its loads (gaps, pitch and roll
-//! from its CoM offset), the dynamics linearised there, and each mode's frequency, damping
-//! and dominant motion.
+//! Trim and modes: of the cart (the static equilibrium under its loads: gaps, pitch and roll
+//! from its CoM offset) and of the UAV alone (its trimmed, wings-level steady glide), the
+//! dynamics linearised there, and each mode's frequency, damping and dominant motion.
 //!
 //! **Trim.** Unknowns: lateral position `y`, height (`z`, down), roll, pitch, yaw, and the
 //! states the models own (a thrust lag's applied thrust); fixed: `x`, zero velocities and
@@ -10,6 +10,14 @@
 //! its trim is then the quasi-steady attitude under the thrust (`--at T` picks the thrust).
 //! Newton's method with a finite-difference Jacobian solved by SVD (directions with no
 //! restoring force, e.g. yaw on a closed-form law, stay where they start).
+//!
+//! **UAV trim.** Unknowns: airspeed `V`, angle of attack `alpha` and pitch `theta` (flight
+//! path `gamma = theta - alpha`), wings level, no sideslip, no rates, at the free flight's
+//! start height; residuals: the body accelerations `u'`, `w'` and `q'`. The modes are named
+//! the aircraft way from their eigenvectors (longitudinal: `u/V`, `w/V`, `theta`, `q/|lambda|`;
+//! lateral: `v/V`, `phi`, `psi`, `p/|lambda|`, `r/|lambda|`): the faster longitudinal
+//! oscillation is the short period, the slower the phugoid; the lateral oscillation the Dutch
+//! roll; the fastest lateral real root the roll subsidence, the slowest the spiral.
 //!
 //! **Linearisation.** Minimal state `x = [r_t (3), dtheta (3), v_b (3), w_b (3), model
 //! states]` with the attitude `q = q_trim (x) exp(dtheta)` (a rotation vector in body axes,
@@ -28,10 +36,12 @@
 //! Units SI; frequencies in Hz. Validity: small motions about the trim; where the support
 //! law is not smooth (contact, a support off the field table) the linearisation means nothing.
 //!
-//! WARNING: the UAV's modes (short period, phugoid, Dutch roll, spiral, roll subsidence) and
-//! the attached assembly's are not computed yet: only the cart alone (`Plan::Cart`).
+//! WARNING: the attached assembly's modes (cart carrying the UAV) are not computed yet: a
+//! takeoff is refused.
 
+use crate::launch::free_flight::FreeFlight;
 use crate::launch::{CartDynamics, Plan, Simulation, CART_STATE_LEN};
+use maglaunch_ode::OdeSystem;
 use nalgebra::{Complex, DMatrix, DVector, UnitQuaternion, Vector3};
 use serde::Serialize;
 
@@ -65,6 +75,9 @@ pub struct Trim {
     pub iterations: usize,
     /// Acceleration along the track (the thrust's; not a residual).
     pub track_accel_m_s2: f64,
+    /// The UAV's trimmed airspeed and angle of attack (its flight path is `pitch - alpha`).
+    pub airspeed_m_s: Option<f64>,
+    pub alpha_rad: Option<f64>,
 }
 
 /// One mode of the linearised cart.
@@ -83,6 +96,9 @@ pub struct Mode {
     pub time_constant_s: Option<f64>,
     /// The motions that make up at least 10 % of the mode's displacement, largest first.
     pub dominant: Vec<(String, f64)>,
+    /// The aircraft name of a UAV mode (`short_period`, `phugoid`, `dutch_roll`,
+    /// `roll_subsidence`, `spiral`, `height`, ...); `None` for the cart's.
+    pub name: Option<&'static str>,
 }
 
 impl Mode {
@@ -101,22 +117,39 @@ pub struct ModesReport {
     /// The state matrix, row-major, minimal state order (see the module docs).
     pub state_names: Vec<String>,
     pub a_matrix: Vec<Vec<f64>>,
+    /// The minimal state's rate at the trim itself (the glide's descent, a driven cart's
+    /// track-wise acceleration; zero for a cart at rest): the linear model is
+    /// `x' = drift + A x`.
+    pub drift: Vec<f64>,
 }
 
 /// Trim, linearise and analyse the cart of `sim` at time `at_t_s` (for its thrust and wind).
-pub fn cart_modes(sim: &Simulation, at_t_s: f64) -> Result<ModesReport, ModesError> {
-    let Plan::Cart(d) = &sim.plan else { return Err(ModesError::Unsupported(sim.name.clone())) };
+pub fn modes(sim: &Simulation, at_t_s: f64) -> Result<ModesReport, ModesError> {
+    let d = match &sim.plan {
+        Plan::Cart(d) => d,
+        Plan::FreeFlight(f) => return uav_modes(sim, f, at_t_s),
+        Plan::Takeoff(_) => return Err(ModesError::Unsupported(sim.name.clone())),
+    };
     let trim_state = trim(d, &sim.initial_state, at_t_s)?;
     let (trim_report, y0) = trim_state;
-    let a = linearise(d, &y0, at_t_s);
-    let modes = modes_of(&a, d)?;
+    let rhs = |y: &[f64], dy: &mut [f64]| d.rhs_slice(at_t_s, y, dy);
+    let a = linearise(&rhs, &y0);
+    let drift = minimal_rhs(&rhs, &y0, &vec![0.0; y0.len() - 1]);
+    let modes = modes_of(&a, &|v| cart_motions(v, d))?;
     let mut names: Vec<String> =
         ["x", "y", "z", "dtheta_x", "dtheta_y", "dtheta_z", "u", "v", "w", "p", "q", "r"]
             .map(String::from)
             .to_vec();
     names.extend((CART_STATE_LEN..d.state_len()).map(|i| format!("model_state_{}", i - CART_STATE_LEN)));
     let a_matrix = (0..a.nrows()).map(|i| a.row(i).iter().copied().collect()).collect();
-    Ok(ModesReport { scenario: sim.name.clone(), trim: trim_report, modes, state_names: names, a_matrix })
+    Ok(ModesReport {
+        scenario: sim.name.clone(),
+        trim: trim_report,
+        modes,
+        state_names: names,
+        a_matrix,
+        drift,
+    })
 }
 
 /// Full state from the trim unknowns `[y, z, roll, pitch, yaw, model states...]`.
@@ -211,6 +244,8 @@ fn trim(d: &CartDynamics, initial: &[f64], t_s: f64) -> Result<(Trim, Vec<f64>),
             residual,
             iterations,
             track_accel_m_s2,
+            airspeed_m_s: None,
+            alpha_rad: None,
         },
         y,
     ))
@@ -231,11 +266,14 @@ fn perturbed(y0: &[f64], dx: &[f64]) -> Vec<f64> {
     y
 }
 
+/// A body's right-hand side at a full state.
+type Rhs<'a> = dyn Fn(&[f64], &mut [f64]) + 'a;
+
 /// Minimal-state derivative at the perturbation `dx`: `[r', dtheta' = w, v', w', models']`.
-fn minimal_rhs(d: &CartDynamics, t_s: f64, y0: &[f64], dx: &[f64]) -> Vec<f64> {
+fn minimal_rhs(rhs: &Rhs<'_>, y0: &[f64], dx: &[f64]) -> Vec<f64> {
     let y = perturbed(y0, dx);
     let mut dy = vec![0.0; y.len()];
-    d.rhs_slice(t_s, &y, &mut dy);
+    rhs(&y, &mut dy);
     let mut f = Vec::with_capacity(dx.len());
     f.extend_from_slice(&dy[..3]);
     f.extend_from_slice(&y[10..13]);
@@ -244,8 +282,8 @@ fn minimal_rhs(d: &CartDynamics, t_s: f64, y0: &[f64], dx: &[f64]) -> Vec<f64> {
     f
 }
 
-fn linearise(d: &CartDynamics, y0: &[f64], t_s: f64) -> DMatrix<f64> {
-    let n = d.state_len() - 1;
+fn linearise(rhs: &Rhs<'_>, y0: &[f64]) -> DMatrix<f64> {
+    let n = y0.len() - 1;
     let mut a = DMatrix::zeros(n, n);
     for j in 0..n {
         let h = if j < 6 { 1e-7 } else { 1e-6 };
@@ -253,7 +291,7 @@ fn linearise(d: &CartDynamics, y0: &[f64], t_s: f64) -> DMatrix<f64> {
         dp[j] = h;
         let mut dm = vec![0.0; n];
         dm[j] = -h;
-        let (fp, fm) = (minimal_rhs(d, t_s, y0, &dp), minimal_rhs(d, t_s, y0, &dm));
+        let (fp, fm) = (minimal_rhs(rhs, y0, &dp), minimal_rhs(rhs, y0, &dm));
         for i in 0..n {
             a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
         }
@@ -282,7 +320,7 @@ fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> DVector<Complex<f64>> 
 }
 
 /// The displacement motions of an eigenvector, as lengths at the supports.
-fn motions(v: &DVector<Complex<f64>>, d: &CartDynamics) -> Vec<(String, f64)> {
+fn cart_motions(v: &DVector<Complex<f64>>, d: &CartDynamics) -> Vec<(String, f64)> {
     let arms = d.cart.supports_b_m();
     let half_wheelbase = arms.iter().map(|p| p.x.abs()).fold(0.0, f64::max);
     let half_gauge = arms.iter().map(|p| p.y.abs()).fold(0.0, f64::max);
@@ -294,17 +332,21 @@ fn motions(v: &DVector<Complex<f64>>, d: &CartDynamics) -> Vec<(String, f64)> {
         ("pitch", v[4].norm() * half_wheelbase),
         ("yaw", v[5].norm() * half_wheelbase),
     ];
-    let total: f64 = parts.iter().map(|(_, a)| a * a).sum::<f64>().sqrt().max(f64::MIN_POSITIVE);
-    let mut out: Vec<(String, f64)> = parts
-        .iter()
-        .map(|(n, a)| ((*n).to_owned(), a * a / (total * total)))
-        .filter(|(_, s)| *s >= 0.1)
-        .collect();
+    shares(&parts)
+}
+
+/// Each part's share of the squared total, those of at least 10 %, largest first.
+fn shares(parts: &[(&str, f64)]) -> Vec<(String, f64)> {
+    let total: f64 = parts.iter().map(|(_, a)| a * a).sum::<f64>().max(f64::MIN_POSITIVE);
+    let mut out: Vec<(String, f64)> =
+        parts.iter().map(|(n, a)| ((*n).to_owned(), a * a / total)).filter(|(_, s)| *s >= 0.1).collect();
     out.sort_by(|a, b| b.1.total_cmp(&a.1));
     out
 }
 
-fn modes_of(a: &DMatrix<f64>, d: &CartDynamics) -> Result<Vec<Mode>, ModesError> {
+type Motions<'a> = dyn Fn(&DVector<Complex<f64>>) -> Vec<(String, f64)> + 'a;
+
+fn modes_of(a: &DMatrix<f64>, motions: &Motions<'_>) -> Result<Vec<Mode>, ModesError> {
     let eig = a.clone().try_schur(1e-14, 10_000).ok_or(ModesError::NoEigenvalues)?.complex_eigenvalues();
     // A scale for "near zero": the largest eigenvalue's size.
     let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max).max(1e-12);
@@ -327,7 +369,8 @@ fn modes_of(a: &DMatrix<f64>, d: &CartDynamics) -> Result<Vec<Mode>, ModesError>
             natural_frequency_hz: l.norm() / (2.0 * std::f64::consts::PI),
             damping_ratio: if neutral { 0.0 } else { -l.re / l.norm() },
             time_constant_s: (!oscillatory && !neutral).then(|| -1.0 / l.re),
-            dominant: motions(&v, d),
+            dominant: motions(&v),
+            name: None,
         });
     }
     modes.sort_by(|a, b| {
@@ -336,4 +379,163 @@ fn modes_of(a: &DMatrix<f64>, d: &CartDynamics) -> Result<Vec<Mode>, ModesError>
             .then(b.frequency_hz.total_cmp(&a.frequency_hz).reverse())
     });
     Ok(modes)
+}
+
+/// The UAV's trim unknowns `[V, alpha, theta]` as a full state at the start position.
+fn glide_state(start: &[f64], x: &[f64]) -> [f64; 13] {
+    let mut y = [0.0; 13];
+    y[..3].copy_from_slice(&start[..3]);
+    let q = UnitQuaternion::from_euler_angles(0.0, x[2], 0.0);
+    y[3..7].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+    y[7] = x[0] * x[1].cos();
+    y[9] = x[0] * x[1].sin();
+    y
+}
+
+fn glide_residual(f: &FreeFlight, t_s: f64, y: &[f64; 13]) -> [f64; 3] {
+    let mut dy = [0.0; 13];
+    f.rhs(t_s, y, &mut dy);
+    [dy[7], dy[9], dy[11]]
+}
+
+/// The trimmed steady glide (wings level) at the start height, by Newton's method.
+fn glide_trim(f: &FreeFlight, start: &[f64], t_s: f64) -> Result<(Trim, [f64; 13]), ModesError> {
+    let speed = Vector3::new(start[7], start[8], start[9]).norm().max(1.0);
+    let e = crate::frames::EulerAngles::from_rotation(
+        crate::frames::attitude_from_components(&start[3..7]).to_rotation_matrix().matrix(),
+    );
+    let mut x = [speed, 0.05, e.pitch_rad];
+    let mut r = glide_residual(f, t_s, &glide_state(start, &x));
+    let mut iterations = 0;
+    while max_abs(&r) > 1e-11 && iterations < 60 {
+        iterations += 1;
+        let mut jac = nalgebra::Matrix3::zeros();
+        for j in 0..3 {
+            let h = 1e-7 * x[j].abs().max(1.0);
+            let (mut xp, mut xm) = (x, x);
+            xp[j] += h;
+            xm[j] -= h;
+            let (rp, rm) = (
+                glide_residual(f, t_s, &glide_state(start, &xp)),
+                glide_residual(f, t_s, &glide_state(start, &xm)),
+            );
+            for i in 0..3 {
+                jac[(i, j)] = (rp[i] - rm[i]) / (2.0 * h);
+            }
+        }
+        let Some(step) = jac.lu().solve(&Vector3::from(r)) else { break };
+        let mut lambda = 1.0;
+        loop {
+            let cand = [x[0] - lambda * step[0], x[1] - lambda * step[1], x[2] - lambda * step[2]];
+            let rc = glide_residual(f, t_s, &glide_state(start, &cand));
+            if max_abs(&rc) < max_abs(&r) || lambda < 1e-4 {
+                x = cand;
+                r = rc;
+                break;
+            }
+            lambda *= 0.5;
+        }
+    }
+    let residual = max_abs(&r);
+    if residual.is_nan() || residual > 1e-8 {
+        return Err(ModesError::NoTrim { iterations, residual });
+    }
+    let y = glide_state(start, &x);
+    let trim = Trim {
+        at_t_s: t_s,
+        lateral_m: y[1],
+        height_m: -y[2],
+        roll_rad: 0.0,
+        pitch_rad: x[2],
+        yaw_rad: 0.0,
+        gaps_m: [f64::NAN; 4],
+        residual,
+        iterations,
+        track_accel_m_s2: 0.0,
+        airspeed_m_s: Some(x[0]),
+        alpha_rad: Some(x[1]),
+    };
+    Ok((trim, y))
+}
+
+/// A UAV eigenvector's motions as angles: speed `u/V`, `alpha ~ w/V`, `beta ~ v/V`, the
+/// attitude angles, and the rates as the angle they sweep in `1/|lambda|`.
+fn uav_motions(v: &DVector<Complex<f64>>, speed: f64, lambda: f64) -> Vec<(String, f64)> {
+    let l = lambda.max(1e-9);
+    shares(&[
+        ("speed", v[6].norm() / speed),
+        ("alpha", v[8].norm() / speed),
+        ("pitch", (v[4].norm()).max(v[10].norm() / l)),
+        ("beta", v[7].norm() / speed),
+        ("roll", (v[3].norm()).max(v[9].norm() / l)),
+        ("yaw", (v[5].norm()).max(v[11].norm() / l)),
+        ("height", v[2].norm() / speed * l),
+    ])
+}
+
+/// Names the UAV's modes the aircraft way (see the module docs).
+fn name_uav_modes(modes: &mut [Mode]) {
+    let longitudinal = |m: &Mode| {
+        m.dominant
+            .iter()
+            .filter(|(n, _)| ["speed", "alpha", "pitch", "height"].contains(&n.as_str()))
+            .map(|(_, s)| s)
+            .sum::<f64>()
+            >= 0.5
+    };
+    let mut osc_lon: Vec<usize> =
+        (0..modes.len()).filter(|&i| modes[i].kind == "oscillatory" && longitudinal(&modes[i])).collect();
+    osc_lon.sort_by(|&a, &b| modes[b].natural_frequency_hz.total_cmp(&modes[a].natural_frequency_hz));
+    if let Some(&i) = osc_lon.first() {
+        modes[i].name = Some(if osc_lon.len() > 1 { "short_period" } else { "phugoid" });
+    }
+    if let Some(&i) = osc_lon.get(1) {
+        modes[i].name = Some("phugoid");
+    }
+    for m in modes.iter_mut().filter(|m| m.kind == "oscillatory" && m.name.is_none()) {
+        m.name = Some(if longitudinal(m) { "longitudinal" } else { "dutch_roll" });
+    }
+    let mut real_lat: Vec<usize> = (0..modes.len())
+        .filter(|&i| matches!(modes[i].kind, "subsidence" | "divergence") && !longitudinal(&modes[i]))
+        .collect();
+    real_lat.sort_by(|&a, &b| modes[b].eigenvalue_re.abs().total_cmp(&modes[a].eigenvalue_re.abs()));
+    if let Some(&i) = real_lat.first() {
+        modes[i].name = Some("roll_subsidence");
+    }
+    if real_lat.len() > 1 {
+        let i = real_lat[real_lat.len() - 1];
+        modes[i].name = Some("spiral");
+    }
+    for m in modes.iter_mut().filter(|m| m.name.is_none()) {
+        m.name = Some(match m.kind {
+            "neutral" => "neutral",
+            _ if longitudinal(m) => "height",
+            _ => "lateral",
+        });
+    }
+}
+
+fn uav_modes(sim: &Simulation, f: &FreeFlight, at_t_s: f64) -> Result<ModesReport, ModesError> {
+    let (trim, y0) = glide_trim(f, &sim.initial_state, at_t_s)?;
+    let speed = Vector3::new(y0[7], y0[8], y0[9]).norm();
+    let rhs = |y: &[f64], dy: &mut [f64]| {
+        let (mut ya, mut da) = ([0.0; 13], [0.0; 13]);
+        ya.copy_from_slice(y);
+        f.rhs(at_t_s, &ya, &mut da);
+        dy.copy_from_slice(&da);
+    };
+    let a = linearise(&rhs, &y0);
+    let drift = minimal_rhs(&rhs, &y0, &[0.0; 12]);
+    let eig_scale = |v: &DVector<Complex<f64>>| {
+        // The eigenvalue the vector belongs to: |A v| / |v|.
+        let av = a.map(|x| Complex::new(x, 0.0)) * v;
+        av.norm() / v.norm().max(f64::MIN_POSITIVE)
+    };
+    let mut modes = modes_of(&a, &|v| uav_motions(v, speed, eig_scale(v)))?;
+    name_uav_modes(&mut modes);
+    let names = ["x", "y", "z", "dtheta_x", "dtheta_y", "dtheta_z", "u", "v", "w", "p", "q", "r"]
+        .map(String::from)
+        .to_vec();
+    let a_matrix = (0..a.nrows()).map(|i| a.row(i).iter().copied().collect()).collect();
+    Ok(ModesReport { scenario: sim.name.clone(), trim, modes, state_names: names, a_matrix, drift })
 }
