@@ -5,7 +5,7 @@
 //! Eqs. 1-6), `wrench` (force at a point -> force and moment), `models` (one file per force
 //! model, cart and UAV on one context type), `vehicle` (the cart and the UAV), `magnetics`
 //! (the rail's field and the support tables), `launch` (the phases of a run and the one loop
-//! that drives them), `scenario` (load -> validate -> build), `output` (the channel table,
+//! that drives them), `control` (trims, linearisations, the stabiliser's LQR design), `scenario` (load -> validate -> build), `output` (the channel table,
 //! CSV and JSON exporters, provenance), `analysis` (metrics, envelopes, the paper's claims),
 //! `identification` (fitting the levitation law). One path for every run kind:
 //! `Scenario::load(..)?.build()?.run()?`. The library prints nothing; the CLI owns the
@@ -14,6 +14,7 @@
 pub mod analysis;
 pub mod batch;
 pub mod body;
+pub mod control;
 pub mod frames;
 pub mod identification;
 pub mod launch;

@@ -42,11 +42,18 @@ fn xval_the_stabiliser_settles_the_papers_lateral_case_within_its_force_limit() 
 
 #[test]
 fn xval_the_linearised_closed_loop_predicts_a_small_nonlinear_response() {
+    for law in ["pd", "lqr"] {
+        closed_loop_against_its_linearisation(law);
+    }
+}
+
+fn closed_loop_against_its_linearisation(law: &str) {
     // From the trim (no thrust), a 0.1 mm lateral step: y(t) of the nonlinear run against
     // x' = A x from the same start (RK4, 0.1 ms), over 1 s; the modes are the eigenvalues of
     // that A, so agreement checks them (two close sway-yaw modes and the actuators' lags mix:
     // a fitted single frequency would not).
-    let set = ["motor.thrust_profile=[]", "simulation.output_rate_hz=1000"];
+    let law = format!("stabiliser.law={law}");
+    let set = ["motor.thrust_profile=[]", "simulation.output_rate_hz=1000", law.as_str()];
     let sim = load_simulation("lateral-stabilised", &set.map(String::from)).unwrap();
     let r = modes(&sim, 0.0).unwrap();
     let dy = 1e-4;
@@ -75,7 +82,7 @@ fn xval_the_linearised_closed_loop_predicts_a_small_nonlinear_response() {
         }
         worst = worst.max((o.state.position_t_m.y - x[1]).abs());
     }
-    assert!(worst < 0.01 * dy, "linear and nonlinear y differ by {worst:e} m of a {dy:e} m step");
+    assert!(worst < 0.01 * dy, "{law}: linear and nonlinear y differ by {worst:e} m of a {dy:e} m step");
     let oscillatory =
         r.modes.iter().filter(|m| m.kind == "oscillatory" && m.main_motion() != "heave").count();
     assert!(oscillatory >= 3);
@@ -102,4 +109,48 @@ fn regress_the_lateral_limit_with_the_stabiliser_beside_the_passive_one() {
         "fails only where it starts derailed: {}",
         fail.outcome
     );
+}
+
+#[test]
+fn xval_the_lqr_design_poles_are_those_of_the_simulated_closed_loop() {
+    // With a drive 200 times faster than the loop (1e4 Hz), the simulated closed loop's
+    // lateral modes (`modes`, full coupled model) are the design's poles eig(A - B K).
+    use maglaunch::control::{linear::cart_linearisation, lqr::lateral_model};
+    use maglaunch::models::stabiliser::ControlLaw;
+    let set: Vec<String> = ["stabiliser.law=lqr", "stabiliser.bandwidth_hz=10000"].map(String::from).to_vec();
+    let sim = load_simulation("lateral-stabilised", &set).unwrap();
+    let d = sim.cart().unwrap();
+    let st = d.models.stabiliser.as_ref().unwrap();
+    let ControlLaw::Gain(k) = &st.law else { panic!("an LQR law") };
+    let mut bare = d.clone();
+    bare.models.stabiliser = None;
+    let (a, y0) = cart_linearisation(&bare, &sim.initial_state, 0.0).unwrap();
+    let (a_lat, b) = lateral_model(&bare, &a, &y0, &st.points_b_m);
+    let mut design: Vec<f64> =
+        (a_lat - b * k).complex_eigenvalues().iter().filter(|l| l.im > 1e-6).map(|l| l.im).collect();
+    design.sort_by(f64::total_cmp);
+    let r = modes(&sim, 0.0).unwrap();
+    let lateral = |m: &&maglaunch::analysis::modes::Mode| {
+        m.kind == "oscillatory" && ["sway", "yaw", "roll"].contains(&m.main_motion())
+    };
+    let mut flown: Vec<f64> = r.modes.iter().filter(lateral).map(|m| m.eigenvalue_im).collect();
+    flown.sort_by(f64::total_cmp);
+    assert_eq!(design.len(), flown.len(), "{design:?} {flown:?}");
+    for (dsg, fl) in design.iter().zip(&flown) {
+        assert!((fl / dsg - 1.0).abs() < 0.02, "design {dsg} rad/s, flown {fl} rad/s");
+    }
+    // The LQR loop settles faster than the PD preset, within the same force limit.
+    let lqr =
+        CartMetrics::of(&run("lateral-stabilised", &["stabiliser.law=lqr"])).unwrap().stabiliser.unwrap();
+    let pd = CartMetrics::of(&run("lateral-stabilised", &[])).unwrap().stabiliser.unwrap();
+    assert!(lqr.settling_time_s < pd.settling_time_s && lqr.peak_force_n <= 5.0 + 1e-9, "{lqr:?} {pd:?}");
+    // A PD start that does not stabilise cannot start the design: a clear error.
+    let bad = Scenario::load(
+        "lateral-stabilised",
+        &["stabiliser.law=lqr".into(), "stabiliser.kp_n_m=0".into(), "stabiliser.kd_n_s_m=0".into()],
+    )
+    .unwrap()
+    .build();
+    let e = bad.map(|_| ()).unwrap_err().to_string();
+    assert!(e.contains("stabiliser.law") && e.contains("do not stabilise"), "{e}");
 }

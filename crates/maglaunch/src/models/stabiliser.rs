@@ -14,17 +14,33 @@
 //! `+-a`, so the law on `y_front` and `y_rear` is a PD on `y` and on `a psi`. `tau = 1 / (2 pi
 //! f_b)` for a drive of bandwidth `f_b`.
 //!
+//! With `law = "lqr"` the command is instead `F_c = -K x` on the lateral state
+//! `x = [y, phi, psi, y', p, r]` (track-frame lateral position and speed of O, roll, yaw, body
+//! roll and yaw rates), with `K` designed at build time from the cart's own linearisation
+//! (`control::lqr`), clipped the same way.
+//!
 //! Validity: a linear drive within its force limit (the clip is the only nonlinearity), fed
-//! with the true lateral positions (an ideal sensor: WARNING, no noise, no delay beyond the
-//! lag). The gains are the user's (`[stabiliser]`); an LQR design from `maglaunch modes` is not
-//! offered yet.
+//! with the true states (an ideal sensor: WARNING, no noise, no delay beyond the lag).
 
 use super::{ForceContext, ForceModel, LoadSum};
 use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
+/// State-feedback gains: row k is actuator k's (front, rear) on `[y, phi, psi, y', p, r]`.
+pub type Gain = nalgebra::SMatrix<f64, 2, 6>;
+
+/// How the command is formed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ControlLaw {
+    /// PD on each actuator point's lateral position (`kp_n_m`, `kd_n_s_m`).
+    Pd,
+    /// State feedback `F = -K x` on `[y, phi, psi, y', p, r]` (an LQR design).
+    Gain(Gain),
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct LateralStabiliser {
+    pub law: ControlLaw,
     /// Front and rear actuator points, body axes relative to O.
     pub points_b_m: [Vector3<f64>; 2],
     /// Proportional gain on an actuator point's lateral position, N/m.
@@ -49,13 +65,29 @@ impl LateralStabiliser {
         [ctx.model_states[self.state_index], ctx.model_states[self.state_index + 1]]
     }
 
-    /// The commanded forces of the PD law, clipped to the limit.
+    /// The commanded forces of the law, clipped to the limit.
     pub fn commanded_n(&self, ctx: &ForceContext) -> [f64; 2] {
-        self.points_b_m.map(|p| {
-            let y = ctx.state.position_t_m.y + (ctx.rot_b_to_t * p).y;
-            let vy = ctx.point_velocity_t(&p).y;
-            (-(self.kp_n_m * y + self.kd_n_s_m * vy)).clamp(-self.force_limit_n, self.force_limit_n)
-        })
+        let clip = |f: f64| f.clamp(-self.force_limit_n, self.force_limit_n);
+        match &self.law {
+            ControlLaw::Pd => self.points_b_m.map(|p| {
+                let y = ctx.state.position_t_m.y + (ctx.rot_b_to_t * p).y;
+                let vy = ctx.point_velocity_t(&p).y;
+                clip(-(self.kp_n_m * y + self.kd_n_s_m * vy))
+            }),
+            ControlLaw::Gain(k) => {
+                let r = &ctx.rot_b_to_t;
+                let x = nalgebra::SVector::<f64, 6>::from_row_slice(&[
+                    ctx.state.position_t_m.y,
+                    r[(2, 1)].atan2(r[(2, 2)]),
+                    r[(1, 0)].atan2(r[(0, 0)]),
+                    ctx.velocity_t_m_s.y,
+                    ctx.state.omega_b_rad_s.x,
+                    ctx.state.omega_b_rad_s.z,
+                ]);
+                let u = -(k * x);
+                [clip(u[0]), clip(u[1])]
+            }
+        }
     }
 
     /// Writes `dF_k/dt` into `d`, indexed as the context's model states.
@@ -103,6 +135,7 @@ mod tests {
 
     fn stabiliser() -> LateralStabiliser {
         LateralStabiliser {
+            law: ControlLaw::Pd,
             points_b_m: [Vector3::new(0.2, 0.0, 0.0), Vector3::new(-0.2, 0.0, 0.0)],
             kp_n_m: 1000.0,
             kd_n_s_m: 20.0,

@@ -8,6 +8,7 @@
 use super::config::*;
 use super::resources::Resources;
 use crate::body::{BodyState, MassProperties, BODY_STATE_LEN};
+use crate::control::lqr;
 use crate::frames::EulerAngles;
 use crate::launch::free_flight::FreeFlight;
 use crate::launch::takeoff::{AfterSeparation, Mount, SeparationRule, Takeoff};
@@ -21,7 +22,7 @@ use crate::models::field_levitation::FieldLevitation;
 use crate::models::gravity::Gravity;
 use crate::models::levitation::{Levitation, LevitationLaw};
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
-use crate::models::stabiliser::LateralStabiliser;
+use crate::models::stabiliser::{ControlLaw, LateralStabiliser};
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
 use crate::models::thrust_lag::ThrustLag;
@@ -39,6 +40,9 @@ use std::sync::Arc;
 pub enum BuildError {
     #[error("the field model (levitation.field, levitation.field_cooling_height_m) cannot be built: {0}")]
     FieldModel(#[from] TableError),
+    /// The LQR design of the lateral stabiliser failed (its PD start does not stabilise).
+    #[error("the stabiliser's LQR design failed: {0}")]
+    Lqr(String),
     /// Validation checks each body's inertia; a combination (the assembly) can still fail.
     #[error("the {body} mass properties are not those of a rigid body: {reason}")]
     MassProperties { body: &'static str, reason: String },
@@ -88,7 +92,13 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
         wind: wind_field(&cfg.wind, cfg.simulation.t_end_s),
         payload: None,
     };
-    let dynamics = CartDynamics::new(cart, models, rail_y_m, cfg.track.length_m);
+    let mut dynamics = CartDynamics::new(cart, models, rail_y_m, cfg.track.length_m);
+    if let Some(s) = cfg.stabiliser.as_ref().filter(|s| s.law == StabiliserLaw::Lqr) {
+        let law = lqr_law(&dynamics, s, &initial_state(&cfg.initial)).map_err(BuildError::Lqr)?;
+        if let Some(st) = dynamics.models.stabiliser.as_mut() {
+            st.law = law;
+        }
+    }
     let plan = match &cfg.uav {
         Some(u) => Plan::Takeoff(Box::new(takeoff(u, dynamics, cfg.simulation.site_altitude_m)?)),
         None => Plan::Cart(Box::new(dynamics)),
@@ -300,6 +310,7 @@ fn motor(m: &MotorConfig) -> Motor {
 fn stabiliser(s: &StabiliserConfig, state_index: usize) -> LateralStabiliser {
     let point = |x: f64| Vector3::new(x, 0.0, -s.height_m);
     LateralStabiliser {
+        law: ControlLaw::Pd,
         points_b_m: [point(s.half_spacing_m), point(-s.half_spacing_m)],
         kp_n_m: s.kp_n_m,
         kd_n_s_m: s.kd_n_s_m,
@@ -307,6 +318,27 @@ fn stabiliser(s: &StabiliserConfig, state_index: usize) -> LateralStabiliser {
         time_constant_s: 1.0 / (2.0 * std::f64::consts::PI * s.bandwidth_hz),
         state_index,
     }
+}
+
+/// The LQR law for the cart `d` (its stabiliser taken off for the design): trim and
+/// linearise at the start, take the lateral block, solve the CARE from the PD gains.
+fn lqr_law(d: &CartDynamics, s: &StabiliserConfig, initial: &[f64]) -> Result<ControlLaw, String> {
+    let Some(st) = &d.models.stabiliser else { return Err("no stabiliser".into()) };
+    let mut bare = d.clone();
+    bare.models.stabiliser = None;
+    let mut start = vec![0.0; bare.state_len()];
+    start[..initial.len().min(CART_STATE_LEN)].copy_from_slice(&initial[..CART_STATE_LEN]);
+    let (a, y0) =
+        crate::control::linear::cart_linearisation(&bare, &start, 0.0).map_err(|e| e.to_string())?;
+    let (a_lat, b) = lqr::lateral_model(&bare, &a, &y0, &st.points_b_m);
+    let weights = lqr::LqrWeights {
+        offset_m: s.lqr_offset_m,
+        roll_rad: s.lqr_roll_rad,
+        yaw_rad: s.lqr_yaw_rad,
+        force_n: s.force_limit_n,
+    };
+    let k0 = lqr::pd_gain(s.kp_n_m, s.kd_n_s_m, st.points_b_m.map(|p| p.x));
+    Ok(ControlLaw::Gain(lqr::design(&a_lat, &b, &weights, &k0)?.gain))
 }
 
 fn stator(s: &StatorConfig) -> StatorGuide {

@@ -68,6 +68,37 @@ pub struct StabiliserConfig {
     pub half_spacing_m: f64,
     #[serde(default = "default_actuator_height")]
     pub height_m: f64,
+    /// `pd` (the gains above) or `lqr` (state feedback designed from the cart's linearisation
+    /// at the start, weights by Bryson's rule; the PD gains start the design's iteration).
+    #[serde(default)]
+    pub law: StabiliserLaw,
+    /// The LQR's acceptable lateral offset, roll and yaw (Bryson's rule).
+    #[serde(default = "default_lqr_offset")]
+    pub lqr_offset_m: f64,
+    #[serde(default = "default_lqr_roll")]
+    pub lqr_roll_rad: f64,
+    #[serde(default = "default_lqr_yaw")]
+    pub lqr_yaw_rad: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum StabiliserLaw {
+    #[default]
+    Pd,
+    Lqr,
+}
+
+fn default_lqr_offset() -> f64 {
+    1e-3
+}
+
+fn default_lqr_roll() -> f64 {
+    0.01
+}
+
+fn default_lqr_yaw() -> f64 {
+    0.005
 }
 
 fn default_actuator_half_spacing() -> f64 {

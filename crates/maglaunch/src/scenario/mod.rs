@@ -186,6 +186,11 @@ impl Scenario {
                 };
                 Problem { path, value, allowed: format!("a field source covering the support table: {e}") }
             }
+            BuildError::Lqr(reason) => Problem {
+                path: "stabiliser.law".to_owned(),
+                value: "\"lqr\"".to_owned(),
+                allowed: format!("a design that converges: {reason}"),
+            },
             BuildError::MassProperties { body, reason } => Problem {
                 path: match body {
                     "cart" => "cart.inertia_kg_m2",

@@ -326,6 +326,9 @@ fn check_stabiliser(c: &mut Checker, s: &StabiliserConfig) {
     c.within("stabiliser.bandwidth_hz", s.bandwidth_hz, 0.1, 1e4, "finite and in [0.1, 1e4] Hz");
     c.positive_up_to("stabiliser.half_spacing_m", s.half_spacing_m, 10.0, "m");
     c.within("stabiliser.height_m", s.height_m, -1.0, 1.0, "finite and within +-1 m");
+    c.within("stabiliser.lqr_offset_m", s.lqr_offset_m, 1e-6, 0.1, "finite and in [1e-6, 0.1] m");
+    c.within("stabiliser.lqr_roll_rad", s.lqr_roll_rad, 1e-6, 1.0, "finite and in [1e-6, 1] rad");
+    c.within("stabiliser.lqr_yaw_rad", s.lqr_yaw_rad, 1e-6, 1.0, "finite and in [1e-6, 1] rad");
 }
 
 fn check_stator(c: &mut Checker, s: &StatorConfig) {

@@ -1,0 +1,275 @@
+//! Trims and linearisations, below the analyses and the scenario builder that use them
+//! (`analysis::modes`, the stabiliser's LQR design): the cart's static equilibrium and the
+//! UAV's steady glide by Newton's method, and the Jacobian of a body's right-hand side on a
+//! minimal state (see `analysis::modes` for the method and its checks).
+
+use crate::launch::free_flight::FreeFlight;
+use crate::launch::{CartDynamics, CART_STATE_LEN};
+use maglaunch_ode::OdeSystem;
+use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
+use serde::Serialize;
+
+/// No equilibrium was found.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("no trim found: after {iterations} Newton iterations the largest residual acceleration is {residual:e} (m/s^2 or rad/s^2)")]
+pub struct TrimError {
+    pub iterations: usize,
+    pub residual: f64,
+}
+
+/// The equilibrium found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Trim {
+    pub at_t_s: f64,
+    pub lateral_m: f64,
+    /// Height of the reference point above the magnets (up).
+    pub height_m: f64,
+    pub roll_rad: f64,
+    pub pitch_rad: f64,
+    pub yaw_rad: f64,
+    /// Support gaps fl, fr, rl, rr.
+    pub gaps_m: [f64; 4],
+    /// Largest residual acceleration left.
+    pub residual: f64,
+    pub iterations: usize,
+    /// Acceleration along the track (the thrust's; not a residual).
+    pub track_accel_m_s2: f64,
+    /// The UAV's trimmed airspeed and angle of attack (its flight path is `pitch - alpha`).
+    pub airspeed_m_s: Option<f64>,
+    pub alpha_rad: Option<f64>,
+}
+
+/// The cart's trim at `t_s` from `initial` and its linearisation there: `(A, trim state)`.
+pub fn cart_linearisation(
+    d: &CartDynamics,
+    initial: &[f64],
+    t_s: f64,
+) -> Result<(DMatrix<f64>, Vec<f64>), TrimError> {
+    let (_, y0) = trim(d, initial, t_s)?;
+    let a = linearise(&|y: &[f64], dy: &mut [f64]| d.rhs_slice(t_s, y, dy), &y0);
+    Ok((a, y0))
+}
+
+/// Full state from the trim unknowns `[y, z, roll, pitch, yaw, model states...]`.
+fn trim_state(base: &[f64], unknowns: &[f64]) -> Vec<f64> {
+    let mut y = base.to_vec();
+    y[1] = unknowns[0];
+    y[2] = unknowns[1];
+    let q = UnitQuaternion::from_euler_angles(unknowns[2], unknowns[3], unknowns[4]);
+    y[3..7].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+    y[7..13].fill(0.0);
+    y[CART_STATE_LEN..].copy_from_slice(&unknowns[5..]);
+    y
+}
+
+/// Residuals at a trim candidate: track-frame lateral and vertical accelerations, the angular
+/// accelerations, the models' state derivatives.
+fn trim_residual(d: &CartDynamics, t_s: f64, y: &[f64]) -> (Vec<f64>, f64) {
+    let mut dy = vec![0.0; y.len()];
+    d.rhs_slice(t_s, y, &mut dy);
+    let q = crate::frames::attitude_from_components(&y[3..7]);
+    let a_t = q * Vector3::new(dy[7], dy[8], dy[9]);
+    let mut r = vec![a_t.y, a_t.z, dy[10], dy[11], dy[12]];
+    r.extend_from_slice(&dy[CART_STATE_LEN..]);
+    (r, a_t.x)
+}
+
+pub(crate) fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+pub(crate) fn trim(d: &CartDynamics, initial: &[f64], t_s: f64) -> Result<(Trim, Vec<f64>), TrimError> {
+    let n_extra = d.state_len() - CART_STATE_LEN;
+    let mut base = vec![0.0; d.state_len()];
+    base[..CART_STATE_LEN].copy_from_slice(&initial[..CART_STATE_LEN]);
+    let e = crate::frames::EulerAngles::from_rotation(
+        crate::frames::attitude_from_components(&initial[3..7]).to_rotation_matrix().matrix(),
+    );
+    let mut x: Vec<f64> = vec![initial[1], initial[2], e.roll_rad, e.pitch_rad, e.yaw_rad];
+    x.extend(std::iter::repeat_n(0.0, n_extra));
+    let n = x.len();
+    let mut iterations = 0;
+    let (mut r, _) = trim_residual(d, t_s, &trim_state(&base, &x));
+    while max_abs(&r) > 1e-10 && iterations < 60 {
+        iterations += 1;
+        let mut jac = DMatrix::zeros(r.len(), n);
+        for j in 0..n {
+            let h = if j < 5 { 1e-8 } else { 1e-6 * x[j].abs().max(1.0) };
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[j] += h;
+            xm[j] -= h;
+            let (rp, _) = trim_residual(d, t_s, &trim_state(&base, &xp));
+            let (rm, _) = trim_residual(d, t_s, &trim_state(&base, &xm));
+            for i in 0..r.len() {
+                jac[(i, j)] = (rp[i] - rm[i]) / (2.0 * h);
+            }
+        }
+        let rhs = DVector::from_column_slice(&r);
+        let svd = jac.svd(true, true);
+        let smax = svd.singular_values.max();
+        let Ok(step) = svd.solve(&rhs, 1e-9 * smax.max(f64::MIN_POSITIVE)) else { break };
+        // Damped step: halve until the residual falls (the support law is strongly nonlinear).
+        let mut lambda = 1.0;
+        let current = max_abs(&r);
+        loop {
+            let cand: Vec<f64> = x.iter().zip(step.iter()).map(|(xi, s)| xi - lambda * s).collect();
+            let (rc, _) = trim_residual(d, t_s, &trim_state(&base, &cand));
+            if max_abs(&rc) < current || lambda < 1e-4 {
+                x = cand;
+                r = rc;
+                break;
+            }
+            lambda *= 0.5;
+        }
+    }
+    let residual = max_abs(&r);
+    // A NaN residual (a model with no answer there) is no trim either.
+    if residual.is_nan() || residual > 1e-8 {
+        return Err(TrimError { iterations, residual });
+    }
+    let y = trim_state(&base, &x);
+    let (_, track_accel_m_s2) = trim_residual(d, t_s, &y);
+    let gaps = d.support_positions_m(&y).map(|(g, _)| g);
+    Ok((
+        Trim {
+            at_t_s: t_s,
+            lateral_m: x[0],
+            height_m: -x[1],
+            roll_rad: x[2],
+            pitch_rad: x[3],
+            yaw_rad: x[4],
+            gaps_m: gaps,
+            residual,
+            iterations,
+            track_accel_m_s2,
+            airspeed_m_s: None,
+            alpha_rad: None,
+        },
+        y,
+    ))
+}
+
+/// Full state at the minimal perturbation `dx` of the trim `y0`.
+fn perturbed(y0: &[f64], dx: &[f64]) -> Vec<f64> {
+    let mut y = y0.to_vec();
+    for k in 0..3 {
+        y[k] += dx[k];
+    }
+    let q0 = crate::frames::attitude_from_components(&y0[3..7]);
+    let q = q0 * UnitQuaternion::from_scaled_axis(Vector3::new(dx[3], dx[4], dx[5]));
+    y[3..7].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+    for k in 6..dx.len() {
+        y[k + 1] += dx[k];
+    }
+    y
+}
+
+/// A body's right-hand side at a full state.
+pub(crate) type Rhs<'a> = dyn Fn(&[f64], &mut [f64]) + 'a;
+
+/// Minimal-state derivative at the perturbation `dx`: `[r', dtheta' = w, v', w', models']`.
+pub(crate) fn minimal_rhs(rhs: &Rhs<'_>, y0: &[f64], dx: &[f64]) -> Vec<f64> {
+    let y = perturbed(y0, dx);
+    let mut dy = vec![0.0; y.len()];
+    rhs(&y, &mut dy);
+    let mut f = Vec::with_capacity(dx.len());
+    f.extend_from_slice(&dy[..3]);
+    f.extend_from_slice(&y[10..13]);
+    f.extend_from_slice(&dy[7..13]);
+    f.extend_from_slice(&dy[CART_STATE_LEN..]);
+    f
+}
+
+pub(crate) fn linearise(rhs: &Rhs<'_>, y0: &[f64]) -> DMatrix<f64> {
+    let n = y0.len() - 1;
+    let mut a = DMatrix::zeros(n, n);
+    for j in 0..n {
+        let h = if j < 6 { 1e-7 } else { 1e-6 };
+        let mut dp = vec![0.0; n];
+        dp[j] = h;
+        let mut dm = vec![0.0; n];
+        dm[j] = -h;
+        let (fp, fm) = (minimal_rhs(rhs, y0, &dp), minimal_rhs(rhs, y0, &dm));
+        for i in 0..n {
+            a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    a
+}
+
+/// The UAV's trim unknowns `[V, alpha, theta]` as a full state at the start position.
+fn glide_state(start: &[f64], x: &[f64]) -> [f64; 13] {
+    let mut y = [0.0; 13];
+    y[..3].copy_from_slice(&start[..3]);
+    let q = UnitQuaternion::from_euler_angles(0.0, x[2], 0.0);
+    y[3..7].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+    y[7] = x[0] * x[1].cos();
+    y[9] = x[0] * x[1].sin();
+    y
+}
+
+fn glide_residual(f: &FreeFlight, t_s: f64, y: &[f64; 13]) -> [f64; 3] {
+    let mut dy = [0.0; 13];
+    f.rhs(t_s, y, &mut dy);
+    [dy[7], dy[9], dy[11]]
+}
+
+/// The trimmed steady glide (wings level) at the start height, by Newton's method.
+pub(crate) fn glide_trim(f: &FreeFlight, start: &[f64], t_s: f64) -> Result<(Trim, [f64; 13]), TrimError> {
+    let speed = Vector3::new(start[7], start[8], start[9]).norm().max(1.0);
+    let e = crate::frames::EulerAngles::from_rotation(
+        crate::frames::attitude_from_components(&start[3..7]).to_rotation_matrix().matrix(),
+    );
+    let mut x = [speed, 0.05, e.pitch_rad];
+    let mut r = glide_residual(f, t_s, &glide_state(start, &x));
+    let mut iterations = 0;
+    while max_abs(&r) > 1e-11 && iterations < 60 {
+        iterations += 1;
+        let mut jac = nalgebra::Matrix3::zeros();
+        for j in 0..3 {
+            let h = 1e-7 * x[j].abs().max(1.0);
+            let (mut xp, mut xm) = (x, x);
+            xp[j] += h;
+            xm[j] -= h;
+            let (rp, rm) = (
+                glide_residual(f, t_s, &glide_state(start, &xp)),
+                glide_residual(f, t_s, &glide_state(start, &xm)),
+            );
+            for i in 0..3 {
+                jac[(i, j)] = (rp[i] - rm[i]) / (2.0 * h);
+            }
+        }
+        let Some(step) = jac.lu().solve(&Vector3::from(r)) else { break };
+        let mut lambda = 1.0;
+        loop {
+            let cand = [x[0] - lambda * step[0], x[1] - lambda * step[1], x[2] - lambda * step[2]];
+            let rc = glide_residual(f, t_s, &glide_state(start, &cand));
+            if max_abs(&rc) < max_abs(&r) || lambda < 1e-4 {
+                x = cand;
+                r = rc;
+                break;
+            }
+            lambda *= 0.5;
+        }
+    }
+    let residual = max_abs(&r);
+    if residual.is_nan() || residual > 1e-8 {
+        return Err(TrimError { iterations, residual });
+    }
+    let y = glide_state(start, &x);
+    let trim = Trim {
+        at_t_s: t_s,
+        lateral_m: y[1],
+        height_m: -y[2],
+        roll_rad: 0.0,
+        pitch_rad: x[2],
+        yaw_rad: 0.0,
+        gaps_m: [f64::NAN; 4],
+        residual,
+        iterations,
+        track_accel_m_s2: 0.0,
+        airspeed_m_s: Some(x[0]),
+        alpha_rad: Some(x[1]),
+    };
+    Ok((trim, y))
+}
