@@ -20,6 +20,7 @@ use crate::models::payload::MountedUav;
 use crate::models::stabiliser::LateralStabiliser;
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
+use crate::models::track_profile::TrackProfile;
 use crate::models::uav_aero::AeroLoads;
 use crate::models::wind::WindField;
 use crate::models::{ForceContext, ForceModel, LoadSum, SupportLoad, SUPPORT_COUNT};
@@ -41,6 +42,9 @@ pub struct CartDynamics {
     pub rail_y_m: [f64; SUPPORT_COUNT],
     /// Track x of the end of the track: the reference point reaching it is `track_end`.
     pub track_length_m: f64,
+    /// The rails' irregularities (straight and level by default): each support's gap and
+    /// offset are measured from the rail under it.
+    pub track_profile: TrackProfile,
     event_specs: Vec<EventSpec>,
     event_kinds: Vec<Event>,
 }
@@ -196,7 +200,15 @@ impl CartDynamics {
     pub fn new(cart: Cart, models: CartModels, rail_y_m: [f64; SUPPORT_COUNT], track_length_m: f64) -> Self {
         let terminal = models.contact.response == ContactResponse::Stop;
         let (event_specs, event_kinds) = events::cart_events(terminal, models.levitation.field().is_some());
-        Self { cart, models, rail_y_m, track_length_m, event_specs, event_kinds }
+        Self {
+            cart,
+            models,
+            rail_y_m,
+            track_length_m,
+            track_profile: TrackProfile::default(),
+            event_specs,
+            event_kinds,
+        }
     }
 
     /// The event functions' directions and terminal flags (the same for every state length).
@@ -246,6 +258,9 @@ impl CartDynamics {
     pub fn context(&self, t_s: f64, y: &[f64]) -> ForceContext {
         let mut ctx = self.cart.context(t_s, BodyState::from_slice(y), &self.rail_y_m);
         ctx.wind_t_m_s = self.models.wind.velocity_t_m_s(t_s);
+        if !self.track_profile.is_flat() {
+            self.on_the_rails(&mut ctx);
+        }
         // The models' own states (none for most carts: no copy then).
         for (slot, v) in ctx.model_states.iter_mut().zip(&y[CART_STATE_LEN..]) {
             *slot = *v;
@@ -314,8 +329,23 @@ impl CartDynamics {
         let s = BodyState::from_slice(y);
         std::array::from_fn(|i| {
             let p = s.position_t_m + s.attitude * self.cart.supports_b_m()[i];
-            (-p.z, p.y - self.rail_y_m[i])
+            let d = self.track_profile.at(p.x);
+            (-p.z - d.height_m, p.y - self.rail_y_m[i] - d.lateral_m)
         })
+    }
+
+    /// Measures each support's gap and offset from the irregular rail under it.
+    fn on_the_rails(&self, ctx: &mut ForceContext) {
+        let (r, v) = (ctx.state.position_t_m, ctx.velocity_t_m_s);
+        let w = ctx.omega_t_rad_s;
+        for k in ctx.supports.iter_mut() {
+            let d = self.track_profile.at(r.x + k.arm_t_m.x);
+            let vx = v.x + w.cross(&k.arm_t_m).x;
+            k.gap_m -= d.height_m;
+            k.gap_rate_m_s -= d.height_slope * vx;
+            k.offset_m -= d.lateral_m;
+            k.lateral_rate_m_s -= d.lateral_slope * vx;
+        }
     }
 }
 

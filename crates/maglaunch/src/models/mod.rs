@@ -20,6 +20,7 @@ pub mod stabiliser;
 pub mod stator;
 pub mod suspension;
 pub mod thrust_lag;
+pub mod track_profile;
 pub mod uav_aero;
 pub mod uav_thrust;
 pub mod wind;

@@ -93,6 +93,12 @@ pub struct Motor {
     pub brake: Option<Brake>,
     /// The applied thrust lags the command (`models::thrust_lag`, a state of its own).
     pub lag: Option<ThrustLag>,
+    /// Normal attraction, down at the application point: `F_n = n0 + n1 |T|` (N).
+    pub normal_force_n: f64,
+    pub normal_force_per_thrust: f64,
+    /// Thrust ripple `r` over the pole pitch `tau_p`: the thrust times `1 + r sin(2 pi x / tau_p)`.
+    pub thrust_ripple: f64,
+    pub pole_pitch_m: f64,
 }
 
 impl Motor {
@@ -105,13 +111,25 @@ impl Motor {
         }
     }
 
-    /// The thrust the motor applies in the context: the command, or the lag's state.
+    /// The thrust the motor applies in the context: the command, or the lag's state, with
+    /// the ripple of the mover's position over the poles.
     #[inline]
     pub fn applied_thrust_n(&self, ctx: &ForceContext) -> f64 {
-        match &self.lag {
+        let thrust = match &self.lag {
             Some(lag) => lag.applied_n(ctx),
             None => self.thrust_n(ctx.t_s, ctx.velocity_t_m_s.x),
+        };
+        if self.thrust_ripple == 0.0 {
+            return thrust;
         }
+        let phase = 2.0 * std::f64::consts::PI * ctx.state.position_t_m.x / self.pole_pitch_m;
+        thrust * (1.0 + self.thrust_ripple * phase.sin())
+    }
+
+    /// The normal attraction at the applied thrust `thrust_n`, N (down).
+    #[inline]
+    fn normal_n(&self, thrust_n: f64) -> f64 {
+        self.normal_force_n + self.normal_force_per_thrust * thrust_n.abs()
     }
 
     /// States the motor owns (the lag's).
@@ -130,24 +148,27 @@ impl Motor {
 
 impl ForceModel for Motor {
     fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        let thrust = self.applied_thrust_n(ctx);
-        if thrust == 0.0 {
-            return Wrench::ZERO;
-        }
-        ctx.track_force_at(Vector3::new(thrust, 0.0, 0.0), &self.point_b_m)
+        let mut sum = LoadSum::default();
+        self.accumulate(ctx, &mut sum);
+        sum.total(ctx)
     }
 
-    /// `(T, 0, 0)` at arm `r_T = R p_B`: the moment `(0, r_z T, -r_y T)`.
+    /// `(T, 0, 0)` at arm `r_T = R p_B`: the moment `(0, r_z T, -r_y T)`; the normal force
+    /// `(0, 0, F_n)` (track z is down) at the same arm.
     #[inline]
     fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
         let thrust = self.applied_thrust_n(ctx);
-        if thrust == 0.0 {
+        let normal = self.normal_n(thrust);
+        if thrust == 0.0 && normal == 0.0 {
             return;
         }
         let arm_t = ctx.rot_b_to_t * self.point_b_m;
         sum.force_t_n.x += thrust;
         sum.moment_t_n_m.y += arm_t.z * thrust;
         sum.moment_t_n_m.z -= arm_t.y * thrust;
+        if normal != 0.0 {
+            sum.add_track_force(Vector3::new(0.0, 0.0, normal), &arm_t);
+        }
     }
 }
 
@@ -181,6 +202,10 @@ mod tests {
             point_b_m: Vector3::zeros(),
             brake: Some(brake),
             lag: None,
+            normal_force_n: 0.0,
+            normal_force_per_thrust: 0.0,
+            thrust_ripple: 0.0,
+            pole_pitch_m: 0.05,
         };
         assert_eq!(m.thrust_n(0.5, 10.0), 0.0, "not yet braking");
         assert_eq!(m.thrust_n(1.0, 10.0), -20.0);

@@ -26,6 +26,7 @@ use crate::models::stabiliser::{ControlLaw, LateralStabiliser};
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
 use crate::models::thrust_lag::ThrustLag;
+use crate::models::track_profile::{Joints, TrackProfile};
 use crate::models::uav_aero::Controls;
 use crate::models::wind::{dryden, Gust, GustShape, WindField};
 use crate::models::SUPPORT_COUNT;
@@ -93,6 +94,11 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
         payload: None,
     };
     let mut dynamics = CartDynamics::new(cart, models, rail_y_m, cfg.track.length_m);
+    if let Some(irr) = &cfg.track.irregularity {
+        // Tabulated over the track and a margin either side (where the cart may roll back).
+        let span = (-10.0 - cfg.initial.x_m.abs(), cfg.track.length_m + 10.0);
+        dynamics.track_profile = track_profile(irr).tabulated(span, irr.wavelength_min_m);
+    }
     if let Some(s) = cfg.stabiliser.as_ref().filter(|s| s.law == StabiliserLaw::Lqr) {
         let law = lqr_law(&dynamics, s, &initial_state(&cfg.initial)).map_err(BuildError::Lqr)?;
         if let Some(st) = dynamics.models.stabiliser.as_mut() {
@@ -304,6 +310,10 @@ fn motor(m: &MotorConfig) -> Motor {
         point_b_m: body_point(&m.application_point),
         brake: None,
         lag,
+        normal_force_n: m.normal_force_n,
+        normal_force_per_thrust: m.normal_force_per_thrust,
+        thrust_ripple: m.thrust_ripple,
+        pole_pitch_m: m.pole_pitch_m,
     }
 }
 
@@ -339,6 +349,20 @@ fn lqr_law(d: &CartDynamics, s: &StabiliserConfig, initial: &[f64]) -> Result<Co
     };
     let k0 = lqr::pd_gain(s.kp_n_m, s.kd_n_s_m, st.points_b_m.map(|p| p.x));
     Ok(ControlLaw::Gain(lqr::design(&a_lat, &b, &weights, &k0)?.gain))
+}
+
+fn track_profile(c: &IrregularityConfig) -> TrackProfile {
+    let joints = (c.joint_pitch_m > 0.0 && c.joint_depth_m != 0.0).then_some(Joints {
+        pitch_m: c.joint_pitch_m,
+        depth_m: c.joint_depth_m,
+        width_m: c.joint_width_m,
+    });
+    TrackProfile::new(
+        joints,
+        (c.vertical_psd_m3, c.lateral_psd_m3),
+        (c.wavelength_min_m, c.wavelength_max_m),
+        c.seed,
+    )
 }
 
 fn stator(s: &StatorConfig) -> StatorGuide {

@@ -398,6 +398,21 @@ pub struct MotorConfig {
     /// (`models::thrust_lag`); absent: the thrust follows the profile at once (the paper).
     #[serde(default)]
     pub thrust_lag_s: Option<f64>,
+    /// The motor's normal (attraction) force on the cart, down at the application point:
+    /// a constant part and a part per newton of thrust (0: none, as in the paper).
+    #[serde(default)]
+    pub normal_force_n: f64,
+    #[serde(default)]
+    pub normal_force_per_thrust: f64,
+    /// Thrust ripple: the applied thrust times `1 + ripple sin(2 pi x / pole_pitch)`.
+    #[serde(default)]
+    pub thrust_ripple: f64,
+    #[serde(default = "default_pole_pitch")]
+    pub pole_pitch_m: f64,
+}
+
+fn default_pole_pitch() -> f64 {
+    0.05
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -473,6 +488,43 @@ pub struct TrackConfig {
     /// length; it holds a takeoff's run to separation, about 28 m, and the braking after).
     /// The cart's reference point reaching it is the `track_end` failure.
     pub length_m: f64,
+    /// The rails' irregularities (`models::track_profile`); absent: straight and level.
+    pub irregularity: Option<IrregularityConfig>,
+}
+
+/// `[track.irregularity]`: magnet-joint dips at a pitch and random vertical and lateral
+/// profiles of a flat one-sided PSD over a band of wavelengths.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IrregularityConfig {
+    /// Distance between magnet joints (0: no joints).
+    pub joint_pitch_m: f64,
+    /// Depth of the dip at each joint.
+    pub joint_depth_m: f64,
+    /// Length of the dip along the track.
+    pub joint_width_m: f64,
+    /// One-sided PSD of the rail top's height, m^2 per cycle/m (0: none).
+    pub vertical_psd_m3: f64,
+    /// One-sided PSD of the rail centre's lateral position (0: none).
+    pub lateral_psd_m3: f64,
+    pub wavelength_min_m: f64,
+    pub wavelength_max_m: f64,
+    pub seed: u64,
+}
+
+impl Default for IrregularityConfig {
+    fn default() -> Self {
+        Self {
+            joint_pitch_m: 0.0,
+            joint_depth_m: 0.0,
+            joint_width_m: 0.02,
+            vertical_psd_m3: 0.0,
+            lateral_psd_m3: 0.0,
+            wavelength_min_m: 0.1,
+            wavelength_max_m: 10.0,
+            seed: 1,
+        }
+    }
 }
 
 impl Default for TrackConfig {
@@ -485,6 +537,7 @@ impl Default for TrackConfig {
             contact_stiffness_n_m: 1.0e6,
             contact_damping_n_s_m: 300.0,
             length_m: 100.0,
+            irregularity: None,
         }
     }
 }

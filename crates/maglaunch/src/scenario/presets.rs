@@ -39,6 +39,10 @@ pub const PRESETS: &[Preset] = &[
     preset!("paper-gust-headwind", "paper 5.2: UAV takeoff in a half-sine 5 m/s headwind gust at 2.3 s, 6 s"),
     preset!("paper-gust-tailwind", "paper 5.2: UAV takeoff in a half-sine 5 m/s tailwind gust at 2.3 s, 6 s"),
     preset!(
+        "takeoff-rough-track",
+        "beyond the paper: the calm takeoff on magnet joints and a random rail irregularity, with motor normal force and ripple"
+    ),
+    preset!(
         "mc-takeoff-dispersions",
         "Monte Carlo of the calm takeoff: mass, CoM, incidence, thrust, height, wind scatter"
     ),

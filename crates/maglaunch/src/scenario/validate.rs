@@ -317,6 +317,16 @@ fn check_motor(c: &mut Checker, m: &MotorConfig) {
     if let Some(tau) = m.thrust_lag_s {
         c.within("motor.thrust_lag_s", tau, 1e-4, 10.0, "finite and in [1e-4, 10] s");
     }
+    c.within("motor.normal_force_n", m.normal_force_n, -1e4, 1e4, "finite and within +-1e4 N");
+    c.within(
+        "motor.normal_force_per_thrust",
+        m.normal_force_per_thrust,
+        -10.0,
+        10.0,
+        "finite and within +-10 N/N",
+    );
+    c.within("motor.thrust_ripple", m.thrust_ripple, 0.0, 1.0, "finite and in [0, 1]");
+    c.within("motor.pole_pitch_m", m.pole_pitch_m, 1e-3, 10.0, "finite and in [1e-3, 10] m");
 }
 
 fn check_stabiliser(c: &mut Checker, s: &StabiliserConfig) {
@@ -354,6 +364,52 @@ fn check_track(c: &mut Checker, t: &TrackConfig) {
         c.positive_up_to("track.contact_stiffness_n_m", t.contact_stiffness_n_m, 1e10, "N/m");
         c.up_to("track.contact_damping_n_s_m", t.contact_damping_n_s_m, 1e8, "N s/m");
     }
+    if let Some(i) = &t.irregularity {
+        check_irregularity(c, i);
+    }
+}
+
+fn check_irregularity(c: &mut Checker, i: &IrregularityConfig) {
+    let p = "track.irregularity";
+    c.within(
+        &format!("{p}.joint_pitch_m"),
+        i.joint_pitch_m,
+        0.0,
+        100.0,
+        "finite and in [0, 100] m (0: no joints)",
+    );
+    c.within(&format!("{p}.joint_depth_m"), i.joint_depth_m, -5e-3, 5e-3, "finite and within +-5 mm");
+    c.check(
+        &format!("{p}.joint_width_m"),
+        i.joint_width_m,
+        i.joint_width_m.is_finite()
+            && i.joint_width_m > 1e-4
+            && (i.joint_pitch_m == 0.0 || i.joint_width_m <= i.joint_pitch_m),
+        "finite, > 0.1 mm and no longer than the joint pitch",
+    );
+    c.within(
+        &format!("{p}.vertical_psd_m3"),
+        i.vertical_psd_m3,
+        0.0,
+        1e-5,
+        "finite and in [0, 1e-5] m^2/(cycle/m)",
+    );
+    c.within(
+        &format!("{p}.lateral_psd_m3"),
+        i.lateral_psd_m3,
+        0.0,
+        1e-5,
+        "finite and in [0, 1e-5] m^2/(cycle/m)",
+    );
+    c.within(&format!("{p}.wavelength_min_m"), i.wavelength_min_m, 1e-3, 1e3, "finite and in [1e-3, 1e3] m");
+    c.check(
+        &format!("{p}.wavelength_max_m"),
+        i.wavelength_max_m,
+        i.wavelength_max_m.is_finite()
+            && i.wavelength_max_m > i.wavelength_min_m
+            && i.wavelength_max_m <= 1e4,
+        "finite, above wavelength_min_m and <= 1e4 m",
+    );
 }
 
 fn check_initial(c: &mut Checker, i: &InitialConfig, t: &TrackConfig) {
