@@ -51,7 +51,7 @@ use serde::Serialize;
 #[derive(Debug, thiserror::Error)]
 pub enum ModesError {
     #[error(
-        "modes are computed for the cart alone; `{0}` is a takeoff or a free flight (not yet supported)"
+        "modes are computed for the cart alone and the UAV alone; `{0}` is a takeoff (the attached assembly's modes are not yet supported)"
     )]
     Unsupported(String),
     #[error(transparent)]
