@@ -96,13 +96,11 @@ fn regress_overlay_and_difference_plots_render() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-#[test]
-fn regress_paper_figures_and_a_self_contained_report() {
-    let dir = temp("paper");
+/// The paper's figures from every paper preset's run, as `paper` makes them.
+fn paper_figure_set() -> Vec<(&'static str, Figure)> {
     let lon_sim = load_simulation("paper-longitudinal", &[]).unwrap();
     let lat_sim = load_simulation("paper-lateral", &[]).unwrap();
-    let (lon, lat) =
-        (RunTable::from_run(&lon_sim.run().unwrap()), RunTable::from_run(&lat_sim.run().unwrap()));
+    let (lon, lat) = (run_table("paper-longitudinal", &[]), run_table("paper-lateral", &[]));
     let takeoffs: [RunTable; 5] = [
         "paper-takeoff-calm",
         "paper-takeoff-headwind",
@@ -111,12 +109,18 @@ fn regress_paper_figures_and_a_self_contained_report() {
         "paper-gust-tailwind",
     ]
     .map(|p| run_table(p, &[]));
-    let figs = paper_figures(&PaperInputs {
+    paper_figures(&PaperInputs {
         longitudinal: (&lon_sim, &lon),
         lateral: (&lat_sim, &lat),
         takeoff: Some(takeoffs.each_ref()),
     })
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn regress_paper_figures_and_a_self_contained_report() {
+    let dir = temp("paper");
+    let figs = paper_figure_set();
     let mut written = Vec::new();
     for (stem, fig) in &figs {
         check_png(fig, &dir.join(format!("{stem}.png")));
@@ -154,23 +158,7 @@ fn regress_time_axes_mark_separation_thrust_switches_and_the_gust() {
         gaps.panels[0].markers
     );
     // Fig. 17 (b): the gust window, and the wind itself on a right-hand axis.
-    let lon_sim = load_simulation("paper-longitudinal", &[]).unwrap();
-    let lat_sim = load_simulation("paper-lateral", &[]).unwrap();
-    let (lon, lat) = (run_table("paper-longitudinal", &[]), run_table("paper-lateral", &[]));
-    let t = [
-        "paper-takeoff-calm",
-        "paper-takeoff-headwind",
-        "paper-takeoff-tailwind",
-        "paper-gust-headwind",
-        "paper-gust-tailwind",
-    ]
-    .map(|p| run_table(p, &[]));
-    let figs = paper_figures(&PaperInputs {
-        longitudinal: (&lon_sim, &lon),
-        lateral: (&lat_sim, &lat),
-        takeoff: Some(t.each_ref()),
-    })
-    .unwrap();
+    let figs = paper_figure_set();
     let fig17 = &figs.iter().find(|(s, _)| *s == "fig17_gust").unwrap().1;
     let force = &fig17.panels[1];
     let window = force.markers.iter().find(|m| m.kind == MarkerKind::Window).expect("the gust window");

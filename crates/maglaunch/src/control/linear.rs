@@ -78,6 +78,57 @@ pub(crate) fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))
 }
 
+/// Damped Newton's method on `residual(x) = 0` with a central-difference Jacobian (steps
+/// `fd_step(j, x_j)`) solved by SVD (directions with no restoring force stay put); each step
+/// is halved until the largest residual falls (the support law is strongly nonlinear).
+/// Returns the solution, its largest residual and the iterations; `Err` above 1e-8 or NaN.
+fn newton(
+    residual: &dyn Fn(&[f64]) -> Vec<f64>,
+    mut x: Vec<f64>,
+    fd_step: &dyn Fn(usize, f64) -> f64,
+    tol: f64,
+) -> Result<(Vec<f64>, f64, usize), TrimError> {
+    let n = x.len();
+    let mut iterations = 0;
+    let mut r = residual(&x);
+    while max_abs(&r) > tol && iterations < 60 {
+        iterations += 1;
+        let mut jac = DMatrix::zeros(r.len(), n);
+        for j in 0..n {
+            let h = fd_step(j, x[j]);
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[j] += h;
+            xm[j] -= h;
+            let (rp, rm) = (residual(&xp), residual(&xm));
+            for i in 0..r.len() {
+                jac[(i, j)] = (rp[i] - rm[i]) / (2.0 * h);
+            }
+        }
+        let svd = jac.svd(true, true);
+        let smax = svd.singular_values.max();
+        let Ok(step) = svd.solve(&DVector::from_column_slice(&r), 1e-9 * smax.max(f64::MIN_POSITIVE)) else {
+            break;
+        };
+        let (current, mut lambda) = (max_abs(&r), 1.0);
+        loop {
+            let cand: Vec<f64> = x.iter().zip(step.iter()).map(|(xi, s)| xi - lambda * s).collect();
+            let rc = residual(&cand);
+            if max_abs(&rc) < current || lambda < 1e-4 {
+                x = cand;
+                r = rc;
+                break;
+            }
+            lambda *= 0.5;
+        }
+    }
+    let res = max_abs(&r);
+    // A NaN residual (a model with no answer there) is no trim either.
+    if res.is_nan() || res > 1e-8 {
+        return Err(TrimError { iterations, residual: res });
+    }
+    Ok((x, res, iterations))
+}
+
 pub(crate) fn trim(d: &CartDynamics, initial: &[f64], t_s: f64) -> Result<(Trim, Vec<f64>), TrimError> {
     let n_extra = d.state_len() - CART_STATE_LEN;
     let mut base = vec![0.0; d.state_len()];
@@ -87,46 +138,9 @@ pub(crate) fn trim(d: &CartDynamics, initial: &[f64], t_s: f64) -> Result<(Trim,
     );
     let mut x: Vec<f64> = vec![initial[1], initial[2], e.roll_rad, e.pitch_rad, e.yaw_rad];
     x.extend(std::iter::repeat_n(0.0, n_extra));
-    let n = x.len();
-    let mut iterations = 0;
-    let (mut r, _) = trim_residual(d, t_s, &trim_state(&base, &x));
-    while max_abs(&r) > 1e-10 && iterations < 60 {
-        iterations += 1;
-        let mut jac = DMatrix::zeros(r.len(), n);
-        for j in 0..n {
-            let h = if j < 5 { 1e-8 } else { 1e-6 * x[j].abs().max(1.0) };
-            let (mut xp, mut xm) = (x.clone(), x.clone());
-            xp[j] += h;
-            xm[j] -= h;
-            let (rp, _) = trim_residual(d, t_s, &trim_state(&base, &xp));
-            let (rm, _) = trim_residual(d, t_s, &trim_state(&base, &xm));
-            for i in 0..r.len() {
-                jac[(i, j)] = (rp[i] - rm[i]) / (2.0 * h);
-            }
-        }
-        let rhs = DVector::from_column_slice(&r);
-        let svd = jac.svd(true, true);
-        let smax = svd.singular_values.max();
-        let Ok(step) = svd.solve(&rhs, 1e-9 * smax.max(f64::MIN_POSITIVE)) else { break };
-        // Damped step: halve until the residual falls (the support law is strongly nonlinear).
-        let mut lambda = 1.0;
-        let current = max_abs(&r);
-        loop {
-            let cand: Vec<f64> = x.iter().zip(step.iter()).map(|(xi, s)| xi - lambda * s).collect();
-            let (rc, _) = trim_residual(d, t_s, &trim_state(&base, &cand));
-            if max_abs(&rc) < current || lambda < 1e-4 {
-                x = cand;
-                r = rc;
-                break;
-            }
-            lambda *= 0.5;
-        }
-    }
-    let residual = max_abs(&r);
-    // A NaN residual (a model with no answer there) is no trim either.
-    if residual.is_nan() || residual > 1e-8 {
-        return Err(TrimError { iterations, residual });
-    }
+    let fd_step = |j: usize, xj: f64| if j < 5 { 1e-8 } else { 1e-6 * xj.abs().max(1.0) };
+    let (x, residual, iterations) =
+        newton(&|x: &[f64]| trim_residual(d, t_s, &trim_state(&base, x)).0, x, &fd_step, 1e-10)?;
     let y = trim_state(&base, &x);
     let (_, track_accel_m_s2) = trim_residual(d, t_s, &y);
     let gaps = d.support_positions_m(&y).map(|(g, _)| g);
@@ -220,42 +234,9 @@ pub(crate) fn glide_trim(f: &FreeFlight, start: &[f64], t_s: f64) -> Result<(Tri
     let e = crate::frames::EulerAngles::from_rotation(
         crate::frames::attitude_from_components(&start[3..7]).to_rotation_matrix().matrix(),
     );
-    let mut x = [speed, 0.05, e.pitch_rad];
-    let mut r = glide_residual(f, t_s, &glide_state(start, &x));
-    let mut iterations = 0;
-    while max_abs(&r) > 1e-11 && iterations < 60 {
-        iterations += 1;
-        let mut jac = nalgebra::Matrix3::zeros();
-        for j in 0..3 {
-            let h = 1e-7 * x[j].abs().max(1.0);
-            let (mut xp, mut xm) = (x, x);
-            xp[j] += h;
-            xm[j] -= h;
-            let (rp, rm) = (
-                glide_residual(f, t_s, &glide_state(start, &xp)),
-                glide_residual(f, t_s, &glide_state(start, &xm)),
-            );
-            for i in 0..3 {
-                jac[(i, j)] = (rp[i] - rm[i]) / (2.0 * h);
-            }
-        }
-        let Some(step) = jac.lu().solve(&Vector3::from(r)) else { break };
-        let mut lambda = 1.0;
-        loop {
-            let cand = [x[0] - lambda * step[0], x[1] - lambda * step[1], x[2] - lambda * step[2]];
-            let rc = glide_residual(f, t_s, &glide_state(start, &cand));
-            if max_abs(&rc) < max_abs(&r) || lambda < 1e-4 {
-                x = cand;
-                r = rc;
-                break;
-            }
-            lambda *= 0.5;
-        }
-    }
-    let residual = max_abs(&r);
-    if residual.is_nan() || residual > 1e-8 {
-        return Err(TrimError { iterations, residual });
-    }
+    let fd_step = |_: usize, xj: f64| 1e-7 * xj.abs().max(1.0);
+    let residual_of = |x: &[f64]| glide_residual(f, t_s, &glide_state(start, x)).to_vec();
+    let (x, residual, iterations) = newton(&residual_of, vec![speed, 0.05, e.pitch_rad], &fd_step, 1e-11)?;
     let y = glide_state(start, &x);
     let trim = Trim {
         at_t_s: t_s,
