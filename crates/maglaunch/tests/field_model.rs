@@ -47,8 +47,7 @@ fn xval_field_model_vertical_force_agrees_with_the_closed_form_law() {
 /// Total energy: kinetic + gravity + per support (Meissner energy - m . B).
 fn total_energy_j(sim: &Simulation, t: f64, y: &[f64; 13]) -> f64 {
     let d = sim.cart().unwrap();
-    let s = maglaunch::body::BodyState::from_slice(y);
-    let ctx = d.cart.context(t, s, &d.rail_y_m);
+    let ctx = d.context(t, y);
     let field = d.models.levitation.field().unwrap();
     let m_t = ctx.rot_b_to_t * nalgebra::Vector3::new(0.0, 0.0, -field.moment_up_a_m2);
     let magnetic: f64 = ctx

@@ -23,7 +23,7 @@ use crate::models::suspension::Suspension;
 use crate::models::track_profile::TrackProfile;
 use crate::models::uav_aero::AeroLoads;
 use crate::models::wind::WindField;
-use crate::models::{ForceContext, ForceModel, LoadSum, SupportLoad, SUPPORT_COUNT};
+use crate::models::{ForceContext, ForceModel, LoadSum, SupportLoad, MAX_MODEL_STATES, SUPPORT_COUNT};
 use crate::vehicle::cart::Cart;
 use crate::wrench::Wrench;
 use maglaunch_ode::{EventSpec, OdeSystem};
@@ -256,16 +256,14 @@ impl CartDynamics {
     /// included: built once per RHS call.
     #[inline]
     pub fn context(&self, t_s: f64, y: &[f64]) -> ForceContext {
-        let mut ctx = self.cart.context(t_s, BodyState::from_slice(y), &self.rail_y_m);
-        ctx.wind_t_m_s = self.models.wind.velocity_t_m_s(t_s);
-        if !self.track_profile.is_flat() {
-            self.on_the_rails(&mut ctx);
-        }
         // The models' own states (none for most carts: no copy then).
-        for (slot, v) in ctx.model_states.iter_mut().zip(&y[CART_STATE_LEN..]) {
+        let mut model_states = [0.0; MAX_MODEL_STATES];
+        for (slot, v) in model_states.iter_mut().zip(&y[CART_STATE_LEN..]) {
             *slot = *v;
         }
-        ctx
+        let wind = self.models.wind.velocity_t_m_s(t_s);
+        let state = BodyState::from_slice(y);
+        self.cart.context(t_s, state, &self.rail_y_m, &self.track_profile, wind, model_states)
     }
 
     /// The body accelerations `(v', w')` in the context `ctx` (body axes).
@@ -334,19 +332,6 @@ impl CartDynamics {
         })
     }
 
-    /// Measures each support's gap and offset from the irregular rail under it.
-    fn on_the_rails(&self, ctx: &mut ForceContext) {
-        let (r, v) = (ctx.state.position_t_m, ctx.velocity_t_m_s);
-        let w = ctx.omega_t_rad_s;
-        for k in ctx.supports.iter_mut() {
-            let d = self.track_profile.at(r.x + k.arm_t_m.x);
-            let vx = v.x + w.cross(&k.arm_t_m).x;
-            k.gap_m -= d.height_m;
-            k.gap_rate_m_s -= d.height_slope * vx;
-            k.offset_m -= d.lateral_m;
-            k.lateral_rate_m_s -= d.lateral_slope * vx;
-        }
-    }
 }
 
 /// The cart with `N = state_len()` states (13, or more with models that own states).

@@ -183,6 +183,17 @@ impl TrackProfile {
         self.joints.is_none() && self.vertical.is_empty() && self.lateral.is_empty()
     }
 
+    /// Measures a support's gap and lateral offset (and their rates) from the rail under it:
+    /// the support bottom at track `x_m`, moving along the track at `vx_m_s`.
+    #[inline]
+    pub fn measure_from_rail(&self, k: &mut super::SupportKinematics, x_m: f64, vx_m_s: f64) {
+        let d = self.at(x_m);
+        k.gap_m -= d.height_m;
+        k.gap_rate_m_s -= d.height_slope * vx_m_s;
+        k.offset_m -= d.lateral_m;
+        k.lateral_rate_m_s -= d.lateral_slope * vx_m_s;
+    }
+
     /// The deviations at `x_m` along the track.
     pub fn at(&self, x_m: f64) -> Deviation {
         let [mut h, mut dh, l, dl] = match self.table.as_ref().and_then(|t| t.at(x_m)) {

@@ -7,7 +7,8 @@
 //! paper's offset is horizontal, `h_g` its height above the support bottoms.
 
 use crate::body::{BodyState, MassProperties};
-use crate::models::{ForceContext, SupportKinematics, SUPPORT_COUNT};
+use crate::models::track_profile::TrackProfile;
+use crate::models::{ForceContext, SupportKinematics, MAX_MODEL_STATES, SUPPORT_COUNT};
 use nalgebra::Vector3;
 
 /// Short names of the supports, in state and output order.
@@ -44,10 +45,23 @@ impl Cart {
         ]
     }
 
-    /// Builds the context every force model reads, once per RHS call; `rail_y_m` is the track
-    /// y of the rail centre line under each support.
+    /// Builds the context every force model reads, once per RHS call: `rail_y_m` is the
+    /// track y of the rail centre line under each support, `track` the rails' irregularities
+    /// (each support's gap and offset are measured from the rail under it), `wind_t_m_s` the
+    /// wind at this instant and `model_states` the states the models own.
+    ///
+    /// The context is written once, as one value: patching it after it is built made the
+    /// compiler build it aside and copy its ~570 bytes in every call.
     #[inline]
-    pub fn context(&self, t_s: f64, state: BodyState, rail_y_m: &[f64; SUPPORT_COUNT]) -> ForceContext {
+    pub fn context(
+        &self,
+        t_s: f64,
+        state: BodyState,
+        rail_y_m: &[f64; SUPPORT_COUNT],
+        track: &TrackProfile,
+        wind_t_m_s: Vector3<f64>,
+        model_states: [f64; MAX_MODEL_STATES],
+    ) -> ForceContext {
         let rot = *state.attitude.to_rotation_matrix().matrix();
         let velocity_t = rot * state.velocity_b_m_s;
         let omega_t = rot * state.omega_b_rad_s;
@@ -58,6 +72,7 @@ impl Cart {
         let arm_b = rot.column(1) * self.half_gauge_m;
         let (w_a, w_b) = (omega_t.cross(&arm_a), omega_t.cross(&arm_b));
         let signs = [(1.0, -1.0), (1.0, 1.0), (-1.0, -1.0), (-1.0, 1.0)];
+        let flat = track.is_flat();
         let mut supports = [SupportKinematics::default(); SUPPORT_COUNT];
         for ((k, (sa, sb)), rail_y) in supports.iter_mut().zip(signs).zip(rail_y_m) {
             let arm_t = arm_a * sa + arm_b * sb;
@@ -69,6 +84,10 @@ impl Cart {
                 offset_m: state.position_t_m.y + arm_t.y - rail_y,
                 lateral_rate_m_s: v_t.y,
             };
+            if !flat {
+                let vx = velocity_t.x + omega_t.cross(&arm_t).x;
+                track.measure_from_rail(k, state.position_t_m.x + arm_t.x, vx);
+            }
         }
         ForceContext {
             t_s,
@@ -80,8 +99,8 @@ impl Cart {
             omega_t_rad_s: omega_t,
             com_arm_t_m: rot * self.mass.com_b_m,
             supports,
-            wind_t_m_s: Vector3::zeros(),
-            model_states: [0.0; crate::models::MAX_MODEL_STATES],
+            wind_t_m_s,
+            model_states,
         }
     }
 }
