@@ -15,19 +15,25 @@
 //! This is the paper's Eq. 1 with the *standard* signs of the velocity-product terms. As
 //! printed, Eq. 1 reverses them, which makes a torque-free tumbling body gain energy
 //! (parameters.md section 1); the NASA tumbling-brick check-case and the invariant tests catch
-//! that. The 6x6 mass matrix `[[m I, -m s(r_g)], [m s(r_g), J]]` is constant in B, so it is
-//! inverted once when the body is built.
+//! that. The equations are solved about the CoM, where they decouple (the 6x6 mass matrix
+//! `[[m I, -m s(r_g)], [m s(r_g), J]]` about O becomes block-diagonal):
+//!
+//! ```text
+//!   J_G eps = (M_O - r_g x F) - w x (J_G w),   a = F/m - eps x r_g - w x (w x r_g),   v' = a - w x v
+//! ```
+//!
+//! with `J_G^-1` and `1/m` computed once when the body is built.
 //!
 //! Units SI; all vectors in body axes unless named `_t`.
 
 use crate::frames::{attitude_from_components, quaternion_rate};
 use crate::wrench::Wrench;
-use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// Length of the rigid-body state vector.
 pub const BODY_STATE_LEN: usize = 13;
 
-/// Mass, CoM position and inertia of one rigid body, with the inverted mass matrix.
+/// Mass, CoM position and inertia of one rigid body, with the inverse of its inertia about the CoM.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MassProperties {
     pub mass_kg: f64,
@@ -37,7 +43,8 @@ pub struct MassProperties {
     pub inertia_com_kg_m2: Matrix3<f64>,
     /// Inertia tensor about O (parallel-axis shift of the above).
     pub inertia_ref_kg_m2: Matrix3<f64>,
-    mass_matrix_inv: Matrix6<f64>,
+    inertia_com_inv: Matrix3<f64>,
+    inv_mass_per_kg: f64,
 }
 
 /// Why mass properties cannot make a rigid body.
@@ -56,14 +63,20 @@ impl MassProperties {
         let r = com_b_m;
         let shift = mass_kg * (Matrix3::identity() * r.dot(&r) - r * r.transpose());
         let j_ref = inertia_com_kg_m2 + shift;
-        let s = r.cross_matrix() * mass_kg;
-        let mut m6 = Matrix6::zeros();
-        m6.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * mass_kg));
-        m6.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s));
-        m6.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
-        m6.fixed_view_mut::<3, 3>(3, 3).copy_from(&j_ref);
-        let inv = m6.try_inverse().ok_or(SingularMass { mass_kg })?;
-        Ok(Self { mass_kg, com_b_m, inertia_com_kg_m2, inertia_ref_kg_m2: j_ref, mass_matrix_inv: inv })
+        // The 6x6 mass matrix `[[m I, -m s(r_g)], [m s(r_g), J_O]]` has determinant
+        // `m^3 det(J_G)`: it is regular exactly when the mass is and the inertia about the CoM is.
+        if !(mass_kg.is_finite() && mass_kg > 0.0) {
+            return Err(SingularMass { mass_kg });
+        }
+        let inertia_com_inv = inertia_com_kg_m2.try_inverse().ok_or(SingularMass { mass_kg })?;
+        Ok(Self {
+            mass_kg,
+            com_b_m,
+            inertia_com_kg_m2,
+            inertia_ref_kg_m2: j_ref,
+            inertia_com_inv,
+            inv_mass_per_kg: 1.0 / mass_kg,
+        })
     }
 
     /// Body-frame accelerations `(v', w')` under the wrench `w` about O.
@@ -73,16 +86,15 @@ impl MassProperties {
         w_b: &Vector3<f64>,
         load: &Wrench,
     ) -> (Vector3<f64>, Vector3<f64>) {
-        let m = self.mass_kg;
-        let mr = self.com_b_m * m;
-        let wxv = w_b.cross(v_b);
-        let f = load.force_n - m * wxv - w_b.cross(&w_b.cross(&mr));
-        let mo = load.moment_n_m - w_b.cross(&(self.inertia_ref_kg_m2 * w_b)) - mr.cross(&wxv);
-        let rhs = Vector6::new(f.x, f.y, f.z, mo.x, mo.y, mo.z);
-        // Into a result in place: `matrix * vector` would copy the 6x6 matrix per call.
-        let mut acc = Vector6::zeros();
-        self.mass_matrix_inv.mul_to(&rhs, &mut acc);
-        (Vector3::new(acc[0], acc[1], acc[2]), Vector3::new(acc[3], acc[4], acc[5]))
+        // About the CoM, where the mass matrix is block-diagonal: `J_G eps = M_G - w x J_G w`
+        // with `M_G = M_O - r_g x F`, then `a = F/m - eps x r_g - w x (w x r_g)` and
+        // `v' = a - w x v` (the same equations as the 6x6 form above, a third less work).
+        let r = &self.com_b_m;
+        let f = &load.force_n;
+        let moment_g = load.moment_n_m - r.cross(f);
+        let eps = self.inertia_com_inv * (moment_g - w_b.cross(&(self.inertia_com_kg_m2 * w_b)));
+        let a = f * self.inv_mass_per_kg - eps.cross(r) - w_b.cross(&w_b.cross(r));
+        (a - w_b.cross(v_b), eps)
     }
 }
 

@@ -48,6 +48,7 @@ fn xval_field_model_vertical_force_agrees_with_the_closed_form_law() {
 fn total_energy_j(sim: &Simulation, t: f64, y: &[f64; 13]) -> f64 {
     let d = sim.cart().unwrap();
     let ctx = d.context(t, y);
+    let s = &ctx.state;
     let field = d.models.levitation.field().unwrap();
     let m_t = ctx.rot_b_to_t * nalgebra::Vector3::new(0.0, 0.0, -field.moment_up_a_m2);
     let magnetic: f64 = ctx
@@ -60,7 +61,7 @@ fn total_energy_j(sim: &Simulation, t: f64, y: &[f64; 13]) -> f64 {
         .sum();
     let com_t = s.position_t_m + s.attitude * d.cart.mass.com_b_m;
     let gravity = -d.cart.mass.mass_kg * d.models.gravity.g_m_s2 * com_t.z;
-    kinetic_energy_j(&d.cart.mass, &s) + gravity + magnetic
+    kinetic_energy_j(&d.cart.mass, s) + gravity + magnetic
 }
 
 /// Largest drift of the total energy over an undamped, unpowered 1 s run, and the largest

@@ -331,7 +331,6 @@ impl CartDynamics {
             (-p.z - d.height_m, p.y - self.rail_y_m[i] - d.lateral_m)
         })
     }
-
 }
 
 /// The cart with `N = state_len()` states (13, or more with models that own states).
