@@ -80,6 +80,7 @@ impl MassProperties {
     }
 
     /// Body-frame accelerations `(v', w')` under the wrench `w` about O.
+    #[inline]
     pub fn accelerations(
         &self,
         v_b: &Vector3<f64>,
@@ -109,6 +110,7 @@ pub struct BodyState {
 
 impl BodyState {
     /// Reads a state slice of length [`BODY_STATE_LEN`] (quaternion renormalised).
+    #[inline]
     pub fn from_slice(y: &[f64]) -> Self {
         Self {
             position_t_m: Vector3::new(y[0], y[1], y[2]),

@@ -44,11 +44,13 @@ impl EulerAngles {
 
 /// Quaternion from its four stored components `[w, x, y, z]`, renormalised: the integrator
 /// does not keep |q| = 1 exactly, so every use goes through here.
+#[inline]
 pub fn attitude_from_components(c: &[f64]) -> UnitQuaternion<f64> {
     UnitQuaternion::from_quaternion(Quaternion::new(c[0], c[1], c[2], c[3]))
 }
 
 /// Time derivative of the attitude quaternion components: `q' = 1/2 q (x) (0, w_B)`.
+#[inline]
 pub fn quaternion_rate(c: &[f64], omega_b: &Vector3<f64>) -> [f64; 4] {
     let q = Quaternion::new(c[0], c[1], c[2], c[3]);
     let w = Quaternion::from_imag(*omega_b);

@@ -72,7 +72,6 @@ impl Cart {
         let arm_b = rot.column(1) * self.half_gauge_m;
         let (w_a, w_b) = (omega_t.cross(&arm_a), omega_t.cross(&arm_b));
         let signs = [(1.0, -1.0), (1.0, 1.0), (-1.0, -1.0), (-1.0, 1.0)];
-        let flat = track.is_flat();
         let mut supports = [SupportKinematics::default(); SUPPORT_COUNT];
         for ((k, (sa, sb)), rail_y) in supports.iter_mut().zip(signs).zip(rail_y_m) {
             let arm_t = arm_a * sa + arm_b * sb;
@@ -84,9 +83,11 @@ impl Cart {
                 offset_m: state.position_t_m.y + arm_t.y - rail_y,
                 lateral_rate_m_s: v_t.y,
             };
-            if !flat {
-                let vx = velocity_t.x + omega_t.cross(&arm_t).x;
-                track.measure_from_rail(k, state.position_t_m.x + arm_t.x, vx);
+        }
+        if !track.is_flat() {
+            for k in supports.iter_mut() {
+                let vx = velocity_t.x + omega_t.cross(&k.arm_t_m).x;
+                track.measure_from_rail(k, state.position_t_m.x + k.arm_t_m.x, vx);
             }
         }
         ForceContext {
