@@ -20,6 +20,7 @@ pub mod identification;
 pub mod launch;
 pub mod magnetics;
 pub mod models;
+pub mod numerics;
 pub mod output;
 pub mod scenario;
 pub mod vehicle;

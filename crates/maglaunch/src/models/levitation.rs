@@ -27,6 +27,7 @@
 //! hysteresis of real HTS levitation (different loading and unloading branches) is absent.
 
 use super::{ForceContext, SUPPORT_COUNT};
+use crate::numerics::exp;
 
 /// The vertical force-gap law of one support.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,22 +45,21 @@ impl LevitationLaw {
     #[inline]
     pub fn force_n(&self, gap_m: f64) -> f64 {
         let lam = self.decay_length_m;
-        let meissner = (-gap_m / lam).exp();
-        let pinning = self.image_distance_m.map_or(0.0, |z0| (-(gap_m + z0) / (2.0 * lam)).exp());
+        let meissner = exp(-gap_m / lam);
+        let pinning = self.image_distance_m.map_or(0.0, |z0| exp(-(gap_m + z0) / (2.0 * lam)));
         self.f0_n * (meissner - pinning)
     }
 
     /// The Meissner part alone, N.
     pub fn meissner_n(&self, gap_m: f64) -> f64 {
-        self.f0_n * (-gap_m / self.decay_length_m).exp()
+        self.f0_n * exp(-gap_m / self.decay_length_m)
     }
 
     /// Stiffness `-dF/dg`, N/m (positive where the force restores).
     pub fn stiffness_n_m(&self, gap_m: f64) -> f64 {
         let lam = self.decay_length_m;
-        let meissner = (-gap_m / lam).exp() / lam;
-        let pinning =
-            self.image_distance_m.map_or(0.0, |z0| (-(gap_m + z0) / (2.0 * lam)).exp() / (2.0 * lam));
+        let meissner = exp(-gap_m / lam) / lam;
+        let pinning = self.image_distance_m.map_or(0.0, |z0| exp(-(gap_m + z0) / (2.0 * lam)) / (2.0 * lam));
         self.f0_n * (meissner - pinning)
     }
 
@@ -93,10 +93,12 @@ impl Levitation {
     /// Upward force of each support, N (law plus damping).
     #[inline]
     pub fn support_forces_n(&self, ctx: &ForceContext) -> [f64; SUPPORT_COUNT] {
-        std::array::from_fn(|i| {
-            let s = &ctx.supports[i];
-            self.law.force_n(s.gap_m) - self.damping_n_s_m * s.gap_rate_m_s
-        })
+        // A plain loop: through `array::from_fn` the law was not inlined.
+        let mut up = [0.0; SUPPORT_COUNT];
+        for (f, s) in up.iter_mut().zip(&ctx.supports) {
+            *f = self.law.force_n(s.gap_m) - self.damping_n_s_m * s.gap_rate_m_s;
+        }
+        up
     }
 }
 
