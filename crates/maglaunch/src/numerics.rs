@@ -30,7 +30,7 @@ const ROUND_SHIFT: f64 = 6755399441055744.0;
 /// `e^x`, within 1 ulp (see the module header).
 #[inline]
 pub fn exp(x: f64) -> f64 {
-    if !(x.abs() <= 700.0) {
+    if x.is_nan() || x.abs() > 700.0 {
         return x.exp();
     }
     let shifted = x * INV_LN2_N + ROUND_SHIFT;
@@ -47,6 +47,7 @@ pub fn exp(x: f64) -> f64 {
 
 /// `(T_j, t_j)`: `2^(j/128) = T_j (1 + t_j)`, from `tools/gen_exp_table.py`.
 #[rustfmt::skip]
+#[allow(clippy::approx_constant)] // generated: entry 64 is sqrt(2), as it must be
 const EXP2_TABLE: [(f64, f64); N as usize] = [
     (1.0, 0.0),
     (1.0054299011128027, 9.447885451727066e-17),
