@@ -1,8 +1,9 @@
 //! Wall-clock benchmark of the batch path (see `benches/README.md`): N calm takeoffs as a
 //! Monte Carlo (thrust scattered +-10 %), metrics only, on every core.
 //!
-//! `cargo run --release -p maglaunch --example batch_bench -- [N] [THREADS]` (default 10000,
-//! every core); prints runs per second and the projected time of 10^5 runs.
+//! `cargo run --release -p maglaunch --example batch_bench -- [N] [THREADS] [PATH=VALUE ...]`
+//! (default 10000, every core; overrides of the base scenario, e.g. `solver.atol=1e-8`); prints
+//! runs per second and the projected time of 10^5 runs.
 use maglaunch::batch::{self, montecarlo::MonteCarlo, Base, BatchOptions, Progress};
 use maglaunch::scenario::config::{DispersionConfig, DistributionConfig, MonteCarloConfig};
 use std::time::Instant;
@@ -11,7 +12,9 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let n: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(10_000);
     let threads: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0);
-    let base = Base::new(maglaunch::scenario::Scenario::load("paper-takeoff-calm", &[]).unwrap()).unwrap();
+    let overrides: Vec<String> = args.iter().skip(3).cloned().collect();
+    let base =
+        Base::new(maglaunch::scenario::Scenario::load("paper-takeoff-calm", &overrides).unwrap()).unwrap();
     let spread = DistributionConfig::Uniform { lo: 45.0, hi: 55.0 };
     let dispersions =
         vec![DispersionConfig { path: "motor.thrust_profile.0.thrust_n".into(), distribution: spread }];
