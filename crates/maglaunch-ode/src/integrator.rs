@@ -203,6 +203,25 @@ impl<const N: usize> Integrator<N> {
         self.dense.eval(t_s, out);
     }
 
+    /// The state at `t_s` inside the last accepted step by cubic Hermite interpolation of the
+    /// step's two ends and their derivatives: third order (an error of `h^4 |y^(4)| / 384`),
+    /// for no evaluations, where [`dense_state`](Self::dense_state) costs DOP853 three. Where
+    /// the step's dense output is already built (an event was located in it, or it ended on a
+    /// tstop, where the derivative at its end is the restart's), that is used instead.
+    pub fn hermite_state<S: OdeSystem<N>>(&mut self, sys: &S, t_s: f64, out: &mut [f64; N]) {
+        if self.dense_ready || self.t_s == self.t_old_s {
+            return self.dense_state(sys, t_s, out);
+        }
+        let h = self.h_last_s;
+        let x = (t_s - self.t_old_s) / h;
+        let (f_old, f_new) = (&self.k[self.tab.stages], &self.k[0]);
+        let (h00, h10) = ((1.0 + 2.0 * x) * (1.0 - x) * (1.0 - x), x * (1.0 - x) * (1.0 - x));
+        let (h01, h11) = (x * x * (3.0 - 2.0 * x), x * x * (x - 1.0));
+        for n in 0..N {
+            out[n] = h00 * self.y_old[n] + h10 * h * f_old[n] + h01 * self.y_step_end[n] + h11 * h * f_new[n];
+        }
+    }
+
     /// Takes one accepted step.
     pub fn step<S: OdeSystem<N>>(&mut self, sys: &S) -> Result<StepOutcome, OdeError> {
         if self.finished {

@@ -220,3 +220,44 @@ fn analytic_discontinuity_at_the_end_time_costs_no_rejections() {
         assert_eq!(sol.stats.steps_rejected, 0, "{}", m.name());
     }
 }
+
+/// `y' = 3 t^2`: `y = t^3`, a cubic, which cubic Hermite interpolation reproduces exactly.
+struct Cubic;
+impl OdeSystem<1> for Cubic {
+    fn rhs(&self, t: f64, _y: &[f64; 1], dydt: &mut [f64; 1]) {
+        dydt[0] = 3.0 * t * t;
+    }
+}
+
+/// The worst error of `hermite_state` against `exact` at the middle of every fixed step `h`.
+fn worst_hermite_mid_step_error<S: OdeSystem<1>>(
+    sys: &S,
+    y0: f64,
+    h: f64,
+    exact: impl Fn(f64) -> f64,
+) -> f64 {
+    let mut it = maglaunch_ode::Integrator::new(sys, fixed_step(Method::Dop853, h), 0.0, [y0], 4.0).unwrap();
+    let mut worst: f64 = 0.0;
+    loop {
+        let outcome = it.step(sys).unwrap();
+        let t_mid = 0.5 * (it.t_old_s() + it.t_s());
+        let mut y = [0.0];
+        it.hermite_state(sys, t_mid, &mut y);
+        // The step's own error is far below the interpolant's at these h (order 8 against 4).
+        worst = worst.max((y[0] - exact(t_mid)).abs());
+        if outcome == maglaunch_ode::StepOutcome::Finished {
+            return worst;
+        }
+    }
+}
+
+#[test]
+fn analytic_hermite_rows_are_exact_for_a_cubic_and_fourth_order() {
+    assert!(worst_hermite_mid_step_error(&Cubic, 0.0, 0.25, |t| t * t * t) < 1e-13);
+    let errs: Vec<(f64, f64)> = [0.2, 0.1, 0.05, 0.025]
+        .iter()
+        .map(|&h| (h, worst_hermite_mid_step_error(&PROBLEM, 1.0, h, |t| PROBLEM.exact(t))))
+        .collect();
+    let p = observed_order(&errs);
+    assert!((p - 4.0).abs() < 0.4, "Hermite rows: observed order {p:.2}, errors {errs:?}");
+}

@@ -3,7 +3,7 @@
 
 use maglaunch::body::{BodyState, BODY_STATE_LEN};
 use maglaunch::launch::free_flight::{FreeFlight, UavObservation};
-use maglaunch::launch::{Event, Plan, RunResult, Simulation, SolverSettings};
+use maglaunch::launch::{Event, Plan, RowInterpolation, RunResult, Simulation, SolverSettings};
 use maglaunch::models::atmosphere::isa_density_kg_m3;
 use maglaunch::models::wind::{dryden, WindField};
 use maglaunch::vehicle::uav::Uav;
@@ -62,6 +62,7 @@ fn fly(sys: &FreeFlight, y0: [f64; BODY_STATE_LEN], t_end_s: f64, rate_hz: f64) 
         initial_state: y0,
         t_end_s,
         output_rate_hz: rate_hz,
+        row_interpolation: RowInterpolation::Dense,
         solver,
     };
     sim.run().unwrap()

@@ -8,8 +8,14 @@
 //! 100 Hz, plus the row of every handover event) instead of the scenario's 1 kHz; the
 //! separation values are the separation event's own (located to the integrator's event
 //! tolerance), and the UAV's state 2 s after separation is interpolated linearly between the
-//! two rows around it. WARNING: an extreme between two rows is missed; a batch rate of
-//! 100 Hz resolves the cart's heave (about 9 Hz) to a few per cent of its amplitude.
+//! two rows around it. The rows are interpolated between the integrator's steps by cubic
+//! Hermite ([`RowInterpolation::Hermite`](crate::launch::RowInterpolation), no evaluations)
+//! rather than DOP853's dense output (three evaluations in every step that holds a row, a
+//! sixth of a batch run's instructions): on the calm takeoff the metrics move by at most
+//! 1.7e-9 m in gap, 1e-7 m in the UAV's height and 5e-6 relative in its load factor, the
+//! separation not at all (events are located on the dense output). WARNING: an extreme between
+//! two rows is missed; a batch rate of 100 Hz resolves the cart's heave (about 9 Hz) to a few
+//! per cent of its amplitude, far more than the interpolant's error.
 
 use crate::launch::{RunError, RunResult, RunStatus, Simulation, UavRow};
 use crate::scenario::ScenarioError;
@@ -198,6 +204,35 @@ mod tests {
         assert!(m.value("uav_height_sep2s_m").unwrap() > 0.0);
         assert!(m.value("uav_airspeed_sep2s_m_s").unwrap() > 10.6);
         assert_eq!(m.value("end_t_s"), Some(6.0));
+    }
+
+    #[test]
+    fn xval_hermite_rows_give_the_dense_outputs_metrics() {
+        let mut sim =
+            load_simulation("paper-takeoff-calm", &["simulation.output_rate_hz=100".into()]).unwrap();
+        let dense = RunMetrics::of(&sim, &sim.run().unwrap());
+        sim.row_interpolation = crate::launch::RowInterpolation::Hermite;
+        let run = sim.run().unwrap();
+        let hermite = RunMetrics::of(&sim, &run);
+        assert_eq!(hermite.outcome, Outcome::Completed);
+        // Rows do not change the steps, and event roots are located on the dense output in
+        // both: the separation is the same to the bit.
+        assert_eq!(hermite.value("sep_t_s"), dense.value("sep_t_s"));
+        assert_eq!(hermite.value("sep_airspeed_m_s"), dense.value("sep_airspeed_m_s"));
+        // Elsewhere the two interpolants differ by the cubic's error, h^4 |y''''| / 384: at the
+        // cart's ~10 ms steps and its 9 Hz heave of ~0.3 mm, about 1e-7 m. Each metric is
+        // compared at that level, relative to its own size (accelerations and rates scale
+        // with w^2 and w: 1e-4 relative covers them).
+        for (i, metric) in METRICS.iter().enumerate() {
+            let (h, d) = (hermite.values[i], dense.values[i]);
+            let (Some(h), Some(d)) = (h, d) else {
+                assert_eq!(h.is_some(), d.is_some(), "{}", metric.name);
+                continue;
+            };
+            assert!((h - d).abs() <= 1e-7 + 1e-4 * d.abs(), "{}: hermite {h}, dense {d}", metric.name);
+        }
+        // The rows are Hermite's, not dense output's: at least one value differs.
+        assert!(METRICS.iter().enumerate().any(|(i, _)| hermite.values[i] != dense.values[i]));
     }
 
     #[test]

@@ -28,6 +28,7 @@ pub use params::{Base, ParamPath, ParamValue};
 pub use report::{BatchInfo, BatchKind, BatchSummary};
 pub use table::{Column, Table, TableError, Values};
 
+use crate::launch::RowInterpolation;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -71,6 +72,8 @@ pub fn run_one(base: &Base, values: &[(ParamPath, ParamValue)], opts: &BatchOpti
             Err(e) => return RunMetrics::of_scenario_error(&e),
         };
         sim.output_rate_hz = opts.sample_rate_hz;
+        // The rows' own spacing limits the metrics, not their interpolation (`metrics`).
+        sim.row_interpolation = RowInterpolation::Hermite;
         match sim.run() {
             Ok(run) => RunMetrics::of(&sim, &run),
             Err(e) => RunMetrics::of_run_error(&e),

@@ -21,3 +21,4 @@ pub use run::{
     latest_step_t_s, status_of, track_progress, Plan, RunError, RunResult, RunStatus, Simulation,
     SolverReport, SolverSettings, UavRow,
 };
+pub use sampler::RowInterpolation;

@@ -161,6 +161,7 @@ pub(crate) struct PhaseEnd<const N: usize> {
 pub(crate) struct Span {
     pub t_end_s: f64,
     pub output_rate_hz: f64,
+    pub rows: super::sampler::RowInterpolation,
     pub solver: SolverSettings,
 }
 
@@ -205,8 +206,8 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     let tstops = phase.tstops_s().into_iter().filter(|&t| t > t0_s).collect();
     let mut opts = Options::<N>::new(s.method, s.rtol, s.atol).max_step(s.max_step_s).tstops(tstops);
     opts.max_steps = s.max_steps;
-    let (t_end_s, rate_hz) = (span.t_end_s, span.output_rate_hz);
-    let mut stepper = SampledStepper::starting_at(phase, opts, (t0_s, y0), t_end_s, rate_hz, also_at_s)?;
+    let rows = (span.output_rate_hz, span.rows);
+    let mut stepper = SampledStepper::starting_at(phase, opts, (t0_s, y0), span.t_end_s, rows, also_at_s)?;
     let outcome = loop {
         let step = stepper.step();
         super::run::note_progress(stepper.t_s());

@@ -11,6 +11,7 @@ use super::dynamics::{CartDynamics, Observation};
 use super::events::{Event, EventRecord, Meaning};
 use super::free_flight::{FreeFlight, UavObservation};
 use super::phase::{run_phase, Ended, PhaseRecord, Recorder, Span};
+use super::sampler::RowInterpolation;
 use super::takeoff::{SeparatedCart, Separation, Takeoff};
 use crate::body::BODY_STATE_LEN;
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
@@ -77,6 +78,9 @@ pub struct Simulation {
     pub initial_state: [f64; BODY_STATE_LEN],
     pub t_end_s: f64,
     pub output_rate_hz: f64,
+    /// How the rows between the steps' ends are interpolated (dense output unless a batch
+    /// chooses otherwise).
+    pub row_interpolation: RowInterpolation,
     pub solver: SolverSettings,
 }
 
@@ -261,7 +265,12 @@ impl Simulation {
     }
 
     fn span(&self) -> Span {
-        Span { t_end_s: self.t_end_s, output_rate_hz: self.output_rate_hz, solver: self.solver }
+        Span {
+            t_end_s: self.t_end_s,
+            output_rate_hz: self.output_rate_hz,
+            rows: self.row_interpolation,
+            solver: self.solver,
+        }
     }
 
     /// Runs the plan from its initial state to `t_end_s` or a terminal event.

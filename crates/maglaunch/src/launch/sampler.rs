@@ -1,15 +1,30 @@
 //! Stepping with fixed-rate output: the integrator takes its own steps; after each one, the
-//! dense output is sampled at every output instant inside the step, at every event root and
+//! state is interpolated at every output instant inside the step, at every event root and
 //! at every extra instant given (the events of a phase running beside this one, so that both
-//! keep one row grid), in time order. Used by the one run loop (`phase::run_phase`), which then turns states into rows
+//! keep one row grid), in time order. Event roots always take the method's dense output (the
+//! root was located on it); the other instants take the run's [`RowInterpolation`]. Used by the one run loop (`phase::run_phase`), which then turns states into rows
 //! and events into records.
 
 use maglaunch_ode::{EventHit, Integrator, OdeError, OdeSystem, Options, Stats, StepOutcome};
 use std::time::{Duration, Instant};
 
+/// How rows between the steps' ends are interpolated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RowInterpolation {
+    /// The method's own dense output (DOP853: 7th order, three extra evaluations in every
+    /// step that holds a row). What `run` writes.
+    #[default]
+    Dense,
+    /// Cubic Hermite from the step's ends and derivatives (3rd order, no evaluations): the
+    /// batch's rows, whose own spacing (10 ms) limits the metrics far more (see
+    /// `batch::metrics`).
+    Hermite,
+}
+
 pub(crate) struct SampledStepper<'a, S, const N: usize> {
     sys: &'a S,
     it: Integrator<N>,
+    rows: RowInterpolation,
     dt_s: f64,
     next_index: u64,
     /// Extra output instants after `t0`, in time order, and the first not yet sampled.
@@ -29,7 +44,7 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
         opts: Options<N>,
         (t0_s, y0): (f64, [f64; N]),
         t_end_s: f64,
-        rate_hz: f64,
+        (rate_hz, rows): (f64, RowInterpolation),
         extra_s: &[f64],
     ) -> Result<Self, OdeError> {
         let started = Instant::now();
@@ -46,6 +61,7 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
         Ok(Self {
             sys,
             it,
+            rows,
             dt_s: 1.0 / rate_hz,
             next_index: (t0_s * rate_hz).floor() as u64 + 1,
             extra_s,
@@ -78,7 +94,11 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
         self.states.clear();
         for &t in &self.instants {
             let mut y = [0.0; N];
-            self.it.dense_state(self.sys, t, &mut y);
+            let at_root = self.hits.iter().any(|h| h.t_s == t);
+            match self.rows {
+                RowInterpolation::Hermite if !at_root => self.it.hermite_state(self.sys, t, &mut y),
+                _ => self.it.dense_state(self.sys, t, &mut y),
+            }
             self.states.push((t, y));
         }
         self.integrating += started.elapsed();

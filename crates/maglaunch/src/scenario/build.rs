@@ -12,7 +12,9 @@ use crate::control::lqr;
 use crate::frames::EulerAngles;
 use crate::launch::free_flight::FreeFlight;
 use crate::launch::takeoff::{AfterSeparation, Mount, SeparationRule, Takeoff};
-use crate::launch::{CartDynamics, CartModels, Plan, Simulation, SolverSettings, CART_STATE_LEN};
+use crate::launch::{
+    CartDynamics, CartModels, Plan, RowInterpolation, Simulation, SolverSettings, CART_STATE_LEN,
+};
 use crate::magnetics::bars::{Bar, BarLayout};
 use crate::magnetics::support_table::{self, SupportFieldTable, SupportGeometry, TableError, TableRange};
 use crate::magnetics::FieldSource;
@@ -115,6 +117,7 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
         initial_state: initial_state(&cfg.initial),
         t_end_s: cfg.simulation.t_end_s,
         output_rate_hz: cfg.simulation.output_rate_hz,
+        row_interpolation: RowInterpolation::Dense,
         solver: solver_settings(&cfg.solver),
     })
 }
@@ -141,6 +144,7 @@ pub(super) fn free_flight(cfg: &FreeFlightConfig) -> Result<Simulation, BuildErr
         initial_state: y0,
         t_end_s: sim.t_end_s,
         output_rate_hz: sim.output_rate_hz,
+        row_interpolation: RowInterpolation::Dense,
         solver: solver_settings(&cfg.solver),
     })
 }
