@@ -67,6 +67,19 @@ pub(crate) struct Recorder {
 }
 
 impl Recorder {
+    /// A recorder with room for the rows of `span` from `t0_s` (the grid's and a few event
+    /// rows), for the cart's and for the UAV's as asked: growing a vector of ~500-byte rows
+    /// by doubling copied each row about twice.
+    pub fn with_room(span: &Span, t0_s: f64, cart: bool, uav: bool) -> Self {
+        // `t_end * rate` is validated against `simulation.max_rows`: the room is bounded.
+        let rows = ((span.t_end_s - t0_s).max(0.0) * span.output_rate_hz).ceil() as usize + 8;
+        Self {
+            cart: Vec::with_capacity(if cart { rows } else { 0 }),
+            uav: Vec::with_capacity(if uav { rows } else { 0 }),
+            ..Self::default()
+        }
+    }
+
     /// The instants of the recorded events that have rows: every event found as a root (a
     /// thrust change is a planned restart of the integrator, with no row of its own).
     pub fn event_row_times_s(&self) -> Vec<f64> {

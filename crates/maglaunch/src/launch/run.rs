@@ -275,8 +275,13 @@ impl Simulation {
 
     /// Runs the plan from its initial state to `t_end_s` or a terminal event.
     pub fn run(&self) -> Result<RunResult, RunError> {
-        let mut rec = Recorder::default();
         let span = self.span();
+        let (cart_rows, uav_rows) = match &self.plan {
+            Plan::Cart(_) => (true, false),
+            Plan::FreeFlight(_) => (false, true),
+            Plan::Takeoff(_) => (true, true),
+        };
+        let mut rec = Recorder::with_room(&span, 0.0, cart_rows, uav_rows);
         let (thrust_profile, separation) = match &self.plan {
             Plan::Cart(cart) => {
                 match cart.state_len() {
@@ -378,14 +383,14 @@ impl Simulation {
         rec: &mut Recorder,
     ) -> Result<(), RunError> {
         let uav0 = (t_sep_s, tk.uav_state(&y_sep));
-        let mut uav_rec = Recorder::default();
+        let mut uav_rec = Recorder::with_room(span, t_sep_s, false, true);
         let flight = run_phase(tk.alone(), uav0, span, false, &[], &mut uav_rec)?;
-        let mut cart_rec = Recorder::default();
+        let mut cart_rec = Recorder::with_room(span, t_sep_s, true, false);
         let cart_span = Span { t_end_s: flight.t_s, ..*span };
         run_phase(cart, (t_sep_s, y_sep), &cart_span, false, &uav_rec.event_row_times_s(), &mut cart_rec)?;
         let cart_events = cart_rec.event_row_times_s();
         if !cart_events.is_empty() {
-            let first = std::mem::take(&mut uav_rec);
+            let first = std::mem::replace(&mut uav_rec, Recorder::with_room(span, t_sep_s, false, true));
             rec.add_work(first.stats, first.integrating);
             run_phase(tk.alone(), uav0, span, false, &cart_events, &mut uav_rec)?;
         }
