@@ -209,8 +209,13 @@ impl<const N: usize> Integrator<N> {
     /// the step's dense output is already built (an event was located in it, or it ended on a
     /// tstop, where the derivative at its end is the restart's), that is used instead.
     pub fn hermite_state<S: OdeSystem<N>>(&mut self, sys: &S, t_s: f64, out: &mut [f64; N]) {
-        if self.dense_ready || self.t_s == self.t_old_s {
+        if self.dense_ready {
             return self.dense_state(sys, t_s, out);
+        }
+        if self.t_s == self.t_old_s {
+            // No step since the start or a restart: the only instant is the current one.
+            *out = self.y;
+            return;
         }
         let h = self.h_last_s;
         let x = (t_s - self.t_old_s) / h;

@@ -94,10 +94,11 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
         self.states.clear();
         for &t in &self.instants {
             let mut y = [0.0; N];
-            let at_root = self.hits.iter().any(|h| h.t_s == t);
+            // A step with an event root has its dense output built already (the root was
+            // located on it), and `hermite_state` uses it there.
             match self.rows {
-                RowInterpolation::Hermite if !at_root => self.it.hermite_state(self.sys, t, &mut y),
-                _ => self.it.dense_state(self.sys, t, &mut y),
+                RowInterpolation::Hermite => self.it.hermite_state(self.sys, t, &mut y),
+                RowInterpolation::Dense => self.it.dense_state(self.sys, t, &mut y),
             }
             self.states.push((t, y));
         }
