@@ -335,3 +335,25 @@ fn regress_overrides_reach_one_key_of_a_defaulted_table_and_an_array_element() {
     let e = Scenario::load("paper-longitudinal", &["cart.com=[0.1]".into()]).unwrap_err().to_string();
     assert!(e.contains("cart.com: expected a table"), "{e}");
 }
+
+#[test]
+fn regress_a_run_recorded_into_the_previous_runs_rows_is_that_run() {
+    // A batch records each run into the row vectors of its thread's previous run. The rows
+    // must be the run's own (none left over from the run before), recorded into the very
+    // memory handed over (the point of handing it over).
+    let build = |set: &[&str]| {
+        let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+        Scenario::load("paper-takeoff-calm", &set).unwrap().build().unwrap()
+    };
+    let first = build(&[]).run().unwrap();
+    let (cart_ptr, uav_ptr) = (first.cart.as_ptr(), first.uav.as_ptr());
+    // A shorter run (its cart stops on a track end) into the longer run's vectors.
+    let short = build(&["track.length_m=40", "uav.separation.cart_thrust_after=\"cut\""]);
+    let fresh = short.run().unwrap();
+    let reused = short.run_in(first.into_row_buffers()).unwrap();
+    assert!(reused.cart.len() < 6001, "the case this test needs: {} cart rows", reused.cart.len());
+    assert!(reused.cart == fresh.cart && reused.uav == fresh.uav, "the same rows");
+    assert_eq!(reused.events, fresh.events);
+    assert_eq!(reused.phases, fresh.phases);
+    assert_eq!((reused.cart.as_ptr(), reused.uav.as_ptr()), (cart_ptr, uav_ptr), "the same memory");
+}

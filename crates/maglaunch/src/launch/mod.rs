@@ -16,7 +16,7 @@ pub mod takeoff;
 
 pub use dynamics::{CartDynamics, CartModels, Observation, CART_STATE_LEN};
 pub use events::{Event, EventRecord, Meaning, SeparationReason};
-pub use phase::{PhaseKind, PhaseRecord};
+pub use phase::{PhaseKind, PhaseRecord, RowBuffers};
 pub use run::{
     latest_step_t_s, status_of, track_progress, Plan, RunError, RunResult, RunStatus, Simulation,
     SolverReport, SolverSettings, UavRow,

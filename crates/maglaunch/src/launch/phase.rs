@@ -66,33 +66,78 @@ pub(crate) struct Recorder {
     pub integrating: Duration,
 }
 
+/// Row vectors a run records into: a batch hands each run those of the run before (see
+/// [`RunResult::into_row_buffers`](super::RunResult::into_row_buffers)), so that its runs
+/// reuse memory already paged in (a fresh 0.5 MB of rows costs a run of a calm takeoff about
+/// 130 page faults, a fifth of its wall time on one thread).
+#[derive(Debug, Default)]
+pub struct RowBuffers {
+    cart: Vec<Observation>,
+    uav: Vec<UavRow>,
+}
+
+impl RowBuffers {
+    /// The vectors `cart` and `uav`, emptied (their capacity kept).
+    pub fn new(mut cart: Vec<Observation>, mut uav: Vec<UavRow>) -> Self {
+        cart.clear();
+        uav.clear();
+        Self { cart, uav }
+    }
+}
+
+/// The lengths of a [`Recorder`]'s UAV rows, events and phases at one moment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Mark {
+    uav: usize,
+    events: usize,
+    phases: usize,
+}
+
 impl Recorder {
     /// A recorder with room for the rows of `span` from `t0_s` (the grid's and a few event
-    /// rows), for the cart's and for the UAV's as asked: growing a vector of ~500-byte rows
-    /// by doubling copied each row about twice.
-    pub fn with_room(span: &Span, t0_s: f64, cart: bool, uav: bool) -> Self {
+    /// rows), for the cart's and for the UAV's as asked, in the vectors `rows` (empty; their
+    /// capacity is used): growing a vector of ~500-byte rows by doubling copied each row
+    /// about twice, and fresh vectors for every run of a batch page in fresh memory each time.
+    pub fn with_room(span: &Span, t0_s: f64, (cart, uav): (bool, bool), rows: RowBuffers) -> Self {
         // `t_end * rate` is validated against `simulation.max_rows`: the room is bounded.
-        let rows = ((span.t_end_s - t0_s).max(0.0) * span.output_rate_hz).ceil() as usize + 8;
-        Self {
-            cart: Vec::with_capacity(if cart { rows } else { 0 }),
-            uav: Vec::with_capacity(if uav { rows } else { 0 }),
-            ..Self::default()
-        }
+        let n = ((span.t_end_s - t0_s).max(0.0) * span.output_rate_hz).ceil() as usize + 8;
+        let RowBuffers { cart: mut cart_rows, uav: mut uav_rows } = rows;
+        cart_rows.clear();
+        uav_rows.clear();
+        cart_rows.reserve(if cart { n } else { 0 });
+        uav_rows.reserve(if uav { n } else { 0 });
+        Self { cart: cart_rows, uav: uav_rows, ..Self::default() }
     }
 
-    /// The instants of the recorded events that have rows: every event found as a root (a
-    /// thrust change is a planned restart of the integrator, with no row of its own).
-    pub fn event_row_times_s(&self) -> Vec<f64> {
-        self.events.iter().filter(|e| e.event != Event::ThrustChange).map(|e| e.t_s).collect()
+    /// Where the recording stands: a phase run beside another records after it, and may
+    /// be taken back to it ([`take_back`](Self::take_back)).
+    pub fn mark(&self) -> Mark {
+        Mark { uav: self.uav.len(), events: self.events.len(), phases: self.phases.len() }
     }
 
-    /// Takes over `other`'s rows, events, phases and work (a phase run beside this run's).
-    pub fn absorb(&mut self, other: Recorder) {
-        self.cart.extend(other.cart);
-        self.uav.extend(other.uav);
-        self.events.extend(other.events);
-        self.phases.extend(other.phases);
-        self.add_work(other.stats, other.integrating);
+    /// The instants of the events recorded since `from` that have rows: every event found
+    /// as a root (a thrust change is a planned restart of the integrator, with no row of its
+    /// own).
+    pub fn event_row_times_s_since(&self, from: &Mark) -> Vec<f64> {
+        let since = &self.events[from.events..];
+        since.iter().filter(|e| e.event != Event::ThrustChange).map(|e| e.t_s).collect()
+    }
+
+    /// Removes the UAV rows, events and phases recorded between `from` and `to` (a UAV
+    /// phase to be run again; the cart's rows, events and phases after `to` stay, and so does
+    /// the work counted, which was done).
+    pub fn take_back(&mut self, from: &Mark, to: &Mark) {
+        debug_assert_eq!(self.uav.len(), to.uav, "no UAV rows after the phase taken back");
+        self.uav.truncate(from.uav);
+        self.events.drain(from.events..to.events);
+        self.phases.drain(from.phases..to.phases);
+    }
+
+    /// Moves the events and phases recorded between `from` and `to` after those recorded
+    /// since `to` (the rows stay: each body has its own).
+    pub fn move_after(&mut self, from: &Mark, to: &Mark) {
+        self.events[from.events..].rotate_left(to.events - from.events);
+        self.phases[from.phases..].rotate_left(to.phases - from.phases);
     }
 
     /// Counts integration work done for this run (also work whose rows were not kept).

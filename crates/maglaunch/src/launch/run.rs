@@ -10,7 +10,7 @@
 use super::dynamics::{CartDynamics, Observation};
 use super::events::{Event, EventRecord, Meaning};
 use super::free_flight::{FreeFlight, UavObservation};
-use super::phase::{run_phase, Ended, PhaseRecord, Recorder, Span};
+use super::phase::{run_phase, Ended, PhaseRecord, Recorder, RowBuffers, Span};
 use super::sampler::RowInterpolation;
 use super::takeoff::{SeparatedCart, Separation, Takeoff};
 use crate::body::BODY_STATE_LEN;
@@ -156,6 +156,12 @@ impl RunResult {
         self.len() == 0
     }
 
+    /// The run's row vectors, emptied, for the next run to record into
+    /// ([`Simulation::run_in`]).
+    pub fn into_row_buffers(self) -> RowBuffers {
+        RowBuffers::new(self.cart, self.uav)
+    }
+
     /// Time of row `i`.
     pub fn t_s(&self, i: usize) -> f64 {
         self.cart.get(i).map_or_else(|| self.uav[i].obs.t_s, |o| o.t_s)
@@ -275,13 +281,19 @@ impl Simulation {
 
     /// Runs the plan from its initial state to `t_end_s` or a terminal event.
     pub fn run(&self) -> Result<RunResult, RunError> {
+        self.run_in(RowBuffers::default())
+    }
+
+    /// As [`run`](Self::run), recording the rows into the vectors `rows` (a batch passes
+    /// those of its previous run: the results are the same).
+    pub fn run_in(&self, rows: RowBuffers) -> Result<RunResult, RunError> {
         let span = self.span();
         let (cart_rows, uav_rows) = match &self.plan {
             Plan::Cart(_) => (true, false),
             Plan::FreeFlight(_) => (false, true),
             Plan::Takeoff(_) => (true, true),
         };
-        let mut rec = Recorder::with_room(&span, 0.0, cart_rows, uav_rows);
+        let mut rec = Recorder::with_room(&span, 0.0, (cart_rows, uav_rows), rows);
         let (thrust_profile, separation) = match &self.plan {
             Plan::Cart(cart) => {
                 match cart.state_len() {
@@ -374,6 +386,10 @@ impl Simulation {
     /// The UAV runs first (its ground contact ends the run, so the cart's phase too); the cart
     /// then runs with rows at the UAV's events; if the cart had events of its own, the UAV is
     /// run again (the same steps: rows do not change them) with rows at those too.
+    ///
+    /// Both phases record straight into `rec` (their rows appended to the attached phase's,
+    /// not copied there afterwards); a UAV phase that is run again first takes back what it
+    /// recorded, its integration work excepted.
     fn side_by_side<const N: usize>(
         &self,
         tk: &Takeoff,
@@ -383,19 +399,21 @@ impl Simulation {
         rec: &mut Recorder,
     ) -> Result<(), RunError> {
         let uav0 = (t_sep_s, tk.uav_state(&y_sep));
-        let mut uav_rec = Recorder::with_room(span, t_sep_s, false, true);
-        let flight = run_phase(tk.alone(), uav0, span, false, &[], &mut uav_rec)?;
-        let mut cart_rec = Recorder::with_room(span, t_sep_s, true, false);
+        let before = rec.mark();
+        let flight = run_phase(tk.alone(), uav0, span, false, &[], rec)?;
+        let after_uav = rec.mark();
         let cart_span = Span { t_end_s: flight.t_s, ..*span };
-        run_phase(cart, (t_sep_s, y_sep), &cart_span, false, &uav_rec.event_row_times_s(), &mut cart_rec)?;
-        let cart_events = cart_rec.event_row_times_s();
-        if !cart_events.is_empty() {
-            let first = std::mem::replace(&mut uav_rec, Recorder::with_room(span, t_sep_s, false, true));
-            rec.add_work(first.stats, first.integrating);
-            run_phase(tk.alone(), uav0, span, false, &cart_events, &mut uav_rec)?;
+        let uav_events = rec.event_row_times_s_since(&before);
+        run_phase(cart, (t_sep_s, y_sep), &cart_span, false, &uav_events, rec)?;
+        let cart_events = rec.event_row_times_s_since(&after_uav);
+        if cart_events.is_empty() {
+            // The cart's events and phase before the UAV's (the order of a UAV run again
+            // after the cart's): `in_time_order` keeps it between equal times.
+            rec.move_after(&before, &after_uav);
+        } else {
+            rec.take_back(&before, &after_uav);
+            run_phase(tk.alone(), uav0, span, false, &cart_events, rec)?;
         }
-        rec.absorb(cart_rec);
-        rec.absorb(uav_rec);
         rec.in_time_order();
         Ok(())
     }
