@@ -142,13 +142,8 @@ impl Takeoff {
         let uav_to_cart = UnitQuaternion::from_euler_angles(0.0, mount.incidence_rad, 0.0);
         let mut assembly = cart.clone();
         assembly.cart.mass = combined(&cart.cart.mass, &uav.mass, &mount, &uav_to_cart)?;
-        assembly.models.payload = Some(MountedUav {
-            aero: uav.aero,
-            controls: uav.controls,
-            mount_b_m: mount.position_b_m,
-            uav_to_cart,
-            site_altitude_m,
-        });
+        assembly.models.payload =
+            Some(MountedUav::new(uav.aero, uav.controls, mount.position_b_m, uav_to_cart, site_altitude_m));
         let mut attached_events = assembly.event_specs().to_vec();
         attached_events.push(EventSpec { direction: Direction::Falling, terminal: true });
         attached_events.extend([EventSpec { direction: Direction::Rising, terminal: true }; 2]);
@@ -224,14 +219,14 @@ impl Takeoff {
         let (v_dot, w_dot) = acc;
         let (w, r) = (s.omega_b_rad_s, self.mount.position_b_m);
         let a_uav_b = v_dot + w.cross(&s.velocity_b_m_s) + w_dot.cross(&r) + w.cross(&w.cross(&r));
-        let aero_b = self.uav_to_cart * aero.force_b_n;
+        let aero_b = self.payload().to_cart(&aero.force_b_n);
         let m_u = self.uav.mass.mass_kg;
-        let weight_b = s.attitude.inverse() * Vector3::new(0.0, 0.0, m_u * self.cart.models.gravity.g_m_s2);
+        let weight_b = ctx.to_body(&Vector3::new(0.0, 0.0, m_u * self.cart.models.gravity.g_m_s2));
         let f_mount = m_u * a_uav_b - aero_b - weight_b;
         // The cradle carries the vertical load, a pusher the longitudinal one: the normal
         // force is the vertical (track frame) component, zero when lift carries the weight.
-        let up_b = s.attitude.inverse() * Vector3::new(0.0, 0.0, -1.0);
-        (f_mount.dot(&up_b), (s.attitude * a_uav_b).x)
+        let up_b = ctx.to_body(&Vector3::new(0.0, 0.0, -1.0));
+        (f_mount.dot(&up_b), (ctx.rot_b_to_t * a_uav_b).x)
     }
 
     /// The UAV's aerodynamic state while it rides the assembly at state `y` (UAV axes).

@@ -11,7 +11,7 @@ use super::atmosphere::isa_density_kg_m3;
 use super::uav_aero::{AeroCoefficients, AeroLoads, Controls};
 use super::{ForceContext, ForceModel};
 use crate::wrench::Wrench;
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct MountedUav {
@@ -21,26 +21,43 @@ pub struct MountedUav {
     /// Rotation from UAV body axes to cart body axes (the incidence).
     pub uav_to_cart: UnitQuaternion<f64>,
     pub site_altitude_m: f64,
+    /// `uav_to_cart` as a matrix, made once: the loads turn four vectors in every evaluation
+    /// of the attached assembly, a matrix product half the work of a quaternion's.
+    uav_to_cart_m: Matrix3<f64>,
 }
 
 impl MountedUav {
+    pub fn new(
+        aero: AeroCoefficients,
+        controls: Controls,
+        mount_b_m: Vector3<f64>,
+        uav_to_cart: UnitQuaternion<f64>,
+        site_altitude_m: f64,
+    ) -> Self {
+        let uav_to_cart_m = *uav_to_cart.to_rotation_matrix().matrix();
+        Self { aero, controls, mount_b_m, uav_to_cart, site_altitude_m, uav_to_cart_m }
+    }
+
     /// The UAV's aerodynamic state and loads (UAV axes) in the assembly's motion.
     pub fn loads(&self, ctx: &ForceContext) -> AeroLoads {
         let s = &ctx.state;
         let v_mount_b = s.velocity_b_m_s + s.omega_b_rad_s.cross(&self.mount_b_m);
         let v_air_cart = v_mount_b - ctx.to_body(&ctx.wind_t_m_s);
-        let to_uav = self.uav_to_cart.inverse();
+        let to_uav = |v: &Vector3<f64>| self.uav_to_cart_m.tr_mul(v);
         let height = -(s.position_t_m + ctx.rot_b_to_t * self.mount_b_m).z;
         let rho = isa_density_kg_m3(self.site_altitude_m + height);
-        self.aero.loads(&(to_uav * v_air_cart), &(to_uav * s.omega_b_rad_s), rho, self.controls)
+        self.aero.loads(&to_uav(&v_air_cart), &to_uav(&s.omega_b_rad_s), rho, self.controls)
     }
-}
 
-impl MountedUav {
+    /// A vector in UAV axes, in cart axes.
+    #[inline]
+    pub fn to_cart(&self, v_uav: &Vector3<f64>) -> Vector3<f64> {
+        self.uav_to_cart_m * v_uav
+    }
+
     /// The wrench about O (cart body axes) of the UAV's loads `l` (UAV axes, at its CoM).
     pub fn wrench_of(&self, l: &AeroLoads) -> Wrench {
-        let force_b = self.uav_to_cart * l.force_b_n;
-        let moment_b = self.uav_to_cart * l.moment_b_n_m;
+        let (force_b, moment_b) = (self.to_cart(&l.force_b_n), self.to_cart(&l.moment_b_n_m));
         Wrench::at_point(force_b, &self.mount_b_m) + Wrench::pure_moment(moment_b)
     }
 }

@@ -176,8 +176,9 @@ impl AeroCoefficients {
             return AeroLoads::default();
         }
         let alpha = v_air_b.z.atan2(v_air_b.x);
-        // sin and cos of alpha = atan2(w, u) from the components themselves.
-        let uw = v_air_b.x.hypot(v_air_b.z);
+        // sin and cos of alpha = atan2(w, u) from the components themselves (`hypot`'s
+        // guard against overflow is not needed for an airspeed).
+        let uw = (v_air_b.x * v_air_b.x + v_air_b.z * v_air_b.z).sqrt();
         let (sin_a, cos_a) = if uw > 0.0 { (v_air_b.z / uw, v_air_b.x / uw) } else { (0.0, 1.0) };
         let beta = (v_air_b.y / speed).clamp(-1.0, 1.0).asin();
         let (b, ch) = (self.span_m, self.chord_m);
