@@ -24,6 +24,7 @@ impl Wrench {
         Self { force_n: force_b, moment_n_m: point_b.cross(&force_b) }
     }
 
+    #[inline]
     pub fn pure_moment(moment_b: Vector3<f64>) -> Self {
         Self { force_n: Vector3::zeros(), moment_n_m: moment_b }
     }
@@ -40,13 +41,16 @@ impl Wrench {
 }
 
 impl Add for Wrench {
+    // Inlined: the model sums add wrenches in every RHS evaluation (a call each otherwise).
     type Output = Wrench;
+    #[inline]
     fn add(self, o: Wrench) -> Wrench {
         Wrench { force_n: self.force_n + o.force_n, moment_n_m: self.moment_n_m + o.moment_n_m }
     }
 }
 
 impl AddAssign for Wrench {
+    #[inline]
     fn add_assign(&mut self, o: Wrench) {
         self.force_n += o.force_n;
         self.moment_n_m += o.moment_n_m;
