@@ -45,6 +45,34 @@ pub fn exp(x: f64) -> f64 {
     scale + scale * poly
 }
 
+/// `e^x` of each of `L` arguments: [`exp`]'s arithmetic lane by lane, the same results to the
+/// bit, written as whole-array steps so that the compiler can pair the lanes in SIMD
+/// registers (the levitation law's four supports). Any argument outside `|x| <= 700` sends
+/// all of them through [`exp`].
+#[inline]
+pub fn exp_lanes<const L: usize>(x: [f64; L]) -> [f64; L] {
+    if x.iter().any(|v| v.is_nan() || v.abs() > 700.0) {
+        return x.map(exp);
+    }
+    let shifted = x.map(|v| v * INV_LN2_N + ROUND_SHIFT);
+    let kd = shifted.map(|s| s - ROUND_SHIFT);
+    let r: [f64; L] = std::array::from_fn(|i| (x[i] - kd[i] * LN2_N_HI) - kd[i] * LN2_N_LO);
+    let scale: [f64; L] = std::array::from_fn(|i| {
+        let k = (shifted[i].to_bits() as i64) - (ROUND_SHIFT.to_bits() as i64);
+        let (t, _) = EXP2_TABLE[(k & (N - 1)) as usize];
+        f64::from_bits(t.to_bits().wrapping_add(((k >> 7) as u64) << 52))
+    });
+    let tail: [f64; L] = std::array::from_fn(|i| {
+        let k = (shifted[i].to_bits() as i64) - (ROUND_SHIFT.to_bits() as i64);
+        EXP2_TABLE[(k & (N - 1)) as usize].1
+    });
+    std::array::from_fn(|i| {
+        let (r, r2) = (r[i], r[i] * r[i]);
+        let poly = tail[i] + r + r2 * (0.5 + r * (1.0 / 6.0)) + r2 * r2 * (1.0 / 24.0 + r * (1.0 / 120.0));
+        scale[i] + scale[i] * poly
+    })
+}
+
 /// `(T_j, t_j)`: `2^(j/128) = T_j (1 + t_j)`, from `tools/gen_exp_table.py`.
 #[rustfmt::skip]
 #[allow(clippy::approx_constant)] // generated: entry 64 is sqrt(2), as it must be
@@ -207,6 +235,24 @@ mod tests {
         // They agree almost always (1,162 of 1e6 differ, measured): one table entry an ulp
         // off would make about 4,000 differ, a wrong polynomial term most of them.
         assert!(differing < 3_000, "{differing} of 1e6 results differ from libm's by 1 ulp");
+    }
+
+    #[test]
+    fn analytic_exp_lanes_is_exp_to_the_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..100_000 {
+            let x: [f64; 4] = std::array::from_fn(|_| rng.random_range(-30.0..1.0));
+            let lanes = exp_lanes(x);
+            for (l, v) in lanes.iter().zip(x) {
+                assert_eq!(l.to_bits(), exp(v).to_bits(), "exp_lanes at {v}");
+            }
+        }
+        // One argument outside the table's range sends every lane to `exp`.
+        let x = [-1.0, 710.0, f64::NAN, -800.0];
+        let lanes = exp_lanes(x);
+        assert_eq!((lanes[0], lanes[1], lanes[3]), (exp(-1.0), 710.0_f64.exp(), (-800.0_f64).exp()));
+        assert!(lanes[2].is_nan());
     }
 
     #[test]

@@ -27,7 +27,7 @@
 //! hysteresis of real HTS levitation (different loading and unloading branches) is absent.
 
 use super::{ForceContext, SUPPORT_COUNT};
-use crate::numerics::exp;
+use crate::numerics::{exp, exp_lanes};
 
 /// The vertical force-gap law of one support.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,6 +51,19 @@ impl LevitationLaw {
     }
 
     /// The Meissner part alone, N.
+    /// [`force_n`](Self::force_n) at the four supports' gaps, the same values to the bit
+    /// (their exponentials computed side by side, [`exp_lanes`]).
+    #[inline]
+    pub fn forces_n(&self, gaps_m: [f64; SUPPORT_COUNT]) -> [f64; SUPPORT_COUNT] {
+        let lam = self.decay_length_m;
+        let meissner = exp_lanes(gaps_m.map(|g| -g / lam));
+        let pinning = match self.image_distance_m {
+            Some(z0) => exp_lanes(gaps_m.map(|g| -(g + z0) / (2.0 * lam))),
+            None => [0.0; SUPPORT_COUNT],
+        };
+        std::array::from_fn(|i| self.f0_n * (meissner[i] - pinning[i]))
+    }
+
     pub fn meissner_n(&self, gap_m: f64) -> f64 {
         self.f0_n * exp(-gap_m / self.decay_length_m)
     }
@@ -93,12 +106,8 @@ impl Levitation {
     /// Upward force of each support, N (law plus damping).
     #[inline]
     pub fn support_forces_n(&self, ctx: &ForceContext) -> [f64; SUPPORT_COUNT] {
-        // A plain loop: through `array::from_fn` the law was not inlined.
-        let mut up = [0.0; SUPPORT_COUNT];
-        for (f, s) in up.iter_mut().zip(&ctx.supports) {
-            *f = self.law.force_n(s.gap_m) - self.damping_n_s_m * s.gap_rate_m_s;
-        }
-        up
+        let law = self.law.forces_n(ctx.supports.map(|s| s.gap_m));
+        std::array::from_fn(|i| law[i] - self.damping_n_s_m * ctx.supports[i].gap_rate_m_s)
     }
 }
 
@@ -116,6 +125,15 @@ mod tests {
         // F0 and lambda are printed to 4 digits in parameters.md: 0.2 % tolerance.
         assert!((zfc().force_n(5.2e-3) - 5.4).abs() / 5.4 < 2e-3);
         assert!((zfc().force_n(6.6e-3) - 3.452).abs() / 3.452 < 2e-3);
+    }
+
+    #[test]
+    fn analytic_four_supports_at_once_are_each_support_alone() {
+        for law in [zfc(), LevitationLaw { image_distance_m: Some(5.2e-3), ..zfc() }] {
+            let gaps = [1e-3, 5.2e-3, 6.6e-3, 19e-3];
+            let each = gaps.map(|g| law.force_n(g).to_bits());
+            assert_eq!(law.forces_n(gaps).map(f64::to_bits), each, "{law:?}");
+        }
     }
 
     #[test]
