@@ -25,7 +25,7 @@
 
 use super::atmosphere::isa_density_kg_m3;
 use super::{ForceContext, ForceModel};
-use crate::numerics::exp;
+use crate::numerics::exp_lanes;
 use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
@@ -162,7 +162,7 @@ impl AeroCoefficients {
     /// given (the loads have them from the velocity components, without trigonometry).
     fn lift_coefficient_sc(&self, alpha: f64, sin_a: f64, cos_a: f64, q_hat: f64, de: f64) -> f64 {
         let (m, a0) = (self.stall_blend_per_rad, self.stall_alpha_rad);
-        let (e1, e2) = (exp(-m * (alpha - a0)), exp(m * (alpha + a0)));
+        let [e1, e2] = exp_lanes([-m * (alpha - a0), m * (alpha + a0)]);
         let sigma = (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2));
         let linear = self.cl0 + self.cl_alpha * alpha + self.cl_q * q_hat + self.cl_de * de;
         let plate = 2.0 * alpha.signum() * sin_a * sin_a * cos_a;
