@@ -69,7 +69,7 @@ pub(crate) struct Recorder {
 /// Row vectors a run records into: a batch hands each run those of the run before (see
 /// [`RunResult::into_row_buffers`](super::RunResult::into_row_buffers)), so that its runs
 /// reuse memory already paged in (a fresh 0.5 MB of rows costs a run of a calm takeoff about
-/// 130 page faults, a fifth of its wall time on one thread).
+/// 130 page faults, about a sixth of its wall time on one thread).
 #[derive(Debug, Default)]
 pub struct RowBuffers {
     cart: Vec<Observation>,
