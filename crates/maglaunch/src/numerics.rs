@@ -31,8 +31,9 @@ const ROUND_SHIFT: f64 = 6755399441055744.0;
 
 /// `e^x`, within 1 ulp (see the module header).
 #[inline]
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // one comparison sends NaN and |x| > 700 to libm
 pub fn exp(x: f64) -> f64 {
-    if x.is_nan() || x.abs() > 700.0 {
+    if !(x.abs() <= 700.0) {
         return x.exp();
     }
     let shifted = x * INV_LN2_N + ROUND_SHIFT;
@@ -53,7 +54,8 @@ pub fn exp(x: f64) -> f64 {
 /// all of them through [`exp`].
 #[inline]
 pub fn exp_lanes<const L: usize>(x: [f64; L]) -> [f64; L] {
-    if x.iter().any(|v| v.is_nan() || v.abs() > 700.0) {
+    // `all(<= 700)` is false for a NaN too: one comparison a lane.
+    if !x.iter().all(|v| v.abs() <= 700.0) {
         return x.map(exp);
     }
     let shifted = x.map(|v| v * INV_LN2_N + ROUND_SHIFT);
