@@ -52,29 +52,33 @@ pub fn exp(x: f64) -> f64 {
 /// bit, written as whole-array steps so that the compiler can pair the lanes in SIMD
 /// registers (the levitation law's four supports). Any argument outside `|x| <= 700` sends
 /// all of them through [`exp`].
-#[inline]
+#[inline(always)]
 pub fn exp_lanes<const L: usize>(x: [f64; L]) -> [f64; L] {
     // `all(<= 700)` is false for a NaN too: one comparison a lane.
     if !x.iter().all(|v| v.abs() <= 700.0) {
         return x.map(exp);
     }
-    let shifted = x.map(|v| v * INV_LN2_N + ROUND_SHIFT);
-    let kd = shifted.map(|s| s - ROUND_SHIFT);
-    let r: [f64; L] = std::array::from_fn(|i| (x[i] - kd[i] * LN2_N_HI) - kd[i] * LN2_N_LO);
-    let scale: [f64; L] = std::array::from_fn(|i| {
-        let k = (shifted[i].to_bits() as i64) - (ROUND_SHIFT.to_bits() as i64);
-        let (t, _) = EXP2_TABLE[(k & (N - 1)) as usize];
-        f64::from_bits(t.to_bits().wrapping_add(((k >> 7) as u64) << 52))
-    });
-    let tail: [f64; L] = std::array::from_fn(|i| {
-        let k = (shifted[i].to_bits() as i64) - (ROUND_SHIFT.to_bits() as i64);
-        EXP2_TABLE[(k & (N - 1)) as usize].1
-    });
-    std::array::from_fn(|i| {
-        let (r, r2) = (r[i], r[i] * r[i]);
-        let poly = tail[i] + r + r2 * (0.5 + r * (1.0 / 6.0)) + r2 * r2 * (1.0 / 24.0 + r * (1.0 / 120.0));
-        scale[i] + scale[i] * poly
-    })
+    // Plain loops over the lanes: written with `array::map` and `from_fn`, the library's
+    // build spent about 110 instructions a call more in iterator code (callgrind).
+    let mut shifted = [0.0; L];
+    for (s, v) in shifted.iter_mut().zip(&x) {
+        *s = v * INV_LN2_N + ROUND_SHIFT;
+    }
+    let mut r = [0.0; L];
+    for ((r, v), s) in r.iter_mut().zip(&x).zip(&shifted) {
+        let kd = s - ROUND_SHIFT;
+        *r = (v - kd * LN2_N_HI) - kd * LN2_N_LO;
+    }
+    let mut out = [0.0; L];
+    for ((o, r), s) in out.iter_mut().zip(&r).zip(&shifted) {
+        let k = (s.to_bits() as i64) - (ROUND_SHIFT.to_bits() as i64);
+        let (t, tail) = EXP2_TABLE[(k & (N - 1)) as usize];
+        let scale = f64::from_bits(t.to_bits().wrapping_add(((k >> 7) as u64) << 52));
+        let r2 = r * r;
+        let poly = tail + r + r2 * (0.5 + r * (1.0 / 6.0)) + r2 * r2 * (1.0 / 24.0 + r * (1.0 / 120.0));
+        *o = scale + scale * poly;
+    }
+    out
 }
 
 /// `(T_j, t_j)`: `2^(j/128) = T_j (1 + t_j)`, from `tools/gen_exp_table.py`.
