@@ -55,13 +55,25 @@ impl LevitationLaw {
     /// (their exponentials computed side by side, [`exp_lanes`]).
     #[inline]
     pub fn forces_n(&self, gaps_m: [f64; SUPPORT_COUNT]) -> [f64; SUPPORT_COUNT] {
+        // Plain loops: `array::map` and `from_fn` cost iterator code in the library's build.
         let lam = self.decay_length_m;
-        let meissner = exp_lanes(gaps_m.map(|g| -g / lam));
-        let pinning = match self.image_distance_m {
-            Some(z0) => exp_lanes(gaps_m.map(|g| -(g + z0) / (2.0 * lam))),
-            None => [0.0; SUPPORT_COUNT],
-        };
-        std::array::from_fn(|i| self.f0_n * (meissner[i] - pinning[i]))
+        let mut arg = [0.0; SUPPORT_COUNT];
+        for (a, g) in arg.iter_mut().zip(&gaps_m) {
+            *a = -g / lam;
+        }
+        let mut force = exp_lanes(arg);
+        if let Some(z0) = self.image_distance_m {
+            for (a, g) in arg.iter_mut().zip(&gaps_m) {
+                *a = -(g + z0) / (2.0 * lam);
+            }
+            for (f, p) in force.iter_mut().zip(exp_lanes(arg)) {
+                *f -= p;
+            }
+        }
+        for f in force.iter_mut() {
+            *f *= self.f0_n;
+        }
+        force
     }
 
     pub fn meissner_n(&self, gap_m: f64) -> f64 {
@@ -106,8 +118,15 @@ impl Levitation {
     /// Upward force of each support, N (law plus damping).
     #[inline]
     pub fn support_forces_n(&self, ctx: &ForceContext) -> [f64; SUPPORT_COUNT] {
-        let law = self.law.forces_n(ctx.supports.map(|s| s.gap_m));
-        std::array::from_fn(|i| law[i] - self.damping_n_s_m * ctx.supports[i].gap_rate_m_s)
+        let mut gaps = [0.0; SUPPORT_COUNT];
+        for (g, s) in gaps.iter_mut().zip(&ctx.supports) {
+            *g = s.gap_m;
+        }
+        let mut up = self.law.forces_n(gaps);
+        for (f, s) in up.iter_mut().zip(&ctx.supports) {
+            *f -= self.damping_n_s_m * s.gap_rate_m_s;
+        }
+        up
     }
 }
 
