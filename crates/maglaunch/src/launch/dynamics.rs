@@ -324,12 +324,23 @@ impl CartDynamics {
 
     /// Gaps and lateral offsets (from the rails) of the four supports at state `y`.
     pub fn support_positions_m(&self, y: &[f64]) -> [(f64, f64); SUPPORT_COUNT] {
+        // One rotation matrix for the four points, a plain loop, and no profile lookups on a
+        // flat track: this runs at every step's end and in every root search.
         let s = BodyState::from_slice(y);
-        std::array::from_fn(|i| {
-            let p = s.position_t_m + s.attitude * self.cart.supports_b_m()[i];
-            let d = self.track_profile.at(p.x);
-            (-p.z - d.height_m, p.y - self.rail_y_m[i] - d.lateral_m)
-        })
+        let rot = s.attitude.to_rotation_matrix();
+        let flat = self.track_profile.is_flat();
+        let mut out = [(0.0, 0.0); SUPPORT_COUNT];
+        for ((o, p_b), rail_y) in out.iter_mut().zip(self.cart.supports_b_m()).zip(&self.rail_y_m) {
+            let p = s.position_t_m + rot * p_b;
+            let (h, l) = if flat {
+                (0.0, 0.0)
+            } else {
+                let d = self.track_profile.at(p.x);
+                (d.height_m, d.lateral_m)
+            };
+            *o = (-p.z - h, p.y - rail_y - l);
+        }
+        out
     }
 }
 
