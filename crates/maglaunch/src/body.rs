@@ -110,7 +110,9 @@ pub struct BodyState {
 
 impl BodyState {
     /// Reads a state slice of length [`BODY_STATE_LEN`] (quaternion renormalised).
-    #[inline]
+    // Always inlined: the library's build left it a call in every RHS and event evaluation,
+    // which cost the integrations about 2 % (callgrind).
+    #[inline(always)]
     pub fn from_slice(y: &[f64]) -> Self {
         Self {
             position_t_m: Vector3::new(y[0], y[1], y[2]),
