@@ -36,16 +36,8 @@ pub fn exp(x: f64) -> f64 {
     if !(x.abs() <= 700.0) {
         return x.exp();
     }
-    let shifted = x * INV_LN2_N + ROUND_SHIFT;
-    let k = (shifted.to_bits() as i64) - (ROUND_SHIFT.to_bits() as i64);
-    let kd = shifted - ROUND_SHIFT;
-    let r = (x - kd * LN2_N_HI) - kd * LN2_N_LO;
-    let (t, tail) = EXP2_TABLE[(k & (N - 1)) as usize];
-    // 2^(k div N) T_j: the exponent added to T_j's bits (a normal number for |x| <= 700).
-    let scale = f64::from_bits(t.to_bits().wrapping_add(((k >> 7) as u64) << 52));
-    let r2 = r * r;
-    let poly = tail + r + r2 * (0.5 + r * (1.0 / 6.0)) + r2 * r2 * (1.0 / 24.0 + r * (1.0 / 120.0));
-    scale + scale * poly
+    let shifted = shift(x);
+    reconstruct(reduce(x, shifted), shifted)
 }
 
 /// `e^x` of each of `L` arguments: [`exp`]'s arithmetic lane by lane, the same results to the
@@ -62,23 +54,42 @@ pub fn exp_lanes<const L: usize>(x: [f64; L]) -> [f64; L] {
     // build spent about 110 instructions a call more in iterator code (callgrind).
     let mut shifted = [0.0; L];
     for (s, v) in shifted.iter_mut().zip(&x) {
-        *s = v * INV_LN2_N + ROUND_SHIFT;
+        *s = shift(*v);
     }
     let mut r = [0.0; L];
     for ((r, v), s) in r.iter_mut().zip(&x).zip(&shifted) {
-        let kd = s - ROUND_SHIFT;
-        *r = (v - kd * LN2_N_HI) - kd * LN2_N_LO;
+        *r = reduce(*v, *s);
     }
     let mut out = [0.0; L];
     for ((o, r), s) in out.iter_mut().zip(&r).zip(&shifted) {
-        let k = (s.to_bits() as i64) - (ROUND_SHIFT.to_bits() as i64);
-        let (t, tail) = EXP2_TABLE[(k & (N - 1)) as usize];
-        let scale = f64::from_bits(t.to_bits().wrapping_add(((k >> 7) as u64) << 52));
-        let r2 = r * r;
-        let poly = tail + r + r2 * (0.5 + r * (1.0 / 6.0)) + r2 * r2 * (1.0 / 24.0 + r * (1.0 / 120.0));
-        *o = scale + scale * poly;
+        *o = reconstruct(*r, *s);
     }
     out
+}
+
+/// `x N/ln2 + 1.5 * 2^52`: `k = round(x N/ln2)` in the low bits of its representation.
+#[inline(always)]
+fn shift(x: f64) -> f64 {
+    x * INV_LN2_N + ROUND_SHIFT
+}
+
+/// `r = x - k ln2/N` (in two parts, exact to the tail's rounding).
+#[inline(always)]
+fn reduce(x: f64, shifted: f64) -> f64 {
+    let kd = shifted - ROUND_SHIFT;
+    (x - kd * LN2_N_HI) - kd * LN2_N_LO
+}
+
+/// `2^(k div N) T_j (1 + t_j + (exp(r) - 1))` from `r` and the shifted `k`.
+#[inline(always)]
+fn reconstruct(r: f64, shifted: f64) -> f64 {
+    let k = (shifted.to_bits() as i64) - (ROUND_SHIFT.to_bits() as i64);
+    let (t, tail) = EXP2_TABLE[(k & (N - 1)) as usize];
+    // 2^(k div N) T_j: the exponent added to T_j's bits (a normal number for |x| <= 700).
+    let scale = f64::from_bits(t.to_bits().wrapping_add(((k >> 7) as u64) << 52));
+    let r2 = r * r;
+    let poly = tail + r + r2 * (0.5 + r * (1.0 / 6.0)) + r2 * r2 * (1.0 / 24.0 + r * (1.0 / 120.0));
+    scale + scale * poly
 }
 
 /// `(T_j, t_j)`: `2^(j/128) = T_j (1 + t_j)`, from `tools/gen_exp_table.py`.

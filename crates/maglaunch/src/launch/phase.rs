@@ -101,9 +101,8 @@ impl Recorder {
     pub fn with_room(span: &Span, t0_s: f64, (cart, uav): (bool, bool), rows: RowBuffers) -> Self {
         // `t_end * rate` is validated against `simulation.max_rows`: the room is bounded.
         let n = ((span.t_end_s - t0_s).max(0.0) * span.output_rate_hz).ceil() as usize + 8;
+        // Empty: `RowBuffers` are made only empty (`new` clears, `default`).
         let RowBuffers { cart: mut cart_rows, uav: mut uav_rows } = rows;
-        cart_rows.clear();
-        uav_rows.clear();
         cart_rows.reserve(if cart { n } else { 0 });
         uav_rows.reserve(if uav { n } else { 0 });
         Self { cart: cart_rows, uav: uav_rows, ..Self::default() }

@@ -50,7 +50,6 @@ impl LevitationLaw {
         self.f0_n * (meissner - pinning)
     }
 
-    /// The Meissner part alone, N.
     /// [`force_n`](Self::force_n) at the four supports' gaps, the same values to the bit
     /// (their exponentials computed side by side, [`exp_lanes`]).
     #[inline]
@@ -76,6 +75,7 @@ impl LevitationLaw {
         force
     }
 
+    /// The Meissner part alone, N.
     pub fn meissner_n(&self, gap_m: f64) -> f64 {
         self.f0_n * exp(-gap_m / self.decay_length_m)
     }

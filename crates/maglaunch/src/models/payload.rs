@@ -18,11 +18,10 @@ pub struct MountedUav {
     pub aero: AeroCoefficients,
     pub controls: Controls,
     pub mount_b_m: Vector3<f64>,
-    /// Rotation from UAV body axes to cart body axes (the incidence).
-    pub uav_to_cart: UnitQuaternion<f64>,
     pub site_altitude_m: f64,
-    /// `uav_to_cart` as a matrix, made once: the loads turn four vectors in every evaluation
-    /// of the attached assembly, a matrix product half the work of a quaternion's.
+    /// Rotation from UAV body axes to cart body axes (the incidence), as a matrix made once:
+    /// the loads turn four vectors in every evaluation of the attached assembly, a matrix
+    /// product half the work of a quaternion's.
     uav_to_cart_m: Matrix3<f64>,
 }
 
@@ -35,7 +34,7 @@ impl MountedUav {
         site_altitude_m: f64,
     ) -> Self {
         let uav_to_cart_m = *uav_to_cart.to_rotation_matrix().matrix();
-        Self { aero, controls, mount_b_m, uav_to_cart, site_altitude_m, uav_to_cart_m }
+        Self { aero, controls, mount_b_m, site_altitude_m, uav_to_cart_m }
     }
 
     /// The UAV's aerodynamic state and loads (UAV axes) in the assembly's motion.
