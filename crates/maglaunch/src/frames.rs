@@ -13,6 +13,7 @@
 //! pitch > 0 nose up, yaw > 0 nose right. They are for input and output only; the equations
 //! never use them, so there is no singularity at pitch +-90 deg.
 
+use crate::numerics;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// Standard gravity, m/s^2 (CGPM 1901), acting along +z of T.
@@ -35,9 +36,9 @@ impl EulerAngles {
     /// Z-Y-X angles of the rotation matrix `r` (B -> T).
     pub fn from_rotation(r: &Matrix3<f64>) -> Self {
         Self {
-            roll_rad: r[(2, 1)].atan2(r[(2, 2)]),
-            pitch_rad: -r[(2, 0)].clamp(-1.0, 1.0).asin(),
-            yaw_rad: r[(1, 0)].atan2(r[(0, 0)]),
+            roll_rad: numerics::atan2(r[(2, 1)], r[(2, 2)]),
+            pitch_rad: -numerics::asin(r[(2, 0)].clamp(-1.0, 1.0)),
+            yaw_rad: numerics::atan2(r[(1, 0)], r[(0, 0)]),
         }
     }
 }

@@ -20,6 +20,12 @@
 //! it with `f64::exp` (glibc's, correctly rounded in all but rare cases) over a million
 //! arguments. Outside `|x| <= 700` (overflow, subnormal results, infinities, NaN) it defers to
 //! `f64::exp`.
+//!
+//! `atan2`, `asin` and `hypot` skip the libm call where an argument is an exact zero: a run
+//! without lateral motion keeps roll, yaw, sideslip and the lateral velocity exactly zero,
+//! and there libm's results are known exactly (IEEE 754 and C99 Annex F.10: `atan2(±0, x)
+//! = ±0` for `x > 0`, `asin(±0) = ±0`, `hypot(x, ±0) = |x|`), so the results are the same
+//! bits. Such a call costs about 90 instructions through glibc's wrapper; the test, two.
 
 const N: i64 = 128;
 const INV_LN2_N: f64 = 184.6649652337873;
@@ -38,6 +44,36 @@ pub fn exp(x: f64) -> f64 {
     }
     let shifted = shift(x);
     reconstruct(reduce(x, shifted), shifted)
+}
+
+/// `y.atan2(x)`, without the call for an exact zero `y` and a positive `x` (the result is `y`).
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    if y == 0.0 && x > 0.0 {
+        y
+    } else {
+        y.atan2(x)
+    }
+}
+
+/// `x.asin()`, without the call for an exact zero (the result is `x`).
+#[inline]
+pub fn asin(x: f64) -> f64 {
+    if x == 0.0 {
+        x
+    } else {
+        x.asin()
+    }
+}
+
+/// `x.hypot(y)`, without the call for an exact zero `y` (the result is `|x|`).
+#[inline]
+pub fn hypot(x: f64, y: f64) -> f64 {
+    if y == 0.0 {
+        x.abs()
+    } else {
+        x.hypot(y)
+    }
 }
 
 /// `e^x` of each of `L` arguments: [`exp`]'s arithmetic lane by lane, the same results to the
@@ -272,6 +308,22 @@ mod tests {
         let lanes = exp_lanes(x);
         assert_eq!((lanes[0], lanes[1], lanes[3]), (exp(-1.0), 710.0_f64.exp(), (-800.0_f64).exp()));
         assert!(lanes[2].is_nan());
+    }
+
+    /// The zero shortcuts give libm's bits, signed zeros included, and leave every other
+    /// argument (tiny, negative `x`, NaN, infinities) to libm.
+    #[test]
+    fn analytic_zero_shortcuts_are_libms_results() {
+        let specials = [0.0, -0.0, 1.0, -1.0, 1e-300, -1e-300, 5e-324, 0.5, -0.5, 3.0, f64::INFINITY];
+        let args: Vec<f64> = specials.iter().copied().chain([f64::NEG_INFINITY, f64::NAN]).collect();
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+        for &y in &args {
+            assert!(same(asin(y), y.asin()), "asin({y:e})");
+            for &x in &args {
+                assert!(same(atan2(y, x), y.atan2(x)), "atan2({y:e}, {x:e})");
+                assert!(same(hypot(x, y), x.hypot(y)), "hypot({x:e}, {y:e})");
+            }
+        }
     }
 
     #[test]

@@ -19,6 +19,7 @@ use crate::models::uav_aero::{AeroLoads, UavAerodynamics};
 use crate::models::uav_thrust::UavThrust;
 use crate::models::wind::WindField;
 use crate::models::{ForceContext, ForceModel};
+use crate::numerics;
 use crate::vehicle::uav::Uav;
 use crate::wrench::Wrench;
 use maglaunch_ode::{Direction, EventSpec, OdeSystem};
@@ -114,7 +115,7 @@ impl FreeFlight {
             aero,
             wind_t_m_s: ctx.wind_t_m_s,
             load_factor: -aero.force_b_n.z / self.uav.mass.mass_kg / self.gravity.g_m_s2,
-            gamma_rad: (-v_t.z).atan2(v_t.x.hypot(v_t.y)),
+            gamma_rad: (-v_t.z).atan2(numerics::hypot(v_t.x, v_t.y)),
         }
     }
 

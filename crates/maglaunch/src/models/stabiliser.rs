@@ -23,6 +23,7 @@
 //! with the true states (an ideal sensor: WARNING, no noise, no delay beyond the lag).
 
 use super::{ForceContext, ForceModel, LoadSum};
+use crate::numerics;
 use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
@@ -78,8 +79,8 @@ impl LateralStabiliser {
                 let r = &ctx.rot_b_to_t;
                 let x = nalgebra::SVector::<f64, 6>::from_row_slice(&[
                     ctx.state.position_t_m.y,
-                    r[(2, 1)].atan2(r[(2, 2)]),
-                    r[(1, 0)].atan2(r[(0, 0)]),
+                    numerics::atan2(r[(2, 1)], r[(2, 2)]),
+                    numerics::atan2(r[(1, 0)], r[(0, 0)]),
                     ctx.velocity_t_m_s.y,
                     ctx.state.omega_b_rad_s.x,
                     ctx.state.omega_b_rad_s.z,

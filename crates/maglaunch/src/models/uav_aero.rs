@@ -25,7 +25,7 @@
 
 use super::atmosphere::isa_density_kg_m3;
 use super::{ForceContext, ForceModel};
-use crate::numerics::exp_lanes;
+use crate::numerics::{self, exp_lanes};
 use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
@@ -180,7 +180,7 @@ impl AeroCoefficients {
         // guard against overflow is not needed for an airspeed).
         let uw = (v_air_b.x * v_air_b.x + v_air_b.z * v_air_b.z).sqrt();
         let (sin_a, cos_a) = if uw > 0.0 { (v_air_b.z / uw, v_air_b.x / uw) } else { (0.0, 1.0) };
-        let beta = (v_air_b.y / speed).clamp(-1.0, 1.0).asin();
+        let beta = numerics::asin((v_air_b.y / speed).clamp(-1.0, 1.0));
         let (b, ch) = (self.span_m, self.chord_m);
         let (p_hat, q_hat, r_hat) =
             (omega_b.x * b / (2.0 * speed), omega_b.y * ch / (2.0 * speed), omega_b.z * b / (2.0 * speed));

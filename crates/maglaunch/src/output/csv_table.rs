@@ -1,13 +1,16 @@
 //! `timeseries.csv`: a header of the run's channel names, one row per output sample, each
-//! value in its shortest round-trip representation (`zmij`, the shortest-round-trip formatter serde_json uses: reading the file back gives the
-//! bits in memory), `-0.0` written as `0` (a sign on zero is noise in a data file), and an
-//! empty cell where a channel's body has no row (the cart after its phase ended).
+//! value in its shortest round-trip representation (`zmij`, the shortest-round-trip formatter
+//! serde_json uses: reading the file back gives the bits in memory), `-0.0` written as `0` (a
+//! sign on zero is noise in a data file), and an empty cell where a channel's body has no row
+//! (the cart after its phase ended).
 //!
-//! Rows are built into one reused byte buffer: no allocation per value or per row.
+//! Rows are built into one reused byte buffer, written by index: no allocation per value or
+//! per row, and no capacity test per byte. A default takeoff writes ~340,000 cells, so what a
+//! cell costs beside its number's digits is a sixth of the whole run's instructions.
 
 use super::channels::{channels_of, Channel, Source};
 use super::Exporter;
-use crate::launch::RunResult;
+use crate::launch::{Observation, RunResult, UavRow};
 use std::io;
 
 pub struct TimeseriesCsv;
@@ -22,37 +25,104 @@ impl Exporter for TimeseriesCsv {
         let header: Vec<&str> = channels.iter().map(|c| c.name).collect();
         out.write_all(header.join(",").as_bytes())?;
         out.write_all(b"\n")?;
-        let mut line = Vec::with_capacity(24 * channels.len());
-        let mut num = zmij::Buffer::new();
+        let groups = ChannelGroups::of(&channels);
+        let mut line = Line::for_cells(channels.len());
         for i in 0..run.len() {
             line.clear();
-            write_row(&mut line, &mut num, &channels, run, i);
-            out.write_all(&line)?;
+            line.number(run.t_s(i));
+            line.cells(run.cart.get(i), &groups.cart);
+            line.cells(run.uav.get(i), &groups.uav);
+            out.write_all(line.finish())?;
         }
         Ok(())
     }
 }
 
-fn write_row(line: &mut Vec<u8>, num: &mut zmij::Buffer, channels: &[&Channel], run: &RunResult, i: usize) {
-    // The row's bodies looked up once, not per value.
-    let (t, cart, uav) = (run.t_s(i), run.cart.get(i), run.uav.get(i));
-    for (k, c) in channels.iter().enumerate() {
-        if k > 0 {
-            line.push(b',');
+/// The extractors of a run's channels after `t_s`, by body (the order of `channels_of`).
+struct ChannelGroups {
+    cart: Vec<fn(&Observation) -> f64>,
+    uav: Vec<fn(&UavRow) -> f64>,
+}
+
+impl ChannelGroups {
+    fn of(channels: &[&Channel]) -> Self {
+        let mut groups = Self { cart: Vec::new(), uav: Vec::new() };
+        for c in channels {
+            match c.source {
+                Source::Time => {}
+                Source::Cart(f) => groups.cart.push(f),
+                Source::Uav(f) => groups.uav.push(f),
+            }
         }
-        let value = match c.source {
-            Source::Time => Some(t),
-            Source::Cart(f) => cart.map(f),
-            Source::Uav(f) => uav.map(f),
-        };
-        match value {
-            // Exact zeros (either sign) are common: a symmetric run's lateral channels.
-            Some(0.0) => line.push(b'0'),
-            Some(v) => line.extend_from_slice(format_number(num, v).as_bytes()),
-            None => {}
+        groups
+    }
+}
+
+/// The longest text `zmij` writes for an `f64` (`-2.2250738585072014e-308`), with its comma.
+const CELL_BYTES: usize = 25;
+
+/// One CSV line under construction: a buffer wide enough for every cell at its widest.
+struct Line {
+    bytes: Vec<u8>,
+    len: usize,
+    num: zmij::Buffer,
+}
+
+impl Line {
+    fn for_cells(cells: usize) -> Self {
+        Self { bytes: vec![0; cells * CELL_BYTES + 1], len: 0, num: zmij::Buffer::new() }
+    }
+
+    fn clear(&mut self) {
+        self.len = 0;
+    }
+
+    /// The cells of one body's channels: its values, or empty cells where it has no row.
+    #[inline]
+    fn cells<R>(&mut self, row: Option<&R>, extractors: &[fn(&R) -> f64]) {
+        match row {
+            Some(r) => {
+                for f in extractors {
+                    self.push(b',');
+                    self.number(f(r));
+                }
+            }
+            None => extractors.iter().for_each(|_| self.push(b',')),
         }
     }
-    line.push(b'\n');
+
+    #[inline]
+    fn push(&mut self, byte: u8) {
+        self.bytes[self.len] = byte;
+        self.len += 1;
+    }
+
+    #[inline(always)]
+    fn number(&mut self, v: f64) {
+        let at = self.len;
+        self.len += write_number(&mut self.bytes[at..], &mut self.num, v);
+    }
+
+    /// The line with its newline.
+    fn finish(&mut self) -> &[u8] {
+        self.push(b'\n');
+        &self.bytes[..self.len]
+    }
+}
+
+/// Writes the text of [`format_number`] at the start of `out` (at least [`CELL_BYTES`] long)
+/// and returns its length. Exact zeros (a symmetric run's lateral channels) skip the
+/// formatter. (A shortcut for small integers, a constant thrust or the `attached` flag, cost
+/// the other 190,000 numbers of a default takeoff as much as it saved: measured, dropped.)
+#[inline(always)]
+fn write_number(out: &mut [u8], num: &mut zmij::Buffer, v: f64) -> usize {
+    if v == 0.0 {
+        out[0] = b'0';
+        return 1;
+    }
+    let text = format_number(num, v).as_bytes();
+    out[..text.len()].copy_from_slice(text);
+    text.len()
 }
 
 /// Shortest round-trip text of `v`, with `-0.0` as `0` and integers without a fraction.
@@ -75,5 +145,24 @@ mod tests {
         }
         assert_eq!(format_number(&mut num, -0.0), "0");
         assert_eq!(format_number(&mut num, 20.0), "20");
+    }
+
+    /// A cell holds what the formatter writes, `0` for either zero, and room for the widest.
+    #[test]
+    fn analytic_cell_text_is_the_formatters_text() {
+        let mut num = zmij::Buffer::new();
+        let mut cell = [0u8; CELL_BYTES];
+        let widest = [-2.2250738585072014e-308, -1.7976931348623157e308, f64::MIN_POSITIVE / 3.0];
+        let others = [0.5, -0.5, 1.0 + f64::EPSILON, 50.0, -20.0, 1.0, 1e15, 2.5e9, -4e-9, f64::NAN];
+        for v in widest.into_iter().chain(others) {
+            let n = write_number(&mut cell, &mut num, v);
+            let expected = format_number(&mut num, v).to_owned();
+            assert_eq!(std::str::from_utf8(&cell[..n]).unwrap(), expected, "{v:e}");
+        }
+        for zero in [0.0, -0.0] {
+            let n = write_number(&mut cell, &mut num, zero);
+            assert_eq!(&cell[..n], b"0");
+        }
+        assert_eq!(format_number(&mut num, widest[0]).len(), CELL_BYTES - 1);
     }
 }
