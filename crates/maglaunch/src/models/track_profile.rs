@@ -42,12 +42,15 @@ pub struct Joints {
     pub width_m: f64,
 }
 
-/// The rails' vertical and lateral deviations along the track.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// The rails' vertical and lateral deviations along the track (`Default`: straight and level).
+#[derive(Debug, Clone, PartialEq)]
 pub struct TrackProfile {
-    pub joints: Option<Joints>,
+    joints: Option<Joints>,
     vertical: Vec<Harmonic>,
     lateral: Vec<Harmonic>,
+    /// No joints and no random parts (fixed at construction: the context asks in every RHS
+    /// call, and three tests there cost 1 % of a cart RHS).
+    flat: bool,
     /// The random parts tabulated along the track (value and slope at every node, cubic
     /// Hermite between): 256 cosines per support and RHS call would cost more than the
     /// rest of the cart's right-hand side.
@@ -123,6 +126,12 @@ fn sum(h: &[Harmonic], x_m: f64) -> (f64, f64) {
     })
 }
 
+impl Default for TrackProfile {
+    fn default() -> Self {
+        Self { joints: None, vertical: Vec::new(), lateral: Vec::new(), flat: true, table: None }
+    }
+}
+
 impl TrackProfile {
     /// Joints (if any) and random vertical and lateral profiles of PSDs `psd_m3` (0: none)
     /// over `wavelengths_m = (lambda_min, lambda_max)`, from `seed`.
@@ -130,7 +139,8 @@ impl TrackProfile {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let vertical = random_profile(psd_m3.0, wavelengths_m, &mut rng);
         let lateral = random_profile(psd_m3.1, wavelengths_m, &mut rng);
-        Self { joints, vertical, lateral, table: None }
+        let flat = joints.is_none() && vertical.is_empty() && lateral.is_empty();
+        Self { joints, vertical, lateral, flat, table: None }
     }
 
     /// The same profile with its random parts tabulated over `x_m = (from, to)` (exact
@@ -179,8 +189,9 @@ impl TrackProfile {
     }
 
     /// A straight, level track.
+    #[inline]
     pub fn is_flat(&self) -> bool {
-        self.joints.is_none() && self.vertical.is_empty() && self.lateral.is_empty()
+        self.flat
     }
 
     /// Measures a support's gap and lateral offset (and their rates) from the rail under it:
@@ -218,6 +229,24 @@ impl TrackProfile {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Flat exactly when there is nothing to measure: the context skips the rails then.
+    #[test]
+    fn analytic_flat_means_no_deviation_anywhere() {
+        let joints = Some(Joints { pitch_m: 0.25, depth_m: 1e-4, width_m: 0.05 });
+        let cases = [
+            (TrackProfile::default(), true),
+            (TrackProfile::new(None, (0.0, 0.0), (0.2, 5.0), 1), true),
+            (TrackProfile::new(joints, (0.0, 0.0), (0.2, 5.0), 1), false),
+            (TrackProfile::new(None, (1e-9, 0.0), (0.2, 5.0), 1), false),
+            (TrackProfile::new(None, (0.0, 1e-9), (0.2, 5.0), 1).tabulated((0.0, 10.0), 0.2), false),
+        ];
+        for (i, (p, flat)) in cases.iter().enumerate() {
+            assert_eq!(p.is_flat(), *flat, "case {i}");
+            let moved = (0..200).map(|k| p.at(0.05 * f64::from(k))).any(|d| d != Deviation::default());
+            assert_eq!(moved, !flat, "case {i}: deviations");
+        }
+    }
 
     #[test]
     fn analytic_joint_dips_repeat_at_the_pitch_with_their_depth_and_a_consistent_slope() {
