@@ -25,7 +25,11 @@ impl RunTable {
         let channels = channels_of(run);
         let data = channels
             .iter()
-            .map(|c| (0..run.len()).map(|i| c.value(run, i).unwrap_or(f64::NAN)).collect())
+            .map(|c| {
+                let mut column = Vec::with_capacity(run.len());
+                c.extend_column(run, &mut column);
+                column
+            })
             .collect();
         Self {
             name: run.name.clone(),

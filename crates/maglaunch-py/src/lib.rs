@@ -26,12 +26,13 @@ use maglaunch::batch::sweep::{Grid, RunList, Sweep};
 use maglaunch::batch::{
     self, Base, BatchError, BatchInfo, BatchOptions, BatchSummary, ParamValue, Progress, Table, Values,
 };
-use maglaunch::launch::{RunResult, RunStatus};
+use maglaunch::launch::{RowBuffers, RunResult, RunStatus};
 use maglaunch::output::{channels_of, publish_dir, write_run_as, Provenance, SeriesFormat, Summary};
 use maglaunch::scenario::config::MonteCarloConfig;
 use maglaunch::scenario::presets::PRESETS;
 use maglaunch::scenario::{Scenario, ScenarioError as CoreScenarioError};
-use numpy::IntoPyArray;
+use numpy::ndarray::ArrayViewMut1;
+use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::{PyKeyError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
@@ -349,6 +350,41 @@ struct PyRun {
     scenario: Scenario,
 }
 
+thread_local! {
+    /// The row vectors of the last run dropped on this thread, for the next run to record
+    /// into. A notebook's loop of runs otherwise frees ~4 MB of rows and 2.7 MB of arrays
+    /// (1 kHz takeoff) at each step, glibc hands the top of its heap back to the system, and
+    /// the next run pages it in again: `maglaunch.run` in a loop took 10.0 ms a run (1,690
+    /// minor faults) against 4.3 ms for the Rust run alone; with the two pools, 5.6-6.1 ms
+    /// (90 faults).
+    static ROWS: std::cell::Cell<RowBuffers> = std::cell::Cell::new(RowBuffers::default());
+    /// The buffer of the last [`ChannelColumns`] dropped on this thread.
+    static COLUMNS: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
+}
+
+/// The memory of one `channels()` call's arrays (they are views into it), back to this
+/// thread's pool when the last of them is gone: 57 fresh arrays a run (2.7 MB for a 1 kHz
+/// takeoff) were trimmed from and paged back into the heap at every run of a loop.
+#[pyclass(module = "maglaunch._native", frozen)]
+struct ChannelColumns {
+    values: Vec<f64>,
+}
+
+impl Drop for ChannelColumns {
+    fn drop(&mut self) {
+        let values = std::mem::take(&mut self.values);
+        let _ = COLUMNS.try_with(|pool| pool.set(values));
+    }
+}
+
+impl Drop for PyRun {
+    fn drop(&mut self) {
+        let rows = self.run.take_row_buffers();
+        // `try_with`: a RunData dropped while its thread exits has no pool to return to.
+        let _ = ROWS.try_with(|pool| pool.set(rows));
+    }
+}
+
 #[pymethods]
 impl PyRun {
     /// `completed` or `failed`.
@@ -374,18 +410,34 @@ impl PyRun {
 
     /// Every channel as `(name with unit, unit, float64 array)`, in the CSV's column order;
     /// NaN where the channel's body has no row (the cart's rows end when its phase ends).
+    /// The arrays are views into one buffer (a [`ChannelColumns`], their numpy base).
     fn channels<'py>(
         &self,
         py: Python<'py>,
     ) -> PyResult<Vec<(&'static str, &'static str, Bound<'py, PyAny>)>> {
         guarded(|| {
-            let n = self.run.len();
-            let mut out = Vec::new();
-            for c in channels_of(&self.run) {
-                let values: Vec<f64> = (0..n).map(|i| c.value(&self.run, i).unwrap_or(f64::NAN)).collect();
-                out.push((c.name, c.unit, values.into_pyarray(py).into_any()));
+            let (n, channels) = (self.run.len(), channels_of(&self.run));
+            let mut values = COLUMNS.with(|pool| pool.take());
+            values.clear();
+            values.reserve(n * channels.len());
+            for c in &channels {
+                c.extend_column(&self.run, &mut values);
             }
-            Ok(out)
+            // The pointer is taken before the vector moves into its Python owner (a move
+            // leaves its heap buffer where it is), and mutably: numpy may write through it.
+            let data = values.as_mut_ptr();
+            let owner = Bound::new(py, ChannelColumns { values })?.into_any();
+            let arrays = channels.iter().enumerate().map(|(k, c)| {
+                // SAFETY: `data` points at `n * channels.len()` initialised values owned by
+                // `owner`, which each array holds as its base (so the buffer outlives the
+                // array), and which neither moves nor reads them until it is dropped.
+                let array = unsafe {
+                    let view = ArrayViewMut1::from_shape_ptr(n, data.add(k * n));
+                    PyArray1::borrow_from_array(&view, owner.clone())
+                };
+                (c.name, c.unit, array.into_any())
+            });
+            Ok(arrays.collect())
         })
     }
 
@@ -419,7 +471,8 @@ fn run(py: Python<'_>, scenario: &PyScenario) -> PyResult<PyRun> {
     guarded(|| {
         let scenario = scenario.scenario().clone();
         let sim = scenario.build().map_err(|e| scenario_error(py, &e))?;
-        let result = py.detach(|| catch_unwind(AssertUnwindSafe(|| sim.run())));
+        let rows = ROWS.with(|pool| pool.take());
+        let result = py.detach(|| catch_unwind(AssertUnwindSafe(|| sim.run_in(rows))));
         match result {
             Ok(Ok(run)) => Ok(PyRun { run, scenario }),
             Ok(Err(e)) => Err(SimulationError::new_err(format!("running `{}`: {e}", sim.name))),
@@ -651,6 +704,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<PyScenario>()?;
     m.add_class::<PyRun>()?;
+    m.add_class::<ChannelColumns>()?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;

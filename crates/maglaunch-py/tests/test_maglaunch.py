@@ -91,6 +91,26 @@ def test_output_rate_sets_the_rows():
     assert run.timeseries["t_s"][1] == pytest.approx(0.01)
 
 
+def test_a_runs_arrays_outlive_it_and_the_next_runs_reuse_only_what_was_let_go():
+    # Runs hand their row and column memory to the next run once nothing refers to it (a
+    # loop of runs otherwise pages it back in every time): arrays kept from a dropped run
+    # must keep their values, and a run's arrays must not be another's.
+    first = maglaunch.run("paper-takeoff-calm", output_rate_hz=200)
+    kept = first.timeseries["cart_h_m"]
+    expected = kept.copy()
+    del first
+    again = maglaunch.run("paper-takeoff-calm", output_rate_hz=200)
+    other = maglaunch.run("paper-longitudinal", set={"motor.thrust_profile.0.thrust_n": 25.0})
+    assert np.array_equal(kept, expected)
+    assert np.array_equal(again.timeseries["cart_h_m"], expected), "a run into reused rows is that run"
+    again.timeseries["t_s"][:] = -1.0
+    assert other.timeseries["t_s"][0] == 0.0 and other.timeseries["t_s"][-1] > 0.0
+    del again
+    fresh = maglaunch.run("paper-takeoff-calm", output_rate_hz=200)
+    assert np.array_equal(fresh.timeseries["cart_h_m"], expected)
+    assert fresh.timeseries["t_s"][0] == 0.0
+
+
 def test_a_scenario_error_lists_every_problem():
     sc = maglaunch.load("paper-takeoff-calm")
     sc["cart.mass_kg"] = -1.0

@@ -235,6 +235,25 @@ fn regress_the_table_cache_is_keyed_by_content_not_address() {
     assert!(Arc::ptr_eq(&table_b, &table_c), "equal content shares one table");
 }
 
+/// A whole column at once is the channel's value row by row, NaN where its body has none:
+/// here the cart's rows end at the track's end while the UAV's go on (and a column appended
+/// after another starts where that one ended).
+#[test]
+fn analytic_a_column_is_its_values_row_by_row() {
+    let r = run("paper-takeoff-calm", &["track.length_m=40", "uav.separation.cart_thrust_after=\"cut\""]);
+    assert!(r.cart.len() + 1000 < r.uav.len(), "the case this test needs: the cart's rows end early");
+    let mut column = vec![-1.0];
+    for c in channels_of(&r) {
+        column.truncate(1);
+        c.extend_column(&r, &mut column);
+        assert_eq!(column.len(), 1 + r.len(), "{}", c.name);
+        for (i, v) in column[1..].iter().enumerate() {
+            assert_eq!(v.to_bits(), c.value(&r, i).unwrap_or(f64::NAN).to_bits(), "{} row {i}", c.name);
+        }
+    }
+    assert_eq!(column[0], -1.0, "appended, not overwritten");
+}
+
 #[test]
 fn xval_csv_values_read_back_bit_identical_to_the_run_in_memory() {
     for preset in ["paper-takeoff-calm", "free-flight-glide", "paper-lateral"] {

@@ -158,8 +158,14 @@ impl RunResult {
 
     /// The run's row vectors, emptied, for the next run to record into
     /// ([`Simulation::run_in`]).
-    pub fn into_row_buffers(self) -> RowBuffers {
-        RowBuffers::new(self.cart, self.uav)
+    pub fn into_row_buffers(mut self) -> RowBuffers {
+        self.take_row_buffers()
+    }
+
+    /// As [`into_row_buffers`](Self::into_row_buffers), leaving this result without rows (for
+    /// an owner that can only lend it, such as a `Drop`).
+    pub fn take_row_buffers(&mut self) -> RowBuffers {
+        RowBuffers::new(std::mem::take(&mut self.cart), std::mem::take(&mut self.uav))
     }
 
     /// Time of row `i`.

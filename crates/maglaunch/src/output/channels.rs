@@ -55,6 +55,21 @@ impl Channel {
     }
 }
 
+impl Channel {
+    /// Appends the channel's value at every row of `run` to `out`: [`value`](Self::value)
+    /// row by row, NaN where the channel's body has no row, without its per-row dispatch
+    /// (a body's rows are a prefix of the run's).
+    pub fn extend_column(&self, run: &RunResult, out: &mut Vec<f64>) {
+        let (start, n) = (out.len(), run.len());
+        match self.source {
+            Source::Time => out.extend((0..n).map(|i| run.t_s(i))),
+            Source::Cart(f) => out.extend(run.cart.iter().map(f)),
+            Source::Uav(f) => out.extend(run.uav.iter().map(f)),
+        }
+        out.resize(start + n, f64::NAN);
+    }
+}
+
 macro_rules! channels {
     ($kind:ident: $($name:literal $unit:literal $f:expr;)*) => {
         &[$(Channel { name: $name, unit: $unit, source: Source::$kind($f) },)*]
