@@ -86,7 +86,8 @@ class Run:
 
     ``timeseries``: dict of numpy float64 arrays by channel name (the CSV's columns, units in
     the names; NaN where the channel's body has no row, e.g. the cart's channels after a cart
-    failure while the UAV flies on). ``units``: channel name -> unit. ``summary``: the dict
+    failure while the UAV flies on). The arrays are writeable views into one buffer (their
+    numpy ``base``), which lives as long as any of them and is then reused by a later run. ``units``: channel name -> unit. ``summary``: the dict
     of ``summary.json``. ``events``: list of ``{"name", "t_s", "detail"}``. ``status``:
     ``"completed"`` or ``"failed"``.
     """
