@@ -53,9 +53,7 @@ impl Channel {
             Source::Uav(f) => run.uav.get(i).map(f),
         }
     }
-}
 
-impl Channel {
     /// Appends the channel's value at every row of `run` to `out`: [`value`](Self::value)
     /// row by row, NaN where the channel's body has no row, without its per-row dispatch
     /// (a body's rows are a prefix of the run's).
