@@ -71,34 +71,23 @@ fn with_progress<T: Send>(
         bar.set_prefix(what.to_owned());
         bar
     });
-    let finished = std::sync::atomic::AtomicBool::new(false);
-    std::thread::scope(|s| {
-        s.spawn(|| {
-            let mut last_line = Instant::now();
-            while !finished.load(Ordering::Relaxed) {
-                std::thread::sleep(Duration::from_millis(100));
-                let done = progress.done.load(Ordering::Relaxed) as u64;
-                if let Some(bar) = &bar {
-                    bar.set_position(done);
-                } else if last_line.elapsed() >= Duration::from_secs(5) {
-                    last_line = Instant::now();
-                    let rate = done as f64 / started.elapsed().as_secs_f64();
-                    let eta = if rate > 0.0 {
-                        format!("{:.0} s", (total - done) as f64 / rate)
-                    } else {
-                        "-".into()
-                    };
-                    eprintln!("{what}: {done}/{total} runs ({rate:.1} runs/s, ETA {eta})");
-                }
-            }
-        });
-        let out = pool.install(work);
-        finished.store(true, Ordering::Relaxed);
+    let mut last_line = Instant::now();
+    let tick = || {
+        let done = progress.done.load(Ordering::Relaxed) as u64;
         if let Some(bar) = &bar {
-            bar.finish_and_clear();
+            bar.set_position(done);
+        } else if last_line.elapsed() >= Duration::from_secs(5) {
+            last_line = Instant::now();
+            let rate = done as f64 / started.elapsed().as_secs_f64();
+            let eta = if rate > 0.0 { format!("{:.0} s", (total - done) as f64 / rate) } else { "-".into() };
+            eprintln!("{what}: {done}/{total} runs ({rate:.1} runs/s, ETA {eta})");
         }
-        out
-    })
+    };
+    let out = super::progress::with_ticks(Duration::from_millis(100), tick, || pool.install(work));
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    out
 }
 
 /// Publishes a batch's files (and the resolved scenario, provenance) as one directory.

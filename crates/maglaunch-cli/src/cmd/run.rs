@@ -9,7 +9,6 @@ use maglaunch::launch::{RunResult, RunStatus};
 use maglaunch::output::{write_run_as, Provenance, SeriesFormat};
 use maglaunch::scenario::Scenario;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 pub fn execute(
@@ -24,15 +23,12 @@ pub fn execute(
     // Refuse before the work, not after it.
     maglaunch::output::check_target(&out, force)?;
     let sim = loaded.build()?;
-    let done = AtomicBool::new(false);
     maglaunch::launch::track_progress(true);
-    let run = std::thread::scope(|s| {
-        s.spawn(|| progress_lines(&done, &sim.name, sim.t_end_s));
-        let run = sim.run();
-        done.store(true, Ordering::Relaxed);
-        run
-    })
-    .with_context(|| format!("running `{}`", sim.name))?;
+    let run =
+        super::progress::with_ticks(Duration::from_millis(50), progress_line(&sim.name, sim.t_end_s), || {
+            sim.run()
+        })
+        .with_context(|| format!("running `{}`", sim.name))?;
     let provenance = Provenance::of_scenario(format!("run {scenario}"), &loaded);
     let files = write_run_as(&out, &run, &provenance, &loaded.resolved_toml()?, force, format)?;
     print_summary(&run);
@@ -42,13 +38,12 @@ pub fn execute(
     Ok(outcome_of(&run))
 }
 
-/// A progress line on stderr every 5 s for a run that takes longer than 3 s (the simulated
-/// time reached and the wall time), until `done`.
-fn progress_lines(done: &AtomicBool, name: &str, t_end_s: f64) {
+/// The ticker's work: a progress line on stderr every 5 s for a run that takes longer than
+/// 3 s (the simulated time reached and the wall time).
+fn progress_line(name: &str, t_end_s: f64) -> impl FnMut() + Send + '_ {
     let started = Instant::now();
     let mut next = Duration::from_secs(3);
-    while !done.load(Ordering::Relaxed) {
-        std::thread::sleep(Duration::from_millis(50));
+    move || {
         if started.elapsed() >= next {
             let t = maglaunch::launch::latest_step_t_s();
             eprintln!(
