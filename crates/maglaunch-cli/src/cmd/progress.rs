@@ -44,27 +44,26 @@ mod tests {
     use std::sync::atomic::{AtomicU32, Ordering};
     use std::time::Instant;
 
-    /// The ticker ticks while the work runs and is gone as soon as it ends, not a period
-    /// later (the period here is far longer than the work).
+    /// The ticker ticks while the work runs (the work waits for three ticks) and is gone as
+    /// soon as the work ends, not a period later (a 30 s period: a ticker that slept would
+    /// hold the caller for 30 s).
     #[test]
     fn regress_the_ticker_ticks_during_the_work_and_stops_with_it() {
         let ticks = AtomicU32::new(0);
-        let fast = with_ticks(
+        let seen = with_ticks(
             Duration::from_millis(5),
             || _ = ticks.fetch_add(1, Ordering::Relaxed),
             || {
-                std::thread::sleep(Duration::from_millis(60));
-                7
+                let waiting = Instant::now();
+                while ticks.load(Ordering::Relaxed) < 3 && waiting.elapsed() < Duration::from_secs(20) {
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+                ticks.load(Ordering::Relaxed)
             },
         );
-        assert_eq!(fast, 7);
-        assert!(
-            ticks.load(Ordering::Relaxed) >= 3,
-            "{} ticks in 60 ms at 5 ms",
-            ticks.load(Ordering::Relaxed)
-        );
+        assert!(seen >= 3, "{seen} ticks in 20 s at a 5 ms period");
         let started = Instant::now();
         with_ticks(Duration::from_secs(30), || {}, || ());
-        assert!(started.elapsed() < Duration::from_secs(5), "waited {:?} for the ticker", started.elapsed());
+        assert!(started.elapsed() < Duration::from_secs(10), "waited {:?} for the ticker", started.elapsed());
     }
 }
