@@ -351,13 +351,6 @@ struct PyRun {
 }
 
 thread_local! {
-    /// The row vectors of the last run dropped on this thread, for the next run to record
-    /// into. A notebook's loop of runs otherwise frees ~4 MB of rows and 2.7 MB of arrays
-    /// (1 kHz takeoff) at each step, glibc hands the top of its heap back to the system, and
-    /// the next run pages it in again: `maglaunch.run` in a loop took 10.0 ms a run (1,690
-    /// minor faults) against 4.3 ms for the Rust run alone; with the two pools, 5.6-6.1 ms
-    /// (90 faults).
-    static ROWS: std::cell::Cell<RowBuffers> = std::cell::Cell::new(RowBuffers::default());
     /// The buffer of the last [`ChannelColumns`] dropped on this thread.
     static COLUMNS: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
 }
@@ -377,11 +370,15 @@ impl Drop for ChannelColumns {
     }
 }
 
+/// A run's row vectors go back to this thread's pool ([`RowBuffers::give_back`]) for the next
+/// run. A notebook's loop of runs otherwise frees ~4 MB of rows and 2.7 MB of arrays (1 kHz
+/// takeoff) at each step, glibc hands the top of its heap back to the system, and the next
+/// run pages it in again: `maglaunch.run` in a loop took 10.0 ms a run (1,690 minor faults)
+/// against 4.3 ms for the Rust run alone; with the rows and the columns pooled, 5.6-6.1 ms
+/// (90 faults).
 impl Drop for PyRun {
     fn drop(&mut self) {
-        let rows = self.run.take_row_buffers();
-        // `try_with`: a RunData dropped while its thread exits has no pool to return to.
-        let _ = ROWS.try_with(|pool| pool.set(rows));
+        self.run.take_row_buffers().give_back();
     }
 }
 
@@ -471,7 +468,7 @@ fn run(py: Python<'_>, scenario: &PyScenario) -> PyResult<PyRun> {
     guarded(|| {
         let scenario = scenario.scenario().clone();
         let sim = scenario.build().map_err(|e| scenario_error(py, &e))?;
-        let rows = ROWS.with(|pool| pool.take());
+        let rows = RowBuffers::take_pooled();
         let result = py.detach(|| catch_unwind(AssertUnwindSafe(|| sim.run_in(rows))));
         match result {
             Ok(Ok(run)) => Ok(PyRun { run, scenario }),

@@ -314,8 +314,21 @@ mod tests {
     /// argument (tiny, negative `x`, NaN, infinities) to libm.
     #[test]
     fn analytic_zero_shortcuts_are_libms_results() {
-        let specials = [0.0, -0.0, 1.0, -1.0, 1e-300, -1e-300, 5e-324, 0.5, -0.5, 3.0, f64::INFINITY];
-        let args: Vec<f64> = specials.iter().copied().chain([f64::NEG_INFINITY, f64::NAN]).collect();
+        let args = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            1e-300,
+            -1e-300,
+            5e-324,
+            0.5,
+            -0.5,
+            3.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
         let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
         for &y in &args {
             assert!(same(asin(y), y.asin()), "asin({y:e})");

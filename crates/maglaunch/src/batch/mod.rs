@@ -30,7 +30,6 @@ pub use table::{Column, Table, TableError, Values};
 
 use crate::launch::{RowBuffers, RowInterpolation};
 use rayon::prelude::*;
-use std::cell::Cell;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// One run of a batch: its index and the values of its inputs.
@@ -65,12 +64,6 @@ pub struct Progress {
 #[error("the batch was cancelled")]
 pub struct Cancelled;
 
-thread_local! {
-    /// The row vectors of this thread's previous run, recorded into by its next: a run's
-    /// rows (about 0.5 MB) then reuse memory already paged in.
-    static ROWS: Cell<RowBuffers> = Cell::new(RowBuffers::default());
-}
-
 /// Runs one set of inputs to its metrics (never panics: a panic becomes an error row).
 pub fn run_one(base: &Base, values: &[(ParamPath, ParamValue)], opts: &BatchOptions) -> RunMetrics {
     let attempt = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -81,10 +74,11 @@ pub fn run_one(base: &Base, values: &[(ParamPath, ParamValue)], opts: &BatchOpti
         sim.output_rate_hz = opts.sample_rate_hz;
         // The rows' own spacing limits the metrics, not their interpolation (`metrics`).
         sim.row_interpolation = RowInterpolation::Hermite;
-        match sim.run_in(ROWS.take()) {
+        // The previous run's row vectors (about 0.5 MB): memory already paged in.
+        match sim.run_in(RowBuffers::take_pooled()) {
             Ok(run) => {
                 let metrics = RunMetrics::of(&sim, &run);
-                ROWS.set(run.into_row_buffers());
+                run.into_row_buffers().give_back();
                 metrics
             }
             Err(e) => RunMetrics::of_run_error(&e),

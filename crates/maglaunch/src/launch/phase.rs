@@ -76,12 +76,29 @@ pub struct RowBuffers {
     uav: Vec<UavRow>,
 }
 
+thread_local! {
+    /// The row vectors handed back on this thread ([`RowBuffers::give_back`]).
+    static POOL: std::cell::Cell<RowBuffers> = std::cell::Cell::new(RowBuffers::default());
+}
+
 impl RowBuffers {
     /// The vectors `cart` and `uav`, emptied (their capacity kept).
     pub fn new(mut cart: Vec<Observation>, mut uav: Vec<UavRow>) -> Self {
         cart.clear();
         uav.clear();
         Self { cart, uav }
+    }
+
+    /// The vectors last handed back on this thread (empty ones if none): a batch's runs, or
+    /// a Python session's, each record into the memory of the run before.
+    pub fn take_pooled() -> Self {
+        POOL.try_with(std::cell::Cell::take).unwrap_or_default()
+    }
+
+    /// Hands the vectors to this thread's next [`take_pooled`](Self::take_pooled) (dropped
+    /// instead while the thread exits).
+    pub fn give_back(self) {
+        let _ = POOL.try_with(|pool| pool.set(self));
     }
 }
 
