@@ -5,8 +5,10 @@
 //! (the cart after its phase ended).
 //!
 //! Rows are built into one reused byte buffer, written by index: no allocation per value or
-//! per row, and no capacity test per byte. A default takeoff writes ~340,000 cells, so what a
-//! cell costs beside its number's digits is a sixth of the whole run's instructions.
+//! per row, no capacity test per byte, and no `memcpy` call per number. A default takeoff
+//! writes ~340,000 cells, so what a cell costs beside its number's digits is a sixth of the
+//! whole run's instructions. A number equal to the last one its line formatted reuses that
+//! text (the formatter is ~170 instructions a number, its text's copy ~10).
 
 use super::channels::{channels_of, Channel, Source};
 use super::Exporter;
@@ -66,15 +68,19 @@ struct Line {
     bytes: Vec<u8>,
     len: usize,
     num: zmij::Buffer,
+    /// The last number this line formatted: its bits (0, which no formatted number has, when
+    /// none yet: zeros are written without the formatter), and where its text is.
+    last: (u64, usize, usize),
 }
 
 impl Line {
     fn for_cells(cells: usize) -> Self {
-        Self { bytes: vec![0; cells * CELL_BYTES + 1], len: 0, num: zmij::Buffer::new() }
+        Self { bytes: vec![0; cells * CELL_BYTES + 1], len: 0, num: zmij::Buffer::new(), last: (0, 0, 0) }
     }
 
     fn clear(&mut self) {
         self.len = 0;
+        self.last = (0, 0, 0);
     }
 
     /// The cells of one body's channels: its values, or empty cells where it has no row.
@@ -97,10 +103,25 @@ impl Line {
         self.len += 1;
     }
 
+    /// A number's text. A value equal to the last one the line formatted takes that one's
+    /// text again: a symmetric cart's left and right supports have equal gaps and forces, an
+    /// eighth of a default takeoff's numbers, and the copy costs a tenth of the formatting.
     #[inline(always)]
     fn number(&mut self, v: f64) {
+        if v == 0.0 {
+            return self.push(b'0');
+        }
         let at = self.len;
-        self.len += write_number(&mut self.bytes[at..], &mut self.num, v);
+        let (last_bits, from, n) = self.last;
+        if v.to_bits() == last_bits {
+            let (done, rest) = self.bytes.split_at_mut(at);
+            copy_short(rest, &done[from..from + n]);
+            self.len += n;
+            return;
+        }
+        let n = write_number(&mut self.bytes[at..], &mut self.num, v);
+        self.last = (v.to_bits(), at, n);
+        self.len += n;
     }
 
     /// The line with its newline.
@@ -121,8 +142,24 @@ fn write_number(out: &mut [u8], num: &mut zmij::Buffer, v: f64) -> usize {
         return 1;
     }
     let text = format_number(num, v).as_bytes();
-    out[..text.len()].copy_from_slice(text);
+    copy_short(out, text);
     text.len()
+}
+
+/// Copies `src` (at most 32 bytes, as every number's text is) to the start of `dst` in two
+/// overlapping fixed-size moves: a `memcpy` call per number cost more than the copy itself.
+#[inline(always)]
+fn copy_short(dst: &mut [u8], src: &[u8]) {
+    let n = src.len();
+    if n >= 16 {
+        dst[..16].copy_from_slice(&src[..16]);
+        dst[n - 16..n].copy_from_slice(&src[n - 16..]);
+    } else if n >= 8 {
+        dst[..8].copy_from_slice(&src[..8]);
+        dst[n - 8..n].copy_from_slice(&src[n - 8..]);
+    } else {
+        dst.iter_mut().zip(src).for_each(|(d, s)| *d = *s);
+    }
 }
 
 /// Shortest round-trip text of `v`, with `-0.0` as `0` and integers without a fraction.
@@ -145,6 +182,33 @@ mod tests {
         }
         assert_eq!(format_number(&mut num, -0.0), "0");
         assert_eq!(format_number(&mut num, 20.0), "20");
+    }
+
+    /// A line is its numbers' texts joined by commas, whether a number is formatted or
+    /// repeats the last one formatted: repeats next to each other and across zeros, zeros at
+    /// the line's start (where nothing was formatted yet), and a line's first number equal to
+    /// the last line's last.
+    #[test]
+    fn analytic_a_line_is_its_numbers_text() {
+        let third = 1.0 / 3.0;
+        let lines: [&[f64]; 3] = [
+            &[0.0, 0.0, -0.0, 2.5, 2.5, 0.0, 2.5, -2.5, -2.5, third, third, f64::NAN, f64::NAN, 1e300],
+            &[1e300, 1e300, 0.0, f64::MIN_POSITIVE / 3.0, f64::MIN_POSITIVE / 3.0, 7.0, 7.0],
+            &[7.0, 0.0, 0.0, 0.125, 20.0, 20.0, 20.0],
+        ];
+        let mut line = Line::for_cells(lines.iter().map(|l| l.len()).max().unwrap());
+        let mut num = zmij::Buffer::new();
+        for values in lines {
+            line.clear();
+            line.number(values[0]);
+            for &v in &values[1..] {
+                line.push(b',');
+                line.number(v);
+            }
+            let expected: Vec<String> =
+                values.iter().map(|&v| format_number(&mut num, v).to_owned()).collect();
+            assert_eq!(std::str::from_utf8(line.finish()).unwrap(), expected.join(",") + "\n");
+        }
     }
 
     /// A cell holds what the formatter writes, `0` for either zero, and room for the widest.
