@@ -28,15 +28,14 @@ impl Exporter for TimeseriesCsv {
         out.write_all(header.join(",").as_bytes())?;
         out.write_all(b"\n")?;
         let groups = ChannelGroups::of(&channels);
-        let mut line = Line::for_cells(channels.len());
+        let mut lines = Lines::for_cells(channels.len(), BLOCK_BYTES);
         for i in 0..run.len() {
-            line.clear();
-            line.number(run.t_s(i));
-            line.cells(run.cart.get(i), &groups.cart);
-            line.cells(run.uav.get(i), &groups.uav);
-            out.write_all(line.finish())?;
+            lines.number(run.t_s(i));
+            lines.cells(run.cart.get(i), &groups.cart);
+            lines.cells(run.uav.get(i), &groups.uav);
+            lines.end_line(out)?;
         }
-        Ok(())
+        lines.finish(out)
     }
 }
 
@@ -63,24 +62,33 @@ impl ChannelGroups {
 /// The longest text `zmij` writes for an `f64` (`-2.2250738585072014e-308`), with its comma.
 const CELL_BYTES: usize = 25;
 
-/// One CSV line under construction: a buffer wide enough for every cell at its widest.
-struct Line {
+/// How many bytes of lines [`Lines`] gathers before it writes them: one write per ~100 lines
+/// of a takeoff instead of one per line (each cost ~90 instructions and a copy into the
+/// writer's buffer, and the writer a system call per 8 KiB).
+const BLOCK_BYTES: usize = 64 * 1024;
+
+/// CSV lines under construction in one buffer, written out in blocks of `block_bytes` or
+/// more: the buffer holds a block and one more line with every cell at its widest.
+struct Lines {
     bytes: Vec<u8>,
     len: usize,
+    block_bytes: usize,
     num: zmij::Buffer,
-    /// The last number this line formatted: its bits (0, which no formatted number has, when
-    /// none yet: zeros are written without the formatter), and where its text is.
+    /// The last number formatted since the last write: its bits (0, which no formatted
+    /// number has, when none yet: zeros are written without the formatter), and where its
+    /// text is.
     last: (u64, usize, usize),
 }
 
-impl Line {
-    fn for_cells(cells: usize) -> Self {
-        Self { bytes: vec![0; cells * CELL_BYTES + 1], len: 0, num: zmij::Buffer::new(), last: (0, 0, 0) }
-    }
-
-    fn clear(&mut self) {
-        self.len = 0;
-        self.last = (0, 0, 0);
+impl Lines {
+    fn for_cells(cells: usize, block_bytes: usize) -> Self {
+        Self {
+            bytes: vec![0; block_bytes + cells * CELL_BYTES + 1],
+            len: 0,
+            block_bytes,
+            num: zmij::Buffer::new(),
+            last: (0, 0, 0),
+        }
     }
 
     /// The cells of one body's channels: its values, or empty cells where it has no row.
@@ -103,8 +111,8 @@ impl Line {
         self.len += 1;
     }
 
-    /// A number's text. A value equal to the last one the line formatted takes that one's
-    /// text again: a symmetric cart's left and right supports have equal gaps and forces, an
+    /// A number's text. A value equal to the last one formatted takes that one's text
+    /// again: a symmetric cart's left and right supports have equal gaps and forces, an
     /// eighth of a default takeoff's numbers, and the copy costs a tenth of the formatting.
     #[inline(always)]
     fn number(&mut self, v: f64) {
@@ -124,10 +132,26 @@ impl Line {
         self.len += n;
     }
 
-    /// The line with its newline.
-    fn finish(&mut self) -> &[u8] {
+    /// Ends a line; writes the lines gathered once they fill a block.
+    fn end_line(&mut self, out: &mut dyn io::Write) -> io::Result<()> {
         self.push(b'\n');
-        &self.bytes[..self.len]
+        if self.len >= self.block_bytes {
+            self.write_gathered(out)?;
+        }
+        Ok(())
+    }
+
+    /// Writes the lines gathered; what is written is not repeated from.
+    fn write_gathered(&mut self, out: &mut dyn io::Write) -> io::Result<()> {
+        out.write_all(&self.bytes[..self.len])?;
+        self.len = 0;
+        self.last = (0, 0, 0);
+        Ok(())
+    }
+
+    /// Writes the last lines.
+    fn finish(mut self, out: &mut dyn io::Write) -> io::Result<()> {
+        self.write_gathered(out)
     }
 }
 
@@ -184,30 +208,40 @@ mod tests {
         assert_eq!(format_number(&mut num, 20.0), "20");
     }
 
-    /// A line is its numbers' texts joined by commas, whether a number is formatted or
+    /// Lines are their numbers' texts joined by commas, whether a number is formatted or
     /// repeats the last one formatted: repeats next to each other and across zeros, zeros at
-    /// the line's start (where nothing was formatted yet), and a line's first number equal to
-    /// the last line's last.
+    /// the start (where nothing was formatted yet), and a line's first number equal to the
+    /// last line's last. Written in one block, and in a block per line, where a repeat must
+    /// not be copied from text already written (and overwritten by the zero before it).
     #[test]
-    fn analytic_a_line_is_its_numbers_text() {
+    fn analytic_lines_are_their_numbers_text() {
         let third = 1.0 / 3.0;
-        let lines: [&[f64]; 3] = [
+        let lines: [&[f64]; 5] = [
             &[0.0, 0.0, -0.0, 2.5, 2.5, 0.0, 2.5, -2.5, -2.5, third, third, f64::NAN, f64::NAN, 1e300],
             &[1e300, 1e300, 0.0, f64::MIN_POSITIVE / 3.0, f64::MIN_POSITIVE / 3.0, 7.0, 7.0],
             &[7.0, 0.0, 0.0, 0.125, 20.0, 20.0, 20.0],
+            &[1.5],
+            &[0.0, 1.5, 1.5],
         ];
-        let mut line = Line::for_cells(lines.iter().map(|l| l.len()).max().unwrap());
         let mut num = zmij::Buffer::new();
-        for values in lines {
-            line.clear();
-            line.number(values[0]);
-            for &v in &values[1..] {
-                line.push(b',');
-                line.number(v);
+        let text = |v: &[f64], num: &mut zmij::Buffer| -> String {
+            let cells: Vec<String> = v.iter().map(|&x| format_number(num, x).to_owned()).collect();
+            cells.join(",") + "\n"
+        };
+        let expected: String = lines.iter().map(|l| text(l, &mut num)).collect();
+        for block_bytes in [BLOCK_BYTES, 1] {
+            let mut out = Vec::new();
+            let mut w = Lines::for_cells(lines.iter().map(|l| l.len()).max().unwrap(), block_bytes);
+            for values in lines {
+                w.number(values[0]);
+                for &v in &values[1..] {
+                    w.push(b',');
+                    w.number(v);
+                }
+                w.end_line(&mut out).unwrap();
             }
-            let expected: Vec<String> =
-                values.iter().map(|&v| format_number(&mut num, v).to_owned()).collect();
-            assert_eq!(std::str::from_utf8(line.finish()).unwrap(), expected.join(",") + "\n");
+            w.finish(&mut out).unwrap();
+            assert_eq!(String::from_utf8(out).unwrap(), expected, "blocks of {block_bytes} bytes");
         }
     }
 
