@@ -97,8 +97,7 @@ impl Lines {
         match row {
             Some(r) => {
                 for f in extractors {
-                    self.push(b',');
-                    self.number(f(r));
+                    self.comma_number(f(r));
                 }
             }
             None => extractors.iter().for_each(|_| self.push(b',')),
@@ -116,20 +115,40 @@ impl Lines {
     /// eighth of a default takeoff's numbers, and the copy costs a tenth of the formatting.
     #[inline(always)]
     fn number(&mut self, v: f64) {
-        if v == 0.0 {
-            return self.push(b'0');
-        }
+        self.cell::<false>(v);
+    }
+
+    /// A comma and a number's text.
+    #[inline(always)]
+    fn comma_number(&mut self, v: f64) {
+        self.cell::<true>(v);
+    }
+
+    /// A cell, written into a fixed-size window of the buffer: one bounds test for the cell
+    /// instead of one for each of its parts.
+    #[inline(always)]
+    fn cell<const COMMA: bool>(&mut self, v: f64) {
         let at = self.len;
-        let (last_bits, from, n) = self.last;
-        if v.to_bits() == last_bits {
-            let (done, rest) = self.bytes.split_at_mut(at);
-            copy_short(rest, &done[from..from + n]);
-            self.len += n;
-            return;
+        let (done, rest) = self.bytes.split_at_mut(at);
+        let cell: &mut [u8; CELL_BYTES] = (&mut rest[..CELL_BYTES]).try_into().expect("a cell's room");
+        if COMMA {
+            cell[0] = b',';
         }
-        let n = write_number(&mut self.bytes[at..], &mut self.num, v);
-        self.last = (v.to_bits(), at, n);
-        self.len += n;
+        let text_at = usize::from(COMMA);
+        let text = &mut cell[text_at..];
+        let n = if v == 0.0 {
+            text[0] = b'0';
+            1
+        } else if v.to_bits() == self.last.0 {
+            let (_, from, n) = self.last;
+            copy_short(text, &done[from..from + n]);
+            n
+        } else {
+            let n = write_number(text, &mut self.num, v);
+            self.last = (v.to_bits(), at + text_at, n);
+            n
+        };
+        self.len = at + text_at + n;
     }
 
     /// Ends a line; writes the lines gathered once they fill a block.
@@ -234,10 +253,7 @@ mod tests {
             let mut w = Lines::for_cells(lines.iter().map(|l| l.len()).max().unwrap(), block_bytes);
             for values in lines {
                 w.number(values[0]);
-                for &v in &values[1..] {
-                    w.push(b',');
-                    w.number(v);
-                }
+                values[1..].iter().for_each(|&v| w.comma_number(v));
                 w.end_line(&mut out).unwrap();
             }
             w.finish(&mut out).unwrap();
