@@ -62,14 +62,19 @@ impl BarLayout {
     }
 }
 
-/// Adds the field and gradient of one charged sheet to `acc`.
+/// Adds the field and gradient of one charged sheet to `acc`: the point is `(a, b, d)` from
+/// the sheet's edges and plane, with the angle terms `atan2(-a, d)` and `atan2(-b, d)` given.
 #[inline]
-fn add_sheet(acc: &mut FieldSample, y: f64, w: f64, y1: f64, y2: f64, w_s: f64, strength_t: f64) {
-    let (a, b, d) = (y - y1, y - y2, w - w_s);
+fn add_sheet(
+    acc: &mut FieldSample,
+    (a, b, d): (f64, f64, f64),
+    (angle_a, angle_b): (f64, f64),
+    strength_t: f64,
+) {
     let (ra, rb) = (a * a + d * d, b * b + d * d);
     let k = strength_t / (2.0 * PI);
     acc.by_t += 0.5 * k * (ra / rb).ln();
-    acc.bw_t += k * ((-b).atan2(d) - (-a).atan2(d));
+    acc.bw_t += k * (angle_b - angle_a);
     let dby_dy = k * (a / ra - b / rb);
     let dby_dw = k * (d / ra - d / rb);
     acc.dby_dy_t_m += dby_dy;
@@ -78,13 +83,29 @@ fn add_sheet(acc: &mut FieldSample, y: f64, w: f64, y1: f64, y2: f64, w_s: f64, 
     acc.dbw_dw_t_m -= dby_dy;
 }
 
+/// A bar's right edge as the next bar may share it: its `y` and height (bits), and the angle
+/// terms of its top and bottom faces there.
+type SharedEdge = (u64, u64, (f64, f64));
+
 impl FieldSource for BarLayout {
     fn sample(&self, y_m: f64, w_m: f64) -> Option<FieldSample> {
         let mut acc = FieldSample::default();
+        // A bar whose left edge is the last bar's right edge, at the same height (the default
+        // rail's bars touch), has there the same `atan2` of the same arguments, bit for bit:
+        // the last bar's. That is a third of a support table build's `atan2` calls.
+        let mut shared: Option<SharedEdge> = None;
         for bar in &self.bars {
             let s = bar.direction * bar.remanence_t;
-            add_sheet(&mut acc, y_m, w_m, bar.y_min_m, bar.y_max_m, 0.0, s);
-            add_sheet(&mut acc, y_m, w_m, bar.y_min_m, bar.y_max_m, -bar.height_m, -s);
+            let (a, b) = (y_m - bar.y_min_m, y_m - bar.y_max_m);
+            let (d_top, d_bottom) = (w_m - 0.0, w_m - -bar.height_m);
+            let left = match shared {
+                Some((y, h, angles)) if (y, h) == (bar.y_min_m.to_bits(), bar.height_m.to_bits()) => angles,
+                _ => ((-a).atan2(d_top), (-a).atan2(d_bottom)),
+            };
+            let right = ((-b).atan2(d_top), (-b).atan2(d_bottom));
+            add_sheet(&mut acc, (a, b, d_top), (left.0, right.0), s);
+            add_sheet(&mut acc, (a, b, d_bottom), (left.1, right.1), -s);
+            shared = Some((bar.y_max_m.to_bits(), bar.height_m.to_bits(), right));
         }
         Some(acc)
     }
@@ -125,6 +146,47 @@ mod tests {
             // The analytic gradient agrees with the differences.
             assert!(((byp - bym) / (2.0 * h) - s.dby_dy_t_m).abs() < 1e-6 * scale);
             assert!(((bwp - bwm) / (2.0 * h) - s.dbw_dw_t_m).abs() < 1e-6 * scale);
+        }
+    }
+
+    /// Bars that touch reuse the angle terms at their common edge; the field is still, bit
+    /// for bit, the sum of every sheet's own terms in the layout's order: with touching
+    /// bars of one height, touching bars of different heights (whose bottom faces differ)
+    /// and a bar apart.
+    #[test]
+    fn analytic_shared_edges_give_each_sheets_own_bits() {
+        let bar = |y_min_m: f64, y_max_m: f64, height_m: f64, direction: f64| Bar {
+            y_min_m,
+            y_max_m,
+            height_m,
+            direction,
+            remanence_t: 1.2,
+        };
+        let layout = BarLayout {
+            bars: vec![
+                bar(-30.2e-3, -8.6e-3, 10.6e-3, 1.0),
+                bar(-8.6e-3, 8.6e-3, 10.6e-3, -1.0),
+                bar(8.6e-3, 30.2e-3, 5.0e-3, 1.0),
+                bar(35.0e-3, 40.0e-3, 10.6e-3, -1.0),
+            ],
+        };
+        let unshared = |y: f64, w: f64| {
+            let mut acc = FieldSample::default();
+            for bar in &layout.bars {
+                let s = bar.direction * bar.remanence_t;
+                for (w_s, strength) in [(0.0, s), (-bar.height_m, -s)] {
+                    let (a, b, d) = (y - bar.y_min_m, y - bar.y_max_m, w - w_s);
+                    add_sheet(&mut acc, (a, b, d), ((-a).atan2(d), (-b).atan2(d)), strength);
+                }
+            }
+            acc
+        };
+        for (y, w) in [(0.0, 3e-3), (-8.6e-3, 1e-3), (9e-3, 4e-3), (-31e-3, 12e-3), (37e-3, 2e-3)] {
+            assert_eq!(
+                format!("{:?}", layout.sample(y, w).unwrap()),
+                format!("{:?}", unshared(y, w)),
+                "({y}, {w})"
+            );
         }
     }
 
