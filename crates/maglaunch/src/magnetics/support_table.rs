@@ -15,12 +15,13 @@
 //! limit `u_b(g)` is where its restoring lateral component first vanishes on either side of
 //! the centre (parameters.md section 3: past it the cart derails).
 //!
-//! Tabulating costs ~50 ms for the default 0.25 mm grid and is done once per geometry (see
-//! `cached`); one lookup is a few tens of nanoseconds, which keeps the field model within a
+//! Tabulating costs ~50 ms of one core for the default 0.25 mm grid, its gap rows spread over
+//! rayon's threads, and is done once per geometry (see `cached`); one lookup is a few tens of nanoseconds, which keeps the field model within a
 //! small factor of the closed-form law in the right-hand side.
 
 use super::bicubic::{Axis, Bicubic};
 use super::{FieldSample, FieldSource};
+use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
 
 /// Vacuum permeability, H/m (the SI value to 10 digits).
@@ -114,21 +115,29 @@ impl SupportFieldTable {
         let (ua, ga) =
             (Axis::new(-range.u_max_m, range.u_max_m, nu), Axis::new(range.g_min_m, range.g_max_m, ng));
         let c = geometry.meissner_volume_m3 / (2.0 * MU0_H_M);
+        // Each gap row of nodes on its own thread (the nodes are independent, so the table
+        // is the same whatever the thread count); the first node outside the source, in
+        // row order, is the error.
+        let row = |j: usize| -> Result<Vec<[f64; 3]>, TableError> {
+            (0..nu)
+                .map(|i| {
+                    let (u, g) = (ua.node(i), ga.node(j));
+                    averaged(src, &geometry, u, g).ok_or(TableError::OutsideSource {
+                        y_m: u,
+                        w_m: g + geometry.plane_height_m,
+                        u_max_m: range.u_max_m,
+                        g_min_m: range.g_min_m,
+                        g_max_m: range.g_max_m,
+                    })
+                })
+                .collect()
+        };
+        let rows: Vec<_> = (0..ng).into_par_iter().map(row).collect();
         let mut cols: [Vec<f64>; 3] = Default::default();
-        for j in 0..ng {
-            for i in 0..nu {
-                let (u, g) = (ua.node(i), ga.node(j));
-                let a = averaged(src, &geometry, u, g).ok_or(TableError::OutsideSource {
-                    y_m: u,
-                    w_m: g + geometry.plane_height_m,
-                    u_max_m: range.u_max_m,
-                    g_min_m: range.g_min_m,
-                    g_max_m: range.g_max_m,
-                })?;
-                cols[0].push(c * a[0]);
-                cols[1].push(a[1]);
-                cols[2].push(a[2]);
-            }
+        for a in rows.into_iter().collect::<Result<Vec<_>, _>>()?.into_iter().flatten() {
+            cols[0].push(c * a[0]);
+            cols[1].push(a[1]);
+            cols[2].push(a[2]);
         }
         let grid = Bicubic::spline(ua, ga, [&cols[0], &cols[1], &cols[2]]);
         let mut table = Self { geometry, grid, limits: Vec::new() };
@@ -277,6 +286,41 @@ mod tests {
         let geom = SupportGeometry { plane_height_m: 4.38e-3, width_m: 10.7e-3, meissner_volume_m3: 2.0e-6 };
         let range = TableRange { u_max_m: 20e-3, g_min_m: -2e-3, g_max_m: 25e-3, step_m: 0.25e-3 };
         SupportFieldTable::build(&BarLayout::gabriel_effective(), geom, range).unwrap()
+    }
+
+    /// The gap rows are built on rayon's threads: the table must not depend on how many
+    /// there are or in which order they finish (one thread, and three on however many CPUs),
+    /// and a source that ends inside the table names its first node outside, in row order.
+    #[test]
+    fn analytic_the_table_is_the_same_on_one_thread_and_on_three() {
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(gabriel)
+        };
+        let (one, three) = (on(1), on(3));
+        assert_eq!(format!("{:?}", one.grid), format!("{:?}", three.grid));
+        assert_eq!(one.limits, three.limits);
+
+        /// The bars' field below a height only: the table's upper gap rows lie outside.
+        struct Capped(BarLayout);
+        impl FieldSource for Capped {
+            fn sample(&self, y_m: f64, w_m: f64) -> Option<FieldSample> {
+                (w_m <= 10e-3).then(|| self.0.sample(y_m, w_m)).flatten()
+            }
+        }
+        let geom = SupportGeometry { plane_height_m: 4.38e-3, width_m: 10.7e-3, meissner_volume_m3: 2.0e-6 };
+        let range = TableRange { u_max_m: 20e-3, g_min_m: -2e-3, g_max_m: 25e-3, step_m: 0.25e-3 };
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let err = pool
+                .install(|| SupportFieldTable::build(&Capped(BarLayout::gabriel_effective()), geom, range));
+            let Err(TableError::OutsideSource { y_m, w_m, .. }) = err else {
+                panic!("{threads} threads: {err:?}")
+            };
+            // The first gap node above 10 mm - 4.38 mm, at the row's first lateral node.
+            assert_eq!(y_m, -20e-3, "{threads} threads");
+            assert!(w_m > 10e-3 && w_m < 10e-3 + 0.25e-3 + 1e-12, "{threads} threads: w = {w_m}");
+        }
     }
 
     #[test]
