@@ -15,8 +15,9 @@
 //! limit `u_b(g)` is where its restoring lateral component first vanishes on either side of
 //! the centre (parameters.md section 3: past it the cart derails).
 //!
-//! Tabulating costs ~50 ms of one core for the default 0.25 mm grid, its gap rows spread over
-//! rayon's threads, and is done once per geometry (see `cached`); one lookup is a few tens of nanoseconds, which keeps the field model within a
+//! Tabulating the default 0.25 mm grid from the default rail costs ~300 M instructions (~40 ms
+//! of one core), its gap rows spread over rayon's threads, and is done once per geometry (see
+//! `cached`); one lookup is a few tens of nanoseconds, which keeps the field model within a
 //! small factor of the closed-form law in the right-hand side.
 
 use super::bicubic::{Axis, Bicubic};
