@@ -118,7 +118,7 @@ fn publish(
 fn write_files(dir: &Path, table: &Table, summary: &BatchSummary) -> std::io::Result<()> {
     use maglaunch_plot::batch_figures::{histograms, margin_cdf, scatter};
     let figures_dir = dir.join("figures");
-    std::fs::create_dir_all(&figures_dir)?;
+    maglaunch::output::create_output_dir(&figures_dir)?;
     let drawn = [
         ("Distributions of the key metrics", "histograms.png", histograms(table)),
         ("CDF of the separation airspeed margin", "margin_cdf.png", margin_cdf(table, 1.3)),

@@ -26,15 +26,44 @@ pub(crate) fn unfinished() -> MutexGuard<'static, Vec<PathBuf>> {
 /// were removed.
 pub fn abandon_unfinished_writes() -> usize {
     let guard = unfinished();
-    let removed = guard
-        .iter()
-        .filter(
-            |p| if p.is_dir() { std::fs::remove_dir_all(p).is_ok() } else { std::fs::remove_file(p).is_ok() },
-        )
-        .count();
+    let removed = guard.iter().filter(|p| remove_abandoned(p)).count();
     // Kept locked until the process exits: nothing may be published after this.
     std::mem::forget(guard);
     removed
+}
+
+/// Removes an abandoned temporary file or staging directory; whether it is gone.
+///
+/// Other threads may still be writing into a staging directory, and not every file there is
+/// tracked (a figure's own temporary file is not): one created between `remove_dir_all`'s
+/// listing and its last `rmdir` makes that fail, and the directory was left behind. So a
+/// staging directory `.NAME.partialPID` is first renamed to `.NAME.abandonedPID`: a file
+/// created by its old path after that fails, and nothing more can appear in it. (A process
+/// killed between the two steps leaves `.NAME.abandonedPID`, which the next publish of
+/// `NAME` removes as it does a dead writer's staging directory.)
+fn remove_abandoned(path: &Path) -> bool {
+    if !path.is_dir() {
+        return std::fs::remove_file(path).is_ok();
+    }
+    let aside = path.file_name().and_then(|n| n.to_str()).and_then(|n| {
+        let at = n.rfind(".partial")?;
+        Some(path.with_file_name(format!("{}.abandoned{}", &n[..at], &n[at + ".partial".len()..])))
+    });
+    let target = match aside {
+        Some(aside) if std::fs::rename(path, &aside).is_ok() => aside,
+        _ => path.to_path_buf(),
+    };
+    // Without the rename (a directory not named as a staging one), try until it is gone.
+    (0..100).any(|_| std::fs::remove_dir_all(&target).is_ok() || !target.exists())
+}
+
+/// Creates the directory `path` (and its parents) in an output being written, under the lock
+/// of the unfinished writes. A directory made without it could bring back an output's
+/// staging directory that an interrupt had just removed (its parent), left behind empty; with
+/// it, an interrupted process stops here until it exits.
+pub fn create_output_dir(path: &Path) -> io::Result<()> {
+    let _tracked = unfinished();
+    std::fs::create_dir_all(path)
 }
 
 /// Writes `value` to `path` as pretty JSON with a final newline, atomically.
@@ -49,9 +78,16 @@ pub fn write_json_atomically(path: &Path, value: &impl serde::Serialize) -> io::
 pub fn write_atomically(path: &Path, fill: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> io::Result<()> {
     let file_name = path.file_name().ok_or_else(|| io::Error::other("output path has no file name"))?;
     let tmp = path.with_file_name(format!(".{}.tmp{}", file_name.to_string_lossy(), std::process::id()));
-    unfinished().push(tmp.clone());
     let result = (|| {
-        let mut w = BufWriter::new(File::create(&tmp)?);
+        // Created and tracked under one lock: an interrupt sees the file tracked, or stops
+        // this thread before it exists.
+        let created = {
+            let mut tracked = unfinished();
+            let file = File::create(&tmp)?;
+            tracked.push(tmp.clone());
+            file
+        };
+        let mut w = BufWriter::new(created);
         fill(&mut w)?;
         let file = w.into_inner().map_err(|e| e.into_error())?;
         file.sync_all()?;
@@ -71,6 +107,45 @@ pub fn write_atomically(path: &Path, fill: impl FnOnce(&mut dyn Write) -> io::Re
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A staging directory that another thread keeps writing files into (as a figure's
+    /// writer does, untracked) is still removed whole, and stays removed.
+    #[test]
+    fn regress_an_abandoned_staging_directory_is_removed_while_written_into() {
+        let root = std::env::temp_dir().join(format!("maglaunch-abandon-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let staging = root.join(".paper.partial123");
+        std::fs::create_dir_all(&staging).unwrap();
+        for i in 0..200 {
+            std::fs::write(staging.join(format!("run{i}.csv")), "t_s\n0").unwrap();
+        }
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        let (removed, created) = std::thread::scope(|s| {
+            let writer = s.spawn(|| {
+                let mut created = 0;
+                for i in 0.. {
+                    if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                        break;
+                    }
+                    created +=
+                        usize::from(std::fs::write(staging.join(format!(".fig{i}.tmp.png")), "png").is_ok());
+                }
+                created
+            });
+            // The writer is writing before the removal starts.
+            while std::fs::read_dir(&staging).map_or(0, |d| d.count()) < 210 {
+                std::thread::yield_now();
+            }
+            let removed = remove_abandoned(&staging);
+            stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            (removed, writer.join().unwrap())
+        });
+        assert!(created >= 10, "the writer wrote {created} files");
+        assert!(removed, "reported as removed");
+        let left: Vec<_> = std::fs::read_dir(&root).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert!(left.is_empty(), "left beside it: {left:?}");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
 
     #[test]
     fn regress_failed_write_leaves_no_file_behind() {

@@ -10,7 +10,7 @@ mod parquet_table;
 mod provenance;
 mod summary;
 
-pub use atomic::{abandon_unfinished_writes, write_atomically, write_json_atomically};
+pub use atomic::{abandon_unfinished_writes, create_output_dir, write_atomically, write_json_atomically};
 pub use channels::{channel, channels_of, Channel, Source, CART_CHANNELS, TIME, UAV_CHANNELS};
 pub use csv_table::{format_number, TimeseriesCsv};
 pub use parquet_table::{timeseries_table, TimeseriesParquet};

@@ -102,10 +102,17 @@ pub fn publish_dir(
     let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     recover_from_killed_writers(dir, parent, &name);
     check_target(dir, force)?;
-    std::fs::create_dir_all(parent).map_err(io_err(parent))?;
     let staging = parent.join(format!(".{name}.partial{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&staging);
-    unfinished().push(staging.clone());
+    {
+        // The parent and the staging directory made and tracked under one lock: made outside
+        // it, either could bring back an enclosing output's staging directory that an
+        // interrupt had just removed (`paper` publishes each run inside its own).
+        let mut tracked = unfinished();
+        std::fs::create_dir_all(parent).map_err(io_err(parent))?;
+        let _ = std::fs::remove_dir_all(&staging);
+        std::fs::create_dir(&staging).map_err(io_err(&staging))?;
+        tracked.push(staging.clone());
+    }
     let published = stage_and_publish(dir, &staging, parent, &name, fill);
     let mut tracked = unfinished();
     if published.is_err() {
@@ -132,7 +139,7 @@ fn recover_from_killed_writers(dir: &Path, parent: &Path, name: &str) {
         }
         let path = entry.path();
         match kind {
-            "partial" => {
+            "partial" | "abandoned" => {
                 let _ = std::fs::remove_dir_all(&path);
             }
             "old" if !dir.exists() => {
@@ -170,7 +177,6 @@ fn stage_and_publish(
     name: &str,
     fill: impl FnOnce(&Path) -> io::Result<()>,
 ) -> Result<Vec<PathBuf>, OutputError> {
-    std::fs::create_dir_all(staging).map_err(io_err(staging))?;
     fill(staging).map_err(io_err(dir))?;
     let files = list_files(staging).map_err(io_err(staging))?;
     let mut tracked = unfinished();
@@ -258,6 +264,8 @@ mod tests {
         std::fs::create_dir_all(root.join(format!(".run.old{dead}"))).unwrap();
         std::fs::write(root.join(format!(".run.old{dead}/summary.json")), "old").unwrap();
         std::fs::create_dir_all(root.join(format!(".run.partial{dead}"))).unwrap();
+        // A writer killed while it removed its staging directory on an interrupt.
+        std::fs::create_dir_all(root.join(format!(".run.abandoned{dead}/fig"))).unwrap();
         // A live writer's staging (pid 1 runs on every Linux) is not touched.
         std::fs::create_dir_all(root.join(".run.partial1")).unwrap();
         let dir = root.join("run");
@@ -265,6 +273,7 @@ mod tests {
         assert!(publish_dir(&dir, false, |_| Ok(())).is_err());
         assert_eq!(std::fs::read_to_string(dir.join("summary.json")).unwrap(), "old");
         assert!(!root.join(format!(".run.partial{dead}")).exists());
+        assert!(!root.join(format!(".run.abandoned{dead}")).exists());
         assert!(root.join(".run.partial1").exists());
         // ...and replaced with it.
         publish_dir(&dir, true, |d| std::fs::write(d.join("summary.json"), "new")).unwrap();
