@@ -191,18 +191,35 @@ fn write_number(out: &mut [u8], num: &mut zmij::Buffer, v: f64) -> usize {
 
 /// Copies `src` (at most 32 bytes, as every number's text is) to the start of `dst` in two
 /// overlapping fixed-size moves: a `memcpy` call per number cost more than the copy itself.
+/// Both halves are read before either is written: copied slice to slice, the compiler may
+/// see the two moves as one copy of `n` bytes and call `memcpy` after all (it did, in one
+/// build: +1.8 M instructions a default takeoff).
 #[inline(always)]
 fn copy_short(dst: &mut [u8], src: &[u8]) {
     let n = src.len();
     if n >= 16 {
-        dst[..16].copy_from_slice(&src[..16]);
-        dst[n - 16..n].copy_from_slice(&src[n - 16..]);
+        let (head, tail) = (u128_at(src, 0), u128_at(src, n - 16));
+        dst[..16].copy_from_slice(&head.to_ne_bytes());
+        dst[n - 16..n].copy_from_slice(&tail.to_ne_bytes());
     } else if n >= 8 {
-        dst[..8].copy_from_slice(&src[..8]);
-        dst[n - 8..n].copy_from_slice(&src[n - 8..]);
+        let (head, tail) = (u64_at(src, 0), u64_at(src, n - 8));
+        dst[..8].copy_from_slice(&head.to_ne_bytes());
+        dst[n - 8..n].copy_from_slice(&tail.to_ne_bytes());
     } else {
         dst.iter_mut().zip(src).for_each(|(d, s)| *d = *s);
     }
+}
+
+/// The 16 bytes of `bytes` at `at`, as one value.
+#[inline(always)]
+fn u128_at(bytes: &[u8], at: usize) -> u128 {
+    u128::from_ne_bytes(*bytes[at..].first_chunk().expect("16 bytes"))
+}
+
+/// The 8 bytes of `bytes` at `at`, as one value.
+#[inline(always)]
+fn u64_at(bytes: &[u8], at: usize) -> u64 {
+    u64::from_ne_bytes(*bytes[at..].first_chunk().expect("8 bytes"))
 }
 
 /// Shortest round-trip text of `v`, with `-0.0` as `0` and integers without a fraction.
