@@ -97,7 +97,8 @@ impl FieldSource for BarLayout {
         for bar in &self.bars {
             let s = bar.direction * bar.remanence_t;
             let (a, b) = (y_m - bar.y_min_m, y_m - bar.y_max_m);
-            let (d_top, d_bottom) = (w_m - 0.0, w_m - -bar.height_m);
+            // The top face is at w = 0, the bottom face at w = -height.
+            let (d_top, d_bottom) = (w_m, w_m - -bar.height_m);
             let left = match shared {
                 Some((y, h, angles)) if (y, h) == (bar.y_min_m.to_bits(), bar.height_m.to_bits()) => angles,
                 _ => ((-a).atan2(d_top), (-a).atan2(d_bottom)),

@@ -7,8 +7,9 @@
 //! Rows are built into one reused byte buffer, written by index: no allocation per value or
 //! per row, no capacity test per byte, and no `memcpy` call per number. A default takeoff
 //! writes ~340,000 cells, so what a cell costs beside its number's digits is a sixth of the
-//! whole run's instructions. A number equal to the last one its line formatted reuses that
-//! text (the formatter is ~170 instructions a number, its text's copy ~10).
+//! whole run's instructions. A number equal to the last one formatted (since the buffer was
+//! last written out) reuses that text: the formatter is ~170 instructions a number, the
+//! copy ~10.
 
 use super::channels::{channels_of, Channel, Source};
 use super::Exporter;
@@ -110,9 +111,7 @@ impl Lines {
         self.len += 1;
     }
 
-    /// A number's text. A value equal to the last one formatted takes that one's text
-    /// again: a symmetric cart's left and right supports have equal gaps and forces, an
-    /// eighth of a default takeoff's numbers, and the copy costs a tenth of the formatting.
+    /// A number's text.
     #[inline(always)]
     fn number(&mut self, v: f64) {
         self.cell::<false>(v);
@@ -125,7 +124,10 @@ impl Lines {
     }
 
     /// A cell, written into a fixed-size window of the buffer: one bounds test for the cell
-    /// instead of one for each of its parts.
+    /// instead of one for each of its parts. A value equal to the last one formatted takes
+    /// that one's text again: a symmetric cart's left and right supports have equal gaps and
+    /// forces, an eighth of a default takeoff's numbers. Zeros are tested first, so the
+    /// `last` of nothing formatted yet (bits 0) never matches.
     #[inline(always)]
     fn cell<const COMMA: bool>(&mut self, v: f64) {
         let at = self.len;
