@@ -22,6 +22,7 @@ pub mod magnetics;
 pub mod models;
 pub mod numerics;
 pub mod output;
+pub mod problems;
 pub mod scenario;
 pub mod vehicle;
 pub mod wrench;

@@ -10,8 +10,11 @@
 //!
 //! A path must name a field of the scenario: its parent table must exist in the base
 //! (a sweep over `uav.mass_kg` of a cart-only scenario is an error, not a silent new UAV),
-//! and the leaf must be a field the configuration knows (checked once, before any run).
+//! and the leaf must be a field the configuration knows (checked once, before any run). A
+//! model section (`[magnetic_drag]`) is always there, at its defaults where the scenario
+//! leaves it out.
 
+use crate::models::cart_models::ModelSections;
 use crate::scenario::typing::{self, Kind};
 use crate::scenario::{apply_override_value, Config, Scenario, ScenarioError};
 use serde::Serialize;
@@ -94,8 +97,15 @@ const LOAD_TIME_PATHS: [&str; 2] = ["levitation_file", "levitation.field.map_fil
 
 impl Base {
     pub fn new(scenario: Scenario) -> Result<Self, ScenarioError> {
-        let table = typing::resolved_table(&scenario.config)
-            .map_err(|message| ScenarioError::Parse { origin: scenario.origin.clone(), message })?;
+        let parse_error = |message| ScenarioError::Parse { origin: scenario.origin.clone(), message };
+        let mut table = typing::resolved_table(&scenario.config).map_err(parse_error)?;
+        if Kind::of(&scenario.config) == Kind::Launch {
+            // Every model section is a field of a launch, at its defaults where left out: its
+            // paths can be swept with no prior `--set`.
+            for (name, defaults) in ModelSections::defaults_toml().map_err(parse_error)? {
+                table.entry(name).or_insert(defaults);
+            }
+        }
         Ok(Self { scenario, table })
     }
 

@@ -1,9 +1,10 @@
 //! The cart's right-hand side (the [`PhaseKind::Cart`] phase, and the attached assembly's):
 //! context -> force models in a fixed order -> Newton-Euler.
 //!
-//! Order of the models (JSBSim-style, documented so that outputs are reproducible): gravity,
-//! levitation, rail contact, motor, aerodynamic drag, stator guide, and the mounted UAV's
-//! aerodynamics while it rides the cart. Their wrenches about O are summed and
+//! The models and their order are the one list of [`crate::models::cart_models`]: gravity,
+//! levitation, rail contact, motor, aerodynamic drag, stator guide, lateral stabiliser, the
+//! mounted UAV's aerodynamics while it rides the cart, then the section models (magnetic
+//! drag). Their wrenches about O are summed and
 //! [`MassProperties::accelerations`](crate::body::MassProperties::accelerations) solves the
 //! paper's Eq. 1 (standard signs).
 
@@ -12,18 +13,11 @@ use super::phase::{Phase, PhaseKind, Recorder};
 use super::run::RunError;
 use crate::body::{state_derivative, BodyState, BODY_STATE_LEN};
 use crate::frames::EulerAngles;
-use crate::models::aero::CartDrag;
-use crate::models::contact::{ContactResponse, RailContact};
-use crate::models::gravity::Gravity;
-use crate::models::motor::Motor;
-use crate::models::payload::MountedUav;
-use crate::models::stabiliser::LateralStabiliser;
-use crate::models::stator::StatorGuide;
-use crate::models::suspension::Suspension;
-use crate::models::track_profile::TrackProfile;
+pub use crate::models::cart_models::{BuiltCartModels, CartModels, ModelSections};
+use crate::models::contact::ContactResponse;
 use crate::models::uav_aero::AeroLoads;
-use crate::models::wind::WindField;
-use crate::models::{ForceContext, ForceModel, LoadSum, SupportLoad, MAX_MODEL_STATES, SUPPORT_COUNT};
+use crate::models::track_profile::TrackProfile;
+use crate::models::{ForceContext, LoadSum, ObservedLoads, SupportLoad, MAX_MODEL_STATES, SUPPORT_COUNT};
 use crate::vehicle::cart::Cart;
 use crate::wrench::Wrench;
 use maglaunch_ode::{EventSpec, OdeSystem};
@@ -49,106 +43,25 @@ pub struct CartDynamics {
     event_kinds: Vec<Event>,
 }
 
-/// The force models of a cart, in their evaluation order.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CartModels {
-    pub gravity: Gravity,
-    pub levitation: Suspension,
-    pub contact: RailContact,
-    pub motor: Motor,
-    pub drag: CartDrag,
-    pub stator: StatorGuide,
-    /// Active lateral stabilisation (two lateral actuators with states of their own).
-    pub stabiliser: Option<LateralStabiliser>,
-    pub wind: WindField,
-    /// The UAV's aerodynamics while it rides the cart (takeoffs).
-    pub payload: Option<MountedUav>,
+/// The sum of the models' loads (the right-hand side's path) and the same sum with the parts
+/// the outputs report: both in the list's order ([`crate::models::cart_models`]).
+trait LoadSums {
+    fn wrench_sum(&self, ctx: &ForceContext) -> Wrench;
+    fn output_loads(&self, ctx: &ForceContext) -> OutputLoads;
 }
 
-impl CartModels {
-    /// The sum of every model's wrench, in the documented order (direct calls, so that each
-    /// model inlines into the right-hand side).
+impl LoadSums for CartModels {
     #[inline]
     fn wrench_sum(&self, ctx: &ForceContext) -> Wrench {
         let mut sum = LoadSum::default();
-        self.gravity.accumulate(ctx, &mut sum);
-        self.levitation.accumulate(ctx, &mut sum);
-        self.others(ctx, &mut sum);
+        self.accumulate(ctx, &mut sum);
         sum.total(ctx)
     }
 
-    /// The loads the outputs report, summed in the same order as the right-hand side's.
     fn output_loads(&self, ctx: &ForceContext) -> OutputLoads {
-        let mut sum = LoadSum::default();
-        self.gravity.accumulate(ctx, &mut sum);
-        let supports = self.levitation.accumulate_loads(ctx, &mut sum);
-        self.track_models(ctx, &mut sum);
-        let payload = self.payload.as_ref().map(|p| {
-            let loads = p.loads(ctx);
-            sum.body += p.wrench_of(&loads);
-            loads
-        });
-        OutputLoads { total: sum.total(ctx), supports, payload }
-    }
-
-    /// The models after the levitation, in their order.
-    #[inline]
-    fn others(&self, ctx: &ForceContext, sum: &mut LoadSum) {
-        self.track_models(ctx, sum);
-        if let Some(p) = &self.payload {
-            p.accumulate(ctx, sum);
-        }
-    }
-
-    /// Each model's force magnitude (N) in the context `ctx`, in evaluation order: what a
-    /// numerical failure is traced to.
-    fn forces_n(&self, ctx: &ForceContext) -> Vec<(&'static str, f64)> {
-        let one = |model: &dyn ForceModel| {
-            let mut sum = LoadSum::default();
-            model.accumulate(ctx, &mut sum);
-            sum.total(ctx).force_norm_if_finite()
-        };
-        let mut out = vec![
-            ("gravity", one(&self.gravity)),
-            ("levitation", one(&self.levitation)),
-            ("rail contact", one(&self.contact)),
-            ("motor", one(&self.motor)),
-            ("cart drag", one(&self.drag)),
-            ("stator guide", one(&self.stator)),
-        ];
-        if let Some(s) = &self.stabiliser {
-            out.push(("lateral stabiliser", one(s)));
-        }
-        if let Some(p) = &self.payload {
-            out.push(("UAV aerodynamics (mounted)", one(p)));
-        }
-        out
-    }
-
-    /// Contact, motor, drag and guide, in their order.
-    #[inline]
-    fn track_models(&self, ctx: &ForceContext, sum: &mut LoadSum) {
-        self.contact.accumulate(ctx, sum);
-        self.motor.accumulate(ctx, sum);
-        self.drag.accumulate(ctx, sum);
-        self.stator.accumulate(ctx, sum);
-        if let Some(s) = &self.stabiliser {
-            s.accumulate(ctx, sum);
-        }
-    }
-
-    /// States the models own: the motor's lag, then the stabiliser's forces.
-    fn state_len(&self) -> usize {
-        self.motor.state_len() + self.stabiliser.as_ref().map_or(0, |_| LateralStabiliser::STATES)
-    }
-
-    /// The derivatives of the models' own states, indexed as the context's.
-    #[inline]
-    fn state_derivative(&self, ctx: &ForceContext, d: &mut [f64]) {
-        self.motor.state_derivative(ctx, d);
-        if let Some(s) = &self.stabiliser {
-            s.state_derivative(ctx, d);
-        }
+        let (mut sum, mut parts) = (LoadSum::default(), ObservedLoads::default());
+        self.accumulate_observed(ctx, &mut sum, &mut parts);
+        OutputLoads { total: sum.total(ctx), supports: parts.supports, payload: parts.payload }
     }
 }
 

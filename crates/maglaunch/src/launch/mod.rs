@@ -14,7 +14,7 @@ mod run;
 mod sampler;
 pub mod takeoff;
 
-pub use dynamics::{CartDynamics, CartModels, Observation, CART_STATE_LEN};
+pub use dynamics::{BuiltCartModels, CartDynamics, CartModels, ModelSections, Observation, CART_STATE_LEN};
 pub use events::{Event, EventRecord, Meaning, SeparationReason};
 pub use phase::{PhaseKind, PhaseRecord, RowBuffers};
 pub use run::{

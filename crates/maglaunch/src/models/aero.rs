@@ -10,7 +10,6 @@
 //! cart body close to the track.
 
 use super::{ForceContext, ForceModel, LoadSum};
-use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,12 +21,7 @@ pub struct CartDrag {
 }
 
 impl ForceModel for CartDrag {
-    fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        if self.cda_m2 == 0.0 && self.cla_m2 == 0.0 {
-            return Wrench::ZERO;
-        }
-        ctx.track_force_at(self.force_t_n(ctx), &ctx.com_b_m)
-    }
+    const NAME: &'static str = "cart drag";
 
     #[inline]
     fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {

@@ -14,7 +14,6 @@
 //! of the cryostat striking the magnets; its stiffness shortens the integrator's steps.
 
 use super::{ForceContext, ForceModel, LoadSum};
-use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
 /// What a rail contact does to the run.
@@ -52,11 +51,7 @@ impl RailContact {
 }
 
 impl ForceModel for RailContact {
-    fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        let mut sum = LoadSum::default();
-        self.accumulate(ctx, &mut sum);
-        sum.total(ctx)
-    }
+    const NAME: &'static str = "rail contact";
 
     #[inline]
     fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {

@@ -13,6 +13,8 @@ pub struct Gravity {
 }
 
 impl ForceModel for Gravity {
+    const NAME: &'static str = "gravity";
+
     fn wrench(&self, ctx: &ForceContext) -> Wrench {
         ctx.track_force_at(Vector3::new(0.0, 0.0, ctx.mass_kg * self.g_m_s2), &ctx.com_b_m)
     }

@@ -10,11 +10,14 @@
 
 pub mod aero;
 pub mod atmosphere;
+pub mod cart_models;
 pub mod contact;
 pub mod field_levitation;
 pub mod gravity;
 pub mod levitation;
+pub mod magnetic_drag;
 pub mod motor;
+pub mod registry;
 pub mod payload;
 pub mod stabiliser;
 pub mod stator;
@@ -164,15 +167,100 @@ impl LoadSum {
     }
 }
 
-/// A force model: reads the context, gives its wrench about O.
+/// A force model: reads the context, adds its load to the body's sum. `accumulate` is the one
+/// required method; a model that owns states (an actuator's lag, a controller's integrator)
+/// also gives their number, where they start and their derivatives.
+///
+/// A model takes part in a body's right-hand side by one line in that body's list
+/// ([`cart_models`](crate::models::cart_models) for the cart): the list fixes the order of
+/// evaluation, the names of diagnosis and the layout of the states.
 pub trait ForceModel {
-    /// The model's wrench about O in body axes.
-    fn wrench(&self, ctx: &ForceContext) -> Wrench;
+    /// The model's name in diagnoses ("traced to the levitation: 3e9 N").
+    const NAME: &'static str;
 
-    /// Adds the model's load to `sum`; models whose forces are natural in track axes override
-    /// it to skip a frame change per force (the right-hand side calls this one).
+    /// Adds the model's load to `sum`, in the frame the model has it in (a support's force
+    /// in track axes, an aerodynamic force in body axes).
+    fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum);
+
+    /// The model's wrench about O in body axes (alone: for diagnosis and tests).
+    fn wrench(&self, ctx: &ForceContext) -> Wrench {
+        let mut sum = LoadSum::default();
+        self.accumulate(ctx, &mut sum);
+        sum.total(ctx)
+    }
+
+    /// As [`accumulate`](Self::accumulate), keeping the parts the outputs report (each
+    /// support's load, the mounted UAV's aerodynamics) in `parts`; the same arithmetic.
+    #[inline]
+    fn accumulate_observed(&self, ctx: &ForceContext, sum: &mut LoadSum, _parts: &mut ObservedLoads) {
+        self.accumulate(ctx, sum);
+    }
+
+    /// Whether the model takes part (an absent optional model does not).
+    fn present(&self) -> bool {
+        true
+    }
+
+    /// Number of states the model owns (appended to the body's 13, in list order).
+    fn state_len(&self) -> usize {
+        0
+    }
+
+    /// Tells the model where its states start among the body's model states.
+    fn place_states(&mut self, _first: usize) {}
+
+    /// Writes the derivatives of the model's own states into `d` (indexed as the context's
+    /// `model_states`).
+    #[inline]
+    fn state_derivative(&self, _ctx: &ForceContext, _d: &mut [f64]) {}
+}
+
+/// A model the scenario may leave out: absent, it adds nothing and owns no states.
+impl<M: ForceModel> ForceModel for Option<M> {
+    const NAME: &'static str = M::NAME;
+
+    fn present(&self) -> bool {
+        self.is_some()
+    }
+
     #[inline]
     fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
-        sum.body += self.wrench(ctx);
+        if let Some(m) = self {
+            m.accumulate(ctx, sum);
+        }
     }
+
+    #[inline]
+    fn accumulate_observed(&self, ctx: &ForceContext, sum: &mut LoadSum, parts: &mut ObservedLoads) {
+        if let Some(m) = self {
+            m.accumulate_observed(ctx, sum, parts);
+        }
+    }
+
+    fn state_len(&self) -> usize {
+        self.as_ref().map_or(0, M::state_len)
+    }
+
+    fn place_states(&mut self, first: usize) {
+        if let Some(m) = self {
+            m.place_states(first);
+        }
+    }
+
+    #[inline]
+    fn state_derivative(&self, ctx: &ForceContext, d: &mut [f64]) {
+        if let Some(m) = self {
+            m.state_derivative(ctx, d);
+        }
+    }
+}
+
+/// The parts of a body's load the outputs report, filled by
+/// [`ForceModel::accumulate_observed`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ObservedLoads {
+    /// Each support's levitation load.
+    pub supports: [SupportLoad; SUPPORT_COUNT],
+    /// The mounted UAV's aerodynamics (UAV axes), while it rides the cart.
+    pub payload: Option<uav_aero::AeroLoads>,
 }

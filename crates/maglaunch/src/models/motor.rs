@@ -18,7 +18,6 @@
 
 use super::thrust_lag::ThrustLag;
 use super::{ForceContext, ForceModel, LoadSum};
-use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
 /// One constant-thrust segment, ending at `until_s`.
@@ -132,25 +131,27 @@ impl Motor {
         self.normal_force_n + self.normal_force_per_thrust * thrust_n.abs()
     }
 
-    /// States the motor owns (the lag's).
-    pub fn state_len(&self) -> usize {
-        self.lag.map_or(0, |_| ThrustLag::STATES)
-    }
-
-    /// Writes the derivatives of the motor's own states into `d`, indexed as the context's.
-    #[inline]
-    pub fn state_derivative(&self, ctx: &ForceContext, d: &mut [f64]) {
-        if let Some(lag) = &self.lag {
-            d[lag.state_index] = lag.derivative(ctx, self.thrust_n(ctx.t_s, ctx.velocity_t_m_s.x));
-        }
-    }
 }
 
 impl ForceModel for Motor {
-    fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        let mut sum = LoadSum::default();
-        self.accumulate(ctx, &mut sum);
-        sum.total(ctx)
+    const NAME: &'static str = "motor";
+
+    /// The lag's state, if the motor has one.
+    fn state_len(&self) -> usize {
+        self.lag.map_or(0, |_| ThrustLag::STATES)
+    }
+
+    fn place_states(&mut self, first: usize) {
+        if let Some(lag) = &mut self.lag {
+            lag.state_index = first;
+        }
+    }
+
+    #[inline]
+    fn state_derivative(&self, ctx: &ForceContext, d: &mut [f64]) {
+        if let Some(lag) = &self.lag {
+            d[lag.state_index] = lag.derivative(ctx, self.thrust_n(ctx.t_s, ctx.velocity_t_m_s.x));
+        }
     }
 
     /// `(T, 0, 0)` at arm `r_T = R p_B`: the moment `(0, r_z T, -r_y T)`; the normal force

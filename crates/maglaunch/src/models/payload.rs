@@ -9,7 +9,7 @@
 
 use super::atmosphere::isa_density_kg_m3;
 use super::uav_aero::{AeroCoefficients, AeroLoads, Controls};
-use super::{ForceContext, ForceModel};
+use super::{ForceContext, ForceModel, LoadSum, ObservedLoads};
 use crate::wrench::Wrench;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
@@ -62,7 +62,17 @@ impl MountedUav {
 }
 
 impl ForceModel for MountedUav {
-    fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        self.wrench_of(&self.loads(ctx))
+    const NAME: &'static str = "UAV aerodynamics (mounted)";
+
+    #[inline]
+    fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
+        sum.body += self.wrench_of(&self.loads(ctx));
+    }
+
+    /// The outputs' path: the UAV's loads (its axes) recorded.
+    fn accumulate_observed(&self, ctx: &ForceContext, sum: &mut LoadSum, parts: &mut ObservedLoads) {
+        let loads = self.loads(ctx);
+        sum.body += self.wrench_of(&loads);
+        parts.payload = Some(loads);
     }
 }

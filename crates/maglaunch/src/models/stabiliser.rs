@@ -24,7 +24,6 @@
 
 use super::{ForceContext, ForceModel, LoadSum};
 use crate::numerics;
-use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
 /// State-feedback gains: row k is actuator k's (front, rear) on `[y, phi, psi, y', p, r]`.
@@ -91,21 +90,27 @@ impl LateralStabiliser {
         }
     }
 
-    /// Writes `dF_k/dt` into `d`, indexed as the context's model states.
+}
+
+impl ForceModel for LateralStabiliser {
+    const NAME: &'static str = "lateral stabiliser";
+
+    /// The two applied forces.
+    fn state_len(&self) -> usize {
+        Self::STATES
+    }
+
+    fn place_states(&mut self, first: usize) {
+        self.state_index = first;
+    }
+
+    /// `dF_k/dt`, indexed as the context's model states.
     #[inline]
-    pub fn state_derivative(&self, ctx: &ForceContext, d: &mut [f64]) {
+    fn state_derivative(&self, ctx: &ForceContext, d: &mut [f64]) {
         let (applied, commanded) = (self.applied_n(ctx), self.commanded_n(ctx));
         for k in 0..2 {
             d[self.state_index + k] = (commanded[k] - applied[k]) / self.time_constant_s;
         }
-    }
-}
-
-impl ForceModel for LateralStabiliser {
-    fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        let mut sum = LoadSum::default();
-        self.accumulate(ctx, &mut sum);
-        sum.total(ctx)
     }
 
     #[inline]

@@ -17,7 +17,6 @@
 //! loads of this problem while leaving the explicit integrator's steps long.
 
 use super::{ForceContext, ForceModel, LoadSum};
-use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,11 +29,7 @@ pub struct StatorGuide {
 }
 
 impl ForceModel for StatorGuide {
-    fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        let mut sum = LoadSum::default();
-        self.accumulate(ctx, &mut sum);
-        sum.total(ctx)
-    }
+    const NAME: &'static str = "stator guide";
 
     /// In track axes: the lateral force `F_y` at arm `r_T` gives `r_T x (0, F_y, 0) =
     /// (-r_z F_y, 0, r_x F_y)`, written out.

@@ -3,8 +3,7 @@
 
 use super::field_levitation::FieldLevitation;
 use super::levitation::{Levitation, LevitationLaw};
-use super::{ForceContext, ForceModel, LoadSum, SupportLoad, SUPPORT_COUNT};
-use crate::wrench::Wrench;
+use super::{ForceContext, ForceModel, LoadSum, ObservedLoads, SupportLoad, SUPPORT_COUNT};
 use nalgebra::Vector3;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -68,10 +67,12 @@ fn add_support_load(sum: &mut LoadSum, arm_t: &Vector3<f64>, load: &SupportLoad)
 }
 
 impl ForceModel for Suspension {
-    fn wrench(&self, ctx: &ForceContext) -> Wrench {
-        let mut sum = LoadSum::default();
-        self.accumulate(ctx, &mut sum);
-        sum.total(ctx)
+    const NAME: &'static str = "levitation";
+
+    /// The outputs' path: every support's load recorded.
+    #[inline]
+    fn accumulate_observed(&self, ctx: &ForceContext, sum: &mut LoadSum, parts: &mut ObservedLoads) {
+        parts.supports = self.accumulate_loads(ctx, sum);
     }
 
     /// The right-hand side's path: the closed-form law's forces are vertical, so its cross

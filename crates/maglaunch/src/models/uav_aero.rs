@@ -24,7 +24,7 @@
 //! blend only as a flat plate.
 
 use super::atmosphere::isa_density_kg_m3;
-use super::{ForceContext, ForceModel};
+use super::{ForceContext, ForceModel, LoadSum};
 use crate::numerics::{self, exp_lanes};
 use crate::wrench::Wrench;
 use nalgebra::Vector3;
@@ -229,6 +229,13 @@ impl UavAerodynamics {
 }
 
 impl ForceModel for UavAerodynamics {
+    const NAME: &'static str = "UAV aerodynamics";
+
+    #[inline]
+    fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
+        sum.body += self.loads(ctx).wrench();
+    }
+
     fn wrench(&self, ctx: &ForceContext) -> Wrench {
         self.loads(ctx).wrench()
     }

@@ -7,7 +7,7 @@
 //! WARNING: no dependence on airspeed, throttle or propeller slipstream; a fixed-pitch
 //! propeller's thrust falls with airspeed.
 
-use super::{ForceContext, ForceModel};
+use super::{ForceContext, ForceModel, LoadSum};
 use crate::wrench::Wrench;
 use nalgebra::Vector3;
 
@@ -17,6 +17,13 @@ pub struct UavThrust {
 }
 
 impl ForceModel for UavThrust {
+    const NAME: &'static str = "UAV thrust";
+
+    #[inline]
+    fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
+        sum.body += self.wrench(ctx);
+    }
+
     fn wrench(&self, _ctx: &ForceContext) -> Wrench {
         Wrench { force_n: Vector3::new(self.thrust_n, 0.0, 0.0), moment_n_m: Vector3::zeros() }
     }

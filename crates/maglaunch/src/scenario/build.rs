@@ -13,7 +13,7 @@ use crate::frames::EulerAngles;
 use crate::launch::free_flight::FreeFlight;
 use crate::launch::takeoff::{AfterSeparation, Mount, SeparationRule, Takeoff};
 use crate::launch::{
-    CartDynamics, CartModels, Plan, RowInterpolation, Simulation, SolverSettings, CART_STATE_LEN,
+    BuiltCartModels, CartDynamics, CartModels, Plan, RowInterpolation, Simulation, SolverSettings, CART_STATE_LEN,
 };
 use crate::magnetics::bars::{Bar, BarLayout};
 use crate::magnetics::support_table::{self, SupportFieldTable, SupportGeometry, TableError, TableRange};
@@ -23,6 +23,7 @@ use crate::models::contact::{ContactResponse, RailContact};
 use crate::models::field_levitation::FieldLevitation;
 use crate::models::gravity::Gravity;
 use crate::models::levitation::{Levitation, LevitationLaw};
+use crate::models::registry::BuildContext;
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
 use crate::models::stabiliser::{ControlLaw, LateralStabiliser};
 use crate::models::stator::StatorGuide;
@@ -49,6 +50,9 @@ pub enum BuildError {
     /// Validation checks each body's inertia; a combination (the assembly) can still fail.
     #[error("the {body} mass properties are not those of a rigid body: {reason}")]
     MassProperties { body: &'static str, reason: String },
+    /// A section model refused its (validated) section.
+    #[error("[{section}] cannot be built: {message}")]
+    Section { section: &'static str, message: String },
 }
 
 /// A cart point in body axes (x forward, y right, z down).
@@ -76,7 +80,7 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
     };
     let rail = cfg.track.rail_half_spacing_m.unwrap_or(cfg.cart.half_gauge_m);
     let rail_y_m = Cart::support_layout(0.0, rail).map(|p| p.y);
-    let models = CartModels {
+    let built = BuiltCartModels {
         gravity: Gravity { g_m_s2: cfg.simulation.gravity_m_s2 },
         levitation: suspension,
         contact: contact(&cfg.track),
@@ -87,14 +91,18 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
             air_density_kg_m3: cfg.aero.air_density_kg_m3,
         },
         stator: stator(&cfg.stator),
-        // The stabiliser's states follow the motor's.
-        stabiliser: cfg
-            .stabiliser
-            .as_ref()
-            .map(|s| stabiliser(s, usize::from(cfg.motor.thrust_lag_s.is_some()))),
+        stabiliser: cfg.stabiliser.as_ref().map(stabiliser),
         wind: wind_field(&cfg.wind, cfg.simulation.t_end_s),
         payload: None,
     };
+    let section_ctx = BuildContext {
+        supported_mass_kg: supported_kg,
+        gravity_m_s2: cfg.simulation.gravity_m_s2,
+        support_points_b_m: *cart.supports_b_m(),
+        t_end_s: cfg.simulation.t_end_s,
+    };
+    let models = CartModels::assemble(built, &cfg.model_sections, &section_ctx)
+        .map_err(|(section, message)| BuildError::Section { section, message })?;
     let mut dynamics = CartDynamics::new(cart, models, rail_y_m, cfg.track.length_m);
     if let Some(irr) = &cfg.track.irregularity {
         // Tabulated over the track and a margin either side (where the cart may roll back).
@@ -321,7 +329,8 @@ fn motor(m: &MotorConfig) -> Motor {
     }
 }
 
-fn stabiliser(s: &StabiliserConfig, state_index: usize) -> LateralStabiliser {
+/// The stabiliser (its states placed by the model list).
+fn stabiliser(s: &StabiliserConfig) -> LateralStabiliser {
     let point = |x: f64| Vector3::new(x, 0.0, -s.height_m);
     LateralStabiliser {
         law: ControlLaw::Pd,
@@ -330,7 +339,7 @@ fn stabiliser(s: &StabiliserConfig, state_index: usize) -> LateralStabiliser {
         kd_n_s_m: s.kd_n_s_m,
         force_limit_n: s.force_limit_n,
         time_constant_s: 1.0 / (2.0 * std::f64::consts::PI * s.bandwidth_hz),
-        state_index,
+        state_index: 0,
     }
 }
 

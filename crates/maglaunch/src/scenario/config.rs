@@ -5,6 +5,7 @@
 //! Points on the cart are given as `{ x_m, y_m, height_m }` from the cart's reference point
 //! (the geometric centre at support-bottom level): x forward, y right, height up.
 
+pub use crate::models::cart_models::ModelSections;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -48,6 +49,11 @@ pub struct ScenarioConfig {
     /// The default grid of `maglaunch sweep` (ignored by a single run).
     #[serde(default)]
     pub sweep: Option<SweepConfig>,
+    /// The sections of the models that carry their own (`[magnetic_drag]`, ...): typed apart
+    /// from the rest by [`typing`](super::typing), from the model list
+    /// ([`crate::models::cart_models`]).
+    #[serde(skip)]
+    pub model_sections: ModelSections,
 }
 
 /// `[stabiliser]`: two lateral actuators at `+-half_spacing_m` along the cart's centre line

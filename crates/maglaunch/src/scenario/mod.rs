@@ -201,6 +201,11 @@ impl Scenario {
                 value: format!("the {body}'s mass properties ({reason})"),
                 allowed: "those of a rigid body (positive definite inertia)".to_owned(),
             },
+            BuildError::Section { section, message } => Problem {
+                path: section.to_owned(),
+                value: "the section as given".to_owned(),
+                allowed: format!("a section its model can be built from: {message}"),
+            },
         }
     }
 
@@ -217,7 +222,11 @@ impl Scenario {
                     let abs = std::fs::canonicalize(&path).unwrap_or(path);
                     c.levitation.field.map_file = Some(abs.display().to_string());
                 }
-                toml::to_string(&c)
+                // The model sections after the rest (a scenario without them reads as before).
+                toml::to_string(&c).and_then(|text| {
+                    let sections = toml::to_string(&c.model_sections)?;
+                    Ok(if sections.is_empty() { text } else { format!("{text}\n{sections}") })
+                })
             }
             Config::FreeFlight(c) => toml::to_string(c.as_ref()),
         };

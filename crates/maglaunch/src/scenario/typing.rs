@@ -12,7 +12,7 @@
 //! nesting depth of its arrays and tables (the TOML parser recurses, so a file of 100,000
 //! `[` would overflow the stack).
 
-use super::config::{FreeFlightConfig, ScenarioConfig};
+use super::config::{FreeFlightConfig, ModelSections, ScenarioConfig};
 use super::Config;
 use serde::de::DeserializeOwned;
 use toml::{Table, Value};
@@ -58,10 +58,13 @@ pub fn typed(value: &Value, kind: Kind) -> Result<(Config, Table), String> {
 /// A configuration as a TOML table with every default written out.
 pub fn resolved_table(config: &Config) -> Result<Table, String> {
     match config {
-        Config::Launch(c) => Table::try_from(c.as_ref()),
-        Config::FreeFlight(c) => Table::try_from(c.as_ref()),
+        Config::Launch(c) => {
+            let mut table = Table::try_from(c.as_ref()).map_err(|e| e.to_string())?;
+            table.extend(Table::try_from(&c.model_sections).map_err(|e| e.to_string())?);
+            Ok(table)
+        }
+        Config::FreeFlight(c) => Table::try_from(c.as_ref()).map_err(|e| e.to_string()),
     }
-    .map_err(|e| e.to_string())
 }
 
 /// Types `value` field by field (the first error, with its path), without the shape check:
@@ -69,9 +72,27 @@ pub fn resolved_table(config: &Config) -> Result<Table, String> {
 /// scalar replaces a scalar.
 pub fn typed_fields(value: &Value, kind: Kind) -> Result<Config, String> {
     Ok(match kind {
-        Kind::Launch => Config::Launch(Box::new(typed_as::<ScenarioConfig>(value)?)),
+        Kind::Launch => Config::Launch(Box::new(typed_launch(value)?)),
         Kind::FreeFlight => Config::FreeFlight(Box::new(typed_as::<FreeFlightConfig>(value)?)),
     })
+}
+
+/// A launch scenario: the model list's sections ([`ModelSections::NAMES`]) typed apart from the
+/// rest, each part refusing keys it does not know.
+fn typed_launch(value: &Value) -> Result<ScenarioConfig, String> {
+    let mut rest = value.as_table().cloned().unwrap_or_default();
+    let mut sections = Table::new();
+    for name in ModelSections::NAMES {
+        if let Some(section) = rest.remove(*name) {
+            sections.insert((*name).to_owned(), section);
+        }
+    }
+    if !value.is_table() {
+        return typed_as::<ScenarioConfig>(value);
+    }
+    let mut config = typed_as::<ScenarioConfig>(&Value::Table(rest))?;
+    config.model_sections = typed_as::<ModelSections>(&Value::Table(sections))?;
+    Ok(config)
 }
 
 fn typed_as<T: DeserializeOwned>(value: &Value) -> Result<T, String> {

@@ -3,98 +3,21 @@
 
 use super::config::*;
 use nalgebra::SymmetricEigen;
-use std::fmt;
+pub use crate::problems::{Problem, Problems, ValidationError};
 
-/// One invalid field.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Problem {
-    pub path: String,
-    pub value: String,
-    pub allowed: String,
+/// The collector validation fills (the crate's one [`Problems`]).
+type Checker = Problems;
+
+/// Checker of a body point (the scenario's `{ x_m, y_m, height_m }`).
+trait PointCheck {
+    fn point(&mut self, path: &str, p: &PointConfig);
 }
 
-impl fmt::Display for Problem {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} = {}: must be {}", self.path, self.value, self.allowed)
-    }
-}
-
-/// All problems of one scenario.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub struct ValidationError {
-    pub problems: Vec<Problem>,
-}
-
-impl fmt::Display for ValidationError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for p in &self.problems {
-            writeln!(f, "  - {p}")?;
-        }
-        Ok(())
-    }
-}
-
-#[derive(Default)]
-struct Checker {
-    problems: Vec<Problem>,
-}
-
-impl Checker {
-    fn check(&mut self, path: &str, value: impl fmt::Display, ok: bool, allowed: &str) {
-        if !ok {
-            // Numbers in their shortest form: 1e300, not three hundred digits.
-            let text = value.to_string();
-            let value = match text.parse::<f64>() {
-                Ok(v) if format!("{v:?}").len() < text.len() => format!("{v:?}"),
-                _ => text,
-            };
-            self.problems.push(Problem { path: path.to_owned(), value, allowed: allowed.to_owned() });
-        }
-    }
-
-    fn positive(&mut self, path: &str, v: f64) {
-        self.check(path, v, v.is_finite() && v > 0.0, "finite and > 0");
-    }
-
-    fn non_negative(&mut self, path: &str, v: f64) {
-        self.check(path, v, v.is_finite() && v >= 0.0, "finite and >= 0");
-    }
-
-    fn within(&mut self, path: &str, v: f64, lo: f64, hi: f64, allowed: &str) {
-        self.check(path, v, v.is_finite() && (lo..=hi).contains(&v), allowed);
-    }
-
+impl PointCheck for Checker {
     /// A point of a body: within 100 m of its origin (bodies here are a few metres).
     fn point(&mut self, path: &str, p: &PointConfig) {
         for (k, v) in [("x_m", p.x_m), ("y_m", p.y_m), ("height_m", p.height_m)] {
             self.within(&format!("{path}.{k}"), v, -100.0, 100.0, "finite and within +-100 m");
-        }
-    }
-
-    /// `0 <= v <= hi` (a physically meaningful bound, so that a typo of exponent is refused
-    /// rather than run for hours as an extremely stiff system).
-    fn up_to(&mut self, path: &str, v: f64, hi: f64, unit: &str) {
-        self.within(path, v, 0.0, hi, &format!("finite and in [0, {hi:e}] {unit}"));
-    }
-
-    /// `0 < v <= hi`.
-    fn positive_up_to(&mut self, path: &str, v: f64, hi: f64, unit: &str) {
-        self.check(
-            path,
-            v,
-            v.is_finite() && v > 0.0 && v <= hi,
-            &format!("finite, > 0 and <= {hi:e} {unit}"),
-        );
-    }
-
-    /// At most `max` entries in a list; how many of its entries to check one by one (none of
-    /// an over-long list: one problem for it, not one per entry).
-    fn count(&mut self, path: &str, n: usize, max: usize) -> usize {
-        self.check(path, format!("{n} entries"), n <= max, &format!("at most {max} entries"));
-        if n <= max {
-            n
-        } else {
-            0
         }
     }
 }
@@ -122,6 +45,7 @@ impl ScenarioConfig {
             check_uav(&mut c, u);
         }
         check_wind(&mut c, &self.wind);
+        self.model_sections.validate(&mut c);
         c.within(
             "simulation.site_altitude_m",
             self.simulation.site_altitude_m,
@@ -146,11 +70,7 @@ impl ScenarioConfig {
                 c.check("envelope.paper_limit", p, p.is_finite(), "a finite number");
             }
         }
-        if c.problems.is_empty() {
-            Ok(())
-        } else {
-            Err(ValidationError { problems: c.problems })
-        }
+        c.into_result()
     }
 }
 
@@ -629,9 +549,5 @@ fn check_free_flight(f: &FreeFlightConfig) -> Result<(), ValidationError> {
         "finite and in [-500, 11000] m",
     );
     check_solver(&mut c, &f.solver, f.simulation.t_end_s);
-    if c.problems.is_empty() {
-        Ok(())
-    } else {
-        Err(ValidationError { problems: c.problems })
-    }
+    c.into_result()
 }

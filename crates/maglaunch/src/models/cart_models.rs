@@ -1,0 +1,45 @@
+//! The cart's models: the one list. Its order is the order of evaluation (JSBSim-style,
+//! documented so that outputs are reproducible): gravity, levitation, rail contact, motor,
+//! aerodynamic drag, stator guide, lateral stabiliser, the mounted UAV's aerodynamics while
+//! it rides the cart, then the models with a scenario section of their own. The states the
+//! models own follow the body's 13 in the same order (the motor's lag, then the
+//! stabiliser's two forces, then any section model's).
+//!
+//! A new model is its file (a [`ForceModel`], and a [`Section`](super::registry::Section)
+//! for its `[section]`) and one line in `sections` below: the registry
+//! ([`cart_models!`](crate::cart_models)) does the rest (see `docs/architecture.md`).
+
+use super::aero::CartDrag;
+use super::contact::RailContact;
+use super::gravity::Gravity;
+use super::magnetic_drag::MagneticDrag;
+use super::motor::Motor;
+use super::payload::MountedUav;
+use super::stabiliser::LateralStabiliser;
+use super::stator::StatorGuide;
+use super::suspension::Suspension;
+use super::wind::WindField;
+use super::{ForceContext, ForceModel, LoadSum, ObservedLoads};
+
+crate::cart_models! {
+    inputs {
+        /// The wind the models see (through the context), not a force model.
+        wind: WindField,
+    }
+    built {
+        gravity: Gravity,
+        levitation: Suspension,
+        contact: RailContact,
+        motor: Motor,
+        drag: CartDrag,
+        stator: StatorGuide,
+        /// Active lateral stabilisation (two lateral actuators with states of their own).
+        stabiliser: Option<LateralStabiliser>,
+        /// The UAV's aerodynamics while it rides the cart (takeoffs).
+        payload: Option<MountedUav>,
+    }
+    sections {
+        /// `[magnetic_drag]`: eddy-current drag along the track.
+        magnetic_drag: MagneticDrag,
+    }
+}

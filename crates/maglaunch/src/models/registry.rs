@@ -1,0 +1,202 @@
+//! The model registry: what a force model declares so that one line in its body's list
+//! ([`cart_models`](super::cart_models)) puts it into the simulation.
+//!
+//! A model is a [`ForceModel`](super::ForceModel) (its load, its states). A model the
+//! scenario configures by a section of its own (`[magnetic_drag]`) is also a [`Section`]: its
+//! file carries the section's type (serde, unknown keys refused), its validation (every
+//! problem at once, paths relative to the section) and its build (no I/O). The list's macro,
+//! [`cart_models!`](crate::cart_models), generates from the one list:
+//! - the struct of the body's models, in evaluation order ([`CartModels`](super::cart_models::CartModels));
+//! - the sum of their loads in that order, for the right-hand side and for the outputs;
+//! - the names a numerical failure is traced to (each model's [`ForceModel::NAME`]);
+//! - the layout of the states the models own (in list order, after the body's 13);
+//! - the scenario sections of the section models ([`ModelSections`](super::cart_models::ModelSections)):
+//!   typed, validated, written to the resolved scenario, and known to sweeps and Monte Carlo
+//!   (a section the scenario leaves out is there at its defaults), with no other edit.
+//!
+//! Dispatch stays static: the macro writes direct calls, each of which inlines into the
+//! right-hand side (JSBSim's fixed model order, nyx's open list of force models, made one
+//! list here).
+
+use super::ForceModel;
+use crate::problems::Problems;
+use nalgebra::Vector3;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+use std::fmt::Debug;
+
+/// What a section model may know of the scenario when it is built: quantities the scenario
+/// has already resolved (no file is read, nothing is printed).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BuildContext {
+    /// The mass the supports carry (the cart's, with the UAV's for a takeoff), kg.
+    pub supported_mass_kg: f64,
+    /// Gravitational acceleration, m/s^2.
+    pub gravity_m_s2: f64,
+    /// The support-bottom points relative to the cart's reference point O, body axes, m
+    /// (front-left, front-right, rear-left, rear-right).
+    pub support_points_b_m: [Vector3<f64>; super::SUPPORT_COUNT],
+    /// The run's end time, s.
+    pub t_end_s: f64,
+}
+
+/// A model configured by a scenario section of its own, `[SECTION]` with the section named
+/// as the model's line in the list.
+pub trait Section: ForceModel + Sized {
+    /// The section's type. Its `Default` is the model switched off (or at the value the
+    /// documentation gives), so that a scenario without the section runs without the model
+    /// and its keys can still be swept.
+    type Config: Debug + Clone + PartialEq + Default + Serialize + DeserializeOwned;
+
+    /// Every problem of the section, at paths relative to it (`c_n_s_m`, not
+    /// `magnetic_drag.c_n_s_m`: the registry adds the section's name).
+    fn validate(config: &Self::Config, problems: &mut Problems);
+
+    /// The model from its validated section; `None` where the section switches it off.
+    fn build(config: &Self::Config, ctx: &BuildContext) -> Result<Option<Self>, String>;
+}
+
+/// Whether `value` is its type's default (a section left at its defaults is not written to
+/// the resolved scenario: a scenario that never named it reads as before).
+pub fn is_default<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
+}
+
+/// Adds `model`'s force magnitude (N, or infinity where it is not finite) to `out` under its
+/// name, if the model is present: what a numerical failure is traced to.
+pub fn push_force<M: ForceModel>(out: &mut Vec<(&'static str, f64)>, model: &M, ctx: &super::ForceContext) {
+    if model.present() {
+        let mut sum = super::LoadSum::default();
+        model.accumulate(ctx, &mut sum);
+        out.push((M::NAME, sum.total(ctx).force_norm_if_finite()));
+    }
+}
+
+/// Generates a body's model set from its one list (see the module docs). `inputs` are
+/// fields the models read through the context (the wind), not force models; `built` are the
+/// models the scenario's build assembles from several sections; `sections` are the models
+/// with a section of their own, evaluated after the built ones, in their order.
+#[macro_export]
+macro_rules! cart_models {
+    (
+        inputs { $( $(#[$im:meta])* $iname:ident : $ity:ty, )* }
+        built { $( $(#[$bm:meta])* $bname:ident : $bty:ty, )* }
+        sections { $( $(#[$sm:meta])* $sname:ident : $sty:ty, )* }
+    ) => {
+        /// The force models of a cart, in their evaluation order (generated from the list).
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct CartModels {
+            $( $(#[$im])* pub $iname: $ity, )*
+            $( $(#[$bm])* pub $bname: $bty, )*
+            $( $(#[$sm])* pub $sname: Option<$sty>, )*
+        }
+
+        /// The models the scenario's build assembles itself (the section models are built
+        /// from their sections by [`CartModels::assemble`]).
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct BuiltCartModels {
+            $( $(#[$im])* pub $iname: $ity, )*
+            $( $(#[$bm])* pub $bname: $bty, )*
+        }
+
+        /// The scenario sections of the section models, one field per section.
+        #[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct ModelSections {
+            $(
+                $(#[$sm])*
+                #[serde(default, skip_serializing_if = "crate::models::registry::is_default")]
+                pub $sname: <$sty as $crate::models::registry::Section>::Config,
+            )*
+        }
+
+        impl ModelSections {
+            /// The sections' names: the scenario's top-level keys they own.
+            pub const NAMES: &'static [&'static str] = &[$( stringify!($sname) ),*];
+
+            /// Every problem of every section, at its full path.
+            pub fn validate(&self, problems: &mut $crate::problems::Problems) {
+                $(
+                    problems.under(stringify!($sname), |p| {
+                        <$sty as $crate::models::registry::Section>::validate(&self.$sname, p)
+                    });
+                )*
+            }
+
+            /// Every section at its defaults, as TOML (what a batch looks a path up in when
+            /// the scenario leaves a section out).
+            pub fn defaults_toml() -> Result<toml::Table, String> {
+                let mut out = toml::Table::new();
+                $(
+                    let section = <$sty as $crate::models::registry::Section>::Config::default();
+                    let value = toml::Table::try_from(&section).map_err(|e| e.to_string())?;
+                    out.insert(stringify!($sname).to_owned(), toml::Value::Table(value));
+                )*
+                Ok(out)
+            }
+        }
+
+        impl CartModels {
+            /// The full set: the built models and each section model from its section, with
+            /// the models' states laid out in list order. An error names the section.
+            pub fn assemble(
+                built: BuiltCartModels,
+                sections: &ModelSections,
+                ctx: &$crate::models::registry::BuildContext,
+            ) -> Result<Self, (&'static str, String)> {
+                let BuiltCartModels { $( $iname, )* $( $bname, )* } = built;
+                let mut models = Self {
+                    $( $iname, )*
+                    $( $bname, )*
+                    $(
+                        $sname: <$sty as $crate::models::registry::Section>::build(&sections.$sname, ctx)
+                            .map_err(|e| (stringify!($sname), e))?,
+                    )*
+                };
+                models.place_states();
+                Ok(models)
+            }
+
+            /// Gives each model with states its first index, in list order.
+            pub fn place_states(&mut self) {
+                let mut next = 0;
+                $( self.$bname.place_states(next); next += self.$bname.state_len(); )*
+                $( self.$sname.place_states(next); next += self.$sname.state_len(); )*
+                let _ = next;
+            }
+
+            /// Every model's load, in list order (the right-hand side's path).
+            #[inline]
+            pub fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
+                $( self.$bname.accumulate(ctx, sum); )*
+                $( self.$sname.accumulate(ctx, sum); )*
+            }
+
+            /// As [`accumulate`](Self::accumulate), keeping the parts the outputs report.
+            pub fn accumulate_observed(&self, ctx: &ForceContext, sum: &mut LoadSum, parts: &mut ObservedLoads) {
+                $( self.$bname.accumulate_observed(ctx, sum, parts); )*
+                $( self.$sname.accumulate_observed(ctx, sum, parts); )*
+            }
+
+            /// Each present model's force magnitude (N) in the context, in list order.
+            pub fn forces_n(&self, ctx: &ForceContext) -> Vec<(&'static str, f64)> {
+                let mut out = Vec::new();
+                $( $crate::models::registry::push_force(&mut out, &self.$bname, ctx); )*
+                $( $crate::models::registry::push_force(&mut out, &self.$sname, ctx); )*
+                out
+            }
+
+            /// Number of states the models own together.
+            pub fn state_len(&self) -> usize {
+                0 $( + self.$bname.state_len() )* $( + self.$sname.state_len() )*
+            }
+
+            /// The derivatives of the models' own states, indexed as the context's.
+            #[inline]
+            pub fn state_derivative(&self, ctx: &ForceContext, d: &mut [f64]) {
+                $( self.$bname.state_derivative(ctx, d); )*
+                $( self.$sname.state_derivative(ctx, d); )*
+            }
+        }
+    };
+}
