@@ -123,7 +123,7 @@ fn regress_four_mm_offset_oscillates_and_seven_mm_derails() {
 fn xval_paper_lateral_period_and_amplitude() {
     // Paper section 4.2: period 0.45 s, amplitude 2 mm, no derailment (2 % and 5 %).
     let run = lateral(&[]).run().unwrap();
-    let m = maglaunch::analysis::metrics::CartMetrics::of(&run).unwrap();
+    let m = maglaunch::launch::metrics::CartMetrics::of(&run).unwrap();
     let l = m.lateral.expect("a lateral oscillation");
     assert!((l.period_s / 0.45 - 1.0).abs() < 0.02, "period {}", l.period_s);
     assert!((l.amplitude_m / 2e-3 - 1.0).abs() < 0.05, "amplitude {}", l.amplitude_m);

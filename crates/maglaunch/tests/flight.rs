@@ -2,7 +2,8 @@
 //! short period (its linear estimate), symmetry, and deterministic turbulence.
 
 use maglaunch::body::{BodyState, BODY_STATE_LEN};
-use maglaunch::launch::free_flight::{FreeFlight, UavObservation};
+use maglaunch::launch::free_flight::FreeFlight;
+use maglaunch::launch::UavObservation;
 use maglaunch::launch::{Event, Plan, RowInterpolation, RunResult, Simulation, SolverSettings};
 use maglaunch::models::atmosphere::isa_density_kg_m3;
 use maglaunch::models::wind::{dryden, WindField};

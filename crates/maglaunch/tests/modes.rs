@@ -2,8 +2,8 @@
 //! support law's slope, the damping ratio the scenario states, and the lateral modes against
 //! time responses of the full nonlinear model.
 
-use maglaunch::analysis::metrics::CartMetrics;
 use maglaunch::analysis::modes::{modes, Mode};
+use maglaunch::launch::metrics::CartMetrics;
 use maglaunch::scenario::load_simulation;
 use std::f64::consts::PI;
 

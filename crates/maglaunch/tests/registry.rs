@@ -86,11 +86,12 @@ fn regress_the_section_round_trips_and_a_scenario_without_it_is_written_as_befor
 
 #[test]
 fn analytic_the_section_is_validated_with_the_rest_and_typos_are_refused() {
-    let bad = Scenario::load("paper-longitudinal", &["magnetic_drag.c_n_s_m=-2".into(), "cart.mass_kg=-1".into()])
-        .unwrap()
-        .validate()
-        .unwrap_err()
-        .to_string();
+    let bad =
+        Scenario::load("paper-longitudinal", &["magnetic_drag.c_n_s_m=-2".into(), "cart.mass_kg=-1".into()])
+            .unwrap()
+            .validate()
+            .unwrap_err()
+            .to_string();
     // Both problems at once, each at its full path.
     assert!(bad.contains("magnetic_drag.c_n_s_m = -2: must be finite and in [0, 1e3] N s/m"), "{bad}");
     assert!(bad.contains("cart.mass_kg"), "{bad}");

@@ -1,7 +1,7 @@
 //! The one run surface: every run kind through the same phases, events and status rules,
 //! and the takeoff faults it removed (each test fails on the code before the phase machine).
 
-use maglaunch::analysis::metrics::CartMetrics;
+use maglaunch::launch::metrics::CartMetrics;
 use maglaunch::launch::{Event, PhaseKind, Plan, RunError, RunResult, RunStatus};
 use maglaunch::magnetics::field_map::FieldMap;
 use maglaunch::magnetics::support_table::SupportFieldTable;

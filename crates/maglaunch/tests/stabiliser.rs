@@ -4,8 +4,8 @@
 //! lateral limit with the stabiliser beside the passive one.
 
 use maglaunch::analysis::envelope::{find_limit, EnvelopeSpec};
-use maglaunch::analysis::metrics::CartMetrics;
 use maglaunch::analysis::modes::modes;
+use maglaunch::launch::metrics::CartMetrics;
 use maglaunch::launch::RunStatus;
 use maglaunch::scenario::{load_simulation, Scenario};
 

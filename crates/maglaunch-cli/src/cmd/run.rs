@@ -4,8 +4,8 @@
 
 use crate::Outcome;
 use anyhow::Context;
-use maglaunch::analysis::metrics::{CartMetrics, UavMetrics};
-use maglaunch::launch::{RunResult, RunStatus};
+use maglaunch::launch::metrics::{CartMetrics, UavMetrics};
+use maglaunch::launch::{RowBuffers, RunResult, RunStatus, StepProgress};
 use maglaunch::output::{write_run_as, Provenance, SeriesFormat};
 use maglaunch::scenario::Scenario;
 use std::path::{Path, PathBuf};
@@ -23,12 +23,12 @@ pub fn execute(
     // Refuse before the work, not after it.
     maglaunch::output::check_target(&out, force)?;
     let sim = loaded.build()?;
-    maglaunch::launch::track_progress(true);
-    let run =
-        super::progress::with_ticks(Duration::from_millis(50), progress_line(&sim.name, sim.t_end_s), || {
-            sim.run()
-        })
-        .with_context(|| format!("running `{}`", sim.name))?;
+    let steps = StepProgress::default();
+    let ticker = progress_line(&sim.name, sim.t_end_s, &steps);
+    let run = super::progress::with_ticks(Duration::from_millis(50), ticker, || {
+        sim.run_observed(RowBuffers::default(), Some(&steps))
+    })
+    .with_context(|| format!("running `{}`", sim.name))?;
     let provenance = Provenance::of_scenario(format!("run {scenario}"), &loaded);
     let files = write_run_as(&out, &run, &provenance, &loaded.resolved_toml()?, force, format)?;
     print_summary(&run);
@@ -40,12 +40,12 @@ pub fn execute(
 
 /// The ticker's work: a progress line on stderr every 5 s for a run that takes longer than
 /// 3 s (the simulated time reached and the wall time).
-fn progress_line(name: &str, t_end_s: f64) -> impl FnMut() + Send + '_ {
+fn progress_line<'a>(name: &'a str, t_end_s: f64, steps: &'a StepProgress) -> impl FnMut() + Send + 'a {
     let started = Instant::now();
     let mut next = Duration::from_secs(3);
     move || {
         if started.elapsed() >= next {
-            let t = maglaunch::launch::latest_step_t_s();
+            let t = steps.latest_step_t_s();
             eprintln!(
                 "  {name}: t = {t:.3} s of {t_end_s} s simulated, {:.0} s elapsed",
                 started.elapsed().as_secs_f64()

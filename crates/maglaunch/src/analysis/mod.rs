@@ -1,8 +1,8 @@
-//! Analysis of run results: metrics of one run (`metrics`) and the paper's claims set beside
-//! ours (`paper`).
+//! Studies over runs: the paper's claims set beside ours (`paper`), envelopes of a parameter
+//! (`envelope`), the launcher design search (`design`) and the cart's modes (`modes`). The
+//! metrics of one run are [`crate::launch::metrics`].
 
 pub mod design;
 pub mod envelope;
-pub mod metrics;
 pub mod modes;
 pub mod paper;

@@ -6,7 +6,7 @@
 //! unpublished parameters can promise.
 
 use crate::analysis::envelope::{find_limit, EnvelopeError, EnvelopeSpec};
-use crate::analysis::metrics::{CartMetrics, LateralMetrics};
+use crate::launch::metrics::{CartMetrics, LateralMetrics};
 use crate::launch::{RunResult, Simulation};
 use crate::models::field_levitation::FieldLevitation;
 use crate::models::SUPPORT_COUNT;

@@ -17,40 +17,43 @@
 //! two rows is missed; a batch rate of 100 Hz resolves the cart's heave (about 9 Hz) to a few
 //! per cent of its amplitude, far more than the interpolant's error.
 
+use crate::launch::metrics::CartMetrics;
 use crate::launch::{RunError, RunResult, RunStatus, Simulation, UavRow};
 use crate::scenario::ScenarioError;
 
-/// A metric's column: its name (unit in the name) and what it means.
+/// A metric's column: its name (unit in the name, for people), its declared unit (for
+/// files: `"1"` dimensionless) and what it means.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Metric {
     pub name: &'static str,
+    pub unit: &'static str,
     pub meaning: &'static str,
 }
 
-const fn m(name: &'static str, meaning: &'static str) -> Metric {
-    Metric { name, meaning }
+const fn m(name: &'static str, unit: &'static str, meaning: &'static str) -> Metric {
+    Metric { name, unit, meaning }
 }
 
 /// The metric columns, in the order of [`RunMetrics::values`].
 pub const METRICS: [Metric; 18] = [
-    m("sep_t_s", "separation time"),
-    m("sep_ground_speed_m_s", "UAV ground speed at separation"),
-    m("sep_airspeed_m_s", "UAV airspeed at separation"),
-    m("stall_speed_m_s", "UAV 1 g stall speed at the site"),
-    m("sep_airspeed_over_stall", "separation airspeed over stall speed"),
-    m("sep_distance_m", "cart travel at separation"),
-    m("peak_accel_g", "peak longitudinal acceleration of the UAV on the cart"),
-    m("mean_accel_g", "mean longitudinal acceleration of the UAV on the cart"),
-    m("min_gap_m", "smallest support gap"),
-    m("max_lateral_offset_m", "largest support offset from its rail"),
-    m("max_abs_pitch_rad", "largest cart pitch magnitude"),
-    m("cart_max_speed_m_s", "cart top speed"),
-    m("cart_final_x_m", "cart position at its last row"),
-    m("cart_final_speed_m_s", "cart speed at its last row"),
-    m("uav_height_sep2s_m", "UAV height 2 s after separation"),
-    m("uav_airspeed_sep2s_m_s", "UAV airspeed 2 s after separation"),
-    m("uav_max_load_factor", "UAV peak normal load factor"),
-    m("end_t_s", "time of the run's last row"),
+    m("sep_t_s", "s", "separation time"),
+    m("sep_ground_speed_m_s", "m/s", "UAV ground speed at separation"),
+    m("sep_airspeed_m_s", "m/s", "UAV airspeed at separation"),
+    m("stall_speed_m_s", "m/s", "UAV 1 g stall speed at the site"),
+    m("sep_airspeed_over_stall", "1", "separation airspeed over stall speed"),
+    m("sep_distance_m", "m", "cart travel at separation"),
+    m("peak_accel_g", "g", "peak longitudinal acceleration of the UAV on the cart"),
+    m("mean_accel_g", "g", "mean longitudinal acceleration of the UAV on the cart"),
+    m("min_gap_m", "m", "smallest support gap"),
+    m("max_lateral_offset_m", "m", "largest support offset from its rail"),
+    m("max_abs_pitch_rad", "rad", "largest cart pitch magnitude"),
+    m("cart_max_speed_m_s", "m/s", "cart top speed"),
+    m("cart_final_x_m", "m", "cart position at its last row"),
+    m("cart_final_speed_m_s", "m/s", "cart speed at its last row"),
+    m("uav_height_sep2s_m", "m", "UAV height 2 s after separation"),
+    m("uav_airspeed_sep2s_m_s", "m/s", "UAV airspeed 2 s after separation"),
+    m("uav_max_load_factor", "1", "UAV peak normal load factor"),
+    m("end_t_s", "s", "time of the run's last row"),
 ];
 
 /// How a run of a batch ended.
@@ -144,6 +147,8 @@ fn values(sim: &Simulation, run: &RunResult) -> [Option<f64>; METRICS.len()] {
     let sep = run.separation.as_ref();
     let stall = sim.uav().map(|u| u.stall_speed_m_s()).and_then(finite);
     let cart = &run.cart;
+    // The cart's extremes as the run's summary has them (one definition for both).
+    let cart_metrics = CartMetrics::of(run);
     let after = |dt: f64, f: fn(&UavRow) -> f64| sep.and_then(|s| interpolate(&run.uav, s.t_s + dt, f));
     [
         sep.map(|s| s.t_s),
@@ -154,12 +159,12 @@ fn values(sim: &Simulation, run: &RunResult) -> [Option<f64>; METRICS.len()] {
         sep.map(|s| s.distance_m),
         sep.map(|s| s.peak_accel_g),
         sep.map(|s| s.mean_accel_g),
-        max_over(cart, |o| -o.gaps_m.iter().copied().fold(f64::INFINITY, f64::min)).map(|x| -x),
+        cart_metrics.as_ref().map(|m| m.min_gap_m),
         max_over(cart, |o| o.offsets_m.iter().fold(0.0_f64, |m, u| m.max(u.abs()))),
-        max_over(cart, |o| o.euler.pitch_rad.abs()),
-        max_over(cart, |o| o.velocity_t_m_s.norm()),
+        cart_metrics.as_ref().map(|m| m.max_abs_pitch_rad),
+        cart_metrics.as_ref().map(|m| m.max_speed_m_s),
         cart.last().map(|o| o.state.position_t_m.x),
-        cart.last().map(|o| o.velocity_t_m_s.norm()),
+        cart_metrics.as_ref().map(|m| m.final_speed_m_s),
         after(2.0, |r| -r.obs.state.position_t_m.z),
         after(2.0, |r| r.obs.aero.airspeed_m_s),
         max_over(&run.uav, |r| r.obs.load_factor),

@@ -3,7 +3,7 @@
 //!
 //! - `params`: the inputs (scenario paths and values), applied to the parsed scenario;
 //! - `metrics`: one run -> one row (a failed run is a row with its failure);
-//! - `table`: the runs table and its CSV and Parquet forms;
+//! - the runs table ([`runs_table`]), an [`output::table::Table`](crate::output::table::Table) with declared units;
 //! - `sweep`: full-factorial grids and lists of runs;
 //! - `montecarlo`: dispersions drawn from counter-based streams keyed by (seed, run index);
 //! - `stats`: percentiles, failure probabilities with Wilson intervals, rank correlations;
@@ -13,7 +13,6 @@
 //! same table for any number of threads or shards. A run that panics (a defect, never an
 //! input's fault) is a row with the error `panic`, so one run cannot take a batch down.
 
-pub mod arrow_schema;
 pub mod metrics;
 pub mod montecarlo;
 pub mod params;
@@ -21,12 +20,12 @@ pub mod report;
 pub mod shards;
 pub mod stats;
 pub mod sweep;
-pub mod table;
 
+pub use crate::output::table::{Column, Table, TableError, Values, UNITS_KEY};
+use crate::scenario::units::unit_of;
 pub use metrics::{Metric, Outcome, RunMetrics, METRICS};
 pub use params::{Base, ParamPath, ParamValue};
 pub use report::{BatchInfo, BatchKind, BatchSummary};
-pub use table::{Column, Table, TableError, Values};
 
 use crate::launch::{RowBuffers, RowInterpolation};
 use rayon::prelude::*;
@@ -146,7 +145,23 @@ pub fn runs_table(paths: &[ParamPath], inputs: &[RunInputs], rows: &[RunMetrics]
         columns.push(float(metric.name, &|m| m.values[i]));
     }
     columns.push(text("message", &|m| m.message.clone()));
-    Table { columns, metadata: Vec::new() }
+    let metadata = vec![(UNITS_KEY.to_owned(), runs_table_units(paths))];
+    Table { columns, metadata }
+}
+
+/// The runs table's units as its `maglaunch.units` metadata: each input's declared unit
+/// ([`crate::scenario::units`]), `failure_t_s` in s, each metric's own; no entry for a
+/// column that is not a quantity (run, status, texts).
+fn runs_table_units(paths: &[ParamPath]) -> String {
+    let inputs = paths.iter().filter_map(|p| Some((p.to_string(), unit_of(p.as_str())?)));
+    let metrics = METRICS.iter().map(|m| (m.name.to_owned(), m.unit));
+    let units: serde_json::Map<String, serde_json::Value> = inputs
+        .chain(std::iter::once(("failure_t_s".to_owned(), "s")))
+        .chain(metrics)
+        .filter(|(_, u)| !u.is_empty())
+        .map(|(name, u)| (name, u.into()))
+        .collect();
+    serde_json::Value::Object(units).to_string()
 }
 
 /// Why a batch did not give its table.
@@ -171,7 +186,9 @@ pub fn sweep_table(
 ) -> Result<Table, BatchError> {
     let inputs = sweep.runs()?;
     let rows = run_all(base, &inputs, opts, progress)?;
-    Ok(Table { metadata: sweep_info(base, sweep).metadata(), ..runs_table(&sweep.paths(), &inputs, &rows) })
+    let mut table = runs_table(&sweep.paths(), &inputs, &rows);
+    table.metadata.extend(sweep_info(base, sweep).metadata());
+    Ok(table)
 }
 
 /// The description of a sweep's table.
@@ -195,7 +212,9 @@ pub fn montecarlo_table(
 ) -> Result<Table, BatchError> {
     let inputs = mc.runs_in(range);
     let rows = run_all(base, &inputs, opts, progress)?;
-    Ok(Table { metadata: montecarlo_info(base, mc).metadata(), ..runs_table(mc.paths(), &inputs, &rows) })
+    let mut table = runs_table(mc.paths(), &inputs, &rows);
+    table.metadata.extend(montecarlo_info(base, mc).metadata());
+    Ok(table)
 }
 
 /// The description of a Monte Carlo's table.

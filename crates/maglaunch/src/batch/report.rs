@@ -6,7 +6,7 @@
 //! `.inputs` as a JSON list, `.runs`, `.seed`): the merge needs nothing else.
 
 use super::stats::{batch_stats, BatchStats};
-use super::table::{Table, TableError};
+use crate::output::table::{Table, TableError};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;

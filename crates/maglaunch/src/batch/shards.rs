@@ -7,7 +7,7 @@
 //! does nothing. The merge refuses a missing or doubled index and a shard from another
 //! batch (its description differs), and yields the same table as an unsharded run.
 
-use super::table::{Table, TableError, Values};
+use crate::output::table::{Table, TableError, Values};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
@@ -147,7 +147,7 @@ pub fn merge(dir: &Path, expect: u64) -> Result<Table, ShardError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::batch::table::Column;
+    use crate::output::table::Column;
 
     #[test]
     fn analytic_blocks_tile_the_runs() {

@@ -12,7 +12,7 @@
 //! - Spearman's rank correlation: Pearson's correlation of the ranks, ties given their mean
 //!   rank, over the runs that have both values; `None` when either is constant.
 
-use super::table::{Table, Values};
+use crate::output::table::{Table, Values};
 use serde::Serialize;
 use std::collections::BTreeMap;
 

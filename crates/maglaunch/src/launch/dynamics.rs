@@ -8,15 +8,16 @@
 //! [`MassProperties::accelerations`](crate::body::MassProperties::accelerations) solves the
 //! paper's Eq. 1 (standard signs).
 
+use super::error::RunError;
 use super::events::{self, Event};
 use super::phase::{Phase, PhaseKind, Recorder};
-use super::run::RunError;
+use super::rows::Observation;
 use crate::body::{state_derivative, BodyState, BODY_STATE_LEN};
 use crate::frames::EulerAngles;
 pub use crate::models::cart_models::{BuiltCartModels, CartModels, ModelSections};
 use crate::models::contact::ContactResponse;
-use crate::models::uav_aero::AeroLoads;
 use crate::models::track_profile::TrackProfile;
+use crate::models::uav_aero::AeroLoads;
 use crate::models::{ForceContext, LoadSum, ObservedLoads, SupportLoad, MAX_MODEL_STATES, SUPPORT_COUNT};
 use crate::vehicle::cart::Cart;
 use crate::wrench::Wrench;
@@ -79,34 +80,6 @@ pub struct Observed {
     pub obs: Observation,
     pub acc: (Vector3<f64>, Vector3<f64>),
     pub payload: Option<AeroLoads>,
-}
-
-/// Everything the outputs report at one instant.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Observation {
-    pub t_s: f64,
-    pub state: BodyState,
-    pub velocity_t_m_s: Vector3<f64>,
-    /// Acceleration of O relative to T, track axes.
-    pub acceleration_t_m_s2: Vector3<f64>,
-    pub euler: EulerAngles,
-    pub gaps_m: [f64; SUPPORT_COUNT],
-    /// Lateral offset of each support from its rail's centre line (track y).
-    pub offsets_m: [f64; SUPPORT_COUNT],
-    /// Upward force of each support: levitation (with damping) plus any contact force.
-    pub support_forces_n: [f64; SUPPORT_COUNT],
-    /// Lateral force of each support (track y).
-    pub lateral_forces_n: [f64; SUPPORT_COUNT],
-    pub thrust_n: f64,
-    /// The stabiliser's front and rear lateral forces (track y), if the cart has one.
-    pub stabiliser_n: Option<[f64; 2]>,
-}
-
-impl Observation {
-    /// Total upward levitation force, N.
-    pub fn levitation_force_n(&self) -> f64 {
-        self.support_forces_n.iter().sum()
-    }
 }
 
 impl CartDynamics {
@@ -302,7 +275,7 @@ impl<const N: usize> Phase<N> for CartDynamics {
         self.event_kind(index)
     }
 
-    fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder) {
+    fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>) {
         rec.cart.push(self.observe(t_s, y));
     }
 

@@ -11,7 +11,7 @@
 
 use super::events::Event;
 use super::phase::{Phase, PhaseKind, Recorder};
-use super::run::UavRow;
+use super::rows::{UavObservation, UavRow};
 use crate::body::{state_derivative, BodyState, BODY_STATE_LEN};
 use crate::frames::EulerAngles;
 use crate::models::gravity::Gravity;
@@ -23,7 +23,6 @@ use crate::numerics;
 use crate::vehicle::uav::Uav;
 use crate::wrench::Wrench;
 use maglaunch_ode::{Direction, EventSpec, OdeSystem};
-use nalgebra::Vector3;
 
 /// The free-flying UAV in its environment.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,21 +33,6 @@ pub struct FreeFlight {
     pub aero: UavAerodynamics,
     pub thrust: UavThrust,
     events: [EventSpec; 2],
-}
-
-/// Everything the outputs report of the UAV at one instant.
-#[derive(Debug, Clone, PartialEq)]
-pub struct UavObservation {
-    pub t_s: f64,
-    pub state: BodyState,
-    pub velocity_t_m_s: Vector3<f64>,
-    pub euler: EulerAngles,
-    pub aero: AeroLoads,
-    pub wind_t_m_s: Vector3<f64>,
-    /// Normal load factor: minus the body-z aerodynamic specific force over g.
-    pub load_factor: f64,
-    /// Flight-path angle (climb positive).
-    pub gamma_rad: f64,
 }
 
 const EVENTS: [Event; 2] = [Event::GroundContact, Event::Stall];
@@ -165,7 +149,7 @@ impl Phase<BODY_STATE_LEN> for FreeFlight {
         EVENTS[index]
     }
 
-    fn record(&self, t_s: f64, y: &[f64; BODY_STATE_LEN], rec: &mut Recorder) {
+    fn record(&self, t_s: f64, y: &[f64; BODY_STATE_LEN], rec: &mut Recorder<'_>) {
         rec.uav.push(self.row(t_s, y));
     }
 

@@ -13,13 +13,24 @@
 //! at or past its zero (in its direction) is that event at once, so a run that starts in
 //! contact, off the rails or below the ground stops at t0 whatever its kind.
 
-use super::dynamics::Observation;
+use super::error::RunError;
 use super::events::{Event, EventRecord, Meaning};
-use super::run::{RunError, SolverSettings, UavRow};
+use super::progress::StepProgress;
+use super::rows::{Observation, RowBuffers, UavRow};
 use super::sampler::SampledStepper;
-use maglaunch_ode::{Direction, OdeSystem, Options, Stats, StepOutcome};
+use maglaunch_ode::{Direction, Method, OdeSystem, Options, Stats, StepOutcome};
 use serde::Serialize;
 use std::time::Duration;
+
+/// Integrator settings as the scenario gives them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverSettings {
+    pub method: Method,
+    pub rtol: f64,
+    pub atol: f64,
+    pub max_step_s: f64,
+    pub max_steps: usize,
+}
 
 /// The kinds of phase a run is made of.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -57,49 +68,15 @@ fn event_name<S: serde::Serializer>(e: &Option<Event>, s: S) -> Result<S::Ok, S:
 /// from the first row; the cart's rows end when its phase ends (a UAV flying on after a cart
 /// failure has rows of its own only).
 #[derive(Debug, Default)]
-pub(crate) struct Recorder {
+pub(crate) struct Recorder<'p> {
+    /// Where each step's time is reported, if the caller watches the run.
+    pub progress: Option<&'p StepProgress>,
     pub cart: Vec<Observation>,
     pub uav: Vec<UavRow>,
     pub events: Vec<EventRecord>,
     pub phases: Vec<PhaseRecord>,
     pub stats: Stats,
     pub integrating: Duration,
-}
-
-/// Row vectors a run records into: a batch hands each run those of the run before (see
-/// [`RunResult::into_row_buffers`](super::RunResult::into_row_buffers)), so that its runs
-/// reuse memory already paged in (a fresh 0.5 MB of rows costs a run of a calm takeoff about
-/// 130 page faults, about a sixth of its wall time on one thread).
-#[derive(Debug, Default)]
-pub struct RowBuffers {
-    cart: Vec<Observation>,
-    uav: Vec<UavRow>,
-}
-
-thread_local! {
-    /// The row vectors handed back on this thread ([`RowBuffers::give_back`]).
-    static POOL: std::cell::Cell<RowBuffers> = std::cell::Cell::new(RowBuffers::default());
-}
-
-impl RowBuffers {
-    /// The vectors `cart` and `uav`, emptied (their capacity kept).
-    pub fn new(mut cart: Vec<Observation>, mut uav: Vec<UavRow>) -> Self {
-        cart.clear();
-        uav.clear();
-        Self { cart, uav }
-    }
-
-    /// The vectors last handed back on this thread (empty ones if none): a batch's runs, or
-    /// a Python session's, each record into the memory of the run before.
-    pub fn take_pooled() -> Self {
-        POOL.try_with(std::cell::Cell::take).unwrap_or_default()
-    }
-
-    /// Hands the vectors to this thread's next [`take_pooled`](Self::take_pooled) (dropped
-    /// instead while the thread exits).
-    pub fn give_back(self) {
-        let _ = POOL.try_with(|pool| pool.set(self));
-    }
 }
 
 /// The lengths of a [`Recorder`]'s UAV rows, events and phases at one moment.
@@ -110,19 +87,25 @@ pub(crate) struct Mark {
     phases: usize,
 }
 
-impl Recorder {
+impl<'p> Recorder<'p> {
     /// A recorder with room for the rows of `span` from `t0_s` (the grid's and a few event
     /// rows), for the cart's and for the UAV's as asked, in the vectors `rows` (empty; their
     /// capacity is used): growing a vector of ~500-byte rows by doubling copied each row
     /// about twice, and fresh vectors for every run of a batch page in fresh memory each time.
-    pub fn with_room(span: &Span, t0_s: f64, (cart, uav): (bool, bool), rows: RowBuffers) -> Self {
+    pub fn with_room(
+        span: &Span,
+        t0_s: f64,
+        (cart, uav): (bool, bool),
+        rows: RowBuffers,
+        progress: Option<&'p StepProgress>,
+    ) -> Self {
         // `t_end * rate` is validated against `simulation.max_rows`: the room is bounded.
         let n = ((span.t_end_s - t0_s).max(0.0) * span.output_rate_hz).ceil() as usize + 8;
         // Empty: `RowBuffers` are made only empty (`new` clears, `default`).
         let RowBuffers { cart: mut cart_rows, uav: mut uav_rows } = rows;
         cart_rows.reserve(if cart { n } else { 0 });
         uav_rows.reserve(if uav { n } else { 0 });
-        Self { cart: cart_rows, uav: uav_rows, ..Self::default() }
+        Self { progress, cart: cart_rows, uav: uav_rows, ..Self::default() }
     }
 
     /// Where the recording stands: a phase run beside another records after it, and may
@@ -183,7 +166,7 @@ pub(crate) trait Phase<const N: usize>: OdeSystem<N> {
     /// What event function `index` of [`OdeSystem::events`] stands for.
     fn event(&self, index: usize) -> Event;
     /// Appends the output row at `(t, y)`.
-    fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder);
+    fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>);
     /// Times at which the right-hand side jumps (integrator restarts).
     fn tstops_s(&self) -> Vec<f64>;
     /// The error a [`Meaning::ModelLimit`] event stands for, at `(t, y)`.
@@ -263,7 +246,7 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     span: &Span,
     record_start: bool,
     also_at_s: &[f64],
-    rec: &mut Recorder,
+    rec: &mut Recorder<'_>,
 ) -> Result<PhaseEnd<N>, RunError> {
     if record_start {
         phase.record(t0_s, &y0, rec);
@@ -284,7 +267,9 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     let mut stepper = SampledStepper::starting_at(phase, opts, (t0_s, y0), span.t_end_s, rows, also_at_s)?;
     let outcome = loop {
         let step = stepper.step();
-        super::run::note_progress(stepper.t_s());
+        if let Some(p) = rec.progress {
+            p.note(stepper.t_s());
+        }
         let outcome = match step {
             Ok(o) => o,
             Err(e) => {
@@ -323,7 +308,7 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     }
 }
 
-fn add_stats<P: OdeSystem<N>, const N: usize>(rec: &mut Recorder, stepper: &SampledStepper<'_, P, N>) {
+fn add_stats<P: OdeSystem<N>, const N: usize>(rec: &mut Recorder<'_>, stepper: &SampledStepper<'_, P, N>) {
     rec.add_work(stepper.stats(), stepper.integrating());
 }
 
@@ -334,7 +319,7 @@ fn stop<P: Phase<N>, const N: usize>(
     t_s: f64,
     y: [f64; N],
     mut record: PhaseRecord,
-    rec: &mut Recorder,
+    rec: &mut Recorder<'_>,
 ) -> Result<PhaseEnd<N>, RunError> {
     rec.event(event, t_s);
     record.end_s = t_s;

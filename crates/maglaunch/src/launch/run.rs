@@ -7,56 +7,19 @@
 //! same status and exit code for every kind. Integration time (`wall_s`) counts the steps and
 //! dense-output evaluations only, not the observation of outputs.
 
-use super::dynamics::{CartDynamics, Observation};
+use super::dynamics::CartDynamics;
+use super::error::RunError;
 use super::events::{Event, EventRecord, Meaning};
-use super::free_flight::{FreeFlight, UavObservation};
-use super::phase::{run_phase, Ended, PhaseRecord, Recorder, RowBuffers, Span};
+use super::free_flight::FreeFlight;
+use super::phase::{run_phase, Ended, PhaseRecord, Recorder, SolverSettings, Span};
+use super::progress::StepProgress;
+use super::rows::{Observation, RowBuffers, UavRow};
 use super::sampler::RowInterpolation;
 use super::takeoff::{SeparatedCart, Separation, Takeoff};
 use crate::body::BODY_STATE_LEN;
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
-use maglaunch_ode::{Method, OdeError};
 use serde::ser::SerializeStruct;
 use serde::Serialize;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-
-/// Whether steps report their time to [`latest_step_t_s`]: off unless a front end asks
-/// ([`track_progress`]), so that a batch's threads, running many runs at once, do not all
-/// write one shared cache line every step.
-static TRACKING: AtomicBool = AtomicBool::new(false);
-
-/// The simulated time (f64 bits) the latest step reached, while [`TRACKING`].
-static LATEST_STEP_T_S: AtomicU64 = AtomicU64::new(0);
-
-/// Starts (or stops) recording each step's time for [`latest_step_t_s`]: for a progress line
-/// on one long run (`maglaunch run`).
-pub fn track_progress(on: bool) {
-    TRACKING.store(on, Ordering::Relaxed);
-}
-
-#[inline]
-pub(crate) fn note_progress(t_s: f64) {
-    if TRACKING.load(Ordering::Relaxed) {
-        LATEST_STEP_T_S.store(t_s.to_bits(), Ordering::Relaxed);
-    }
-}
-
-/// The simulated time (s) the latest integration step in this process reached (of the phase
-/// being integrated: a takeoff integrates the UAV's flight, then the separated cart's), while
-/// progress is tracked.
-pub fn latest_step_t_s() -> f64 {
-    f64::from_bits(LATEST_STEP_T_S.load(Ordering::Relaxed))
-}
-
-/// Integrator settings as the scenario gives them.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SolverSettings {
-    pub method: Method,
-    pub rtol: f64,
-    pub atol: f64,
-    pub max_step_s: f64,
-    pub max_steps: usize,
-}
 
 /// What a run integrates, from its first phase on.
 #[derive(Debug, Clone, PartialEq)]
@@ -174,58 +137,6 @@ impl RunResult {
     }
 }
 
-/// The UAV's outputs at one row.
-#[derive(Debug, Clone, PartialEq)]
-pub struct UavRow {
-    pub obs: UavObservation,
-    pub attached: bool,
-    pub mount_normal_force_n: f64,
-    /// Longitudinal acceleration of the UAV's CoM (track x).
-    pub ax_m_s2: f64,
-}
-
-/// A run that could not finish.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum RunError {
-    /// The integrator failed at `t_s` from `state` (the last finite state).
-    #[error(
-        "numerical failure: {source}{}; last finite state {state:?}",
-        culprit.as_ref().map_or(String::new(), |c| format!("; {c}"))
-    )]
-    Numerical { t_s: f64, state: Vec<f64>, source: OdeError, culprit: Option<String> },
-    /// A support left the field model's table: the model has no field there.
-    #[error(
-        "support {support} left the field model at t = {t_s:?} s (gap {gap_m:?} m, lateral offset {offset_m:?} m; \
-         the table covers gaps {g_min_m}..{g_max_m} m and offsets +-{u_max_m} m)"
-    )]
-    OutsideFieldModel {
-        support: &'static str,
-        t_s: f64,
-        gap_m: f64,
-        offset_m: f64,
-        g_min_m: f64,
-        g_max_m: f64,
-        u_max_m: f64,
-    },
-    /// Another model limit was reached.
-    #[error("the model has no answer past `{event}` at t = {t_s:?} s; state {state:?}")]
-    ModelLimit { event: &'static str, t_s: f64, state: Vec<f64> },
-}
-
-impl From<OdeError> for RunError {
-    fn from(source: OdeError) -> Self {
-        Self::numerical(source, None)
-    }
-}
-
-impl RunError {
-    /// An integrator failure, with the model it is traced to where one is.
-    pub(crate) fn numerical(source: OdeError, culprit: Option<String>) -> Self {
-        let (t_s, state) = (source.time_s().unwrap_or(0.0), source.state().unwrap_or(&[]).to_vec());
-        RunError::Numerical { t_s, state, source, culprit }
-    }
-}
-
 /// A cart whose models own more states than a run supports (none today can).
 fn unsupported_len(n: usize) -> RunError {
     RunError::ModelLimit { event: "state_length", t_s: 0.0, state: vec![n as f64] }
@@ -293,13 +204,23 @@ impl Simulation {
     /// As [`run`](Self::run), recording the rows into the vectors `rows` (a batch passes
     /// those of its previous run: the results are the same).
     pub fn run_in(&self, rows: RowBuffers) -> Result<RunResult, RunError> {
+        self.run_observed(rows, None)
+    }
+
+    /// As [`run_in`](Self::run_in), noting each step's time in `progress` (a front end's
+    /// progress line reads it from another thread).
+    pub fn run_observed(
+        &self,
+        rows: RowBuffers,
+        progress: Option<&StepProgress>,
+    ) -> Result<RunResult, RunError> {
         let span = self.span();
         let (cart_rows, uav_rows) = match &self.plan {
             Plan::Cart(_) => (true, false),
             Plan::FreeFlight(_) => (false, true),
             Plan::Takeoff(_) => (true, true),
         };
-        let mut rec = Recorder::with_room(&span, 0.0, (cart_rows, uav_rows), rows);
+        let mut rec = Recorder::with_room(&span, 0.0, (cart_rows, uav_rows), rows, progress);
         let (thrust_profile, separation) = match &self.plan {
             Plan::Cart(cart) => {
                 match cart.state_len() {
@@ -353,7 +274,7 @@ impl Simulation {
         &self,
         cart: &CartDynamics,
         span: &Span,
-        rec: &mut Recorder,
+        rec: &mut Recorder<'_>,
     ) -> Result<(), RunError> {
         run_phase::<CartDynamics, N>(
             cart,
@@ -373,7 +294,7 @@ impl Simulation {
         &self,
         tk: &Takeoff,
         span: &Span,
-        rec: &mut Recorder,
+        rec: &mut Recorder<'_>,
     ) -> Result<(ThrustProfile, Option<Separation>), RunError> {
         let attached = tk.attached();
         let y0: [f64; N] = tk.assembly().initial_state(&self.initial_state);
@@ -402,7 +323,7 @@ impl Simulation {
         cart: &SeparatedCart,
         (t_sep_s, y_sep): (f64, [f64; N]),
         span: &Span,
-        rec: &mut Recorder,
+        rec: &mut Recorder<'_>,
     ) -> Result<(), RunError> {
         let uav0 = (t_sep_s, tk.uav_state(&y_sep));
         let before = rec.mark();

@@ -29,11 +29,12 @@
 //! then holds it; the summary lists it as a segment of `-F_brake` from separation until the
 //! cart's speed first falls within the brake's speed band.
 
-use super::dynamics::{CartDynamics, Observation};
+use super::dynamics::CartDynamics;
+use super::error::RunError;
 use super::events::{Event, SeparationReason};
 use super::free_flight::FreeFlight;
 use super::phase::{Phase, PhaseKind, Recorder};
-use super::run::{RunError, UavRow};
+use super::rows::{Observation, UavRow};
 use crate::body::{BodyState, MassProperties, SingularMass, BODY_STATE_LEN};
 use crate::models::motor::Brake;
 use crate::models::payload::MountedUav;
@@ -343,7 +344,7 @@ impl<const N: usize> Phase<N> for Attached<'_> {
         }
     }
 
-    fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder) {
+    fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>) {
         let tk = self.0;
         let ctx = tk.assembly.context(t_s, y);
         let observed = tk.assembly.observe_in(&ctx);
@@ -402,7 +403,7 @@ impl<const N: usize> Phase<N> for SeparatedCart {
         self.0.event_kind(index)
     }
 
-    fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder) {
+    fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>) {
         rec.cart.push(self.0.observe(t_s, y));
     }
 

@@ -49,6 +49,7 @@ const MAX_C_N_S_M: f64 = 1e3;
 
 impl Section for MagneticDrag {
     type Config = MagneticDragConfig;
+    const UNITS: &'static [(&'static str, &'static str)] = &[("c_n_s_m", "N s/m")];
 
     fn validate(c: &MagneticDragConfig, p: &mut Problems) {
         p.up_to("c_n_s_m", c.c_n_s_m, MAX_C_N_S_M, "N s/m");
@@ -87,7 +88,8 @@ mod tests {
         ctx.velocity_t_m_s = Vector3::new(v_x, 0.0, 0.0);
         ctx.omega_t_rad_s = Vector3::new(0.0, 0.0, omega_z);
         let arms = [(0.2, -0.1), (0.2, 0.1), (-0.2, -0.1), (-0.2, 0.1)];
-        ctx.supports = arms.map(|(x, y)| SupportKinematics { arm_t_m: Vector3::new(x, y, 0.05), ..Default::default() });
+        ctx.supports =
+            arms.map(|(x, y)| SupportKinematics { arm_t_m: Vector3::new(x, y, 0.05), ..Default::default() });
         ctx
     }
 

@@ -130,7 +130,6 @@ impl Motor {
     fn normal_n(&self, thrust_n: f64) -> f64 {
         self.normal_force_n + self.normal_force_per_thrust * thrust_n.abs()
     }
-
 }
 
 impl ForceModel for Motor {

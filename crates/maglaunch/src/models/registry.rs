@@ -48,6 +48,10 @@ pub trait Section: ForceModel + Sized {
     /// and its keys can still be swept.
     type Config: Debug + Clone + PartialEq + Default + Serialize + DeserializeOwned;
 
+    /// The unit of each numeric key of the section (`("c_n_s_m", "N s/m")`; `"1"` for a
+    /// dimensionless one): what batch tables label the key's column with.
+    const UNITS: &'static [(&'static str, &'static str)];
+
     /// Every problem of the section, at paths relative to it (`c_n_s_m`, not
     /// `magnetic_drag.c_n_s_m`: the registry adds the section's name).
     fn validate(config: &Self::Config, problems: &mut Problems);
@@ -121,6 +125,19 @@ macro_rules! cart_models {
                         <$sty as $crate::models::registry::Section>::validate(&self.$sname, p)
                     });
                 )*
+            }
+
+            /// The declared unit of a section key's path (`magnetic_drag.c_n_s_m`).
+            pub fn unit_of(path: &str) -> Option<&'static str> {
+                let (section, key) = path.split_once('.')?;
+                $(
+                    if section == stringify!($sname) {
+                        let units = <$sty as $crate::models::registry::Section>::UNITS;
+                        return units.iter().find(|(k, _)| *k == key).map(|(_, u)| *u);
+                    }
+                )*
+                let _ = (section, key);
+                None
             }
 
             /// Every section at its defaults, as TOML (what a batch looks a path up in when

@@ -89,7 +89,6 @@ impl LateralStabiliser {
             }
         }
     }
-
 }
 
 impl ForceModel for LateralStabiliser {

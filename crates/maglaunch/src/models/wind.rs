@@ -179,6 +179,16 @@ pub fn dryden(h_m: f64, w20_m_s: f64, v_m_s: f64, duration_s: f64, rate_hz: f64,
     Turbulence { dt_s: dt, samples_t }
 }
 
+/// A gust axis name as a track-frame unit vector (`h` is up, so -z).
+pub fn gust_direction_t(axis: &str) -> Option<Vector3<f64>> {
+    match axis {
+        "x" => Some(Vector3::x()),
+        "y" => Some(Vector3::y()),
+        "h" => Some(-Vector3::z()),
+        _ => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,12 +3,14 @@
 //! (`provenance`), and atomic writing of single files (`atomic`). Every run kind (cart,
 //! takeoff, free flight) is written by the same exporters.
 
+pub mod arrow_schema;
 mod atomic;
 pub mod channels;
 mod csv_table;
 mod parquet_table;
 mod provenance;
 mod summary;
+pub mod table;
 
 pub use atomic::{abandon_unfinished_writes, create_output_dir, write_atomically, write_json_atomically};
 pub use channels::{channel, channels_of, Channel, Source, CART_CHANNELS, TIME, UAV_CHANNELS};

@@ -3,11 +3,11 @@
 //! the CSV, and once more as a JSON map `{"cart_x_m": "m", ...}` under the file's key-value
 //! metadata key `maglaunch.units`, and as each field's `unit` in the file's Arrow schema
 //! (pandas, polars and MATLAB read it as field metadata). Snappy-compressed, one row group
-//! (`batch::table`).
+//! ([`super::table`]).
 
 use super::channels::channels_of;
+use super::table::{Column, Table, Values, UNITS_KEY};
 use super::Exporter;
-use crate::batch::{Column, Table, Values};
 use crate::launch::RunResult;
 use std::io;
 
@@ -27,7 +27,7 @@ pub fn timeseries_table(run: &RunResult) -> Table {
         channels.iter().map(|c| (c.name.to_owned(), c.unit.into())).collect();
     let metadata = vec![
         ("maglaunch.scenario".to_owned(), run.name.clone()),
-        ("maglaunch.units".to_owned(), serde_json::Value::Object(units).to_string()),
+        (UNITS_KEY.to_owned(), serde_json::Value::Object(units).to_string()),
     ];
     Table { columns, metadata }
 }

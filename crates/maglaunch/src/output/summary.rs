@@ -3,7 +3,7 @@
 //! in it is deterministic (the wall time is in `provenance.json`).
 
 use super::Exporter;
-use crate::analysis::metrics::{CartMetrics, UavMetrics};
+use crate::launch::metrics::{CartMetrics, UavMetrics};
 use crate::launch::takeoff::Separation;
 use crate::launch::{EventRecord, PhaseRecord, RunResult, RunStatus, SolverReport};
 use serde::Serialize;

@@ -13,7 +13,8 @@ use crate::frames::EulerAngles;
 use crate::launch::free_flight::FreeFlight;
 use crate::launch::takeoff::{AfterSeparation, Mount, SeparationRule, Takeoff};
 use crate::launch::{
-    BuiltCartModels, CartDynamics, CartModels, Plan, RowInterpolation, Simulation, SolverSettings, CART_STATE_LEN,
+    BuiltCartModels, CartDynamics, CartModels, Plan, RowInterpolation, Simulation, SolverSettings,
+    CART_STATE_LEN,
 };
 use crate::magnetics::bars::{Bar, BarLayout};
 use crate::magnetics::support_table::{self, SupportFieldTable, SupportGeometry, TableError, TableRange};
@@ -23,15 +24,15 @@ use crate::models::contact::{ContactResponse, RailContact};
 use crate::models::field_levitation::FieldLevitation;
 use crate::models::gravity::Gravity;
 use crate::models::levitation::{Levitation, LevitationLaw};
-use crate::models::registry::BuildContext;
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
+use crate::models::registry::BuildContext;
 use crate::models::stabiliser::{ControlLaw, LateralStabiliser};
 use crate::models::stator::StatorGuide;
 use crate::models::suspension::Suspension;
 use crate::models::thrust_lag::ThrustLag;
 use crate::models::track_profile::{Joints, TrackProfile};
 use crate::models::uav_aero::Controls;
-use crate::models::wind::{dryden, Gust, GustShape, WindField};
+use crate::models::wind::{dryden, gust_direction_t, Gust, GustShape, WindField};
 use crate::models::SUPPORT_COUNT;
 use crate::vehicle::cart::Cart;
 use crate::vehicle::uav::Uav;
@@ -422,16 +423,6 @@ fn body_state(
     y
 }
 
-/// A gust axis name as a track-frame unit vector (`h` is up, so -z).
-pub(crate) fn gust_axis(axis: &str) -> Option<Vector3<f64>> {
-    match axis {
-        "x" => Some(Vector3::x()),
-        "y" => Some(Vector3::y()),
-        "h" => Some(-Vector3::z()),
-        _ => None,
-    }
-}
-
 fn wind_field(w: &WindConfig, t_end_s: f64) -> WindField {
     let [x, y, h] = w.constant_m_s;
     let gusts = w
@@ -445,7 +436,7 @@ fn wind_field(w: &WindConfig, t_end_s: f64) -> WindField {
             amplitude_m_s: g.amplitude_m_s,
             start_s: g.start_s,
             duration_s: g.duration_s,
-            direction_t: gust_axis(&g.axis).unwrap_or_else(Vector3::x),
+            direction_t: gust_direction_t(&g.axis).unwrap_or_else(Vector3::x),
         })
         .collect();
     let turbulence =

@@ -20,6 +20,7 @@ mod overrides;
 pub mod presets;
 mod resources;
 pub mod typing;
+pub mod units;
 mod validate;
 
 pub use build::{table_inputs, BuildError};

@@ -2,8 +2,8 @@
 //! allowed range. Runs before anything is built, so a run never starts on bad input.
 
 use super::config::*;
-use nalgebra::SymmetricEigen;
 pub use crate::problems::{Problem, Problems, ValidationError};
+use nalgebra::SymmetricEigen;
 
 /// The collector validation fills (the crate's one [`Problems`]).
 type Checker = Problems;
@@ -484,7 +484,7 @@ fn check_wind(c: &mut Checker, w: &WindConfig) {
         c.check(
             &p("axis"),
             format!("{:?}", g.axis),
-            super::build::gust_axis(&g.axis).is_some(),
+            crate::models::wind::gust_direction_t(&g.axis).is_some(),
             "\"x\" (along the track), \"y\" (lateral) or \"h\" (up)",
         );
     }

@@ -7,7 +7,7 @@
 //! - `settled_pitch_rad`: mean pitch over the last quarter of the run;
 //! - heights are the centre gap `cart_h_m`; `min_gap_m` the smallest gap of any support.
 
-use crate::launch::{Event, Observation, RunResult, UavRow};
+use super::{Event, Observation, RunResult, UavRow};
 use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

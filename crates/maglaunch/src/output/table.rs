@@ -11,7 +11,7 @@
 //! also carries its Arrow schema (`arrow_schema`), so that Arrow readers (pandas, polars,
 //! MATLAB) see each column's unit in its field metadata.
 
-use super::arrow_schema::{base64, schema_message, unit_from_name};
+use super::arrow_schema::{base64, schema_message, FieldSpec, FieldType};
 use parquet::basic::{Compression, LogicalType, Repetition, Type as PhysicalType};
 use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
 use parquet::file::metadata::KeyValue;
@@ -22,6 +22,10 @@ use parquet::record::Field;
 use parquet::schema::types::Type;
 use std::io::{self, Write};
 use std::sync::Arc;
+
+/// The metadata key of a table's units: a JSON map from column name to unit, the one place
+/// a column's unit is declared (a column it does not name is not a quantity).
+pub const UNITS_KEY: &str = "maglaunch.units";
 
 /// The file metadata key of the Arrow schema (written on every write, dropped on reading).
 const ARROW_SCHEMA: &str = "ARROW:schema";
@@ -202,13 +206,28 @@ impl Table {
         Ok(writer.into_inner()?)
     }
 
-    /// The Arrow schema (base64), each field's `unit` from the `maglaunch.units` metadata
-    /// (a JSON map) when it names the column, else from the column name's suffix.
+    /// The declared units ([`UNITS_KEY`]), by column name.
+    pub fn units(&self) -> std::collections::BTreeMap<String, String> {
+        self.meta(UNITS_KEY).and_then(|u| serde_json::from_str(u).ok()).unwrap_or_default()
+    }
+
+    /// The Arrow schema (base64), each field's `unit` the declared one ([`UNITS_KEY`]).
     fn arrow_schema(&self) -> String {
-        let units: std::collections::BTreeMap<String, String> =
-            self.meta("maglaunch.units").and_then(|u| serde_json::from_str(u).ok()).unwrap_or_default();
-        let unit = |name: &str| units.get(name).cloned().or_else(|| unit_from_name(name).map(str::to_owned));
-        base64(&schema_message(self, unit))
+        let units = self.units();
+        let specs: Vec<FieldSpec<'_>> = self
+            .columns
+            .iter()
+            .map(|c| FieldSpec {
+                name: &c.name,
+                ty: match c.values {
+                    Values::Int(_) => FieldType::Int64,
+                    Values::Float(_) => FieldType::Float64,
+                    Values::Text(_) => FieldType::Utf8,
+                },
+                unit: units.get(&c.name).map(String::as_str),
+            })
+            .collect();
+        base64(&schema_message(&specs))
     }
 
     /// Reads a table that [`to_parquet`](Self::to_parquet) wrote.

@@ -11,7 +11,6 @@
 //! length (padded to 8 bytes), the flatbuffer. Slot numbers are the fields' order in the
 //! `.fbs` tables (the `voffset` of slot `i` is `4 + 2 i`).
 
-use super::table::{Table, Values};
 use flatbuffers::{FlatBufferBuilder, WIPOffset};
 
 const METADATA_V5: i16 = 4;
@@ -20,6 +19,26 @@ const TYPE_INT: u8 = 2;
 const TYPE_FLOATING_POINT: u8 = 3;
 const TYPE_UTF8: u8 = 5;
 const PRECISION_DOUBLE: i16 = 2;
+
+/// The Arrow type of a column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FieldType {
+    /// Signed 64-bit integers, never null.
+    Int64,
+    /// 64-bit floats, nullable.
+    Float64,
+    /// UTF-8 text, nullable.
+    Utf8,
+}
+
+/// One field of the schema: its name, type and declared unit (none for a column that is not
+/// a quantity).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldSpec<'a> {
+    pub name: &'a str,
+    pub ty: FieldType,
+    pub unit: Option<&'a str>,
+}
 
 const fn slot(i: u16) -> u16 {
     4 + 2 * i
@@ -40,37 +59,37 @@ fn key_value<'a>(
 /// The type table of a column and its union tag.
 fn field_type(
     fbb: &mut FlatBufferBuilder<'_>,
-    values: &Values,
+    ty: FieldType,
 ) -> (u8, WIPOffset<flatbuffers::TableFinishedWIPOffset>) {
     let t = fbb.start_table();
-    let tag = match values {
-        Values::Int(_) => {
+    let tag = match ty {
+        FieldType::Int64 => {
             fbb.push_slot::<i32>(slot(0), 64, 0);
             fbb.push_slot::<bool>(slot(1), true, false);
             TYPE_INT
         }
-        Values::Float(_) => {
+        FieldType::Float64 => {
             fbb.push_slot::<i16>(slot(0), PRECISION_DOUBLE, 0);
             TYPE_FLOATING_POINT
         }
-        Values::Text(_) => TYPE_UTF8,
+        FieldType::Utf8 => TYPE_UTF8,
     };
     (tag, fbb.end_table(t))
 }
 
-/// The encapsulated IPC message of `table`'s schema; `unit(name)` gives a column's unit.
-pub fn schema_message(table: &Table, unit: impl Fn(&str) -> Option<String>) -> Vec<u8> {
+/// The encapsulated IPC message of a schema of `specs`.
+pub fn schema_message(specs: &[FieldSpec<'_>]) -> Vec<u8> {
     let mut fbb = FlatBufferBuilder::new();
-    let mut fields = Vec::with_capacity(table.columns.len());
-    for c in &table.columns {
-        let name = fbb.create_string(&c.name);
-        let (tag, ty) = field_type(&mut fbb, &c.values);
-        let meta: Vec<_> = unit(&c.name).iter().map(|u| key_value(&mut fbb, "unit", u)).collect();
+    let mut fields = Vec::with_capacity(specs.len());
+    for c in specs {
+        let name = fbb.create_string(c.name);
+        let (tag, ty) = field_type(&mut fbb, c.ty);
+        let meta: Vec<_> = c.unit.iter().map(|u| key_value(&mut fbb, "unit", u)).collect();
         let meta = fbb.create_vector(&meta);
         let children = fbb.create_vector::<WIPOffset<flatbuffers::TableFinishedWIPOffset>>(&[]);
         let f = fbb.start_table();
         fbb.push_slot_always(slot(0), name);
-        fbb.push_slot::<bool>(slot(1), !matches!(c.values, Values::Int(_)), false);
+        fbb.push_slot::<bool>(slot(1), c.ty != FieldType::Int64, false);
         fbb.push_slot::<u8>(slot(2), tag, 0);
         fbb.push_slot_always(slot(3), ty);
         fbb.push_slot_always(slot(5), children);
@@ -97,29 +116,6 @@ pub fn schema_message(table: &Table, unit: impl Fn(&str) -> Option<String>) -> V
     out
 }
 
-/// The unit a column's name ends in (`cart_vx_m_s` -> `m/s`), for names that follow the
-/// project's convention; `None` when the name ends in no known unit.
-pub fn unit_from_name(name: &str) -> Option<&'static str> {
-    const SUFFIXES: [(&str, &str); 14] = [
-        ("_m_s2", "m/s^2"),
-        ("_rad_s", "rad/s"),
-        ("_deg_s", "deg/s"),
-        ("_m_s", "m/s"),
-        ("_n_m", "N m"),
-        ("_kg_m2", "kg m^2"),
-        ("_m2", "m^2"),
-        ("_kg", "kg"),
-        ("_rad", "rad"),
-        ("_deg", "deg"),
-        ("_n", "N"),
-        ("_g", "g"),
-        ("_s", "s"),
-        ("_m", "m"),
-    ];
-    let last = name.rsplit('.').next().unwrap_or(name);
-    SUFFIXES.iter().find(|(suffix, _)| last.ends_with(suffix)).map(|(_, unit)| *unit)
-}
-
 /// Standard base64 with padding (RFC 4648), as Arrow writes `ARROW:schema`.
 pub fn base64(bytes: &[u8]) -> String {
     const ABC: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -141,18 +137,6 @@ pub fn base64(bytes: &[u8]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::batch::table::Column;
-
-    #[test]
-    fn analytic_units_follow_the_name_suffixes() {
-        assert_eq!(unit_from_name("cart_vx_m_s"), Some("m/s"));
-        assert_eq!(unit_from_name("cart_ax_m_s2"), Some("m/s^2"));
-        assert_eq!(unit_from_name("motor.thrust_profile.0.thrust_n"), Some("N"));
-        assert_eq!(unit_from_name("peak_accel_g"), Some("g"));
-        assert_eq!(unit_from_name("cart.com.x_m"), Some("m"));
-        assert_eq!(unit_from_name("status"), None);
-        assert_eq!(unit_from_name("sep_airspeed_over_stall"), None);
-    }
 
     #[test]
     fn xval_base64_matches_rfc_4648_vectors() {
@@ -170,14 +154,10 @@ mod tests {
 
     #[test]
     fn regress_schema_message_is_framed_and_names_every_field_and_unit() {
-        let t = Table {
-            columns: vec![
-                Column { name: "run".into(), values: Values::Int(vec![0]) },
-                Column { name: "cart_x_m".into(), values: Values::Float(vec![Some(1.0)]) },
-            ],
-            metadata: vec![],
-        };
-        let m = schema_message(&t, |n| n.ends_with("_m").then(|| "m".to_owned()));
+        let m = schema_message(&[
+            FieldSpec { name: "run", ty: FieldType::Int64, unit: None },
+            FieldSpec { name: "cart_x_m", ty: FieldType::Float64, unit: Some("m") },
+        ]);
         assert_eq!(&m[..4], &[0xFF; 4]);
         let len = i32::from_le_bytes(m[4..8].try_into().unwrap()) as usize;
         assert_eq!((m.len(), len % 8), (8 + len, 0));
