@@ -1,13 +1,17 @@
 //! `maglaunch`: simulation of UAV launches from a superconducting magnetic-levitation
 //! launcher (the GABRIEL launcher of Electronics 2023, 12, 2883).
 //!
-//! Architecture (see `docs/model.md`): `frames` and `body` (6-DOF rigid body, the paper's
-//! Eqs. 1-6), `wrench` (force at a point -> force and moment), `models` (one file per force
-//! model, cart and UAV on one context type), `vehicle` (the cart and the UAV), `magnetics`
-//! (the rail's field and the support tables), `launch` (the phases of a run and the one loop
-//! that drives them), `control` (trims, linearisations, the stabiliser's LQR design), `scenario` (load -> validate -> build), `output` (the channel table,
-//! CSV and JSON exporters, provenance), `analysis` (metrics, envelopes, the paper's claims),
-//! `identification` (fitting the levitation law). One path for every run kind:
+//! Architecture (`docs/architecture.md`; the physics in `docs/model.md`), bottom-up:
+//! `numerics`, `problems` (validation's collector), `wrench`, `magnetics` (the rail's field and
+//! the support tables); `frames`, `body` (6-DOF rigid body, the paper's Eqs. 1-6); `models`
+//! (one file per force model, the cart's one model list and its registry); `vehicle` (the
+//! cart and the UAV); `launch` (rows, the phases of a run, the one loop that drives them, a
+//! run's metrics); `control` (trims, linearisations, the stabiliser's LQR design);
+//! `scenario` (load -> validate -> build, declared units); `output` (the channel table,
+//! CSV, Parquet and JSON exporters, the columnar table, provenance); `batch` (sweeps, Monte
+//! Carlo, shards, statistics); `analysis` (envelopes, the design search, modes, the paper's
+//! claims), `identification` (fitting the levitation law). No import points up
+//! (`tests/layers.rs`). One path for every run kind:
 //! `Scenario::load(..)?.build()?.run()?`. The library prints nothing; the CLI owns the
 //! terminal.
 

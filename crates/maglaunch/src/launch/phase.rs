@@ -1,9 +1,9 @@
 //! Phases and the one run loop that drives them.
 //!
 //! A run is a sequence of phases, each an [`OdeSystem`] with its own state size and its own
-//! typed events ([`Phase::event`]): the cart alone (13 states), the attached assembly (13),
-//! the separated cart (13) and the UAV alone (13), the last two side by side over the same
-//! output grid. [`run_phase`] steps any of them
+//! typed events ([`Phase::event`]): the cart alone, the attached assembly and the separated
+//! cart (13 body states each, and 0-4 states their models own: 13-17 in all), and the UAV
+//! alone (13); the last two side by side over the same output grid. [`run_phase`] steps any of them
 //! with the shared sampler, records output rows and events, and returns how the phase ended;
 //! the plan ([`Simulation::run`](super::Simulation::run)) hands the state over to the next
 //! phase. What differs between phases is only the system, how a state becomes a row

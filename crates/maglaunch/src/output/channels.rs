@@ -1,6 +1,6 @@
 //! The channel table: every time-series output of a run as (name with unit, unit, extractor).
-//! The CSV, the plots (and later Parquet and Python) read this one list, so a new output is
-//! one line here and no two writers can disagree.
+//! The CSV and Parquet exporters, the plots and the Python package read this one list, so a
+//! new output is one line here and no two writers can disagree.
 //!
 //! Track frame, heights and vertical components positive up (`h`). Cart channels: position,
 //! velocity and acceleration of the cart's reference point (geometric centre at

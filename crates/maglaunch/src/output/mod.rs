@@ -1,6 +1,8 @@
-//! Outputs of a run: the channel table (`channels`), one exporter per file format behind one
-//! trait (`csv_table`, `summary`), provenance and publication of a directory as one unit
-//! (`provenance`), and atomic writing of single files (`atomic`). Every run kind (cart,
+//! Outputs: the channel table of a run (`channels`), one exporter per file format behind one
+//! trait (`csv_table`, `parquet_table`, `summary`), the columnar [`Table`](table::Table) with
+//! declared units that runs tables are too (`table`, its Arrow schema in `arrow_schema`),
+//! provenance and publication of a directory as one unit (`provenance`), and atomic writing
+//! of single files (`atomic`). Every run kind (cart,
 //! takeoff, free flight) is written by the same exporters.
 
 pub mod arrow_schema;

@@ -11,7 +11,9 @@
 //! [`Scenario::load`] reads the file (or preset) once and parses it once, merging an included
 //! support model (`levitation_file`) and applying the overrides before the text is typed.
 //! The layers import downward only: `config` <- `validate`, `resources` <- `build` <- `error`
-//! (the one error type, gathering theirs) <- this module and `overrides`.
+//! (the one error type, gathering theirs) <- this module and `overrides`; `units` (the
+//! declared unit of every numeric field) and `typing` beside them. A model with a section of
+//! its own carries its type, validation and build in its file (`models::registry`).
 
 mod build;
 pub mod config;
