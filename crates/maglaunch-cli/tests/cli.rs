@@ -241,7 +241,14 @@ fn regress_a_closed_output_pipe_ends_the_program_quietly() {
     let o = child.wait_with_output().unwrap();
     let stderr = text(&o.stderr);
     assert!(!stderr.contains("panicked") && !stderr.contains("Broken pipe"), "{stderr}");
-    assert_ne!(o.status.code(), Some(101), "a panic's exit code");
+    // A reader that left is not an error of ours: the program ends as Unix tools do (by
+    // SIGPIPE, as `yes | head` does) or with 0, silently: no panic (101), no error (2).
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        assert!(o.status.signal() == Some(13) || o.status.code() == Some(0), "{:?}: {stderr}", o.status);
+    }
+    assert!(stderr.trim().is_empty(), "{stderr}");
 }
 
 #[test]
@@ -350,10 +357,25 @@ fn regress_bad_input_exits_2_with_every_problem() {
 
 #[test]
 fn regress_validate_accepts_shipped_scenarios_and_presets_lists_them() {
-    let o = maglaunch(&["validate", "paper-longitudinal"]);
-    assert_eq!(o.status.code(), Some(0));
+    // `presets` lists every built-in scenario once, with its summary, in the library's order;
+    // `validate` accepts each shipped file by path and names it valid.
     let o = maglaunch(&["presets"]);
-    assert!(text(&o.stdout).contains("paper-longitudinal"));
+    assert_eq!(o.status.code(), Some(0));
+    let listed: Vec<String> =
+        text(&o.stdout).lines().map(|l| l.split_whitespace().next().unwrap().into()).collect();
+    let presets = maglaunch::scenario::presets::PRESETS;
+    assert_eq!(listed, presets.iter().map(|p| p.name).collect::<Vec<_>>());
+    for (line, p) in text(&o.stdout).lines().zip(presets) {
+        assert!(line.ends_with(p.summary), "{line}");
+        let file =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(format!("{}.toml", p.name));
+        let o = maglaunch(&["validate", file.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(0), "{}: {}", p.name, text(&o.stderr));
+        assert!(text(&o.stdout).contains(&format!("valid (scenario `{}`)", p.name)), "{}", text(&o.stdout));
+    }
+    // And refuses an invalid one (exit 2), so that exit 0 above means something.
+    let o = maglaunch(&["validate", "paper-longitudinal", "--set", "cart.mass_kg=-1"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stdout));
 }
 
 #[test]
@@ -668,6 +690,54 @@ fn staging_appears(dir: &Path, prefix: &str) -> bool {
     has()
 }
 
+/// Whether the staging directory `DIR/.PREFIX.partial*` holds an entry (a run's outputs
+/// published into it): waits up to 60 s.
+fn staging_has_files(dir: &Path, prefix: &str) -> bool {
+    let has = || {
+        names_in(dir)
+            .iter()
+            .filter(|n| n.starts_with(&format!(".{prefix}.partial")))
+            .any(|n| std::fs::read_dir(dir.join(n)).is_ok_and(|mut d| d.next().is_some()))
+    };
+    let waited = std::time::Instant::now();
+    while !has() && waited.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    has()
+}
+
+/// Whether the running `child` has used `cpu_s` seconds of CPU (user + system, from
+/// `/proc/PID/stat`) while still running: a handshake on its work, not on wall time, so a
+/// loaded machine only makes it wait longer. Waits up to 60 s.
+fn at_work(child: &std::process::Child, cpu_s: f64) -> bool {
+    let tick_hz: f64 = Command::new("getconf")
+        .arg("CLK_TCK")
+        .output()
+        .ok()
+        .and_then(|o| String::from_utf8_lossy(&o.stdout).trim().parse().ok())
+        .unwrap_or(100.0);
+    let cpu = || -> Option<f64> {
+        let stat = std::fs::read_to_string(format!("/proc/{}/stat", child.id())).ok()?;
+        // Fields after the command name (which may hold spaces) in parentheses: state is the
+        // 3rd field, utime and stime the 14th and 15th.
+        let rest: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+        if rest.first() == Some(&"Z") {
+            return None; // exited
+        }
+        let ticks: f64 = rest.get(11)?.parse::<f64>().ok()? + rest.get(12)?.parse::<f64>().ok()?;
+        Some(ticks / tick_hz)
+    };
+    let waited = std::time::Instant::now();
+    while waited.elapsed().as_secs() < 60 {
+        match cpu() {
+            Some(t) if t >= cpu_s => return true,
+            Some(_) => std::thread::sleep(std::time::Duration::from_millis(5)),
+            None => return false,
+        }
+    }
+    false
+}
+
 /// A directory `DIR/NAME` holding one earlier file, for a command to replace with --force.
 fn earlier_output(dir: &Path, name: &str) -> PathBuf {
     let out = dir.join(name);
@@ -699,7 +769,8 @@ fn regress_an_interrupted_paper_leaves_its_output_directory_as_it_was() {
         let out = earlier_output(&dir, "paper");
         let child = spawn(&["paper", "--out", out.to_str().unwrap(), "--force"]);
         assert!(staging_appears(&dir, "paper"), "SIG{signal}: paper never started writing");
-        std::thread::sleep(std::time::Duration::from_millis(300));
+        // Mid-work: the first run's files are in the staging directory.
+        assert!(staging_has_files(&dir, "paper"), "SIG{signal}: paper never wrote a run");
         assert_interrupted_leaving(child, signal, &dir, &out, "paper");
         std::fs::remove_dir_all(&dir).unwrap();
     }
@@ -755,7 +826,9 @@ fn regress_an_interrupted_batch_or_envelope_leaves_its_output_directory_as_it_wa
         let dir = temp_dir(&format!("interrupt-{name}"));
         let out = earlier_output(&dir, "out");
         let child = spawn(&[args, &["--out", out.to_str().unwrap(), "--force"]].concat());
-        std::thread::sleep(std::time::Duration::from_millis(150));
+        // Mid-work: the command has spent 0.1 s of CPU (parsed, built, its handlers set),
+        // however loaded the machine is; the work takes seconds more.
+        assert!(at_work(&child, 0.1), "{name} ended or never started working");
         assert_interrupted_leaving(child, signal, &dir, &out, name);
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -167,10 +167,6 @@ impl<const N: usize> Integrator<N> {
         &self.hits
     }
 
-    pub fn method_name(&self) -> &'static str {
-        self.tab.name
-    }
-
     /// Restarts from `(t_s, y)`, e.g. after a terminal event changed the system. The event
     /// that stopped the integration at this time is re-armed so it does not fire again at once.
     pub fn restart<S: OdeSystem<N>>(&mut self, sys: &S, t_s: f64, y: [f64; N]) -> Result<(), OdeError> {

@@ -204,9 +204,27 @@ fn analytic_invalid_options_are_rejected() {
 
 #[test]
 fn analytic_max_step_is_respected() {
-    let opts = Options::new(Method::Dop853, 1e-6, 1e-8).max_step(0.01);
-    let sol = solve(&ExpSin(1.0), opts, 0.0, [1.0], 1.0, &[]).unwrap();
-    assert!(sol.stats.steps_accepted >= 100);
+    // At rtol 1e-6 DOP853 would cross [0, 1] of this smooth problem in a handful of steps;
+    // capped at 0.01 every accepted step is at most 0.01 long (to rounding of t) and the
+    // whole span takes at least 100. A cap applied to the first step only, or to the
+    // proposal but not to the step after a rejection, gives a longer step here.
+    for method in [Method::Dop853, Method::Dopri5] {
+        let sys = ExpSin(1.0);
+        let free = solve(&sys, Options::new(method, 1e-6, 1e-8), 0.0, [1.0], 1.0, &[]).unwrap();
+        assert!(
+            free.stats.steps_accepted < 50,
+            "{method:?}: the cap must bind: {}",
+            free.stats.steps_accepted
+        );
+        let opts = Options::new(method, 1e-6, 1e-8).max_step(0.01);
+        let mut it = maglaunch_ode::Integrator::new(&sys, opts, 0.0, [1.0], 1.0).unwrap();
+        let mut longest: f64 = 0.0;
+        while it.step(&sys).unwrap() != maglaunch_ode::StepOutcome::Finished {
+            longest = longest.max(it.t_s() - it.t_old_s());
+        }
+        assert!(longest <= 0.01 * (1.0 + 1e-12), "{method:?}: a step of {longest}");
+        assert!(it.stats().steps_accepted >= 100, "{method:?}: {}", it.stats().steps_accepted);
+    }
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! Figures as data (panels of line series with titles, axis labels, event markers and an
 //! optional right-hand axis) and their rendering to PNG or SVG, written atomically (a
-//! temporary file beside the target, then a rename).
+//! temporary file beside the target, then a rename; see [`render`]).
 //!
 //! Layout rules, each there because a figure without it misled a reader:
 //! - a flat signal gets a symmetric range about its value (`0` gets -1..1) and tick labels
@@ -13,6 +13,7 @@
 
 use crate::font::ensure_registered;
 use crate::PlotError;
+use maglaunch::output::write_atomically;
 use plotters::chart::DualCoordChartContext;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -768,24 +769,39 @@ fn draw_figure<DB: DrawingBackend>(
 
 /// Renders `fig` to `path` (`.png` or `.svg`), atomically; returns what each panel's legend
 /// placement did.
+///
+/// Both formats are drawn into memory (a PNG's pixels encoded by the `image` crate's PNG
+/// encoder with its defaults, as plotters' own file output does: the same bytes) and written
+/// by [`write_atomically`], whose temporary file is tracked, so an interrupt removes it.
 pub fn render(fig: &Figure, path: &Path) -> Result<Vec<PanelReport>, PlotError> {
     ensure_registered();
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp.{ext}", std::process::id()));
     let size = fig.size_px();
-    let drawn = match ext.as_str() {
-        "png" => draw_figure(BitMapBackend::new(&tmp, size).into_drawing_area(), fig),
-        "svg" => draw_figure(SVGBackend::new(&tmp, size).into_drawing_area(), fig),
-        _ => return Err(PlotError::Format(path.display().to_string())),
-    };
-    let result = drawn
-        .map_err(|message| PlotError::Draw { path: path.display().to_string(), message })
-        .and_then(|reports| std::fs::rename(&tmp, path).map(|()| reports).map_err(PlotError::from));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    let failed = |message: String| PlotError::Draw { path: path.display().to_string(), message };
+    match ext.as_str() {
+        "png" => {
+            let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
+            let reports = draw_figure(BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area(), fig)
+                .map_err(failed)?;
+            write_atomically(path, |w| {
+                use image::ImageEncoder;
+                image::codecs::png::PngEncoder::new(w)
+                    .write_image(&pixels, size.0, size.1, image::ColorType::Rgb8)
+                    .map_err(std::io::Error::other)
+            })
+            .map_err(|e| failed(e.to_string()))?;
+            Ok(reports)
+        }
+        "svg" => {
+            let mut svg = String::new();
+            let reports = draw_figure(SVGBackend::with_string(&mut svg, size).into_drawing_area(), fig)
+                .map_err(failed)?;
+            // A file that cannot be written is a `Draw` error, as when plotters wrote it itself.
+            write_atomically(path, |w| w.write_all(svg.as_bytes())).map_err(|e| failed(e.to_string()))?;
+            Ok(reports)
+        }
+        _ => Err(PlotError::Format(path.display().to_string())),
     }
-    result
 }
 
 #[cfg(test)]

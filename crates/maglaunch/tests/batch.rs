@@ -86,7 +86,8 @@ fn xval_top_speed_statistics_follow_the_thrust_dispersion() {
     let stats = batch_stats(&table, &["motor.thrust_profile.0.thrust_n".into()]);
     let speed = &stats.metrics["cart_max_speed_m_s"];
     assert_eq!(speed.count, runs as usize);
-    let k = 1.0 / 1.408; // 1 s over the cart's mass
+    // 1 s of thrust over the cart's mass.
+    let k = 1.0 / b.scenario().launch().unwrap().cart.mass_kg;
     let (t_mean, t_sd) = mean_sd(&thrust);
     let (t_mean, t_sd) = (t_mean.unwrap(), t_sd.unwrap());
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs();

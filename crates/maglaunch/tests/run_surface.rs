@@ -10,10 +10,8 @@ use maglaunch::output::{channels_of, Exporter, TimeseriesCsv};
 use maglaunch::scenario::{support_table_of, table_inputs, Resources, Scenario};
 use std::sync::Arc;
 
-fn run(preset: &str, set: &[&str]) -> RunResult {
-    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    Scenario::load(preset, &set).unwrap().build().unwrap().run().unwrap()
-}
+mod support;
+use support::{cart_mass_kg, run};
 
 fn failed_with(r: &RunResult) -> Option<&'static str> {
     match r.status {
@@ -216,18 +214,19 @@ fn regress_the_table_cache_is_keyed_by_content_not_address() {
     cfg.levitation.field.table_u_max_m = 10e-3;
     let (geometry, range) = table_inputs(&cfg.levitation.field);
     let probe = |t: &SupportFieldTable| t.eval(1e-3, 5e-3).unwrap().bw_t;
-    // Map A, its table cached, then dropped; map B (other values, same size) is allocated
-    // next, usually at A's address. B must get B's table.
-    let a = Arc::new(FieldMap::from_csv(&map_csv(1.0), "a").unwrap());
-    let address_a = Arc::as_ptr(&a) as usize;
-    let table_a = support_table_of(&cfg, &Resources { field_map: Some(a) }).unwrap();
+    // Map A, its table cached; then map B (other values, same size) put into A's very
+    // allocation: the same address for certain. B must get B's table, not A's.
+    let mut shared = Arc::new(FieldMap::from_csv(&map_csv(1.0), "a").unwrap());
+    let address_a = Arc::as_ptr(&shared);
+    let table_a = support_table_of(&cfg, &Resources { field_map: Some(shared.clone()) }).unwrap();
     let value_a = probe(&table_a);
     drop(table_a);
-    let b = Arc::new(FieldMap::from_csv(&map_csv(2.0), "b").unwrap());
-    let reused = Arc::as_ptr(&b) as usize == address_a;
-    let fresh_b = probe(&SupportFieldTable::build(&*b, geometry, range).unwrap());
-    let table_b = support_table_of(&cfg, &Resources { field_map: Some(b) }).unwrap();
-    assert_eq!(probe(&table_b), fresh_b, "B's own table (address reused: {reused})");
+    *Arc::get_mut(&mut shared).expect("neither the table nor its cache keeps the map") =
+        FieldMap::from_csv(&map_csv(2.0), "b").unwrap();
+    assert_eq!(Arc::as_ptr(&shared), address_a, "the case this test needs: B at A's address");
+    let fresh_b = probe(&SupportFieldTable::build(&*shared, geometry, range).unwrap());
+    let table_b = support_table_of(&cfg, &Resources { field_map: Some(shared.clone()) }).unwrap();
+    assert_eq!(probe(&table_b), fresh_b, "B's own table at A's address");
     assert!((fresh_b / value_a - 2.0).abs() < 1e-9, "the two maps differ: {value_a} {fresh_b}");
     // The same content from another allocation is served from the cache.
     let c = Arc::new(FieldMap::from_csv(&map_csv(2.0), "c").unwrap());
@@ -239,7 +238,7 @@ fn regress_the_table_cache_is_keyed_by_content_not_address() {
 /// here the cart's rows end at the track's end while the UAV's go on (and a column appended
 /// after another starts where that one ended).
 #[test]
-fn analytic_a_column_is_its_values_row_by_row() {
+fn regress_a_column_is_its_values_row_by_row() {
     let r = run("paper-takeoff-calm", &["track.length_m=40", "uav.separation.cart_thrust_after=\"cut\""]);
     assert!(r.cart.len() + 1000 < r.uav.len(), "the case this test needs: the cart's rows end early");
     let mut column = vec![-1.0];
@@ -255,7 +254,7 @@ fn analytic_a_column_is_its_values_row_by_row() {
 }
 
 #[test]
-fn xval_csv_values_read_back_bit_identical_to_the_run_in_memory() {
+fn regress_csv_values_read_back_bit_identical_to_the_run_in_memory() {
     for preset in ["paper-takeoff-calm", "free-flight-glide", "paper-lateral"] {
         let r = run(preset, &[]);
         let mut bytes = Vec::new();
@@ -310,7 +309,7 @@ fn analytic_thrust_lag_follows_the_first_order_step_response() {
     let plain = run("paper-longitudinal", &[]);
     let v_at = |r: &RunResult, t: f64| r.cart.iter().find(|o| o.t_s >= t).unwrap().velocity_t_m_s.x;
     let deficit = v_at(&plain, 1.0) - v_at(&r, 1.0);
-    let m = 1.408;
+    let m = cart_mass_kg("paper-longitudinal");
     assert!((deficit / (20.0 * tau / m) - 1.0).abs() < 0.02, "speed deficit {deficit} m/s");
     // A takeoff with the lag runs through all its phases with the extra state.
     let tk = run("paper-takeoff-calm", &["motor.thrust_lag_s=0.05"]);

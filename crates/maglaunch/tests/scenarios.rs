@@ -42,9 +42,12 @@ fn regress_every_shipped_scenario_loads_validates_and_runs() {
 }
 
 #[test]
-fn regress_presets_and_shipped_files_are_the_same_scenarios() {
-    // Each preset is a file under scenarios/ and each file a preset; loaded by name (embedded
-    // text) and by path (read from disk), they give the same configuration, named as the file.
+fn regress_presets_and_shipped_files_are_the_same_scenarios_and_their_resolved_text_reproduces_them() {
+    // Each preset is a file under scenarios/ and each file a preset, named as the file (the
+    // preset's text is the file's, `include_str!`, so comparing the two configurations could
+    // not fail). What can: the resolved scenario a run writes (every default written out)
+    // must load back to the same configuration and the same simulation, or `maglaunch run
+    // out/x/scenario.toml` would run something else.
     let files = scenario_files();
     let stems: Vec<String> =
         files.iter().map(|f| f.file_stem().unwrap().to_string_lossy().into_owned()).collect();
@@ -56,9 +59,12 @@ fn regress_presets_and_shipped_files_are_the_same_scenarios() {
         .zip(PRESETS.iter().map(|p| files[stems.iter().position(|s| s == p.name).unwrap()].clone()))
     {
         let by_name = Scenario::load(p.name, &[]).unwrap();
-        let by_path = Scenario::load(f.to_str().unwrap(), &[]).unwrap();
         assert_eq!(by_name.name(), p.name, "the scenario inside {} is named after its file", p.name);
-        assert_eq!(by_name.config, by_path.config, "{}", p.name);
+        assert!(f.exists());
+        let resolved = by_name.resolved_toml().unwrap();
+        let again = Scenario::from_toml(&resolved, "resolved", &[], f.parent()).unwrap();
+        assert_eq!(again.config, by_name.config, "{}", p.name);
+        assert_eq!(again.build().unwrap(), by_name.build().unwrap(), "{}", p.name);
         assert!(!p.summary.is_empty());
     }
 }

@@ -9,10 +9,8 @@ use maglaunch::launch::metrics::CartMetrics;
 use maglaunch::launch::RunStatus;
 use maglaunch::scenario::{load_simulation, Scenario};
 
-fn run(preset: &str, set: &[&str]) -> maglaunch::launch::RunResult {
-    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    load_simulation(preset, &set).unwrap().run().unwrap()
-}
+mod support;
+use support::run;
 
 #[test]
 fn xval_the_stabiliser_settles_the_papers_lateral_case_within_its_force_limit() {

@@ -1,33 +1,89 @@
 //! The UAV takeoff presets (paper section 5): separation in calm air against the paper's
 //! numbers, the wind trends, the flight after separation, the mount force and the gust.
 
+use maglaunch::analysis::paper::{takeoff_claims, Claim, TakeoffRuns};
 use maglaunch::launch::{RunResult, RunStatus};
-use maglaunch::scenario::load_simulation;
+
+mod support;
 
 fn run(preset: &str) -> RunResult {
-    load_simulation(preset, &[]).unwrap().run().unwrap()
+    support::run(preset, &[])
+}
+
+/// The section 5 claims of the `paper` command, from the five takeoff presets: the
+/// tolerances the tests use are the claims table's (half the paper's last printed digit).
+fn section_5_claims() -> Vec<Claim> {
+    let [calm, headwind, tailwind, gust_headwind, gust_tailwind] = [
+        "paper-takeoff-calm",
+        "paper-takeoff-headwind",
+        "paper-takeoff-tailwind",
+        "paper-gust-headwind",
+        "paper-gust-tailwind",
+    ]
+    .map(run);
+    takeoff_claims(&TakeoffRuns {
+        calm: &calm,
+        headwind: &headwind,
+        tailwind: &tailwind,
+        gust_headwind: &gust_headwind,
+        gust_tailwind: &gust_tailwind,
+    })
+}
+
+fn claim<'a>(claims: &'a [Claim], text: &str) -> &'a Claim {
+    claims.iter().find(|c| c.claim.starts_with(text)).unwrap_or_else(|| panic!("no claim `{text}`"))
 }
 
 #[test]
-fn xval_calm_takeoff_separates_at_the_papers_time_speed_and_distance() {
-    // Paper 5.1: 2.2 s, 24 m/s, 28 m. Ours carries the cart's pitch under the UAV's pitching
-    // moment and drag (the paper's rule does not): 1-3 % early. Tolerances 3 %, 3 %, 4 %.
+fn xval_calm_takeoff_separates_at_the_papers_time_and_speed() {
+    // Paper 5.1: 2.2 s and 24 m/s, within the claims table's +-0.05 s (2.3 %) and +-0.5 m/s
+    // (2.1 %). Ours carries the cart's pitch under the UAV's pitching moment and drag (the
+    // paper's rule does not): about 1.3 % early and slow.
+    let claims = section_5_claims();
+    for text in ["separation time, calm air", "separation speed, calm air"] {
+        let c = claim(&claims, text);
+        assert!(c.reproduced(), "{text}: ours {} vs paper {} +- {}", c.ours, c.paper, c.tolerance);
+    }
     let r = run("paper-takeoff-calm");
     assert_eq!(r.status, RunStatus::Completed);
     let s = r.separation.expect("the UAV separates");
     assert_eq!(s.reason, maglaunch::launch::SeparationReason::Lift);
-    assert!((s.t_s / 2.2 - 1.0).abs() < 0.03, "t {}", s.t_s);
-    assert!((s.ground_speed_m_s / 24.0 - 1.0).abs() < 0.03, "v {}", s.ground_speed_m_s);
-    assert!((s.distance_m / 28.0 - 1.0).abs() < 0.04, "x {}", s.distance_m);
     // The magnetic launcher's gentle ride: about 1.1 g on average, 1.25 g at most.
     assert!(s.peak_accel_g < 1.5 && s.mean_accel_g > 1.0, "{s:?}");
     assert_eq!(r.uav.len(), r.cart.len());
 }
 
 #[test]
+fn regress_the_separation_distance_misses_the_papers_by_2_6_percent() {
+    // A known shortfall, pinned so that a change shows: 27.26 m against the paper's 28 m,
+    // outside the claims table's +-0.5 m (1.8 %), as `paper` reports it (NO). The time and
+    // speed each come out 1.2-1.3 % low, and the distance, their product's integral, twice
+    // that.
+    let claims = section_5_claims();
+    let c = claim(&claims, "separation distance, calm air");
+    assert!(!c.reproduced(), "reproduced now: update the README's headline and this test");
+    assert!((c.deviation() + 0.0263).abs() < 0.0005, "deviation {}", c.deviation());
+}
+
+#[test]
+fn xval_every_section_5_direction_claim_holds() {
+    // The wind trends, the climb and the slowing after separation, the cart rising, the
+    // levitation force following both gusts (correlation with the wind over 2.3-3.3 s) and
+    // the peak acceleration far below a catapult's: every sign claim of the claims table.
+    let claims = section_5_claims();
+    let signs: Vec<&Claim> = claims.iter().filter(|c| c.sign_only).collect();
+    assert!(signs.len() >= 9, "{} sign claims", signs.len());
+    for c in signs {
+        assert!(c.reproduced(), "{}: ours {}", c.claim, c.ours);
+    }
+}
+
+#[test]
 fn analytic_mount_force_carries_the_weight_at_rest_and_vanishes_at_separation() {
     let r = run("paper-takeoff-calm");
-    let w = 1.27 * 9.80665;
+    let cfg = support::scenario("paper-takeoff-calm", &[]);
+    let cfg = cfg.launch().unwrap();
+    let w = cfg.uav.as_ref().unwrap().mass_kg * cfg.simulation.gravity_m_s2;
     // At rest the cradle carries the weight, up to the small vertical acceleration of a cart
     // released 0.002 mm off its exact equilibrium (0.1 %).
     assert!((r.uav[0].mount_normal_force_n - w).abs() < 1e-2 * w, "{} vs {w}", r.uav[0].mount_normal_force_n);
@@ -69,16 +125,4 @@ fn analytic_unpowered_uav_climbs_and_slows_after_separation() {
     let g = 9.80665;
     let e = |u: &&maglaunch::launch::UavRow| 0.5 * u.obs.velocity_t_m_s.norm_squared() + g * h(u);
     assert!(after.windows(2).all(|w| e(&w[1]) <= e(&w[0]) + 1e-6), "specific energy never rises");
-}
-
-#[test]
-fn xval_levitation_force_follows_the_gust_with_cart_lift() {
-    // Paper Fig. 17b: with a lift area the cart's levitation force moves with the gust: a
-    // tailwind gust lowers the cart's airspeed, so less lift and more levitation force.
-    let (calm, gust) = (run("paper-takeoff-calm"), run("paper-gust-tailwind"));
-    let at = |r: &RunResult, t: f64| r.cart.iter().find(|o| o.t_s >= t).unwrap().levitation_force_n();
-    let during = at(&gust, 2.8) - at(&gust, 2.25);
-    assert!(during > 0.01, "levitation force change at the gust peak {during} N");
-    let calm_change = at(&calm, 2.8) - at(&calm, 2.25);
-    assert!(calm_change.abs() < during, "calm {calm_change} vs gust {during}");
 }

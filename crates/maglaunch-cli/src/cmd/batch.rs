@@ -20,6 +20,127 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
+/// Options of every batch command.
+#[derive(clap::Args)]
+pub struct BatchArgs {
+    /// Override a scenario field of every run (repeatable).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub overrides: Vec<String>,
+    /// Output directory (default: out/sweep-NAME, out/mc-NAME or out/design-NAME).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Worker threads (default: SLURM_CPUS_PER_TASK, else every core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Rate of the rows each run's metrics are taken from.
+    #[arg(long, default_value_t = 100.0)]
+    pub sample_rate_hz: f64,
+}
+
+impl BatchArgs {
+    /// The settings of a batch over `scenario`.
+    pub fn common<'a>(&'a self, scenario: &'a str) -> Common<'a> {
+        Common {
+            scenario,
+            overrides: &self.overrides,
+            out: self.out.clone(),
+            force: self.force,
+            threads: self.threads,
+            sample_rate_hz: self.sample_rate_hz,
+        }
+    }
+}
+
+/// `maglaunch sweep`'s arguments.
+#[derive(clap::Args)]
+pub struct SweepArgs {
+    pub scenario: String,
+    /// A full-factorial axis PATH=LO:HI:N (repeatable; the last varies fastest).
+    #[arg(long = "grid", value_name = "PATH=LO:HI:N")]
+    pub grids: Vec<String>,
+    /// A CSV file: a header of scenario paths, one run per line.
+    #[arg(long)]
+    pub list: Option<PathBuf>,
+    #[command(flatten)]
+    pub batch: BatchArgs,
+}
+
+/// `maglaunch mc`'s arguments.
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct McArgs {
+    #[command(subcommand)]
+    pub plan: Option<McCommand>,
+    pub scenario: Option<String>,
+    /// A file with a [montecarlo] table (instead of the scenario's).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Run only shard I of N (0-based) and write DIR/shard-IIII-of-NNNN.parquet.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<Shard>,
+    #[command(flatten)]
+    pub batch: BatchArgs,
+}
+
+#[derive(clap::Subcommand)]
+pub enum McCommand {
+    /// Write the resolved scenario and scripts that run it as N shards and merge them.
+    Plan {
+        scenario: String,
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Number of shards (job array tasks).
+        #[arg(long)]
+        shards: u64,
+        /// Slurm scripts: a job array and an afterok merge job (else a shell script).
+        #[arg(long)]
+        slurm: bool,
+        /// CPUs per array task.
+        #[arg(long, default_value_t = 1)]
+        cpus_per_task: usize,
+        #[command(flatten)]
+        batch: BatchArgs,
+    },
+}
+
+/// `maglaunch merge`'s arguments.
+#[derive(clap::Args)]
+pub struct MergeArgs {
+    pub dir: PathBuf,
+    /// The number of runs the shards must hold together (each exactly once).
+    #[arg(long)]
+    pub expect: u64,
+    /// Publish into this directory instead of DIR.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// `maglaunch sweep`.
+pub fn execute_sweep(a: &SweepArgs) -> anyhow::Result<Outcome> {
+    sweep(a.batch.common(&a.scenario), &a.grids, a.list.as_deref())
+}
+
+/// `maglaunch mc` and `maglaunch mc plan`.
+pub fn execute_mc(a: &McArgs) -> anyhow::Result<Outcome> {
+    match (&a.plan, &a.scenario) {
+        (Some(McCommand::Plan { scenario, config, shards, slurm, cpus_per_task, batch }), _) => {
+            plan(batch.common(scenario), config.as_deref(), *shards, *slurm, *cpus_per_task)
+        }
+        (None, Some(scenario)) => mc(a.batch.common(scenario), a.config.as_deref(), a.shard),
+        (None, None) => Err(anyhow::anyhow!("give a SCENARIO (or `mc plan SCENARIO`)")),
+    }
+}
+
+/// `maglaunch merge`.
+pub fn execute_merge(a: &MergeArgs) -> anyhow::Result<Outcome> {
+    merge(&a.dir, a.expect, a.out.as_deref(), a.force)
+}
+
 /// Settings shared by the batch commands.
 pub struct Common<'a> {
     pub scenario: &'a str,
@@ -159,7 +280,7 @@ fn print_summary(s: &BatchSummary, out: &Path) {
 }
 
 /// `maglaunch sweep`.
-pub fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result<Outcome> {
+fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result<Outcome> {
     let started = Instant::now();
     let base = c.base()?;
     let list = match list {
@@ -228,7 +349,7 @@ fn monte_carlo(base: &Base, config: Option<&Path>) -> anyhow::Result<MonteCarlo>
 }
 
 /// `maglaunch mc`: all runs, or one shard's block with `--shard I/N`.
-pub fn mc(c: Common<'_>, config: Option<&Path>, shard: Option<Shard>) -> anyhow::Result<Outcome> {
+fn mc(c: Common<'_>, config: Option<&Path>, shard: Option<Shard>) -> anyhow::Result<Outcome> {
     let started = Instant::now();
     let base = c.base()?;
     let mc = monte_carlo(&base, config)?;
@@ -275,7 +396,7 @@ pub fn mc(c: Common<'_>, config: Option<&Path>, shard: Option<Shard>) -> anyhow:
 }
 
 /// `maglaunch merge DIR --expect N`: the shards' table and the unsharded run's files.
-pub fn merge(dir: &Path, expect: u64, out: Option<&Path>, force: bool) -> anyhow::Result<Outcome> {
+fn merge(dir: &Path, expect: u64, out: Option<&Path>, force: bool) -> anyhow::Result<Outcome> {
     let table = shards::merge(dir, expect)?;
     let info = BatchInfo::of(&table)
         .context("the shards do not describe their batch (not written by `mc --shard`)")?;
@@ -298,7 +419,7 @@ pub fn merge(dir: &Path, expect: u64, out: Option<&Path>, force: bool) -> anyhow
 
 /// `maglaunch mc plan`: the resolved scenario and the scripts that run it as `shards` tasks
 /// and merge them (a Slurm job array with an `afterok` merge job, or a plain shell loop).
-pub fn plan(
+fn plan(
     c: Common<'_>,
     config: Option<&Path>,
     shards: u64,

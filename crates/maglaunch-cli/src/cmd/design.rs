@@ -11,15 +11,31 @@ use maglaunch::batch::{Base, ParamValue};
 use maglaunch::output::{publish_dir, write_atomically, write_json_atomically, write_provenance, Provenance};
 use std::path::{Path, PathBuf};
 
-pub struct Args<'a> {
-    /// The scenario, overrides, output, threads and sample rate, as the batch commands take them.
-    pub common: crate::cmd::batch::Common<'a>,
-    pub thrust: &'a str,
-    pub track: &'a str,
-    pub switch: Option<&'a str>,
-    pub cases: &'a [String],
+/// `maglaunch design`'s arguments.
+#[derive(clap::Args)]
+pub struct Args {
+    pub scenario: String,
+    /// Bounds of the motor thrust (N).
+    #[arg(long, default_value = "20:80", value_name = "LO:HI")]
+    pub thrust: String,
+    /// Bounds of the track length (m).
+    #[arg(long, default_value = "40:150", value_name = "LO:HI")]
+    pub track: String,
+    /// Bounds of the thrust profile's first switch time (s); not varied if absent.
+    #[arg(long, value_name = "LO:HI")]
+    pub switch: Option<String>,
+    /// An extra case NAME:PATH=VALUE[;PATH=VALUE] (repeatable).
+    #[arg(long = "case")]
+    pub cases: Vec<String>,
+    /// Only calm air (default: calm, 5 m/s head and tail wind, the paper's gusts).
+    #[arg(long)]
     pub calm_only: bool,
+    /// Least separation airspeed over stall speed.
+    #[arg(long, default_value_t = 1.3)]
     pub airspeed_factor: f64,
+    /// The scenario's overrides, output, threads and sample rate, as the batch commands take them.
+    #[command(flatten)]
+    pub batch: crate::cmd::batch::BatchArgs,
 }
 
 fn range(flag: &str, text: &str) -> anyhow::Result<(f64, f64)> {
@@ -47,9 +63,9 @@ fn case(base: &Base, text: &str) -> anyhow::Result<Case> {
     Ok(Case { name: name.trim().to_owned(), values })
 }
 
-pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
+pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
     let started = std::time::Instant::now();
-    let c = &a.common;
+    let c = &a.batch.common(&a.scenario);
     let base = c.base()?;
     let out =
         c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/design-{}", base.scenario().name())));
@@ -59,15 +75,15 @@ pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
         Ok(Variable { path: base.path(path)?, lo, hi })
     };
     let mut variables = vec![
-        var("motor.thrust_profile.0.thrust_n", a.thrust, "thrust")?,
-        var("track.length_m", a.track, "track")?,
+        var("motor.thrust_profile.0.thrust_n", &a.thrust, "thrust")?,
+        var("track.length_m", &a.track, "track")?,
     ];
-    if let Some(s) = a.switch {
+    if let Some(s) = a.switch.as_deref() {
         variables.push(var("motor.thrust_profile.0.until_s", s, "switch")?);
     }
     let mut cases =
         if a.calm_only { vec![Case { name: "calm".into(), values: vec![] }] } else { default_cases(&base)? };
-    for c in a.cases {
+    for c in &a.cases {
         cases.push(case(&base, c)?);
     }
     let spec = DesignSpec { variables, cases, airspeed_factor: a.airspeed_factor, max_iterations: 200 };

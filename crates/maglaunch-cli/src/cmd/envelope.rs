@@ -6,29 +6,51 @@ use anyhow::{bail, Context};
 use maglaunch::analysis::envelope::{find_limit, EnvelopeResult, EnvelopeSpec, TransitionKind};
 use maglaunch::output::{publish_dir, write_json_atomically, write_provenance, Provenance};
 use maglaunch::scenario::{Config, Scenario};
-use std::path::Path;
+use std::path::PathBuf;
 
-/// The command's settings, resolved from flags and the scenario's `[envelope]` block.
-pub struct Args<'a> {
-    pub scenario: &'a str,
+/// `maglaunch envelope`'s arguments (completed from the scenario's `[envelope]` block).
+#[derive(clap::Args)]
+pub struct Args {
+    /// Preset name or scenario file.
+    pub scenario: String,
+    /// The parameter (a --set path); default: the scenario's [envelope] block.
+    #[arg(long)]
     pub param: Option<String>,
+    /// Lower end of the bracket (must pass).
+    #[arg(long, allow_hyphen_values = true)]
     pub lo: Option<f64>,
+    /// Upper end of the bracket (must fail).
+    #[arg(long, allow_hyphen_values = true)]
     pub hi: Option<f64>,
+    /// Width of the final bracket (default: 1e-3 of the initial one).
+    #[arg(long)]
     pub tol: Option<f64>,
+    /// Simulations per round, run in parallel.
+    #[arg(long, default_value_t = 3)]
     pub points: usize,
+    /// Values of the first scan over [lo, hi]: every change of outcome it finds is refined
+    /// and reported (the outcome need not be monotone).
+    #[arg(long, default_value_t = maglaunch::analysis::envelope::DEFAULT_SCAN_POINTS)]
     pub scan: usize,
+    /// Length of each run in seconds (default: the scenario's simulation.t_end_s); the
+    /// limit depends on it.
+    #[arg(long = "run-length")]
     pub run_length_s: Option<f64>,
-    pub overrides: &'a [String],
-    pub out: &'a Path,
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub overrides: Vec<String>,
+    #[arg(long, default_value = "out/envelope")]
+    pub out: PathBuf,
+    /// Replace a non-empty output directory.
+    #[arg(long)]
     pub force: bool,
 }
 
-pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
-    let base = Scenario::load(a.scenario, a.overrides)?;
+pub fn execute(a: Args) -> anyhow::Result<Outcome> {
+    let base = Scenario::load(&a.scenario, &a.overrides)?;
     let Config::Launch(cfg) = &base.config else {
         bail!("`{}` is a free flight: envelope searches a launch", a.scenario)
     };
-    maglaunch::output::check_target(a.out, a.force)?;
+    maglaunch::output::check_target(&a.out, a.force)?;
     let started = std::time::Instant::now();
     let defaults = cfg.envelope.clone();
     let param = a.param.or(defaults.as_ref().map(|e| e.param.clone()));
@@ -49,13 +71,13 @@ pub fn execute(a: Args<'_>) -> anyhow::Result<Outcome> {
     };
     let scenario = a.scenario.to_owned();
     let load = move |o: &[String]| Scenario::load(&scenario, o);
-    let result = find_limit(&load, a.overrides, &spec)?;
+    let result = find_limit(&load, &a.overrides, &spec)?;
     let provenance = Provenance {
         wall_s: Some(started.elapsed().as_secs_f64()),
         ..Provenance::of_scenario(format!("envelope {} --param {}", a.scenario, spec.param), &base)
     };
     let resolved = base.resolved_toml()?;
-    publish_dir(a.out, a.force, |d| {
+    publish_dir(&a.out, a.force, |d| {
         write_json_atomically(&d.join("envelope.json"), &result)?;
         write_provenance(d, &provenance, Some(&resolved))
     })?;

@@ -9,7 +9,36 @@ use maglaunch::scenario::Scenario;
 use maglaunch_plot::{Figure, Panel, Series};
 use std::path::Path;
 
-pub fn levitation(
+/// `maglaunch fit`'s models.
+#[derive(clap::Subcommand)]
+pub enum Command {
+    /// Fit the levitation force law to force-gap measurements (CSV: gap_mm or gap_m, force_n,
+    /// optional cooling = zfc or the FC height in mm).
+    Levitation {
+        measurements: std::path::PathBuf,
+        /// Field-cooling height of rows without a `cooling` column (mm); default ZFC.
+        #[arg(long, value_name = "MM")]
+        fc_height: Option<f64>,
+        /// Scenario whose rail and support geometry give the field gradient.
+        #[arg(long, default_value = "paper-lateral")]
+        scenario: String,
+        #[arg(long, default_value = "out/fit")]
+        out: std::path::PathBuf,
+        /// Replace a non-empty output directory.
+        #[arg(long)]
+        force: bool,
+    },
+}
+
+pub fn execute(c: &Command) -> anyhow::Result<Outcome> {
+    match c {
+        Command::Levitation { measurements, fc_height, scenario, out, force } => {
+            levitation(measurements, *fc_height, scenario, out, *force)
+        }
+    }
+}
+
+fn levitation(
     csv: &Path,
     fc_height_mm: Option<f64>,
     scenario: &str,

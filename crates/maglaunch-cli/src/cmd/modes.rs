@@ -5,7 +5,23 @@ use crate::Outcome;
 use maglaunch::analysis::modes::{modes, ModesReport};
 use maglaunch::scenario::Scenario;
 
-pub fn execute(scenario: &str, overrides: &[String], at_t_s: f64, json: bool) -> anyhow::Result<Outcome> {
+/// `maglaunch modes`'s arguments.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Preset name or scenario file.
+    pub scenario: String,
+    /// Time whose thrust and wind the trim is taken under (s).
+    #[arg(long, default_value_t = 0.0)]
+    pub at: f64,
+    /// The report as JSON (trim, modes, state matrix).
+    #[arg(long)]
+    pub json: bool,
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub overrides: Vec<String>,
+}
+
+pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
+    let (scenario, overrides, at_t_s, json) = (a.scenario.as_str(), &a.overrides[..], a.at, a.json);
     if !(at_t_s.is_finite() && at_t_s >= 0.0) {
         anyhow::bail!("--at {at_t_s} is out of range: it must be a finite time >= 0 s");
     }

@@ -39,7 +39,19 @@ const TAKEOFFS: [&str; 5] = [
 
 /// Runs everything into a staging directory published as `out` when complete (an
 /// interrupted `paper` leaves the previous `out` or none), then prints the claims.
-pub fn execute(out: &Path, force: bool) -> anyhow::Result<Outcome> {
+/// `maglaunch paper`'s arguments.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Output directory (one subdirectory per preset, plus claims.json).
+    #[arg(long, default_value = "out/paper")]
+    pub out: std::path::PathBuf,
+    /// Replace a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+}
+
+pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
+    let (out, force) = (a.out.as_path(), a.force);
     // `publish_dir` refuses a full `out` before any of the work runs.
     let mut produced = None;
     maglaunch::output::publish_dir(out, force, |staging| {

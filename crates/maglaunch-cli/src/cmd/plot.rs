@@ -12,7 +12,45 @@ use maglaunch_plot::{render, RunTable};
 use std::path::{Path, PathBuf};
 
 /// What `plot` was asked for.
-pub struct PlotArgs<'a> {
+/// `maglaunch plot`'s arguments.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Run directories (each with timeseries.csv and summary.json).
+    #[arg(required = true)]
+    pub runs: Vec<PathBuf>,
+    /// One figure only: trajectory, speeds, accelerations, attitude, gaps, forces, lateral,
+    /// takeoff.
+    #[arg(long)]
+    pub figure: Option<String>,
+    /// Output file (.png or .svg) with --figure, else a directory (default: the first run's).
+    #[arg(short = 'o', long)]
+    pub out: Option<PathBuf>,
+    /// Draw the runs after the first as their difference from the first.
+    #[arg(long)]
+    pub diff: bool,
+    /// Label of a run in legends and file names (once per run, in order; default: the
+    /// directory's name).
+    #[arg(long = "label")]
+    pub labels: Vec<String>,
+    /// Angles (attitude, angle of attack) in degrees instead of radians.
+    #[arg(long)]
+    pub degrees: bool,
+}
+
+impl Args {
+    fn resolved(&self) -> PlotArgs<'_> {
+        PlotArgs {
+            dirs: &self.runs,
+            figure: self.figure.as_deref(),
+            out: self.out.as_deref(),
+            labels: &self.labels,
+            options: Options { diff: self.diff, degrees: self.degrees },
+        }
+    }
+}
+
+/// The plot's settings, borrowed from its arguments.
+struct PlotArgs<'a> {
     pub dirs: &'a [PathBuf],
     pub figure: Option<&'a str>,
     pub out: Option<&'a Path>,
@@ -60,8 +98,8 @@ fn file_safe(label: &str) -> String {
     label.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '.' { c } else { '_' }).collect()
 }
 
-pub fn execute(args: &PlotArgs<'_>) -> anyhow::Result<Outcome> {
-    let PlotArgs { dirs, figure, out, labels, options } = *args;
+pub fn execute(args: &Args) -> anyhow::Result<Outcome> {
+    let PlotArgs { dirs, figure, out, labels, options } = args.resolved();
     if options.diff && dirs.len() < 2 {
         bail!("--diff needs at least two run directories");
     }

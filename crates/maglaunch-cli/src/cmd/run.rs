@@ -11,13 +11,46 @@ use maglaunch::scenario::Scenario;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-pub fn execute(
-    scenario: &str,
-    out: Option<&Path>,
-    overrides: &[String],
-    force: bool,
-    format: SeriesFormat,
-) -> anyhow::Result<Outcome> {
+/// `maglaunch run`'s arguments.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Preset name (see `maglaunch presets`) or path to a scenario TOML file.
+    pub scenario: String,
+    /// Output directory (default: out/SCENARIO_NAME).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override a scenario field, e.g. --set cart.mass_kg=1.5 (repeatable).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub overrides: Vec<String>,
+    /// Replace a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Time-series format: csv, parquet (timeseries.parquet), or both.
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    pub format: Format,
+}
+
+/// The time-series formats `--format` takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    Csv,
+    Parquet,
+    Both,
+}
+
+impl From<Format> for SeriesFormat {
+    fn from(f: Format) -> Self {
+        match f {
+            Format::Csv => SeriesFormat::Csv,
+            Format::Parquet => SeriesFormat::Parquet,
+            Format::Both => SeriesFormat::Both,
+        }
+    }
+}
+
+pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
+    let (scenario, out, overrides, force, format) =
+        (a.scenario.as_str(), a.out.as_deref(), &a.overrides[..], a.force, SeriesFormat::from(a.format));
     let loaded = Scenario::load(scenario, overrides)?;
     let out: PathBuf = out.map_or_else(|| Path::new("out").join(loaded.name()), Path::to_path_buf);
     // Refuse before the work, not after it.

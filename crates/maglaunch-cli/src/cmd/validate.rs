@@ -3,8 +3,17 @@
 use crate::Outcome;
 use maglaunch::scenario::Scenario;
 
-pub fn execute(scenario: &str, overrides: &[String]) -> anyhow::Result<Outcome> {
-    let loaded = Scenario::load(scenario, overrides)?;
+/// `maglaunch validate`'s arguments.
+#[derive(clap::Args)]
+pub struct Args {
+    pub scenario: String,
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub overrides: Vec<String>,
+}
+
+pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
+    let scenario = &a.scenario;
+    let loaded = Scenario::load(scenario, &a.overrides)?;
     drop(loaded.build()?);
     println!("{scenario}: valid (scenario `{}`)", loaded.name());
     Ok(Outcome::Ok)

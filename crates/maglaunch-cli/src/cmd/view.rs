@@ -6,12 +6,27 @@ use anyhow::{bail, Context};
 use maglaunch::output::write_atomically;
 use maglaunch_plot::viewer::{html, Geometry, Replay};
 use maglaunch_plot::RunTable;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Accepted exaggerations of the cart's millimetre motion.
 const EXAGGERATION: std::ops::RangeInclusive<f64> = 1.0..=1000.0;
 
-pub fn execute(dir: &Path, out: Option<&Path>, exaggeration: f64) -> anyhow::Result<Outcome> {
+/// `maglaunch view`'s arguments.
+#[derive(clap::Args)]
+pub struct Args {
+    /// A run directory (timeseries.csv, summary.json, scenario.toml).
+    pub run: PathBuf,
+    /// Output file (default: RUN/replay.html).
+    #[arg(short = 'o', long)]
+    pub out: Option<PathBuf>,
+    /// Factor the cart's heights, lateral offsets and angles are drawn at (they are
+    /// millimetres; changeable in the page).
+    #[arg(long, default_value_t = 50.0)]
+    pub exaggeration: f64,
+}
+
+pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
+    let (dir, out, exaggeration) = (a.run.as_path(), a.out.as_deref(), a.exaggeration);
     if !EXAGGERATION.contains(&exaggeration) {
         bail!(
             "--exaggeration {exaggeration} is out of range: it must be in [{}, {}]",

@@ -205,6 +205,10 @@ mod tests {
         .unwrap();
         assert_eq!(by_path.config, by_text.config);
         assert_eq!(by_path.build().unwrap(), by_text.build().unwrap());
+        // The values arrived (equal because both changed, not because neither did).
+        let cfg = by_path.launch().unwrap();
+        assert_eq!((cfg.cart.com.x_m, cfg.motor.thrust_profile[0].thrust_n), (0.004, 47.5));
+        assert_ne!(by_path.config, b.scenario().config);
     }
 
     #[test]
@@ -214,8 +218,10 @@ mod tests {
         assert!(err.contains("no `uav`"), "{err}");
         let err = cart_only.path("cart.mass_kgg").unwrap_err().to_string();
         assert!(err.contains("mass_kgg"), "{err}");
-        assert!(cart_only.path("levitation.field.map_file").is_err());
-        assert!(cart_only.path("motor.thrust_profile.5.thrust_n").is_err());
+        let err = cart_only.path("levitation.field.map_file").unwrap_err().to_string();
+        assert!(err.contains("read at load time"), "{err}");
+        let err = cart_only.path("motor.thrust_profile.5.thrust_n").unwrap_err().to_string();
+        assert!(err.contains("no `motor.thrust_profile.5`"), "{err}");
         // An optional field the base leaves out is still a field.
         assert!(base("paper-takeoff-calm").path("uav.separation.airspeed_m_s").is_ok());
         assert_eq!(cart_only.number_at(&cart_only.path("cart.mass_kg").unwrap()), Some(1.408));

@@ -20,7 +20,7 @@
 //! out of the design and kept in the simulation, whose modes (`maglaunch modes`) show the
 //! closed loop as flown. WARNING: full state feedback of true states (no observer, no noise).
 
-use crate::launch::{CartDynamics, CART_STATE_LEN};
+use crate::launch::CartDynamics;
 use crate::wrench::Wrench;
 use nalgebra::{Complex, DMatrix, SMatrix, SVector, Vector3};
 
@@ -138,15 +138,6 @@ pub fn design(
         }
     }
     Err("the LQR iteration did not converge in 60 steps".into())
-}
-
-/// The lateral state `[y, phi, psi, y', p, r]` a controller measures, from a cart state.
-pub fn lateral_state(y: &[f64]) -> [f64; 6] {
-    let s = crate::body::BodyState::from_slice(&y[..CART_STATE_LEN]);
-    let r = s.attitude.to_rotation_matrix();
-    let e = crate::frames::EulerAngles::from_rotation(r.matrix());
-    let v_t = r * s.velocity_b_m_s;
-    [s.position_t_m.y, e.roll_rad, e.yaw_rad, v_t.y, s.omega_b_rad_s.x, s.omega_b_rad_s.z]
 }
 
 #[cfg(test)]

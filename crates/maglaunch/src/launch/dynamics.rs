@@ -52,7 +52,8 @@ trait LoadSums {
 }
 
 impl LoadSums for CartModels {
-    #[inline]
+    // Always inlined: the right-hand side is the hot path (its instruction count is budgeted).
+    #[inline(always)]
     fn wrench_sum(&self, ctx: &ForceContext) -> Wrench {
         let mut sum = LoadSum::default();
         self.accumulate(ctx, &mut sum);

@@ -55,11 +55,6 @@ impl BarLayout {
             bars: vec![bar(-30.2e-3, -8.6e-3, 1.0), bar(-8.6e-3, 8.6e-3, -1.0), bar(8.6e-3, 30.2e-3, 1.0)],
         }
     }
-
-    /// Whether a point lies inside a bar (where the charge model does not give B).
-    pub fn inside_magnet(&self, y_m: f64, w_m: f64) -> bool {
-        self.bars.iter().any(|b| (b.y_min_m..=b.y_max_m).contains(&y_m) && (-b.height_m..=0.0).contains(&w_m))
-    }
 }
 
 /// Adds the field and gradient of one charged sheet to `acc`: the point is `(a, b, d)` from

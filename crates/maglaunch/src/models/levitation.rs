@@ -75,11 +75,6 @@ impl LevitationLaw {
         force
     }
 
-    /// The Meissner part alone, N.
-    pub fn meissner_n(&self, gap_m: f64) -> f64 {
-        self.f0_n * exp(-gap_m / self.decay_length_m)
-    }
-
     /// Stiffness `-dF/dg`, N/m (positive where the force restores).
     pub fn stiffness_n_m(&self, gap_m: f64) -> f64 {
         let lam = self.decay_length_m;

@@ -76,6 +76,26 @@ pub fn push_force<M: ForceModel>(out: &mut Vec<(&'static str, f64)>, model: &M, 
     }
 }
 
+/// A section model's load, if the scenario switched it on: out of line, so that the
+/// right-hand side of a cart without it pays one test (inlined, an absent model's loop
+/// made the whole sum spill: 1,071 -> 1,114 instructions a cart RHS, callgrind), and one with
+/// it a call.
+#[inline(always)]
+pub fn accumulate_section<M: ForceModel>(
+    model: &Option<M>,
+    ctx: &super::ForceContext,
+    sum: &mut super::LoadSum,
+) {
+    if let Some(m) = model {
+        accumulate_out_of_line(m, ctx, sum);
+    }
+}
+
+#[inline(never)]
+fn accumulate_out_of_line<M: ForceModel>(model: &M, ctx: &super::ForceContext, sum: &mut super::LoadSum) {
+    model.accumulate(ctx, sum);
+}
+
 /// Generates a body's model set from its one list (see the module docs). `inputs` are
 /// fields the models read through the context (the wind), not force models; `built` are the
 /// models the scenario's build assembles from several sections; `sections` are the models
@@ -90,8 +110,8 @@ macro_rules! cart_models {
         /// The force models of a cart, in their evaluation order (generated from the list).
         #[derive(Debug, Clone, PartialEq)]
         pub struct CartModels {
-            $( $(#[$im])* pub $iname: $ity, )*
             $( $(#[$bm])* pub $bname: $bty, )*
+            $( $(#[$im])* pub $iname: $ity, )*
             $( $(#[$sm])* pub $sname: Option<$sty>, )*
         }
 
@@ -182,11 +202,12 @@ macro_rules! cart_models {
                 let _ = next;
             }
 
-            /// Every model's load, in list order (the right-hand side's path).
-            #[inline]
+            /// Every model's load, in list order (the right-hand side's path; always inlined
+            /// into it, as the hand-written sum was).
+            #[inline(always)]
             pub fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
                 $( self.$bname.accumulate(ctx, sum); )*
-                $( self.$sname.accumulate(ctx, sum); )*
+                $( $crate::models::registry::accumulate_section(&self.$sname, ctx, sum); )*
             }
 
             /// As [`accumulate`](Self::accumulate), keeping the parts the outputs report.

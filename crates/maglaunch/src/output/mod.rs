@@ -50,12 +50,8 @@ impl SeriesFormat {
     }
 }
 
-/// Writes a run's files into `dir` (no provenance): `timeseries.csv` and `summary.json`.
-pub fn write_run_files(dir: &Path, run: &RunResult) -> io::Result<()> {
-    write_run_files_as(dir, run, SeriesFormat::Csv)
-}
-
-/// As [`write_run_files`], the time series in `format`.
+/// Writes a run's files into `dir` (no provenance): the time series in `format` and
+/// `summary.json`.
 pub fn write_run_files_as(dir: &Path, run: &RunResult, format: SeriesFormat) -> io::Result<()> {
     for e in format.exporters().into_iter().chain([&SummaryJson as &dyn Exporter]) {
         write_atomically(&dir.join(e.file_name()), |w| e.write(run, w))?;

@@ -1,0 +1,23 @@
+//! Fixtures shared by the integration tests (`mod support;` in each test file that needs
+//! them): one way to run a preset, and the scenario's own numbers instead of copies of them.
+#![allow(dead_code)] // each test file uses a part
+
+use maglaunch::launch::RunResult;
+use maglaunch::scenario::Scenario;
+
+/// The preset (or scenario file) with the `--set` style assignments `set`, loaded.
+pub fn scenario(preset: &str, set: &[&str]) -> Scenario {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    Scenario::load(preset, &set).unwrap_or_else(|e| panic!("{preset} {set:?}: {e}"))
+}
+
+/// The preset with `set` applied, built and run to its end.
+pub fn run(preset: &str, set: &[&str]) -> RunResult {
+    let s = scenario(preset, set);
+    s.build().unwrap_or_else(|e| panic!("{preset}: {e}")).run().unwrap_or_else(|e| panic!("{preset}: {e}"))
+}
+
+/// The cart's mass as the preset gives it, kg (never a copy of the number).
+pub fn cart_mass_kg(preset: &str) -> f64 {
+    scenario(preset, &[]).launch().expect("a launch scenario").cart.mass_kg
+}
