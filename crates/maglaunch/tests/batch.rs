@@ -114,9 +114,8 @@ fn sorted(x: &[f64]) -> Vec<f64> {
 fn xval_failure_probability_matches_the_fraction_beyond_the_envelope_limit() {
     // The CoM limit of paper-longitudinal (envelope search), then a uniform CoM offset that
     // straddles it: the failure rate is the fraction of the interval beyond the limit.
-    let load = |o: &[String]| Scenario::load("paper-longitudinal", o);
     let spec = EnvelopeSpec::new("cart.com.x_m", 0.0, 0.5, 1e-4);
-    let limit = find_limit(&load, &[], &spec).unwrap().limit;
+    let limit = find_limit(&base("paper-longitudinal"), &spec).unwrap().limit;
     let (lo, hi) = (limit - 0.03, limit + 0.01);
     let true_rate = (hi - limit) / (hi - lo);
     let b = base("paper-longitudinal");

@@ -1,10 +1,11 @@
 //! Stability limits by multisection over full runs, against the paper's two numbers.
 
 use maglaunch::analysis::envelope::{find_limit, EnvelopeError, EnvelopeSpec};
-use maglaunch::scenario::{Scenario, ScenarioError};
+use maglaunch::batch::Base;
+use maglaunch::scenario::Scenario;
 
-fn loader(name: &'static str) -> impl Fn(&[String]) -> Result<Scenario, ScenarioError> + Sync {
-    move |o: &[String]| Scenario::load(name, o)
+fn base(name: &str, overrides: &[String]) -> Base {
+    Base::new(Scenario::load(name, overrides).unwrap()).unwrap()
 }
 
 fn spec(param: &str, lo: f64, hi: f64, tol: f64) -> EnvelopeSpec {
@@ -15,8 +16,8 @@ fn spec(param: &str, lo: f64, hi: f64, tol: f64) -> EnvelopeSpec {
 fn xval_lateral_offset_limit_is_near_the_papers_5_4_mm() {
     // Paper section 6: beyond 5.4 mm the cart derails. Ours: where the support passes the
     // lateral limit u_b of the effective rail (~5.7 mm at 2.9 mm gap). Within 5 %.
-    let r = find_limit(&loader("paper-lateral"), &[], &spec("initial.lateral_offset_m", 0.0, 0.008, 1e-5))
-        .unwrap();
+    let r =
+        find_limit(&base("paper-lateral", &[]), &spec("initial.lateral_offset_m", 0.0, 0.008, 1e-5)).unwrap();
     assert!((r.limit / 5.4e-3 - 1.0).abs() < 0.05, "limit {} m", r.limit);
     assert!(r.bracket[1] - r.bracket[0] <= 1e-5);
     let fail = r.runs.iter().find(|x| x.value == r.bracket[1]).unwrap();
@@ -29,9 +30,9 @@ fn xval_longitudinal_com_limit_is_16_cm_with_a_4_mm_clearance() {
     // contact clearance of ~4 mm. Within 5 %; without the clearance the limit is beyond 20 cm.
     let clearance = vec!["track.contact_clearance_m=0.004".to_string()];
     let r =
-        find_limit(&loader("paper-longitudinal"), &clearance, &spec("cart.com.x_m", 0.0, 0.5, 1e-3)).unwrap();
+        find_limit(&base("paper-longitudinal", &clearance), &spec("cart.com.x_m", 0.0, 0.5, 1e-3)).unwrap();
     assert!((r.limit / 0.16 - 1.0).abs() < 0.05, "limit {} m", r.limit);
-    let r = find_limit(&loader("paper-longitudinal"), &[], &spec("cart.com.x_m", 0.0, 0.5, 1e-3)).unwrap();
+    let r = find_limit(&base("paper-longitudinal", &[]), &spec("cart.com.x_m", 0.0, 0.5, 1e-3)).unwrap();
     assert!(r.limit > 0.2, "limit {} m", r.limit);
 }
 
@@ -42,21 +43,21 @@ fn regress_envelope_is_the_same_on_one_thread_and_on_many() {
     let pool = |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
     let (one, four) = (pool(1), pool(4));
     assert_eq!((one.current_num_threads(), four.current_num_threads()), (1, 4));
-    let a = one.install(|| find_limit(&loader("paper-lateral"), &[], &s).unwrap());
-    let b = four.install(|| find_limit(&loader("paper-lateral"), &[], &s).unwrap());
+    let a = one.install(|| find_limit(&base("paper-lateral", &[]), &s).unwrap());
+    let b = four.install(|| find_limit(&base("paper-lateral", &[]), &s).unwrap());
     assert!(a.runs.len() > 2, "the search ran rounds beyond its two ends");
     assert_eq!(a, b);
 }
 
 #[test]
 fn regress_brackets_that_do_not_bracket_are_errors() {
-    let e = find_limit(&loader("paper-lateral"), &[], &spec("initial.lateral_offset_m", 0.007, 0.008, 1e-4))
+    let e = find_limit(&base("paper-lateral", &[]), &spec("initial.lateral_offset_m", 0.007, 0.008, 1e-4))
         .unwrap_err();
     assert!(matches!(e, EnvelopeError::LowerFails { .. }), "{e}");
-    let e = find_limit(&loader("paper-lateral"), &[], &spec("initial.lateral_offset_m", 0.0, 0.001, 1e-4))
+    let e = find_limit(&base("paper-lateral", &[]), &spec("initial.lateral_offset_m", 0.0, 0.001, 1e-4))
         .unwrap_err();
     assert!(matches!(e, EnvelopeError::UpperPasses { .. }), "{e}");
-    let e = find_limit(&loader("paper-lateral"), &[], &spec("cart.mass_kgg", 0.0, 1.0, 1e-2)).unwrap_err();
+    let e = find_limit(&base("paper-lateral", &[]), &spec("cart.mass_kgg", 0.0, 1.0, 1e-2)).unwrap_err();
     assert!(matches!(e, EnvelopeError::Scenario { .. }) && e.to_string().contains("mass_kgg"), "{e}");
 }
 
@@ -67,7 +68,7 @@ fn regress_the_lateral_limit_is_not_monotone_and_the_scan_reports_every_change()
     // last; a scan every 0.025 mm finds all three changes, each refined to 1 um.
     use maglaunch::analysis::envelope::TransitionKind::{FailToPass, PassToFail};
     let s = EnvelopeSpec { scan_points: 81, ..spec("initial.lateral_offset_m", 0.004, 0.006, 1e-6) };
-    let r = find_limit(&loader("paper-lateral"), &[], &s).unwrap();
+    let r = find_limit(&base("paper-lateral", &[]), &s).unwrap();
     let kinds: Vec<_> = r.transitions.iter().map(|t| t.kind).collect();
     assert_eq!(kinds, [PassToFail, FailToPass, PassToFail], "{:#?}", r.transitions);
     let at = |k: usize| r.transitions[k].bracket;
@@ -83,8 +84,7 @@ fn regress_the_lateral_limit_is_not_monotone_and_the_scan_reports_every_change()
     assert!((r.scan_spacing - 2.5e-5).abs() < 1e-12 && r.run_length_s == 2.0);
     // The default scan (every 0.5 mm over 0..8 mm) misses the band, and says how coarse it was.
     let coarse =
-        find_limit(&loader("paper-lateral"), &[], &spec("initial.lateral_offset_m", 0.0, 0.008, 1e-5))
-            .unwrap();
+        find_limit(&base("paper-lateral", &[]), &spec("initial.lateral_offset_m", 0.0, 0.008, 1e-5)).unwrap();
     assert_eq!(coarse.transitions.len(), 1);
     assert!((coarse.scan_spacing - 5e-4).abs() < 1e-12);
 }
@@ -97,8 +97,8 @@ fn regress_the_limit_is_found_for_the_stated_run_length() {
         run_length_s: Some(t),
         ..spec("initial.lateral_offset_m", 0.004, 0.0045, 1e-5)
     };
-    let long = find_limit(&loader("paper-lateral"), &[], &s(20.0)).unwrap();
-    let short = find_limit(&loader("paper-lateral"), &[], &s(2.0)).unwrap();
+    let long = find_limit(&base("paper-lateral", &[]), &s(20.0)).unwrap();
+    let short = find_limit(&base("paper-lateral", &[]), &s(2.0)).unwrap();
     assert_eq!((long.run_length_s, short.run_length_s), (20.0, 2.0));
     assert!((long.limit - 4.356e-3).abs() < 2e-5, "20 s: {}", long.limit);
     assert!((short.limit - 4.375e-3).abs() < 2e-5, "2 s: {}", short.limit);
@@ -109,6 +109,6 @@ fn regress_the_limit_is_found_for_the_stated_run_length() {
         .filter(|r| !r.passed)
         .any(|r| r.outcome.contains("derail at") && !r.outcome.contains("at 1."));
     assert!(late, "the 20 s runs fail after 2 s: {:?}", long.runs);
-    let e = find_limit(&loader("paper-lateral"), &[], &s(-1.0)).unwrap_err();
+    let e = find_limit(&base("paper-lateral", &[]), &s(-1.0)).unwrap_err();
     assert!(e.to_string().contains("run length = -1.0 s"), "{e}");
 }

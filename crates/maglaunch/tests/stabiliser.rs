@@ -96,9 +96,9 @@ fn regress_the_lateral_limit_with_the_stabiliser_beside_the_passive_one() {
         run_length_s: Some(20.0),
         ..EnvelopeSpec::new("initial.lateral_offset_m", 0.004, 0.006, 1e-5)
     };
-    let load = |name: &'static str| move |o: &[String]| Scenario::load(name, o);
-    let passive = find_limit(&load("paper-lateral"), &[], &spec).unwrap();
-    let active = find_limit(&load("lateral-stabilised"), &[], &spec).unwrap();
+    let base = |name: &str| maglaunch::batch::Base::new(Scenario::load(name, &[]).unwrap()).unwrap();
+    let passive = find_limit(&base("paper-lateral"), &spec).unwrap();
+    let active = find_limit(&base("lateral-stabilised"), &spec).unwrap();
     assert!((passive.limit - 4.356e-3).abs() < 2e-5, "passive {}", passive.limit);
     assert!((active.limit - 5.697e-3).abs() < 2e-5, "stabilised {}", active.limit);
     let fail = active.runs.iter().find(|r| r.value == active.bracket[1]).unwrap();

@@ -4,6 +4,7 @@
 use crate::Outcome;
 use anyhow::{bail, Context};
 use maglaunch::analysis::envelope::{find_limit, EnvelopeResult, EnvelopeSpec, TransitionKind};
+use maglaunch::batch::Base;
 use maglaunch::output::{publish_dir, write_json_atomically, write_provenance, Provenance};
 use maglaunch::scenario::{Config, Scenario};
 use std::path::PathBuf;
@@ -69,9 +70,7 @@ pub fn execute(a: Args) -> anyhow::Result<Outcome> {
         run_length_s: a.run_length_s,
         ..EnvelopeSpec::new(param, lo, hi, a.tol.unwrap_or(1e-3 * (hi - lo)))
     };
-    let scenario = a.scenario.to_owned();
-    let load = move |o: &[String]| Scenario::load(&scenario, o);
-    let result = find_limit(&load, &a.overrides, &spec)?;
+    let result = find_limit(&Base::new(base.clone())?, &spec)?;
     let provenance = Provenance {
         wall_s: Some(started.elapsed().as_secs_f64()),
         ..Provenance::of_scenario(format!("envelope {} --param {}", a.scenario, spec.param), &base)

@@ -21,10 +21,13 @@
 //! parameter (`run_length_s`, the scenario's `simulation.t_end_s` when absent) and reports it.
 //!
 //! The points of a round do not depend on the number of threads, so the result is the same
-//! on any machine.
+//! on any machine. Each trial sets its value by path on the batch's typed base
+//! ([`Base::with`](crate::batch::Base::with)), as a sweep does: the path is checked once, no
+//! text is parsed per point.
 
-use crate::launch::{RunError, RunStatus};
-use crate::scenario::{Scenario, ScenarioError};
+use crate::batch::{Base, ParamPath, ParamValue};
+use crate::launch::{RunError, RunStatus, Simulation};
+use crate::scenario::ScenarioError;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -119,17 +122,31 @@ pub enum EnvelopeError {
     Invalid(String),
 }
 
-/// Runs the scenario with `param = value` (after `overrides`); scenario errors abort.
-fn trial(
-    load: &(dyn Fn(&[String]) -> Result<Scenario, ScenarioError> + Sync),
-    overrides: &[String],
-    param: &str,
-    value: f64,
-) -> Result<EnvelopeRun, EnvelopeError> {
-    let mut all = overrides.to_vec();
-    all.push(format!("{param}={value:e}"));
-    let scenario_err = |source| EnvelopeError::Scenario { param: param.to_owned(), value, source };
-    let sim = load(&all).and_then(|c| c.build()).map_err(scenario_err)?;
+/// The inputs of one trial, typed once: the parameter's path and, if the search sets the
+/// run length, `simulation.t_end_s` with it.
+struct TrialInputs {
+    param: ParamPath,
+    run_length: Option<(ParamPath, f64)>,
+}
+
+impl TrialInputs {
+    /// The batch's values of a trial at `value`.
+    fn values(&self, value: f64) -> Vec<(ParamPath, ParamValue)> {
+        let mut values = vec![(self.param.clone(), ParamValue::Number(value))];
+        values.extend(self.run_length.iter().map(|(p, t)| (p.clone(), ParamValue::Number(*t))));
+        values
+    }
+
+    /// The simulation of a trial at `value`; scenario errors abort the search.
+    fn simulation(&self, base: &Base, value: f64) -> Result<Simulation, EnvelopeError> {
+        let scenario_err = |source| EnvelopeError::Scenario { param: self.param.to_string(), value, source };
+        base.with(&self.values(value)).and_then(|s| s.build()).map_err(scenario_err)
+    }
+}
+
+/// Runs the base with `param = value` (through the batch's typed inputs, as a sweep does).
+fn trial(base: &Base, inputs: &TrialInputs, value: f64) -> Result<EnvelopeRun, EnvelopeError> {
+    let sim = inputs.simulation(base, value)?;
     let (passed, outcome) = match sim.run() {
         Ok(r) => match r.status {
             RunStatus::Completed => (true, "completed".to_owned()),
@@ -187,26 +204,26 @@ fn check_spec(spec: &EnvelopeSpec) -> Result<(), String> {
 }
 
 /// Finds the limit of `spec.param` (and every other change of outcome the scan sees) for the
-/// scenario that `load` gives (with its overrides).
-pub fn find_limit(
-    load: &(dyn Fn(&[String]) -> Result<Scenario, ScenarioError> + Sync),
-    overrides: &[String],
-    spec: &EnvelopeSpec,
-) -> Result<EnvelopeResult, EnvelopeError> {
+/// scenario `base` (its overrides applied), each trial's value set by path as a batch sets it.
+pub fn find_limit(base: &Base, spec: &EnvelopeSpec) -> Result<EnvelopeResult, EnvelopeError> {
     check_spec(spec).map_err(EnvelopeError::Invalid)?;
-    let mut overrides = overrides.to_vec();
-    if let Some(t) = spec.run_length_s {
-        overrides.push(format!("simulation.t_end_s={t:e}"));
-    }
+    let path_err = |source| EnvelopeError::Scenario { param: spec.param.clone(), value: spec.lo, source };
+    let inputs = TrialInputs {
+        param: base.path(&spec.param).map_err(path_err)?,
+        run_length: match spec.run_length_s {
+            Some(t) => Some((base.path("simulation.t_end_s").map_err(path_err)?, t)),
+            None => None,
+        },
+    };
     let run_length_s = match spec.run_length_s {
         Some(t) => t,
-        None => run_length_of(load, &overrides, &spec.param, spec.lo)?,
+        // The scenario's own (with `param = lo` applied: the parameter may be the run length).
+        None => inputs.simulation(base, spec.lo)?.t_end_s,
     };
     let run_all = |values: Vec<f64>| -> Result<Vec<EnvelopeRun>, EnvelopeError> {
         // Every trial's result, then the first error in value order: the same message
         // whichever thread fails first.
-        let results: Vec<_> =
-            values.into_par_iter().map(|v| trial(load, &overrides, &spec.param, v)).collect();
+        let results: Vec<_> = values.into_par_iter().map(|v| trial(base, &inputs, v)).collect();
         results.into_iter().collect()
     };
     let n = spec.scan_points;
@@ -247,20 +264,6 @@ pub fn find_limit(
         run_length_s,
         runs,
     })
-}
-
-/// The scenario's own run length (with `param = value` applied).
-fn run_length_of(
-    load: &(dyn Fn(&[String]) -> Result<Scenario, ScenarioError> + Sync),
-    overrides: &[String],
-    param: &str,
-    value: f64,
-) -> Result<f64, EnvelopeError> {
-    let mut all = overrides.to_vec();
-    all.push(format!("{param}={value:e}"));
-    let scenario_err = |source| EnvelopeError::Scenario { param: param.to_owned(), value, source };
-    let sim = load(&all).and_then(|c| c.build()).map_err(scenario_err)?;
-    Ok(sim.t_end_s)
 }
 
 type RunAll<'a> = dyn Fn(Vec<f64>) -> Result<Vec<EnvelopeRun>, EnvelopeError> + 'a;

@@ -6,6 +6,7 @@
 //! unpublished parameters can promise.
 
 use crate::analysis::envelope::{find_limit, EnvelopeError, EnvelopeSpec};
+use crate::batch::Base;
 use crate::launch::metrics::{CartMetrics, LateralMetrics};
 use crate::launch::{RunResult, Simulation};
 use crate::models::field_levitation::FieldLevitation;
@@ -401,9 +402,9 @@ pub fn takeoff_claims(r: &TakeoffRuns<'_>) -> Vec<Claim> {
 /// runs; tens of milliseconds).
 pub fn envelope_claims() -> Result<Vec<Claim>, EnvelopeError> {
     let search = |name: &'static str, overrides: &[String], param: &str, hi: f64, tol: f64| {
-        let load = move |o: &[String]| Scenario::load(name, o);
-        let spec = EnvelopeSpec::new(param, 0.0, hi, tol);
-        find_limit(&load, overrides, &spec).map(|r| r.limit)
+        let scenario_err = |source| EnvelopeError::Scenario { param: param.to_owned(), value: 0.0, source };
+        let base = Scenario::load(name, overrides).and_then(Base::new).map_err(scenario_err)?;
+        find_limit(&base, &EnvelopeSpec::new(param, 0.0, hi, tol)).map(|r| r.limit)
     };
     let lateral = search("paper-lateral", &[], "initial.lateral_offset_m", 0.008, 1e-5)?;
     let clearance = ["track.contact_clearance_m=0.004".to_string()];

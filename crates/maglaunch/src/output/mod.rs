@@ -11,15 +11,19 @@ pub mod channels;
 mod csv_table;
 mod parquet_table;
 mod provenance;
+mod publish;
 mod summary;
 pub mod table;
+mod utc;
 
 pub use atomic::{abandon_unfinished_writes, create_output_dir, write_atomically, write_json_atomically};
 pub use channels::{channel, channels_of, Channel, Source, CART_CHANNELS, TIME, UAV_CHANNELS};
 pub use csv_table::{format_number, TimeseriesCsv};
 pub use parquet_table::{timeseries_table, TimeseriesParquet};
-pub use provenance::{check_target, publish_dir, utc_now, OutputError, Provenance, COMMIT};
+pub use provenance::{Provenance, COMMIT};
+pub use publish::{check_target, publish_dir, OutputError};
 pub use summary::{Summary, SummaryJson};
+pub use utc::utc_now;
 
 use crate::launch::RunResult;
 use std::io;
