@@ -1,13 +1,13 @@
 //! The cart's models: the one list. Its order is the order of evaluation (JSBSim-style,
 //! documented so that outputs are reproducible): gravity, levitation, rail contact, motor,
 //! aerodynamic drag, stator guide, lateral stabiliser, the mounted UAV's aerodynamics while
-//! it rides the cart, then the models with a scenario section of their own. The states the
-//! models own follow the body's 13 in the same order (the motor's lag, then the
-//! stabiliser's two forces, then any section model's).
+//! it rides the cart, magnetic drag. The states the models own follow the body's 13 in the
+//! same order (the motor's lag, then the stabiliser's two forces, then any later model's).
 //!
 //! A new model is its file (a [`ForceModel`], and a [`Section`](super::registry::Section)
-//! for its `[section]`) and one line in `sections` below: the registry
-//! ([`cart_models!`](crate::cart_models)) does the rest (see `docs/architecture.md`).
+//! for its `[section]`) and one line `name: section Type,` below, at its place in the order:
+//! the registry ([`cart_models!`](crate::cart_models)) does the rest (see
+//! `docs/architecture.md`).
 
 use super::aero::CartDrag;
 use super::contact::RailContact;
@@ -26,7 +26,7 @@ crate::cart_models! {
         /// The wind the models see (through the context), not a force model.
         wind: WindField,
     }
-    built {
+    models {
         gravity: Gravity,
         levitation: Suspension,
         contact: RailContact,
@@ -37,9 +37,7 @@ crate::cart_models! {
         stabiliser: Option<LateralStabiliser>,
         /// The UAV's aerodynamics while it rides the cart (takeoffs).
         payload: Option<MountedUav>,
-    }
-    sections {
         /// `[magnetic_drag]`: eddy-current drag along the track.
-        magnetic_drag: MagneticDrag,
+        magnetic_drag: section MagneticDrag,
     }
 }

@@ -96,23 +96,53 @@ fn accumulate_out_of_line<M: ForceModel>(model: &M, ctx: &super::ForceContext, s
     model.accumulate(ctx, sum);
 }
 
-/// Generates a body's model set from its one list (see the module docs). `inputs` are
-/// fields the models read through the context (the wind), not force models; `built` are the
-/// models the scenario's build assembles from several sections; `sections` are the models
-/// with a section of their own, evaluated after the built ones, in their order.
+/// Generates a body's model set from its one list (see the module docs; a tt-muncher sorts
+/// the entries into the ordered list, the built ones and the sections): `inputs` are fields
+/// the models read through the context (the wind), not force models; `models` is the list in
+/// evaluation order, each entry `name: Type` (a model the scenario's build assembles from
+/// several sections) or `name: section Type` (a [`Section`] model, built from `[name]`, its
+/// field an `Option<Type>`).
 #[macro_export]
 macro_rules! cart_models {
-    (
-        inputs { $( $(#[$im:meta])* $iname:ident : $ity:ty, )* }
-        built { $( $(#[$bm:meta])* $bname:ident : $bty:ty, )* }
-        sections { $( $(#[$sm:meta])* $sname:ident : $sty:ty, )* }
+    (inputs { $($inputs:tt)* } models { $($models:tt)* }) => {
+        $crate::cart_models!(@munch [$($inputs)*] [] [] [] $($models)*);
+    };
+    // A section model: in the ordered list (as an optional field) and in the sections.
+    (@munch [$($inputs:tt)*] [$($all:tt)*] [$($built:tt)*] [$($secs:tt)*]
+        $(#[$m:meta])* $name:ident : section $ty:ty, $($rest:tt)*) => {
+        $crate::cart_models!(@munch [$($inputs)*]
+            [$($all)* ($(#[$m])* section $name : Option<$ty>)]
+            [$($built)*]
+            [$($secs)* ($(#[$m])* $name : $ty)]
+            $($rest)*);
+    };
+    // A built model: in the ordered list and in the built ones.
+    (@munch [$($inputs:tt)*] [$($all:tt)*] [$($built:tt)*] [$($secs:tt)*]
+        $(#[$m:meta])* $name:ident : $ty:ty, $($rest:tt)*) => {
+        $crate::cart_models!(@munch [$($inputs)*]
+            [$($all)* ($(#[$m])* built $name : $ty)]
+            [$($built)* ($(#[$m])* $name : $ty)]
+            [$($secs)*]
+            $($rest)*);
+    };
+    // A section model's load out of line, a built one's inlined.
+    (@accumulate section $field:expr, $ctx:expr, $sum:expr) => {
+        $crate::models::registry::accumulate_section(&$field, $ctx, $sum)
+    };
+    (@accumulate built $field:expr, $ctx:expr, $sum:expr) => {
+        $field.accumulate($ctx, $sum)
+    };
+    (@munch
+        [$( $(#[$im:meta])* $iname:ident : $ity:ty, )*]
+        [$( ($(#[$am:meta])* $akind:ident $aname:ident : $aty:ty) )*]
+        [$( ($(#[$bm:meta])* $bname:ident : $bty:ty) )*]
+        [$( ($(#[$sm:meta])* $sname:ident : $sty:ty) )*]
     ) => {
         /// The force models of a cart, in their evaluation order (generated from the list).
         #[derive(Debug, Clone, PartialEq)]
         pub struct CartModels {
-            $( $(#[$bm])* pub $bname: $bty, )*
+            $( $(#[$am])* pub $aname: $aty, )*
             $( $(#[$im])* pub $iname: $ity, )*
-            $( $(#[$sm])* pub $sname: Option<$sty>, )*
         }
 
         /// The models the scenario's build assembles itself (the section models are built
@@ -197,8 +227,7 @@ macro_rules! cart_models {
             /// Gives each model with states its first index, in list order.
             pub fn place_states(&mut self) {
                 let mut next = 0;
-                $( self.$bname.place_states(next); next += self.$bname.state_len(); )*
-                $( self.$sname.place_states(next); next += self.$sname.state_len(); )*
+                $( self.$aname.place_states(next); next += self.$aname.state_len(); )*
                 let _ = next;
             }
 
@@ -206,34 +235,30 @@ macro_rules! cart_models {
             /// into it, as the hand-written sum was).
             #[inline(always)]
             pub fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
-                $( self.$bname.accumulate(ctx, sum); )*
-                $( $crate::models::registry::accumulate_section(&self.$sname, ctx, sum); )*
+                $( $crate::cart_models!(@accumulate $akind self.$aname, ctx, sum); )*
             }
 
             /// As [`accumulate`](Self::accumulate), keeping the parts the outputs report.
             pub fn accumulate_observed(&self, ctx: &ForceContext, sum: &mut LoadSum, parts: &mut ObservedLoads) {
-                $( self.$bname.accumulate_observed(ctx, sum, parts); )*
-                $( self.$sname.accumulate_observed(ctx, sum, parts); )*
+                $( self.$aname.accumulate_observed(ctx, sum, parts); )*
             }
 
             /// Each present model's force magnitude (N) in the context, in list order.
             pub fn forces_n(&self, ctx: &ForceContext) -> Vec<(&'static str, f64)> {
                 let mut out = Vec::new();
-                $( $crate::models::registry::push_force(&mut out, &self.$bname, ctx); )*
-                $( $crate::models::registry::push_force(&mut out, &self.$sname, ctx); )*
+                $( $crate::models::registry::push_force(&mut out, &self.$aname, ctx); )*
                 out
             }
 
             /// Number of states the models own together.
             pub fn state_len(&self) -> usize {
-                0 $( + self.$bname.state_len() )* $( + self.$sname.state_len() )*
+                0 $( + self.$aname.state_len() )*
             }
 
             /// The derivatives of the models' own states, indexed as the context's.
             #[inline]
             pub fn state_derivative(&self, ctx: &ForceContext, d: &mut [f64]) {
-                $( self.$bname.state_derivative(ctx, d); )*
-                $( self.$sname.state_derivative(ctx, d); )*
+                $( self.$aname.state_derivative(ctx, d); )*
             }
         }
     };
