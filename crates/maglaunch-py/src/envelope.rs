@@ -4,7 +4,6 @@
 use crate::errors::{guarded, panic_text, scenario_error, InternalError};
 use crate::scenario::PyScenario;
 use maglaunch::analysis::envelope::{find_limit, EnvelopeError, EnvelopeSpec};
-use maglaunch::batch::Base;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -23,12 +22,12 @@ pub(crate) fn envelope(
     points: usize,
 ) -> PyResult<String> {
     guarded(|| {
-        let base = Base::new(scenario.scenario().clone()).map_err(|e| scenario_error(py, &e))?;
+        let base = &scenario.base;
         let spec = EnvelopeSpec {
             points_per_round: points,
             ..EnvelopeSpec::new(param, lo, hi, tol.unwrap_or(1e-3 * (hi - lo)))
         };
-        let result = py.detach(|| catch_unwind(AssertUnwindSafe(|| find_limit(&base, &spec))));
+        let result = py.detach(|| catch_unwind(AssertUnwindSafe(|| find_limit(base, &spec))));
         match result {
             Ok(Ok(r)) => serde_json::to_string(&r).map_err(|e| PyRuntimeError::new_err(e.to_string())),
             Ok(Err(EnvelopeError::Scenario { source, .. })) => Err(scenario_error(py, &source)),
