@@ -8,8 +8,10 @@
 //! model (not in the sum), built it from the wrong section, scaled it per support wrongly or
 //! dropped a swept value would miss this curve.
 
+use maglaunch::batch::montecarlo::MonteCarlo;
 use maglaunch::batch::sweep::{Grid, Sweep};
 use maglaunch::batch::{self, Base, BatchOptions, Progress, Values};
+use maglaunch::scenario::config::{DispersionConfig, DistributionConfig, MonteCarloConfig};
 use maglaunch::scenario::Scenario;
 
 /// The cart of paper 4.1 coasting from 5 m/s: no thrust, no air drag, CoM over the centre
@@ -70,6 +72,29 @@ fn analytic_a_sweep_over_the_new_key_runs_without_a_prior_set() {
     for (c, v) in c.iter().zip(v) {
         let (c, v) = (c.unwrap(), v.unwrap());
         let expected = 5.0 * (-c * 1.0 / mass_kg).exp();
+        assert!((v - expected).abs() < 1e-5 * expected, "c = {c}: v = {v}, expected {expected}");
+    }
+}
+
+#[test]
+fn analytic_a_monte_carlo_disperses_the_new_key_without_a_prior_set() {
+    let base = Base::new(coasting(&[])).unwrap();
+    let dispersion = DispersionConfig {
+        path: "magnetic_drag.c_n_s_m".into(),
+        distribution: DistributionConfig::Uniform { lo: 0.2, hi: 1.2 },
+    };
+    let cfg = MonteCarloConfig { runs: 6, seed: 3, dispersions: vec![dispersion] };
+    let mc = MonteCarlo::new(&base, &cfg).unwrap();
+    let table =
+        batch::montecarlo_table(&base, &mc, 0..6, &BatchOptions::default(), &Progress::default()).unwrap();
+    let Some(Values::Float(c)) = table.column("magnetic_drag.c_n_s_m") else { panic!("no input column") };
+    let Some(Values::Float(v)) = table.column("cart_final_speed_m_s") else { panic!("no final speed") };
+    let mass_kg = base.scenario().launch().unwrap().cart.mass_kg;
+    assert_eq!(c.len(), 6);
+    for (c, v) in c.iter().zip(v) {
+        let (c, v) = (c.unwrap(), v.unwrap());
+        assert!((0.2..=1.2).contains(&c), "{c}");
+        let expected = 5.0 * (-c / mass_kg).exp();
         assert!((v - expected).abs() < 1e-5 * expected, "c = {c}: v = {v}, expected {expected}");
     }
 }

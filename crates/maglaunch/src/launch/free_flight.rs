@@ -156,9 +156,9 @@ impl Phase<BODY_STATE_LEN> for FreeFlight {
     fn model_forces_n(&self, t_s: f64, y: &[f64; BODY_STATE_LEN]) -> Vec<(&'static str, f64)> {
         let ctx = self.context(t_s, y);
         vec![
-            ("gravity", self.gravity.wrench(&ctx).force_norm_if_finite()),
-            ("UAV aerodynamics", self.aero.loads(&ctx).wrench().force_norm_if_finite()),
-            ("UAV thrust", self.thrust.wrench(&ctx).force_norm_if_finite()),
+            (Gravity::NAME, self.gravity.wrench(&ctx).force_norm_if_finite()),
+            (UavAerodynamics::NAME, self.aero.loads(&ctx).wrench().force_norm_if_finite()),
+            (UavThrust::NAME, self.thrust.wrench(&ctx).force_norm_if_finite()),
         ]
     }
 
