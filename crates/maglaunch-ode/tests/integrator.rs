@@ -219,8 +219,12 @@ fn analytic_max_step_is_respected() {
         let opts = Options::new(method, 1e-6, 1e-8).max_step(0.01);
         let mut it = maglaunch_ode::Integrator::new(&sys, opts, 0.0, [1.0], 1.0).unwrap();
         let mut longest: f64 = 0.0;
-        while it.step(&sys).unwrap() != maglaunch_ode::StepOutcome::Finished {
-            longest = longest.max(it.t_s() - it.t_old_s());
+        loop {
+            let outcome = it.step(&sys).unwrap();
+            longest = longest.max(it.t_s() - it.t_old_s()); // the last step's too
+            if outcome == maglaunch_ode::StepOutcome::Finished {
+                break;
+            }
         }
         assert!(longest <= 0.01 * (1.0 + 1e-12), "{method:?}: a step of {longest}");
         assert!(it.stats().steps_accepted >= 100, "{method:?}: {}", it.stats().steps_accepted);

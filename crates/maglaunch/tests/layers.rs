@@ -66,29 +66,74 @@ fn module_path(path: &Path) -> Vec<String> {
     parts
 }
 
-/// The identifiers that follow `prefix` in `code` (`crate::launch::x` -> `launch`), including
-/// those inside a brace group (`super::{a::X, Y}` -> `a`, `Y`).
-fn names_after(code: &str, prefix: &str) -> BTreeSet<String> {
-    let mut out = BTreeSet::new();
-    let ident = |s: &str| s.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect::<String>();
+/// The paths that follow `prefix` in `code`, as key lists: `crate::launch::rows::X` ->
+/// `[launch, rows, X]`; a brace group expands, nested ones too (`crate::{a::{b::X, Y}, c}`
+/// -> `[a, b, X]`, `[a, Y]`, `[c]`); `super::super::x` keeps its second `super`.
+fn paths_after(code: &str, prefix: &str) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
     for (i, _) in code.match_indices(prefix) {
         let before = code[..i].chars().last();
-        if before.is_some_and(|c| c.is_alphanumeric() || c == '_') {
-            continue; // `mycrate::`, `$crate::` counts (a macro's path into this crate)
+        if before.is_some_and(|c| c.is_alphanumeric() || c == '_') || code[..i].ends_with("::") {
+            // `mycrate::`, or the second `super` of `super::super::` (read with the first);
+            // `$crate::` counts (a macro's path into this crate).
+            continue;
         }
-        let rest = &code[i + prefix.len()..];
-        if let Some(group) = rest.strip_prefix('{') {
-            let inner = &group[..group.find('}').unwrap_or(group.len())];
-            // `a::X` names module `a`; a bare `Item` the module the prefix is (its facade).
-            for item in inner.split(',') {
-                out.insert(ident(item.trim()));
+        expand(&code[i + prefix.len()..], Vec::new(), &mut out);
+    }
+    out.retain(|p| p.first().is_some_and(|k| !k.is_empty() && k != "self"));
+    out
+}
+
+/// Expands one path (or brace group) at the start of `rest` under `head` into `out`.
+fn expand(rest: &str, head: Vec<String>, out: &mut Vec<Vec<String>>) {
+    let rest = rest.trim_start();
+    if let Some(group) = rest.strip_prefix('{') {
+        // The group's items, split at top-level commas.
+        let (mut depth, mut start) = (0usize, 0usize);
+        let mut items = Vec::new();
+        for (j, c) in group.char_indices() {
+            match c {
+                '{' => depth += 1,
+                '}' if depth == 0 => {
+                    items.push(&group[start..j]);
+                    break;
+                }
+                '}' => depth -= 1,
+                ',' if depth == 0 => {
+                    items.push(&group[start..j]);
+                    start = j + 1;
+                }
+                _ => {}
             }
+        }
+        for item in items.into_iter().filter(|i| !i.trim().is_empty()) {
+            expand(item, head.clone(), out);
+        }
+        return;
+    }
+    let ident: String = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+    let mut path = head;
+    path.push(ident.clone());
+    match rest[ident.len()..].strip_prefix("::") {
+        Some(more) if !ident.is_empty() => expand(more, path, out),
+        _ => out.push(path),
+    }
+}
+
+/// The module a path names: its longest prefix that is a module of the crate (`[launch,
+/// rows, Observation]` -> `launch/rows`), from `base` (the crate's root or a `super`).
+fn module_of(base: &[String], path: &[String], modules: &BTreeSet<Vec<String>>) -> Vec<String> {
+    let mut at = base.to_vec();
+    let mut best = at.clone();
+    for key in path {
+        at.push(key.clone());
+        if modules.contains(&at) {
+            best = at.clone();
         } else {
-            out.insert(ident(rest));
+            break;
         }
     }
-    out.retain(|s| !s.is_empty() && s != "self");
-    out
+    best
 }
 
 /// Each file (by module path) and the module paths it imports.
@@ -102,21 +147,25 @@ fn import_graph() -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
         let is_facade = file.file_name().is_some_and(|n| n == "mod.rs");
         let code = code_of(file);
         let mut targets = BTreeSet::new();
-        for top in names_after(&code, "crate::") {
-            targets.insert(vec![top]);
+        for path in paths_after(&code, "crate::") {
+            targets.insert(module_of(&[], &path, &modules));
         }
-        // `super::x` from `a/b.rs` is `a/x` (or `a/mod.rs` itself for an item defined there).
-        let parent: Vec<String> = me[..me.len().saturating_sub(1)].to_vec();
-        for name in names_after(&code, "super::") {
-            let mut sibling = parent.clone();
-            sibling.push(name);
-            targets.insert(if modules.contains(&sibling) { sibling } else { parent.clone() });
+        // `super::x` from `a/b.rs` (module `a::b`) starts at `a`; from `a/mod.rs` (module
+        // `a`) at the crate root; each further `super` one level up.
+        for path in paths_after(&code, "super::") {
+            let mut base = me[..me.len().saturating_sub(1)].to_vec();
+            let mut rest = &path[..];
+            while rest.first().is_some_and(|k| k == "super") {
+                base.pop();
+                rest = &rest[1..];
+            }
+            targets.insert(module_of(&base, rest, &modules));
         }
         if is_facade {
             // A facade's own files are re-exported, not imported.
             targets.retain(|t| !(t.len() > me.len() && t.starts_with(&me)));
         }
-        targets.retain(|t| *t != me && modules.contains(t));
+        targets.retain(|t| *t != me && !t.is_empty() && modules.contains(t));
         graph.insert(me, targets);
     }
     graph
@@ -183,9 +232,21 @@ fn analytic_no_two_files_import_each_other_around_a_circle() {
 
 #[test]
 fn analytic_the_reader_finds_the_imports_it_is_shown() {
-    let code = "use crate::launch::{A, B};\nuse super::{rows::X, error::RunError, Item};\nlet x = $crate::models::f();";
-    let crate_names: Vec<String> = names_after(code, "crate::").into_iter().collect();
-    assert_eq!(crate_names, ["launch", "models"]);
-    let super_names: Vec<String> = names_after(code, "super::").into_iter().collect();
-    assert_eq!(super_names, ["Item", "error", "rows"]);
+    let code =
+        "use crate::{launch::{rows::A, B}, scenario::C};\nuse super::{rows::X, error::RunError, Item};\n\
+                let x = $crate::models::f(); use super::super::output::Y;";
+    let crate_paths = paths_after(code, "crate::");
+    let tops: BTreeSet<&str> = crate_paths.iter().map(|p| p[0].as_str()).collect();
+    assert_eq!(tops, BTreeSet::from(["launch", "models", "scenario"]), "{crate_paths:?}");
+    assert!(crate_paths.contains(&vec!["launch".into(), "rows".into(), "A".into()]), "{crate_paths:?}");
+    let super_paths = paths_after(code, "super::");
+    let firsts: BTreeSet<&str> = super_paths.iter().map(|p| p[0].as_str()).collect();
+    assert_eq!(firsts, BTreeSet::from(["Item", "error", "rows", "super"]), "{super_paths:?}");
+    // Resolved against the crate's modules: the longest prefix that is one.
+    let modules: BTreeSet<Vec<String>> =
+        [vec!["launch".to_owned()], vec!["launch".to_owned(), "rows".to_owned()]].into_iter().collect();
+    let rows = vec!["launch".to_owned(), "rows".to_owned(), "A".to_owned()];
+    assert_eq!(module_of(&[], &rows, &modules), ["launch", "rows"]);
+    let facade = vec!["launch".to_owned(), "Simulation".to_owned()];
+    assert_eq!(module_of(&[], &facade, &modules), ["launch"]);
 }

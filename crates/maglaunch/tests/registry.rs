@@ -11,7 +11,7 @@
 use maglaunch::batch::montecarlo::MonteCarlo;
 use maglaunch::batch::sweep::{Grid, Sweep};
 use maglaunch::batch::{self, Base, BatchOptions, Progress, Values};
-use maglaunch::scenario::config::{DispersionConfig, DistributionConfig, MonteCarloConfig};
+use maglaunch::scenario::config::{DispersionConfig, DistributionConfig, ModelSections, MonteCarloConfig};
 use maglaunch::scenario::Scenario;
 
 /// The cart of paper 4.1 coasting from 5 m/s: no thrust, no air drag, CoM over the centre
@@ -96,6 +96,18 @@ fn analytic_a_monte_carlo_disperses_the_new_key_without_a_prior_set() {
         assert!((0.2..=1.2).contains(&c), "{c}");
         let expected = 5.0 * (-c / mass_kg).exp();
         assert!((v - expected).abs() < 1e-5 * expected, "c = {c}: v = {v}, expected {expected}");
+    }
+}
+
+#[test]
+fn analytic_no_model_section_shadows_a_scenario_field() {
+    // The sections are taken out of the scenario's table before the rest is typed: a section
+    // named as one of the scenario's own fields would silently take that field's table.
+    let text = Scenario::load("paper-takeoff-calm", &[]).unwrap().resolved_toml().unwrap();
+    let keys: Vec<String> = toml::from_str::<toml::Table>(&text).unwrap().keys().cloned().collect();
+    assert!(keys.len() > 10 && keys.contains(&"stator".to_owned()), "{keys:?}");
+    for name in ModelSections::NAMES {
+        assert!(!keys.contains(&(*name).to_owned()), "section `{name}` is also a scenario field");
     }
 }
 

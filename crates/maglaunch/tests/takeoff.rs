@@ -79,6 +79,39 @@ fn xval_every_section_5_direction_claim_holds() {
 }
 
 #[test]
+fn analytic_levitation_force_follows_the_cart_lift_through_the_gust() {
+    // Paper Fig. 17b. The cart's lift is L = 1/2 rho ClA v_air^2 (up). A 1 s gust is slow
+    // against the ~9 Hz heave, so the supports carry what the lift no longer does:
+    // F_lev(gust) - F_lev(calm) = L(calm) - L(gust), row by row. Over the gust's middle
+    // (2.6-3.3 s) the two agree to 5 % of the peak change (seen: 1 %; 5 % at 2.5 s, where
+    // the rising gust still excites the heave). A gust on the wrong axis, a lift that ignores
+    // the wind, or a levitation force that does not carry it fails.
+    let (calm, gust) = (run("paper-takeoff-calm"), run("paper-gust-tailwind"));
+    let cfg = support::scenario("paper-gust-tailwind", &[]);
+    let aero = &cfg.launch().unwrap().aero;
+    let lift = |r: &RunResult, i: usize| {
+        let v_air = r.cart[i].velocity_t_m_s.x - r.uav[i].obs.wind_t_m_s.x;
+        0.5 * aero.air_density_kg_m3 * aero.cla_m2 * v_air * v_air
+    };
+    let window: Vec<usize> =
+        (0..gust.cart.len()).filter(|&i| (2.6..=3.3).contains(&gust.cart[i].t_s)).collect();
+    assert!(window.len() > 500, "{} rows", window.len());
+    let change = |i: usize| {
+        assert_eq!(calm.cart[i].t_s, gust.cart[i].t_s, "one time grid");
+        (
+            gust.cart[i].levitation_force_n() - calm.cart[i].levitation_force_n(),
+            lift(&calm, i) - lift(&gust, i),
+        )
+    };
+    let peak = window.iter().map(|&i| change(i).1.abs()).fold(0.0, f64::max);
+    assert!(peak > 0.5, "the gust changes the cart's lift by {peak} N");
+    for &i in &window {
+        let (d_lev, d_lift) = change(i);
+        assert!((d_lev - d_lift).abs() < 0.05 * peak, "t = {}: {d_lev} N vs {d_lift} N", gust.cart[i].t_s);
+    }
+}
+
+#[test]
 fn analytic_mount_force_carries_the_weight_at_rest_and_vanishes_at_separation() {
     let r = run("paper-takeoff-calm");
     let cfg = support::scenario("paper-takeoff-calm", &[]);

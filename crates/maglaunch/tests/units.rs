@@ -8,6 +8,7 @@
 
 use maglaunch::batch::sweep::{Grid, Sweep};
 use maglaunch::batch::{self, Base, BatchOptions, Progress, Table, METRICS};
+use maglaunch::scenario::config::ModelSections;
 use maglaunch::scenario::presets::PRESETS;
 use maglaunch::scenario::units::unit_of;
 use maglaunch::scenario::Scenario;
@@ -38,6 +39,13 @@ fn analytic_every_numeric_field_of_every_preset_has_a_declared_unit() {
             paths.into_iter().filter(|p| unit_of(p).is_none()).map(|p| format!("{}: {p}", preset.name)),
         );
     }
+    // The model sections a preset leaves out, at their defaults: their keys are batch
+    // paths too (a sweep may set them), so each must have its unit (`Section::UNITS`).
+    let mut sections = Vec::new();
+    numeric_paths(&toml::Value::Table(ModelSections::defaults_toml().unwrap()), "", &mut sections);
+    assert!(!sections.is_empty(), "no section key read");
+    seen += sections.len();
+    undeclared.extend(sections.into_iter().filter(|p| unit_of(p).is_none()).map(|p| format!("section: {p}")));
     assert!(seen > 500, "only {seen} numeric fields read");
     assert!(undeclared.is_empty(), "numeric fields without a declared unit:\n{}", undeclared.join("\n"));
 }

@@ -130,10 +130,12 @@ struct TrialInputs {
 }
 
 impl TrialInputs {
-    /// The batch's values of a trial at `value`.
+    /// The batch's values of a trial at `value`: the run length first, the parameter last,
+    /// so that a search over `simulation.t_end_s` itself sets it (as `--set` order did).
     fn values(&self, value: f64) -> Vec<(ParamPath, ParamValue)> {
-        let mut values = vec![(self.param.clone(), ParamValue::Number(value))];
-        values.extend(self.run_length.iter().map(|(p, t)| (p.clone(), ParamValue::Number(*t))));
+        let mut values: Vec<_> =
+            self.run_length.iter().map(|(p, t)| (p.clone(), ParamValue::Number(*t))).collect();
+        values.push((self.param.clone(), ParamValue::Number(value)));
         values
     }
 

@@ -145,6 +145,9 @@ impl Takeoff {
         assembly.cart.mass = combined(&cart.cart.mass, &uav.mass, &mount, &uav_to_cart)?;
         assembly.models.payload =
             Some(MountedUav::new(uav.aero, uav.controls, mount.position_b_m, uav_to_cart, site_altitude_m));
+        // The models after the payload keep their states' places only if it owns none: lay
+        // them out again.
+        assembly.models.place_states();
         let mut attached_events = assembly.event_specs().to_vec();
         attached_events.push(EventSpec { direction: Direction::Falling, terminal: true });
         attached_events.extend([EventSpec { direction: Direction::Rising, terminal: true }; 2]);

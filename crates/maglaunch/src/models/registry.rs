@@ -169,6 +169,7 @@ macro_rules! cart_models {
             pub const NAMES: &'static [&'static str] = &[$( stringify!($sname) ),*];
 
             /// Every problem of every section, at its full path.
+            #[allow(unused_variables)] // a list without section models
             pub fn validate(&self, problems: &mut $crate::problems::Problems) {
                 $(
                     problems.under(stringify!($sname), |p| {
@@ -192,6 +193,7 @@ macro_rules! cart_models {
 
             /// Every section at its defaults, as TOML (what a batch looks a path up in when
             /// the scenario leaves a section out).
+            #[allow(unused_mut)] // a list without section models
             pub fn defaults_toml() -> Result<toml::Table, String> {
                 let mut out = toml::Table::new();
                 $(
@@ -206,6 +208,7 @@ macro_rules! cart_models {
         impl CartModels {
             /// The full set: the built models and each section model from its section, with
             /// the models' states laid out in list order. An error names the section.
+            #[allow(unused_variables)] // a list without section models
             pub fn assemble(
                 built: BuiltCartModels,
                 sections: &ModelSections,
@@ -221,6 +224,11 @@ macro_rules! cart_models {
                     )*
                 };
                 models.place_states();
+                let n = models.state_len();
+                if n > $crate::models::MAX_MODEL_STATES {
+                    let most = $crate::models::MAX_MODEL_STATES;
+                    return Err(("models", format!("the models own {n} states together; a run carries at most {most}")));
+                }
                 Ok(models)
             }
 

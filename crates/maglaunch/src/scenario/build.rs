@@ -350,6 +350,8 @@ fn lqr_law(d: &CartDynamics, s: &StabiliserConfig, initial: &[f64]) -> Result<Co
     let Some(st) = &d.models.stabiliser else { return Err("no stabiliser".into()) };
     let mut bare = d.clone();
     bare.models.stabiliser = None;
+    // The later models' states move up by the stabiliser's two.
+    bare.models.place_states();
     let mut start = vec![0.0; bare.state_len()];
     start[..initial.len().min(CART_STATE_LEN)].copy_from_slice(&initial[..CART_STATE_LEN]);
     let (a, y0) =
