@@ -43,14 +43,7 @@ pub struct BatchArgs {
 impl BatchArgs {
     /// The settings of a batch over `scenario`.
     pub fn common<'a>(&'a self, scenario: &'a str) -> Common<'a> {
-        Common {
-            scenario,
-            overrides: &self.overrides,
-            out: self.out.clone(),
-            force: self.force,
-            threads: self.threads,
-            sample_rate_hz: self.sample_rate_hz,
-        }
+        Common { scenario, args: self }
     }
 }
 
@@ -141,19 +134,23 @@ pub fn execute_merge(a: &MergeArgs) -> anyhow::Result<Outcome> {
     merge(&a.dir, a.expect, a.out.as_deref(), a.force)
 }
 
-/// Settings shared by the batch commands.
+/// Settings shared by the batch commands: the scenario and the batch options (read through
+/// `Deref`: `c.threads`).
 pub struct Common<'a> {
     pub scenario: &'a str,
-    pub overrides: &'a [String],
-    pub out: Option<PathBuf>,
-    pub force: bool,
-    pub threads: Option<usize>,
-    pub sample_rate_hz: f64,
+    pub args: &'a BatchArgs,
+}
+
+impl std::ops::Deref for Common<'_> {
+    type Target = BatchArgs;
+    fn deref(&self) -> &BatchArgs {
+        self.args
+    }
 }
 
 impl Common<'_> {
     pub(crate) fn base(&self) -> anyhow::Result<Base> {
-        Ok(Base::new(Scenario::load(self.scenario, self.overrides)?)?)
+        Ok(Base::new(Scenario::load(self.scenario, &self.overrides)?)?)
     }
 
     pub(crate) fn options(&self) -> anyhow::Result<BatchOptions> {
