@@ -3,8 +3,7 @@
 //!
 //! The models and their order are the one list of [`crate::models::cart_models`]: gravity,
 //! levitation, rail contact, motor, aerodynamic drag, stator guide, lateral stabiliser, the
-//! mounted UAV's aerodynamics while it rides the cart, then the section models (magnetic
-//! drag). Their wrenches about O are summed and
+//! mounted UAV's aerodynamics while it rides the cart, magnetic drag. Their wrenches about O are summed and
 //! [`MassProperties::accelerations`](crate::body::MassProperties::accelerations) solves the
 //! paper's Eq. 1 (standard signs).
 

@@ -14,9 +14,14 @@
 //!   typed, validated, written to the resolved scenario, and known to sweeps and Monte Carlo
 //!   (a section the scenario leaves out is there at its defaults), with no other edit.
 //!
-//! Dispatch stays static: the macro writes direct calls, each of which inlines into the
-//! right-hand side (JSBSim's fixed model order, nyx's open list of force models, made one
-//! list here).
+//! Dispatch stays static: the macro writes direct calls, which inline into the right-hand
+//! side (JSBSim's fixed model order, nyx's open list of force models, made one list here); a
+//! section model's load is called out of line ([`accumulate_section`]) so that an absent one
+//! costs the right-hand side one test.
+//!
+//! Models whose inputs span several sections or need the assembled cart (the levitation and
+//! its support tables, the rail contact in `[track]`, the stabiliser's LQR design, the
+//! mounted UAV, gravity) are *built* entries: `scenario::build` assembles them.
 
 use super::ForceModel;
 use crate::problems::Problems;
