@@ -179,8 +179,10 @@ fn regress_plot_draws_the_standard_figures_and_overlays() {
     assert!(a.join("speeds_diff_vs_aft.png").exists() && a.join("trajectory_diff_vs_aft.png").exists());
     let o = maglaunch(&["plot", a.to_str().unwrap(), "--figure", "nonsense"]);
     assert_eq!(o.status.code(), Some(2));
+    // Refused by the argument parser, which lists the plot crate's figures.
     assert!(
-        text(&o.stderr).contains("the figures are: trajectory, speeds, accelerations"),
+        text(&o.stderr).contains("invalid value 'nonsense' for '--figure <FIGURE>'")
+            && text(&o.stderr).contains("possible values: trajectory, speeds, accelerations"),
         "{}",
         text(&o.stderr)
     );

@@ -18,9 +18,8 @@ pub struct Args {
     /// Run directories (each with timeseries.csv and summary.json).
     #[arg(required = true)]
     pub runs: Vec<PathBuf>,
-    /// One figure only: trajectory, speeds, accelerations, attitude, gaps, forces, lateral,
-    /// takeoff.
-    #[arg(long)]
+    /// One figure only (the plot crate's standard figures).
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(STANDARD))]
     pub figure: Option<String>,
     /// Output file (.png or .svg) with --figure, else a directory (default: the first run's).
     #[arg(short = 'o', long)]
@@ -102,11 +101,6 @@ pub fn execute(args: &Args) -> anyhow::Result<Outcome> {
     let PlotArgs { dirs, figure, out, labels, options } = args.resolved();
     if options.diff && dirs.len() < 2 {
         bail!("--diff needs at least two run directories");
-    }
-    if let Some(f) = figure {
-        if !STANDARD.contains(&f) {
-            bail!("unknown figure `{f}`; the figures are: {}", STANDARD.join(", "));
-        }
     }
     let runs = read_runs(dirs, labels)?;
     let names: Vec<&str> = figure.map_or_else(|| STANDARD.to_vec(), |f| vec![f]);
