@@ -36,27 +36,6 @@ pub struct Args {
     pub degrees: bool,
 }
 
-impl Args {
-    fn resolved(&self) -> PlotArgs<'_> {
-        PlotArgs {
-            dirs: &self.runs,
-            figure: self.figure.as_deref(),
-            out: self.out.as_deref(),
-            labels: &self.labels,
-            options: Options { diff: self.diff, degrees: self.degrees },
-        }
-    }
-}
-
-/// The plot's settings, borrowed from its arguments.
-struct PlotArgs<'a> {
-    pub dirs: &'a [PathBuf],
-    pub figure: Option<&'a str>,
-    pub out: Option<&'a Path>,
-    pub labels: &'a [String],
-    pub options: Options,
-}
-
 /// The runs, each labelled by `--label` or its directory's name (made unique).
 fn read_runs(dirs: &[PathBuf], labels: &[String]) -> anyhow::Result<Vec<RunTable>> {
     if !labels.is_empty() && labels.len() != dirs.len() {
@@ -98,11 +77,12 @@ fn file_safe(label: &str) -> String {
 }
 
 pub fn execute(args: &Args) -> anyhow::Result<Outcome> {
-    let PlotArgs { dirs, figure, out, labels, options } = args.resolved();
+    let (dirs, figure, out) = (&args.runs[..], args.figure.as_deref(), args.out.as_deref());
+    let options = Options { diff: args.diff, degrees: args.degrees };
     if options.diff && dirs.len() < 2 {
         bail!("--diff needs at least two run directories");
     }
-    let runs = read_runs(dirs, labels)?;
+    let runs = read_runs(dirs, &args.labels)?;
     let names: Vec<&str> = figure.map_or_else(|| STANDARD.to_vec(), |f| vec![f]);
     let mut written = 0;
     for name in names {

@@ -17,8 +17,8 @@
 //! two rows is missed; a batch rate of 100 Hz resolves the cart's heave (about 9 Hz) to a few
 //! per cent of its amplitude, far more than the interpolant's error.
 
-use crate::launch::metrics::CartMetrics;
-use crate::launch::{RunError, RunResult, RunStatus, Simulation, UavRow};
+use crate::launch::metrics;
+use crate::launch::{Observation, RunError, RunResult, RunStatus, Simulation, UavRow};
 use crate::scenario::ScenarioError;
 
 /// A metric's column: its name (unit in the name, for people), its declared unit (for
@@ -147,8 +147,8 @@ fn values(sim: &Simulation, run: &RunResult) -> [Option<f64>; METRICS.len()] {
     let sep = run.separation.as_ref();
     let stall = sim.uav().map(|u| u.stall_speed_m_s()).and_then(finite);
     let cart = &run.cart;
-    // The cart's extremes as the run's summary has them (one definition for both).
-    let cart_metrics = CartMetrics::of(run);
+    // The cart's extremes by the summary's own definitions (none without cart rows).
+    let over_cart = |f: fn(&[Observation]) -> f64| (!cart.is_empty()).then(|| f(cart));
     let after = |dt: f64, f: fn(&UavRow) -> f64| sep.and_then(|s| interpolate(&run.uav, s.t_s + dt, f));
     [
         sep.map(|s| s.t_s),
@@ -159,12 +159,12 @@ fn values(sim: &Simulation, run: &RunResult) -> [Option<f64>; METRICS.len()] {
         sep.map(|s| s.distance_m),
         sep.map(|s| s.peak_accel_g),
         sep.map(|s| s.mean_accel_g),
-        cart_metrics.as_ref().map(|m| m.min_gap_m),
+        over_cart(metrics::min_gap_m),
         max_over(cart, |o| o.offsets_m.iter().fold(0.0_f64, |m, u| m.max(u.abs()))),
-        cart_metrics.as_ref().map(|m| m.max_abs_pitch_rad),
-        cart_metrics.as_ref().map(|m| m.max_speed_m_s),
+        over_cart(metrics::max_abs_pitch_rad),
+        over_cart(metrics::max_speed_m_s),
         cart.last().map(|o| o.state.position_t_m.x),
-        cart_metrics.as_ref().map(|m| m.final_speed_m_s),
+        metrics::final_speed_m_s(cart),
         after(2.0, |r| -r.obs.state.position_t_m.z),
         after(2.0, |r| r.obs.aero.airspeed_m_s),
         max_over(&run.uav, |r| r.obs.load_factor),

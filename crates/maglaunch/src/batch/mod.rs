@@ -21,7 +21,8 @@ pub mod shards;
 pub mod stats;
 pub mod sweep;
 
-pub use crate::output::table::{Column, Table, TableError, Values, UNITS_KEY};
+use crate::output::table::units_entry;
+pub use crate::output::table::{Column, Table, TableError, Values};
 use crate::scenario::units::unit_of;
 pub use metrics::{Metric, Outcome, RunMetrics, METRICS};
 pub use params::{Base, ParamPath, ParamValue};
@@ -145,23 +146,17 @@ pub fn runs_table(paths: &[ParamPath], inputs: &[RunInputs], rows: &[RunMetrics]
         columns.push(float(metric.name, &|m| m.values[i]));
     }
     columns.push(text("message", &|m| m.message.clone()));
-    let metadata = vec![(UNITS_KEY.to_owned(), runs_table_units(paths))];
-    Table { columns, metadata }
+    Table { columns, metadata: vec![runs_table_units(paths)] }
 }
 
 /// The runs table's units as its `maglaunch.units` metadata: each input's declared unit
 /// ([`crate::scenario::units`]), `failure_t_s` in s, each metric's own; no entry for a
 /// column that is not a quantity (run, status, texts).
-fn runs_table_units(paths: &[ParamPath]) -> String {
+fn runs_table_units(paths: &[ParamPath]) -> (String, String) {
     let inputs = paths.iter().filter_map(|p| Some((p.to_string(), unit_of(p.as_str())?)));
     let metrics = METRICS.iter().map(|m| (m.name.to_owned(), m.unit));
-    let units: serde_json::Map<String, serde_json::Value> = inputs
-        .chain(std::iter::once(("failure_t_s".to_owned(), "s")))
-        .chain(metrics)
-        .filter(|(_, u)| !u.is_empty())
-        .map(|(name, u)| (name, u.into()))
-        .collect();
-    serde_json::Value::Object(units).to_string()
+    let units = inputs.chain(std::iter::once(("failure_t_s".to_owned(), "s"))).chain(metrics);
+    units_entry(units.filter(|(_, u)| !u.is_empty()))
 }
 
 /// Why a batch did not give its table.

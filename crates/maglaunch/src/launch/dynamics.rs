@@ -17,9 +17,8 @@ pub use crate::models::cart_models::{BuiltCartModels, CartModels, ModelSections}
 use crate::models::contact::ContactResponse;
 use crate::models::track_profile::TrackProfile;
 use crate::models::uav_aero::AeroLoads;
-use crate::models::{ForceContext, LoadSum, ObservedLoads, SupportLoad, MAX_MODEL_STATES, SUPPORT_COUNT};
+use crate::models::{ForceContext, LoadSum, ObservedLoads, MAX_MODEL_STATES, SUPPORT_COUNT};
 use crate::vehicle::cart::Cart;
-use crate::wrench::Wrench;
 use maglaunch_ode::{EventSpec, OdeSystem};
 use nalgebra::Vector3;
 
@@ -41,37 +40,6 @@ pub struct CartDynamics {
     pub track_profile: TrackProfile,
     event_specs: Vec<EventSpec>,
     event_kinds: Vec<Event>,
-}
-
-/// The sum of the models' loads (the right-hand side's path) and the same sum with the parts
-/// the outputs report: both in the list's order ([`crate::models::cart_models`]).
-trait LoadSums {
-    fn wrench_sum(&self, ctx: &ForceContext) -> Wrench;
-    fn output_loads(&self, ctx: &ForceContext) -> OutputLoads;
-}
-
-impl LoadSums for CartModels {
-    // Always inlined: the right-hand side is the hot path (its instruction count is budgeted).
-    #[inline(always)]
-    fn wrench_sum(&self, ctx: &ForceContext) -> Wrench {
-        let mut sum = LoadSum::default();
-        self.accumulate(ctx, &mut sum);
-        sum.total(ctx)
-    }
-
-    fn output_loads(&self, ctx: &ForceContext) -> OutputLoads {
-        let (mut sum, mut parts) = (LoadSum::default(), ObservedLoads::default());
-        self.accumulate_observed(ctx, &mut sum, &mut parts);
-        OutputLoads { total: sum.total(ctx), supports: parts.supports, payload: parts.payload }
-    }
-}
-
-/// The total wrench with the parts the outputs report: each support's levitation load and
-/// the mounted UAV's aerodynamics (UAV axes), if it rides the cart.
-struct OutputLoads {
-    total: Wrench,
-    supports: [SupportLoad; SUPPORT_COUNT],
-    payload: Option<AeroLoads>,
 }
 
 /// The outputs at one instant with what other outputs are computed from: the body
@@ -155,7 +123,10 @@ impl CartDynamics {
     /// The body accelerations `(v', w')` in the context `ctx` (body axes).
     #[inline]
     pub fn accelerations_in(&self, ctx: &ForceContext) -> (Vector3<f64>, Vector3<f64>) {
-        let load = self.models.wrench_sum(ctx);
+        // The models' loads in the list's order ([`crate::models::cart_models`]).
+        let mut sum = LoadSum::default();
+        self.models.accumulate(ctx, &mut sum);
+        let load = sum.total(ctx);
         let s = &ctx.state;
         self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load)
     }
@@ -184,7 +155,10 @@ impl CartDynamics {
     /// The outputs in the context `ctx`, with what the mount force is computed from.
     pub fn observe_in(&self, ctx: &ForceContext) -> Observed {
         let t_s = ctx.t_s;
-        let OutputLoads { total: load, supports: loads, payload } = self.models.output_loads(ctx);
+        // The same sum as the right-hand side's, keeping the supports' and the mounted UAV's parts.
+        let (mut sum, mut parts) = (LoadSum::default(), ObservedLoads::default());
+        self.models.accumulate_observed(ctx, &mut sum, &mut parts);
+        let (load, ObservedLoads { supports: loads, payload }) = (sum.total(ctx), parts);
         let s = &ctx.state;
         let (v_dot, w_dot) = self.cart.mass.accelerations(&s.velocity_b_m_s, &s.omega_b_rad_s, &load);
         let accel_b = v_dot + s.omega_b_rad_s.cross(&s.velocity_b_m_s);

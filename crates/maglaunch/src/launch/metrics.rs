@@ -87,6 +87,32 @@ fn max_of(samples: &[Observation], f: impl Fn(&Observation) -> f64) -> f64 {
     samples.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
 }
 
+/// The cart's speed (track frame), m/s.
+fn speed_m_s(o: &Observation) -> f64 {
+    o.velocity_t_m_s.norm()
+}
+
+/// The smallest gap of any support over `rows`, m: the summary's and the batch's (`+inf` for
+/// no rows).
+pub fn min_gap_m(rows: &[Observation]) -> f64 {
+    -max_of(rows, |o| -o.gaps_m.iter().copied().fold(f64::INFINITY, f64::min))
+}
+
+/// The largest pitch magnitude over `rows`, rad (`-inf` for no rows).
+pub fn max_abs_pitch_rad(rows: &[Observation]) -> f64 {
+    max_of(rows, |o| o.euler.pitch_rad.abs())
+}
+
+/// The largest speed over `rows`, m/s (`-inf` for no rows).
+pub fn max_speed_m_s(rows: &[Observation]) -> f64 {
+    max_of(rows, speed_m_s)
+}
+
+/// The speed at the last row, m/s.
+pub fn final_speed_m_s(rows: &[Observation]) -> Option<f64> {
+    rows.last().map(speed_m_s)
+}
+
 /// The mean of `f` over `samples`, `None` for no samples.
 fn mean_of<'a>(
     samples: impl Iterator<Item = &'a Observation>,
@@ -103,21 +129,20 @@ impl CartMetrics {
         let (first, last) = (s.first()?, s.last()?);
         let t_end = last.t_s;
         let height = |o: &Observation| -o.state.position_t_m.z;
-        let speed = |o: &Observation| o.velocity_t_m_s.norm();
         Some(Self {
             duration_s: t_end,
             distance_m: last.state.position_t_m.x - first.state.position_t_m.x,
-            max_speed_m_s: max_of(s, speed),
-            final_speed_m_s: speed(last),
+            max_speed_m_s: max_speed_m_s(s),
+            final_speed_m_s: speed_m_s(last),
             thrust_segments: segments(run),
             initial_height_m: height(first),
             max_height_m: max_of(s, height),
             min_height_m: -max_of(s, |o| -height(o)),
             final_height_m: height(last),
-            min_gap_m: -max_of(s, |o| -o.gaps_m.iter().copied().fold(f64::INFINITY, f64::min)),
+            min_gap_m: min_gap_m(s),
             settled_pitch_rad: mean_of(s.iter().filter(|o| o.t_s >= 0.75 * t_end), |o| o.euler.pitch_rad)
                 .unwrap_or(last.euler.pitch_rad),
-            max_abs_pitch_rad: max_of(s, |o| o.euler.pitch_rad.abs()),
+            max_abs_pitch_rad: max_abs_pitch_rad(s),
             max_abs_roll_rad: max_of(s, |o| o.euler.roll_rad.abs()),
             max_abs_vertical_speed_m_s: max_of(s, |o| o.velocity_t_m_s.z.abs()),
             max_abs_lateral_m: max_of(s, |o| o.state.position_t_m.y.abs()),

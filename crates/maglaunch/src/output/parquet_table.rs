@@ -6,7 +6,7 @@
 //! ([`super::table`]).
 
 use super::channels::channels_of;
-use super::table::{Column, Table, Values, UNITS_KEY};
+use super::table::{units_entry, Column, Table, Values};
 use super::Exporter;
 use crate::launch::RunResult;
 use std::io;
@@ -23,11 +23,9 @@ pub fn timeseries_table(run: &RunResult) -> Table {
             Column { name: c.name.to_owned(), values: Values::Float(values) }
         })
         .collect();
-    let units: serde_json::Map<String, serde_json::Value> =
-        channels.iter().map(|c| (c.name.to_owned(), c.unit.into())).collect();
     let metadata = vec![
         ("maglaunch.scenario".to_owned(), run.name.clone()),
-        (UNITS_KEY.to_owned(), serde_json::Value::Object(units).to_string()),
+        units_entry(channels.iter().map(|c| (c.name.to_owned(), c.unit))),
     ];
     Table { columns, metadata }
 }

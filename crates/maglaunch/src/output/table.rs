@@ -27,6 +27,13 @@ use std::sync::Arc;
 /// a column's unit is declared (a column it does not name is not a quantity).
 pub const UNITS_KEY: &str = "maglaunch.units";
 
+/// The [`UNITS_KEY`] metadata entry declaring each named column's unit.
+pub fn units_entry<'a>(units: impl IntoIterator<Item = (String, &'a str)>) -> (String, String) {
+    let map: serde_json::Map<String, serde_json::Value> =
+        units.into_iter().map(|(c, u)| (c, u.into())).collect();
+    (UNITS_KEY.to_owned(), serde_json::Value::Object(map).to_string())
+}
+
 /// The file metadata key of the Arrow schema (written on every write, dropped on reading).
 const ARROW_SCHEMA: &str = "ARROW:schema";
 

@@ -80,16 +80,9 @@ pub fn typed_fields(value: &Value, kind: Kind) -> Result<Config, String> {
 /// A launch scenario: the model list's sections ([`ModelSections::NAMES`]) typed apart from the
 /// rest, each part refusing keys it does not know.
 fn typed_launch(value: &Value) -> Result<ScenarioConfig, String> {
-    let mut rest = value.as_table().cloned().unwrap_or_default();
-    let mut sections = Table::new();
-    for name in ModelSections::NAMES {
-        if let Some(section) = rest.remove(*name) {
-            sections.insert((*name).to_owned(), section);
-        }
-    }
-    if !value.is_table() {
-        return typed_as::<ScenarioConfig>(value);
-    }
+    let Some(table) = value.as_table() else { return typed_as::<ScenarioConfig>(value) };
+    let (sections, rest): (Table, Table) =
+        table.clone().into_iter().partition(|(key, _)| ModelSections::NAMES.contains(&key.as_str()));
     let mut config = typed_as::<ScenarioConfig>(&Value::Table(rest))?;
     config.model_sections = typed_as::<ModelSections>(&Value::Table(sections))?;
     Ok(config)
