@@ -14,10 +14,39 @@
 //! never use them, so there is no singularity at pitch +-90 deg.
 
 use crate::numerics;
+use crate::problems::Problems;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
 
 /// Standard gravity, m/s^2 (CGPM 1901), acting along +z of T.
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+
+/// A point on a body as a scenario gives it, from the body's reference point: x forward,
+/// y right, height *up* (m). The models' files take their points in this form.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct PointConfig {
+    #[serde(default)]
+    pub x_m: f64,
+    #[serde(default)]
+    pub y_m: f64,
+    #[serde(default)]
+    pub height_m: f64,
+}
+
+impl PointConfig {
+    /// The point in body axes (x forward, y right, z down), m.
+    pub fn body_m(&self) -> Vector3<f64> {
+        Vector3::new(self.x_m, self.y_m, -self.height_m)
+    }
+
+    /// A point of a body: within 100 m of its origin (bodies here are a few metres).
+    pub fn check(&self, path: &str, problems: &mut Problems) {
+        for (k, v) in [("x_m", self.x_m), ("y_m", self.y_m), ("height_m", self.height_m)] {
+            problems.within(&format!("{path}.{k}"), v, -100.0, 100.0, "finite and within +-100 m");
+        }
+    }
+}
 
 /// Euler angles in radians, Z-Y-X (yaw, then pitch, then roll).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -6,11 +6,56 @@
 //! The paper's section 4.1 results (deceleration equal to acceleration, stop at 2 s) imply no
 //! drag, so the default `CdA` is 0 (parameters.md section 1). Winds come with the UAV issue.
 //!
+//! **Scenario section** `[aero]` ([`AeroConfig`]): `cda_m2` and `cla_m2` (m^2) and
+//! `air_density_kg_m3` (kg/m^3, default the ISA sea-level 1.225). Validated and built here.
+//!
 //! WARNING: quadratic drag and lift with constant areas; no moments, no ground effect of the
 //! cart body close to the track.
 
+use super::registry::{BuildContext, Section};
 use super::{ForceContext, ForceModel, LoadSum};
+use crate::problems::Problems;
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// `[aero]`: the cart's drag and lift areas.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroConfig {
+    #[serde(default)]
+    pub cda_m2: f64,
+    /// Cart lift area (upward force per dynamic pressure).
+    #[serde(default)]
+    pub cla_m2: f64,
+    #[serde(default = "default_density")]
+    pub air_density_kg_m3: f64,
+}
+
+fn default_density() -> f64 {
+    1.225
+}
+
+impl Default for AeroConfig {
+    fn default() -> Self {
+        Self { cda_m2: 0.0, cla_m2: 0.0, air_density_kg_m3: default_density() }
+    }
+}
+
+impl Section for CartDrag {
+    type Config = AeroConfig;
+    const UNITS: &'static [(&'static str, &'static str)] =
+        &[("air_density_kg_m3", "kg/m^3"), ("cda_m2", "m^2"), ("cla_m2", "m^2")];
+
+    fn validate(a: &AeroConfig, c: &mut Problems) {
+        c.up_to("cda_m2", a.cda_m2, 100.0, "m^2");
+        c.within("cla_m2", a.cla_m2, -100.0, 100.0, "finite and within +-100 m^2");
+        c.positive_up_to("air_density_kg_m3", a.air_density_kg_m3, 100.0, "kg/m^3");
+    }
+
+    fn build(a: &AeroConfig, _ctx: &BuildContext) -> Result<Self, String> {
+        Ok(CartDrag { cda_m2: a.cda_m2, cla_m2: a.cla_m2, air_density_kg_m3: a.air_density_kg_m3 })
+    }
+}
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CartDrag {

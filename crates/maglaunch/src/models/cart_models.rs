@@ -5,9 +5,12 @@
 //! same order (the motor's lag, then the stabiliser's two forces, then any later model's).
 //!
 //! A new model is its file (a [`ForceModel`], and a [`Section`](super::registry::Section)
-//! for its `[section]`) and one line `name: section Type,` below, at its place in the order:
-//! the registry ([`cart_models!`](crate::cart_models)) does the rest (see
-//! `docs/architecture.md`).
+//! for its `[section]`) and one line `name: section Option<Type>,` below, at its place in the
+//! order: the registry ([`cart_models!`](crate::cart_models)) does the rest (see
+//! `docs/architecture.md`). The paper's own sections (`[motor]`, `[aero]`, `[stator]`,
+//! `[stabiliser]`) are `held(key)` entries: their models' files carry their types,
+//! validation and build the same way, while the scenario's struct keeps them at their fixed
+//! places. The plain entries are assembled by `scenario::build` from several sections.
 
 use super::aero::CartDrag;
 use super::contact::RailContact;
@@ -30,14 +33,14 @@ crate::cart_models! {
         gravity: Gravity,
         levitation: Suspension,
         contact: RailContact,
-        motor: Motor,
-        drag: CartDrag,
-        stator: StatorGuide,
+        motor: held(motor) Motor,
+        drag: held(aero) CartDrag,
+        stator: held(stator) StatorGuide,
         /// Active lateral stabilisation (two lateral actuators with states of their own).
-        stabiliser: Option<LateralStabiliser>,
+        stabiliser: held(stabiliser) Option<LateralStabiliser>,
         /// The UAV's aerodynamics while it rides the cart (takeoffs).
         payload: Option<MountedUav>,
         /// `[magnetic_drag]`: eddy-current drag along the track.
-        magnetic_drag: section MagneticDrag,
+        magnetic_drag: section Option<MagneticDrag>,
     }
 }

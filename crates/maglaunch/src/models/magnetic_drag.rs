@@ -47,7 +47,8 @@ pub struct MagneticDrag {
 /// milliseconds, far beyond any launcher's parasitic drag.
 const MAX_C_N_S_M: f64 = 1e3;
 
-impl Section for MagneticDrag {
+/// Off (`None`) where the coefficient is 0, the default.
+impl Section for Option<MagneticDrag> {
     type Config = MagneticDragConfig;
     const UNITS: &'static [(&'static str, &'static str)] = &[("c_n_s_m", "N s/m")];
 
@@ -55,8 +56,8 @@ impl Section for MagneticDrag {
         p.up_to("c_n_s_m", c.c_n_s_m, MAX_C_N_S_M, "N s/m");
     }
 
-    fn build(c: &MagneticDragConfig, _ctx: &BuildContext) -> Result<Option<Self>, String> {
-        Ok((c.c_n_s_m > 0.0).then(|| Self { per_support_n_s_m: c.c_n_s_m / SUPPORT_COUNT as f64 }))
+    fn build(c: &MagneticDragConfig, _ctx: &BuildContext) -> Result<Self, String> {
+        Ok((c.c_n_s_m > 0.0).then(|| MagneticDrag { per_support_n_s_m: c.c_n_s_m / SUPPORT_COUNT as f64 }))
     }
 }
 
@@ -100,7 +101,7 @@ mod tests {
             support_points_b_m: [Vector3::zeros(); SUPPORT_COUNT],
             t_end_s: 1.0,
         };
-        MagneticDrag::build(&MagneticDragConfig { c_n_s_m: c }, &ctx).unwrap().unwrap()
+        <Option<MagneticDrag>>::build(&MagneticDragConfig { c_n_s_m: c }, &ctx).unwrap().unwrap()
     }
 
     #[test]
@@ -136,9 +137,11 @@ mod tests {
             support_points_b_m: [Vector3::zeros(); SUPPORT_COUNT],
             t_end_s: 1.0,
         };
-        assert_eq!(MagneticDrag::build(&MagneticDragConfig::default(), &ctx), Ok(None));
+        assert_eq!(<Option<MagneticDrag>>::build(&MagneticDragConfig::default(), &ctx), Ok(None));
         let mut p = Problems::default();
-        p.under("magnetic_drag", |p| MagneticDrag::validate(&MagneticDragConfig { c_n_s_m: -1.0 }, p));
+        p.under("magnetic_drag", |p| {
+            <Option<MagneticDrag>>::validate(&MagneticDragConfig { c_n_s_m: -1.0 }, p)
+        });
         let err = p.into_result().unwrap_err().to_string();
         assert!(err.contains("magnetic_drag.c_n_s_m = -1: must be finite and in [0, 1e3] N s/m"), "{err}");
     }

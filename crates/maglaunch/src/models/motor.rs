@@ -13,12 +13,126 @@
 //! zero at standstill (a speed controller holding the stopped cart; `v_band` 0.05 m/s, a time
 //! constant `m v_band / F_b` of ~7 ms for the 2.8 kg cart at 20 N).
 //!
+//! **Scenario section** `[motor]` ([`MotorConfig`]): `thrust_profile` (N over s), the
+//! application point (m, height up), an optional `thrust_lag_s` (s), the normal attraction
+//! `normal_force_n` (N) and `normal_force_per_thrust` (N/N), the ripple (1) over
+//! `pole_pitch_m` (m). Validated and built here ([`Section`]).
+//!
 //! WARNING: a real linear motor's force depends on speed, mover position and current limits;
 //! this is the paper's idealised force source (+20 N / -20 N).
 
+use super::registry::{BuildContext, Section};
 use super::thrust_lag::ThrustLag;
 use super::{ForceContext, ForceModel, LoadSum};
+use crate::frames::PointConfig;
+use crate::problems::Problems;
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// `[motor]`: the linear motor's thrust and its side effects.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct MotorConfig {
+    /// Constant-thrust segments from t = 0; zero thrust after the last.
+    #[serde(default)]
+    pub thrust_profile: Vec<ThrustSegmentConfig>,
+    /// Where the thrust acts (default: the reference point).
+    #[serde(default)]
+    pub application_point: PointConfig,
+    /// Time constant of a first-order lag of the applied thrust behind the commanded one
+    /// (`models::thrust_lag`); absent: the thrust follows the profile at once (the paper).
+    #[serde(default)]
+    pub thrust_lag_s: Option<f64>,
+    /// The motor's normal (attraction) force on the cart, down at the application point:
+    /// a constant part and a part per newton of thrust (0: none, as in the paper).
+    #[serde(default)]
+    pub normal_force_n: f64,
+    #[serde(default)]
+    pub normal_force_per_thrust: f64,
+    /// Thrust ripple: the applied thrust times `1 + ripple sin(2 pi x / pole_pitch)`.
+    #[serde(default)]
+    pub thrust_ripple: f64,
+    #[serde(default = "default_pole_pitch")]
+    pub pole_pitch_m: f64,
+}
+
+/// One segment of `[motor] thrust_profile`: `thrust_n` until `until_s`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrustSegmentConfig {
+    pub until_s: f64,
+    pub thrust_n: f64,
+}
+
+fn default_pole_pitch() -> f64 {
+    0.05
+}
+
+/// Most segments a profile may have (one problem for a longer list, not one per entry).
+const MAX_SEGMENTS: usize = 10_000;
+
+impl Section for Motor {
+    type Config = MotorConfig;
+    const UNITS: &'static [(&'static str, &'static str)] = &[
+        ("application_point.height_m", "m"),
+        ("application_point.x_m", "m"),
+        ("application_point.y_m", "m"),
+        ("normal_force_n", "N"),
+        ("normal_force_per_thrust", "1"),
+        ("pole_pitch_m", "m"),
+        ("thrust_lag_s", "s"),
+        ("thrust_profile.*.thrust_n", "N"),
+        ("thrust_profile.*.until_s", "s"),
+        ("thrust_ripple", "1"),
+    ];
+
+    fn validate(m: &MotorConfig, c: &mut Problems) {
+        let mut previous = 0.0;
+        let checked = c.count("thrust_profile", m.thrust_profile.len(), MAX_SEGMENTS);
+        for (i, s) in m.thrust_profile.iter().enumerate().take(checked) {
+            c.check(
+                &format!("thrust_profile[{i}].until_s"),
+                s.until_s,
+                s.until_s.is_finite() && s.until_s > previous,
+                &format!("finite and > {previous} (segment ends strictly increasing from 0)"),
+            );
+            if s.until_s.is_finite() {
+                previous = previous.max(s.until_s);
+            }
+            let path = format!("thrust_profile[{i}].thrust_n");
+            c.within(&path, s.thrust_n, -1e6, 1e6, "finite and within +-1e6 N");
+        }
+        m.application_point.check("application_point", c);
+        if let Some(tau) = m.thrust_lag_s {
+            c.within("thrust_lag_s", tau, 1e-4, 10.0, "finite and in [1e-4, 10] s");
+        }
+        c.within("normal_force_n", m.normal_force_n, -1e4, 1e4, "finite and within +-1e4 N");
+        let per_thrust = m.normal_force_per_thrust;
+        c.within("normal_force_per_thrust", per_thrust, -10.0, 10.0, "finite and within +-10 N/N");
+        c.within("thrust_ripple", m.thrust_ripple, 0.0, 1.0, "finite and in [0, 1]");
+        c.within("pole_pitch_m", m.pole_pitch_m, 1e-3, 10.0, "finite and in [1e-3, 10] m");
+    }
+
+    /// The profile's motor, without a brake (a takeoff adds it at separation); the lag's
+    /// state is placed by the model list.
+    fn build(m: &MotorConfig, _ctx: &BuildContext) -> Result<Self, String> {
+        let segments = m
+            .thrust_profile
+            .iter()
+            .map(|s| ThrustSegment { until_s: s.until_s, thrust_n: s.thrust_n })
+            .collect();
+        Ok(Motor {
+            profile: ThrustProfile { segments },
+            point_b_m: m.application_point.body_m(),
+            brake: None,
+            lag: m.thrust_lag_s.map(|tau| ThrustLag { time_constant_s: tau, state_index: 0 }),
+            normal_force_n: m.normal_force_n,
+            normal_force_per_thrust: m.normal_force_per_thrust,
+            thrust_ripple: m.thrust_ripple,
+            pole_pitch_m: m.pole_pitch_m,
+        })
+    }
+}
 
 /// One constant-thrust segment, ending at `until_s`.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -19,9 +19,14 @@
 //! section model's load is called out of line ([`accumulate_section`]) so that an absent one
 //! costs the right-hand side one test.
 //!
+//! The paper's sections (`[motor]`, `[aero]`, `[stator]`, `[stabiliser]`) are `held` entries:
+//! their models are [`Section`]s too (type, units, validation and build in their files), but
+//! the sections stay fields of the scenario's struct at their fixed places, lent to the
+//! registry as [`HeldSections`](super::cart_models::HeldSections).
+//!
 //! Models whose inputs span several sections or need the assembled cart (the levitation and
-//! its support tables, the rail contact in `[track]`, the stabiliser's LQR design, the
-//! mounted UAV, gravity) are *built* entries: `scenario::build` assembles them.
+//! its support tables, the rail contact in `[track]`, the mounted UAV, gravity) are *built*
+//! entries: `scenario::build` assembles them.
 
 use super::ForceModel;
 use crate::problems::Problems;
@@ -61,8 +66,21 @@ pub trait Section: ForceModel + Sized {
     /// `magnetic_drag.c_n_s_m`: the registry adds the section's name).
     fn validate(config: &Self::Config, problems: &mut Problems);
 
-    /// The model from its validated section; `None` where the section switches it off.
-    fn build(config: &Self::Config, ctx: &BuildContext) -> Result<Option<Self>, String>;
+    /// The model from its validated section (an optional model, `Option<M>`, is `None`
+    /// where the section switches it off).
+    fn build(config: &Self::Config, ctx: &BuildContext) -> Result<Self, String>;
+}
+
+/// The unit `units` (a [`Section::UNITS`]) declares for `key`, a path inside the section
+/// (`thrust_profile.3.thrust_n`; a `*` of the declaration matches an array index).
+pub fn unit_in(units: &[(&str, &'static str)], key: &str) -> Option<&'static str> {
+    let keys: Vec<&str> = key.split('.').collect();
+    let matches = |pattern: &str| {
+        let parts: Vec<&str> = pattern.split('.').collect();
+        parts.len() == keys.len()
+            && parts.iter().zip(&keys).all(|(p, k)| *p == *k || (*p == "*" && k.parse::<usize>().is_ok()))
+    };
+    units.iter().find(|(pattern, _)| matches(pattern)).map(|(_, unit)| *unit)
 }
 
 /// Whether `value` is its type's default (a section left at its defaults is not written to
@@ -102,45 +120,61 @@ fn accumulate_out_of_line<M: ForceModel>(model: &M, ctx: &super::ForceContext, s
 }
 
 /// Generates a body's model set from its one list (see the module docs; a tt-muncher sorts
-/// the entries into the ordered list, the built ones and the sections): `inputs` are fields
-/// the models read through the context (the wind), not force models; `models` is the list in
-/// evaluation order, each entry `name: Type` (a model the scenario's build assembles from
-/// several sections) or `name: section Type` (a [`Section`] model, built from `[name]`, its
-/// field an `Option<Type>`).
+/// the entries into the ordered list, the built ones, the held sections and the own
+/// sections): `inputs` are fields the models read through the context (the wind), not force
+/// models; `models` is the list in evaluation order, each entry one of
+/// - `name: Type`: a model the scenario's build assembles from several sections;
+/// - `name: held(key) Type`: a [`Section`] model whose section `[key]` has its fixed place in
+///   the scenario's own struct (the paper's sections, written where they always were);
+/// - `name: section Type`: a [`Section`] model with a section `[name]` of its own (typed apart,
+///   appended to the resolved scenario), its load called out of line (`Type` an `Option`).
 #[macro_export]
 macro_rules! cart_models {
     (inputs { $($inputs:tt)* } models { $($models:tt)* }) => {
-        $crate::cart_models!(@munch [$($inputs)*] [] [] [] $($models)*);
+        $crate::cart_models!(@munch [$($inputs)*] [] [] [] [] $($models)*);
     };
-    // A section model: in the ordered list (as an optional field) and in the sections.
-    (@munch [$($inputs:tt)*] [$($all:tt)*] [$($built:tt)*] [$($secs:tt)*]
+    // An own-section model: in the ordered list and in the own sections.
+    (@munch [$($inputs:tt)*] [$($all:tt)*] [$($built:tt)*] [$($held:tt)*] [$($secs:tt)*]
         $(#[$m:meta])* $name:ident : section $ty:ty, $($rest:tt)*) => {
         $crate::cart_models!(@munch [$($inputs)*]
-            [$($all)* ($(#[$m])* section $name : Option<$ty>)]
+            [$($all)* ($(#[$m])* section $name : $ty)]
             [$($built)*]
+            [$($held)*]
             [$($secs)* ($(#[$m])* $name : $ty)]
             $($rest)*);
     };
-    // A built model: in the ordered list and in the built ones.
-    (@munch [$($inputs:tt)*] [$($all:tt)*] [$($built:tt)*] [$($secs:tt)*]
-        $(#[$m:meta])* $name:ident : $ty:ty, $($rest:tt)*) => {
+    // A held-section model: in the ordered list and in the held sections.
+    (@munch [$($inputs:tt)*] [$($all:tt)*] [$($built:tt)*] [$($held:tt)*] [$($secs:tt)*]
+        $(#[$m:meta])* $name:ident : held($key:ident) $ty:ty, $($rest:tt)*) => {
         $crate::cart_models!(@munch [$($inputs)*]
-            [$($all)* ($(#[$m])* built $name : $ty)]
-            [$($built)* ($(#[$m])* $name : $ty)]
+            [$($all)* ($(#[$m])* inline $name : $ty)]
+            [$($built)*]
+            [$($held)* ($name $key : $ty)]
             [$($secs)*]
             $($rest)*);
     };
-    // A section model's load out of line, a built one's inlined.
+    // A built model: in the ordered list and in the built ones.
+    (@munch [$($inputs:tt)*] [$($all:tt)*] [$($built:tt)*] [$($held:tt)*] [$($secs:tt)*]
+        $(#[$m:meta])* $name:ident : $ty:ty, $($rest:tt)*) => {
+        $crate::cart_models!(@munch [$($inputs)*]
+            [$($all)* ($(#[$m])* inline $name : $ty)]
+            [$($built)* ($(#[$m])* $name : $ty)]
+            [$($held)*]
+            [$($secs)*]
+            $($rest)*);
+    };
+    // An own-section model's load out of line, the others' inlined.
     (@accumulate section $field:expr, $ctx:expr, $sum:expr) => {
         $crate::models::registry::accumulate_section(&$field, $ctx, $sum)
     };
-    (@accumulate built $field:expr, $ctx:expr, $sum:expr) => {
+    (@accumulate inline $field:expr, $ctx:expr, $sum:expr) => {
         $field.accumulate($ctx, $sum)
     };
     (@munch
         [$( $(#[$im:meta])* $iname:ident : $ity:ty, )*]
         [$( ($(#[$am:meta])* $akind:ident $aname:ident : $aty:ty) )*]
         [$( ($(#[$bm:meta])* $bname:ident : $bty:ty) )*]
+        [$( ($hname:ident $hkey:ident : $hty:ty) )*]
         [$( ($(#[$sm:meta])* $sname:ident : $sty:ty) )*]
     ) => {
         /// The force models of a cart, in their evaluation order (generated from the list).
@@ -158,7 +192,41 @@ macro_rules! cart_models {
             $( $(#[$bm])* pub $bname: $bty, )*
         }
 
-        /// The scenario sections of the section models, one field per section.
+        /// The held sections: the scenario's own fields that configure a model each, lent
+        /// to the registry (one field per `held(key)` entry, named by its key).
+        #[derive(Debug, Clone, Copy)]
+        pub struct HeldSections<'a> {
+            $( pub $hkey: &'a <$hty as $crate::models::registry::Section>::Config, )*
+        }
+
+        impl HeldSections<'_> {
+            /// The sections' names, in list order.
+            pub const NAMES: &'static [&'static str] = &[$( stringify!($hkey) ),*];
+
+            /// Every problem of every held section, at its full path, in list order.
+            pub fn validate(&self, problems: &mut $crate::problems::Problems) {
+                $(
+                    problems.under(stringify!($hkey), |p| {
+                        <$hty as $crate::models::registry::Section>::validate(self.$hkey, p)
+                    });
+                )*
+            }
+
+            /// The declared unit of a held section key's path (`motor.thrust_lag_s`).
+            pub fn unit_of(path: &str) -> Option<&'static str> {
+                let (section, key) = path.split_once('.')?;
+                $(
+                    if section == stringify!($hkey) {
+                        let units = <$hty as $crate::models::registry::Section>::UNITS;
+                        return $crate::models::registry::unit_in(units, key);
+                    }
+                )*
+                let _ = key;
+                None
+            }
+        }
+
+        /// The scenario sections of the own-section models, one field per section.
         #[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
         #[serde(deny_unknown_fields)]
         pub struct ModelSections {
@@ -189,10 +257,10 @@ macro_rules! cart_models {
                 $(
                     if section == stringify!($sname) {
                         let units = <$sty as $crate::models::registry::Section>::UNITS;
-                        return units.iter().find(|(k, _)| *k == key).map(|(_, u)| *u);
+                        return $crate::models::registry::unit_in(units, key);
                     }
                 )*
-                let _ = (section, key);
+                let _ = key;
                 None
             }
 
@@ -216,6 +284,7 @@ macro_rules! cart_models {
             #[allow(unused_variables)] // a list without section models
             pub fn assemble(
                 built: BuiltCartModels,
+                held: HeldSections<'_>,
                 sections: &ModelSections,
                 ctx: &$crate::models::registry::BuildContext,
             ) -> Result<Self, (&'static str, String)> {
@@ -223,6 +292,10 @@ macro_rules! cart_models {
                 let mut models = Self {
                     $( $iname, )*
                     $( $bname, )*
+                    $(
+                        $hname: <$hty as $crate::models::registry::Section>::build(held.$hkey, ctx)
+                            .map_err(|e| (stringify!($hkey), e))?,
+                    )*
                     $(
                         $sname: <$sty as $crate::models::registry::Section>::build(&sections.$sname, ctx)
                             .map_err(|e| (stringify!($sname), e))?,

@@ -19,12 +19,126 @@
 //! roll and yaw rates), with `K` designed at build time from the cart's own linearisation
 //! (`control::lqr`), clipped the same way.
 //!
+//! **Scenario section** `[stabiliser]` ([`StabiliserConfig`], absent: no stabiliser, as in
+//! the paper): the gains (N/m, N s/m), the force limit (N), the bandwidth (Hz), the
+//! actuators' half spacing and height (m), the law and the LQR's Bryson weights (m, rad).
+//! Validated and built here; the LQR gain needs the assembled cart's linearisation, so the
+//! scenario's build designs it after assembly (the model is built with the PD law first).
+//!
 //! Validity: a linear drive within its force limit (the clip is the only nonlinearity), fed
 //! with the true states (an ideal sensor: WARNING, no noise, no delay beyond the lag).
 
+use super::registry::{BuildContext, Section};
 use super::{ForceContext, ForceModel, LoadSum};
 use crate::numerics;
+use crate::problems::Problems;
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// `[stabiliser]`: two lateral actuators at `+-half_spacing_m` along the cart's centre line
+/// (at `height_m` above the support bottoms) under a PD law on their lateral positions.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StabiliserConfig {
+    /// Proportional gain, N/m of an actuator point's lateral offset.
+    pub kp_n_m: f64,
+    /// Derivative gain, N s/m.
+    pub kd_n_s_m: f64,
+    /// Force limit of each actuator, N.
+    pub force_limit_n: f64,
+    /// The drive's bandwidth (a first-order lag of time constant 1 / (2 pi f)), Hz.
+    pub bandwidth_hz: f64,
+    #[serde(default = "default_actuator_half_spacing")]
+    pub half_spacing_m: f64,
+    #[serde(default = "default_actuator_height")]
+    pub height_m: f64,
+    /// `pd` (the gains above) or `lqr` (state feedback designed from the cart's linearisation
+    /// at the start, weights by Bryson's rule; the PD gains start the design's iteration).
+    #[serde(default)]
+    pub law: StabiliserLaw,
+    /// The LQR's acceptable lateral offset, roll and yaw (Bryson's rule).
+    #[serde(default = "default_lqr_offset")]
+    pub lqr_offset_m: f64,
+    #[serde(default = "default_lqr_roll")]
+    pub lqr_roll_rad: f64,
+    #[serde(default = "default_lqr_yaw")]
+    pub lqr_yaw_rad: f64,
+}
+
+/// `[stabiliser] law`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum StabiliserLaw {
+    #[default]
+    Pd,
+    Lqr,
+}
+
+fn default_lqr_offset() -> f64 {
+    1e-3
+}
+
+fn default_lqr_roll() -> f64 {
+    0.01
+}
+
+fn default_lqr_yaw() -> f64 {
+    0.005
+}
+
+fn default_actuator_half_spacing() -> f64 {
+    0.2
+}
+
+fn default_actuator_height() -> f64 {
+    0.033
+}
+
+/// The section is optional: absent, the cart has no stabiliser.
+impl Section for Option<LateralStabiliser> {
+    type Config = Option<StabiliserConfig>;
+    const UNITS: &'static [(&'static str, &'static str)] = &[
+        ("bandwidth_hz", "Hz"),
+        ("force_limit_n", "N"),
+        ("half_spacing_m", "m"),
+        ("height_m", "m"),
+        ("kd_n_s_m", "N s/m"),
+        ("kp_n_m", "N/m"),
+        ("lqr_offset_m", "m"),
+        ("lqr_roll_rad", "rad"),
+        ("lqr_yaw_rad", "rad"),
+    ];
+
+    fn validate(s: &Option<StabiliserConfig>, c: &mut Problems) {
+        let Some(s) = s else { return };
+        c.within("kp_n_m", s.kp_n_m, 0.0, 1e6, "finite and in [0, 1e6] N/m");
+        c.within("kd_n_s_m", s.kd_n_s_m, 0.0, 1e4, "finite and in [0, 1e4] N s/m");
+        c.within("force_limit_n", s.force_limit_n, 1e-3, 1e4, "finite and in [1e-3, 1e4] N");
+        c.within("bandwidth_hz", s.bandwidth_hz, 0.1, 1e4, "finite and in [0.1, 1e4] Hz");
+        c.positive_up_to("half_spacing_m", s.half_spacing_m, 10.0, "m");
+        c.within("height_m", s.height_m, -1.0, 1.0, "finite and within +-1 m");
+        c.within("lqr_offset_m", s.lqr_offset_m, 1e-6, 0.1, "finite and in [1e-6, 0.1] m");
+        c.within("lqr_roll_rad", s.lqr_roll_rad, 1e-6, 1.0, "finite and in [1e-6, 1] rad");
+        c.within("lqr_yaw_rad", s.lqr_yaw_rad, 1e-6, 1.0, "finite and in [1e-6, 1] rad");
+    }
+
+    /// The PD stabiliser (an LQR law replaces the gains after assembly; its states are placed
+    /// by the model list).
+    fn build(s: &Option<StabiliserConfig>, _ctx: &BuildContext) -> Result<Self, String> {
+        Ok(s.as_ref().map(|s| {
+            let point = |x: f64| Vector3::new(x, 0.0, -s.height_m);
+            LateralStabiliser {
+                law: ControlLaw::Pd,
+                points_b_m: [point(s.half_spacing_m), point(-s.half_spacing_m)],
+                kp_n_m: s.kp_n_m,
+                kd_n_s_m: s.kd_n_s_m,
+                force_limit_n: s.force_limit_n,
+                time_constant_s: 1.0 / (2.0 * std::f64::consts::PI * s.bandwidth_hz),
+                state_index: 0,
+            }
+        }))
+    }
+}
 
 /// State-feedback gains: row k is actuator k's (front, rear) on `[y, phi, psi, y', p, r]`.
 pub type Gain = nalgebra::SMatrix<f64, 2, 6>;

@@ -16,8 +16,67 @@
 //! (2e4 N/m per shoe, a ~17 Hz lateral mode) keeps lateral motion to micrometres under the
 //! loads of this problem while leaving the explicit integrator's steps long.
 
+//!
+//! **Scenario section** `[stator]` ([`StatorConfig`]): `coupled`, the shoes' half spacing
+//! and height (m), the stiffness (N/m) and damping (N s/m) of each shoe.
+
+use super::registry::{BuildContext, Section};
 use super::{ForceContext, ForceModel, LoadSum};
+use crate::problems::Problems;
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// `[stator]`: the guide shoes (every key optional, defaults as documented above).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StatorConfig {
+    pub coupled: bool,
+    /// Guide shoes at x = +-this on the centreline.
+    pub shoe_half_spacing_m: f64,
+    pub shoe_height_m: f64,
+    /// Per shoe.
+    pub stiffness_n_m: f64,
+    pub damping_n_s_m: f64,
+}
+
+impl Default for StatorConfig {
+    fn default() -> Self {
+        Self {
+            coupled: true,
+            shoe_half_spacing_m: 0.2,
+            shoe_height_m: 0.033,
+            stiffness_n_m: 2.0e4,
+            damping_n_s_m: 150.0,
+        }
+    }
+}
+
+impl Section for StatorGuide {
+    type Config = StatorConfig;
+    const UNITS: &'static [(&'static str, &'static str)] = &[
+        ("damping_n_s_m", "N s/m"),
+        ("shoe_half_spacing_m", "m"),
+        ("shoe_height_m", "m"),
+        ("stiffness_n_m", "N/m"),
+    ];
+
+    fn validate(s: &StatorConfig, c: &mut Problems) {
+        c.positive_up_to("shoe_half_spacing_m", s.shoe_half_spacing_m, 10.0, "m");
+        c.within("shoe_height_m", s.shoe_height_m, -10.0, 10.0, "finite and within +-10 m");
+        c.up_to("stiffness_n_m", s.stiffness_n_m, 1e9, "N/m");
+        c.up_to("damping_n_s_m", s.damping_n_s_m, 1e7, "N s/m");
+    }
+
+    fn build(s: &StatorConfig, _ctx: &BuildContext) -> Result<Self, String> {
+        let shoe = |x: f64| Vector3::new(x, 0.0, -s.shoe_height_m);
+        Ok(StatorGuide {
+            coupled: s.coupled,
+            shoes_b_m: [shoe(s.shoe_half_spacing_m), shoe(-s.shoe_half_spacing_m)],
+            stiffness_n_m: s.stiffness_n_m,
+            damping_n_s_m: s.damping_n_s_m,
+        })
+    }
+}
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StatorGuide {

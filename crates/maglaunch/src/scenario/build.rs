@@ -19,17 +19,13 @@ use crate::launch::{
 use crate::magnetics::bars::{Bar, BarLayout};
 use crate::magnetics::support_table::{self, SupportFieldTable, SupportGeometry, TableError, TableRange};
 use crate::magnetics::FieldSource;
-use crate::models::aero::CartDrag;
 use crate::models::contact::{ContactResponse, RailContact};
 use crate::models::field_levitation::FieldLevitation;
 use crate::models::gravity::Gravity;
 use crate::models::levitation::{Levitation, LevitationLaw};
-use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
 use crate::models::registry::BuildContext;
-use crate::models::stabiliser::{ControlLaw, LateralStabiliser};
-use crate::models::stator::StatorGuide;
+use crate::models::stabiliser::ControlLaw;
 use crate::models::suspension::Suspension;
-use crate::models::thrust_lag::ThrustLag;
 use crate::models::track_profile::{Joints, TrackProfile};
 use crate::models::uav_aero::Controls;
 use crate::models::wind::{dryden, gust_direction_t, Gust, GustShape, WindField};
@@ -56,11 +52,6 @@ pub enum BuildError {
     Section { section: &'static str, message: String },
 }
 
-/// A cart point in body axes (x forward, y right, z down).
-fn body_point(p: &PointConfig) -> Vector3<f64> {
-    Vector3::new(p.x_m, p.y_m, -p.height_m)
-}
-
 pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simulation, BuildError> {
     let cart = cart(&cfg.cart)?;
     // The mass the supports carry: the cart's, with the UAV's for a takeoff (the scenario's
@@ -85,14 +76,6 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
         gravity: Gravity { g_m_s2: cfg.simulation.gravity_m_s2 },
         levitation: suspension,
         contact: contact(&cfg.track),
-        motor: motor(&cfg.motor),
-        drag: CartDrag {
-            cda_m2: cfg.aero.cda_m2,
-            cla_m2: cfg.aero.cla_m2,
-            air_density_kg_m3: cfg.aero.air_density_kg_m3,
-        },
-        stator: stator(&cfg.stator),
-        stabiliser: cfg.stabiliser.as_ref().map(stabiliser),
         wind: wind_field(&cfg.wind, cfg.simulation.t_end_s),
         payload: None,
     };
@@ -102,7 +85,7 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
         support_points_b_m: *cart.supports_b_m(),
         t_end_s: cfg.simulation.t_end_s,
     };
-    let models = CartModels::assemble(built, &cfg.model_sections, &section_ctx)
+    let models = CartModels::assemble(built, cfg.held_sections(), &cfg.model_sections, &section_ctx)
         .map_err(|(section, message)| BuildError::Section { section, message })?;
     let mut dynamics = CartDynamics::new(cart, models, rail_y_m, cfg.track.length_m);
     if let Some(irr) = &cfg.track.irregularity {
@@ -159,7 +142,7 @@ pub(super) fn free_flight(cfg: &FreeFlightConfig) -> Result<Simulation, BuildErr
 }
 
 fn cart(c: &CartConfig) -> Result<Cart, BuildError> {
-    let mass = MassProperties::new(c.mass_kg, body_point(&c.com), c.inertia_kg_m2.tensor())
+    let mass = MassProperties::new(c.mass_kg, c.com.body_m(), c.inertia_kg_m2.tensor())
         .map_err(|e| BuildError::MassProperties { body: "cart", reason: format!("{e:?}") })?;
     Ok(Cart::new(mass, c.half_wheelbase_m, c.half_gauge_m))
 }
@@ -314,36 +297,6 @@ fn contact(t: &TrackConfig) -> RailContact {
     RailContact { clearance_m: t.contact_clearance_m, lift_off_gap_m: t.lift_off_gap_m, response }
 }
 
-fn motor(m: &MotorConfig) -> Motor {
-    let segments =
-        m.thrust_profile.iter().map(|s| ThrustSegment { until_s: s.until_s, thrust_n: s.thrust_n }).collect();
-    let lag = m.thrust_lag_s.map(|tau| ThrustLag { time_constant_s: tau, state_index: 0 });
-    Motor {
-        profile: ThrustProfile { segments },
-        point_b_m: body_point(&m.application_point),
-        brake: None,
-        lag,
-        normal_force_n: m.normal_force_n,
-        normal_force_per_thrust: m.normal_force_per_thrust,
-        thrust_ripple: m.thrust_ripple,
-        pole_pitch_m: m.pole_pitch_m,
-    }
-}
-
-/// The stabiliser (its states placed by the model list).
-fn stabiliser(s: &StabiliserConfig) -> LateralStabiliser {
-    let point = |x: f64| Vector3::new(x, 0.0, -s.height_m);
-    LateralStabiliser {
-        law: ControlLaw::Pd,
-        points_b_m: [point(s.half_spacing_m), point(-s.half_spacing_m)],
-        kp_n_m: s.kp_n_m,
-        kd_n_s_m: s.kd_n_s_m,
-        force_limit_n: s.force_limit_n,
-        time_constant_s: 1.0 / (2.0 * std::f64::consts::PI * s.bandwidth_hz),
-        state_index: 0,
-    }
-}
-
 /// The LQR law for the cart `d` (its stabiliser taken off for the design): trim and
 /// linearise at the start, take the lateral block, solve the CARE from the PD gains.
 fn lqr_law(d: &CartDynamics, s: &StabiliserConfig, initial: &[f64]) -> Result<ControlLaw, String> {
@@ -379,16 +332,6 @@ fn track_profile(c: &IrregularityConfig) -> TrackProfile {
         (c.wavelength_min_m, c.wavelength_max_m),
         c.seed,
     )
-}
-
-fn stator(s: &StatorConfig) -> StatorGuide {
-    let shoe = |x: f64| Vector3::new(x, 0.0, -s.shoe_height_m);
-    StatorGuide {
-        coupled: s.coupled,
-        shoes_b_m: [shoe(s.shoe_half_spacing_m), shoe(-s.shoe_half_spacing_m)],
-        stiffness_n_m: s.stiffness_n_m,
-        damping_n_s_m: s.damping_n_s_m,
-    }
 }
 
 fn initial_state(i: &InitialConfig) -> [f64; CART_STATE_LEN] {
@@ -457,7 +400,7 @@ fn uav(u: &UavConfig) -> Result<Uav, BuildError> {
 
 fn takeoff(u: &UavConfig, cart: CartDynamics, site_altitude_m: f64) -> Result<Takeoff, BuildError> {
     let mount = Mount {
-        position_b_m: body_point(&u.mount.position),
+        position_b_m: u.mount.position.body_m(),
         incidence_rad: u.mount.incidence_deg.to_radians(),
         latch_force_n: u.mount.latch_force_n,
     };

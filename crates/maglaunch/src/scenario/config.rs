@@ -5,7 +5,12 @@
 //! Points on the cart are given as `{ x_m, y_m, height_m }` from the cart's reference point
 //! (the geometric centre at support-bottom level): x forward, y right, height up.
 
-pub use crate::models::cart_models::ModelSections;
+pub use crate::frames::PointConfig;
+pub use crate::models::aero::AeroConfig;
+pub use crate::models::cart_models::{HeldSections, ModelSections};
+pub use crate::models::motor::{MotorConfig, ThrustSegmentConfig};
+pub use crate::models::stabiliser::{StabiliserConfig, StabiliserLaw};
+pub use crate::models::stator::StatorConfig;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,63 +61,17 @@ pub struct ScenarioConfig {
     pub model_sections: ModelSections,
 }
 
-/// `[stabiliser]`: two lateral actuators at `+-half_spacing_m` along the cart's centre line
-/// (at `height_m` above the support bottoms) under a PD law on their lateral positions
-/// (`models::stabiliser`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct StabiliserConfig {
-    /// Proportional gain, N/m of an actuator point's lateral offset.
-    pub kp_n_m: f64,
-    /// Derivative gain, N s/m.
-    pub kd_n_s_m: f64,
-    /// Force limit of each actuator, N.
-    pub force_limit_n: f64,
-    /// The drive's bandwidth (a first-order lag of time constant 1 / (2 pi f)), Hz.
-    pub bandwidth_hz: f64,
-    #[serde(default = "default_actuator_half_spacing")]
-    pub half_spacing_m: f64,
-    #[serde(default = "default_actuator_height")]
-    pub height_m: f64,
-    /// `pd` (the gains above) or `lqr` (state feedback designed from the cart's linearisation
-    /// at the start, weights by Bryson's rule; the PD gains start the design's iteration).
-    #[serde(default)]
-    pub law: StabiliserLaw,
-    /// The LQR's acceptable lateral offset, roll and yaw (Bryson's rule).
-    #[serde(default = "default_lqr_offset")]
-    pub lqr_offset_m: f64,
-    #[serde(default = "default_lqr_roll")]
-    pub lqr_roll_rad: f64,
-    #[serde(default = "default_lqr_yaw")]
-    pub lqr_yaw_rad: f64,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum StabiliserLaw {
-    #[default]
-    Pd,
-    Lqr,
-}
-
-fn default_lqr_offset() -> f64 {
-    1e-3
-}
-
-fn default_lqr_roll() -> f64 {
-    0.01
-}
-
-fn default_lqr_yaw() -> f64 {
-    0.005
-}
-
-fn default_actuator_half_spacing() -> f64 {
-    0.2
-}
-
-fn default_actuator_height() -> f64 {
-    0.033
+impl ScenarioConfig {
+    /// The sections the models of the list's `held(key)` entries are configured by (their
+    /// types, validation and build live in the models' files).
+    pub fn held_sections(&self) -> HeldSections<'_> {
+        HeldSections {
+            motor: &self.motor,
+            aero: &self.aero,
+            stator: &self.stator,
+            stabiliser: &self.stabiliser,
+        }
+    }
 }
 
 /// `[sweep]`: grid axes `PATH=LO:HI:N`, as `--grid` takes them.
@@ -189,18 +148,6 @@ pub struct EnvelopeConfig {
     /// What the paper says of it.
     #[serde(default)]
     pub paper_note: Option<String>,
-}
-
-/// A point on the cart, from its reference point: x forward, y right, height up (m).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct PointConfig {
-    #[serde(default)]
-    pub x_m: f64,
-    #[serde(default)]
-    pub y_m: f64,
-    #[serde(default)]
-    pub height_m: f64,
 }
 
 /// Inertia tensor about the CoM, body axes. Products of inertia are the integrals
@@ -382,89 +329,6 @@ impl Default for FieldConfig {
 
 fn default_image_offset() -> f64 {
     0.0022
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ThrustSegmentConfig {
-    pub until_s: f64,
-    pub thrust_n: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct MotorConfig {
-    /// Constant-thrust segments from t = 0; zero thrust after the last.
-    #[serde(default)]
-    pub thrust_profile: Vec<ThrustSegmentConfig>,
-    /// Where the thrust acts (default: the reference point).
-    #[serde(default)]
-    pub application_point: PointConfig,
-    /// Time constant of a first-order lag of the applied thrust behind the commanded one
-    /// (`models::thrust_lag`); absent: the thrust follows the profile at once (the paper).
-    #[serde(default)]
-    pub thrust_lag_s: Option<f64>,
-    /// The motor's normal (attraction) force on the cart, down at the application point:
-    /// a constant part and a part per newton of thrust (0: none, as in the paper).
-    #[serde(default)]
-    pub normal_force_n: f64,
-    #[serde(default)]
-    pub normal_force_per_thrust: f64,
-    /// Thrust ripple: the applied thrust times `1 + ripple sin(2 pi x / pole_pitch)`.
-    #[serde(default)]
-    pub thrust_ripple: f64,
-    #[serde(default = "default_pole_pitch")]
-    pub pole_pitch_m: f64,
-}
-
-fn default_pole_pitch() -> f64 {
-    0.05
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AeroConfig {
-    #[serde(default)]
-    pub cda_m2: f64,
-    /// Cart lift area (upward force per dynamic pressure).
-    #[serde(default)]
-    pub cla_m2: f64,
-    #[serde(default = "default_density")]
-    pub air_density_kg_m3: f64,
-}
-
-fn default_density() -> f64 {
-    1.225
-}
-
-impl Default for AeroConfig {
-    fn default() -> Self {
-        Self { cda_m2: 0.0, cla_m2: 0.0, air_density_kg_m3: default_density() }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct StatorConfig {
-    pub coupled: bool,
-    /// Guide shoes at x = +-this on the centreline.
-    pub shoe_half_spacing_m: f64,
-    pub shoe_height_m: f64,
-    /// Per shoe.
-    pub stiffness_n_m: f64,
-    pub damping_n_s_m: f64,
-}
-
-impl Default for StatorConfig {
-    fn default() -> Self {
-        Self {
-            coupled: true,
-            shoe_half_spacing_m: 0.2,
-            shoe_height_m: 0.033,
-            stiffness_n_m: 2.0e4,
-            damping_n_s_m: 150.0,
-        }
-    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

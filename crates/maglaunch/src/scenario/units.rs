@@ -1,7 +1,8 @@
 //! The unit of every numeric scenario field, declared: what a batch's input column is
 //! labelled with (`runs.parquet`'s Arrow field metadata, the report's axes). Never guessed
-//! from a name's suffix (`stiffness_n_m` is N/m, not "N m"). A model with a section of its
-//! own declares its keys' units in its file ([`Section::UNITS`](crate::models::registry::Section::UNITS)).
+//! from a name's suffix (`stiffness_n_m` is N/m, not "N m"). A model configured by a section
+//! (`[motor]`, `[magnetic_drag]`, ...) declares its keys' units in its file
+//! ([`Section::UNITS`](crate::models::registry::Section::UNITS)).
 //!
 //! Paths as a batch gives them, with `*` for an array index (`motor.thrust_profile.*.thrust_n`).
 //! `"1"` marks a dimensionless quantity (a ratio, a coefficient, a tolerance), `""` a field
@@ -9,13 +10,11 @@
 //! dispersion, of an envelope, the absolute tolerance over states of several units).
 //! `tests/units.rs` checks that every numeric field of every preset is declared here.
 
-use crate::models::cart_models::ModelSections;
+use crate::models::cart_models::{HeldSections, ModelSections};
+use crate::models::registry::unit_in;
 
 /// `(path pattern, unit)` for every numeric field of the scenario types.
 const DECLARED: &[(&str, &str)] = &[
-    ("aero.air_density_kg_m3", "kg/m^3"),
-    ("aero.cda_m2", "m^2"),
-    ("aero.cla_m2", "m^2"),
     ("cart.com.height_m", "m"),
     ("cart.com.x_m", "m"),
     ("cart.com.y_m", "m"),
@@ -76,16 +75,6 @@ const DECLARED: &[(&str, &str)] = &[
     ("montecarlo.dispersion.*.uniform.lo", ""),
     ("montecarlo.runs", ""),
     ("montecarlo.seed", ""),
-    ("motor.application_point.height_m", "m"),
-    ("motor.application_point.x_m", "m"),
-    ("motor.application_point.y_m", "m"),
-    ("motor.normal_force_n", "N"),
-    ("motor.normal_force_per_thrust", "1"),
-    ("motor.pole_pitch_m", "m"),
-    ("motor.thrust_lag_s", "s"),
-    ("motor.thrust_profile.*.thrust_n", "N"),
-    ("motor.thrust_profile.*.until_s", "s"),
-    ("motor.thrust_ripple", "1"),
     ("simulation.gravity_m_s2", "m/s^2"),
     ("simulation.max_rows", ""),
     ("simulation.output_rate_hz", "Hz"),
@@ -95,19 +84,6 @@ const DECLARED: &[(&str, &str)] = &[
     ("solver.max_step_s", "s"),
     ("solver.max_steps", ""),
     ("solver.rtol", "1"),
-    ("stabiliser.bandwidth_hz", "Hz"),
-    ("stabiliser.force_limit_n", "N"),
-    ("stabiliser.half_spacing_m", "m"),
-    ("stabiliser.height_m", "m"),
-    ("stabiliser.kd_n_s_m", "N s/m"),
-    ("stabiliser.kp_n_m", "N/m"),
-    ("stabiliser.lqr_offset_m", "m"),
-    ("stabiliser.lqr_roll_rad", "rad"),
-    ("stabiliser.lqr_yaw_rad", "rad"),
-    ("stator.damping_n_s_m", "N s/m"),
-    ("stator.shoe_half_spacing_m", "m"),
-    ("stator.shoe_height_m", "m"),
-    ("stator.stiffness_n_m", "N/m"),
     ("track.contact_clearance_m", "m"),
     ("track.contact_damping_n_s_m", "N s/m"),
     ("track.contact_stiffness_n_m", "N/m"),
@@ -180,17 +156,7 @@ const DECLARED: &[(&str, &str)] = &[
 /// The declared unit of the scenario field at `path` (`"1"` dimensionless, `""` not a
 /// quantity), or `None` if no field is declared there.
 pub fn unit_of(path: &str) -> Option<&'static str> {
-    let keys: Vec<&str> = path.split('.').collect();
-    let matches = |pattern: &str| {
-        let parts: Vec<&str> = pattern.split('.').collect();
-        parts.len() == keys.len()
-            && parts.iter().zip(&keys).all(|(p, k)| *p == *k || (*p == "*" && k.parse::<usize>().is_ok()))
-    };
-    DECLARED
-        .iter()
-        .find(|(pattern, _)| matches(pattern))
-        .map(|(_, unit)| *unit)
-        .or_else(|| ModelSections::unit_of(path))
+    unit_in(DECLARED, path).or_else(|| HeldSections::unit_of(path)).or_else(|| ModelSections::unit_of(path))
 }
 
 #[cfg(test)]

@@ -8,20 +8,6 @@ use nalgebra::SymmetricEigen;
 /// The collector validation fills (the crate's one [`Problems`]).
 type Checker = Problems;
 
-/// Checker of a body point (the scenario's `{ x_m, y_m, height_m }`).
-trait PointCheck {
-    fn point(&mut self, path: &str, p: &PointConfig);
-}
-
-impl PointCheck for Checker {
-    /// A point of a body: within 100 m of its origin (bodies here are a few metres).
-    fn point(&mut self, path: &str, p: &PointConfig) {
-        for (k, v) in [("x_m", p.x_m), ("y_m", p.y_m), ("height_m", p.height_m)] {
-            self.within(&format!("{path}.{k}"), v, -100.0, 100.0, "finite and within +-100 m");
-        }
-    }
-}
-
 impl ScenarioConfig {
     /// Checks every field; returns all problems found.
     pub fn validate(&self) -> Result<(), ValidationError> {
@@ -29,14 +15,7 @@ impl ScenarioConfig {
         c.check("name", format!("{:?}", self.name), !self.name.trim().is_empty(), "a non-empty string");
         check_cart(&mut c, &self.cart);
         check_levitation(&mut c, &self.levitation);
-        check_motor(&mut c, &self.motor);
-        c.up_to("aero.cda_m2", self.aero.cda_m2, 100.0, "m^2");
-        c.within("aero.cla_m2", self.aero.cla_m2, -100.0, 100.0, "finite and within +-100 m^2");
-        c.positive_up_to("aero.air_density_kg_m3", self.aero.air_density_kg_m3, 100.0, "kg/m^3");
-        check_stator(&mut c, &self.stator);
-        if let Some(s) = &self.stabiliser {
-            check_stabiliser(&mut c, s);
-        }
+        self.held_sections().validate(&mut c);
         check_track(&mut c, &self.track);
         check_initial(&mut c, &self.initial, &self.track);
         check_simulation(&mut c, &self.simulation);
@@ -76,7 +55,7 @@ impl ScenarioConfig {
 
 fn check_cart(c: &mut Checker, cart: &CartConfig) {
     c.within("cart.mass_kg", cart.mass_kg, 1e-3, 1e5, "finite and in [1e-3, 1e5] kg");
-    c.point("cart.com", &cart.com);
+    cart.com.check("cart.com", c);
     c.within("cart.half_wheelbase_m", cart.half_wheelbase_m, 1e-3, 10.0, "finite and in [0.001, 10] m");
     c.within("cart.half_gauge_m", cart.half_gauge_m, 1e-3, 10.0, "finite and in [0.001, 10] m");
     check_inertia(c, "cart.inertia_kg_m2", &cart.inertia_kg_m2);
@@ -209,63 +188,6 @@ fn check_field(c: &mut Checker, f: &FieldConfig) {
     if nodes.is_finite() && nodes > 2e6 {
         c.check(&p("table_step_m"), f.table_step_m, false, "coarse enough for at most 2e6 table nodes");
     }
-}
-
-fn check_motor(c: &mut Checker, m: &MotorConfig) {
-    let mut previous = 0.0;
-    let checked = c.count("motor.thrust_profile", m.thrust_profile.len(), 10_000);
-    for (i, s) in m.thrust_profile.iter().enumerate().take(checked) {
-        let path = format!("motor.thrust_profile[{i}].until_s");
-        c.check(
-            &path,
-            s.until_s,
-            s.until_s.is_finite() && s.until_s > previous,
-            &format!("finite and > {previous} (segment ends strictly increasing from 0)"),
-        );
-        if s.until_s.is_finite() {
-            previous = previous.max(s.until_s);
-        }
-        c.within(
-            &format!("motor.thrust_profile[{i}].thrust_n"),
-            s.thrust_n,
-            -1e6,
-            1e6,
-            "finite and within +-1e6 N",
-        );
-    }
-    c.point("motor.application_point", &m.application_point);
-    if let Some(tau) = m.thrust_lag_s {
-        c.within("motor.thrust_lag_s", tau, 1e-4, 10.0, "finite and in [1e-4, 10] s");
-    }
-    c.within("motor.normal_force_n", m.normal_force_n, -1e4, 1e4, "finite and within +-1e4 N");
-    c.within(
-        "motor.normal_force_per_thrust",
-        m.normal_force_per_thrust,
-        -10.0,
-        10.0,
-        "finite and within +-10 N/N",
-    );
-    c.within("motor.thrust_ripple", m.thrust_ripple, 0.0, 1.0, "finite and in [0, 1]");
-    c.within("motor.pole_pitch_m", m.pole_pitch_m, 1e-3, 10.0, "finite and in [1e-3, 10] m");
-}
-
-fn check_stabiliser(c: &mut Checker, s: &StabiliserConfig) {
-    c.within("stabiliser.kp_n_m", s.kp_n_m, 0.0, 1e6, "finite and in [0, 1e6] N/m");
-    c.within("stabiliser.kd_n_s_m", s.kd_n_s_m, 0.0, 1e4, "finite and in [0, 1e4] N s/m");
-    c.within("stabiliser.force_limit_n", s.force_limit_n, 1e-3, 1e4, "finite and in [1e-3, 1e4] N");
-    c.within("stabiliser.bandwidth_hz", s.bandwidth_hz, 0.1, 1e4, "finite and in [0.1, 1e4] Hz");
-    c.positive_up_to("stabiliser.half_spacing_m", s.half_spacing_m, 10.0, "m");
-    c.within("stabiliser.height_m", s.height_m, -1.0, 1.0, "finite and within +-1 m");
-    c.within("stabiliser.lqr_offset_m", s.lqr_offset_m, 1e-6, 0.1, "finite and in [1e-6, 0.1] m");
-    c.within("stabiliser.lqr_roll_rad", s.lqr_roll_rad, 1e-6, 1.0, "finite and in [1e-6, 1] rad");
-    c.within("stabiliser.lqr_yaw_rad", s.lqr_yaw_rad, 1e-6, 1.0, "finite and in [1e-6, 1] rad");
-}
-
-fn check_stator(c: &mut Checker, s: &StatorConfig) {
-    c.positive_up_to("stator.shoe_half_spacing_m", s.shoe_half_spacing_m, 10.0, "m");
-    c.within("stator.shoe_height_m", s.shoe_height_m, -10.0, 10.0, "finite and within +-10 m");
-    c.up_to("stator.stiffness_n_m", s.stiffness_n_m, 1e9, "N/m");
-    c.up_to("stator.damping_n_s_m", s.damping_n_s_m, 1e7, "N s/m");
 }
 
 fn check_track(c: &mut Checker, t: &TrackConfig) {
@@ -445,7 +367,7 @@ fn check_uav(c: &mut Checker, u: &UavConfig) {
     c.within("uav.elevator_deg", u.elevator_deg, -45.0, 45.0, "finite and in [-45, 45] deg");
     c.within("uav.aileron_deg", u.aileron_deg, -45.0, 45.0, "finite and in [-45, 45] deg");
     c.within("uav.thrust_n", u.thrust_n, -1e5, 1e5, "finite and within +-1e5 N");
-    c.point("uav.mount.position", &u.mount.position);
+    u.mount.position.check("uav.mount.position", c);
     c.within("uav.mount.incidence_deg", u.mount.incidence_deg, -30.0, 30.0, "finite and in [-30, 30] deg");
     c.up_to("uav.mount.latch_force_n", u.mount.latch_force_n, 1e6, "N");
     let s = &u.separation;
