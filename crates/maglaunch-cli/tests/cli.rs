@@ -58,8 +58,14 @@ fn regress_run_writes_timeseries_and_summary() {
 #[test]
 fn regress_failure_event_exits_1() {
     let out = temp_dir("fail");
-    let o =
-        maglaunch(&["run", "paper-longitudinal", "--set", "cart.mass_kg=20", "--out", out.to_str().unwrap()]);
+    let o = maglaunch(&[
+        "run",
+        "paper-longitudinal",
+        "--set",
+        "cart.mass_kg=11.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
     assert!(text(&o.stdout).contains("rail_contact"));
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
@@ -815,7 +821,7 @@ fn regress_an_interrupted_batch_or_envelope_leaves_its_output_directory_as_it_wa
         "--lo",
         "1",
         "--hi",
-        "30",
+        "8",
         "--tol",
         "3e-8",
         "--set",

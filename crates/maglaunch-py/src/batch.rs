@@ -138,7 +138,7 @@ pub(crate) fn sweep<'py>(
         if grids.is_empty() && list.is_none() {
             return Err(PyValueError::new_err("give a grid (PATH=LO:HI:N ...) or a list"));
         }
-        let sweep = Sweep { list, grids };
+        let sweep = Sweep::new(base, list, grids).map_err(serr)?;
         let (opts, out) = (batch_options(sample_rate_hz)?, check_out(&out, force)?);
         let table = run_batch(py, threads, |progress| batch::sweep_table(base, &sweep, &opts, progress))?;
         finish_batch(py, &table, batch::sweep_info(base, &sweep), out)

@@ -1,7 +1,7 @@
 //! Values between TOML and Python: a scenario's values (and a `[montecarlo]` table) as
 //! Python objects, and Python objects as TOML values.
 
-use pyo3::exceptions::PyTypeError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
 
@@ -35,7 +35,11 @@ pub(crate) fn py_to_toml(v: &Bound<'_, PyAny>, at: &str) -> PyResult<toml::Value
         return Ok(toml::Value::Boolean(v.extract()?));
     }
     if v.is_instance_of::<PyInt>() {
-        return Ok(toml::Value::Integer(v.extract()?));
+        return v.extract::<i64>().map(toml::Value::Integer).map_err(|_| {
+            PyValueError::new_err(format!(
+                "{at} = {v}: an integer must be within [-2^63, 2^63 - 1] (a TOML integer)"
+            ))
+        });
     }
     if v.is_instance_of::<PyFloat>() {
         return Ok(toml::Value::Float(v.extract()?));

@@ -96,8 +96,10 @@ fn analytic_damping_ratio_gives_the_logarithmic_decrement() {
 
 #[test]
 fn analytic_overloaded_cart_strikes_the_rail_and_stops_there() {
-    // 20 kg weighs 196 N, more than four supports give at zero gap (4 x 28.42 N): it falls.
-    let sim = preset_with(&["cart.mass_kg=20"]);
+    // 11.5 kg is just within what four supports give at zero gap (4 x 28.42 N = 11.59 kg
+    // at 9.807 m/s^2; a heavier cart is refused when a contact ends the run): released
+    // from the preset's 6.6 mm it overshoots that equilibrium into the rails.
+    let sim = preset_with(&["cart.mass_kg=11.5"]);
     let run = sim.run().unwrap();
     let RunStatus::Failed { event, t_s } = &run.status else {
         panic!("expected a failure, got {:?}", run.status)

@@ -298,8 +298,8 @@ fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result
     if grids.is_empty() && list.is_none() {
         bail!("give at least one --grid PATH=LO:HI:N or a --list FILE (or a [sweep] table in the scenario)");
     }
-    let sweep = Sweep { list, grids };
-    let total = sweep.len().context("the sweep has too many runs")? as u64;
+    let sweep = Sweep::new(&base, list, grids)?;
+    let total = sweep.len().unwrap_or(0) as u64;
     let out = c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/sweep-{}", base.scenario().name())));
     maglaunch::output::check_target(&out, c.force)?;
     let (opts, pool, progress) = (c.options()?, c.pool()?, Progress::default());

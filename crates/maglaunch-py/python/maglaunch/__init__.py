@@ -65,12 +65,48 @@ def load(preset_or_path: Union[str, "os.PathLike[str]"], set: Optional[Mapping[s
     listed in one ``ScenarioError``.
     """
     scenario = _native.load(os.fspath(preset_or_path))
-    for path, value in (set or {}).items():
+    for path, value in _mapping("set", set or {}).items():
         scenario[path] = value
     return scenario
 
 
+def _whole(name: str, value: Any, lo: int, hi: int) -> int:
+    """``value`` as an int in ``[lo, hi]``, or a ``ValueError`` naming ``name``: never a
+    silent truncation (``runs=2.5`` is refused, not run as 2)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} = {value!r}: must be a whole number in [{lo}, {hi}]")
+    if isinstance(value, (float, np.floating)) and not float(value).is_integer():
+        raise ValueError(f"{name} = {value!r}: must be a whole number in [{lo}, {hi}]")
+    n = int(value)
+    if not lo <= n <= hi:
+        raise ValueError(f"{name} = {value!r}: must be a whole number in [{lo}, {hi}]")
+    return n
+
+
+def _number(name: str, value: Any) -> float:
+    """``value`` as a float, or a ``TypeError`` naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} = {value!r}: must be a number")
+    return float(value)
+
+
+def _mapping(name: str, value: Any) -> Mapping[str, Any]:
+    """``value`` if it is a mapping (``set=``, a dispersion), else a ``TypeError`` naming
+    ``name``."""
+    if not isinstance(value, Mapping):
+        raise TypeError(f"{name}: must be a dict, not {type(value).__name__} ({value!r})")
+    return value
+
+
+# Largest seed a scenario holds (a TOML integer is a signed 64-bit one).
+_MAX_SEED = 2**63 - 1
+# Largest number of Monte Carlo runs (the command line's limit, batch::montecarlo::MAX_RUNS).
+_MAX_RUNS = 100_000_000
+
+
 def _scenario(scenario: ScenarioLike, set: Optional[Mapping[str, Any]]) -> Scenario:
+    if set is not None:
+        _mapping("set", set)
     if isinstance(scenario, Scenario):
         if not set:
             return scenario
@@ -173,12 +209,7 @@ def sweep(
     runs.parquet, runs.csv, sweep.json and report.md there.
     """
     sc = _scenario(scenario, set)
-    if grid is None:
-        specs: List[str] = []
-    elif isinstance(grid, Mapping):
-        specs = [f"{p}={lo!r}:{hi!r}:{int(n)}" for p, (lo, hi, n) in grid.items()]
-    else:
-        specs = [str(g) for g in grid]
+    specs = _grid_specs(grid)
     text = None
     if list is not None:
         with open(os.fspath(list), encoding="utf-8") as f:
@@ -186,6 +217,41 @@ def sweep(
     out = None if out is None else os.fspath(out)
     columns, stats = _native.sweep(sc, specs, text, threads, float(sample_rate_hz), out, force)
     return _table(columns), json.loads(stats)
+
+
+def _grid_specs(grid: Any) -> List[str]:
+    """``sweep``'s ``grid`` as ``PATH=LO:HI:N`` specs, every shape checked (a string is
+    refused: iterated, it would be one axis per character)."""
+    if grid is None:
+        return []
+    if isinstance(grid, (str, bytes)):
+        raise TypeError(
+            f"grid = {grid!r}: give a list of 'PATH=LO:HI:N' strings or a dict "
+            "{path: (lo, hi, n)}, not one string"
+        )
+    if isinstance(grid, Mapping):
+        specs = []
+        for path, axis in grid.items():
+            if isinstance(axis, (str, bytes)) or not isinstance(axis, Sequence) or len(axis) != 3:
+                raise ValueError(f"grid[{path!r}] = {axis!r}: must be (lo, hi, n)")
+            lo, hi = _number(f"grid[{path!r}] lo", axis[0]), _number(f"grid[{path!r}] hi", axis[1])
+            n = _whole(f"grid[{path!r}] n", axis[2], 1, 1_000_000)
+            specs.append(f"{path}={lo!r}:{hi!r}:{n}")
+        return specs
+    specs = []
+    for i, g in enumerate(grid):
+        if not isinstance(g, str):
+            raise TypeError(f"grid[{i}] = {g!r}: must be a 'PATH=LO:HI:N' string")
+        specs.append(g)
+    return specs
+
+
+def _dispersions(dispersions: Any) -> List[Dict[str, Any]]:
+    """``mc``'s ``dispersions`` as the ``[[montecarlo.dispersion]]`` tables, each a dict
+    (their keys are checked by the same strict reading as the TOML's)."""
+    if isinstance(dispersions, (str, bytes, Mapping)) or not isinstance(dispersions, Iterable):
+        raise TypeError(f"dispersions = {dispersions!r}: must be a list of dicts")
+    return [dict(_mapping(f"dispersions[{i}]", d)) for i, d in enumerate(dispersions)]
 
 
 def mc(
@@ -213,17 +279,19 @@ def mc(
     table: Optional[Dict[str, Any]] = None
     if isinstance(config, Mapping):
         table = dict(config)
+    elif isinstance(config, bytes) or (config is not None and not isinstance(config, (str, os.PathLike))):
+        raise TypeError(f"config = {config!r}: must be a dict of [montecarlo] or a TOML file's path")
     elif config is not None:
         table = _native.read_montecarlo(os.fspath(config))
     if table is None and (runs is not None or seed is not None or dispersions is not None):
         table = _native_montecarlo_of(sc)
     if table is not None:
         if runs is not None:
-            table["runs"] = int(runs)
+            table["runs"] = _whole("runs", runs, 1, _MAX_RUNS)
         if seed is not None:
-            table["seed"] = int(seed)
+            table["seed"] = _whole("seed", seed, 0, _MAX_SEED)
         if dispersions is not None:
-            table["dispersion"] = [dict(d) for d in dispersions]
+            table["dispersion"] = _dispersions(dispersions)
     out = None if out is None else os.fspath(out)
     columns, stats = _native.mc(sc, table, threads, float(sample_rate_hz), out, force)
     return _table(columns), json.loads(stats)
@@ -248,4 +316,7 @@ def envelope(
     """The largest ``param`` in ``[lo, hi]`` for which the run ends without a failure event
     (``maglaunch envelope``): the dict of envelope.json (``limit``, ``bracket``, ``runs``)."""
     sc = _scenario(scenario, set)
-    return json.loads(_native.envelope(sc, param, float(lo), float(hi), tol, int(points)))
+    lo, hi = _number("lo", lo), _number("hi", hi)
+    tol = None if tol is None else _number("tol", tol)
+    points = _whole("points", points, 0, 2**32)
+    return json.loads(_native.envelope(sc, param, lo, hi, tol, points))

@@ -56,7 +56,9 @@ pub enum ModesError {
     Unsupported(String),
     #[error(transparent)]
     NoTrim(#[from] TrimError),
-    #[error("the linearised dynamics have no eigenvalues (the Schur decomposition did not converge)")]
+    #[error(
+        "the linearised dynamics have no eigenvalues (the Schur decomposition did not converge: the Jacobian has non-finite or extreme entries; check the stiffness, damping and gain values of the scenario)"
+    )]
     NoEigenvalues,
 }
 

@@ -77,6 +77,15 @@ impl MonteCarlo {
                 problem(format!("{at}.path"), format!("{:?}", d.path), "a path no other dispersion names");
                 continue;
             }
+            let centred_on_base = matches!(d.distribution, DistributionConfig::Normal { mean: None, .. });
+            if !centred_on_base && base.set_paths().contains(&path.as_str()) {
+                problem(
+                    format!("{at}.path"),
+                    format!("{:?}", d.path),
+                    "a path no --set fixes (this distribution ignores the scenario's value, so the --set one would be lost; only a normal without `mean` is centred on it)",
+                );
+                continue;
+            }
             match draw_of(base, &path, &d.distribution) {
                 Ok(draw) => {
                     paths.push(path);

@@ -134,6 +134,17 @@ impl Base {
         Ok(p)
     }
 
+    /// Whether the field at `path` (already checked by [`path`](Self::path)) takes `value`:
+    /// the configuration types with it.
+    pub fn accepts(&self, path: &ParamPath, value: &ParamValue) -> bool {
+        self.config_with(&[(path, value.to_toml())]).is_ok()
+    }
+
+    /// The paths the base's `--set` overrides name, in order.
+    pub fn set_paths(&self) -> Vec<&str> {
+        self.scenario.overrides.iter().filter_map(|o| o.split_once('=').map(|(p, _)| p.trim())).collect()
+    }
+
     /// The base's value at `path`, if it has one.
     pub fn value_at(&self, path: &ParamPath) -> Option<toml::Value> {
         self.lookup(&path.keys()).ok().cloned()

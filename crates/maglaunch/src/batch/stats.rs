@@ -146,6 +146,9 @@ pub fn spearman(a: &[Option<f64>], b: &[Option<f64>]) -> Option<f64> {
 /// The statistics `mc.json` reports.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BatchStats {
+    /// The table's rows: the batch's `runs`, which its description (written beside these
+    /// statistics) already holds, so not written a second time.
+    #[serde(skip)]
     pub runs: usize,
     pub completed: usize,
     pub metrics: BTreeMap<String, MetricStats>,

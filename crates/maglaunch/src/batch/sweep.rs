@@ -14,6 +14,9 @@ pub struct Grid {
     pub lo: f64,
     pub hi: f64,
     pub n: usize,
+    /// The field takes whole numbers only (a seed, a count): every value of the axis is one,
+    /// and is given as an integer.
+    pub whole: bool,
 }
 
 impl Grid {
@@ -35,7 +38,25 @@ impl Grid {
         if n > 1 && hi == lo {
             return Err(bad("LO and HI are equal: use N = 1 for one value"));
         }
-        Ok(Self { path: base.path(path)?, lo, hi, n })
+        let path = base.path(path)?;
+        let whole = whole_number_field(base, &path, spec)?;
+        let grid = Self { path, lo, hi, n, whole };
+        if whole && (0..n).any(|i| grid.value(i).fract() != 0.0 || grid.value(i).abs() > MAX_EXACT_INTEGER) {
+            return Err(bad(
+                "the field takes whole numbers: LO, HI and the spacing (HI - LO) / (N - 1) must be whole",
+            ));
+        }
+        Ok(grid)
+    }
+
+    /// The `i`-th value as a run's input.
+    pub fn input(&self, i: usize) -> ParamValue {
+        let x = self.value(i);
+        if self.whole {
+            ParamValue::Other(toml::Value::Integer(x as i64))
+        } else {
+            ParamValue::Number(x)
+        }
     }
 
     /// The `i`-th value (`LO` for a grid of one).
@@ -50,6 +71,36 @@ impl Grid {
     }
 }
 
+/// Largest whole number an `f64` holds exactly (2^53).
+const MAX_EXACT_INTEGER: f64 = 9_007_199_254_740_992.0;
+
+/// Whether the field at `path` takes whole numbers only (`false`: any number); an error if it
+/// takes no number at all (a grid varies numbers: a word or a flag goes into a `--list`).
+fn whole_number_field(base: &Base, path: &ParamPath, spec: &str) -> Result<bool, ScenarioError> {
+    if base.accepts(path, &ParamValue::Number(1.5)) {
+        return Ok(false);
+    }
+    if base.accepts(path, &ParamValue::Other(toml::Value::Integer(1))) {
+        return Ok(true);
+    }
+    let kind = base.value_at(path).map_or("not a number".to_owned(), |v| kind_of(&v));
+    Err(ScenarioError::Override {
+        assignment: spec.to_owned(),
+        reason: format!(
+            "`{path}` is {kind}, not a number: a grid varies numbers (give other values in a --list)"
+        ),
+    })
+}
+
+/// A scenario value's kind as messages name it.
+fn kind_of(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Float(_) => "a number".into(),
+        toml::Value::Integer(_) => "a whole number".into(),
+        other => format!("a {}", other.type_str()),
+    }
+}
+
 /// A list of runs: the paths (the header) and each run's values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunList {
@@ -61,23 +112,75 @@ impl RunList {
     /// Parses CSV text: a header of paths, then one line of values per run (numbers, or
     /// any TOML value such as `"brake"` or `true`; a bare word is a string).
     pub fn parse(base: &Base, origin: &str, text: &str) -> Result<Self, ScenarioError> {
-        let bad = |message: String| ScenarioError::Parse { origin: origin.to_owned(), message };
+        let bad = |reason: String| ScenarioError::Batch { what: format!("--list {origin}"), reason };
         let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
         let header = reader.headers().map_err(|e| bad(e.to_string()))?.clone();
         let paths = header.iter().map(|h| base.path(h)).collect::<Result<Vec<_>, _>>()?;
         if paths.is_empty() {
             return Err(bad("the list has no columns".into()));
         }
+        if let Some(message) = repeated_column(&paths) {
+            return Err(bad(message));
+        }
         let mut rows = Vec::new();
         for (line, record) in reader.records().enumerate() {
             let record = record.map_err(|e| bad(format!("row {}: {e}", line + 1)))?;
+            if rows.len() == MAX_RUNS {
+                return Err(bad(format!("the list has more than {MAX_RUNS} runs (the limit)")));
+            }
             rows.push(record.iter().map(ParamValue::parse).collect());
         }
         if rows.is_empty() {
             return Err(bad("the list has no runs".into()));
         }
-        Ok(Self { paths, rows })
+        let list = Self { paths, rows };
+        list.check_values(base).map_err(bad)?;
+        Ok(list)
     }
+
+    /// Every cell a value its column's field takes (each column's numbers checked once, each
+    /// of its other values once): a word in a number's column is refused before any run,
+    /// naming its row and column.
+    fn check_values(&self, base: &Base) -> Result<(), String> {
+        for (c, path) in self.paths.iter().enumerate() {
+            let mut checked: Vec<&ParamValue> = Vec::new();
+            let mut number_ok = None;
+            for (r, row) in self.rows.iter().enumerate() {
+                let value = &row[c];
+                let ok = match value {
+                    ParamValue::Number(_) => *number_ok.get_or_insert_with(|| base.accepts(path, value)),
+                    other if checked.contains(&other) => true,
+                    other => {
+                        checked.push(other);
+                        base.accepts(path, other)
+                    }
+                };
+                if !ok {
+                    let expected = base.value_at(path).map_or("a value of the field".to_owned(), |v| {
+                        format!("{} like the scenario's {v}", kind_of(&v))
+                    });
+                    return Err(format!(
+                        "row {}, column `{path}`: `{}` is not a value of the field (expected {expected})",
+                        r + 1,
+                        value.to_text()
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The message for a path that heads two columns, if one does.
+fn repeated_column(paths: &[ParamPath]) -> Option<String> {
+    paths.iter().enumerate().find_map(|(i, p)| {
+        let j = paths[..i].iter().position(|q| q == p)?;
+        Some(format!(
+            "the header names `{p}` twice (columns {} and {}): each path is one column",
+            j + 1,
+            i + 1
+        ))
+    })
 }
 
 /// A sweep: an optional list crossed with grids.
@@ -91,6 +194,44 @@ pub struct Sweep {
 pub const MAX_RUNS: usize = 10_000_000;
 
 impl Sweep {
+    /// The list crossed with the grids, checked as a whole: every path one input (a repeated
+    /// axis, or an axis over a list column, would give the table two columns of one name and
+    /// keep only the last value), none also fixed by `--set` (the sweep would replace it),
+    /// at least one input, at most [`MAX_RUNS`] runs.
+    pub fn new(base: &Base, list: Option<RunList>, grids: Vec<Grid>) -> Result<Self, ScenarioError> {
+        let bad = |what: &str, reason: String| ScenarioError::Batch { what: what.to_owned(), reason };
+        let sweep = Self { list, grids };
+        if sweep.list.is_none() && sweep.grids.is_empty() {
+            return Err(bad("sweep", "give at least one grid PATH=LO:HI:N or a list of runs".into()));
+        }
+        let paths = sweep.paths();
+        for (i, p) in paths.iter().enumerate() {
+            if paths[..i].contains(p) {
+                return Err(bad(
+                    p.as_str(),
+                    "varied twice (a grid axis repeated, or over a list column): each path may be one input"
+                        .into(),
+                ));
+            }
+            if base.set_paths().contains(&p.as_str()) {
+                return Err(bad(p.as_str(), "fixed by --set and varied by the sweep: the sweep's values would replace the --set one (drop one of them)".into()));
+            }
+        }
+        if sweep.len().is_none() {
+            let sizes: Vec<String> = sweep
+                .list
+                .iter()
+                .map(|l| format!("{} list rows", l.rows.len()))
+                .chain(sweep.grids.iter().map(|g| format!("{} ({})", g.n, g.path)))
+                .collect();
+            return Err(bad(
+                "sweep",
+                format!("{} runs, more than the limit of {MAX_RUNS}", sizes.join(" x ")),
+            ));
+        }
+        Ok(sweep)
+    }
+
     /// The inputs' paths: the list's, then the grids'.
     pub fn paths(&self) -> Vec<ParamPath> {
         let list = self.list.iter().flat_map(|l| l.paths.iter().cloned());
@@ -126,7 +267,7 @@ impl Sweep {
                 let mut rest = index % per_list_row;
                 let mut grid_values = Vec::with_capacity(self.grids.len());
                 for g in self.grids.iter().rev() {
-                    grid_values.push((g.path.clone(), ParamValue::Number(g.value(rest % g.n))));
+                    grid_values.push((g.path.clone(), g.input(rest % g.n)));
                     rest /= g.n;
                 }
                 values.extend(grid_values.into_iter().rev());

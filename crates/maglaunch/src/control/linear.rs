@@ -9,12 +9,19 @@ use maglaunch_ode::OdeSystem;
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 use serde::Serialize;
 
-/// No equilibrium was found.
+/// No (levitated) equilibrium was found.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("no trim found: after {iterations} Newton iterations the largest residual acceleration is {residual:e} (m/s^2 or rad/s^2)")]
-pub struct TrimError {
-    pub iterations: usize,
-    pub residual: f64,
+pub enum TrimError {
+    #[error("no trim found: after {iterations} Newton iterations the largest residual acceleration is {residual:e} (m/s^2 or rad/s^2)")]
+    NoConvergence { iterations: usize, residual: f64 },
+    /// The equilibrium has a support at or below the rails: not a levitated trim (the
+    /// support law there is the model's extrapolation, and a run strikes the rails).
+    #[error(
+        "no levitated trim: the equilibrium found has support gaps of {} mm (fl, fr, rl, rr), not all above the rails' contact clearance of {} mm; the supports cannot hold the cart clear of the rails (check the masses, the centre of mass and the levitation)",
+        gaps_m.map(|g| format!("{:.3}", g * 1e3)).join(", "),
+        clearance_m * 1e3
+    )]
+    Grounded { gaps_m: [f64; 4], clearance_m: f64 },
 }
 
 /// The equilibrium found.
@@ -124,7 +131,7 @@ fn newton(
     let res = max_abs(&r);
     // A NaN residual (a model with no answer there) is no trim either.
     if res.is_nan() || res > 1e-8 {
-        return Err(TrimError { iterations, residual: res });
+        return Err(TrimError::NoConvergence { iterations, residual: res });
     }
     Ok((x, res, iterations))
 }
@@ -144,6 +151,10 @@ pub(crate) fn trim(d: &CartDynamics, initial: &[f64], t_s: f64) -> Result<(Trim,
     let y = trim_state(&base, &x);
     let (_, track_accel_m_s2) = trim_residual(d, t_s, &y);
     let gaps = d.support_positions_m(&y).map(|(g, _)| g);
+    let clearance_m = d.models.contact.clearance_m;
+    if gaps.iter().any(|g| !(*g > clearance_m)) {
+        return Err(TrimError::Grounded { gaps_m: gaps, clearance_m });
+    }
     Ok((
         Trim {
             at_t_s: t_s,

@@ -39,6 +39,32 @@ impl Suspension {
         }
     }
 
+    /// The greatest upward force of one support centred over its rail at a gap in
+    /// `[from_gap_m, 0.1 m]` (the field model: within its table), N: what a static check of
+    /// the weight compares with. Sampled every 0.05 mm (the laws vary over millimetres);
+    /// `None` where the range is empty or the model gives no force there.
+    pub fn greatest_centred_lift_n(&self, from_gap_m: f64) -> Option<f64> {
+        let (lo, hi) = match self {
+            Suspension::ClosedForm(_) => (from_gap_m.max(0.0), 0.1),
+            Suspension::Field(f) => {
+                let (_, _, g_lo, g_hi) = f.table.range_m();
+                (from_gap_m.max(g_lo), g_hi)
+            }
+        };
+        if !(lo < hi) {
+            return None;
+        }
+        let samples = ((hi - lo) / 5e-5).ceil().clamp(1.0, 1e5) as usize;
+        let force = |g: f64| match self {
+            Suspension::ClosedForm(l) => Some(l.law.force_n(g)),
+            Suspension::Field(f) => f.vertical_force_n(g),
+        };
+        (0..=samples)
+            .filter_map(|i| force(lo + (hi - lo) * i as f64 / samples as f64))
+            .filter(|f| f.is_finite())
+            .reduce(f64::max)
+    }
+
     pub fn field(&self) -> Option<&FieldLevitation> {
         match self {
             Suspension::Field(f) => Some(f),

@@ -47,6 +47,19 @@ pub enum BuildError {
     /// Validation checks each body's inertia; a combination (the assembly) can still fail.
     #[error("the {body} mass properties are not those of a rigid body: {reason}")]
     MassProperties { body: &'static str, reason: String },
+    /// The supports cannot carry the weight anywhere above the rails (a static check: the
+    /// run would strike the rails at once).
+    #[error(
+        "{mass} = {mass_kg} kg: the four supports, centred, lift at most {lift_n:.4} N together at gaps above the contact clearance ({clearance_m} m), less than the weight of {weight_n:.4} N (at most {most_kg:.4} kg in all can levitate with this levitation)"
+    )]
+    Overweight {
+        mass: &'static str,
+        mass_kg: f64,
+        lift_n: f64,
+        weight_n: f64,
+        clearance_m: f64,
+        most_kg: f64,
+    },
     /// A section model refused its (validated) section.
     #[error("[{section}] cannot be built: {message}")]
     Section { section: &'static str, message: String },
@@ -70,6 +83,7 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
         }
         LevitationModel::Field => Suspension::Field(field_levitation(cfg, res, supported_kg, weight_n)?),
     };
+    check_lift(cfg, &suspension, supported_kg)?;
     let rail = cfg.track.rail_half_spacing_m.unwrap_or(cfg.cart.half_gauge_m);
     let rail_y_m = Cart::support_layout(0.0, rail).map(|p| p.y);
     let built = BuiltCartModels {
@@ -112,6 +126,29 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
         row_interpolation: RowInterpolation::Dense,
         solver: solver_settings(&cfg.solver),
     })
+}
+
+/// Refuses a scenario whose supports cannot lift its weight at any gap above the rails'
+/// contact clearance (four centred supports' greatest lift against the supported weight)
+/// where a contact ends the run: it could only fall onto the rails at once. With the
+/// penalty contact a cart resting on the rails is a state the model carries, so it runs. A
+/// necessary condition only (an off-centre mass loads some supports more).
+fn check_lift(cfg: &ScenarioConfig, suspension: &Suspension, supported_kg: f64) -> Result<(), BuildError> {
+    if cfg.track.on_contact != OnContact::Stop {
+        return Ok(());
+    }
+    let g = cfg.simulation.gravity_m_s2;
+    let clearance_m = cfg.track.contact_clearance_m;
+    let lift_n = suspension.greatest_centred_lift_n(clearance_m).unwrap_or(0.0) * SUPPORT_COUNT as f64;
+    let weight_n = supported_kg * g;
+    if weight_n <= lift_n {
+        return Ok(());
+    }
+    let (mass, mass_kg) = match &cfg.uav {
+        Some(u) if u.mass_kg > cfg.cart.mass_kg => ("uav.mass_kg", u.mass_kg),
+        _ => ("cart.mass_kg", cfg.cart.mass_kg),
+    };
+    Err(BuildError::Overweight { mass, mass_kg, lift_n, weight_n, clearance_m, most_kg: lift_n / g })
 }
 
 /// A free flight: the UAV alone from its `[free_flight]` start.

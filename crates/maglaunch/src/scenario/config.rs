@@ -92,8 +92,11 @@ pub struct MonteCarloConfig {
 }
 
 /// `[[montecarlo.dispersion]]`: a scenario path and the distribution its value is drawn
-/// from, e.g. `{ path = "uav.mass_kg", normal = { sd = 0.038 } }`.
+/// from, e.g. `{ path = "uav.mass_kg", normal = { sd = 0.038 } }`. Read strictly: unknown
+/// keys are refused, on the dispersion and inside its distribution, and exactly one
+/// distribution must be given.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "DispersionTable")]
 pub struct DispersionConfig {
     pub path: String,
     #[serde(flatten)]
@@ -102,7 +105,7 @@ pub struct DispersionConfig {
 
 /// The distributions a dispersion may use (one key of the dispersion's table).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum DistributionConfig {
     /// Normal with standard deviation `sd` about `mean` (default: the scenario's value),
     /// optionally truncated to `[lo, hi]` (by rejection).
@@ -134,6 +137,100 @@ pub enum DistributionConfig {
         values: Vec<toml::Value>,
     },
 }
+
+/// A dispersion's table as written: the path and one optional key per distribution (each
+/// typed with its own keys only), checked into a [`DispersionConfig`].
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DispersionTable {
+    path: String,
+    #[serde(default)]
+    normal: Option<NormalTable>,
+    #[serde(default)]
+    uniform: Option<RangeTable>,
+    #[serde(default)]
+    triangular: Option<TriangularTable>,
+    #[serde(default)]
+    integer: Option<IntegerTable>,
+    #[serde(default)]
+    choice: Option<ChoiceTable>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NormalTable {
+    #[serde(default)]
+    mean: Option<f64>,
+    sd: f64,
+    #[serde(default)]
+    lo: Option<f64>,
+    #[serde(default)]
+    hi: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RangeTable {
+    lo: f64,
+    hi: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TriangularTable {
+    lo: f64,
+    mode: f64,
+    hi: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct IntegerTable {
+    lo: i64,
+    hi: i64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ChoiceTable {
+    values: Vec<toml::Value>,
+}
+
+impl TryFrom<DispersionTable> for DispersionConfig {
+    type Error = String;
+
+    fn try_from(t: DispersionTable) -> Result<Self, String> {
+        use DistributionConfig as D;
+        let given: Vec<(&str, D)> = [
+            t.normal.map(|n| ("normal", D::Normal { mean: n.mean, sd: n.sd, lo: n.lo, hi: n.hi })),
+            t.uniform.map(|u| ("uniform", D::Uniform { lo: u.lo, hi: u.hi })),
+            t.triangular.map(|r| ("triangular", D::Triangular { lo: r.lo, mode: r.mode, hi: r.hi })),
+            t.integer.map(|i| ("integer", D::Integer { lo: i.lo, hi: i.hi })),
+            t.choice.map(|c| ("choice", D::Choice { values: c.values })),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        let path = t.path;
+        match <[_; 1]>::try_from(given) {
+            Ok([(_, distribution)]) => Ok(DispersionConfig { path, distribution }),
+            Err(given) if given.is_empty() => Err(format!(
+                "the dispersion of `{path}` gives no distribution: it takes exactly one of {DISTRIBUTIONS}"
+            )),
+            Err(given) => {
+                let names: Vec<&str> = given.iter().map(|(name, _)| *name).collect();
+                Err(format!(
+                    "the dispersion of `{path}` gives {} distributions ({}): it takes exactly one of {DISTRIBUTIONS}",
+                    names.len(),
+                    names.join(", ")
+                ))
+            }
+        }
+    }
+}
+
+/// The distribution keys a dispersion may hold, as messages name them.
+const DISTRIBUTIONS: &str = "normal, uniform, triangular, integer, choice";
 
 /// Default parameter (a `--set` path) and bracket of `maglaunch envelope` for this scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -16,6 +16,9 @@ pub enum ScenarioError {
     Include { path: String, message: String },
     #[error("bad override `{assignment}`: {reason}")]
     Override { assignment: String, reason: String },
+    /// A batch's inputs (a `--grid`, a `--list` file, their combination) that cannot be run.
+    #[error("{what}: {reason}")]
+    Batch { what: String, reason: String },
     #[error(
         "no preset or file `{name}`{}; `maglaunch presets` lists the presets",
         suggestion.as_ref().map_or(String::new(), |s| format!(" (did you mean `{s}`?)"))
