@@ -152,7 +152,7 @@ pub(crate) fn trim(d: &CartDynamics, initial: &[f64], t_s: f64) -> Result<(Trim,
     let (_, track_accel_m_s2) = trim_residual(d, t_s, &y);
     let gaps = d.support_positions_m(&y).map(|(g, _)| g);
     let clearance_m = d.models.contact.clearance_m;
-    if gaps.iter().any(|g| !(*g > clearance_m)) {
+    if gaps.iter().any(|g| g.is_nan() || *g <= clearance_m) {
         return Err(TrimError::Grounded { gaps_m: gaps, clearance_m });
     }
     Ok((

@@ -51,7 +51,7 @@ impl Suspension {
                 (from_gap_m.max(g_lo), g_hi)
             }
         };
-        if !(lo < hi) {
+        if lo.is_nan() || hi.is_nan() || lo >= hi {
             return None;
         }
         let samples = ((hi - lo) / 5e-5).ceil().clamp(1.0, 1e5) as usize;
