@@ -3,8 +3,9 @@
 //!
 //! A case file holds `fault` (what it guards against), `args` (the command line; `{dir}` is the
 //! case's own temporary directory, the working directory, and `{repo}` the repository),
-//! optional `setup` (command lines run first) and optional `[files]` written into `{dir}`
-//! first. A file's text may be `@bytes:HEX ...` (raw bytes) or `@preset:NAME` followed by
+//! optional `setup` (command lines run first; a line starting `@link TARGET PATH` makes a
+//! symbolic link, `@mkdir PATH` a directory, `@write PATH TEXT` a file, so that a case can
+//! damage what an earlier command wrote) and optional `[files]` written into `{dir}` first. A file's text may be `@bytes:HEX ...` (raw bytes) or `@preset:NAME` followed by
 //! `@set:PATH=VALUE` lines (the preset's TOML with those values set; a VALUE of
 //! `@repeat:N:ELEMENT` is an array of N such elements).
 //!
@@ -94,8 +95,19 @@ fn run_case(case: &Case) -> String {
         c
     };
     for setup in &case.setup {
-        let o = maglaunch().args(setup.iter().map(fill)).output().unwrap();
-        assert!(o.status.code().is_some_and(|c| c <= 1), "{}: setup {setup:?} failed", case.name);
+        let filled: Vec<String> = setup.iter().map(fill).collect();
+        match filled.iter().map(String::as_str).collect::<Vec<_>>()[..] {
+            ["@link", target, path] => {
+                let _ = std::fs::remove_file(path); // replaces what a command wrote there
+                std::os::unix::fs::symlink(target, path).unwrap()
+            }
+            ["@mkdir", path] => std::fs::create_dir_all(path).unwrap(),
+            ["@write", path, text] => std::fs::write(path, text).unwrap(),
+            _ => {
+                let o = maglaunch().args(&filled).output().unwrap();
+                assert!(o.status.code().is_some_and(|c| c <= 1), "{}: setup {setup:?} failed", case.name);
+            }
+        }
     }
     let o = maglaunch().args(case.args.iter().map(fill)).output().unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr)

@@ -18,7 +18,7 @@ pub mod viewer;
 pub use chart::{
     render, Figure, LegendPlace, Marker, MarkerKind, Panel, PanelReport, Rect, Secondary, Series,
 };
-pub use table::RunTable;
+pub use table::{read_description, RunTable};
 
 /// Why a figure or report could not be made.
 #[derive(Debug, thiserror::Error)]

@@ -6,6 +6,39 @@ use maglaunch::launch::{RunResult, Simulation};
 use maglaunch::output::channels_of;
 use std::path::Path;
 
+/// A run directory's `summary.json` (`Null` if the directory has none) and resolved
+/// `scenario.toml` (`None` if it has none): a file that is there but cannot be read, or is
+/// not JSON or TOML, is an error naming it, never read as if it were absent.
+pub fn read_description(dir: &Path) -> Result<(serde_json::Value, Option<toml::Table>), PlotError> {
+    let err = |file: &str, message: String| PlotError::Read {
+        dir: dir.display().to_string(),
+        message: format!("{file}: {message}"),
+    };
+    let read = |file: &str| -> Result<Option<String>, PlotError> {
+        let path = dir.join(file);
+        if !path.exists() {
+            return Ok(None);
+        }
+        maglaunch::input::read_text(&path, maglaunch::input::RUN_DESCRIPTION)
+            .map(Some)
+            .map_err(|e| err(file, e.reason))
+    };
+    let summary = match read("summary.json")? {
+        Some(text) => {
+            serde_json::from_str(&text).map_err(|e| err("summary.json", format!("not JSON ({e})")))?
+        }
+        None => serde_json::Value::Null,
+    };
+    let scenario = match read("scenario.toml")? {
+        Some(text) => Some(
+            text.parse::<toml::Table>()
+                .map_err(|e| err("scenario.toml", format!("not TOML ({})", e.message())))?,
+        ),
+        None => None,
+    };
+    Ok((summary, scenario))
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunTable {
     /// The run's label in legends and titles: the directory's name (or `--label`), the
@@ -62,7 +95,8 @@ impl RunTable {
                     .into(),
             ));
         }
-        let text = std::fs::read_to_string(&csv_path).map_err(|e| err(format!("timeseries.csv: {e}")))?;
+        let text = maglaunch::input::read_text(&csv_path, maglaunch::input::TIMESERIES)
+            .map_err(|e| err(format!("timeseries.csv: {}", e.reason)))?;
         let mut rdr = csv::Reader::from_reader(text.as_bytes());
         let columns: Vec<String> =
             rdr.headers().map_err(|e| err(e.to_string()))?.iter().map(str::to_owned).collect();
@@ -78,13 +112,7 @@ impl RunTable {
         if data.first().is_none_or(Vec::is_empty) {
             return Err(err("timeseries.csv has no rows: there is nothing to plot".into()));
         }
-        let summary = std::fs::read_to_string(dir.join("summary.json"))
-            .ok()
-            .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
-            .unwrap_or(serde_json::Value::Null);
-        let scenario = std::fs::read_to_string(dir.join("scenario.toml"))
-            .ok()
-            .and_then(|s| s.parse::<toml::Table>().ok());
+        let (summary, scenario) = read_description(dir)?;
         let t_end = data[0].last().copied().unwrap_or(0.0);
         let markers = timeline::of_dir(&summary, scenario.as_ref(), t_end);
         let name = dir

@@ -220,6 +220,60 @@ def test_sweep_is_a_full_factorial():
         assert rows["sep_t_s"].iloc[0] > rows["sep_t_s"].iloc[1]
 
 
+@pytest.mark.parametrize(
+    "kwargs, error, words",
+    [
+        # Fractional counts were truncated (runs=2.5 ran 2); now refused, naming the argument.
+        ({"runs": 2.5}, ValueError, "runs = 2.5"),
+        ({"runs": True}, TypeError, "runs = True"),
+        ({"seed": 1.5}, ValueError, "seed = 1.5"),
+        ({"seed": 2**63}, ValueError, "seed = 9223372036854775808"),
+        ({"dispersions": "uav.mass_kg"}, TypeError, "dispersions"),
+        ({"dispersions": [("uav.mass_kg", 1)]}, TypeError, "dispersions[0]"),
+        # Keys that mean nothing (low/high for lo/hi) and two distributions at once were
+        # ignored or one silently used; the strict reading refuses them.
+        ({"dispersions": [{"path": "uav.mass_kg", "normal": {"sd": 0.1, "low": 1.2}}]}, maglaunch.ScenarioError, "low"),
+        ({"dispersions": [{"path": "uav.mass_kg", "normal": {"sd": 0.1}, "bogus": 1}]}, maglaunch.ScenarioError, "bogus"),
+        (
+            {"dispersions": [{"path": "uav.mass_kg", "normal": {"sd": 0.1}, "uniform": {"lo": 1, "hi": 2}}]},
+            maglaunch.ScenarioError,
+            "2 distributions (normal, uniform)",
+        ),
+        ({"config": {"runs": 2, "seed": 1, "dispersion": [], "extra": 1}}, maglaunch.ScenarioError, "extra"),
+    ],
+)
+def test_mc_refuses_arguments_it_would_misread(kwargs, error, words):
+    kwargs = {"runs": 2, "seed": 1, "dispersions": [{"path": "uav.mass_kg", "normal": {"sd": 0.01}}], **kwargs}
+    if "config" in kwargs:
+        kwargs = {"config": kwargs["config"]}
+    with pytest.raises(error) as e:
+        maglaunch.mc("paper-takeoff-calm", threads=1, **kwargs)
+    assert words in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "grid, error, words",
+    [
+        # A string was split into one axis per character.
+        ("cart.com.x_m=0:0.01:2", TypeError, "not one string"),
+        ({"cart.com.x_m": (0, 0.01, 2.5)}, ValueError, "n = 2.5"),
+        ({"cart.com.x_m": (0, 0.01)}, ValueError, "must be (lo, hi, n)"),
+        ({"cart.com.x_m": ("a", 0.01, 2)}, TypeError, "lo = 'a'"),
+        (["cart.com.x_m=0:0.01:2", "cart.com.x_m=0:0.02:2"], maglaunch.ScenarioError, "varied twice"),
+        (["track.on_contact=0:1:2"], maglaunch.ScenarioError, "not a number"),
+    ],
+)
+def test_sweep_refuses_grids_it_would_misread(grid, error, words):
+    with pytest.raises(error) as e:
+        maglaunch.sweep("paper-longitudinal", grid=grid, threads=1)
+    assert words in str(e.value)
+
+
+def test_set_must_be_a_mapping():
+    with pytest.raises(TypeError, match="set: must be a dict"):
+        maglaunch.run("paper-longitudinal", set=[("cart.mass_kg", 1.4)])
+
+
 def test_envelope_equals_the_clis(tmp_path):
     args = ["paper-longitudinal", "--param", "cart.com.x_m", "--lo", "0", "--hi", "0.5", "--tol", "0.01"]
     cli("envelope", *args, "--out", tmp_path / "e")

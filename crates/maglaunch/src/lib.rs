@@ -2,8 +2,8 @@
 //! launcher (the GABRIEL launcher of Electronics 2023, 12, 2883).
 //!
 //! Architecture (`docs/architecture.md`; the physics in `docs/model.md`), bottom-up:
-//! `numerics`, `problems` (validation's collector), `wrench`, `magnetics` (the rail's field and
-//! the support tables); `frames`, `body` (6-DOF rigid body, the paper's Eqs. 1-6); `models`
+//! `numerics`, `problems` (validation's collector), `input` (size-capped reads), `wrench`,
+//! `magnetics` (the rail's field and the support tables); `frames`, `body` (6-DOF rigid body, the paper's Eqs. 1-6); `models`
 //! (one file per force model, the cart's one model list and its registry); `vehicle` (the
 //! cart and the UAV); `launch` (rows, the phases of a run, the one loop that drives them, a
 //! run's metrics); `control` (trims, linearisations, the stabiliser's LQR design);
@@ -21,6 +21,7 @@ pub mod body;
 pub mod control;
 pub mod frames;
 pub mod identification;
+pub mod input;
 pub mod launch;
 pub mod magnetics;
 pub mod models;

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 /// The layers, bottom-up: a module may import only modules of a lower layer (and its own
 /// files). Two modules of one layer do not import each other.
 const LAYERS: &[&[&str]] = &[
-    &["numerics", "problems", "wrench", "magnetics"],
+    &["numerics", "problems", "wrench", "magnetics", "input"],
     &["frames"],
     &["body"],
     &["models"],

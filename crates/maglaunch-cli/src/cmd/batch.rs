@@ -282,8 +282,8 @@ fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result
     let base = c.base()?;
     let list = match list {
         Some(p) => {
-            let text =
-                std::fs::read_to_string(p).with_context(|| format!("cannot read --list {}", p.display()))?;
+            let text = maglaunch::input::read_text(p, maglaunch::input::RUN_LIST)
+                .map_err(|e| anyhow::anyhow!("cannot read --list {e}"))?;
             Some(RunList::parse(&base, &p.display().to_string(), &text)?)
         }
         None => None,
@@ -323,14 +323,17 @@ fn montecarlo_config(base: &Base, config: Option<&Path>) -> anyhow::Result<Monte
     Ok(match config {
         Some(path) => {
             #[derive(serde::Deserialize)]
+            #[serde(deny_unknown_fields)]
             struct File {
                 montecarlo: MonteCarloConfig,
             }
-            let text =
-                std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-            toml::from_str::<File>(&text)
-                .with_context(|| format!("{}: a [montecarlo] table", path.display()))?
-                .montecarlo
+            let text = maglaunch::input::read_text(path, maglaunch::input::SCENARIO)
+                .map_err(|e| anyhow::anyhow!("cannot read --config {e}"))?;
+            let file: File = toml::from_str(&text).map_err(|e| {
+                let message = maglaunch::scenario::typing::in_user_terms(&e.to_string());
+                anyhow::anyhow!("{}: a [montecarlo] table: {message}", path.display())
+            })?;
+            file.montecarlo
         }
         None => config_of(base).cloned().with_context(|| {
             format!(
@@ -341,6 +344,23 @@ fn montecarlo_config(base: &Base, config: Option<&Path>) -> anyhow::Result<Monte
     })
 }
 
+/// Refuses a `--set` into `[montecarlo]` beside `--config`, whose table replaces the
+/// scenario's (the value would be lost), before the scenario is loaded.
+fn refuse_lost_sets(c: &Common<'_>, config: Option<&Path>) -> anyhow::Result<()> {
+    let Some(path) = config else { return Ok(()) };
+    let into_table = |o: &&String| {
+        let p = o.split_once('=').map_or(o.as_str(), |(p, _)| p).trim();
+        p == "montecarlo" || p.starts_with("montecarlo.")
+    };
+    if let Some(set) = c.overrides.iter().find(into_table) {
+        bail!(
+            "--set {set} with --config: the [montecarlo] table of --config replaces the scenario's, so the --set would be lost; put the value in {}",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
 fn monte_carlo(base: &Base, config: Option<&Path>) -> anyhow::Result<MonteCarlo> {
     Ok(MonteCarlo::new(base, &montecarlo_config(base, config)?)?)
 }
@@ -348,6 +368,7 @@ fn monte_carlo(base: &Base, config: Option<&Path>) -> anyhow::Result<MonteCarlo>
 /// `maglaunch mc`: all runs, or one shard's block with `--shard I/N`.
 fn mc(c: Common<'_>, config: Option<&Path>, shard: Option<Shard>) -> anyhow::Result<Outcome> {
     let started = Instant::now();
+    refuse_lost_sets(&c, config)?;
     let base = c.base()?;
     let mc = monte_carlo(&base, config)?;
     let (opts, pool, progress) = (c.options()?, c.pool()?, Progress::default());
@@ -423,6 +444,7 @@ fn plan(
     slurm: bool,
     cpus_per_task: usize,
 ) -> anyhow::Result<Outcome> {
+    refuse_lost_sets(&c, config)?;
     let base = c.base()?;
     let cfg = montecarlo_config(&base, config)?;
     let mc = MonteCarlo::new(&base, &cfg)?;

@@ -35,12 +35,7 @@ pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
         );
     }
     let run = RunTable::read_dir(dir)?;
-    let summary: serde_json::Value = std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|s| serde_json::from_str(&s).ok())
-        .unwrap_or(serde_json::Value::Null);
-    let scenario =
-        std::fs::read_to_string(dir.join("scenario.toml")).ok().and_then(|s| s.parse::<toml::Table>().ok());
+    let (summary, scenario) = maglaunch_plot::read_description(dir)?;
     let replay = Replay {
         run: &run,
         geometry: Geometry::of_scenario(scenario.as_ref()),

@@ -212,11 +212,29 @@ def sweep(
     specs = _grid_specs(grid)
     text = None
     if list is not None:
-        with open(os.fspath(list), encoding="utf-8") as f:
-            text = f.read()
+        text = _read_list(os.fspath(list))
     out = None if out is None else os.fspath(out)
     columns, stats = _native.sweep(sc, specs, text, threads, float(sample_rate_hz), out, force)
     return _table(columns), json.loads(stats)
+
+
+# The most a --list file may hold (maglaunch::input::RUN_LIST), MiB.
+_RUN_LIST_MIB = 512
+
+
+def _read_list(path: str) -> str:
+    """A ``--list`` file's text, capped as the command line caps it (an endless file such
+    as ``/dev/zero`` is refused after the cap, not read forever)."""
+    cap = max(_RUN_LIST_MIB, int(os.environ.get("MAGLAUNCH_MAX_INPUT_MIB", "0") or 0)) * 1024 * 1024
+    with open(path, "rb") as f:
+        data = f.read(cap + 1)
+    if len(data) > cap:
+        raise ValueError(f"list {path}: larger than the {cap >> 20} MiB a --list file may be "
+                         "(set MAGLAUNCH_MAX_INPUT_MIB to raise the limit)")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ValueError(f"list {path}: not UTF-8 text (invalid byte at offset {e.start})") from None
 
 
 def _grid_specs(grid: Any) -> List[str]:
@@ -275,6 +293,13 @@ def mc(
     the command line, for any thread count. ``stats``: the dict of mc.json (statistics,
     failure probabilities with Wilson intervals, Spearman sensitivities).
     """
+    if config is not None and set is not None:
+        lost = [p for p in _mapping("set", set) if p == "montecarlo" or str(p).startswith("montecarlo.")]
+        if lost:
+            raise ValueError(
+                f"set={{{lost[0]!r}: ...}} with config: config's [montecarlo] table replaces the "
+                "scenario's, so the value would be lost; put it in config (or use runs=, seed=, dispersions=)"
+            )
     sc = _scenario(scenario, set)
     table: Optional[Dict[str, Any]] = None
     if isinstance(config, Mapping):

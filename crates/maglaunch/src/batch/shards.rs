@@ -59,7 +59,8 @@ impl Shard {
 
 fn read(path: &Path) -> Result<Table, ShardError> {
     let shown = || path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| ShardError::Io { path: shown(), source })?;
+    let bytes = crate::input::read_bytes(path, crate::input::SHARD)
+        .map_err(|e| ShardError::Io { path: shown(), source: std::io::Error::other(e.reason) })?;
     Table::read_parquet(bytes).map_err(|source| ShardError::Table { path: shown(), source })
 }
 

@@ -19,7 +19,7 @@ use toml::{Table, Value};
 
 /// Largest input file read (a scenario, a support model, a field map): real ones are a few
 /// kilobytes; a field map of 10^5 rows is about 4 MB.
-pub const MAX_INPUT_BYTES: u64 = 32 * 1024 * 1024;
+pub const MAX_INPUT_BYTES: u64 = crate::input::SCENARIO.bytes;
 
 /// Deepest nesting of arrays and inline tables accepted (real scenarios nest 3 deep).
 pub const MAX_NESTING: usize = 32;
@@ -251,22 +251,11 @@ pub fn too_deep(text: &str) -> Option<usize> {
     None
 }
 
-/// Reads at most [`MAX_INPUT_BYTES`] of the file at `path` as UTF-8 text; a larger file (or
-/// an endless one such as `/dev/zero`) is refused without reading the rest.
+/// Reads at most [`MAX_INPUT_BYTES`] of the file at `path` as UTF-8 text (the scenario
+/// [`Limit`](crate::input::Limit)); a larger file (or an endless one such as `/dev/zero`) is
+/// refused without reading the rest. The error is the reason alone (callers name the file).
 pub fn read_limited(path: &std::path::Path) -> Result<String, String> {
-    use std::io::Read;
-    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
-    let mut bytes = Vec::new();
-    file.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes).map_err(|e| e.to_string())?;
-    if bytes.len() as u64 > MAX_INPUT_BYTES {
-        return Err(format!("larger than the {} MiB an input file may be", MAX_INPUT_BYTES >> 20));
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        format!(
-            "not UTF-8 text (invalid byte at offset {}): not a TOML or CSV file",
-            e.utf8_error().valid_up_to()
-        )
-    })
+    crate::input::read_text(path, crate::input::SCENARIO).map_err(|e| e.reason)
 }
 
 #[cfg(test)]
