@@ -4,7 +4,9 @@
 //! A case file holds `fault` (what it guards against), `args` (the command line; `{dir}` is the
 //! case's own temporary directory, the working directory, and `{repo}` the repository),
 //! optional `setup` (command lines run first; a line starting `@link TARGET PATH` makes a
-//! symbolic link, `@mkdir PATH` a directory, `@write PATH TEXT` a file, so that a case can
+//! symbolic link, `@mkdir PATH` a directory, `@write PATH TEXT` a file, `@remove PATH`
+//! deletes one, `@flip PATH OFFSET`
+//! inverts one bit of a file's byte (an offset from the end if negative), so that a case can
 //! damage what an earlier command wrote) and optional `[files]` written into `{dir}` first. A file's text may be `@bytes:HEX ...` (raw bytes) or `@preset:NAME` followed by
 //! `@set:PATH=VALUE` lines (the preset's TOML with those values set; a VALUE of
 //! `@repeat:N:ELEMENT` is an array of N such elements).
@@ -103,6 +105,15 @@ fn run_case(case: &Case) -> String {
             }
             ["@mkdir", path] => std::fs::create_dir_all(path).unwrap(),
             ["@write", path, text] => std::fs::write(path, text).unwrap(),
+            ["@remove", path] => std::fs::remove_file(path).unwrap(),
+            ["@flip", path, offset] => {
+                let mut bytes = std::fs::read(path).unwrap();
+                let offset: i64 = offset.parse().unwrap();
+                let at =
+                    if offset < 0 { bytes.len() - offset.unsigned_abs() as usize } else { offset as usize };
+                bytes[at] ^= 0x01;
+                std::fs::write(path, bytes).unwrap();
+            }
             _ => {
                 let o = maglaunch().args(&filled).output().unwrap();
                 assert!(o.status.code().is_some_and(|c| c <= 1), "{}: setup {setup:?} failed", case.name);

@@ -418,9 +418,6 @@ fn merge(dir: &Path, expect: u64, out: Option<&Path>, force: bool) -> anyhow::Re
     let table = shards::merge(dir, expect)?;
     let info = BatchInfo::of(&table)
         .context("the shards do not describe their batch (not written by `mc --shard`)")?;
-    if info.runs != expect {
-        bail!("the shards belong to a batch of {} runs, not --expect {expect}", info.runs);
-    }
     let summary = BatchSummary::of(info, &table);
     match out {
         Some(out) => {
@@ -461,6 +458,9 @@ fn plan(
         Config::Launch(s) => s.montecarlo = Some(cfg),
         Config::FreeFlight(s) => s.montecarlo = Some(cfg),
     }
+    // What every shard's origin must be: the merge refuses one that differs.
+    let plan_record = shards::write_plan(&dir, &maglaunch::batch::origin::of(&base, &mc, &c.options()?))?;
+    println!("  wrote {}", plan_record.display());
     let scenario = dir.join("scenario.toml");
     let text = resolved.resolved_toml()?;
     maglaunch::output::write_atomically(&scenario, |w| w.write_all(text.as_bytes()))

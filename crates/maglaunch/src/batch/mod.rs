@@ -7,7 +7,8 @@
 //! - `sweep`: full-factorial grids and lists of runs;
 //! - `montecarlo`: dispersions drawn from counter-based streams keyed by (seed, run index);
 //! - `stats`: percentiles, failure probabilities with Wilson intervals, rank correlations;
-//! - `shards`: contiguous blocks of run indices, their files and their merge.
+//! - `shards`: contiguous blocks of run indices, their files and their merge;
+//! - `origin`: what a Monte Carlo table was made from, so that a shard proves its batch.
 //!
 //! Every run is independent and its inputs depend only on its index, so a batch gives the
 //! same table for any number of threads or shards. A run that panics (a defect, never an
@@ -15,6 +16,7 @@
 
 pub mod metrics;
 pub mod montecarlo;
+pub mod origin;
 pub mod params;
 pub mod report;
 pub mod shards;
@@ -209,6 +211,7 @@ pub fn montecarlo_table(
     let rows = run_all(base, &inputs, opts, progress)?;
     let mut table = runs_table(mc.paths(), &inputs, &rows);
     table.metadata.extend(montecarlo_info(base, mc).metadata());
+    table.metadata.extend(origin::of(base, mc, opts));
     Ok(table)
 }
 

@@ -36,6 +36,8 @@ enum Draw {
 pub struct MonteCarlo {
     pub runs: u64,
     pub seed: u64,
+    /// The table it was made from (recorded in its output's origin).
+    pub config: MonteCarloConfig,
     paths: Vec<ParamPath>,
     draws: Vec<Draw>,
 }
@@ -101,7 +103,7 @@ impl MonteCarlo {
             let origin = format!("`{}` [montecarlo]", base.scenario().name());
             return Err(ScenarioError::Invalid { origin, problems: ValidationError { problems } });
         }
-        Ok(Self { runs: cfg.runs, seed: cfg.seed, paths, draws })
+        Ok(Self { runs: cfg.runs, seed: cfg.seed, config: cfg.clone(), paths, draws })
     }
 
     pub fn paths(&self) -> &[ParamPath] {

@@ -113,6 +113,12 @@ impl Base {
         &self.scenario
     }
 
+    /// The scenario as the typed tree every run starts from (overrides applied, defaults
+    /// written out, every model section present).
+    pub fn table(&self) -> &toml::Table {
+        &self.table
+    }
+
     /// Checks that `path` names a field of this scenario (see the module docs).
     pub fn path(&self, path: &str) -> Result<ParamPath, ScenarioError> {
         let bad = |reason: String| ScenarioError::Override { assignment: path.to_owned(), reason };

@@ -4,9 +4,16 @@
 //! Shard `i` of `n` over `R` runs holds the indices `floor(i R / n) .. floor((i + 1) R / n)`.
 //! Its file `shard-IIII-of-NNNN.parquet` appears atomically (written beside, then renamed),
 //! so a file that exists is complete; re-running a shard whose file holds exactly its block
-//! does nothing. The merge refuses a missing or doubled index and a shard from another
-//! batch (its description differs), and yields the same table as an unsharded run.
+//! does nothing. Each shard carries its batch's origin (`batch::origin`: the resolved
+//! scenario, the `[montecarlo]` table, the sample rate, the program's version), and beside
+//! it `shard-IIII-of-NNNN.parquet.sha256`, the SHA-256 of the file in `sha256sum`'s format
+//! (written first; `sha256sum -c` checks it too). The merge refuses a shard whose digest
+//! fails (a file changed after it was written; checked before the file is parsed), one
+//! from another batch (naming the field its origin differs in,
+//! against the plan's `plan.json` where the plan wrote one, else against the first shard),
+//! and a missing or doubled index; it yields the same table as an unsharded run.
 
+use super::origin;
 use crate::output::table::{Table, TableError, Values};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -28,6 +35,8 @@ pub enum ShardError {
     Io { path: String, source: std::io::Error },
     #[error("merge of {dir}: {reason}")]
     Merge { dir: String, reason: String },
+    #[error("{path}: not a shard to merge: {reason}")]
+    Corrupt { path: String, reason: String },
 }
 
 impl std::str::FromStr for Shard {
@@ -57,11 +66,86 @@ impl Shard {
     }
 }
 
+/// The digest file of the shard file at `path` (`NAME.sha256`).
+fn digest_path(path: &Path) -> PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".sha256");
+    path.with_file_name(name)
+}
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Checks `bytes`, the content of the shard file at `path`, against its digest file.
+fn verify_digest(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let digest = digest_path(path);
+    let text = crate::input::read_text(&digest, crate::input::RUN_DESCRIPTION).map_err(|e| {
+        format!(
+            "its digest {} cannot be read ({}): not a shard this version of `mc --shard` wrote",
+            digest.display(),
+            e.reason
+        )
+    })?;
+    let recorded = text.split_whitespace().next().unwrap_or("");
+    if recorded.len() != 64 || !recorded.bytes().all(|b| b.is_ascii_hexdigit()) {
+        return Err(format!("its digest {} holds no SHA-256 (64 hex digits)", digest.display()));
+    }
+    let now = sha256_hex(bytes);
+    if recorded != now {
+        return Err(format!(
+            "its SHA-256 is {now:.16}..., not the {recorded:.16}... recorded in {}: the file changed after it was written",
+            digest.display()
+        ));
+    }
+    Ok(())
+}
+
+/// The name of the plan's record in a shard directory (`mc plan` writes it).
+pub const PLAN_FILE: &str = "plan.json";
+
+/// A shard's table, its file's digest verified before it is parsed (the Parquet reader
+/// panics on some damaged files; a damaged shard never reaches it).
 fn read(path: &Path) -> Result<Table, ShardError> {
     let shown = || path.display().to_string();
     let bytes = crate::input::read_bytes(path, crate::input::SHARD)
         .map_err(|e| ShardError::Io { path: shown(), source: std::io::Error::other(e.reason) })?;
+    verify_digest(path, &bytes).map_err(|reason| ShardError::Corrupt { path: shown(), reason })?;
     Table::read_parquet(bytes).map_err(|source| ShardError::Table { path: shown(), source })
+}
+
+/// The origin entries of a table's metadata.
+fn origin_of(t: &Table) -> Vec<(String, String)> {
+    t.metadata.iter().filter(|(k, _)| k.starts_with("maglaunch.origin.")).cloned().collect()
+}
+
+/// The plan's origin, if the directory holds a plan's record.
+fn plan_origin(dir: &Path) -> Result<Option<Vec<(String, String)>>, ShardError> {
+    let path = dir.join(PLAN_FILE);
+    if !path.exists() {
+        return Ok(None);
+    }
+    let corrupt = |reason: String| ShardError::Corrupt { path: path.display().to_string(), reason };
+    let text =
+        crate::input::read_text(&path, crate::input::RUN_DESCRIPTION).map_err(|e| corrupt(e.reason))?;
+    let plan: std::collections::BTreeMap<String, String> =
+        serde_json::from_str(&text).map_err(|e| corrupt(format!("not the plan's JSON ({e})")))?;
+    if let Some(missing) = origin::COMPARED.iter().find(|k| !plan.contains_key(**k)) {
+        return Err(corrupt(format!("the plan's record lacks `{missing}`")));
+    }
+    Ok(Some(plan.into_iter().collect()))
+}
+
+/// Writes the plan's origin (`entries`, a Monte Carlo table's [`origin`]) as `dir/plan.json`.
+pub fn write_plan(dir: &Path, entries: &[(String, String)]) -> Result<PathBuf, ShardError> {
+    let path = dir.join(PLAN_FILE);
+    let io = |source| ShardError::Io { path: path.display().to_string(), source };
+    let map: std::collections::BTreeMap<&str, &str> =
+        entries.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
+    let text = serde_json::to_string_pretty(&map).map_err(|e| io(std::io::Error::other(e)))?;
+    crate::output::write_atomically(&path, |w| w.write_all(text.as_bytes())).map_err(io)?;
+    Ok(path)
 }
 
 fn run_indices(t: &Table) -> &[i64] {
@@ -84,6 +168,10 @@ pub fn write_shard(dir: &Path, shard: &Shard, table: &Table) -> Result<PathBuf, 
     let bytes = table
         .to_parquet()
         .map_err(|source| ShardError::Table { path: path.display().to_string(), source })?;
+    // The digest first: a shard file that exists always has its digest beside it (a kill
+    // between the two leaves a digest without a file: the shard is incomplete, re-run it).
+    let line = format!("{}  {}\n", sha256_hex(&bytes), shard.file_name());
+    crate::output::write_atomically(&digest_path(&path), |w| w.write_all(line.as_bytes())).map_err(io)?;
     crate::output::write_atomically(&path, |w| w.write_all(&bytes)).map_err(io)?;
     Ok(path)
 }
@@ -108,20 +196,33 @@ pub fn shard_files(dir: &Path) -> Result<Vec<PathBuf>, ShardError> {
 pub fn merge(dir: &Path, expect: u64) -> Result<Table, ShardError> {
     let fail = |reason: String| ShardError::Merge { dir: dir.display().to_string(), reason };
     let files = shard_files(dir)?;
-    let Some((first, rest)) = files.split_first() else {
+    if files.is_empty() {
         return Err(fail("no shard-*.parquet files".into()));
+    }
+    let tables = files.iter().map(|p| Ok((p, read(p)?))).collect::<Result<Vec<_>, ShardError>>()?;
+    let (first_path, first) = &tables[0];
+    let (reference, against) = match plan_origin(dir)? {
+        Some(plan) => (plan, format!("the plan ({PLAN_FILE})")),
+        None => (origin_of(first), first_path.display().to_string()),
     };
-    let mut merged = read(first)?;
-    for path in rest {
-        let t = read(path)?;
-        if t.metadata != merged.metadata {
-            return Err(fail(format!(
-                "{} comes from another batch than {}",
-                path.display(),
-                first.display()
-            )));
+    for (path, t) in &tables {
+        let shown = path.display().to_string();
+        if let Some(why) = origin::first_difference(&reference, &origin_of(t), &against, &shown) {
+            return Err(fail(format!("{shown} comes from another batch: {why}")));
         }
-        merged.append(&t).map_err(|source| ShardError::Table { path: path.display().to_string(), source })?;
+        if t.metadata != first.metadata {
+            return Err(fail(format!("{shown} comes from another batch than {}", first_path.display())));
+        }
+    }
+    let mut merged = first.clone();
+    for (path, t) in &tables[1..] {
+        merged.append(t).map_err(|source| ShardError::Table { path: path.display().to_string(), source })?;
+    }
+    // `expect` is checked against the shards' own count before anything is allocated for it.
+    let described: Option<u64> = merged.meta("maglaunch.runs").and_then(|r| r.parse().ok());
+    if described != Some(expect) {
+        let said = described.map_or("an unknown number of".to_owned(), |n| n.to_string());
+        return Err(fail(format!("the shards belong to a batch of {said} runs, not --expect {expect}")));
     }
     let mut seen = vec![0u32; usize::try_from(expect).map_err(|_| fail("too many runs".into()))?];
     for &i in run_indices(&merged) {
@@ -178,7 +279,7 @@ mod tests {
                     values: Values::Float(runs.map(|i| Some(i as f64 * 0.5)).collect()),
                 },
             ],
-            metadata: vec![("maglaunch.seed".into(), "1".into())],
+            metadata: vec![("maglaunch.seed".into(), "1".into()), ("maglaunch.runs".into(), "5".into())],
         }
     }
 
@@ -201,6 +302,18 @@ mod tests {
         foreign.metadata[0].1 = "2".into();
         write_shard(&dir, &Shard { index: 1, count: 3 }, &foreign).unwrap();
         assert!(merge(&dir, 5).unwrap_err().to_string().contains("another batch"));
+        write_shard(&dir, &Shard { index: 1, count: 3 }, &table(2..3)).unwrap();
+        // --expect is checked against the shards' own count before it sizes anything.
+        let e = merge(&dir, u64::MAX).unwrap_err().to_string();
+        assert!(e.contains("a batch of 5 runs, not --expect 18446744073709551615"), "{e}");
+        // A changed byte fails the digest before the file is parsed.
+        let file = dir.join(Shard { index: 1, count: 3 }.file_name());
+        let mut bytes = std::fs::read(&file).unwrap();
+        bytes[4] ^= 1;
+        std::fs::write(&file, bytes).unwrap();
+        let e = merge(&dir, 5).unwrap_err().to_string();
+        assert!(e.contains("the file changed after it was written"), "{e}");
+        assert!(!is_complete(&file, &(2..3)), "a damaged shard is not complete: it is run again");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
