@@ -115,4 +115,33 @@ for f in runs.parquet runs.csv mc.json report.md figures/histograms.png figures/
   cmp "$S/array/$f" "$S/unsharded/$f" || { echo "slurm test: $f differs between the job array and the unsharded run"; exit 1; }
 done
 ls "$S/array"/shard-*.parquet | wc -l | grep -qx 4 || { echo "slurm test: expected 4 shard files"; exit 1; }
-echo "slurm test: PASSED: 4 array tasks + afterok merge; runs.parquet, runs.csv, mc.json, report.md and its figures identical to the unsharded run"
+echo "slurm test: 4 array tasks + afterok merge; runs.parquet, runs.csv, mc.json, report.md and its figures identical to the unsharded run"
+
+# Injection: a scenario name and an output path holding quotes, $(...), backticks, ';' and
+# (the path) a newline must give scripts that run the intended commands only. Every marker
+# such a command would create is looked for afterwards.
+python3 - "$S/array/scenario.toml" "$S/hostile.toml" <<'PY'
+import json, sys
+text = open(sys.argv[1]).read()
+name = "inj $(touch MARK_DOLLAR) `touch MARK_TICK` ' \" ; touch MARK_SEMI"
+lines = [("name = " + json.dumps(name)) if l.startswith("name = ") else l for l in text.splitlines()]
+open(sys.argv[2], "w").write("\n".join(lines) + "\n")
+PY
+# (Markers relative to the working directory: the path itself must have no other '/'.)
+HOSTILE_OUT="$S/out \$(touch MARK_OUT_DOLLAR) \`touch MARK_OUT_TICK\` ' \" ;touch MARK_OUT_SEMI
+touch MARK_OUT_NEWLINE #"
+"$BIN" mc plan "$S/hostile.toml" --shards 2 --slurm --set montecarlo.runs=6 --out "$HOSTILE_OUT"
+ids=$(cd "$S" && bash "$HOSTILE_OUT/slurm/submit.sh")
+merge_id=${ids##* }
+for _ in $(seq 600); do
+  [ -f "$HOSTILE_OUT/mc.json" ] && break
+  if scontrol show job "$merge_id" 2>/dev/null | grep -Eq "JobState=(FAILED|CANCELLED|TIMEOUT|NODE_FAIL)"; then
+    echo "slurm test: the hostile plan's merge job failed"; scontrol show job "$merge_id"; cat "$HOSTILE_OUT"/slurm/*.log; exit 1
+  fi
+  sleep 0.5
+done
+[ -f "$HOSTILE_OUT/mc.json" ] || { echo "slurm test: the hostile plan gave no merged result"; cat "$HOSTILE_OUT"/slurm/*.log || true; exit 1; }
+markers=$(find "$S" -type f -name 'MARK_*' 2>/dev/null; find / -maxdepth 1 -type f -name 'MARK_*' 2>/dev/null)
+[ -z "$markers" ] || { echo "slurm test: an injected command ran: $markers"; exit 1; }
+grep -q '"runs": 6' "$HOSTILE_OUT/mc.json" || { echo "slurm test: the hostile plan's merge is not the 6 runs asked for"; exit 1; }
+echo "slurm test: PASSED: 4 array tasks + afterok merge identical to the unsharded run; a hostile scenario name and output path ran the intended commands only"

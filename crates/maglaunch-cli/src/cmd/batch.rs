@@ -479,24 +479,27 @@ fn plan(
     let files = if slurm {
         let sd = dir.join("slurm");
         std::fs::create_dir_all(&sd)?;
-        let name = base.scenario().name();
+        // `#SBATCH` lines are read by sbatch, not the shell, and cannot be quoted: only the
+        // job name goes there, reduced to safe characters; the log paths go on sbatch's
+        // command line in submit.sh, shell-quoted like every path of these scripts.
+        let name = job_name(base.scenario().name());
         let array = format!(
             "#!/bin/bash\n#SBATCH --job-name=mc-{name}\n#SBATCH --array=0-{last}\n#SBATCH --cpus-per-task={cpus_per_task}\n\
-             #SBATCH --output={log}/shard-%a.log\nset -euo pipefail\n\
+             set -euo pipefail\n\
              # Threads per task: SLURM_CPUS_PER_TASK (maglaunch reads it).\n\
              exec {cmd}\n",
             last = shards - 1,
-            log = sd.display(),
             cmd = shard_cmd("${SLURM_ARRAY_TASK_ID}")
         );
-        let merge = format!(
-            "#!/bin/bash\n#SBATCH --job-name=mc-{name}-merge\n#SBATCH --output={log}/merge.log\nset -euo pipefail\nexec {merge_cmd}\n",
-            log = sd.display()
-        );
+        let merge =
+            format!("#!/bin/bash\n#SBATCH --job-name=mc-{name}-merge\nset -euo pipefail\nexec {merge_cmd}\n");
         let submit = format!(
             "#!/bin/bash\n# Submits the shards as a job array and the merge after all of them succeeded.\nset -euo pipefail\ncd {d}\n\
-             jid=$(sbatch --parsable shards.sbatch)\nmid=$(sbatch --parsable --dependency=afterok:${{jid%%;*}} merge.sbatch)\necho \"$jid $mid\"\n",
-            d = q(&sd)
+             jid=$(sbatch --parsable --output={shard_log} shards.sbatch)\n\
+             mid=$(sbatch --parsable --output={merge_log} --dependency=afterok:${{jid%%;*}} merge.sbatch)\necho \"$jid $mid\"\n",
+            d = q(&sd),
+            shard_log = q(&sd.join("shard-%a.log")),
+            merge_log = q(&sd.join("merge.log")),
         );
         vec![
             (sd.join("shards.sbatch"), array),
@@ -524,6 +527,13 @@ fn plan(
         scenario.display()
     );
     Ok(Outcome::Ok)
+}
+
+/// A Slurm job name from a scenario name: letters, digits and `._+-` kept, anything else
+/// (spaces, quotes, `$`, a control character) made `_`, at most 64 characters.
+fn job_name(name: &str) -> String {
+    let safe = |c: char| c.is_ascii_alphanumeric() || "._+-".contains(c);
+    name.chars().take(64).map(|c| if safe(c) { c } else { '_' }).collect()
 }
 
 fn set_executable(path: &Path) -> std::io::Result<()> {

@@ -2,8 +2,9 @@
 //! which batch it belongs to: the resolved scenario every run starts from (its sections that
 //! change a run; `[montecarlo]`, `[sweep]` and `[envelope]` do not), the `[montecarlo]` table
 //! (runs, seed, dispersions), the rows' sample rate and the program's version. The `--set`
-//! overrides are recorded too, for the reader; their effect is in the resolved scenario, so
-//! a plan's shards (which run its resolved `scenario.toml` without overrides) match it.
+//! overrides are not recorded: their effect is in the resolved scenario, so a plan's shards
+//! (which run its resolved `scenario.toml` without overrides) match an unsharded run with
+//! them bit for bit (the provenance records the overrides).
 //!
 //! [`first_difference`] names the first entry two origins differ in, and for the scenario
 //! and the Monte Carlo table the first field (`cart.mass_kg: 1.408 in a, 1.5 in b`), so that
@@ -17,9 +18,8 @@ pub const SCENARIO_KEY: &str = "maglaunch.origin.scenario";
 pub const MONTECARLO_KEY: &str = "maglaunch.origin.montecarlo";
 pub const SAMPLE_RATE_KEY: &str = "maglaunch.origin.sample_rate_hz";
 pub const VERSION_KEY: &str = "maglaunch.origin.version";
-pub const OVERRIDES_KEY: &str = "maglaunch.origin.overrides";
 
-/// The keys two shards of one batch must agree on (the overrides are informative only).
+/// The keys two shards of one batch must agree on.
 pub const COMPARED: [&str; 4] = [SCENARIO_KEY, MONTECARLO_KEY, SAMPLE_RATE_KEY, VERSION_KEY];
 
 /// Sections of a scenario that do not change a run (what a batch does with it, not the run).
@@ -42,7 +42,6 @@ pub fn of(base: &Base, mc: &MonteCarlo, opts: &BatchOptions) -> Vec<(String, Str
         (MONTECARLO_KEY.to_owned(), montecarlo),
         (SAMPLE_RATE_KEY.to_owned(), format!("{:?}", opts.sample_rate_hz)),
         (VERSION_KEY.to_owned(), program_version()),
-        (OVERRIDES_KEY.to_owned(), serde_json::to_string(&base.scenario().overrides).unwrap_or_default()),
     ]
 }
 
@@ -140,7 +139,6 @@ mod tests {
             (MONTECARLO_KEY.into(), mc.into()),
             (SAMPLE_RATE_KEY.into(), rate.into()),
             (VERSION_KEY.into(), "1".into()),
-            (OVERRIDES_KEY.into(), "[]".into()),
         ]
     }
 
@@ -152,9 +150,6 @@ mod tests {
             "100.0",
         );
         assert_eq!(first_difference(&a, &a, "a", "b"), None);
-        let mut overrides = a.clone();
-        overrides[4].1 = "[\"cart.mass_kg=1.408\"]".into();
-        assert_eq!(first_difference(&a, &overrides, "a", "b"), None, "the overrides alone are not compared");
         let mass = origin(
             "[cart]\nmass_kg = 1.5\n[motor]\nthrust_profile = [{ until_s = 1.0, thrust_n = 20.0 }]\n",
             "runs = 4\nseed = 1\n",

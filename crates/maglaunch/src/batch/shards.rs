@@ -95,7 +95,7 @@ fn verify_digest(path: &Path, bytes: &[u8]) -> Result<(), String> {
     let now = sha256_hex(bytes);
     if recorded != now {
         return Err(format!(
-            "its SHA-256 is {now:.16}..., not the {recorded:.16}... recorded in {}: the file changed after it was written",
+            "its SHA-256 is not the one recorded in {}: the file changed after it was written",
             digest.display()
         ));
     }

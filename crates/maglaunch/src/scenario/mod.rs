@@ -169,7 +169,10 @@ impl Scenario {
     /// the assembly) is checked as it is built: a failure there is a validation problem
     /// naming the fields it comes from, like any other.
     pub fn build(&self) -> Result<Simulation, ScenarioError> {
-        let invalid = |problems| ScenarioError::Invalid { origin: format!("`{}`", self.name()), problems };
+        let invalid = |problems| ScenarioError::Invalid {
+            origin: format!("`{}`", self.name().escape_debug()),
+            problems,
+        };
         self.validate().map_err(invalid)?;
         let built = match &self.config {
             Config::Launch(c) => build::simulation(c, &self.resources),

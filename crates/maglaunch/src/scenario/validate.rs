@@ -12,7 +12,7 @@ impl ScenarioConfig {
     /// Checks every field; returns all problems found.
     pub fn validate(&self) -> Result<(), ValidationError> {
         let mut c = Checker::default();
-        c.check("name", format!("{:?}", self.name), !self.name.trim().is_empty(), "a non-empty string");
+        check_name(&mut c, &self.name);
         check_cart(&mut c, &self.cart);
         check_levitation(&mut c, &self.levitation);
         self.held_sections().validate(&mut c);
@@ -51,6 +51,13 @@ impl ScenarioConfig {
         }
         c.into_result()
     }
+}
+
+/// A scenario's name: it labels outputs, reports and cluster jobs, so it is one line of
+/// printable text (a newline in it would start a new line of a generated script).
+fn check_name(c: &mut Checker, name: &str) {
+    let printable = !name.trim().is_empty() && !name.chars().any(char::is_control) && name.len() <= 200;
+    c.check("name", format!("{name:?}"), printable, "a non-empty line of printable text, at most 200 bytes");
 }
 
 fn check_cart(c: &mut Checker, cart: &CartConfig) {
@@ -450,7 +457,7 @@ impl FreeFlightConfig {
 /// Every problem of a free-flight scenario.
 fn check_free_flight(f: &FreeFlightConfig) -> Result<(), ValidationError> {
     let mut c = Checker::default();
-    c.check("name", format!("{:?}", f.name), !f.name.trim().is_empty(), "a non-empty string");
+    check_name(&mut c, &f.name);
     let s = &f.free_flight;
     c.within("free_flight.x_m", s.x_m, -1e6, 1e6, "finite and within +-1e6 m");
     c.within("free_flight.y_m", s.y_m, -1e6, 1e6, "finite and within +-1e6 m");
