@@ -5,7 +5,8 @@
 //! case's own temporary directory, the working directory, and `{repo}` the repository),
 //! optional `setup` (command lines run first; a line starting `@link TARGET PATH` makes a
 //! symbolic link, `@mkdir PATH` a directory, `@write PATH TEXT` a file, `@remove PATH`
-//! deletes one, `@flip PATH OFFSET`
+//! deletes one, `@lock PATH` holds an exclusive lock on a file saying PID 4242 (as another
+//! writer of an output would) until the case ends, `@flip PATH OFFSET`
 //! inverts one bit of a file's byte (an offset from the end if negative), so that a case can
 //! damage what an earlier command wrote) and optional `[files]` written into `{dir}` first. A file's text may be `@bytes:HEX ...` (raw bytes) or `@preset:NAME` followed by
 //! `@set:PATH=VALUE` lines (the preset's TOML with those values set; a VALUE of
@@ -96,6 +97,7 @@ fn run_case(case: &Case) -> String {
         c.current_dir(&dir).env("NO_COLOR", "1");
         c
     };
+    let mut held_locks = Vec::new();
     for setup in &case.setup {
         let filled: Vec<String> = setup.iter().map(fill).collect();
         match filled.iter().map(String::as_str).collect::<Vec<_>>()[..] {
@@ -106,6 +108,12 @@ fn run_case(case: &Case) -> String {
             ["@mkdir", path] => std::fs::create_dir_all(path).unwrap(),
             ["@write", path, text] => std::fs::write(path, text).unwrap(),
             ["@remove", path] => std::fs::remove_file(path).unwrap(),
+            ["@lock", path] => {
+                std::fs::write(path, "4242\n").unwrap();
+                let file = std::fs::File::open(path).unwrap();
+                file.try_lock().unwrap();
+                held_locks.push(file);
+            }
             ["@flip", path, offset] => {
                 let mut bytes = std::fs::read(path).unwrap();
                 let offset: i64 = offset.parse().unwrap();
@@ -121,7 +129,12 @@ fn run_case(case: &Case) -> String {
         }
     }
     let o = maglaunch().args(case.args.iter().map(fill)).output().unwrap();
+    drop(held_locks);
+    // The thread cap depends on the machine's cores: its numbers become placeholders.
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cap = format!("must be 1 to {} (4 per core of the {cores} here)", 4 * cores);
     let stderr = String::from_utf8_lossy(&o.stderr)
+        .replace(&cap, "must be 1 to {4 x cores} (4 per core of the {cores} here)")
         .replace(&dir.display().to_string(), "{dir}")
         .replace(&repo.display().to_string(), "{repo}");
     let _ = std::fs::remove_dir_all(&dir);

@@ -841,3 +841,105 @@ fn regress_an_interrupted_batch_or_envelope_leaves_its_output_directory_as_it_wa
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
+
+/// Starts `n` copies of `args` at once (each waits on a barrier of threads, then spawns) and
+/// returns their exit codes and error texts.
+fn race(n: usize, args: &[String]) -> Vec<(Option<i32>, String)> {
+    let barrier = std::sync::Arc::new(std::sync::Barrier::new(n));
+    let handles: Vec<_> = (0..n)
+        .map(|_| {
+            let (barrier, args) = (barrier.clone(), args.to_vec());
+            std::thread::spawn(move || {
+                barrier.wait();
+                let o = Command::new(env!("CARGO_BIN_EXE_maglaunch")).args(&args).output().unwrap();
+                (o.status.code(), text(&o.stderr))
+            })
+        })
+        .collect();
+    handles.into_iter().map(|h| h.join().unwrap()).collect()
+}
+
+#[test]
+fn regress_concurrent_writers_of_one_output_exactly_one_wins_and_its_output_is_whole() {
+    // Before the output lock, 20 of 20 races of `run` ended with every writer exiting 0 and
+    // printing "wrote" while only one output survived. Now one writer wins each race, the
+    // others exit 2 (the output is claimed by the winner, or already written), and the
+    // directory holds the winner's files whole.
+    let dir = temp_dir("race");
+    let cases: [(&str, Vec<&str>, usize, &[&str]); 3] = [
+        (
+            "run",
+            vec!["run", "paper-longitudinal"],
+            20,
+            &["summary.json", "timeseries.csv", "scenario.toml", "provenance.json"],
+        ),
+        (
+            "mc",
+            vec![
+                "mc",
+                "mc-takeoff-dispersions",
+                "--set",
+                "montecarlo.runs=8",
+                "--set",
+                "simulation.t_end_s=0.5",
+                "--threads",
+                "1",
+            ],
+            5,
+            &["runs.parquet", "runs.csv", "mc.json", "report.md", "provenance.json"],
+        ),
+        (
+            "sweep",
+            vec!["sweep", "paper-longitudinal", "--grid", "cart.com.x_m=0:0.01:4", "--threads", "1"],
+            5,
+            &["runs.parquet", "runs.csv", "sweep.json", "report.md", "provenance.json"],
+        ),
+    ];
+    for (name, args, repeats, files) in cases {
+        for k in 0..repeats {
+            let out = dir.join(format!("{name}-{k}"));
+            let mut full: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+            full.extend(["--out".into(), out.display().to_string()]);
+            let results = race(8, &full);
+            let winners = results.iter().filter(|(c, _)| *c == Some(0)).count();
+            assert_eq!(winners, 1, "{name} race {k}: {results:?}");
+            for (code, err) in results.iter().filter(|(c, _)| *c != Some(0)) {
+                assert_eq!(*code, Some(2), "{name} race {k}: {err}");
+                assert!(
+                    err.contains("is being written by another maglaunch (process ")
+                        || err.contains("is not empty"),
+                    "{name} race {k}: {err}"
+                );
+            }
+            for f in files {
+                let len = std::fs::metadata(out.join(f)).map(|m| m.len()).unwrap_or(0);
+                assert!(len > 0, "{name} race {k}: {f} missing or empty");
+            }
+            let left: Vec<String> = std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .filter(|n| n.starts_with('.'))
+                .collect();
+            assert!(left.is_empty(), "{name} race {k}: left beside the output: {left:?}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn regress_a_symlinked_out_is_followed_not_replaced() {
+    let dir = temp_dir("symlink");
+    let (target, link) = (dir.join("target"), dir.join("link"));
+    std::fs::create_dir_all(&target).unwrap();
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let o = maglaunch(&["run", "paper-longitudinal", "--out", link.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link is still a link");
+    assert!(target.join("summary.json").is_file(), "the output went where the link points");
+    let dangling = dir.join("dangling");
+    std::os::unix::fs::symlink(dir.join("nowhere"), &dangling).unwrap();
+    let o = maglaunch(&["run", "paper-longitudinal", "--out", dangling.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("is a symbolic link to nothing"), "{}", text(&o.stderr));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

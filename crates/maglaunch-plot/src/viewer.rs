@@ -94,12 +94,27 @@ pub struct Replay<'a> {
 
 /// A finite number as the shortest text that reads back as the same `f32` (a replay needs no
 /// more than 7 digits), `null` otherwise.
+/// A number as the page's JSON holds it: as an `f32` (half the text), or as the `f64` where
+/// the `f32` would overflow (1e308 is not `inf`); `null` for a non-finite value. JSON has no
+/// `inf` or `NaN`.
 fn push_number(out: &mut String, v: f64) {
-    if v.is_finite() {
-        let _ = write!(out, "{}", v as f32);
+    let short = v as f32;
+    if short.is_finite() {
+        let _ = write!(out, "{short}");
+    } else if v.is_finite() {
+        let _ = write!(out, "{v:e}");
     } else {
         out.push_str("null");
     }
+}
+
+/// Text for an HTML element's content or a quoted attribute.
+fn html_text(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+        .replace('\'', "&#39;")
 }
 
 fn push_option(out: &mut String, v: Option<f64>) {
@@ -109,7 +124,7 @@ fn push_option(out: &mut String, v: Option<f64>) {
     }
 }
 
-/// The page's data as JSON (safe inside a `<script>` element: no `</`).
+/// The page's data as JSON (safe inside a `<script>` element: no `<`, `>` or `&`).
 fn data_json(r: &Replay<'_>) -> Result<String, PlotError> {
     let t = r.run.column("t_s")?;
     let step = t.len().div_ceil(MAX_ROWS).max(1);
@@ -151,7 +166,9 @@ fn data_json(r: &Replay<'_>) -> Result<String, PlotError> {
         s.push(']');
     }
     s += "}}";
-    Ok(s.replace("</", "<\\/"))
+    // Inside a <script> element no `<` may appear at all (`<!--` and `<script` in a string
+    // change how the HTML parser reads the rest of the element): JSON's \u escapes instead.
+    Ok(s.replace('<', "\\u003c").replace('>', "\\u003e").replace('&', "\\u0026"))
 }
 
 /// three.js's ES module as a classic script defining `window.THREE`: its one `export{a as B,
@@ -185,7 +202,7 @@ fn script(js: &str) -> String {
 pub fn html(r: &Replay<'_>) -> Result<String, PlotError> {
     let three = module_as_global(THREE_MODULE, "THREE")?;
     let data = data_json(r)?;
-    let name = r.run.name.replace('&', "&amp;").replace('<', "&lt;");
+    let name = html_text(&r.run.name);
     let mut page = String::with_capacity(three.len() + UPLOT.len() + data.len() + 8192);
     let _ = write!(
         page,
@@ -252,20 +269,26 @@ mod tests {
 
     #[test]
     fn analytic_the_data_cannot_close_its_script_element() {
+        // `<!--<script>` in a name once made the parser read the rest of the page as script.
         let run = RunTable {
-            name: "a</script>b".into(),
+            name: "a</script>b <!--<script> & \"q\"".into(),
             markers: Vec::new(),
             columns: vec!["t_s".into(), "cart_x_m".into()],
-            data: vec![vec![0.0, 0.5, 1.0], vec![0.0, f64::NAN, 2.0]],
+            data: vec![vec![0.0, 0.5, 1.0], vec![0.0, f64::NAN, 1e308]],
         };
         let g = Geometry::of_scenario(None);
         let page =
             html(&Replay { run: &run, geometry: g, separation_t_s: None, exaggeration: 50.0 }).unwrap();
         let data = &page[page.find("id=\"run-data\"").unwrap()..];
         let data = &data[data.find('>').unwrap() + 1..data.find("</script>").unwrap()];
+        assert!(!data.contains('<') && !data.contains('&'), "{data}");
         let v: serde_json::Value = serde_json::from_str(data).unwrap();
-        assert_eq!(v["name"], "a</script>b");
-        assert_eq!(v["columns"]["cart_x_m"], serde_json::json!([0, null, 2]), "f32 text: 0 and 2");
+        assert_eq!(v["name"], "a</script>b <!--<script> & \"q\"");
+        // f32 text for 0; 1e308 overflows an f32 and stays a number (it was a bare `inf`).
+        assert_eq!(v["columns"]["cart_x_m"], serde_json::json!([0, null, 1e308]));
+        assert!(page.contains(
+            "<title>maglaunch replay: a&lt;/script&gt;b &lt;!--&lt;script&gt; &amp; &quot;q&quot;</title>"
+        ));
         assert_eq!(v["geometry"]["half_gauge_m"], 0.08);
     }
 }

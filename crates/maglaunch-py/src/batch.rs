@@ -30,8 +30,9 @@ fn run_batch<T: Send>(
     threads: Option<usize>,
     work: impl FnOnce(&Progress) -> Result<T, BatchError> + Send,
 ) -> PyResult<T> {
+    let threads = batch::thread_count(threads, "threads").map_err(PyValueError::new_err)?;
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
+        .num_threads(threads)
         .build()
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     let progress = Progress::default();
@@ -108,11 +109,16 @@ fn batch_options(sample_rate_hz: f64) -> PyResult<BatchOptions> {
     Ok(BatchOptions { sample_rate_hz })
 }
 
-fn check_out(out: &Option<PathBuf>, force: bool) -> PyResult<Option<(PathBuf, bool)>> {
-    if let Some(dir) = out {
-        maglaunch::output::check_target(dir, force).map_err(io_error)?;
-    }
-    Ok(out.clone().map(|d| (d, force)))
+/// The output directory and `force`, claimed for this process until the returned lock is
+/// dropped (after the batch is published), or `None` without one.
+type ClaimedOut = (Option<(PathBuf, bool)>, Option<maglaunch::output::OutputLock>);
+
+fn check_out(out: &Option<PathBuf>, force: bool) -> PyResult<ClaimedOut> {
+    let claim = match out {
+        Some(dir) => Some(maglaunch::output::check_target(dir, force).map_err(io_error)?),
+        None => None,
+    };
+    Ok((out.clone().map(|d| (d, force)), claim))
 }
 
 /// A sweep: full factorial over `grid` (`PATH=LO:HI:N` each), or the rows of `list` (CSV
@@ -139,7 +145,7 @@ pub(crate) fn sweep<'py>(
             return Err(PyValueError::new_err("give a grid (PATH=LO:HI:N ...) or a list"));
         }
         let sweep = Sweep::new(base, list, grids).map_err(serr)?;
-        let (opts, out) = (batch_options(sample_rate_hz)?, check_out(&out, force)?);
+        let (opts, (out, _claim)) = (batch_options(sample_rate_hz)?, check_out(&out, force)?);
         let table = run_batch(py, threads, |progress| batch::sweep_table(base, &sweep, &opts, progress))?;
         finish_batch(py, &table, batch::sweep_info(base, &sweep), out)
     })
@@ -173,7 +179,7 @@ pub(crate) fn mc<'py>(
             })?,
         };
         let mc = MonteCarlo::new(base, &cfg).map_err(|e| scenario_error(py, &e))?;
-        let (opts, out) = (batch_options(sample_rate_hz)?, check_out(&out, force)?);
+        let (opts, (out, _claim)) = (batch_options(sample_rate_hz)?, check_out(&out, force)?);
         let table = run_batch(py, threads, |progress| {
             batch::montecarlo_table(base, &mc, 0..mc.runs, &opts, progress)
         })?;

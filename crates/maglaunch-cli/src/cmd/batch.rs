@@ -32,7 +32,7 @@ pub struct BatchArgs {
     /// Replace a non-empty output directory.
     #[arg(long)]
     pub force: bool,
-    /// Worker threads (default: SLURM_CPUS_PER_TASK, else every core).
+    /// Worker threads (default: SLURM_CPUS_PER_TASK, else every core; at most 4 per core).
     #[arg(long)]
     pub threads: Option<usize>,
     /// Rate of the rows each run's metrics are taken from.
@@ -163,8 +163,13 @@ impl Common<'_> {
 
     /// Threads: `--threads`, else Slurm's `SLURM_CPUS_PER_TASK`, else every core.
     pub(crate) fn pool(&self) -> anyhow::Result<rayon::ThreadPool> {
-        let from_slurm = std::env::var("SLURM_CPUS_PER_TASK").ok().and_then(|s| s.parse().ok());
-        let n = self.threads.or(from_slurm).unwrap_or(0);
+        let from_slurm = std::env::var("SLURM_CPUS_PER_TASK").ok().and_then(|s| s.trim().parse().ok());
+        let n = match (self.threads, from_slurm) {
+            (Some(n), _) => batch::thread_count(Some(n), "--threads"),
+            (None, Some(n)) => batch::thread_count(Some(n), "SLURM_CPUS_PER_TASK"),
+            (None, None) => batch::thread_count(None, "--threads"),
+        }
+        .map_err(anyhow::Error::msg)?;
         Ok(rayon::ThreadPoolBuilder::new().num_threads(n).build()?)
     }
 }
@@ -301,7 +306,8 @@ fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result
     let sweep = Sweep::new(&base, list, grids)?;
     let total = sweep.len().unwrap_or(0) as u64;
     let out = c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/sweep-{}", base.scenario().name())));
-    maglaunch::output::check_target(&out, c.force)?;
+    // Claimed (one writer at a time) until the output is published.
+    let _claim = maglaunch::output::check_target(&out, c.force)?;
     let (opts, pool, progress) = (c.options()?, c.pool()?, Progress::default());
     let table = with_progress(&pool, "sweep", total, &progress, || {
         batch::sweep_table(&base, &sweep, &opts, &progress)
@@ -375,7 +381,8 @@ fn mc(c: Common<'_>, config: Option<&Path>, shard: Option<Shard>) -> anyhow::Res
     let Some(shard) = shard else {
         let out =
             c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/mc-{}", base.scenario().name())));
-        maglaunch::output::check_target(&out, c.force)?;
+        // Claimed (one writer at a time) until the output is published.
+        let _claim = maglaunch::output::check_target(&out, c.force)?;
         let table = with_progress(&pool, "mc", mc.runs, &progress, || {
             batch::montecarlo_table(&base, &mc, 0..mc.runs, &opts, &progress)
         })?;
@@ -425,7 +432,9 @@ fn merge(dir: &Path, expect: u64, out: Option<&Path>, force: bool) -> anyhow::Re
             print_summary(&summary, out);
         }
         None => {
-            write_files(dir, &table, &summary)?;
+            // Beside the shards, all files or none (a full disk leaves no runs.parquet
+            // without its mc.json).
+            maglaunch::output::publish_into(dir, |d| write_files(d, &table, &summary))?;
             print_summary(&summary, dir);
         }
     }

@@ -69,7 +69,8 @@ pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
     let base = c.base()?;
     let out =
         c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/design-{}", base.scenario().name())));
-    maglaunch::output::check_target(&out, c.force)?;
+    // Claimed (one writer at a time) until the output is published.
+    let _claim = maglaunch::output::check_target(&out, c.force)?;
     let var = |path: &str, text: &str, flag: &str| -> anyhow::Result<Variable> {
         let (lo, hi) = range(flag, text)?;
         Ok(Variable { path: base.path(path)?, lo, hi })

@@ -51,7 +51,8 @@ pub fn execute(a: Args) -> anyhow::Result<Outcome> {
     let Config::Launch(cfg) = &base.config else {
         bail!("`{}` is a free flight: envelope searches a launch", a.scenario)
     };
-    maglaunch::output::check_target(&a.out, a.force)?;
+    // Claimed (one writer at a time) until the output is published.
+    let _claim = maglaunch::output::check_target(&a.out, a.force)?;
     let started = std::time::Instant::now();
     let defaults = cfg.envelope.clone();
     let param = a.param.or(defaults.as_ref().map(|e| e.param.clone()));

@@ -45,7 +45,8 @@ fn levitation(
     out: &Path,
     force: bool,
 ) -> anyhow::Result<Outcome> {
-    maglaunch::output::check_target(out, force)?;
+    // Claimed (one writer at a time) until the output is published.
+    let _claim = maglaunch::output::check_target(out, force)?;
     let started = std::time::Instant::now();
     let text = maglaunch::scenario::typing::read_limited(csv)
         .map_err(|message| anyhow::anyhow!("cannot read {}: {message}", csv.display()))?;

@@ -54,7 +54,8 @@ pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
     let loaded = Scenario::load(scenario, overrides)?;
     let out: PathBuf = out.map_or_else(|| Path::new("out").join(loaded.name()), Path::to_path_buf);
     // Refuse before the work, not after it.
-    maglaunch::output::check_target(&out, force)?;
+    // Claimed (one writer at a time) until the output is published.
+    let _claim = maglaunch::output::check_target(&out, force)?;
     let sim = loaded.build()?;
     let steps = StepProgress::default();
     let ticker = progress_line(&sim.name, sim.t_end_s, &steps);

@@ -23,6 +23,9 @@ pub struct Args {
     /// millimetres; changeable in the page).
     #[arg(long, default_value_t = 50.0)]
     pub exaggeration: f64,
+    /// Replace an existing output file that is not a replay page (one is replaced anyway).
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
@@ -43,7 +46,15 @@ pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
         exaggeration,
     };
     let page = html(&replay)?;
-    let path = out.map_or_else(|| dir.join("replay.html"), Path::to_path_buf);
+    let path =
+        maglaunch::output::resolve_link(&out.map_or_else(|| dir.join("replay.html"), Path::to_path_buf))?;
+    let _claim = maglaunch::output::claim(&path)?;
+    if path.is_dir() {
+        bail!("--out {} is a directory: give the replay page's file name", path.display());
+    }
+    if path.exists() && !a.force && !is_replay_page(&path) {
+        bail!("{} exists and is not a replay page: pass --force to replace it", path.display());
+    }
     write_atomically(&path, |w| w.write_all(page.as_bytes()))
         .with_context(|| format!("cannot write {}", path.display()))?;
     println!(
@@ -52,4 +63,12 @@ pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
         page.len() as f64 / 1e6
     );
     Ok(Outcome::Ok)
+}
+
+/// Whether the file at `path` is a replay page this command wrote (its first bytes say so).
+fn is_replay_page(path: &Path) -> bool {
+    use std::io::Read;
+    let mut head = [0u8; 256];
+    let n = std::fs::File::open(path).and_then(|mut f| f.read(&mut head)).unwrap_or(0);
+    String::from_utf8_lossy(&head[..n]).contains("<title>maglaunch replay: ")
 }

@@ -54,6 +54,25 @@ impl Default for BatchOptions {
     }
 }
 
+/// Most worker threads per core a batch accepts: beyond a few per core, threads only cost
+/// memory and switching (`--threads 100000` ran past two minutes for two runs).
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+/// The worker threads for `requested` (`None`: one per core), checked against
+/// [`MAX_THREADS_PER_CORE`] times this machine's cores; `source` names where the number came
+/// from in the message (`--threads`, `SLURM_CPUS_PER_TASK`).
+pub fn thread_count(requested: Option<usize>, source: &str) -> Result<usize, String> {
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    let most = MAX_THREADS_PER_CORE * cores;
+    match requested {
+        None => Ok(cores),
+        Some(n) if (1..=most).contains(&n) => Ok(n),
+        Some(n) => Err(format!(
+            "{source} = {n}: must be 1 to {most} ({MAX_THREADS_PER_CORE} per core of the {cores} here)"
+        )),
+    }
+}
+
 /// Shared with whoever watches a batch: how many runs are done, and a request to stop.
 #[derive(Debug, Default)]
 pub struct Progress {

@@ -27,6 +27,8 @@ pub(crate) fn unfinished() -> MutexGuard<'static, Vec<PathBuf>> {
 pub fn abandon_unfinished_writes() -> usize {
     let guard = unfinished();
     let removed = guard.iter().filter(|p| remove_abandoned(p)).count();
+    // The outputs' claims end with the process; their lock files go now (no destructor runs).
+    super::lock::remove_lock_files_for_exit();
     // Kept locked until the process exits: nothing may be published after this.
     std::mem::forget(guard);
     removed

@@ -2,9 +2,12 @@
 //! and renamed into place when complete, so an interrupted run leaves the old directory or
 //! none, never half of one. A non-empty target is replaced only when the caller says so
 //! (`--force`); what a killed writer left is cleaned up by the next writer of the same
-//! directory.
+//! directory. One writer at a time: [`check_target`] claims the output
+//! ([`lock`](super::lock)) and the claim is held through the publication. An output path that
+//! is a symbolic link is written where the link points (the link stays).
 
 use super::atomic::unfinished;
+use super::lock::{claim, LockError, OutputLock};
 use std::io;
 use std::path::{Path, PathBuf};
 
@@ -17,14 +20,35 @@ pub enum OutputError {
     NotADirectory(String),
     #[error("writing {path}: {source}")]
     Io { path: String, source: io::Error },
+    #[error(transparent)]
+    Busy(#[from] LockError),
+    #[error("output path {0} is a symbolic link to nothing: make its target, or give another path")]
+    DanglingLink(String),
 }
 
 fn io_err(path: &Path) -> impl FnOnce(io::Error) -> OutputError + '_ {
     move |source| OutputError::Io { path: path.display().to_string(), source }
 }
 
-/// Whether `dir` may be written: absent, empty, or replaced by request.
-pub fn check_target(dir: &Path, force: bool) -> Result<(), OutputError> {
+/// The path an output at `path` is written to: the target of a symbolic link, else `path`.
+pub fn resolve_link(path: &Path) -> Result<PathBuf, OutputError> {
+    if !std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink()) {
+        return Ok(path.to_path_buf());
+    }
+    std::fs::canonicalize(path).map_err(|_| OutputError::DanglingLink(path.display().to_string()))
+}
+
+/// Claims `dir` for this process ([`claim`]) and checks that it may be written: absent,
+/// empty, or replaced by request. The claim lasts as long as the returned lock: hold it until
+/// the output is published.
+pub fn check_target(dir: &Path, force: bool) -> Result<OutputLock, OutputError> {
+    let dir = &resolve_link(dir)?;
+    let lock = claim(dir)?;
+    check_writable(dir, force)?;
+    Ok(lock)
+}
+
+fn check_writable(dir: &Path, force: bool) -> Result<(), OutputError> {
     if dir.exists() && !dir.is_dir() || dir.file_name().is_none() {
         return Err(OutputError::NotADirectory(dir.display().to_string()));
     }
@@ -43,10 +67,13 @@ pub fn publish_dir(
     force: bool,
     fill: impl FnOnce(&Path) -> io::Result<()>,
 ) -> Result<Vec<PathBuf>, OutputError> {
+    let shown = dir;
+    let dir = &resolve_link(dir)?;
+    let _claim = claim(dir)?;
     let name = dir.file_name().map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
     let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     recover_from_killed_writers(dir, parent, &name);
-    check_target(dir, force)?;
+    check_writable(dir, force)?;
     let staging = parent.join(format!(".{name}.partial{}", std::process::id()));
     {
         // The parent and the staging directory made and tracked under one lock: made outside
@@ -64,7 +91,45 @@ pub fn publish_dir(
         let _ = std::fs::remove_dir_all(&staging);
     }
     tracked.retain(|p| p != &staging);
-    Ok(published?.into_iter().map(|f| dir.join(f)).collect())
+    Ok(published?.into_iter().map(|f| shown.join(f)).collect())
+}
+
+/// Adds files to the existing directory `dir` (a merge beside its shards) as one unit:
+/// `fill` writes them into a staging directory inside `dir`, and only once all are written
+/// (a full disk fails here, adding nothing) are they renamed into `dir`, replacing files of
+/// the same names. Claims `dir` meanwhile. Returns the paths of the files added.
+pub fn publish_into(
+    dir: &Path,
+    fill: impl FnOnce(&Path) -> io::Result<()>,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let shown = dir;
+    let dir = &resolve_link(dir)?;
+    let _claim = claim(dir)?;
+    let staging = dir.join(format!(".publish.partial{}", std::process::id()));
+    {
+        let mut tracked = unfinished();
+        let _ = std::fs::remove_dir_all(&staging);
+        std::fs::create_dir(&staging).map_err(io_err(&staging))?;
+        tracked.push(staging.clone());
+    }
+    let moved = (|| -> Result<Vec<PathBuf>, OutputError> {
+        fill(&staging).map_err(io_err(dir))?;
+        let files = list_files(&staging).map_err(io_err(&staging))?;
+        let _tracked = unfinished();
+        for entry in std::fs::read_dir(&staging).map_err(io_err(&staging))? {
+            let entry = entry.map_err(io_err(&staging))?;
+            let target = dir.join(entry.file_name());
+            if target.is_dir() {
+                std::fs::remove_dir_all(&target).map_err(io_err(&target))?;
+            }
+            std::fs::rename(entry.path(), &target).map_err(io_err(&target))?;
+        }
+        Ok(files)
+    })();
+    let mut tracked = unfinished();
+    let _ = std::fs::remove_dir_all(&staging);
+    tracked.retain(|p| p != &staging);
+    Ok(moved?.into_iter().map(|f| shown.join(f)).collect())
 }
 
 /// What a process killed without a chance to clean up (SIGKILL, power loss) left beside `dir`:
