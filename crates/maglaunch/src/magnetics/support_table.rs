@@ -79,6 +79,10 @@ pub struct SupportField {
 pub enum TableError {
     #[error("the field source has no field at y = {y_m} m, w = {w_m} m (needed for the support table: u up to +-{u_max_m} m, gaps {g_min_m}..{g_max_m} m); extend the field map or shrink the table")]
     OutsideSource { y_m: f64, w_m: f64, u_max_m: f64, g_min_m: f64, g_max_m: f64 },
+    /// The field at the reference cooling height is zero: the frozen moment cannot be scaled
+    /// to the cooling height (a field map of zeros, a rail without magnets).
+    #[error("the field source has no field over the rail at w = {w_m} m, the reference cooling height of the frozen moment: a rail without field levitates nothing")]
+    NoField { w_m: f64 },
 }
 
 #[derive(Debug, Clone, PartialEq)]

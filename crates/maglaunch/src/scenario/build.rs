@@ -273,8 +273,12 @@ fn frozen_moment(l: &LevitationConfig, table: &SupportFieldTable) -> Result<f64,
             g_max_m: f.table_g_max_m,
         })
     };
-    let scale =
-        bw_at(d_fc + l.image_offset_m)? / bw_at(f.moment_reference_cooling_height_m + l.image_offset_m)?;
+    let reference = bw_at(f.moment_reference_cooling_height_m + l.image_offset_m)?;
+    if !(reference.abs() > 0.0) {
+        // The scale would be 0/0: NaN forces in every row. A rail without field pins nothing.
+        return Err(TableError::NoField { w_m: f.moment_reference_cooling_height_m + l.image_offset_m });
+    }
+    let scale = bw_at(d_fc + l.image_offset_m)? / reference;
     Ok(f.frozen_moment_a_m2 * scale.abs() * bw_at(d_fc)?.signum())
 }
 

@@ -14,7 +14,7 @@ pub enum ScenarioError {
     Parse { origin: String, message: String },
     #[error("levitation_file {path}: {message}")]
     Include { path: String, message: String },
-    #[error("bad override `{assignment}`: {reason}")]
+    #[error("bad override `{}`: {reason}", shortened(assignment))]
     Override { assignment: String, reason: String },
     /// A batch's inputs (a `--grid`, a `--list` file, their combination) that cannot be run.
     #[error("{what}: {reason}")]
@@ -30,4 +30,13 @@ pub enum ScenarioError {
     Resource(#[from] ResourceError),
     #[error(transparent)]
     Build(#[from] BuildError),
+}
+
+/// `text` as a message quotes it: whole up to 100 characters, else its start and its length.
+fn shortened(text: &str) -> String {
+    const MAX: usize = 100;
+    match text.char_indices().nth(MAX) {
+        None => text.to_owned(),
+        Some((at, _)) => format!("{}... ({} characters)", &text[..at], text.chars().count()),
+    }
 }

@@ -23,6 +23,11 @@ pub fn apply_override(table: &mut Table, assignment: &str) -> Result<(), Scenari
 /// tables are created.
 pub fn apply_override_value(table: &mut Table, path: &str, value: Value) -> Result<(), ScenarioError> {
     let bad = |reason: String| ScenarioError::Override { assignment: format!("{path}={value}"), reason };
+    // Counted before splitting: a path of 60,000 keys is refused without a 60,000-deep table.
+    let depth = path.trim().split('.').take(MAX_PATH_KEYS + 1).count();
+    if depth > MAX_PATH_KEYS {
+        return Err(bad(format!("the path has more than {MAX_PATH_KEYS} keys (a scenario's deepest has 5)")));
+    }
     let keys: Vec<&str> = path.trim().split('.').collect();
     if keys.iter().any(|k| k.is_empty()) {
         return Err(bad("the path has an empty key".into()));
@@ -35,28 +40,35 @@ pub fn apply_override_value(table: &mut Table, path: &str, value: Value) -> Resu
     result.map_err(bad)
 }
 
-/// Walks `keys` from `node`: a key indexes a table, a number an array element.
-fn set_path(node: &mut Value, keys: &[&str], value: Value) -> Result<(), String> {
-    let (key, rest) = keys.split_first().expect("at least one key");
-    let child = match node {
-        Value::Table(t) if rest.is_empty() => {
-            t.insert((*key).to_owned(), value);
-            return Ok(());
-        }
-        Value::Table(t) => t.entry((*key).to_owned()).or_insert_with(|| Value::Table(Table::new())),
-        Value::Array(a) => {
-            let i: usize = key.parse().map_err(|_| format!("`{key}` indexes an array: use a number"))?;
-            let len = a.len();
-            let slot = a.get_mut(i).ok_or_else(|| format!("index {i} is past the array's {len} elements"))?;
-            if rest.is_empty() {
-                *slot = value;
+/// Most keys a path may have (the scenario's deepest paths have 5).
+pub const MAX_PATH_KEYS: usize = 32;
+
+/// Walks `keys` from `node` (a loop, not a recursion): a key indexes a table, a number an
+/// array element.
+fn set_path(mut node: &mut Value, keys: &[&str], value: Value) -> Result<(), String> {
+    for (k, key) in keys.iter().enumerate() {
+        let last = k + 1 == keys.len();
+        node = match node {
+            Value::Table(t) if last => {
+                t.insert((*key).to_owned(), value);
                 return Ok(());
             }
-            slot
-        }
-        other => return Err(format!("`{key}` goes inside a {}, which has no fields", other.type_str())),
-    };
-    set_path(child, rest, value)
+            Value::Table(t) => t.entry((*key).to_owned()).or_insert_with(|| Value::Table(Table::new())),
+            Value::Array(a) => {
+                let i: usize = key.parse().map_err(|_| format!("`{key}` indexes an array: use a number"))?;
+                let len = a.len();
+                let slot =
+                    a.get_mut(i).ok_or_else(|| format!("index {i} is past the array's {len} elements"))?;
+                if last {
+                    *slot = value;
+                    return Ok(());
+                }
+                slot
+            }
+            other => return Err(format!("`{key}` goes inside a {}, which has no fields", other.type_str())),
+        };
+    }
+    Err("the path has no keys".into())
 }
 
 /// A `--set` value: any TOML value (`1.5`, `true`, `[0.0, 1.0]`, `{ ... }`); anything else is

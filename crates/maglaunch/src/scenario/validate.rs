@@ -319,8 +319,9 @@ fn check_solver(c: &mut Checker, s: &SolverConfig, t_end_s: f64) {
         "finite, > 0 and <= simulation.t_end_s",
     );
     c.check("solver.max_steps", s.max_steps, (1_000..=100_000_000).contains(&s.max_steps), "in 1e3..=1e8");
+    // `needed` may overflow to infinity (a denormal cap of 1e-315 s): still too many steps.
     let needed = t_end_s / s.max_step_s;
-    if needed.is_finite() && needed > s.max_steps as f64 && s.max_step_s > 0.0 {
+    if t_end_s.is_finite() && s.max_step_s > 0.0 && needed > s.max_steps as f64 {
         c.check(
             "solver.max_step_s",
             s.max_step_s,
