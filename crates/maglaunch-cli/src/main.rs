@@ -65,12 +65,26 @@ pub enum Outcome {
     FailureEvent,
 }
 
+/// What an interrupt should tell the user beyond the outputs left as they were (where a
+/// batch keeps its finished runs).
+static INTERRUPT_NOTE: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
+
+/// Sets the note an interrupt prints.
+pub(crate) fn note_on_interrupt(note: String) {
+    if let Ok(mut n) = INTERRUPT_NOTE.lock() {
+        *n = Some(note);
+    }
+}
+
 /// Ctrl-C (SIGINT) and SIGTERM: every output directory being written is left as it was (its
 /// staging directory removed), and the process exits with 130.
 fn exit_cleanly_on_interrupt() {
     let installed = ctrlc::set_handler(|| {
         let removed = maglaunch::output::abandon_unfinished_writes();
         eprintln!("interrupted: {removed} unfinished output(s) removed, nothing half-written");
+        if let Some(note) = INTERRUPT_NOTE.lock().ok().and_then(|n| n.clone()) {
+            eprintln!("interrupted: {note}");
+        }
         std::process::exit(130);
     });
     if let Err(e) = installed {

@@ -763,7 +763,14 @@ fn assert_interrupted_leaving(child: std::process::Child, signal: &str, dir: &Pa
     assert_eq!(o.status.code(), Some(130), "{what} SIG{signal} (still running?): {}", text(&o.stderr));
     assert!(text(&o.stderr).contains("interrupted"), "{}", text(&o.stderr));
     let name = out.file_name().unwrap().to_string_lossy().into_owned();
-    assert_eq!(names_in(dir), [name], "{what} SIG{signal}: only the earlier output is left");
+    let mut left = names_in(dir);
+    if what == "sweep" {
+        // A batch keeps its finished blocks (none if it was stopped in its first) and says how
+        // to continue.
+        left.retain(|n| *n != format!(".{name}.blocks"));
+        assert!(text(&o.stderr).contains("the same command with --resume continues"), "{}", text(&o.stderr));
+    }
+    assert_eq!(left, [name], "{what} SIG{signal}: only the earlier output is left");
     assert_eq!(names_in(out), ["earlier.txt"], "{what} SIG{signal}: the earlier output is untouched");
 }
 
@@ -941,5 +948,122 @@ fn regress_a_symlinked_out_is_followed_not_replaced() {
     let o = maglaunch(&["run", "paper-longitudinal", "--out", dangling.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("is a symbolic link to nothing"), "{}", text(&o.stderr));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The files of a batch's output that must not depend on how it was run.
+const BATCH_FILES: [&str; 5] = ["runs.parquet", "runs.csv", "mc.json", "report.md", "figures/histograms.png"];
+
+#[test]
+fn regress_a_sigkilled_mc_resumes_to_the_uninterrupted_result_bit_for_bit() {
+    // Before blocks, a killed `mc` kept nothing and had to start again. Now each block of 256
+    // runs is kept as it finishes; `--resume` reads them and runs the rest. Ten kills at
+    // moments spread over the work (by the child's CPU time, whatever the machine's load,
+    // with a pseudo-random jitter), each resumed and compared with an uninterrupted run.
+    let dir = temp_dir("resume");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("mc.toml");
+    std::fs::write(
+        &config,
+        "[montecarlo]\nruns = 2000\nseed = 5\n[[montecarlo.dispersion]]\npath = \"uav.mass_kg\"\nnormal = { sd = 0.02 }\n\
+         [[montecarlo.dispersion]]\npath = \"motor.thrust_profile.0.thrust_n\"\nuniform = { lo = 45.0, hi = 55.0 }\n",
+    )
+    .unwrap();
+    let args = |out: &Path| -> Vec<String> {
+        [
+            "mc",
+            "paper-takeoff-calm",
+            "--config",
+            config.to_str().unwrap(),
+            "--threads",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ]
+        .map(str::to_owned)
+        .to_vec()
+    };
+    let full = dir.join("full");
+    let o = maglaunch(&args(&full).iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let mut seed = u64::from(std::process::id());
+    let mut interrupted = 0;
+    for k in 0..10 {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let jitter = (seed >> 33) as f64 / (1u64 << 31) as f64; // in [0, 1)
+        let cpu_s = 0.1 + 0.25 * (k as f64 + jitter);
+        let out = dir.join(format!("part-{k}"));
+        let a = args(&out);
+        let child = spawn(&a.iter().map(String::as_str).collect::<Vec<_>>());
+        let mut child = child;
+        if !at_work(&child, cpu_s) {
+            let _ = child.wait();
+            continue; // finished before the moment came: nothing to resume
+        }
+        child.kill().unwrap(); // SIGKILL
+        child.wait().unwrap();
+        interrupted += 1;
+        let mut resumed = a.clone();
+        resumed.push("--resume".into());
+        let o = maglaunch(&resumed.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(o.status.code(), Some(0), "kill {k} at {cpu_s:.2} s CPU: {}", text(&o.stderr));
+        let said = text(&o.stdout);
+        assert!(said.contains("resumed: ") && said.contains(" of 2000 runs kept"), "{said}");
+        for f in BATCH_FILES {
+            let (a, b) = (std::fs::read(full.join(f)).unwrap(), std::fs::read(out.join(f)).unwrap());
+            assert!(a == b, "kill {k} at {cpu_s:.2} s CPU: {f} differs from the uninterrupted run's");
+        }
+        let left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with('.'))
+            .collect();
+        assert!(left.is_empty(), "kill {k}: left beside the outputs after the resume: {left:?}");
+    }
+    assert!(interrupted >= 8, "only {interrupted} of 10 kills came while the batch was running");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn regress_a_resume_refuses_the_kept_runs_of_another_batch() {
+    let dir = temp_dir("resume-foreign");
+    let out = dir.join("out");
+    let blocks = dir.join(".out.blocks");
+    // A batch's kept blocks, as an interrupted one leaves them (its output never published).
+    let o = maglaunch(&[
+        "mc",
+        "plan",
+        "mc-takeoff-dispersions",
+        "--shards",
+        "1",
+        "--set",
+        "montecarlo.runs=4",
+        "--set",
+        "simulation.t_end_s=0.3",
+        "--out",
+        blocks.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let scenario = blocks.join("scenario.toml");
+    let o =
+        maglaunch(&["mc", scenario.to_str().unwrap(), "--shard", "0/1", "--out", blocks.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    // Resumed with another seed: refused, naming the field, and nothing is published.
+    let o = maglaunch(&[
+        "mc",
+        scenario.to_str().unwrap(),
+        "--set",
+        "montecarlo.seed=9",
+        "--out",
+        out.to_str().unwrap(),
+        "--resume",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("come from another batch: the montecarlo differs at montecarlo.seed"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(!out.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }

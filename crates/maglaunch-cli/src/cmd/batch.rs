@@ -7,6 +7,7 @@
 
 use crate::Outcome;
 use anyhow::{bail, Context};
+use maglaunch::batch::blocks;
 use maglaunch::batch::montecarlo::{config_of, MonteCarlo};
 use maglaunch::batch::report::write_batch;
 use maglaunch::batch::shards::{self, Shard};
@@ -38,6 +39,10 @@ pub struct BatchArgs {
     /// Rate of the rows each run's metrics are taken from.
     #[arg(long, default_value_t = 100.0)]
     pub sample_rate_hz: f64,
+    /// Continue an interrupted sweep or Monte Carlo from the runs it kept (in .OUT.blocks
+    /// beside its output); the result is that of an uninterrupted batch, bit for bit.
+    #[arg(long)]
+    pub resume: bool,
 }
 
 impl BatchArgs {
@@ -213,6 +218,37 @@ fn with_progress<T: Send>(
     out
 }
 
+/// Runs `batch` in blocks kept beside `out` (resumed with `--resume`), with progress.
+#[allow(clippy::too_many_arguments)]
+fn run_in_blocks(
+    c: &Common<'_>,
+    out: &Path,
+    pool: &rayon::ThreadPool,
+    what: &str,
+    total: u64,
+    progress: &Progress,
+    batch: &blocks::Batch<'_>,
+    opts: &BatchOptions,
+) -> anyhow::Result<Table> {
+    let dir = blocks::dir_of(&maglaunch::output::resolve_link(out)?);
+    if !c.resume && dir.exists() {
+        eprintln!(
+            "note: discarding the runs an interrupted batch kept in {} (--resume continues it instead)",
+            dir.display()
+        );
+    }
+    crate::note_on_interrupt(format!(
+        "the finished runs are kept in {}: the same command with --resume continues",
+        dir.display()
+    ));
+    let (table, resumed) =
+        with_progress(pool, what, total, progress, || blocks::run(batch, opts, progress, &dir, c.resume))?;
+    if c.resume {
+        println!("resumed: {} of {total} runs kept from the interrupted batch", resumed.kept_runs);
+    }
+    Ok(table)
+}
+
 /// Publishes a batch's files (and the resolved scenario, provenance) as one directory.
 fn publish(
     out: &Path,
@@ -309,9 +345,15 @@ fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result
     // Claimed (one writer at a time) until the output is published.
     let _claim = maglaunch::output::check_target(&out, c.force)?;
     let (opts, pool, progress) = (c.options()?, c.pool()?, Progress::default());
-    let table = with_progress(&pool, "sweep", total, &progress, || {
-        batch::sweep_table(&base, &sweep, &opts, &progress)
-    })?;
+    let inputs = sweep.runs()?;
+    let paths = sweep.paths();
+    let batch = blocks::Batch {
+        base: &base,
+        paths: &paths,
+        inputs: &inputs,
+        metadata: blocks::sweep_metadata(&base, &sweep, &inputs, &opts),
+    };
+    let table = run_in_blocks(&c, &out, &pool, "sweep", total, &progress, &batch, &opts)?;
     publish(
         &out,
         c.force,
@@ -321,6 +363,7 @@ fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result
         format!("sweep {}", c.scenario),
         started,
     )?;
+    blocks::remove(&blocks::dir_of(&maglaunch::output::resolve_link(&out)?));
     Ok(Outcome::Ok)
 }
 
@@ -383,11 +426,17 @@ fn mc(c: Common<'_>, config: Option<&Path>, shard: Option<Shard>) -> anyhow::Res
             c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/mc-{}", base.scenario().name())));
         // Claimed (one writer at a time) until the output is published.
         let _claim = maglaunch::output::check_target(&out, c.force)?;
-        let table = with_progress(&pool, "mc", mc.runs, &progress, || {
-            batch::montecarlo_table(&base, &mc, 0..mc.runs, &opts, &progress)
-        })?;
+        let inputs = mc.runs_in(0..mc.runs);
+        let batch = blocks::Batch {
+            base: &base,
+            paths: mc.paths(),
+            inputs: &inputs,
+            metadata: blocks::montecarlo_metadata(&base, &mc, &opts),
+        };
+        let table = run_in_blocks(&c, &out, &pool, "mc", mc.runs, &progress, &batch, &opts)?;
         let info = batch::montecarlo_info(&base, &mc);
         publish(&out, c.force, &table, info, &base, format!("mc {}", c.scenario), started)?;
+        blocks::remove(&blocks::dir_of(&maglaunch::output::resolve_link(&out)?));
         return Ok(Outcome::Ok);
     };
     let dir = c.out.clone().context("--shard needs --out DIR (the directory every shard writes into)")?;

@@ -63,9 +63,20 @@ fn case(base: &Base, text: &str) -> anyhow::Result<Case> {
     Ok(Case { name: name.trim().to_owned(), values })
 }
 
+/// The accepted least separation airspeed over stall speed: at least stall (below it the
+/// constraint admits a stalled separation, and the optimiser's simplex degenerates), at most a
+/// margin no launch can reach.
+const MIN_AIRSPEED_FACTOR: f64 = 1.0;
+const MAX_AIRSPEED_FACTOR: f64 = 3.0;
+
 pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
     let started = std::time::Instant::now();
     let c = &a.batch.common(&a.scenario);
+    if c.resume {
+        anyhow::bail!(
+            "--resume: design keeps no runs to resume (a sweep or a Monte Carlo does); run it again"
+        );
+    }
     let base = c.base()?;
     let out =
         c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/design-{}", base.scenario().name())));
@@ -87,7 +98,13 @@ pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
     for c in &a.cases {
         cases.push(case(&base, c)?);
     }
-    let spec = DesignSpec { variables, cases, airspeed_factor: a.airspeed_factor, max_iterations: 200 };
+    let factor = a.airspeed_factor;
+    if !(factor.is_finite() && (MIN_AIRSPEED_FACTOR..=MAX_AIRSPEED_FACTOR).contains(&factor)) {
+        anyhow::bail!(
+            "--airspeed-factor = {factor}: must be in [{MIN_AIRSPEED_FACTOR}, {MAX_AIRSPEED_FACTOR}] (the least separation airspeed over stall speed; 1.3 is the usual margin)"
+        );
+    }
+    let spec = DesignSpec { variables, cases, airspeed_factor: factor, max_iterations: 200 };
     let opts = c.options()?;
     let result = c.pool()?.install(|| find_design(&base, &spec, opts))?;
     print(&result);

@@ -8,12 +8,14 @@
 //! - `montecarlo`: dispersions drawn from counter-based streams keyed by (seed, run index);
 //! - `stats`: percentiles, failure probabilities with Wilson intervals, rank correlations;
 //! - `shards`: contiguous blocks of run indices, their files and their merge;
+//! - `blocks`: a batch run block by block, each kept as it finishes, resumable;
 //! - `origin`: what a Monte Carlo table was made from, so that a shard proves its batch.
 //!
 //! Every run is independent and its inputs depend only on its index, so a batch gives the
 //! same table for any number of threads or shards. A run that panics (a defect, never an
 //! input's fault) is a row with the error `panic`, so one run cannot take a batch down.
 
+pub mod blocks;
 pub mod metrics;
 pub mod montecarlo;
 pub mod origin;
@@ -138,6 +140,22 @@ pub fn run_all(
 /// The runs table: `run`, the inputs (numbers, or text for choices), then the outcome and
 /// the metrics, then the error message.
 pub fn runs_table(paths: &[ParamPath], inputs: &[RunInputs], rows: &[RunMetrics]) -> Table {
+    runs_table_of_kinds(paths, &numeric_inputs(paths, inputs), inputs, rows)
+}
+
+/// Whether each input column is numeric over `inputs` (every value a number): a batch run in
+/// blocks decides it over all its runs, so that every block's table has the same columns.
+pub fn numeric_inputs(paths: &[ParamPath], inputs: &[RunInputs]) -> Vec<bool> {
+    (0..paths.len()).map(|k| inputs.iter().all(|r| r.values[k].1.as_f64().is_some())).collect()
+}
+
+/// [`runs_table`] with each input column's kind given (`numeric[k]`: a float column).
+pub fn runs_table_of_kinds(
+    paths: &[ParamPath],
+    numeric: &[bool],
+    inputs: &[RunInputs],
+    rows: &[RunMetrics],
+) -> Table {
     let float = |name: &str, f: &dyn Fn(&RunMetrics) -> Option<f64>| Column {
         name: name.to_owned(),
         values: Values::Float(rows.iter().map(f).collect()),
@@ -152,7 +170,7 @@ pub fn runs_table(paths: &[ParamPath], inputs: &[RunInputs], rows: &[RunMetrics]
     }];
     for (k, path) in paths.iter().enumerate() {
         let cells: Vec<&ParamValue> = inputs.iter().map(|r| &r.values[k].1).collect();
-        let values = if cells.iter().all(|v| v.as_f64().is_some()) {
+        let values = if numeric[k] {
             Values::Float(cells.iter().map(|v| v.as_f64()).collect())
         } else {
             Values::Text(cells.iter().map(|v| Some(v.to_text())).collect())
@@ -191,6 +209,9 @@ pub enum BatchError {
     Shard(#[from] shards::ShardError),
     #[error(transparent)]
     Table(#[from] TableError),
+    /// A resumed batch whose kept blocks do not belong to it.
+    #[error("{0}")]
+    Resume(String),
 }
 
 /// The table of a sweep's runs, described for its files.
@@ -203,7 +224,7 @@ pub fn sweep_table(
     let inputs = sweep.runs()?;
     let rows = run_all(base, &inputs, opts, progress)?;
     let mut table = runs_table(&sweep.paths(), &inputs, &rows);
-    table.metadata.extend(sweep_info(base, sweep).metadata());
+    table.metadata.extend(blocks::sweep_metadata(base, sweep, &inputs, opts));
     Ok(table)
 }
 
@@ -229,8 +250,7 @@ pub fn montecarlo_table(
     let inputs = mc.runs_in(range);
     let rows = run_all(base, &inputs, opts, progress)?;
     let mut table = runs_table(mc.paths(), &inputs, &rows);
-    table.metadata.extend(montecarlo_info(base, mc).metadata());
-    table.metadata.extend(origin::of(base, mc, opts));
+    table.metadata.extend(blocks::montecarlo_metadata(base, mc, opts));
     Ok(table)
 }
 

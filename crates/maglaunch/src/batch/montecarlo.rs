@@ -126,6 +126,16 @@ impl MonteCarlo {
 
 type Bad = (String, &'static str);
 
+/// A distribution as the scenario writes it (`normal = { sd = -0.1 }`), for messages.
+fn as_written(d: &DistributionConfig) -> String {
+    match toml::Value::try_from(d) {
+        Ok(toml::Value::Table(t)) => {
+            t.iter().map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>().join(", ")
+        }
+        _ => format!("{d:?}"),
+    }
+}
+
 fn draw_of(base: &Base, path: &ParamPath, d: &DistributionConfig) -> Result<Draw, Bad> {
     let finite = |x: f64| x.is_finite();
     match d {
@@ -133,7 +143,7 @@ fn draw_of(base: &Base, path: &ParamPath, d: &DistributionConfig) -> Result<Draw
             let mean = mean.or_else(|| base.number_at(path));
             let Some(mean) = mean.filter(|m| finite(*m)) else {
                 return Err((
-                    format!("{d:?}"),
+                    as_written(d),
                     "a normal with a finite mean (or a number in the scenario at its path)",
                 ));
             };
@@ -143,27 +153,27 @@ fn draw_of(base: &Base, path: &ParamPath, d: &DistributionConfig) -> Result<Draw
             let reachable = lo < hi && overlap >= 0.1 * sd;
             if !(finite(*sd) && *sd > 0.0) || lo.is_nan() || hi.is_nan() || !reachable {
                 return Err((
-                    format!("{d:?}"),
+                    as_written(d),
                     "a normal with finite sd > 0; truncated, lo < hi keeping 0.1 sd or more of mean +- 3 sd",
                 ));
             }
-            let dist = Normal::new(mean, *sd).map_err(|_| (format!("{d:?}"), "a valid normal"))?;
+            let dist = Normal::new(mean, *sd).map_err(|_| (as_written(d), "a valid normal"))?;
             Ok(Draw::Normal { dist, lo, hi })
         }
         DistributionConfig::Uniform { lo, hi } => {
             let ok = finite(*lo) && finite(*hi) && lo < hi;
             let u = Uniform::new(*lo, *hi).ok().filter(|_| ok);
-            u.map(Draw::Uniform).ok_or((format!("{d:?}"), "a uniform with finite lo < hi"))
+            u.map(Draw::Uniform).ok_or((as_written(d), "a uniform with finite lo < hi"))
         }
         DistributionConfig::Triangular { lo, mode, hi } => {
             let ok = [lo, mode, hi].iter().all(|x| finite(**x)) && lo < hi && (lo..=hi).contains(&mode);
             let t = Triangular::new(*lo, *hi, *mode).ok().filter(|_| ok);
             t.map(Draw::Triangular)
-                .ok_or((format!("{d:?}"), "a triangular with finite lo <= mode <= hi, lo < hi"))
+                .ok_or((as_written(d), "a triangular with finite lo <= mode <= hi, lo < hi"))
         }
         DistributionConfig::Integer { lo, hi } => {
             let u = Uniform::new_inclusive(*lo, *hi).ok();
-            u.map(Draw::Integer).ok_or((format!("{d:?}"), "whole numbers with lo <= hi"))
+            u.map(Draw::Integer).ok_or((as_written(d), "whole numbers with lo <= hi"))
         }
         DistributionConfig::Choice { values } => {
             if values.is_empty() {

@@ -18,9 +18,12 @@ pub const SCENARIO_KEY: &str = "maglaunch.origin.scenario";
 pub const MONTECARLO_KEY: &str = "maglaunch.origin.montecarlo";
 pub const SAMPLE_RATE_KEY: &str = "maglaunch.origin.sample_rate_hz";
 pub const VERSION_KEY: &str = "maglaunch.origin.version";
+/// A sweep's runs: the SHA-256 of every run's inputs (its grids and list, as runs).
+pub const INPUTS_KEY: &str = "maglaunch.origin.inputs_sha256";
 
-/// The keys two shards of one batch must agree on.
-pub const COMPARED: [&str; 4] = [SCENARIO_KEY, MONTECARLO_KEY, SAMPLE_RATE_KEY, VERSION_KEY];
+/// The keys two blocks of one batch must agree on (a sweep has no `montecarlo`, a Monte
+/// Carlo no `inputs_sha256`: absent in both, they agree).
+pub const COMPARED: [&str; 5] = [SCENARIO_KEY, MONTECARLO_KEY, INPUTS_KEY, SAMPLE_RATE_KEY, VERSION_KEY];
 
 /// Sections of a scenario that do not change a run (what a batch does with it, not the run).
 const NOT_OF_A_RUN: [&str; 3] = ["montecarlo", "sweep", "envelope"];
@@ -30,16 +33,40 @@ pub fn program_version() -> String {
     format!("{} ({})", env!("CARGO_PKG_VERSION"), env!("MAGLAUNCH_COMMIT"))
 }
 
-/// The origin of a Monte Carlo's table over `base` with `opts`, as metadata entries.
-pub fn of(base: &Base, mc: &MonteCarlo, opts: &BatchOptions) -> Vec<(String, String)> {
+/// The resolved scenario as an origin records it (without the sections of no run).
+fn scenario_entry(base: &Base) -> (String, String) {
     let mut scenario = base.table().clone();
     for key in NOT_OF_A_RUN {
         scenario.remove(key);
     }
+    (SCENARIO_KEY.to_owned(), toml::to_string(&scenario).unwrap_or_else(|e| format!("unwritable: {e}")))
+}
+
+/// The origin of a Monte Carlo's table over `base` with `opts`, as metadata entries.
+pub fn of(base: &Base, mc: &MonteCarlo, opts: &BatchOptions) -> Vec<(String, String)> {
     let montecarlo = toml::to_string(&mc.config).unwrap_or_else(|e| format!("unwritable: {e}"));
     vec![
-        (SCENARIO_KEY.to_owned(), toml::to_string(&scenario).unwrap_or_else(|e| format!("unwritable: {e}"))),
+        scenario_entry(base),
         (MONTECARLO_KEY.to_owned(), montecarlo),
+        (SAMPLE_RATE_KEY.to_owned(), format!("{:?}", opts.sample_rate_hz)),
+        (VERSION_KEY.to_owned(), program_version()),
+    ]
+}
+
+/// The origin of a sweep's table: the scenario, its runs' inputs, the sample rate, the version.
+pub fn of_inputs(base: &Base, inputs: &[super::RunInputs], opts: &BatchOptions) -> Vec<(String, String)> {
+    use sha2::{Digest, Sha256};
+    let mut h = Sha256::new();
+    for run in inputs {
+        h.update(run.index.to_le_bytes());
+        for (path, value) in &run.values {
+            h.update(format!("{path}={}\n", value.to_text()).as_bytes());
+        }
+    }
+    let digest: String = h.finalize().iter().map(|b| format!("{b:02x}")).collect();
+    vec![
+        scenario_entry(base),
+        (INPUTS_KEY.to_owned(), digest),
         (SAMPLE_RATE_KEY.to_owned(), format!("{:?}", opts.sample_rate_hz)),
         (VERSION_KEY.to_owned(), program_version()),
     ]
@@ -95,6 +122,7 @@ fn label(key: &str) -> &'static str {
         VERSION_KEY => "program version",
         SCENARIO_KEY => "scenario",
         MONTECARLO_KEY => "montecarlo",
+        INPUTS_KEY => "runs' inputs (their SHA-256)",
         _ => "origin",
     }
 }

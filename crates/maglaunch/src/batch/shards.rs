@@ -131,7 +131,9 @@ fn plan_origin(dir: &Path) -> Result<Option<Vec<(String, String)>>, ShardError> 
         crate::input::read_text(&path, crate::input::RUN_DESCRIPTION).map_err(|e| corrupt(e.reason))?;
     let plan: std::collections::BTreeMap<String, String> =
         serde_json::from_str(&text).map_err(|e| corrupt(format!("not the plan's JSON ({e})")))?;
-    if let Some(missing) = origin::COMPARED.iter().find(|k| !plan.contains_key(**k)) {
+    let required =
+        [origin::SCENARIO_KEY, origin::MONTECARLO_KEY, origin::SAMPLE_RATE_KEY, origin::VERSION_KEY];
+    if let Some(missing) = required.iter().find(|k| !plan.contains_key(**k)) {
         return Err(corrupt(format!("the plan's record lacks `{missing}`")));
     }
     Ok(Some(plan.into_iter().collect()))
@@ -157,7 +159,12 @@ fn run_indices(t: &Table) -> &[i64] {
 
 /// Whether `path` already holds exactly the runs `block` (a finished shard).
 pub fn is_complete(path: &Path, block: &Range<u64>) -> bool {
-    read(path).is_ok_and(|t| run_indices(&t).iter().map(|&i| i as u64).eq(block.clone()))
+    read_complete(path, block).is_some()
+}
+
+/// The table at `path` if it holds exactly the runs `block` and its digest holds.
+pub fn read_complete(path: &Path, block: &Range<u64>) -> Option<Table> {
+    read(path).ok().filter(|t| run_indices(t).iter().map(|&i| i as u64).eq(block.clone()))
 }
 
 /// Publishes a shard's table as `dir/shard-IIII-of-NNNN.parquet`, atomically.

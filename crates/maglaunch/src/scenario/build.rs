@@ -274,7 +274,7 @@ fn frozen_moment(l: &LevitationConfig, table: &SupportFieldTable) -> Result<f64,
         })
     };
     let reference = bw_at(f.moment_reference_cooling_height_m + l.image_offset_m)?;
-    if !(reference.abs() > 0.0) {
+    if reference == 0.0 || reference.is_nan() {
         // The scale would be 0/0: NaN forces in every row. A rail without field pins nothing.
         return Err(TableError::NoField { w_m: f.moment_reference_cooling_height_m + l.image_offset_m });
     }
