@@ -1,12 +1,14 @@
 //! Property-based robustness of the `maglaunch` binary: mutated shipped scenarios, `--set`
-//! values and command lines, each run as a user runs it (a child process with its own output
-//! directory). For every case the property is the standard's:
+//! values and command lines, mutated `[montecarlo]` tables, damaged `--list` files and
+//! `--grid` specs, damaged shard files for `merge`, each run as a user runs it (a child
+//! process with its own output directory). For every case the property is the standard's:
 //!
 //! - the exit code is 0, 1 or 2 (never a panic, an abort, a signal or a hang);
 //! - exit 2 comes with a message naming a field the case changed (or, for a file that is not
 //!   TOML, the line of the fault);
 //! - exit 0 and 1 leave only finite numbers in `timeseries.csv` and no `null` in `summary.json`
 //!   except at the keys that are documented to be null when undefined;
+//! - a merge of damaged shards never succeeds (exit 0 there is a silent wrong answer);
 //! - the case ends within [`CASE_TIMEOUT`] (a hang detector, not a speed test).
 //!
 //! `fuzz_mutated_inputs` runs `FUZZ_CASES` cases (default 48) from a fixed seed, so a failure
@@ -152,7 +154,65 @@ enum Verb {
     Fit,
     /// `plot` of the case's own run.
     Plot,
+    /// `mc` of the shipped Monte Carlo with its `[montecarlo]` table mutated (the mutations
+    /// go there only; 3 runs of 0.3 s, so that an accepted table runs at once).
+    Mc,
+    /// `sweep` over a damaged `--list` file and a damaged `--grid` (indices below).
+    Sweep {
+        list: usize,
+        grid: usize,
+    },
+    /// `merge` of a Monte Carlo's two shards with one damage done to them (index below).
+    Merge {
+        damage: usize,
+        at: usize,
+    },
 }
+
+/// `--list` files, each damaged in its own way (the first is whole).
+const LISTS: &[&str] = &[
+    "cart.mass_kg,cart.com.x_m\n1.4,0.0\n1.5,0.001\n",
+    "cart.mass_kg,cart.mass_kg\n1.4,1.5\n",
+    "cart.mass_kg\n1.4\nheavy\n",
+    "cart.mass_kg\n",
+    "",
+    "cart.mass_kg,cart.com.x_m\n1.4\n",
+    "cart.mass_kgg\n1.4\n",
+    "cart.mass_kg\nnan\n",
+    "cart.mass_kg\n1e308\n",
+    "track.on_contact\npenalty\n7\n",
+    "levitation.field.map_file\n/dev/zero\n",
+    "\u{0}\u{ff}garbage,\n\n",
+    "cart.mass_kg,\n1.4,\n",
+];
+
+/// `--grid` specs (`none`: no grid), each damaged in its own way (the first is whole).
+const GRIDS: &[&str] = &[
+    "none",
+    "cart.com.x_m=0:0.002:2",
+    "cart.com.x_m=0:0.002:0",
+    "cart.com.x_m=0:0.002:2.5",
+    "cart.com.x_m=nan:1:2",
+    "cart.com.x_m=0:0.002:99999999999",
+    "cart.mass_kg=1.3:1.5:2",
+    "track.on_contact=0:1:2",
+    "cart.com.x_m",
+    "=0:1:2",
+    "cart..x=0:1:2",
+];
+
+/// Damage done to the shards a merge reads (the first: none).
+const DAMAGES: &[&str] = &[
+    "none",
+    "flip",
+    "truncate",
+    "empty digest",
+    "no digest",
+    "garbage",
+    "duplicate",
+    "expect +1",
+    "expect 0",
+];
 
 const POINTS: &[&str] = &["3", "0", "1", "2", "18446744073709551615", "100000000000", "-1"];
 const TOLS: &[&str] = &["none", "1e-300", "0", "-1e-3", "nan", "inf", "1e-3"];
@@ -175,6 +235,9 @@ fn verb() -> impl Strategy<Value = Verb> {
             .prop_map(|(points, tol, bracket)| Verb::Envelope { points, tol, bracket }),
         1 => Just(Verb::Fit),
         1 => Just(Verb::Plot),
+        2 => Just(Verb::Mc),
+        2 => (0..LISTS.len(), 0..GRIDS.len()).prop_map(|(list, grid)| Verb::Sweep { list, grid }),
+        2 => (0..DAMAGES.len(), any::<usize>()).prop_map(|(damage, at)| Verb::Merge { damage, at }),
     ]
 }
 
@@ -281,13 +344,36 @@ fn put(root: &mut Value, path: &str, new: Option<Value>) {
 }
 
 fn prepare(case: &Case, seeds: &[(String, Table)]) -> Prepared {
-    let mut root = Value::Table(seeds[case.seed % seeds.len()].1.clone());
+    let batch = matches!(case.verb, Verb::Mc | Verb::Sweep { .. } | Verb::Merge { .. });
+    let seed = match case.verb {
+        Verb::Mc | Verb::Merge { .. } => {
+            seeds.iter().position(|(n, _)| n == "mc-takeoff-dispersions").unwrap()
+        }
+        Verb::Sweep { .. } => seeds.iter().position(|(n, _)| n == "paper-longitudinal").unwrap(),
+        _ => case.seed % seeds.len(),
+    };
+    let mut root = Value::Table(seeds[seed].1.clone());
+    if batch {
+        // Short, few runs: a table that is accepted runs at once.
+        if lookup(&root, "montecarlo").is_some() {
+            put(&mut root, "montecarlo.runs", Some(Value::Integer(3)));
+        }
+        put(&mut root, "simulation.t_end_s", Some(Value::Float(0.3)));
+    }
     let mut overrides = Vec::new();
     let mut touched = Vec::new();
     let mut raw = Vec::new();
-    for m in &case.mutations {
+    let mutations: &[Mutation] = match case.verb {
+        Verb::Sweep { .. } | Verb::Merge { .. } => &[],
+        _ => &case.mutations,
+    };
+    for m in mutations {
         let mut all = Vec::new();
         paths(&root, "", &mut all);
+        if matches!(case.verb, Verb::Mc) {
+            // The [montecarlo] table's dispersions and seed (its run count stays 3).
+            all.retain(|p| p.starts_with("montecarlo.") && p != "montecarlo.runs");
+        }
         if all.is_empty() {
             break;
         }
@@ -317,6 +403,7 @@ fn prepare(case: &Case, seeds: &[(String, Table)]) -> Prepared {
         text = text.replace(&marker, &value);
     }
     let text = match &case.garbage {
+        _ if batch => text.into_bytes(),
         Garbage::None => text.into_bytes(),
         Garbage::Truncate(at) => {
             let mut b = text.into_bytes();
@@ -338,6 +425,8 @@ enum Outcome {
     NumericalFailureNamingModel,
     // The defects:
     RefusedNamingNoField,
+    /// A merge of damaged shards that succeeded: a silent wrong answer.
+    MergedDamage,
     NonFiniteOutput(String),
     Crash(String),
     Hang,
@@ -345,7 +434,14 @@ enum Outcome {
 
 impl Outcome {
     fn is_defect(&self) -> bool {
-        matches!(self, Self::RefusedNamingNoField | Self::NonFiniteOutput(_) | Self::Crash(_) | Self::Hang)
+        matches!(
+            self,
+            Self::RefusedNamingNoField
+                | Self::MergedDamage
+                | Self::NonFiniteOutput(_)
+                | Self::Crash(_)
+                | Self::Hang
+        )
     }
 
     fn class(&self) -> &'static str {
@@ -355,6 +451,7 @@ impl Outcome {
             Self::RefusedNamingField => "exit 2, naming a field",
             Self::NumericalFailureNamingModel => "exit 2, numerical failure naming its time and model",
             Self::RefusedNamingNoField => "DEFECT exit 2 naming no field it changed",
+            Self::MergedDamage => "DEFECT damaged shards merged with exit 0",
             Self::NonFiniteOutput(_) => "DEFECT non-finite or null output",
             Self::Crash(_) => "DEFECT panic, abort or other exit code",
             Self::Hang => "DEFECT no end within the timeout",
@@ -404,6 +501,25 @@ fn run_child(bin: &Path, args: &[String], dir: &Path) -> Option<Finished> {
 fn command_line(case: &Case, p: &Prepared) -> Vec<String> {
     let mut args: Vec<String> = match &case.verb {
         Verb::Run | Verb::Plot => vec!["run".into(), "case.toml".into(), "--out".into(), "out".into()],
+        Verb::Mc => ["mc", "case.toml", "--threads", "1", "--out", "out"].map(String::from).to_vec(),
+        Verb::Sweep { grid, .. } => {
+            let mut a: Vec<String> =
+                ["sweep", "case.toml", "--list", "list.csv", "--threads", "1", "--out", "out"]
+                    .map(String::from)
+                    .to_vec();
+            if GRIDS[*grid] != "none" {
+                a.extend(["--grid".into(), GRIDS[*grid].into()]);
+            }
+            a
+        }
+        Verb::Merge { damage, .. } => {
+            let expect = match DAMAGES[*damage] {
+                "expect +1" => "4",
+                "expect 0" => "0",
+                _ => "3",
+            };
+            ["merge", "shards", "--expect", expect, "--out", "out"].map(String::from).to_vec()
+        }
         Verb::Validate => vec!["validate".into(), "case.toml".into()],
         Verb::Envelope { points, tol, bracket } => {
             let (lo, hi) = BRACKETS[*bracket];
@@ -433,8 +549,8 @@ fn command_line(case: &Case, p: &Prepared) -> Vec<String> {
                 .collect()
         }
     };
-    if matches!(case.verb, Verb::Fit) {
-        return args; // `fit` takes no overrides
+    if matches!(case.verb, Verb::Fit | Verb::Merge { .. }) {
+        return args; // `fit` and `merge` take no overrides
     }
     for o in &p.overrides {
         args.push("--set".into());
@@ -510,6 +626,72 @@ fn null_key(v: &serde_json::Value, at: &str) -> Option<String> {
     }
 }
 
+/// Two valid shards of a 3-run Monte Carlo, made once per test process (a plan and its
+/// shards, with the binary under test).
+fn pristine_shards() -> &'static Path {
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = std::env::temp_dir().join(format!("maglaunch-fuzz-shards-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let run = |args: &[&str]| {
+            let o = Command::new(binary()).args(args).output().unwrap();
+            assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        };
+        let d = dir.to_str().unwrap();
+        run(&[
+            "mc",
+            "plan",
+            "mc-takeoff-dispersions",
+            "--shards",
+            "2",
+            "--set",
+            "montecarlo.runs=3",
+            "--set",
+            "simulation.t_end_s=0.3",
+            "--out",
+            d,
+        ]);
+        let scenario = dir.join("scenario.toml");
+        for i in 0..2 {
+            run(&["mc", scenario.to_str().unwrap(), "--shard", &format!("{i}/2"), "--out", d]);
+        }
+        dir
+    })
+}
+
+/// Copies the pristine shards to `to` and does `damage` to them (`at` picks where).
+fn damaged_shards(to: &Path, damage: &str, at: usize) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(pristine_shards()).unwrap().flatten() {
+        if e.path().is_file() {
+            std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+        }
+    }
+    let shard = to.join(format!("shard-000{}-of-0002.parquet", at % 2));
+    let digest = to.join(format!("shard-000{}-of-0002.parquet.sha256", at % 2));
+    let mut bytes = std::fs::read(&shard).unwrap();
+    match damage {
+        "flip" => {
+            let i = at % bytes.len();
+            bytes[i] ^= 1 << (at % 8);
+        }
+        "truncate" => bytes.truncate(at % bytes.len()),
+        "empty digest" => std::fs::write(&digest, "").unwrap(),
+        "no digest" => {
+            let _ = std::fs::remove_file(&digest); // (an older binary writes none)
+        }
+        "garbage" => {
+            bytes = (0..200).map(|i| (at.wrapping_mul(31).wrapping_add(i * 7) % 251) as u8).collect()
+        }
+        "duplicate" => {
+            std::fs::copy(&shard, to.join("shard-0002-of-0003.parquet")).unwrap();
+            let _ = std::fs::copy(&digest, to.join("shard-0002-of-0003.parquet.sha256"));
+        }
+        _ => {}
+    }
+    std::fs::write(&shard, bytes).unwrap();
+}
+
 fn binary() -> PathBuf {
     std::env::var_os("FUZZ_BIN").map(PathBuf::from).unwrap_or_else(|| env!("CARGO_BIN_EXE_maglaunch").into())
 }
@@ -527,6 +709,20 @@ fn outcome(case: &Case, seeds: &[(String, Table)], index: usize) -> (Outcome, St
         p.touched.push("free flight".into()); // they need a launch scenario
     }
     std::fs::write(dir.join("case.toml"), &p.text).unwrap();
+    match case.verb {
+        Verb::Sweep { list, grid } => {
+            std::fs::write(dir.join("list.csv"), LISTS[list]).unwrap();
+            // A damaged list or grid is named by its flag, its file or the path it gives.
+            p.touched.extend(["list".into(), "--grid".into(), "sweep".into()]);
+            p.touched.extend(GRIDS[grid].split('=').next().map(String::from));
+            p.touched.extend(LISTS[list].lines().next().unwrap_or("").split(',').map(String::from));
+        }
+        Verb::Merge { damage, at } => {
+            damaged_shards(&dir.join("shards"), DAMAGES[damage], at);
+            p.touched.extend(["shard-".into(), "expect".into()]);
+        }
+        _ => {}
+    }
     let args = command_line(case, &p);
     let bin = binary();
     let shown = format!("maglaunch {}", args.join(" "));
@@ -546,7 +742,9 @@ fn outcome(case: &Case, seeds: &[(String, Table)], index: usize) -> (Outcome, St
             }
         }
     }
+    let damaged = matches!(case.verb, Verb::Merge { damage, .. } if DAMAGES[damage] != "none");
     let result = match done.code {
+        Some(0) if damaged => Outcome::MergedDamage,
         Some(0 | 1) => match non_finite_output(&dir.join("out")) {
             Some(what) => Outcome::NonFiniteOutput(what),
             None if done.code == Some(0) => Outcome::Completed,

@@ -42,6 +42,8 @@ pub struct BatchInfo {
     pub scenario: String,
     pub inputs: Vec<String>,
     pub runs: u64,
+    /// A Monte Carlo's seed (a sweep has none: not written).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
 }
 

@@ -240,8 +240,16 @@ pub fn merge(dir: &Path, expect: u64) -> Result<Table, ShardError> {
     }
     let doubled: Vec<usize> = (0..seen.len()).filter(|&i| seen[i] > 1).take(10).collect();
     let missing: Vec<usize> = (0..seen.len()).filter(|&i| seen[i] == 0).take(10).collect();
-    if !doubled.is_empty() {
-        return Err(fail(format!("runs held twice (first ones): {doubled:?}")));
+    if let Some(&run) = doubled.first() {
+        let holders: Vec<String> = tables
+            .iter()
+            .filter(|(_, t)| run_indices(t).contains(&(run as i64)))
+            .map(|(p, _)| p.display().to_string())
+            .collect();
+        return Err(fail(format!(
+            "runs held twice (first ones: {doubled:?}); run {run} is in {}: remove the shard that does not belong",
+            holders.join(" and ")
+        )));
     }
     if !missing.is_empty() {
         let count = seen.iter().filter(|&&n| n == 0).count();

@@ -19,13 +19,18 @@ use std::collections::BTreeMap;
 pub const PERCENTILES: [f64; 5] = [1.0, 5.0, 50.0, 95.0, 99.0];
 const Z95: f64 = 1.959_963_984_540_054;
 
-/// One metric's distribution over the runs that have it.
+/// One metric's distribution over the runs that have it. A statistic that is undefined (no
+/// run has the metric; one run has no sd) is left out of `mc.json`, not written as `null`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MetricStats {
     pub count: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub mean: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub sd: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub min: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub max: Option<f64>,
     /// At [`PERCENTILES`], keyed `p1`, `p5`, `p50`, `p95`, `p99`.
     pub percentiles: BTreeMap<String, f64>,
@@ -153,8 +158,22 @@ pub struct BatchStats {
     pub completed: usize,
     pub metrics: BTreeMap<String, MetricStats>,
     pub failures: Vec<FailureRate>,
-    /// Spearman's rho of each metric (outer key) with each numeric input (inner key).
+    /// Spearman's rho of each metric (outer key) with each numeric input (inner key), where
+    /// it is defined (three or more runs with both, neither constant).
+    #[serde(serialize_with = "defined_only")]
     pub sensitivity: BTreeMap<String, BTreeMap<String, Option<f64>>>,
+}
+
+/// The sensitivities without the undefined ones (no `null` in `mc.json`).
+fn defined_only<S: serde::Serializer>(
+    m: &BTreeMap<String, BTreeMap<String, Option<f64>>>,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    let defined: BTreeMap<&String, BTreeMap<&String, f64>> = m
+        .iter()
+        .map(|(metric, by_input)| (metric, by_input.iter().filter_map(|(i, r)| Some((i, (*r)?))).collect()))
+        .collect();
+    serde::Serialize::serialize(&defined, s)
 }
 
 /// The statistics of `table`, whose columns `inputs` are the inputs.

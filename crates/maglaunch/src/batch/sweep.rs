@@ -23,8 +23,11 @@ impl Grid {
     /// Parses `PATH=LO:HI:N` against the base scenario.
     pub fn parse(base: &Base, spec: &str) -> Result<Self, ScenarioError> {
         let bad =
-            |reason: &str| ScenarioError::Override { assignment: spec.to_owned(), reason: reason.to_owned() };
+            |reason: &str| ScenarioError::Batch { what: format!("--grid {spec}"), reason: reason.to_owned() };
         let (path, range) = spec.split_once('=').ok_or_else(|| bad("expected PATH=LO:HI:N"))?;
+        if path.trim().is_empty() {
+            return Err(bad("expected PATH=LO:HI:N: the PATH before `=` is empty"));
+        }
         let parts: Vec<&str> = range.split(':').map(str::trim).collect();
         let [lo, hi, n] = parts[..] else { return Err(bad("expected PATH=LO:HI:N")) };
         let number = |s: &str| s.parse::<f64>().ok().filter(|x| x.is_finite());
@@ -84,8 +87,8 @@ fn whole_number_field(base: &Base, path: &ParamPath, spec: &str) -> Result<bool,
         return Ok(true);
     }
     let kind = base.value_at(path).map_or("not a number".to_owned(), |v| kind_of(&v));
-    Err(ScenarioError::Override {
-        assignment: spec.to_owned(),
+    Err(ScenarioError::Batch {
+        what: format!("--grid {spec}"),
         reason: format!(
             "`{path}` is {kind}, not a number: a grid varies numbers (give other values in a --list)"
         ),
@@ -115,6 +118,12 @@ impl RunList {
         let bad = |reason: String| ScenarioError::Batch { what: format!("--list {origin}"), reason };
         let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
         let header = reader.headers().map_err(|e| bad(e.to_string()))?.clone();
+        if let Some(empty) = header.iter().position(|h| h.trim().is_empty()) {
+            return Err(bad(format!(
+                "the header's column {} is empty: each column names a scenario path",
+                empty + 1
+            )));
+        }
         let paths = header.iter().map(|h| base.path(h)).collect::<Result<Vec<_>, _>>()?;
         if paths.is_empty() {
             return Err(bad("the list has no columns".into()));
