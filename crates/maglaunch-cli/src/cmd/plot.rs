@@ -84,7 +84,7 @@ pub fn execute(args: &Args) -> anyhow::Result<Outcome> {
     }
     let runs = read_runs(dirs, &args.labels)?;
     let names: Vec<&str> = figure.map_or_else(|| STANDARD.to_vec(), |f| vec![f]);
-    let mut written = 0;
+    let mut figures = Vec::new();
     for name in names {
         let Some(fig) = standard(name, &runs, options)? else {
             if figure.is_some() {
@@ -92,25 +92,37 @@ pub fn execute(args: &Args) -> anyhow::Result<Outcome> {
             }
             continue;
         };
-        let path = match (figure, out) {
-            (Some(_), Some(file)) => file.to_path_buf(),
-            (None, Some(dir)) => {
-                std::fs::create_dir_all(dir).with_context(|| {
-                    format!(
-                        "cannot create the figure directory {} (-o names a directory without --figure)",
-                        dir.display()
-                    )
-                })?;
-                default_path(dir, name, &runs, options.diff)
-            }
-            (_, None) => default_path(&dirs[0], name, &runs, options.diff),
-        };
-        render(&fig, &path).with_context(|| format!("cannot write {}", path.display()))?;
-        println!("wrote {}", path.display());
-        written += 1;
+        figures.push((name, fig));
     }
-    if written == 0 {
+    if figures.is_empty() {
         bail!("no standard figure applies to these runs");
+    }
+    if let (Some(_), Some(file), [(_, fig)]) = (figure, out, &figures[..]) {
+        // One figure to a named file: written atomically on its own.
+        render(fig, file).with_context(|| format!("cannot write {}", file.display()))?;
+        println!("wrote {}", file.display());
+        return Ok(Outcome::Ok);
+    }
+    let dir = out.unwrap_or(&dirs[0]);
+    std::fs::create_dir_all(dir).with_context(|| {
+        format!(
+            "cannot create the figure directory {} (-o names a directory without --figure)",
+            dir.display()
+        )
+    })?;
+    // The set as one unit: every figure drawn beside, then all moved in (a full disk leaves
+    // none of them, not part of the set).
+    let files: Vec<PathBuf> =
+        figures.iter().map(|(name, _)| default_path(dir, name, &runs, options.diff)).collect();
+    maglaunch::output::publish_into(dir, |staging| {
+        for ((_, fig), path) in figures.iter().zip(&files) {
+            let name = path.file_name().unwrap_or_default();
+            render(fig, &staging.join(name)).map_err(std::io::Error::other)?;
+        }
+        Ok(())
+    })?;
+    for path in &files {
+        println!("wrote {}", path.display());
     }
     Ok(Outcome::Ok)
 }
