@@ -156,6 +156,15 @@ impl RunList {
             let mut number_ok = None;
             for (r, row) in self.rows.iter().enumerate() {
                 let value = &row[c];
+                if let ParamValue::Number(x) = value {
+                    if !x.is_finite() {
+                        return Err(format!(
+                            "row {}, column `{path}`: `{}` is not a finite number",
+                            r + 1,
+                            value.to_text()
+                        ));
+                    }
+                }
                 let ok = match value {
                     ParamValue::Number(_) => *number_ok.get_or_insert_with(|| base.accepts(path, value)),
                     other if checked.contains(&other) => true,

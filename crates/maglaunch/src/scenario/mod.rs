@@ -207,13 +207,20 @@ impl Scenario {
                 value: format!("the {body}'s mass properties ({reason})"),
                 allowed: "those of a rigid body (positive definite inertia)".to_owned(),
             },
-            BuildError::Overweight { mass, mass_kg, lift_n, weight_n, clearance_m, most_kg } => Problem {
-                path: mass.to_owned(),
-                value: mass_kg.to_string(),
-                allowed: format!(
-                    "light enough to levitate: the four supports, centred, lift at most {lift_n:.4} N together at gaps above the contact clearance ({clearance_m} m), against a weight of {weight_n:.4} N (at most {most_kg:.4} kg in all; with track.on_contact = \"penalty\" the cart may rest on the rails)"
-                ),
-            },
+            BuildError::Overweight { mass, mass_kg, lift_n, weight_n, clearance_m, most_kg } => {
+                let lift = if lift_n > 0.0 {
+                    format!("lift at most {lift_n:.4} N together (at most {most_kg:.4} kg in all)")
+                } else {
+                    format!("lift nothing (their greatest force is {lift_n:.4} N)")
+                };
+                Problem {
+                    path: mass.to_owned(),
+                    value: mass_kg.to_string(),
+                    allowed: format!(
+                        "light enough to levitate: with the levitation as given, the four supports, centred, {lift} at gaps above track.contact_clearance_m = {clearance_m} m, against a weight of {weight_n:.4} N; lighten it, change the levitation, or set track.on_contact = \"penalty\" to let the cart rest on the rails"
+                    ),
+                }
+            }
             BuildError::Section { section, message } => Problem {
                 path: section.to_owned(),
                 value: "the section as given".to_owned(),
