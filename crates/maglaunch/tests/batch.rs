@@ -137,3 +137,34 @@ fn xval_failure_probability_matches_the_fraction_beyond_the_envelope_limit() {
     }
     assert_eq!(f.count, status.iter().filter(|s| s.as_deref() == Some("failed")).count());
 }
+
+#[test]
+fn regress_every_shard_of_a_mixed_choice_has_the_whole_batchs_columns() {
+    // A choice of a number and a word: a shard that drew only the number once had a float
+    // column where the others had text, and the merge refused the shards. The kinds now come
+    // from the dispersion, so every shard is text there and the merge equals the whole.
+    let b = base("paper-longitudinal");
+    let values = vec![toml::Value::Float(1.4), toml::Value::String("heavy".into())];
+    let m = mc(&b, 40, vec![("cart.mass_kg", DistributionConfig::Choice { values })]);
+    assert_eq!(m.numeric_inputs(), [false]);
+    let kinds: Vec<bool> = (0..40)
+        .map(|i| {
+            let t = table_in_pool(1, &b, &m, i..i + 1);
+            matches!(t.column("cart.mass_kg"), Some(Values::Text(_)))
+        })
+        .collect();
+    assert!(kinds.iter().all(|&text| text), "every one-run shard has a text column: {kinds:?}");
+    // Some runs drew the number (so the old rule would have made their shard a float column).
+    let whole = table_in_pool(2, &b, &m, 0..40);
+    let Some(Values::Text(cells)) = whole.column("cart.mass_kg") else { panic!("text column") };
+    assert!(
+        cells.iter().any(|c| c.as_deref() == Some("1.4"))
+            && cells.iter().any(|c| c.as_deref() == Some("heavy"))
+    );
+    let numeric = mc(
+        &b,
+        4,
+        vec![("cart.mass_kg", DistributionConfig::Choice { values: vec![1.4.into(), 1.5.into()] })],
+    );
+    assert_eq!(numeric.numeric_inputs(), [true], "a choice of numbers is a number column");
+}

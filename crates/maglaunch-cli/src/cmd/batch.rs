@@ -350,6 +350,7 @@ fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result
     let batch = blocks::Batch {
         base: &base,
         paths: &paths,
+        numeric: batch::numeric_inputs(&paths, &inputs),
         inputs: &inputs,
         metadata: blocks::sweep_metadata(&base, &sweep, &inputs, &opts),
     };
@@ -430,6 +431,7 @@ fn mc(c: Common<'_>, config: Option<&Path>, shard: Option<Shard>) -> anyhow::Res
         let batch = blocks::Batch {
             base: &base,
             paths: mc.paths(),
+            numeric: mc.numeric_inputs(),
             inputs: &inputs,
             metadata: blocks::montecarlo_metadata(&base, &mc, &opts),
         };

@@ -11,7 +11,7 @@
 
 use super::origin;
 use super::shards::{self, Shard};
-use super::{numeric_inputs, run_all, runs_table_of_kinds, Base, BatchError, BatchOptions, ParamPath};
+use super::{run_all, runs_table_of_kinds, Base, BatchError, BatchOptions, ParamPath};
 use super::{Progress, RunInputs, Table};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
@@ -27,11 +27,15 @@ pub fn dir_of(out: &Path) -> PathBuf {
     parent.join(format!(".{name}.blocks"))
 }
 
-/// What a batch in blocks is: its inputs' paths, every run's inputs (in index order), and
-/// the metadata every block's table carries (the batch's description and its origin).
+/// What a batch in blocks is: its inputs' paths and column kinds, every run's inputs (in
+/// index order), and the metadata every block's table carries (its description and origin).
 pub struct Batch<'a> {
     pub base: &'a Base,
     pub paths: &'a [ParamPath],
+    /// Whether each input column is numeric, decided for the whole batch
+    /// ([`numeric_inputs`](super::numeric_inputs) of a sweep's runs, a Monte Carlo's
+    /// [`numeric_inputs`](super::montecarlo::MonteCarlo::numeric_inputs)).
+    pub numeric: Vec<bool>,
     pub inputs: &'a [RunInputs],
     pub metadata: Vec<(String, String)>,
 }
@@ -58,7 +62,6 @@ pub fn run(
     if !resume {
         remove(dir);
     }
-    let numeric = numeric_inputs(batch.paths, batch.inputs);
     let wanted: Vec<(String, String)> =
         batch.metadata.iter().filter(|(k, _)| k.starts_with("maglaunch.origin.")).cloned().collect();
     let mut whole: Option<Table> = None;
@@ -90,7 +93,7 @@ pub fn run(
             None => {
                 let inputs = &batch.inputs[block.start as usize..block.end as usize];
                 let rows = run_all(batch.base, inputs, opts, progress)?;
-                let mut table = runs_table_of_kinds(batch.paths, &numeric, inputs, &rows);
+                let mut table = runs_table_of_kinds(batch.paths, &batch.numeric, inputs, &rows);
                 table.metadata.extend(batch.metadata.iter().cloned());
                 shards::write_shard(dir, &shard, &table)?;
                 table

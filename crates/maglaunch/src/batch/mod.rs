@@ -249,7 +249,7 @@ pub fn montecarlo_table(
 ) -> Result<Table, BatchError> {
     let inputs = mc.runs_in(range);
     let rows = run_all(base, &inputs, opts, progress)?;
-    let mut table = runs_table(mc.paths(), &inputs, &rows);
+    let mut table = runs_table_of_kinds(mc.paths(), &mc.numeric_inputs(), &inputs, &rows);
     table.metadata.extend(blocks::montecarlo_metadata(base, mc, opts));
     Ok(table)
 }

@@ -110,6 +110,20 @@ impl MonteCarlo {
         &self.paths
     }
 
+    /// Whether each input column is numeric, by its dispersion (not by the values a block
+    /// happened to draw): every distribution but a choice with a value that is not a number.
+    /// So that every shard and block of a batch has the columns of the whole batch.
+    pub fn numeric_inputs(&self) -> Vec<bool> {
+        let number = |v: &toml::Value| matches!(v, toml::Value::Integer(_) | toml::Value::Float(_));
+        self.draws
+            .iter()
+            .map(|d| match d {
+                Draw::Choice(values) => values.iter().all(number),
+                _ => true,
+            })
+            .collect()
+    }
+
     /// The inputs of run `index`: its own stream's draws.
     pub fn run(&self, index: u64) -> RunInputs {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
