@@ -509,8 +509,8 @@ fn plan(
         bail!("--shards = {shards}: must be 1 to the number of runs ({}, at most 1000000)", mc.runs);
     }
     let dir = c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/mc-{}", base.scenario().name())));
-    std::fs::create_dir_all(&dir)?;
-    let dir = std::fs::canonicalize(&dir)?;
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let dir = std::fs::canonicalize(&dir).with_context(|| format!("cannot resolve {}", dir.display()))?;
     let exe = std::env::current_exe()?;
     // The scenario as resolved, with its [montecarlo] table: every shard runs the same input.
     let mut resolved = base.scenario().clone();
@@ -538,7 +538,7 @@ fn plan(
     let merge_cmd = format!("{} merge {} --expect {}", q(&exe), q(&dir), mc.runs);
     let files = if slurm {
         let sd = dir.join("slurm");
-        std::fs::create_dir_all(&sd)?;
+        std::fs::create_dir_all(&sd).with_context(|| format!("cannot create {}", sd.display()))?;
         // `#SBATCH` lines are read by sbatch, not the shell, and cannot be quoted: only the
         // job name goes there, reduced to safe characters; the log paths go on sbatch's
         // command line in submit.sh, shell-quoted like every path of these scripts.
@@ -576,8 +576,9 @@ fn plan(
         vec![(dir.join("plan.sh"), script)]
     };
     for (path, text) in &files {
-        maglaunch::output::write_atomically(path, |w| w.write_all(text.as_bytes()))?;
-        set_executable(path)?;
+        maglaunch::output::write_atomically(path, |w| w.write_all(text.as_bytes()))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        set_executable(path).with_context(|| format!("cannot make {} executable", path.display()))?;
         println!("  wrote {}", path.display());
     }
     println!(
