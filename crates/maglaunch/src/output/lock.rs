@@ -108,6 +108,18 @@ pub(super) fn remove_lock_files_for_exit() {
     std::mem::forget(holding);
 }
 
+/// Removes the lock file at `path` if no process holds it (a SIGKILLed writer's): taken
+/// first, so that a live claim is never touched.
+pub(super) fn remove_if_unheld(path: &Path) {
+    if held().contains(&path.to_path_buf()) {
+        return;
+    }
+    let Ok(file) = OpenOptions::new().read(true).write(true).open(path) else { return };
+    if file.try_lock().is_ok() {
+        let _ = std::fs::remove_file(path);
+    }
+}
+
 impl Drop for OutputLock {
     fn drop(&mut self) {
         let Some(file) = self.file.take() else { return };
@@ -140,6 +152,24 @@ mod tests {
         drop(outer);
         assert!(!lock.exists(), "released: the lock file is gone");
         assert!(other.try_lock().is_ok(), "and the old file is no longer locked");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn regress_an_unheld_lock_file_is_removed_and_a_held_one_kept() {
+        let dir = std::env::temp_dir().join(format!("maglaunch-lock-stale-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let stale = dir.join(".dead.lock");
+        std::fs::write(&stale, "4242\n").unwrap();
+        remove_if_unheld(&stale);
+        assert!(!stale.exists(), "nobody held it: removed");
+        let live = dir.join(".live.lock");
+        std::fs::write(&live, "4243\n").unwrap();
+        let holder = File::open(&live).unwrap();
+        holder.try_lock().unwrap();
+        remove_if_unheld(&live);
+        assert!(live.exists(), "another open file description holds it: kept");
+        drop(holder);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

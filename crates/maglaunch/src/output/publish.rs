@@ -141,7 +141,10 @@ fn recover_from_killed_writers(dir: &Path, parent: &Path, name: &str) {
     let Ok(entries) = std::fs::read_dir(parent) else { return };
     for entry in entries.flatten() {
         let file = entry.file_name().to_string_lossy().into_owned();
-        let Some(rest) = file.strip_prefix(&format!(".{name}.")) else { continue };
+        let Some(rest) = file.strip_prefix(&format!(".{name}.")) else {
+            remove_others_garbage(&entry.path(), &file);
+            continue;
+        };
         let (kind, pid) = rest.split_at(rest.find(|c: char| c.is_ascii_digit()).unwrap_or(rest.len()));
         let Ok(pid) = pid.parse::<u32>() else { continue };
         if pid == std::process::id() || !writer_is_gone(pid) {
@@ -159,6 +162,27 @@ fn recover_from_killed_writers(dir: &Path, parent: &Path, name: &str) {
                 let _ = std::fs::remove_dir_all(&path);
             }
             _ => {}
+        }
+    }
+}
+
+/// What dead writers of *other* outputs left in the same parent and nobody can use: a
+/// staging directory `.OTHER.partialPID` or `.OTHER.abandonedPID` of a process that is gone,
+/// and a lock file `.OTHER.lock` that nobody holds (taken, then removed: a claim that opened it
+/// meanwhile sees it gone and starts again). A moved-aside `.OTHER.oldPID` is left to the next
+/// writer of OTHER, which knows whether to put it back.
+fn remove_others_garbage(path: &Path, file: &str) {
+    if let Some(stem) = file.strip_prefix('.').and_then(|f| f.strip_suffix(".lock")) {
+        if !stem.is_empty() {
+            super::lock::remove_if_unheld(path);
+        }
+        return;
+    }
+    let Some((_, tail)) = file.rsplit_once('.') else { return };
+    for kind in ["partial", "abandoned"] {
+        let pid = tail.strip_prefix(kind).and_then(|p| p.parse::<u32>().ok());
+        if pid.is_some_and(|p| p != std::process::id() && file.starts_with('.') && writer_is_gone(p)) {
+            let _ = std::fs::remove_dir_all(path);
         }
     }
 }
