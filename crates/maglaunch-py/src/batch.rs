@@ -1,6 +1,7 @@
 //! Batches: `sweep` and `mc` (run on their own thread pool while the calling thread polls
 //! Python's signals, so that Ctrl-C cancels them), their runs table and statistics for
-//! Python, and `read_montecarlo` (a file's `[montecarlo]` table).
+//! Python, `read_montecarlo` (a file's `[montecarlo]` table) and `read_list` (a `--list`
+//! file's text).
 
 use crate::convert::{py_to_toml, toml_to_py};
 use crate::errors::{
@@ -190,7 +191,7 @@ pub(crate) fn mc<'py>(
 /// The `[montecarlo]` table of a TOML file (as `mc --config FILE` reads it), as a dict.
 #[pyfunction]
 pub(crate) fn read_montecarlo<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>> {
-    let text = std::fs::read_to_string(&path).map_err(|e| io_error(format!("{}: {e}", path.display())))?;
+    let text = maglaunch::input::read_text(&path, maglaunch::input::SCENARIO).map_err(io_error)?;
     let table: toml::Table = toml::from_str(&text).map_err(|e| {
         scenario_error_text(py, format!("{}: not valid TOML: {}", path.display(), e.message()))
     })?;
@@ -198,4 +199,11 @@ pub(crate) fn read_montecarlo<'py>(py: Python<'py>, path: PathBuf) -> PyResult<B
         .get("montecarlo")
         .ok_or_else(|| scenario_error_text(py, format!("{}: no [montecarlo] table", path.display())))?;
     toml_to_py(py, mc)
+}
+
+/// A `--list` file's text, read as the command line reads it (capped: an endless file such
+/// as `/dev/zero` is refused at the cap).
+#[pyfunction]
+pub(crate) fn read_list(path: PathBuf) -> PyResult<String> {
+    maglaunch::input::read_text(&path, maglaunch::input::RUN_LIST).map_err(io_error)
 }

@@ -25,7 +25,7 @@
 //! - `convert`: values between TOML and Python;
 //! - `scenario`: the `Scenario` class, `load` and `presets`;
 //! - `run`: `run` and its result, `RunData` (the channels as numpy arrays);
-//! - `batch`: `sweep` and `mc` (Ctrl-C cancels them), `read_montecarlo`;
+//! - `batch`: `sweep` and `mc` (Ctrl-C cancels them), `read_montecarlo`, `read_list`;
 //! - `envelope`: `envelope`.
 
 mod batch;
@@ -55,6 +55,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(batch::mc, m)?)?;
     m.add_function(wrap_pyfunction!(envelope::envelope, m)?)?;
     m.add_function(wrap_pyfunction!(batch::read_montecarlo, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::read_list, m)?)?;
     m.add_function(wrap_pyfunction!(errors::_panic_for_test, m)?)?;
     Ok(())
 }

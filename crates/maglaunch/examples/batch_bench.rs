@@ -5,7 +5,7 @@
 //! (default 10000, every core; overrides of the base scenario, e.g. `solver.atol=1e-8`); prints
 //! runs per second and the projected time of 10^5 runs.
 use maglaunch::batch::{self, montecarlo::MonteCarlo, Base, BatchOptions, Progress};
-use maglaunch::scenario::config::{DispersionConfig, DistributionConfig, MonteCarloConfig};
+use maglaunch::scenario::config::{DispersionConfig, DistributionConfig, MonteCarloConfig, UniformConfig};
 use std::time::Instant;
 
 fn main() {
@@ -15,7 +15,7 @@ fn main() {
     let overrides: Vec<String> = args.iter().skip(3).cloned().collect();
     let base =
         Base::new(maglaunch::scenario::Scenario::load("paper-takeoff-calm", &overrides).unwrap()).unwrap();
-    let spread = DistributionConfig::Uniform { lo: 45.0, hi: 55.0 };
+    let spread = DistributionConfig::Uniform(UniformConfig { lo: 45.0, hi: 55.0 });
     let dispersions =
         vec![DispersionConfig { path: "motor.thrust_profile.0.thrust_n".into(), distribution: spread }];
     let mc = MonteCarlo::new(&base, &MonteCarloConfig { runs: n, seed: 1, dispersions }).unwrap();

@@ -43,13 +43,15 @@ fn main() {
         }
         Some("batch") => {
             use maglaunch::batch::{self, montecarlo::MonteCarlo, Base, BatchOptions, Progress};
-            use maglaunch::scenario::config::{DispersionConfig, DistributionConfig, MonteCarloConfig};
+            use maglaunch::scenario::config::{
+                DispersionConfig, DistributionConfig, MonteCarloConfig, UniformConfig,
+            };
             let preset = args.get(2).expect(usage);
             let k: u64 = args.get(3).and_then(|s| s.parse().ok()).expect(usage);
             let base = Base::new(maglaunch::scenario::Scenario::load(preset, &[]).unwrap()).unwrap();
             let path = "motor.thrust_profile.0.thrust_n";
             let nominal = base.number_at(&base.path(path).unwrap()).unwrap();
-            let spread = DistributionConfig::Uniform { lo: 0.9 * nominal, hi: 1.1 * nominal };
+            let spread = DistributionConfig::Uniform(UniformConfig { lo: 0.9 * nominal, hi: 1.1 * nominal });
             let cfg = MonteCarloConfig {
                 runs: k,
                 seed: 1,

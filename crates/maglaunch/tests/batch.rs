@@ -6,7 +6,10 @@ use maglaunch::batch::montecarlo::MonteCarlo;
 use maglaunch::batch::shards::{self, Shard};
 use maglaunch::batch::stats::{batch_stats, mean_sd};
 use maglaunch::batch::{self, Base, BatchOptions, Progress, Values};
-use maglaunch::scenario::config::{DispersionConfig, DistributionConfig, MonteCarloConfig};
+use maglaunch::scenario::config::{
+    ChoiceConfig, DispersionConfig, DistributionConfig, MonteCarloConfig, NormalConfig, TriangularConfig,
+    UniformConfig,
+};
 use maglaunch::scenario::Scenario;
 
 fn base(preset: &str) -> Base {
@@ -33,9 +36,15 @@ fn regress_montecarlo_is_bit_identical_for_threads_and_shards() {
         &b,
         12,
         vec![
-            ("uav.mass_kg", DistributionConfig::Normal { mean: None, sd: 0.02, lo: None, hi: None }),
-            ("cart.com.x_m", DistributionConfig::Uniform { lo: -0.01, hi: 0.01 }),
-            ("wind.constant_m_s.0", DistributionConfig::Triangular { lo: -5.0, mode: 0.0, hi: 5.0 }),
+            (
+                "uav.mass_kg",
+                DistributionConfig::Normal(NormalConfig { mean: None, sd: 0.02, lo: None, hi: None }),
+            ),
+            ("cart.com.x_m", DistributionConfig::Uniform(UniformConfig { lo: -0.01, hi: 0.01 })),
+            (
+                "wind.constant_m_s.0",
+                DistributionConfig::Triangular(TriangularConfig { lo: -5.0, mode: 0.0, hi: 5.0 }),
+            ),
         ],
     );
     let one = table_in_pool(1, &b, &m, 0..12);
@@ -71,7 +80,7 @@ fn xval_top_speed_statistics_follow_the_thrust_dispersion() {
         runs,
         vec![(
             "motor.thrust_profile.0.thrust_n",
-            DistributionConfig::Normal { mean: Some(mean_n), sd: sd_n, lo: None, hi: None },
+            DistributionConfig::Normal(NormalConfig { mean: Some(mean_n), sd: sd_n, lo: None, hi: None }),
         )],
     );
     let table = table_in_pool(2, &b, &m, 0..runs);
@@ -120,7 +129,7 @@ fn xval_failure_probability_matches_the_fraction_beyond_the_envelope_limit() {
     let true_rate = (hi - limit) / (hi - lo);
     let b = base("paper-longitudinal");
     let runs = 400;
-    let m = mc(&b, runs, vec![("cart.com.x_m", DistributionConfig::Uniform { lo, hi })]);
+    let m = mc(&b, runs, vec![("cart.com.x_m", DistributionConfig::Uniform(UniformConfig { lo, hi }))]);
     let table = table_in_pool(2, &b, &m, 0..runs);
     let stats = batch_stats(&table, &["cart.com.x_m".into()]);
     assert_eq!(stats.failures.len(), 1, "{:?}", stats.failures);
@@ -145,7 +154,7 @@ fn regress_every_shard_of_a_mixed_choice_has_the_whole_batchs_columns() {
     // from the dispersion, so every shard is text there and the merge equals the whole.
     let b = base("paper-longitudinal");
     let values = vec![toml::Value::Float(1.4), toml::Value::String("heavy".into())];
-    let m = mc(&b, 40, vec![("cart.mass_kg", DistributionConfig::Choice { values })]);
+    let m = mc(&b, 40, vec![("cart.mass_kg", DistributionConfig::Choice(ChoiceConfig { values }))]);
     assert_eq!(m.numeric_inputs(), [false]);
     let kinds: Vec<bool> = (0..40)
         .map(|i| {
@@ -164,7 +173,10 @@ fn regress_every_shard_of_a_mixed_choice_has_the_whole_batchs_columns() {
     let numeric = mc(
         &b,
         4,
-        vec![("cart.mass_kg", DistributionConfig::Choice { values: vec![1.4.into(), 1.5.into()] })],
+        vec![(
+            "cart.mass_kg",
+            DistributionConfig::Choice(ChoiceConfig { values: vec![1.4.into(), 1.5.into()] }),
+        )],
     );
     assert_eq!(numeric.numeric_inputs(), [true], "a choice of numbers is a number column");
 }

@@ -11,7 +11,9 @@
 use maglaunch::batch::montecarlo::MonteCarlo;
 use maglaunch::batch::sweep::{Grid, Sweep};
 use maglaunch::batch::{self, Base, BatchOptions, Progress, Values};
-use maglaunch::scenario::config::{DispersionConfig, DistributionConfig, ModelSections, MonteCarloConfig};
+use maglaunch::scenario::config::{
+    DispersionConfig, DistributionConfig, ModelSections, MonteCarloConfig, UniformConfig,
+};
 use maglaunch::scenario::Scenario;
 
 /// The cart of paper 4.1 coasting from 5 m/s: no thrust, no air drag, CoM over the centre
@@ -81,7 +83,7 @@ fn analytic_a_monte_carlo_disperses_the_new_key_without_a_prior_set() {
     let base = Base::new(coasting(&[])).unwrap();
     let dispersion = DispersionConfig {
         path: "magnetic_drag.c_n_s_m".into(),
-        distribution: DistributionConfig::Uniform { lo: 0.2, hi: 1.2 },
+        distribution: DistributionConfig::Uniform(UniformConfig { lo: 0.2, hi: 1.2 }),
     };
     let cfg = MonteCarloConfig { runs: 6, seed: 3, dispersions: vec![dispersion] };
     let mc = MonteCarlo::new(&base, &cfg).unwrap();

@@ -230,7 +230,7 @@ fn run_in_blocks(
     batch: &blocks::Batch<'_>,
     opts: &BatchOptions,
 ) -> anyhow::Result<Table> {
-    let dir = blocks::dir_of(&maglaunch::output::resolve_link(out)?);
+    let dir = blocks_dir(out)?;
     if !c.resume && dir.exists() {
         eprintln!(
             "note: discarding the runs an interrupted batch kept in {} (--resume continues it instead)",
@@ -249,7 +249,13 @@ fn run_in_blocks(
     Ok(table)
 }
 
-/// Publishes a batch's files (and the resolved scenario, provenance) as one directory.
+/// Where the batch writing `out` keeps its blocks (beside where `out` really is).
+fn blocks_dir(out: &Path) -> anyhow::Result<PathBuf> {
+    Ok(blocks::dir_of(&maglaunch::output::resolve_link(out)?))
+}
+
+/// Publishes a batch's files (and the resolved scenario, provenance) as one directory; the
+/// blocks it kept while it ran are removed then.
 fn publish(
     out: &Path,
     force: bool,
@@ -269,6 +275,7 @@ fn publish(
         write_files(d, table, &summary)?;
         write_provenance(d, &provenance, Some(&resolved))
     })?;
+    blocks::remove(&blocks_dir(out)?);
     print_summary(&summary, out);
     Ok(())
 }
@@ -352,7 +359,7 @@ fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result
         paths: &paths,
         numeric: batch::numeric_inputs(&paths, &inputs),
         inputs: &inputs,
-        metadata: blocks::sweep_metadata(&base, &sweep, &inputs, &opts),
+        metadata: batch::sweep_metadata(&base, &sweep, &inputs, &opts),
     };
     let table = run_in_blocks(&c, &out, &pool, "sweep", total, &progress, &batch, &opts)?;
     publish(
@@ -364,7 +371,6 @@ fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result
         format!("sweep {}", c.scenario),
         started,
     )?;
-    blocks::remove(&blocks::dir_of(&maglaunch::output::resolve_link(&out)?));
     Ok(Outcome::Ok)
 }
 
@@ -399,7 +405,7 @@ fn montecarlo_config(base: &Base, config: Option<&Path>) -> anyhow::Result<Monte
 fn refuse_lost_sets(c: &Common<'_>, config: Option<&Path>) -> anyhow::Result<()> {
     let Some(path) = config else { return Ok(()) };
     let into_table = |o: &&String| {
-        let p = o.split_once('=').map_or(o.as_str(), |(p, _)| p).trim();
+        let p = maglaunch::scenario::override_path(o);
         p == "montecarlo" || p.starts_with("montecarlo.")
     };
     if let Some(set) = c.overrides.iter().find(into_table) {
@@ -433,12 +439,11 @@ fn mc(c: Common<'_>, config: Option<&Path>, shard: Option<Shard>) -> anyhow::Res
             paths: mc.paths(),
             numeric: mc.numeric_inputs(),
             inputs: &inputs,
-            metadata: blocks::montecarlo_metadata(&base, &mc, &opts),
+            metadata: batch::montecarlo_metadata(&base, &mc, &opts),
         };
         let table = run_in_blocks(&c, &out, &pool, "mc", mc.runs, &progress, &batch, &opts)?;
         let info = batch::montecarlo_info(&base, &mc);
         publish(&out, c.force, &table, info, &base, format!("mc {}", c.scenario), started)?;
-        blocks::remove(&blocks::dir_of(&maglaunch::output::resolve_link(&out)?));
         return Ok(Outcome::Ok);
     };
     let dir = c.out.clone().context("--shard needs --out DIR (the directory every shard writes into)")?;

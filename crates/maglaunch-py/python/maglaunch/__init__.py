@@ -70,16 +70,18 @@ def load(preset_or_path: Union[str, "os.PathLike[str]"], set: Optional[Mapping[s
     return scenario
 
 
-def _whole(name: str, value: Any, lo: int, hi: int) -> int:
-    """``value`` as an int in ``[lo, hi]``, or a ``ValueError`` naming ``name``: never a
-    silent truncation (``runs=2.5`` is refused, not run as 2)."""
+def _whole(name: str, value: Any, lo: int = -(2**63)) -> int:
+    """``value`` as an int, or an error naming ``name``: never a silent truncation
+    (``runs=2.5`` is refused, not run as 2). Its range is checked where the field is, by the
+    library; here only that it fits the field's integer type (a TOML integer, from ``lo``)."""
+    allowed = f"must be a whole number in [{lo}, 2^63 - 1]"
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} = {value!r}: must be a whole number in [{lo}, {hi}]")
+        raise TypeError(f"{name} = {value!r}: {allowed}")
     if isinstance(value, (float, np.floating)) and not float(value).is_integer():
-        raise ValueError(f"{name} = {value!r}: must be a whole number in [{lo}, {hi}]")
+        raise ValueError(f"{name} = {value!r}: {allowed}")
     n = int(value)
-    if not lo <= n <= hi:
-        raise ValueError(f"{name} = {value!r}: must be a whole number in [{lo}, {hi}]")
+    if not lo <= n < 2**63:
+        raise ValueError(f"{name} = {value!r}: {allowed}")
     return n
 
 
@@ -96,12 +98,6 @@ def _mapping(name: str, value: Any) -> Mapping[str, Any]:
     if not isinstance(value, Mapping):
         raise TypeError(f"{name}: must be a dict, not {type(value).__name__} ({value!r})")
     return value
-
-
-# Largest seed a scenario holds (a TOML integer is a signed 64-bit one).
-_MAX_SEED = 2**63 - 1
-# Largest number of Monte Carlo runs (the command line's limit, batch::montecarlo::MAX_RUNS).
-_MAX_RUNS = 100_000_000
 
 
 def _scenario(scenario: ScenarioLike, set: Optional[Mapping[str, Any]]) -> Scenario:
@@ -212,29 +208,10 @@ def sweep(
     specs = _grid_specs(grid)
     text = None
     if list is not None:
-        text = _read_list(os.fspath(list))
+        text = _native.read_list(os.fspath(list))  # capped as the command line caps it
     out = None if out is None else os.fspath(out)
     columns, stats = _native.sweep(sc, specs, text, threads, float(sample_rate_hz), out, force)
     return _table(columns), json.loads(stats)
-
-
-# The most a --list file may hold (maglaunch::input::RUN_LIST), MiB.
-_RUN_LIST_MIB = 512
-
-
-def _read_list(path: str) -> str:
-    """A ``--list`` file's text, capped as the command line caps it (an endless file such
-    as ``/dev/zero`` is refused after the cap, not read forever)."""
-    cap = max(_RUN_LIST_MIB, int(os.environ.get("MAGLAUNCH_MAX_INPUT_MIB", "0") or 0)) * 1024 * 1024
-    with open(path, "rb") as f:
-        data = f.read(cap + 1)
-    if len(data) > cap:
-        raise ValueError(f"list {path}: larger than the {cap >> 20} MiB a --list file may be "
-                         "(set MAGLAUNCH_MAX_INPUT_MIB to raise the limit)")
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as e:
-        raise ValueError(f"list {path}: not UTF-8 text (invalid byte at offset {e.start})") from None
 
 
 def _grid_specs(grid: Any) -> List[str]:
@@ -253,7 +230,7 @@ def _grid_specs(grid: Any) -> List[str]:
             if isinstance(axis, (str, bytes)) or not isinstance(axis, Sequence) or len(axis) != 3:
                 raise ValueError(f"grid[{path!r}] = {axis!r}: must be (lo, hi, n)")
             lo, hi = _number(f"grid[{path!r}] lo", axis[0]), _number(f"grid[{path!r}] hi", axis[1])
-            n = _whole(f"grid[{path!r}] n", axis[2], 1, 1_000_000)
+            n = _whole(f"grid[{path!r}] n", axis[2])
             specs.append(f"{path}={lo!r}:{hi!r}:{n}")
         return specs
     specs = []
@@ -312,9 +289,9 @@ def mc(
         table = _native_montecarlo_of(sc)
     if table is not None:
         if runs is not None:
-            table["runs"] = _whole("runs", runs, 1, _MAX_RUNS)
+            table["runs"] = _whole("runs", runs)
         if seed is not None:
-            table["seed"] = _whole("seed", seed, 0, _MAX_SEED)
+            table["seed"] = _whole("seed", seed)
         if dispersions is not None:
             table["dispersion"] = _dispersions(dispersions)
     out = None if out is None else os.fspath(out)
@@ -343,5 +320,5 @@ def envelope(
     sc = _scenario(scenario, set)
     lo, hi = _number("lo", lo), _number("hi", hi)
     tol = None if tol is None else _number("tol", tol)
-    points = _whole("points", points, 0, 2**32)
+    points = _whole("points", points, lo=0)  # a count (the library checks its range)
     return json.loads(_native.envelope(sc, param, lo, hi, tol, points))

@@ -62,8 +62,6 @@ pub fn run(
     if !resume {
         remove(dir);
     }
-    let wanted: Vec<(String, String)> =
-        batch.metadata.iter().filter(|(k, _)| k.starts_with("maglaunch.origin.")).cloned().collect();
     let mut whole: Option<Table> = None;
     let mut kept_runs = 0;
     for index in 0..count {
@@ -72,15 +70,12 @@ pub fn run(
         let path = dir.join(shard.file_name());
         let table = match resume.then(|| shards::read_complete(&path, &block)).flatten() {
             Some(kept) => {
-                let theirs: Vec<(String, String)> = kept
-                    .metadata
-                    .iter()
-                    .filter(|(k, _)| k.starts_with("maglaunch.origin."))
-                    .cloned()
-                    .collect();
-                if let Some(why) =
-                    origin::first_difference(&wanted, &theirs, "this batch", &path.display().to_string())
-                {
+                if let Some(why) = origin::first_difference(
+                    &batch.metadata,
+                    &kept.metadata,
+                    "this batch",
+                    &path.display().to_string(),
+                ) {
                     return Err(BatchError::Resume(format!(
                         "the kept runs in {} come from another batch: {why}; run without --resume to start afresh",
                         dir.display()
@@ -110,27 +105,4 @@ pub fn run(
 /// Removes a batch's block directory (after its output is published, or for a fresh start).
 pub fn remove(dir: &Path) {
     let _ = std::fs::remove_dir_all(dir);
-}
-
-/// The metadata of a sweep's blocks: its description and an origin naming its inputs.
-pub fn sweep_metadata(
-    base: &Base,
-    sweep: &super::sweep::Sweep,
-    inputs: &[RunInputs],
-    opts: &BatchOptions,
-) -> Vec<(String, String)> {
-    let mut m = super::sweep_info(base, sweep).metadata();
-    m.extend(origin::of_inputs(base, inputs, opts));
-    m
-}
-
-/// The metadata of a Monte Carlo's blocks: as its shards carry.
-pub fn montecarlo_metadata(
-    base: &Base,
-    mc: &super::montecarlo::MonteCarlo,
-    opts: &BatchOptions,
-) -> Vec<(String, String)> {
-    let mut m = super::montecarlo_info(base, mc).metadata();
-    m.extend(origin::of(base, mc, opts));
-    m
 }

@@ -224,7 +224,7 @@ pub fn sweep_table(
     let inputs = sweep.runs()?;
     let rows = run_all(base, &inputs, opts, progress)?;
     let mut table = runs_table(&sweep.paths(), &inputs, &rows);
-    table.metadata.extend(blocks::sweep_metadata(base, sweep, &inputs, opts));
+    table.metadata.extend(sweep_metadata(base, sweep, &inputs, opts));
     Ok(table)
 }
 
@@ -250,7 +250,7 @@ pub fn montecarlo_table(
     let inputs = mc.runs_in(range);
     let rows = run_all(base, &inputs, opts, progress)?;
     let mut table = runs_table_of_kinds(mc.paths(), &mc.numeric_inputs(), &inputs, &rows);
-    table.metadata.extend(blocks::montecarlo_metadata(base, mc, opts));
+    table.metadata.extend(montecarlo_metadata(base, mc, opts));
     Ok(table)
 }
 
@@ -263,4 +263,29 @@ pub fn montecarlo_info(base: &Base, mc: &montecarlo::MonteCarlo) -> BatchInfo {
         runs: mc.runs,
         seed: Some(mc.seed),
     }
+}
+
+/// The metadata of a sweep's table (and of each of its blocks): its description and an origin
+/// naming its inputs.
+pub fn sweep_metadata(
+    base: &Base,
+    sweep: &sweep::Sweep,
+    inputs: &[RunInputs],
+    opts: &BatchOptions,
+) -> Vec<(String, String)> {
+    let mut m = sweep_info(base, sweep).metadata();
+    m.extend(origin::of_inputs(base, inputs, opts));
+    m
+}
+
+/// The metadata of a Monte Carlo's table (its shards' and blocks' too): its description and
+/// its origin.
+pub fn montecarlo_metadata(
+    base: &Base,
+    mc: &montecarlo::MonteCarlo,
+    opts: &BatchOptions,
+) -> Vec<(String, String)> {
+    let mut m = montecarlo_info(base, mc).metadata();
+    m.extend(origin::of(base, mc, opts));
+    m
 }

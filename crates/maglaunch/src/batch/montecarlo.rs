@@ -12,7 +12,10 @@
 
 use super::params::{Base, ParamPath, ParamValue};
 use super::RunInputs;
-use crate::scenario::config::{DistributionConfig, MonteCarloConfig};
+use crate::scenario::config::{
+    ChoiceConfig, DistributionConfig, IntegerConfig, MonteCarloConfig, NormalConfig, TriangularConfig,
+    UniformConfig,
+};
 use crate::scenario::{Config, Problem, ScenarioError, ValidationError};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -61,7 +64,7 @@ impl MonteCarlo {
         if !(1..=MAX_RUNS).contains(&cfg.runs) {
             problem("montecarlo.runs".into(), cfg.runs.to_string(), "1 to 100000000");
         }
-        let (mut paths, mut draws) = (Vec::new(), Vec::new());
+        let (mut paths, mut draws, set) = (Vec::new(), Vec::new(), base.set_paths());
         for (k, d) in cfg.dispersions.iter().enumerate() {
             let at = format!("montecarlo.dispersion[{k}]");
             let path = match base.path(&d.path) {
@@ -79,8 +82,9 @@ impl MonteCarlo {
                 problem(format!("{at}.path"), format!("{:?}", d.path), "a path no other dispersion names");
                 continue;
             }
-            let centred_on_base = matches!(d.distribution, DistributionConfig::Normal { mean: None, .. });
-            if !centred_on_base && base.set_paths().contains(&path.as_str()) {
+            let centred_on_base =
+                matches!(d.distribution, DistributionConfig::Normal(NormalConfig { mean: None, .. }));
+            if !centred_on_base && set.contains(&path.as_str()) {
                 problem(
                     format!("{at}.path"),
                     format!("{:?}", d.path),
@@ -153,7 +157,7 @@ fn as_written(d: &DistributionConfig) -> String {
 fn draw_of(base: &Base, path: &ParamPath, d: &DistributionConfig) -> Result<Draw, Bad> {
     let finite = |x: f64| x.is_finite();
     match d {
-        DistributionConfig::Normal { mean, sd, lo, hi } => {
+        DistributionConfig::Normal(NormalConfig { mean, sd, lo, hi }) => {
             let mean = mean.or_else(|| base.number_at(path));
             let Some(mean) = mean.filter(|m| finite(*m)) else {
                 return Err((
@@ -174,22 +178,22 @@ fn draw_of(base: &Base, path: &ParamPath, d: &DistributionConfig) -> Result<Draw
             let dist = Normal::new(mean, *sd).map_err(|_| (as_written(d), "a valid normal"))?;
             Ok(Draw::Normal { dist, lo, hi })
         }
-        DistributionConfig::Uniform { lo, hi } => {
+        DistributionConfig::Uniform(UniformConfig { lo, hi }) => {
             let ok = finite(*lo) && finite(*hi) && lo < hi;
             let u = Uniform::new(*lo, *hi).ok().filter(|_| ok);
             u.map(Draw::Uniform).ok_or((as_written(d), "a uniform with finite lo < hi"))
         }
-        DistributionConfig::Triangular { lo, mode, hi } => {
+        DistributionConfig::Triangular(TriangularConfig { lo, mode, hi }) => {
             let ok = [lo, mode, hi].iter().all(|x| finite(**x)) && lo < hi && (lo..=hi).contains(&mode);
             let t = Triangular::new(*lo, *hi, *mode).ok().filter(|_| ok);
             t.map(Draw::Triangular)
                 .ok_or((as_written(d), "a triangular with finite lo <= mode <= hi, lo < hi"))
         }
-        DistributionConfig::Integer { lo, hi } => {
+        DistributionConfig::Integer(IntegerConfig { lo, hi }) => {
             let u = Uniform::new_inclusive(*lo, *hi).ok();
             u.map(Draw::Integer).ok_or((as_written(d), "whole numbers with lo <= hi"))
         }
-        DistributionConfig::Choice { values } => {
+        DistributionConfig::Choice(ChoiceConfig { values }) => {
             if values.is_empty() {
                 return Err(("values = []".into(), "a choice of at least one value"));
             }
@@ -243,7 +247,7 @@ mod tests {
         let b = base();
         let mc = MonteCarlo::new(
             &b,
-            &cfg(vec![("cart.mass_kg", DistributionConfig::Uniform { lo: 1.0, hi: 2.0 })]),
+            &cfg(vec![("cart.mass_kg", DistributionConfig::Uniform(UniformConfig { lo: 1.0, hi: 2.0 }))]),
         )
         .unwrap();
         assert_eq!(mc.run(17), mc.runs_in(10..20)[7]);
@@ -256,13 +260,22 @@ mod tests {
     fn analytic_draws_follow_their_distributions() {
         let b = base();
         let c = cfg(vec![
-            ("cart.mass_kg", DistributionConfig::Normal { mean: None, sd: 0.05, lo: None, hi: Some(1.408) }),
-            ("cart.com.x_m", DistributionConfig::Triangular { lo: 0.0, mode: 0.0, hi: 0.003 }),
+            (
+                "cart.mass_kg",
+                DistributionConfig::Normal(NormalConfig { mean: None, sd: 0.05, lo: None, hi: Some(1.408) }),
+            ),
+            (
+                "cart.com.x_m",
+                DistributionConfig::Triangular(TriangularConfig { lo: 0.0, mode: 0.0, hi: 0.003 }),
+            ),
             (
                 "track.on_contact",
-                DistributionConfig::Choice { values: vec!["stop".into(), "penalty".into()] },
+                DistributionConfig::Choice(ChoiceConfig { values: vec!["stop".into(), "penalty".into()] }),
             ),
-            ("motor.thrust_profile.0.thrust_n", DistributionConfig::Integer { lo: 19, hi: 21 }),
+            (
+                "motor.thrust_profile.0.thrust_n",
+                DistributionConfig::Integer(IntegerConfig { lo: 19, hi: 21 }),
+            ),
         ]);
         let mc = MonteCarlo::new(&b, &c).unwrap();
         let runs = mc.runs_in(0..4000);
@@ -290,10 +303,13 @@ mod tests {
     fn analytic_bad_dispersions_are_listed_together() {
         let b = base();
         let c = cfg(vec![
-            ("cart.mass_kg", DistributionConfig::Normal { mean: None, sd: -1.0, lo: None, hi: None }),
-            ("cart.nope", DistributionConfig::Uniform { lo: 0.0, hi: 1.0 }),
-            ("cart.com.x_m", DistributionConfig::Uniform { lo: 1.0, hi: 1.0 }),
-            ("cart.com.y_m", DistributionConfig::Choice { values: vec![] }),
+            (
+                "cart.mass_kg",
+                DistributionConfig::Normal(NormalConfig { mean: None, sd: -1.0, lo: None, hi: None }),
+            ),
+            ("cart.nope", DistributionConfig::Uniform(UniformConfig { lo: 0.0, hi: 1.0 })),
+            ("cart.com.x_m", DistributionConfig::Uniform(UniformConfig { lo: 1.0, hi: 1.0 })),
+            ("cart.com.y_m", DistributionConfig::Choice(ChoiceConfig { values: vec![] })),
         ]);
         let e = MonteCarlo::new(&b, &MonteCarloConfig { runs: 0, ..c }).unwrap_err().to_string();
         for needle in

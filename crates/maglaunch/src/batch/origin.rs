@@ -73,7 +73,8 @@ pub fn of_inputs(base: &Base, inputs: &[super::RunInputs], opts: &BatchOptions) 
 }
 
 /// Where origins `here` and `there` (metadata entries of the tables named `here_name` and
-/// `there_name`) first differ among the [`COMPARED`] keys, in words; `None` if they agree.
+/// `there_name`: a whole table's metadata will do, only the [`COMPARED`] keys are read)
+/// first differ, in words; `None` if they agree.
 pub fn first_difference(
     here: &[(String, String)],
     there: &[(String, String)],

@@ -148,7 +148,7 @@ impl Base {
 
     /// The paths the base's `--set` overrides name, in order.
     pub fn set_paths(&self) -> Vec<&str> {
-        self.scenario.overrides.iter().filter_map(|o| o.split_once('=').map(|(p, _)| p.trim())).collect()
+        self.scenario.overrides.iter().map(|o| crate::scenario::override_path(o)).collect()
     }
 
     /// The base's value at `path`, if it has one.

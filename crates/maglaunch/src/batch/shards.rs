@@ -115,11 +115,6 @@ fn read(path: &Path) -> Result<Table, ShardError> {
     Table::read_parquet(bytes).map_err(|source| ShardError::Table { path: shown(), source })
 }
 
-/// The origin entries of a table's metadata.
-fn origin_of(t: &Table) -> Vec<(String, String)> {
-    t.metadata.iter().filter(|(k, _)| k.starts_with("maglaunch.origin.")).cloned().collect()
-}
-
 /// The plan's origin, if the directory holds a plan's record.
 fn plan_origin(dir: &Path) -> Result<Option<Vec<(String, String)>>, ShardError> {
     let path = dir.join(PLAN_FILE);
@@ -210,11 +205,11 @@ pub fn merge(dir: &Path, expect: u64) -> Result<Table, ShardError> {
     let (first_path, first) = &tables[0];
     let (reference, against) = match plan_origin(dir)? {
         Some(plan) => (plan, format!("the plan ({PLAN_FILE})")),
-        None => (origin_of(first), first_path.display().to_string()),
+        None => (first.metadata.clone(), first_path.display().to_string()),
     };
     for (path, t) in &tables {
         let shown = path.display().to_string();
-        if let Some(why) = origin::first_difference(&reference, &origin_of(t), &against, &shown) {
+        if let Some(why) = origin::first_difference(&reference, &t.metadata, &against, &shown) {
             return Err(fail(format!("{shown} comes from another batch: {why}")));
         }
         if t.metadata != first.metadata {

@@ -222,7 +222,7 @@ impl Sweep {
         if sweep.list.is_none() && sweep.grids.is_empty() {
             return Err(bad("sweep", "give at least one grid PATH=LO:HI:N or a list of runs".into()));
         }
-        let paths = sweep.paths();
+        let (paths, set) = (sweep.paths(), base.set_paths());
         for (i, p) in paths.iter().enumerate() {
             if paths[..i].contains(p) {
                 return Err(bad(
@@ -231,7 +231,7 @@ impl Sweep {
                         .into(),
                 ));
             }
-            if base.set_paths().contains(&p.as_str()) {
+            if set.contains(&p.as_str()) {
                 return Err(bad(p.as_str(), "fixed by --set and varied by the sweep: the sweep's values would replace the --set one (drop one of them)".into()));
             }
         }

@@ -212,18 +212,6 @@ macro_rules! cart_models {
                 )*
             }
 
-            /// The declared unit of a held section key's path (`motor.thrust_lag_s`).
-            pub fn unit_of(path: &str) -> Option<&'static str> {
-                let (section, key) = path.split_once('.')?;
-                $(
-                    if section == stringify!($hkey) {
-                        let units = <$hty as $crate::models::registry::Section>::UNITS;
-                        return $crate::models::registry::unit_in(units, key);
-                    }
-                )*
-                let _ = key;
-                None
-            }
         }
 
         /// The scenario sections of the own-section models, one field per section.
@@ -251,18 +239,6 @@ macro_rules! cart_models {
                 )*
             }
 
-            /// The declared unit of a section key's path (`magnetic_drag.c_n_s_m`).
-            pub fn unit_of(path: &str) -> Option<&'static str> {
-                let (section, key) = path.split_once('.')?;
-                $(
-                    if section == stringify!($sname) {
-                        let units = <$sty as $crate::models::registry::Section>::UNITS;
-                        return $crate::models::registry::unit_in(units, key);
-                    }
-                )*
-                let _ = key;
-                None
-            }
 
             /// Every section at its defaults, as TOML (what a batch looks a path up in when
             /// the scenario leaves a section out).
@@ -279,6 +255,26 @@ macro_rules! cart_models {
         }
 
         impl CartModels {
+            /// The declared unit of a key of any model's section, held or own
+            /// (`motor.thrust_lag_s`, `magnetic_drag.c_n_s_m`).
+            pub fn section_unit(path: &str) -> Option<&'static str> {
+                let (section, key) = path.split_once('.')?;
+                $(
+                    if section == stringify!($hkey) {
+                        let units = <$hty as $crate::models::registry::Section>::UNITS;
+                        return $crate::models::registry::unit_in(units, key);
+                    }
+                )*
+                $(
+                    if section == stringify!($sname) {
+                        let units = <$sty as $crate::models::registry::Section>::UNITS;
+                        return $crate::models::registry::unit_in(units, key);
+                    }
+                )*
+                let _ = key;
+                None
+            }
+
             /// The full set: the built models and each section model from its section, with
             /// the models' states laid out in list order. An error names the section.
             #[allow(unused_variables)] // a list without section models

@@ -41,28 +41,35 @@ impl Suspension {
 
     /// The greatest upward force of one support centred over its rail at a gap in
     /// `[from_gap_m, 0.1 m]` (the field model: within its table), N: what a static check of
-    /// the weight compares with. Sampled every 0.05 mm (the laws vary over millimetres);
-    /// `None` where the range is empty or the model gives no force there.
+    /// the weight compares with; `None` where the range is empty or the model gives no force.
+    ///
+    /// The closed-form law `f0 (e^{-g/l} - e^{-(g+z0)/2l})` has one stationary point, where
+    /// its derivative's two terms balance, and it is a minimum (the pinning term decays more
+    /// slowly): its greatest value on an interval is at an end. The field model's table is
+    /// sampled every 0.05 mm (its forces vary over millimetres).
     pub fn greatest_centred_lift_n(&self, from_gap_m: f64) -> Option<f64> {
-        let (lo, hi) = match self {
-            Suspension::ClosedForm(_) => (from_gap_m.max(0.0), 0.1),
+        let finite_max = |forces: &mut dyn Iterator<Item = Option<f64>>| {
+            forces.flatten().filter(|f| f.is_finite()).reduce(f64::max)
+        };
+        match self {
+            Suspension::ClosedForm(l) => {
+                let (lo, hi) = (from_gap_m.max(0.0), 0.1);
+                if lo.is_nan() || lo >= hi {
+                    return None;
+                }
+                finite_max(&mut [lo, hi].into_iter().map(|g| Some(l.law.force_n(g))))
+            }
             Suspension::Field(f) => {
                 let (_, _, g_lo, g_hi) = f.table.range_m();
-                (from_gap_m.max(g_lo), g_hi)
+                let (lo, hi) = (from_gap_m.max(g_lo), g_hi);
+                if lo.is_nan() || hi.is_nan() || lo >= hi {
+                    return None;
+                }
+                let samples = ((hi - lo) / 5e-5).ceil().clamp(1.0, 1e5) as usize;
+                let gap = |i: usize| lo + (hi - lo) * i as f64 / samples as f64;
+                finite_max(&mut (0..=samples).map(|i| f.vertical_force_n(gap(i))))
             }
-        };
-        if lo.is_nan() || hi.is_nan() || lo >= hi {
-            return None;
         }
-        let samples = ((hi - lo) / 5e-5).ceil().clamp(1.0, 1e5) as usize;
-        let force = |g: f64| match self {
-            Suspension::ClosedForm(l) => Some(l.law.force_n(g)),
-            Suspension::Field(f) => f.vertical_force_n(g),
-        };
-        (0..=samples)
-            .filter_map(|i| force(lo + (hi - lo) * i as f64 / samples as f64))
-            .filter(|f| f.is_finite())
-            .reduce(f64::max)
     }
 
     pub fn field(&self) -> Option<&FieldLevitation> {
@@ -119,5 +126,33 @@ impl ForceModel for Suspension {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn analytic_the_closed_form_lift_is_greatest_at_an_end_of_its_interval() {
+        // Field cooled (its one stationary point, a minimum, at g* = 2 l ln 2 + z0 = 9.7 mm
+        // here) and zero-field cooled: a dense scan never beats the ends' greater value.
+        for image in [Some(0.0052), None] {
+            let law = LevitationLaw { f0_n: 28.42, decay_length_m: 0.003131, image_distance_m: image };
+            let s = Suspension::ClosedForm(Levitation { law, damping_n_s_m: 0.0 });
+            for from in [0.0, 0.004, 0.02] {
+                let greatest = s.greatest_centred_lift_n(from).unwrap();
+                let scanned = (0..=100_000)
+                    .map(|i| law.force_n(from + (0.1 - from) * i as f64 / 1e5))
+                    .fold(f64::NEG_INFINITY, f64::max);
+                assert!(
+                    (greatest - scanned).abs() <= 1e-12 * scanned.abs().max(1.0),
+                    "{image:?} {from}: {greatest} vs {scanned}"
+                );
+            }
+        }
+        let law = LevitationLaw { f0_n: 28.42, decay_length_m: 0.003131, image_distance_m: None };
+        let s = Suspension::ClosedForm(Levitation { law, damping_n_s_m: 0.0 });
+        assert_eq!(s.greatest_centred_lift_n(0.2), None, "an empty interval has no lift");
     }
 }

@@ -103,97 +103,80 @@ pub struct DispersionConfig {
     pub distribution: DistributionConfig,
 }
 
-/// The distributions a dispersion may use (one key of the dispersion's table).
+/// The distributions a dispersion may use (one key of the dispersion's table, its keys its
+/// parameters' only).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case")]
 pub enum DistributionConfig {
-    /// Normal with standard deviation `sd` about `mean` (default: the scenario's value),
-    /// optionally truncated to `[lo, hi]` (by rejection).
-    Normal {
-        #[serde(default)]
-        mean: Option<f64>,
-        sd: f64,
-        #[serde(default)]
-        lo: Option<f64>,
-        #[serde(default)]
-        hi: Option<f64>,
-    },
-    Uniform {
-        lo: f64,
-        hi: f64,
-    },
-    Triangular {
-        lo: f64,
-        mode: f64,
-        hi: f64,
-    },
-    /// A whole number, uniform over `lo..=hi` (e.g. a turbulence seed per run).
-    Integer {
-        lo: i64,
-        hi: i64,
-    },
-    /// One of `values` (any scenario values), with equal chances.
-    Choice {
-        values: Vec<toml::Value>,
-    },
+    Normal(NormalConfig),
+    Uniform(UniformConfig),
+    Triangular(TriangularConfig),
+    Integer(IntegerConfig),
+    Choice(ChoiceConfig),
 }
 
-/// A dispersion's table as written: the path and one optional key per distribution (each
-/// typed with its own keys only), checked into a [`DispersionConfig`].
+/// Normal with standard deviation `sd` about `mean` (default: the scenario's value),
+/// optionally truncated to `[lo, hi]` (by rejection).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NormalConfig {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mean: Option<f64>,
+    pub sd: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lo: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hi: Option<f64>,
+}
+
+/// Uniform over `[lo, hi)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UniformConfig {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+/// Triangular over `[lo, hi]` with its peak at `mode`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TriangularConfig {
+    pub lo: f64,
+    pub mode: f64,
+    pub hi: f64,
+}
+
+/// A whole number, uniform over `lo..=hi` (e.g. a turbulence seed per run).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegerConfig {
+    pub lo: i64,
+    pub hi: i64,
+}
+
+/// One of `values` (any scenario values), with equal chances.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChoiceConfig {
+    pub values: Vec<toml::Value>,
+}
+
+/// A dispersion's table as written: the path and one optional key per distribution, checked
+/// into a [`DispersionConfig`].
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct DispersionTable {
     path: String,
     #[serde(default)]
-    normal: Option<NormalTable>,
+    normal: Option<NormalConfig>,
     #[serde(default)]
-    uniform: Option<RangeTable>,
+    uniform: Option<UniformConfig>,
     #[serde(default)]
-    triangular: Option<TriangularTable>,
+    triangular: Option<TriangularConfig>,
     #[serde(default)]
-    integer: Option<IntegerTable>,
+    integer: Option<IntegerConfig>,
     #[serde(default)]
-    choice: Option<ChoiceTable>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct NormalTable {
-    #[serde(default)]
-    mean: Option<f64>,
-    sd: f64,
-    #[serde(default)]
-    lo: Option<f64>,
-    #[serde(default)]
-    hi: Option<f64>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RangeTable {
-    lo: f64,
-    hi: f64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TriangularTable {
-    lo: f64,
-    mode: f64,
-    hi: f64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct IntegerTable {
-    lo: i64,
-    hi: i64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ChoiceTable {
-    values: Vec<toml::Value>,
+    choice: Option<ChoiceConfig>,
 }
 
 impl TryFrom<DispersionTable> for DispersionConfig {
@@ -202,11 +185,11 @@ impl TryFrom<DispersionTable> for DispersionConfig {
     fn try_from(t: DispersionTable) -> Result<Self, String> {
         use DistributionConfig as D;
         let given: Vec<(&str, D)> = [
-            t.normal.map(|n| ("normal", D::Normal { mean: n.mean, sd: n.sd, lo: n.lo, hi: n.hi })),
-            t.uniform.map(|u| ("uniform", D::Uniform { lo: u.lo, hi: u.hi })),
-            t.triangular.map(|r| ("triangular", D::Triangular { lo: r.lo, mode: r.mode, hi: r.hi })),
-            t.integer.map(|i| ("integer", D::Integer { lo: i.lo, hi: i.hi })),
-            t.choice.map(|c| ("choice", D::Choice { values: c.values })),
+            t.normal.map(|c| ("normal", D::Normal(c))),
+            t.uniform.map(|c| ("uniform", D::Uniform(c))),
+            t.triangular.map(|c| ("triangular", D::Triangular(c))),
+            t.integer.map(|c| ("integer", D::Integer(c))),
+            t.choice.map(|c| ("choice", D::Choice(c))),
         ]
         .into_iter()
         .flatten()

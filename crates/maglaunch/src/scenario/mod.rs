@@ -29,7 +29,7 @@ pub use build::{table_inputs, BuildError};
 pub use config::{FreeFlightConfig, ScenarioConfig};
 pub use error::ScenarioError;
 pub(crate) use overrides::parse_value;
-pub use overrides::{apply_override, apply_override_value};
+pub use overrides::{apply_override, apply_override_value, override_path};
 pub use resources::{ResourceError, Resources};
 pub use validate::{Problem, ValidationError};
 

@@ -9,6 +9,11 @@
 use super::error::ScenarioError;
 use toml::{Table, Value};
 
+/// The path an assignment `path=value` sets (the whole text if it has no `=`), trimmed.
+pub fn override_path(assignment: &str) -> &str {
+    assignment.split_once('=').map_or(assignment, |(path, _)| path).trim()
+}
+
 /// Sets one `path=value` in `table`; missing intermediate tables are created.
 pub fn apply_override(table: &mut Table, assignment: &str) -> Result<(), ScenarioError> {
     let bad = |reason: String| ScenarioError::Override { assignment: assignment.to_owned(), reason };

@@ -17,10 +17,6 @@ use super::Config;
 use serde::de::DeserializeOwned;
 use toml::{Table, Value};
 
-/// Largest input file read (a scenario, a support model, a field map): real ones are a few
-/// kilobytes; a field map of 10^5 rows is about 4 MB.
-pub const MAX_INPUT_BYTES: u64 = crate::input::SCENARIO.bytes;
-
 /// Deepest nesting of arrays and inline tables accepted (real scenarios nest 3 deep).
 pub const MAX_NESTING: usize = 32;
 
@@ -251,9 +247,9 @@ pub fn too_deep(text: &str) -> Option<usize> {
     None
 }
 
-/// Reads at most [`MAX_INPUT_BYTES`] of the file at `path` as UTF-8 text (the scenario
-/// [`Limit`](crate::input::Limit)); a larger file (or an endless one such as `/dev/zero`) is
-/// refused without reading the rest. The error is the reason alone (callers name the file).
+/// Reads the file at `path` as UTF-8 text, at most [`SCENARIO`](crate::input::SCENARIO)'s
+/// bytes; a larger file (or an endless one such as `/dev/zero`) is refused without reading
+/// the rest. The error is the reason alone (callers name the file).
 pub fn read_limited(path: &std::path::Path) -> Result<String, String> {
     crate::input::read_text(path, crate::input::SCENARIO).map_err(|e| e.reason)
 }

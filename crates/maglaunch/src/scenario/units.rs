@@ -10,7 +10,7 @@
 //! dispersion, of an envelope, the absolute tolerance over states of several units).
 //! `tests/units.rs` checks that every numeric field of every preset is declared here.
 
-use crate::models::cart_models::{HeldSections, ModelSections};
+use crate::models::cart_models::CartModels;
 use crate::models::registry::unit_in;
 
 /// `(path pattern, unit)` for every numeric field of the scenario types.
@@ -156,7 +156,7 @@ const DECLARED: &[(&str, &str)] = &[
 /// The declared unit of the scenario field at `path` (`"1"` dimensionless, `""` not a
 /// quantity), or `None` if no field is declared there.
 pub fn unit_of(path: &str) -> Option<&'static str> {
-    unit_in(DECLARED, path).or_else(|| HeldSections::unit_of(path)).or_else(|| ModelSections::unit_of(path))
+    unit_in(DECLARED, path).or_else(|| CartModels::section_unit(path))
 }
 
 #[cfg(test)]
