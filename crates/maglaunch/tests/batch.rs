@@ -148,28 +148,39 @@ fn xval_failure_probability_matches_the_fraction_beyond_the_envelope_limit() {
 }
 
 #[test]
-fn regress_every_shard_of_a_mixed_choice_has_the_whole_batchs_columns() {
-    // A choice of a number and a word: a shard that drew only the number once had a float
-    // column where the others had text, and the merge refused the shards. The kinds now come
-    // from the dispersion, so every shard is text there and the merge equals the whole.
+fn regress_every_shard_of_a_word_choice_has_text_columns_and_a_mixed_choice_is_refused() {
+    // Column kinds come from the dispersion, not from what one shard drew, so every one-run
+    // shard of a choice of words is text and the merge equals the whole. A choice that mixes
+    // a number with a word is refused before any run: a numeric field takes no word (it ran,
+    // and every run that drew the word was invalid, with exit 0).
     let b = base("paper-longitudinal");
-    let values = vec![toml::Value::Float(1.4), toml::Value::String("heavy".into())];
-    let m = mc(&b, 40, vec![("cart.mass_kg", DistributionConfig::Choice(ChoiceConfig { values }))]);
+    let words = vec![toml::Value::String("dopri5".into()), toml::Value::String("dop853".into())];
+    let m = mc(&b, 20, vec![("solver.method", DistributionConfig::Choice(ChoiceConfig { values: words }))]);
     assert_eq!(m.numeric_inputs(), [false]);
-    let kinds: Vec<bool> = (0..40)
+    let kinds: Vec<bool> = (0..20)
         .map(|i| {
             let t = table_in_pool(1, &b, &m, i..i + 1);
-            matches!(t.column("cart.mass_kg"), Some(Values::Text(_)))
+            matches!(t.column("solver.method"), Some(Values::Text(_)))
         })
         .collect();
     assert!(kinds.iter().all(|&text| text), "every one-run shard has a text column: {kinds:?}");
-    // Some runs drew the number (so the old rule would have made their shard a float column).
-    let whole = table_in_pool(2, &b, &m, 0..40);
-    let Some(Values::Text(cells)) = whole.column("cart.mass_kg") else { panic!("text column") };
+    let whole = table_in_pool(2, &b, &m, 0..20);
+    let Some(Values::Text(cells)) = whole.column("solver.method") else { panic!("text column") };
     assert!(
-        cells.iter().any(|c| c.as_deref() == Some("1.4"))
-            && cells.iter().any(|c| c.as_deref() == Some("heavy"))
+        cells.iter().any(|c| c.as_deref() == Some("dopri5"))
+            && cells.iter().any(|c| c.as_deref() == Some("dop853"))
     );
+    let mixed = vec![toml::Value::Float(1.4), toml::Value::String("heavy".into())];
+    let cfg = MonteCarloConfig {
+        runs: 4,
+        seed: 1,
+        dispersions: vec![DispersionConfig {
+            path: "cart.mass_kg".into(),
+            distribution: DistributionConfig::Choice(ChoiceConfig { values: mixed }),
+        }],
+    };
+    let refused = MonteCarlo::new(&b, &cfg).unwrap_err().to_string();
+    assert!(refused.contains("`\"heavy\"` is not one"), "{refused}");
     let numeric = mc(
         &b,
         4,
@@ -179,4 +190,29 @@ fn regress_every_shard_of_a_mixed_choice_has_the_whole_batchs_columns() {
         )],
     );
     assert_eq!(numeric.numeric_inputs(), [true], "a choice of numbers is a number column");
+}
+
+#[test]
+fn regress_a_list_column_of_seeds_runs_each_seed_exactly() {
+    // A whole-number column is read as integers (it was read as floats, which the seed
+    // field refuses: every run of a seed list was refused). Each run then has its own seed's
+    // gusts: two seeds, two different top speeds.
+    use maglaunch::batch::sweep::RunList;
+    let b = base("mc-takeoff-dispersions");
+    let list = RunList::parse(&b, "seeds.csv", "wind.turbulence.seed\n5\n9007199254740991\n").unwrap();
+    let seeds: Vec<_> = list.rows.iter().map(|r| r[0].clone()).collect();
+    let int = |i| batch::ParamValue::Other(toml::Value::Integer(i));
+    assert_eq!(seeds, [int(5), int(9_007_199_254_740_991)]);
+    let opts = BatchOptions::default();
+    let speeds: Vec<f64> = list
+        .rows
+        .iter()
+        .map(|r| {
+            let m = batch::run_one(&b, &[(list.paths[0].clone(), r[0].clone())], &opts);
+            assert!(m.failure.is_none(), "{:?}", m.failure);
+            let at = batch::METRICS.iter().position(|m| m.name == "sep_t_s").unwrap();
+            m.values[at].unwrap()
+        })
+        .collect();
+    assert_ne!(speeds[0], speeds[1], "the seeds give different wind");
 }

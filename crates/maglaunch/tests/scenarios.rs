@@ -125,3 +125,27 @@ fn regress_overrides_are_validated_like_file_values() {
     assert!(e.to_string().contains("mass_gk"), "{e}");
     assert!(matches!(Scenario::load("no-such-preset", &[]), Err(ScenarioError::UnknownPreset { .. })));
 }
+
+#[test]
+fn regress_a_table_set_changes_only_the_keys_it_names() {
+    // `--set cart.com={x_m = 0.01}` used to replace the table, so the file's CoM height
+    // (33 mm) silently fell to its default 0 and the cart flew a different question.
+    let s = Scenario::load("paper-takeoff-calm", &["cart.com={x_m = 0.01}".to_string()]).unwrap();
+    let com = s.launch().unwrap().cart.com;
+    assert_eq!((com.x_m, com.height_m), (0.01, 0.033));
+    // A table the scenario does not have is set whole, at its defaults where it says nothing.
+    let t = Scenario::load("paper-takeoff-calm", &["wind.turbulence={w20_m_s = 6.0, seed = 3}".to_string()]);
+    let turbulence = t.unwrap().launch().unwrap().wind.turbulence.unwrap();
+    assert_eq!((turbulence.w20_m_s, turbulence.seed, turbulence.height_m), (6.0, 3, 10.0));
+}
+
+#[test]
+fn regress_the_last_row_is_at_the_end_time_at_any_output_rate() {
+    // At 1e-10 Hz the end time is far from any output instant; its row was dropped (the
+    // check compared against a spacing of 1e10 s), and the summary said 0 m in 0 s.
+    for rate in ["1e-10", "0.5", "1000"] {
+        let set = ["simulation.t_end_s=0.3".to_string(), format!("simulation.output_rate_hz={rate}")];
+        let run = maglaunch::scenario::load_simulation("paper-longitudinal", &set).unwrap().run().unwrap();
+        assert_eq!(run.cart.last().unwrap().t_s, 0.3, "at {rate} Hz");
+    }
+}

@@ -289,3 +289,38 @@ pub fn montecarlo_metadata(
     m.extend(origin::of(base, mc, opts));
     m
 }
+
+/// The problems of the batch tables a launch scenario carries (`[montecarlo]`, `[sweep]`,
+/// `[envelope]`), each checked against the scenario as `mc`, `sweep` and `envelope` would
+/// check it, all at once: `validate` calls a file valid only if every command that reads it
+/// would take it.
+pub fn table_problems(base: &Base) -> Vec<String> {
+    let Some(launch) = base.scenario().launch() else { return Vec::new() };
+    let mut problems = Vec::new();
+    if let Some(cfg) = &launch.montecarlo {
+        if let Err(e) = montecarlo::MonteCarlo::new(base, cfg) {
+            problems.push(e.to_string());
+        }
+    }
+    if let Some(cfg) = &launch.sweep {
+        let grids: Vec<_> = cfg.grid.iter().map(|g| sweep::Grid::parse(base, g)).collect();
+        problems.extend(grids.iter().filter_map(|g| g.as_ref().err()).map(|e| format!("[sweep] grid: {e}")));
+        if grids.iter().all(Result::is_ok) {
+            let grids = grids.into_iter().filter_map(Result::ok).collect();
+            if let Err(e) = sweep::Sweep::new(base, None, grids) {
+                problems.push(format!("[sweep] grid: {e}"));
+            }
+        }
+    }
+    if let Some(env) = &launch.envelope {
+        match base.path(&env.param) {
+            Err(e) => problems.push(format!("[envelope] param: {e}")),
+            Ok(p) if !base.accepts(&p, &ParamValue::Number(env.lo)) => problems.push(format!(
+                "[envelope] param: `{p}` does not take the number {} (an envelope varies a number)",
+                env.lo
+            )),
+            Ok(_) => {}
+        }
+    }
+    problems
+}

@@ -10,7 +10,7 @@
 //! truncation to `[lo, hi]` by rejection), uniform on `[lo, hi)`,
 //! triangular, whole numbers uniform on `lo..=hi`, and an equally likely choice from a list.
 
-use super::params::{Base, ParamPath, ParamValue};
+use super::params::{Base, ParamPath, ParamValue, MAX_EXACT_WHOLE};
 use super::RunInputs;
 use crate::scenario::config::{
     ChoiceConfig, DistributionConfig, IntegerConfig, MonteCarloConfig, NormalConfig, TriangularConfig,
@@ -64,6 +64,10 @@ impl MonteCarlo {
         if !(1..=MAX_RUNS).contains(&cfg.runs) {
             problem("montecarlo.runs".into(), cfg.runs.to_string(), "1 to 100000000");
         }
+        if i64::try_from(cfg.seed).is_err() {
+            // The resolved scenario a plan's shards read back is TOML, whose integers are i64.
+            problem("montecarlo.seed".into(), cfg.seed.to_string(), "0 to 9223372036854775807 (2^63 - 1)");
+        }
         let (mut paths, mut draws, set) = (Vec::new(), Vec::new(), base.set_paths());
         for (k, d) in cfg.dispersions.iter().enumerate() {
             let at = format!("montecarlo.dispersion[{k}]");
@@ -92,12 +96,14 @@ impl MonteCarlo {
                 );
                 continue;
             }
-            match draw_of(base, &path, &d.distribution) {
+            let draw =
+                draw_of(base, &path, &d.distribution).map_err(|(value, allowed)| (value, allowed.to_owned()));
+            match draw.and_then(|draw| fits_field(base, &path, &d.distribution, draw)) {
                 Ok(draw) => {
                     paths.push(path);
                     draws.push(draw);
                 }
-                Err((value, allowed)) => problem(at, value, allowed),
+                Err((value, allowed)) => problem(at, value, &allowed),
             }
         }
         if cfg.dispersions.is_empty() {
@@ -143,6 +149,50 @@ impl MonteCarlo {
 }
 
 type Bad = (String, &'static str);
+
+/// `draw` if every value it may give is a value of the field at `path` (checked before any
+/// run: a uniform on a seed would make every run invalid): continuous draws need a field that
+/// takes fractions, whole draws one that takes whole numbers (and stay within what the runs
+/// table holds exactly), and every choice is a value of the field.
+fn fits_field(
+    base: &Base,
+    path: &ParamPath,
+    d: &DistributionConfig,
+    draw: Draw,
+) -> Result<Draw, (String, String)> {
+    let problem = |allowed: String| Err((as_written(d), allowed));
+    match d {
+        DistributionConfig::Normal(_)
+        | DistributionConfig::Uniform(_)
+        | DistributionConfig::Triangular(_) => {
+            if !base.accepts(path, &ParamValue::Number(0.5)) {
+                return problem(format!(
+                    "a distribution of whole numbers (`integer = {{ lo, hi }}`): `{path}` takes whole numbers only"
+                ));
+            }
+        }
+        DistributionConfig::Integer(IntegerConfig { lo, hi }) => {
+            if lo.unsigned_abs() > MAX_EXACT_WHOLE.unsigned_abs()
+                || hi.unsigned_abs() > MAX_EXACT_WHOLE.unsigned_abs()
+            {
+                return problem(format!(
+                    "whole numbers within +-{MAX_EXACT_WHOLE} (2^53 - 1, what the runs table keeps exactly)"
+                ));
+            }
+            if !base.accepts(path, &ParamValue::Other(toml::Value::Integer(*lo))) {
+                return problem(format!(
+                    "a distribution of values `{path}` takes (it takes no whole number)"
+                ));
+            }
+        }
+        DistributionConfig::Choice(ChoiceConfig { values }) => {
+            if let Some(v) = values.iter().find(|v| !base.accepts(path, &ParamValue::Other((*v).clone()))) {
+                return problem(format!("values `{path}` takes (`{v}` is not one)"));
+            }
+        }
+    }
+    Ok(draw)
+}
 
 /// A distribution as the scenario writes it (`normal = { sd = -0.1 }`), for messages.
 fn as_written(d: &DistributionConfig) -> String {

@@ -40,6 +40,10 @@ impl std::fmt::Display for ParamPath {
     }
 }
 
+/// The largest whole number a batch input may be: 2^53 - 1, the last one the runs table's
+/// 64-bit float columns keep exactly (a seed beyond it would be recorded as another seed).
+pub const MAX_EXACT_WHOLE: i64 = (1 << 53) - 1;
+
 /// A value one run gives one input: a number (grids, dispersions) or any scenario value
 /// (a choice from a list: a string, a boolean, a number).
 #[derive(Debug, Clone, PartialEq)]
@@ -127,6 +131,10 @@ impl Base {
             return Err(bad("names a file read at load time; a batch cannot vary it".into()));
         }
         let keys = p.keys();
+        let numbers = keys.iter().filter(|k| k.parse::<usize>().is_ok());
+        if let Some(reason) = numbers.map(|k| crate::scenario::array_index(k)).find_map(Result::err) {
+            return Err(bad(reason));
+        }
         let parent = keys.split_last().map_or(&[][..], |(_, parent)| parent);
         if !parent.is_empty() {
             if let Err(missing) = self.lookup(parent) {
@@ -157,14 +165,15 @@ impl Base {
     }
 
     /// The base table's node at `keys`; on a miss, the index of the first key that is not
-    /// there (0 for no keys). A key indexes a table, a number an array.
+    /// there (0 for no keys). A key indexes a table, a number an array (in its one spelling,
+    /// as `--set` takes it).
     fn lookup(&self, keys: &[&str]) -> Result<&toml::Value, usize> {
         let (first, rest) = keys.split_first().ok_or(0usize)?;
         let mut node = self.table.get(*first).ok_or(0usize)?;
         for (i, key) in rest.iter().enumerate() {
             let child = match node {
                 toml::Value::Table(t) => t.get(*key),
-                toml::Value::Array(a) => key.parse::<usize>().ok().and_then(|k| a.get(k)),
+                toml::Value::Array(a) => crate::scenario::array_index(key).ok().and_then(|k| a.get(k)),
                 _ => None,
             };
             node = child.ok_or(i + 1)?;

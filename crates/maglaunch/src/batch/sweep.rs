@@ -3,7 +3,7 @@
 //! file whose header names the paths and whose rows are the runs' values), or a list crossed
 //! with a grid.
 
-use super::params::{Base, ParamPath, ParamValue};
+use super::params::{Base, ParamPath, ParamValue, MAX_EXACT_WHOLE};
 use super::RunInputs;
 use crate::scenario::ScenarioError;
 
@@ -41,10 +41,22 @@ impl Grid {
         if n > 1 && hi == lo {
             return Err(bad("LO and HI are equal: use N = 1 for one value"));
         }
+        if n == 1 && hi != lo {
+            return Err(bad("a grid of N = 1 is the one value LO: give HI = LO (HI would not run)"));
+        }
+        if !(hi - lo).is_finite() {
+            return Err(bad("HI - LO must be a finite number (the spacing of the values)"));
+        }
         let path = base.path(path)?;
         let whole = whole_number_field(base, &path, spec)?;
         let grid = Self { path, lo, hi, n, whole };
-        if whole && (0..n).any(|i| grid.value(i).fract() != 0.0 || grid.value(i).abs() > MAX_EXACT_INTEGER) {
+        // Beyond 2^53 - 1 a float no longer tells neighbouring whole numbers apart: LO or HI
+        // read as 2^53 may have been written 2^53 + 1.
+        let exact = MAX_EXACT_WHOLE as f64;
+        if whole && (lo.abs() > exact || hi.abs() > exact) {
+            return Err(bad("the field takes whole numbers: LO and HI must lie within +-(2^53 - 1)"));
+        }
+        if whole && (0..n).any(|i| grid.value(i).fract() != 0.0) {
             return Err(bad(
                 "the field takes whole numbers: LO, HI and the spacing (HI - LO) / (N - 1) must be whole",
             ));
@@ -74,8 +86,11 @@ impl Grid {
     }
 }
 
-/// Largest whole number an `f64` holds exactly (2^53).
-const MAX_EXACT_INTEGER: f64 = 9_007_199_254_740_992.0;
+/// Whether the field at `path` takes whole numbers and no fractions (a seed, a count).
+fn takes_only_whole_numbers(base: &Base, path: &ParamPath) -> bool {
+    !base.accepts(path, &ParamValue::Number(1.5))
+        && base.accepts(path, &ParamValue::Other(toml::Value::Integer(1)))
+}
 
 /// Whether the field at `path` takes whole numbers only (`false`: any number); an error if it
 /// takes no number at all (a grid varies numbers: a word or a flag goes into a `--list`).
@@ -131,13 +146,20 @@ impl RunList {
         if let Some(message) = repeated_column(&paths) {
             return Err(bad(message));
         }
+        // A whole-number column's cells are read as integers, exactly (a seed beyond 2^53
+        // included); a fraction there stays a number, which the field then refuses.
+        let whole: Vec<bool> = paths.iter().map(|p| takes_only_whole_numbers(base, p)).collect();
+        let cell = |text: &str, whole: bool| match text.trim().parse::<i64>() {
+            Ok(i) if whole => ParamValue::Other(toml::Value::Integer(i)),
+            _ => ParamValue::parse(text),
+        };
         let mut rows = Vec::new();
         for (line, record) in reader.records().enumerate() {
             let record = record.map_err(|e| bad(format!("row {}: {e}", line + 1)))?;
             if rows.len() == MAX_RUNS {
                 return Err(bad(format!("the list has more than {MAX_RUNS} runs (the limit)")));
             }
-            rows.push(record.iter().map(ParamValue::parse).collect());
+            rows.push(record.iter().zip(&whole).map(|(text, whole)| cell(text, *whole)).collect());
         }
         if rows.is_empty() {
             return Err(bad("the list has no runs".into()));
@@ -156,6 +178,14 @@ impl RunList {
             let mut number_ok = None;
             for (r, row) in self.rows.iter().enumerate() {
                 let value = &row[c];
+                if let ParamValue::Other(toml::Value::Integer(i)) = value {
+                    if i.unsigned_abs() > MAX_EXACT_WHOLE.unsigned_abs() {
+                        return Err(format!(
+                            "row {}, column `{path}`: `{i}` is beyond +-{MAX_EXACT_WHOLE} (2^53 - 1, the largest whole number the runs table keeps exactly)",
+                            r + 1
+                        ));
+                    }
+                }
                 if let ParamValue::Number(x) = value {
                     if !x.is_finite() {
                         return Err(format!(

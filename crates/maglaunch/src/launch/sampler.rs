@@ -53,7 +53,9 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
         // The state at the end time is part of the output even between two output instants.
         let dt_s = 1.0 / rate_hz;
         let last_on_grid_s = (t_end_s * rate_hz + 1e-9).floor() * dt_s;
-        if t_end_s - last_on_grid_s > 1e-9 * dt_s && t_end_s > t0_s {
+        // Off the grid by more than rounding (of the grid's spacing, or of the end time itself
+        // when the spacing is longer than the run).
+        if t_end_s - last_on_grid_s > 1e-9 * dt_s.min(t_end_s.abs()) && t_end_s > t0_s {
             extra_s.push(t_end_s);
         }
         extra_s.sort_by(f64::total_cmp);

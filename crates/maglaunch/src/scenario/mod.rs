@@ -28,8 +28,8 @@ mod validate;
 pub use build::{table_inputs, BuildError};
 pub use config::{FreeFlightConfig, ScenarioConfig};
 pub use error::ScenarioError;
-pub(crate) use overrides::parse_value;
 pub use overrides::{apply_override, apply_override_value, override_path};
+pub(crate) use overrides::{array_index, parse_value};
 pub use resources::{ResourceError, Resources};
 pub use validate::{Problem, ValidationError};
 

@@ -4,7 +4,8 @@
 //!
 //! `path` is dotted (`cart.mass_kg`, `solver.rtol`, `initial.velocity_m_s.0` for an array
 //! element). `value` is a TOML value (`1.5`, `true`, `"dopri5"`, `[1, 2, 3]`); a bare word that
-//! is not valid TOML is taken as a string (`solver.method=dopri5`).
+//! is not valid TOML is taken as a string (`solver.method=dopri5`). A table value is set key by
+//! key into a table already there (`cart.com={x_m = 0.01}` keeps the file's `height_m`).
 
 use super::error::ScenarioError;
 use toml::{Table, Value};
@@ -55,12 +56,17 @@ fn set_path(mut node: &mut Value, keys: &[&str], value: Value) -> Result<(), Str
         let last = k + 1 == keys.len();
         node = match node {
             Value::Table(t) if last => {
-                t.insert((*key).to_owned(), value);
+                match t.get_mut(*key) {
+                    Some(existing) => merge(existing, value),
+                    None => {
+                        t.insert((*key).to_owned(), value);
+                    }
+                }
                 return Ok(());
             }
             Value::Table(t) => t.entry((*key).to_owned()).or_insert_with(|| Value::Table(Table::new())),
             Value::Array(a) => {
-                let i: usize = key.parse().map_err(|_| format!("`{key}` indexes an array: use a number"))?;
+                let i = array_index(key)?;
                 let len = a.len();
                 let slot =
                     a.get_mut(i).ok_or_else(|| format!("index {i} is past the array's {len} elements"))?;
@@ -74,6 +80,36 @@ fn set_path(mut node: &mut Value, keys: &[&str], value: Value) -> Result<(), Str
         };
     }
     Err("the path has no keys".into())
+}
+
+/// Sets `value` over `existing`: a table into a table key by key (`--set cart.com={x_m =
+/// 0.01}` changes `x_m` and keeps the file's `height_m`: a set changes what it names, never
+/// what it leaves out), anything else in its place (an array is replaced whole).
+fn merge(existing: &mut Value, value: Value) {
+    match (existing, value) {
+        (Value::Table(old), Value::Table(new)) => {
+            for (key, v) in new {
+                match old.get_mut(&key) {
+                    Some(e) => merge(e, v),
+                    None => {
+                        old.insert(key, v);
+                    }
+                }
+            }
+        }
+        (existing, value) => *existing = value,
+    }
+}
+
+/// The array element a path key names: a number written as the scenario's paths write it
+/// (`0`, `12`), so that one element has one spelling (`00` and `+0` would name `0` under
+/// another path, and slip past the checks that an input is set or varied only once).
+pub(crate) fn array_index(key: &str) -> Result<usize, String> {
+    match key.parse::<usize>() {
+        Ok(i) if i.to_string() == key => Ok(i),
+        Ok(i) => Err(format!("`{key}` indexes an array: write it as {i}")),
+        Err(_) => Err(format!("`{key}` indexes an array: use a number")),
+    }
 }
 
 /// A `--set` value: any TOML value (`1.5`, `true`, `[0.0, 1.0]`, `{ ... }`); anything else is

@@ -54,10 +54,18 @@ impl ScenarioConfig {
 }
 
 /// A scenario's name: it labels outputs, reports and cluster jobs, so it is one line of
-/// printable text (a newline in it would start a new line of a generated script).
+/// printable text (a newline in it would start a new line of a generated script); it is also
+/// the default output directory's name (`out/NAME`), so it holds no path separator and is not
+/// `.` or `..` (a shared scenario must not make `run` write outside `out/`).
 fn check_name(c: &mut Checker, name: &str) {
     let printable = !name.trim().is_empty() && !name.chars().any(char::is_control) && name.len() <= 200;
-    c.check("name", format!("{name:?}"), printable, "a non-empty line of printable text, at most 200 bytes");
+    let one_directory = !name.contains(['/', '\\']) && !matches!(name.trim(), "." | "..");
+    c.check(
+        "name",
+        format!("{name:?}"),
+        printable && one_directory,
+        "a non-empty line of printable text, at most 200 bytes, without `/` or `\\`, not `.` or `..`",
+    );
 }
 
 fn check_cart(c: &mut Checker, cart: &CartConfig) {
