@@ -12,6 +12,7 @@
 
 mod dense;
 mod error;
+mod graze;
 mod integrator;
 mod options;
 mod roots;

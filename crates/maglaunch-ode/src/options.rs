@@ -46,7 +46,7 @@ pub struct Options<const N: usize> {
     pub method: Method,
     pub tolerances: Tolerances<N>,
     /// Upper bound on |h|; also bounds how far apart two roots of one event function may be
-    /// and still both be seen.
+    /// and still both be seen (without a cap, [`graze_check`](Self::graze_check) sees them).
     pub max_step_s: f64,
     /// First step; chosen by Hairer's heuristic when `None`.
     pub initial_step_s: Option<f64>,
@@ -56,6 +56,11 @@ pub struct Options<const N: usize> {
     pub tstops_s: Vec<f64>,
     /// Absolute time tolerance of event location.
     pub event_time_tol_s: f64,
+    /// Whether each step's event functions are also checked between its ends for a graze (a
+    /// zero its ends do not show: one more event evaluation per step, the dense output only
+    /// where a graze is suspected). On by default; [`max_step`](Self::max_step) with a finite
+    /// cap turns it off, the cap bounding how close two roots may be and still be seen.
+    pub graze_check: bool,
 }
 
 impl<const N: usize> Options<N> {
@@ -68,12 +73,14 @@ impl<const N: usize> Options<N> {
             max_steps: 1_000_000,
             tstops_s: Vec::new(),
             event_time_tol_s: 1e-12,
+            graze_check: true,
         }
     }
 
     #[must_use]
     pub fn max_step(mut self, h_s: f64) -> Self {
         self.max_step_s = h_s;
+        self.graze_check = !h_s.is_finite();
         self
     }
 

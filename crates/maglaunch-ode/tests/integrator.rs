@@ -283,3 +283,70 @@ fn analytic_hermite_rows_are_exact_for_a_cubic_and_fourth_order() {
     let p = observed_order(&errs);
     assert!((p - 4.0).abs() < 0.4, "Hermite rows: observed order {p:.2}, errors {errs:?}");
 }
+
+/// A damped oscillator kicked by a train of smooth pulses (a cart over magnet joints):
+/// `x'' + 2 z w x' + w^2 x = sum_k exp(-((t - k T) / s)^2)`.
+struct PulseTrain;
+impl OdeSystem<2> for PulseTrain {
+    fn rhs(&self, t: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
+        let (period, width) = (0.005, 0.0002);
+        let k = (t / period).round();
+        let pulse = (-((t - k * period) / width).powi(2)).exp();
+        let w = 2.0 * std::f64::consts::PI * 8.0;
+        dydt[0] = y[1];
+        dydt[1] = pulse - 2.0 * 0.06 * w * y[1] - w * w * y[0];
+    }
+}
+
+#[test]
+fn analytic_the_step_controller_does_not_alternate_through_a_pulse_train() {
+    // Between pulses the steps grow, at each pulse they shrink: an elementary controller
+    // (h err^(-1/8)) rejects nearly every other step there (0.40 rejected per accepted on this
+    // problem); the PI controller damps that alternation (0.20). The result stays accurate: the same
+    // run at a tolerance 100 times tighter agrees within the looser tolerance's scale.
+    let loose =
+        solve(&PulseTrain, Options::new(Method::Dop853, 1e-8, 1e-10), 0.0, [0.0, 0.0], 1.0, &[]).unwrap();
+    let tight =
+        solve(&PulseTrain, Options::new(Method::Dop853, 1e-10, 1e-12), 0.0, [0.0, 0.0], 1.0, &[]).unwrap();
+    let ratio = loose.stats.steps_rejected as f64 / loose.stats.steps_accepted as f64;
+    assert!(loose.stats.steps_accepted > 400, "{:?}", loose.stats);
+    assert!(ratio < 0.25, "rejected / accepted = {ratio:.3} ({:?})", loose.stats);
+    assert!(
+        (loose.y[0] - tight.y[0]).abs() < 1e-8 && (loose.y[1] - tight.y[1]).abs() < 1e-7,
+        "{:?} {:?}",
+        loose.y,
+        tight.y
+    );
+}
+
+/// Uniform acceleration: `h'' = 2` from `h(0) = 24.99, h'(0) = -10`, so `h = (t - 5)^2 - 0.01`:
+/// below ground only for 4.9 < t < 5.1, a graze a step of a second jumps over.
+struct Grazing;
+impl OdeSystem<2> for Grazing {
+    fn rhs(&self, _t: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
+        dydt[0] = y[1];
+        dydt[1] = 2.0;
+    }
+    fn events(&self) -> &[EventSpec] {
+        &[EventSpec { direction: Direction::Falling, terminal: true }]
+    }
+    fn event_values(&self, _t: f64, y: &[f64; 2], out: &mut [f64]) {
+        out[0] = y[0];
+    }
+}
+
+#[test]
+fn analytic_a_grazed_ground_contact_is_found_without_a_step_cap() {
+    // The solution is a polynomial the method integrates exactly, so the steps grow to seconds
+    // and the ends of the step over t = 5 are both above ground. Without a cap the graze check
+    // finds the contact at t = 4.9; with a 1 s cap it is missed (both roots in one step), which
+    // is what the cap's documentation says.
+    let sol =
+        solve(&Grazing, Options::new(Method::Dop853, 1e-8, 1e-10), 0.0, [24.99, -10.0], 20.0, &[]).unwrap();
+    assert!(sol.stats.steps_accepted < 20, "steps of seconds: {:?}", sol.stats);
+    assert_eq!(sol.events.len(), 1, "{:?}", sol.events);
+    assert!((sol.t_s - 4.9).abs() < 1e-9, "contact at {}", sol.t_s);
+    let capped = Options::new(Method::Dop853, 1e-8, 1e-10).max_step(1.0);
+    let missed = solve(&Grazing, capped, 0.0, [24.99, -10.0], 20.0, &[]).unwrap();
+    assert!(missed.events.is_empty() && missed.t_s == 20.0, "{:?} at {}", missed.events, missed.t_s);
+}

@@ -216,3 +216,19 @@ fn regress_a_list_column_of_seeds_runs_each_seed_exactly() {
         .collect();
     assert_ne!(speeds[0], speeds[1], "the seeds give different wind");
 }
+
+#[test]
+fn regress_a_turbulent_montecarlo_is_bit_identical_on_one_and_two_threads() {
+    // Each run's turbulence seed is drawn; its wind is a function of the seed and time alone,
+    // so the thread a run lands on changes nothing.
+    let b = base("mc-takeoff-dispersions");
+    let seeds =
+        DistributionConfig::Integer(maglaunch::scenario::config::IntegerConfig { lo: 1, hi: 1_000_000 });
+    let m = mc(&b, 8, vec![("wind.turbulence.seed", seeds)]);
+    let one = table_in_pool(1, &b, &m, 0..8);
+    let two = table_in_pool(2, &b, &m, 0..8);
+    assert_eq!(one.to_parquet().unwrap(), two.to_parquet().unwrap(), "1 and 2 threads");
+    let sep = one.column("sep_t_s").and_then(Values::floats).unwrap();
+    let distinct: std::collections::BTreeSet<u64> = sep.iter().flatten().map(|t| t.to_bits()).collect();
+    assert_eq!(distinct.len(), 8, "every seed its own gusts: {sep:?}");
+}

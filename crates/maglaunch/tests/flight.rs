@@ -6,7 +6,8 @@ use maglaunch::launch::free_flight::FreeFlight;
 use maglaunch::launch::UavObservation;
 use maglaunch::launch::{Event, Plan, RowInterpolation, RunResult, Simulation, SolverSettings};
 use maglaunch::models::atmosphere::isa_density_kg_m3;
-use maglaunch::models::wind::{dryden, WindField};
+use maglaunch::models::turbulence::{SpectrumForm, Turbulence, TurbulenceSpec};
+use maglaunch::models::wind::WindField;
 use maglaunch::vehicle::uav::Uav;
 use maglaunch_ode::{Method, OdeSystem};
 use nalgebra::{DMatrix, UnitQuaternion, Vector3};
@@ -219,7 +220,17 @@ fn regress_same_seed_same_turbulent_flight() {
     let t = trim(&Uav::bullit());
     let fly = |seed: u64| {
         let wind = WindField {
-            turbulence: Some(dryden(START_HEIGHT_M, 6.0, t.speed, 6.0, 100.0, seed)),
+            turbulence: Some(Turbulence::new(
+                TurbulenceSpec {
+                    form: SpectrumForm::Dryden,
+                    height_m: START_HEIGHT_M,
+                    w20_m_s: 6.0,
+                    airspeed_m_s: t.speed,
+                    max_frequency_hz: 20.0,
+                    components: 64,
+                },
+                seed,
+            )),
             ..WindField::calm()
         };
         fly(&FreeFlight::new(Uav::bullit(), wind, G, 0.0), state(&t, 0.0, 0.0), 5.0, 20.0).uav

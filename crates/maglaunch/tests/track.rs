@@ -5,6 +5,7 @@
 
 use maglaunch::analysis::modes::modes;
 use maglaunch::launch::RunStatus;
+use maglaunch::models::track_profile::{Joints, TrackProfile};
 use maglaunch::scenario::load_simulation;
 use std::f64::consts::PI;
 
@@ -54,16 +55,14 @@ fn xval_the_joints_excite_the_heave_mode_at_v_equal_f_times_pitch_as_the_linear_
     let r = modes(&load_simulation("paper-longitudinal", &base).unwrap(), 0.0).unwrap();
     let heave = r.modes.iter().find(|m| m.kind == "oscillatory" && m.main_motion() == "heave").unwrap();
     let (f_n, zeta, height) = (heave.natural_frequency_hz, heave.damping_ratio, r.trim.height_m);
+    // c1 of the rails the run meets (the model's dip shape, sampled over one pitch).
+    let joints = Joints { pitch_m: PITCH_M, depth_m: DEPTH_M, width_m: WIDTH_M };
+    let rails = TrackProfile::new(Some(joints), (0.0, 0.0), (0.1, 1.0), 1);
     let n = 20_000;
     let c1 = (0..n)
         .map(|i| {
             let s = -0.5 * PITCH_M + PITCH_M * (i as f64 + 0.5) / n as f64;
-            let h = if s.abs() < 0.5 * WIDTH_M {
-                -0.5 * DEPTH_M * (1.0 + (2.0 * PI * s / WIDTH_M).cos())
-            } else {
-                0.0
-            };
-            h * (2.0 * PI * s / PITCH_M).cos()
+            rails.at(s).height_m * (2.0 * PI * s / PITCH_M).cos()
         })
         .sum::<f64>()
         * 2.0
@@ -135,5 +134,19 @@ fn analytic_thrust_ripple_follows_the_pole_pitch() {
         .to_vec();
         let run = load_simulation("paper-longitudinal", &set).unwrap().run().unwrap();
         assert!((run.cart[0].thrust_n - expect).abs() < 1e-9, "{} at x = {x}", run.cart[0].thrust_n);
+    }
+}
+
+#[test]
+fn regress_smooth_disturbances_cost_few_rejected_steps() {
+    // The mark: rejected steps below 20 % of accepted ones on the rough track and in
+    // turbulence (with a raised-cosine joint, a cubic rail table and the elementary step
+    // controller 95 %; with the sampled Dryden wind 137 %). Seen: 19 % and 1.5 %.
+    for preset in ["takeoff-rough-track", "mc-takeoff-dispersions"] {
+        let run = load_simulation(preset, &[]).unwrap().run().unwrap();
+        let s = &run.solver;
+        let ratio = s.steps_rejected as f64 / s.steps_accepted as f64;
+        assert!(ratio < 0.2, "{preset}: {} rejected for {} accepted", s.steps_rejected, s.steps_accepted);
+        assert!(s.phases.iter().all(|w| w.rough_model.is_none()), "{preset}: {:?}", s.phases);
     }
 }

@@ -153,4 +153,13 @@ fn print_summary(run: &RunResult) {
         s.rhs_evals,
         s.wall_s * 1e3
     );
+    for w in s.phases.iter().filter(|w| w.rejected_per_accepted > maglaunch::launch::ROUGH_RATIO) {
+        let model = w.rough_model.map_or(String::new(), |m| {
+            format!(": most of the force change across them is model `{m}`'s, an input of which is not smooth at the step size")
+        });
+        println!(
+            "  note: phase {:?} rejected {} steps against {} accepted (over 1 in 3){model}",
+            w.phase, w.steps_rejected, w.steps_accepted
+        );
+    }
 }

@@ -24,7 +24,7 @@ pub mod takeoff;
 pub use dynamics::{BuiltCartModels, CartDynamics, CartModels, ModelSections, CART_STATE_LEN};
 pub use error::RunError;
 pub use events::{Event, EventRecord, Meaning, SeparationReason};
-pub use phase::{PhaseKind, PhaseRecord, SolverSettings};
+pub use phase::{PhaseKind, PhaseRecord, PhaseWork, SolverSettings, ROUGH_RATIO};
 pub use progress::StepProgress;
 pub use rows::{Observation, RowBuffers, UavObservation, UavRow};
 pub use run::{status_of, Plan, RunResult, RunStatus, Simulation, SolverReport};

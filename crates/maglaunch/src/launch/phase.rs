@@ -57,6 +57,74 @@ pub struct PhaseRecord {
     pub ended_by: Option<Event>,
 }
 
+/// The integration work of one phase, as `summary.json`'s solver block lists it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhaseWork {
+    pub phase: PhaseKind,
+    pub rhs_evals: usize,
+    pub steps_accepted: usize,
+    pub steps_rejected: usize,
+    /// Rejected steps per accepted one (0 for a phase that took no step).
+    pub rejected_per_accepted: f64,
+    /// Where more than one step in three is rejected ([`ROUGH_RATIO`]): the model across whose
+    /// force most of the change over the rejected steps falls, the likely owner of an input
+    /// that is not smooth at the step size (a kink in a sampled wind, a jump in a table).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rough_model: Option<&'static str>,
+}
+
+impl PhaseWork {
+    fn of(phase: PhaseKind, stats: Stats, rough_model: Option<&'static str>) -> Self {
+        let ratio = if stats.steps_accepted == 0 {
+            0.0
+        } else {
+            stats.steps_rejected as f64 / stats.steps_accepted as f64
+        };
+        Self {
+            phase,
+            rhs_evals: stats.rhs_evals,
+            steps_accepted: stats.steps_accepted,
+            steps_rejected: stats.steps_rejected,
+            rejected_per_accepted: ratio,
+            rough_model,
+        }
+    }
+}
+
+/// Rejected steps per accepted one above which a phase's input is called rough. Smooth
+/// inputs stay near 0.1 under the PI controller (calm takeoff 0.03, Dryden turbulence 0.02, a
+/// rough track of smooth joints 0.19); a slope jumping every 5 ms (the old sampled wind)
+/// gives 0.5, a square wave 0.34. (More rejected than accepted, the first mark, was
+/// what the elementary controller gave such inputs: 1.37 on the old sampled wind.)
+pub const ROUGH_RATIO: f64 = 1.0 / 3.0;
+
+/// A step's start and end, `(t, y)` each.
+type StepEnds<const N: usize> = ((f64, [f64; N]), (f64, [f64; N]));
+
+/// Steps with rejections kept for tracing a rough input: their starts and ends.
+const ROUGH_SAMPLES: usize = 64;
+
+/// The model with the largest force change summed over the `steps` (start and end states).
+fn rough_model<P: Phase<N> + ?Sized, const N: usize>(
+    phase: &P,
+    steps: &[StepEnds<N>],
+) -> Option<&'static str> {
+    let mut change: Vec<(&'static str, f64)> = Vec::new();
+    for ((ta, ya), (tb, yb)) in steps {
+        let (a, b) = (phase.model_forces_n(*ta, ya), phase.model_forces_n(*tb, yb));
+        for ((name, fa), (_, fb)) in a.iter().zip(&b) {
+            let d = (fb - fa).abs();
+            match change.iter_mut().find(|(n, _)| n == name) {
+                Some((_, total)) => *total += d,
+                None => change.push((name, d)),
+            }
+        }
+    }
+    let (name, total) =
+        change.into_iter().filter(|(_, d)| d.is_finite()).max_by(|a, b| a.1.total_cmp(&b.1))?;
+    (total > 0.0).then_some(name)
+}
+
 fn event_name<S: serde::Serializer>(e: &Option<Event>, s: S) -> Result<S::Ok, S::Error> {
     match e {
         Some(e) => s.serialize_some(e.name()),
@@ -76,6 +144,9 @@ pub(crate) struct Recorder<'p> {
     pub events: Vec<EventRecord>,
     pub phases: Vec<PhaseRecord>,
     pub stats: Stats,
+    /// Each phase's work, in the order the phases ran (one taken back and run again counts
+    /// twice: the work was done).
+    pub work: Vec<PhaseWork>,
     pub integrating: Duration,
 }
 
@@ -265,15 +336,20 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     opts.max_steps = s.max_steps;
     let rows = (span.output_rate_hz, span.rows);
     let mut stepper = SampledStepper::starting_at(phase, opts, (t0_s, y0), span.t_end_s, rows, also_at_s)?;
+    let mut rough_steps = Vec::new();
     let outcome = loop {
+        let (before, rejected_before) = ((stepper.t_s(), *stepper.state()), stepper.stats().steps_rejected);
         let step = stepper.step();
+        if stepper.stats().steps_rejected > rejected_before && rough_steps.len() < ROUGH_SAMPLES {
+            rough_steps.push((before, (stepper.t_s(), *stepper.state())));
+        }
         if let Some(p) = rec.progress {
             p.note(stepper.t_s());
         }
         let outcome = match step {
             Ok(o) => o,
             Err(e) => {
-                add_stats(rec, &stepper);
+                add_stats(rec, phase, &stepper, &rough_steps);
                 let culprit = match e.state() {
                     Some(state) if state.len() == N => {
                         let y: [f64; N] = state.try_into().expect("length checked");
@@ -297,7 +373,7 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
             StepOutcome::Terminal(hit) => break Some((phase.event(hit.index), hit.t_s)),
         }
     };
-    add_stats(rec, &stepper);
+    add_stats(rec, phase, &stepper, &rough_steps);
     match outcome {
         None => {
             record.end_s = stepper.t_s();
@@ -308,8 +384,19 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     }
 }
 
-fn add_stats<P: OdeSystem<N>, const N: usize>(rec: &mut Recorder<'_>, stepper: &SampledStepper<'_, P, N>) {
-    rec.add_work(stepper.stats(), stepper.integrating());
+/// Counts the phase's work; where it rejects more than [`ROUGH_RATIO`] steps per accepted
+/// one, traces the rough input to a model (see [`PhaseWork::rough_model`]).
+fn add_stats<P: Phase<N>, const N: usize>(
+    rec: &mut Recorder<'_>,
+    phase: &P,
+    stepper: &SampledStepper<'_, P, N>,
+    rough_steps: &[StepEnds<N>],
+) {
+    let stats = stepper.stats();
+    rec.add_work(stats, stepper.integrating());
+    let work = PhaseWork::of(phase.kind(), stats, None);
+    let rough = (work.rejected_per_accepted > ROUGH_RATIO).then(|| rough_model(phase, rough_steps)).flatten();
+    rec.work.push(PhaseWork { rough_model: rough, ..work });
 }
 
 /// Ends a phase on a terminal event: recorded, and an error if the model has no answer there.
@@ -356,5 +443,93 @@ mod tests {
         y[10] = f64::NAN;
         let c = culprit::<BODY_STATE_LEN, CartDynamics>(cart, 0.0, &y).unwrap();
         assert!(c.contains("non-finite force"), "{c}");
+    }
+
+    /// An oscillator forced by noise sampled at 200 Hz and interpolated linearly (as the old
+    /// sampled turbulence was): its slope jumps every 5 ms, an input that is not smooth, and
+    /// the work report names its model.
+    struct SquareWave;
+    impl OdeSystem<2> for SquareWave {
+        fn rhs(&self, t: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
+            dydt[0] = y[1];
+            dydt[1] = -y[0] + square(t);
+        }
+    }
+    fn square(t: f64) -> f64 {
+        // A fixed pseudo-random sample per 5 ms node (splitmix64 of its index), in [-1, 1].
+        let sample = |k: u64| {
+            let mut z = k.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            (z ^ (z >> 31)) as f64 / u64::MAX as f64 * 2.0 - 1.0
+        };
+        let r = t * 200.0;
+        let k = r.floor();
+        let f = r - k;
+        sample(k as u64) * (1.0 - f) + sample(k as u64 + 1) * f
+    }
+    impl Phase<2> for SquareWave {
+        fn kind(&self) -> PhaseKind {
+            PhaseKind::Cart
+        }
+        fn event(&self, _: usize) -> Event {
+            unreachable!("no events")
+        }
+        fn record(&self, _: f64, _: &[f64; 2], _: &mut Recorder<'_>) {}
+        fn tstops_s(&self) -> Vec<f64> {
+            Vec::new()
+        }
+        fn model_forces_n(&self, t_s: f64, y: &[f64; 2]) -> Vec<(&'static str, f64)> {
+            vec![("spring", y[0].abs()), ("sampled noise", 2.0 + square(t_s))]
+        }
+    }
+
+    #[test]
+    fn regress_a_phase_that_rejects_many_steps_names_the_rough_model() {
+        let solver = SolverSettings {
+            method: Method::Dop853,
+            rtol: 1e-8,
+            atol: 1e-10,
+            max_step_s: f64::INFINITY,
+            max_steps: 100_000,
+        };
+        let span = Span { t_end_s: 1.0, output_rate_hz: 10.0, rows: Default::default(), solver };
+        let mut rec = Recorder::default();
+        run_phase(&SquareWave, (0.0, [0.0, 0.0]), &span, false, &[], &mut rec).unwrap();
+        let w = &rec.work[0];
+        assert!(w.rejected_per_accepted > ROUGH_RATIO, "{w:?}");
+        assert_eq!(w.rough_model, Some("sampled noise"), "{w:?}");
+        assert!((w.rejected_per_accepted - w.steps_rejected as f64 / w.steps_accepted as f64).abs() < 1e-15);
+        // The same oscillator unforced: smooth, few rejections and no model named.
+        let mut calm = Recorder::default();
+        let smooth = Smooth;
+        run_phase(&smooth, (0.0, [1.0, 0.0]), &span, false, &[], &mut calm).unwrap();
+        assert!(
+            calm.work[0].steps_rejected * 5 < calm.work[0].steps_accepted
+                && calm.work[0].rough_model.is_none()
+        );
+    }
+
+    struct Smooth;
+    impl OdeSystem<2> for Smooth {
+        fn rhs(&self, _: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
+            dydt[0] = y[1];
+            dydt[1] = -y[0];
+        }
+    }
+    impl Phase<2> for Smooth {
+        fn kind(&self) -> PhaseKind {
+            PhaseKind::Cart
+        }
+        fn event(&self, _: usize) -> Event {
+            unreachable!("no events")
+        }
+        fn record(&self, _: f64, _: &[f64; 2], _: &mut Recorder<'_>) {}
+        fn tstops_s(&self) -> Vec<f64> {
+            Vec::new()
+        }
+        fn model_forces_n(&self, _: f64, y: &[f64; 2]) -> Vec<(&'static str, f64)> {
+            vec![("spring", y[0].abs())]
+        }
     }
 }

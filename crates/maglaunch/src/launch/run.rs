@@ -86,6 +86,8 @@ pub struct SolverReport {
     pub rhs_evals: usize,
     pub steps_accepted: usize,
     pub steps_rejected: usize,
+    /// Each phase's work, with its rejected steps per accepted one.
+    pub phases: Vec<super::PhaseWork>,
     /// Seconds spent integrating (steps and dense output); not written to summary.json.
     #[serde(skip)]
     pub wall_s: f64,
@@ -262,6 +264,7 @@ impl Simulation {
                 rhs_evals: rec.stats.rhs_evals,
                 steps_accepted: rec.stats.steps_accepted,
                 steps_rejected: rec.stats.steps_rejected,
+                phases: rec.work,
                 wall_s: rec.integrating.as_secs_f64(),
             },
             thrust_profile,

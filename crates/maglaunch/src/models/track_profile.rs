@@ -5,22 +5,36 @@
 //! ```text
 //!   rail top height (up):   h(x) = joints(x) + sum_i a_i cos(2 pi n_i x + phi_i)
 //!   rail centre (right):    l(x) =             sum_j b_j cos(2 pi n_j x + psi_j)
-//!   joints(x) = -d (1 + cos(2 pi s / w)) / 2   for |s| < w / 2, else 0,
-//!               s = x - p round(x / p)          (a smooth dip of depth d, width w, every p m)
+//!   joints(x) = -d g(2 pi x / p),  g(theta) = (e^(k (cos theta - 1)) - e^(-2k)) / (1 - e^(-2k))
+//!               (a dip of depth d at every joint, level 0 midway, C-infinity; k set so that its
+//!               full width at half depth is w / 2, as for a raised cosine of length w; w = p
+//!               is the raised cosine over the whole pitch, the k -> 0 limit)
 //!   a_i = sqrt(2 S_v dn), b_j = sqrt(2 S_l dn)  (a one-sided PSD S, flat over the band)
 //! ```
 //!
-//! The random parts are sums of `HARMONICS` cosines evenly spaced in spatial frequency `n`
-//! (cycles/m) over `[1/lambda_max, 1/lambda_min]`, with phases from a ChaCha8 stream of the
+//! The random parts are sums of `HARMONICS` cosines, one in each of equal bins of spatial
+//! frequency `n` (cycles/m) over `[1/lambda_max, 1/lambda_min]`, at a frequency drawn uniformly
+//! in its bin (the flat PSD's own density, so the expected power in any band is S times its
+//! width, and the rails do not repeat) with a phase, both from a ChaCha8 stream of the
 //! scenario's seed: the same seed gives the same rails. Their variance is `S (n_max - n_min)`.
 //! A support's gap is measured from the local rail top, its offset from the local rail
 //! centre, and their rates include `h'(x) dx/dt` and `l'(x) dx/dt`.
 //!
+//! Evaluation: the random parts are tabulated along the track once per process (value, slope
+//! and curvature at nodes 1/10 of the shortest wavelength apart, by rotating each harmonic's
+//! phasor from node to node: one complex product, no `sin_cos`, per harmonic and node) and
+//! interpolated by quintic Hermite polynomials, C2 across nodes (1.4e-6 of the amplitude at the
+//! shortest wavelength); the joints are evaluated directly. Both are smooth enough for the
+//! integrator to step across (a raised cosine's curvature jumps at its ends, a cubic table's
+//! at every node: each rejected steps).
+//!
 //! Units SI: heights m, PSD m^2 per cycle/m (m^3). Validity: irregularities small against the
 //! gap (micrometres to a fraction of a millimetre) and wavelengths long against a support's
 //! width (the support averages nothing over them). WARNING: a flat PSD in a band is a simple
-//! stand-in for a measured track spectrum; one profile for both rails (no cross-level).
+//! stand-in for a measured track spectrum; one profile for both rails (no cross-level); the
+//! joints' dip shape is a smooth stand-in for the measured field dip at a magnet joint.
 
+use super::spectral::cos_turns;
 use rand::{Rng, SeedableRng};
 
 /// Cosines per random profile.
@@ -42,33 +56,109 @@ pub struct Joints {
     pub width_m: f64,
 }
 
+/// The joints' dip shape `g(theta)` with its concentration `k` (see the module docs) and its
+/// normalisation `e^(-2k) / (1 - e^(-2k))`, computed once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct DipShape {
+    kappa: f64,
+    scale: f64,
+}
+
+/// Below this concentration `g` is evaluated with `expm1` (no cancellation as k -> 0); above
+/// it `e - 1` loses at most 2^-52 of `scale`, far below a micrometre's rounding.
+const SMALL_KAPPA: f64 = 0.5;
+
+/// Above this concentration `e^(k (1 + c))` could overflow and `e^(-2k)` (below 1e-260) is
+/// dropped: `g = e^(k (c - 1))`.
+const NARROW_KAPPA: f64 = 300.0;
+
+impl DipShape {
+    fn new(kappa: f64) -> Self {
+        let scale = if kappa == 0.0 { 0.0 } else { (-2.0 * kappa).exp() / -(-2.0 * kappa).exp_m1() };
+        Self { kappa, scale }
+    }
+
+    /// The concentration whose dip is `width_m / 2` wide at half depth over `pitch_m`.
+    fn for_width(width_m: f64, pitch_m: f64) -> Self {
+        let theta_half = std::f64::consts::PI * width_m / (2.0 * pitch_m);
+        if theta_half >= std::f64::consts::FRAC_PI_2 {
+            return Self::new(0.0);
+        }
+        // g(theta_half) falls with k from (1 + cos theta_half) / 2 > 1/2 at k = 0: bisect.
+        let (mut lo, mut hi) = (0.0, 4.0 / (1.0 - theta_half.cos()) + 1.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if Self::new(mid).g(theta_half.cos()).0 > 0.5 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Self::new(0.5 * (lo + hi))
+    }
+
+    /// `(g, dg/dtheta / (-sin theta))` at `cos theta`: `g = scale (e^(k (1 + c)) - 1)`, the
+    /// module's `g` with `e^(-2k)` taken out.
+    #[inline]
+    fn g(&self, cos_theta: f64) -> (f64, f64) {
+        let k = self.kappa;
+        if k == 0.0 {
+            return (0.5 * (1.0 + cos_theta), 0.5);
+        }
+        if k > NARROW_KAPPA {
+            let e = (k * (cos_theta - 1.0)).exp();
+            return (e, k * e);
+        }
+        let x = k * (1.0 + cos_theta);
+        let e = x.exp();
+        let rise = if k < SMALL_KAPPA { x.exp_m1() } else { e - 1.0 };
+        (self.scale * rise, self.scale * k * e)
+    }
+}
+
 /// The rails' vertical and lateral deviations along the track (`Default`: straight and level).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackProfile {
-    joints: Option<Joints>,
+    joints: Option<(Joints, DipShape)>,
     vertical: Vec<Harmonic>,
     lateral: Vec<Harmonic>,
     /// No joints and no random parts (fixed at construction: the context asks in every RHS
     /// call, and three tests there cost 1 % of a cart RHS).
     flat: bool,
-    /// The random parts tabulated along the track (value and slope at every node, cubic
-    /// Hermite between): 256 cosines per support and RHS call would cost more than the
-    /// rest of the cart's right-hand side.
+    /// The random parts tabulated along the track (value, slope and curvature at every node,
+    /// quintic Hermite between): 256 cosines per support and RHS call would cost more than
+    /// the rest of the cart's right-hand side.
     table: Option<std::sync::Arc<Table>>,
 }
 
-/// `(h, h', l, l')` at `x0 + i dx`.
+/// `[h, h', h'', l, l', l'']` at `x0 + i dx`.
 #[derive(Debug, Clone, PartialEq)]
 struct Table {
     x0_m: f64,
     dx_m: f64,
-    nodes: Vec<[f64; 4]>,
+    nodes: Vec<[f64; 6]>,
 }
 
-/// Node spacing of the table: 1/50 of the shortest wavelength.
-const NODES_PER_WAVELENGTH: f64 = 50.0;
+/// Node spacing of the table: 1/10 of the shortest wavelength (quintic Hermite: an error of
+/// `(k dx)^6 / 46080`, 1.4e-6 of the amplitude there).
+const NODES_PER_WAVELENGTH: f64 = 10.0;
+
+/// Nodes between exact re-seedings of a rotated phasor (its rounding grows with the steps).
+const RESEED_NODES: usize = 64;
 
 impl Table {
+    /// The sums at `n` nodes from `x0_m`, `dx_m` apart: each harmonic's phasor rotated node
+    /// to node.
+    fn build(x0_m: f64, dx_m: f64, n: usize, vertical: &[Harmonic], lateral: &[Harmonic]) -> Self {
+        let mut nodes = vec![[0.0; 6]; n];
+        let (v, l) = (sums_at_nodes(x0_m, dx_m, n, vertical), sums_at_nodes(x0_m, dx_m, n, lateral));
+        for ((node, v), l) in nodes.iter_mut().zip(&v).zip(&l) {
+            *node = [v[0], v[1], v[2], l[0], l[1], l[2]];
+        }
+        Self { x0_m, dx_m, nodes }
+    }
+
+    /// `[h, h', l, l']` at `x_m`, if inside the table.
     fn at(&self, x_m: f64) -> Option<[f64; 4]> {
         let r = (x_m - self.x0_m) / self.dx_m;
         if !(r >= 0.0 && r < (self.nodes.len() - 1) as f64) {
@@ -78,15 +168,66 @@ impl Table {
         let t = r - i as f64;
         let (a, b) = (&self.nodes[i], &self.nodes[i + 1]);
         let (t2, t3) = (t * t, t * t * t);
-        let (h00, h10, h01, h11) =
-            (2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + t, -2.0 * t3 + 3.0 * t2, t3 - t2);
-        let (d00, d10, d01, d11) =
-            (6.0 * t2 - 6.0 * t, 3.0 * t2 - 4.0 * t + 1.0, -6.0 * t2 + 6.0 * t, 3.0 * t2 - 2.0 * t);
+        let (t4, t5) = (t3 * t, t3 * t2);
+        // Quintic Hermite basis (value, slope, curvature at each end) and its derivative.
+        let h = [
+            1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5,
+            t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5,
+            0.5 * (t2 - 3.0 * t3 + 3.0 * t4 - t5),
+            10.0 * t3 - 15.0 * t4 + 6.0 * t5,
+            -4.0 * t3 + 7.0 * t4 - 3.0 * t5,
+            0.5 * (t3 - 2.0 * t4 + t5),
+        ];
+        let d = [
+            -30.0 * t2 + 60.0 * t3 - 30.0 * t4,
+            1.0 - 18.0 * t2 + 32.0 * t3 - 15.0 * t4,
+            0.5 * (2.0 * t - 9.0 * t2 + 12.0 * t3 - 5.0 * t4),
+            30.0 * t2 - 60.0 * t3 + 30.0 * t4,
+            -12.0 * t2 + 28.0 * t3 - 15.0 * t4,
+            0.5 * (3.0 * t2 - 8.0 * t3 + 5.0 * t4),
+        ];
         let dx = self.dx_m;
-        let value = |v: usize, d: usize| h00 * a[v] + h10 * dx * a[d] + h01 * b[v] + h11 * dx * b[d];
-        let slope = |v: usize, d: usize| (d00 * a[v] + d01 * b[v]) / dx + d10 * a[d] + d11 * b[d];
-        Some([value(0, 1), slope(0, 1), value(2, 3), slope(2, 3)])
+        let ends =
+            |v: usize| [a[v], dx * a[v + 1], dx * dx * a[v + 2], b[v], dx * b[v + 1], dx * dx * b[v + 2]];
+        let dot = |w: &[f64; 6], e: &[f64; 6]| w.iter().zip(e).map(|(w, e)| w * e).sum::<f64>();
+        let (ev, el) = (ends(0), ends(3));
+        Some([dot(&h, &ev), dot(&d, &ev) / dx, dot(&h, &el), dot(&d, &el) / dx])
     }
+}
+
+/// Harmonics rotated side by side (independent phasors: their products pipeline and
+/// vectorise).
+const LANES: usize = 4;
+
+/// `[sum a cos, -sum a k sin, -sum a k^2 cos]` of `harmonics` at `n` nodes from `x0_m`,
+/// `dx_m` apart: the phasor of each harmonic rotated by `e^(i k dx)` from node to node, and
+/// set exactly every [`RESEED_NODES`] nodes.
+fn sums_at_nodes(x0_m: f64, dx_m: f64, n: usize, harmonics: &[Harmonic]) -> Vec<[f64; 3]> {
+    let mut out = vec![[0.0; 3]; n];
+    for start in (0..out.len()).step_by(RESEED_NODES) {
+        let chunk_len = RESEED_NODES.min(n - start);
+        let x_start = x0_m + start as f64 * dx_m;
+        for group in harmonics.chunks(LANES) {
+            let lane = |f: &dyn Fn(&Harmonic) -> f64| -> [f64; LANES] {
+                std::array::from_fn(|j| group.get(j).map_or(0.0, f))
+            };
+            let (a, ak, ak2) = (lane(&|c| c.amplitude_m), lane(&|c| c.amplitude_m * c.k_rad_m), lane(&|c| c.amplitude_m * c.k_rad_m * c.k_rad_m));
+            let rotation: [(f64, f64); LANES] = std::array::from_fn(|j| group.get(j).map_or((0.0, 1.0), |c| (c.k_rad_m * dx_m).sin_cos()));
+            let mut phasor: [(f64, f64); LANES] =
+                std::array::from_fn(|j| group.get(j).map_or((0.0, 1.0), |c| (c.k_rad_m * x_start + c.phase_rad).sin_cos()));
+            for node in &mut out[start..start + chunk_len] {
+                for j in 0..LANES {
+                    let (s, co) = phasor[j];
+                    node[0] += a[j] * co;
+                    node[1] -= ak[j] * s;
+                    node[2] -= ak2[j] * co;
+                    let (rs, rc) = rotation[j];
+                    phasor[j] = (s * rc + co * rs, co * rc - s * rs);
+                }
+            }
+        }
+    }
+    out
 }
 
 /// The deviations at one point: rail top height (up) and its slope, rail centre (right) and
@@ -99,7 +240,8 @@ pub struct Deviation {
     pub lateral_slope: f64,
 }
 
-/// A random band-limited profile of one-sided PSD `psd_m3`.
+/// A random band-limited profile of one-sided PSD `psd_m3`: one cosine per equal bin, at a
+/// frequency uniform in its bin.
 fn random_profile(
     psd_m3: f64,
     wavelengths_m: (f64, f64),
@@ -111,10 +253,13 @@ fn random_profile(
     let (n_lo, n_hi) = (1.0 / wavelengths_m.1, 1.0 / wavelengths_m.0);
     let dn = (n_hi - n_lo) / HARMONICS as f64;
     (0..HARMONICS)
-        .map(|i| Harmonic {
-            k_rad_m: 2.0 * std::f64::consts::PI * (n_lo + (i as f64 + 0.5) * dn),
-            amplitude_m: (2.0 * psd_m3 * dn).sqrt(),
-            phase_rad: rng.random_range(0.0..2.0 * std::f64::consts::PI),
+        .map(|i| {
+            let within: f64 = rng.random();
+            Harmonic {
+                k_rad_m: 2.0 * std::f64::consts::PI * (n_lo + (i as f64 + within) * dn),
+                amplitude_m: (2.0 * psd_m3 * dn).sqrt(),
+                phase_rad: rng.random_range(0.0..2.0 * std::f64::consts::PI),
+            }
         })
         .collect()
 }
@@ -140,6 +285,7 @@ impl TrackProfile {
         let vertical = random_profile(psd_m3.0, wavelengths_m, &mut rng);
         let lateral = random_profile(psd_m3.1, wavelengths_m, &mut rng);
         let flat = joints.is_none() && vertical.is_empty() && lateral.is_empty();
+        let joints = joints.map(|j| (j, DipShape::for_width(j.width_m, j.pitch_m)));
         Self { joints, vertical, lateral, flat, table: None }
     }
 
@@ -168,14 +314,7 @@ impl TrackProfile {
             TABLES.lock().ok().and_then(|t| t.iter().find(|(k, _)| *k == key).map(|(_, t)| t.clone()));
         let table = cached.unwrap_or_else(|| {
             let n = ((x_m.1 - x_m.0) / dx_m).ceil() as usize + 2;
-            let nodes = (0..n)
-                .map(|i| {
-                    let x = x_m.0 + i as f64 * dx_m;
-                    let ((h, dh), (l, dl)) = (sum(&self.vertical, x), sum(&self.lateral, x));
-                    [h, dh, l, dl]
-                })
-                .collect();
-            let t = std::sync::Arc::new(Table { x0_m: x_m.0, dx_m, nodes });
+            let t = std::sync::Arc::new(Table::build(x_m.0, dx_m, n, &self.vertical, &self.lateral));
             if let Ok(mut all) = TABLES.lock() {
                 if all.len() >= 8 {
                     all.remove(0);
@@ -214,13 +353,14 @@ impl TrackProfile {
                 [h, dh, l, dl]
             }
         };
-        if let Some(j) = &self.joints {
-            let s = x_m - j.pitch_m * (x_m / j.pitch_m).round();
-            if s.abs() < 0.5 * j.width_m {
-                let arg = 2.0 * std::f64::consts::PI * s / j.width_m;
-                h -= 0.5 * j.depth_m * (1.0 + arg.cos());
-                dh += 0.5 * j.depth_m * arg.sin() * 2.0 * std::f64::consts::PI / j.width_m;
-            }
+        if let Some((j, shape)) = &self.joints {
+            // theta = 2 pi x / p; the shape's cosine and sine by the exact-everywhere kernel.
+            let turns = x_m / j.pitch_m;
+            let (cos_theta, sin_theta) = (cos_turns(turns), cos_turns(turns - 0.25));
+            let (g, slope_factor) = shape.g(cos_theta);
+            h -= j.depth_m * g;
+            // dg/dx = -slope_factor sin(theta) 2 pi / p.
+            dh += j.depth_m * slope_factor * sin_theta * std::f64::consts::TAU / j.pitch_m;
         }
         Deviation { height_m: h, height_slope: dh, lateral_m: l, lateral_slope: dl }
     }
@@ -249,20 +389,60 @@ mod tests {
     }
 
     #[test]
-    fn analytic_joint_dips_repeat_at_the_pitch_with_their_depth_and_a_consistent_slope() {
+    fn analytic_joint_dips_repeat_at_the_pitch_with_their_depth_width_and_a_consistent_slope() {
         let p = TrackProfile::new(
             Some(Joints { pitch_m: 0.25, depth_m: 1e-4, width_m: 0.05 }),
             (0.0, 0.0),
             (0.1, 1.0),
             1,
         );
-        assert_eq!(p.at(0.5).height_m, -1e-4, "the bottom of a dip at a joint");
-        assert_eq!(p.at(0.125).height_m, 0.0, "level between joints");
+        assert!(
+            (p.at(0.5).height_m + 1e-4).abs() < 1e-16,
+            "the bottom of a dip at a joint: {}",
+            p.at(0.5).height_m
+        );
+        assert!(p.at(0.125).height_m.abs() < 1e-16, "level midway between joints");
+        // Half depth at a quarter of the width either side, as a raised cosine of that width.
+        for x in [0.5 - 0.0125, 0.5 + 0.0125] {
+            assert!((p.at(x).height_m + 0.5e-4).abs() < 1e-12, "half depth at {x}: {}", p.at(x).height_m);
+        }
         assert!((p.at(0.51).height_m - p.at(0.26).height_m).abs() < 1e-18, "periodic");
-        for x in [0.49, 0.505, 0.52, 1.01] {
+        for x in [0.49, 0.505, 0.52, 1.01, 0.125] {
             let h = 1e-7;
             let fd = (p.at(x + h).height_m - p.at(x - h).height_m) / (2.0 * h);
             assert!((fd - p.at(x).height_slope).abs() < 1e-6, "slope at {x}");
+        }
+    }
+
+    #[test]
+    fn analytic_the_dip_is_smooth_and_a_pitch_wide_dip_is_the_raised_cosine() {
+        // C-infinity: the curvature (slope differences) has no jump anywhere, where the raised
+        // cosine's jumped by d (2 pi / w)^2 / 2 at its ends.
+        let p = TrackProfile::new(
+            Some(Joints { pitch_m: 0.1, depth_m: 2e-5, width_m: 0.02 }),
+            (0.0, 0.0),
+            (0.1, 1.0),
+            1,
+        );
+        let h = 1e-5;
+        let curvature = |x: f64| (p.at(x + h).height_slope - p.at(x - h).height_slope) / (2.0 * h);
+        let worst = (1..2000)
+            .map(|i| {
+                let x = 0.2 + 1e-4 * f64::from(i);
+                (curvature(x + 2e-5) - 2.0 * curvature(x) + curvature(x - 2e-5)).abs()
+            })
+            .fold(0.0, f64::max);
+        assert!(worst < 0.05, "second differences of the curvature: {worst}");
+        let wide = TrackProfile::new(
+            Some(Joints { pitch_m: 0.1, depth_m: 2e-5, width_m: 0.1 }),
+            (0.0, 0.0),
+            (0.1, 1.0),
+            1,
+        );
+        for i in 0..50 {
+            let x = 0.002 * f64::from(i);
+            let raised = -1e-5 * (1.0 + (std::f64::consts::TAU * x / 0.1).cos());
+            assert!((wide.at(x).height_m - raised).abs() < 1e-17, "x = {x}");
         }
     }
 
@@ -283,7 +463,8 @@ mod tests {
         assert!((l / n as f64 / (4.0 * expect) - 1.0).abs() < 0.05);
         assert_eq!(p, TrackProfile::new(None, (s_v, 4e-9), band, 7));
         assert_ne!(p, TrackProfile::new(None, (s_v, 4e-9), band, 8));
-        // The table agrees with the sums (value and slope) between its nodes, and outside it.
+        // The table (rotated phasors, quintic Hermite) agrees with the sums (value and slope)
+        // between its nodes, and outside it.
         let t = p.clone().tabulated((0.0, 20.0), band.0);
         for x in [0.0, 0.0013, 3.1, 19.99, 25.0] {
             let (a, b) = (p.at(x), t.at(x));

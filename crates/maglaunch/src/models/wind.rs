@@ -4,17 +4,15 @@
 //! - constant wind (a headwind blows against the launch: negative `x`);
 //! - the paper's half-sine gust (Eq. 9): `V = A sin(pi (t - t_s) / d)` for `t_s <= t <= t_s + d`;
 //! - the discrete 1-cosine gust (MIL-F-8785C 3.7.4 / CS-25.341): `V = A/2 (1 - cos(2 pi (t - t_s) / d))`;
-//! - Dryden turbulence, MIL-F-8785C low altitude (below 1000 ft): scale lengths
-//!   `L_w = h`, `L_u = L_v = h / (0.177 + 0.000823 h)^1.2` (h, L in ft) and intensities
-//!   `sigma_w = 0.1 W20`, `sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4`, generated
-//!   from a seeded random stream through first-order (u) and second-order (v, w) shaping
-//!   filters in Tustin-free exact discretisation at a fixed rate, then interpolated: the same
-//!   seed gives the same gusts, bit for bit, on any machine.
+//! - continuous turbulence (Dryden or von Karman, MIL-F-8785C low altitude): a smooth seeded
+//!   function of time, [`super::turbulence`].
 //!
 //! The gust and turbulence directions are along the track (x), vertical (h up) and lateral.
-//! WARNING: frozen-field effects are reduced to time series at the mean airspeed; Dryden is
-//! a statistical model of turbulence, not a measured gust.
+//! Turbulence is smooth in time; a half-sine gust has a kink at its ends (the 1-cosine gust
+//! is C1 there). WARNING: the wind is uniform in space (the
+//! same at the cart and the UAV); turbulence is a statistical model, not a measured gust.
 
+use super::turbulence::Turbulence;
 use nalgebra::Vector3;
 
 /// A deterministic gust shape along one direction.
@@ -50,29 +48,6 @@ impl Gust {
     }
 }
 
-/// Sampled turbulence velocities in T, at a fixed rate from t = 0.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Turbulence {
-    pub dt_s: f64,
-    pub samples_t: Vec<Vector3<f64>>,
-}
-
-impl Turbulence {
-    /// Linear interpolation between samples (zero outside the generated span).
-    pub fn at(&self, t_s: f64) -> Vector3<f64> {
-        if t_s < 0.0 || self.samples_t.len() < 2 {
-            return Vector3::zeros();
-        }
-        let r = t_s / self.dt_s;
-        let i = r.floor() as usize;
-        if i + 1 >= self.samples_t.len() {
-            return Vector3::zeros();
-        }
-        let f = r - i as f64;
-        self.samples_t[i] * (1.0 - f) + self.samples_t[i + 1] * f
-    }
-}
-
 /// The wind of a run: a constant part, gusts and turbulence, summed.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct WindField {
@@ -97,86 +72,6 @@ impl WindField {
         }
         v
     }
-}
-
-/// Dryden low-altitude intensities and scales: `((sigma_u, sigma_v, sigma_w), (L_u, L_v, L_w))`
-/// in m/s and m, for height `h_m` above ground and wind speed `w20_m_s` at 20 ft.
-pub fn dryden_low_altitude(h_m: f64, w20_m_s: f64) -> ((f64, f64, f64), (f64, f64, f64)) {
-    const FT: f64 = 0.3048;
-    let h_ft = (h_m / FT).clamp(10.0, 1000.0);
-    let denom = 0.177 + 0.000823 * h_ft;
-    let l_uv = h_ft / denom.powf(1.2) * FT;
-    let l_w = h_ft * FT;
-    let sigma_w = 0.1 * w20_m_s;
-    let sigma_uv = sigma_w / denom.powf(0.4);
-    ((sigma_uv, sigma_uv, sigma_w), (l_uv, l_uv, l_w))
-}
-
-/// The seeded standard-normal stream of a turbulence series: ChaCha8 keyed by the seed
-/// (`rand_chacha`, the same stream on any machine) through `rand_distr`'s normal sampler.
-struct NormalStream(rand_chacha::ChaCha8Rng);
-
-impl NormalStream {
-    fn new(seed: u64) -> Self {
-        Self(rand::SeedableRng::seed_from_u64(seed))
-    }
-
-    fn normal(&mut self) -> f64 {
-        rand_distr::Distribution::sample(&rand_distr::StandardNormal, &mut self.0)
-    }
-}
-
-/// First-order Dryden filter for the longitudinal component: `sigma sqrt(2 L / (pi V)) /
-/// (1 + L/V s)`, as the exact AR(1) discretisation of its Ornstein-Uhlenbeck process.
-fn first_order(sigma: f64, l: f64, v: f64, dt: f64, n: usize, noise: &mut NormalStream) -> Vec<f64> {
-    let a = (-v * dt / l).exp();
-    let b = sigma * (1.0 - a * a).sqrt();
-    let mut x = sigma * noise.normal();
-    (0..n)
-        .map(|_| {
-            let out = x;
-            x = a * x + b * noise.normal();
-            out
-        })
-        .collect()
-}
-
-/// Second-order Dryden component (v, w): `(1 + sqrt(3) tau s) / (1 + tau s)^2`, tau = L/V,
-/// realised as `y = sqrt(3) z + (1 - sqrt(3)) lag(z)` with `z = lag(w)` and each lag the exact
-/// discretisation of `1 / (1 + tau s)` under a held input; scaled so that its stationary
-/// variance (the sum of its squared impulse response) is `sigma^2`.
-fn second_order(sigma: f64, l: f64, v: f64, dt: f64, n: usize, noise: &mut NormalStream) -> Vec<f64> {
-    let a = (-dt * v / l).exp();
-    let s3 = 3f64.sqrt();
-    let step = |state: &mut (f64, f64), w: f64| {
-        state.0 = a * state.0 + (1.0 - a) * w;
-        state.1 = a * state.1 + (1.0 - a) * state.0;
-        s3 * state.0 + (1.0 - s3) * state.1
-    };
-    let horizon = (40.0 * l / (v * dt)).ceil() as usize + 10;
-    let mut imp = (0.0, 0.0);
-    let var: f64 = (0..horizon).map(|k| step(&mut imp, if k == 0 { 1.0 } else { 0.0 }).powi(2)).sum();
-    let scale = if var > 0.0 { sigma / var.sqrt() } else { 0.0 };
-    let mut state = (0.0, 0.0);
-    for _ in 0..horizon {
-        step(&mut state, noise.normal()); // start in the stationary regime
-    }
-    (0..n).map(|_| scale * step(&mut state, noise.normal())).collect()
-}
-
-/// Dryden turbulence for `duration_s` at `rate_hz`, for an airspeed `v_m_s`, from `seed`.
-pub fn dryden(h_m: f64, w20_m_s: f64, v_m_s: f64, duration_s: f64, rate_hz: f64, seed: u64) -> Turbulence {
-    let ((su, sv, sw), (lu, lv, lw)) = dryden_low_altitude(h_m, w20_m_s);
-    let dt = 1.0 / rate_hz;
-    let n = (duration_s * rate_hz).ceil() as usize + 2;
-    let v = v_m_s.max(1.0);
-    let mut noise = NormalStream::new(seed);
-    let u = first_order(su, lu, v, dt, n, &mut noise);
-    let lateral = second_order(sv, lv, v, dt, n, &mut noise);
-    let vertical = second_order(sw, lw, v, dt, n, &mut noise);
-    // Components along the track (x), lateral (y) and vertical (up, so -z in T).
-    let samples_t = (0..n).map(|k| Vector3::new(u[k], lateral[k], -vertical[k])).collect();
-    Turbulence { dt_s: dt, samples_t }
 }
 
 /// A gust axis name as a track-frame unit vector (`h` is up, so -z).
@@ -207,29 +102,5 @@ mod tests {
         assert!(g.speed_m_s(3.31).abs() < 1e-12);
         let c = Gust { shape: GustShape::OneMinusCosine, ..g };
         assert!((c.speed_m_s(2.8) - 5.0).abs() < 1e-12 && c.speed_m_s(2.3).abs() < 1e-12);
-    }
-
-    #[test]
-    fn regress_same_seed_same_turbulence_bit_for_bit() {
-        let a = dryden(10.0, 7.0, 20.0, 30.0, 100.0, 42);
-        let b = dryden(10.0, 7.0, 20.0, 30.0, 100.0, 42);
-        let c = dryden(10.0, 7.0, 20.0, 30.0, 100.0, 43);
-        assert_eq!(a, b);
-        assert_ne!(a, c);
-    }
-
-    #[test]
-    fn xval_dryden_intensities_match_mil_f_8785c() {
-        // At 10 m (32.8 ft) with W20 = 7 m/s: sigma_w = 0.7 m/s, sigma_u = 0.7 / (0.177 +
-        // 0.000823 * 32.8)^0.4 = 1.322 m/s. The generated series over 600 s carries those
-        // standard deviations within 15 % (sampling error of correlated noise).
-        let ((su, _, sw), _) = dryden_low_altitude(10.0, 7.0);
-        assert!((sw - 0.7).abs() < 1e-12 && (su - 1.3220).abs() < 1e-3, "{su}");
-        let t = dryden(10.0, 7.0, 20.0, 600.0, 50.0, 7);
-        let sd = |f: &dyn Fn(&Vector3<f64>) -> f64| {
-            (t.samples_t.iter().map(|v| f(v).powi(2)).sum::<f64>() / t.samples_t.len() as f64).sqrt()
-        };
-        assert!((sd(&|v| v.x) / su - 1.0).abs() < 0.15, "sigma_u {}", sd(&|v| v.x));
-        assert!((sd(&|v| v.z) / sw - 1.0).abs() < 0.15, "sigma_w {}", sd(&|v| v.z));
     }
 }

@@ -27,8 +27,9 @@ use crate::models::registry::BuildContext;
 use crate::models::stabiliser::ControlLaw;
 use crate::models::suspension::Suspension;
 use crate::models::track_profile::{Joints, TrackProfile};
+use crate::models::turbulence::{SpectrumForm, Turbulence, TurbulenceSpec};
 use crate::models::uav_aero::Controls;
-use crate::models::wind::{dryden, gust_direction_t, Gust, GustShape, WindField};
+use crate::models::wind::{gust_direction_t, Gust, GustShape, WindField};
 use crate::models::SUPPORT_COUNT;
 use crate::vehicle::cart::Cart;
 use crate::vehicle::uav::Uav;
@@ -90,7 +91,7 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
         gravity: Gravity { g_m_s2: cfg.simulation.gravity_m_s2 },
         levitation: suspension,
         contact: contact(&cfg.track),
-        wind: wind_field(&cfg.wind, cfg.simulation.t_end_s),
+        wind: wind_field(&cfg.wind),
         payload: None,
     };
     let section_ctx = BuildContext {
@@ -161,12 +162,8 @@ pub(super) fn free_flight(cfg: &FreeFlightConfig) -> Result<Simulation, BuildErr
         s.rates_deg_s,
     );
     let sim = &cfg.simulation;
-    let system = FreeFlight::new(
-        uav(&cfg.uav)?,
-        wind_field(&cfg.wind, sim.t_end_s),
-        sim.gravity_m_s2,
-        sim.site_altitude_m,
-    );
+    let system =
+        FreeFlight::new(uav(&cfg.uav)?, wind_field(&cfg.wind), sim.gravity_m_s2, sim.site_altitude_m);
     Ok(Simulation {
         name: cfg.name.clone(),
         plan: Plan::FreeFlight(Box::new(system)),
@@ -409,7 +406,9 @@ fn body_state(
     y
 }
 
-fn wind_field(w: &WindConfig, t_end_s: f64) -> WindField {
+/// The wind of a run: a function of time alone (the turbulence of a seed is the same whatever
+/// the run's length, output rate or phases).
+fn wind_field(w: &WindConfig) -> WindField {
     let [x, y, h] = w.constant_m_s;
     let gusts = w
         .gusts
@@ -425,8 +424,21 @@ fn wind_field(w: &WindConfig, t_end_s: f64) -> WindField {
             direction_t: gust_direction_t(&g.axis).unwrap_or_else(Vector3::x),
         })
         .collect();
-    let turbulence =
-        w.turbulence.map(|t| dryden(t.height_m, t.w20_m_s, t.airspeed_m_s, t_end_s + 1.0, 200.0, t.seed));
+    let turbulence = w.turbulence.map(|t| {
+        let form = match t.model {
+            TurbulenceModelConfig::Dryden => SpectrumForm::Dryden,
+            TurbulenceModelConfig::VonKarman => SpectrumForm::VonKarman,
+        };
+        let spec = TurbulenceSpec {
+            form,
+            height_m: t.height_m,
+            w20_m_s: t.w20_m_s,
+            airspeed_m_s: t.airspeed_m_s,
+            max_frequency_hz: t.max_frequency_hz,
+            components: usize::try_from(t.components).unwrap_or(usize::MAX),
+        };
+        Turbulence::new(spec, t.seed)
+    });
     WindField { constant_t_m_s: Vector3::new(x, y, -h), gusts, turbulence }
 }
 
@@ -468,7 +480,7 @@ fn solver_settings(s: &SolverConfig) -> SolverSettings {
         },
         rtol: s.rtol,
         atol: s.atol,
-        max_step_s: s.max_step_s,
+        max_step_s: s.max_step_s.unwrap_or(f64::INFINITY),
         max_steps: usize::try_from(s.max_steps).unwrap_or(usize::MAX),
     }
 }

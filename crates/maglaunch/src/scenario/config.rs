@@ -565,7 +565,11 @@ pub struct SolverConfig {
     pub method: MethodConfig,
     pub rtol: f64,
     pub atol: f64,
-    pub max_step_s: f64,
+    /// A cap on the step (none by default: the tolerances set the steps). With a cap, two roots
+    /// of one event function that far apart or more are both seen; without one, every step's
+    /// event functions are also checked between its ends for a graze.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_step_s: Option<f64>,
     /// Most steps one phase may take: a run that needs more stops with a numerical failure
     /// (its time and state), and a step cap that would need more is refused up front.
     pub max_steps: u64,
@@ -573,7 +577,7 @@ pub struct SolverConfig {
 
 impl Default for SolverConfig {
     fn default() -> Self {
-        Self { method: MethodConfig::Dop853, rtol: 1e-8, atol: 1e-10, max_step_s: 0.01, max_steps: 1_000_000 }
+        Self { method: MethodConfig::Dop853, rtol: 1e-8, atol: 1e-10, max_step_s: None, max_steps: 1_000_000 }
     }
 }
 
@@ -698,10 +702,23 @@ fn default_gust_axis() -> String {
     "x".into()
 }
 
-/// Dryden turbulence (MIL-F-8785C low altitude).
+/// The spectrum of continuous turbulence.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum TurbulenceModelConfig {
+    #[default]
+    Dryden,
+    VonKarman,
+}
+
+/// Continuous turbulence (MIL-F-8785C low altitude), Dryden or von Karman, synthesised as a
+/// smooth function of time (`models::turbulence`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TurbulenceConfig {
+    /// `dryden` or `von_karman`.
+    #[serde(default)]
+    pub model: TurbulenceModelConfig,
     /// Wind speed at 20 ft, m/s.
     pub w20_m_s: f64,
     pub seed: u64,
@@ -711,6 +728,12 @@ pub struct TurbulenceConfig {
     /// Airspeed the spatial scales are converted to time at.
     #[serde(default = "default_turbulence_speed")]
     pub airspeed_m_s: f64,
+    /// The highest frequency synthesised, Hz (the spectrum above it is left out).
+    #[serde(default = "default_turbulence_max_frequency")]
+    pub max_frequency_hz: f64,
+    /// Cosines per axis.
+    #[serde(default = "default_turbulence_components")]
+    pub components: u64,
 }
 
 fn default_turbulence_height() -> f64 {
@@ -720,6 +743,19 @@ fn default_turbulence_height() -> f64 {
 fn default_turbulence_speed() -> f64 {
     20.0
 }
+
+fn default_turbulence_max_frequency() -> f64 {
+    TURBULENCE_MAX_FREQUENCY_HZ
+}
+
+fn default_turbulence_components() -> u64 {
+    64
+}
+
+/// The default band of turbulence, Hz: the PSD is checked to 20 Hz; above 50 Hz the
+/// wavelengths at 20 m/s (0.4 m) are shorter than the UAV's span, which a point model of the
+/// air's velocity cannot represent.
+pub const TURBULENCE_MAX_FREQUENCY_HZ: f64 = 20.0;
 
 /// The wind, in the track frame: `[x, y, h]` (x with the launch: positive is a tailwind).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]

@@ -148,7 +148,9 @@ const DECLARED: &[(&str, &str)] = &[
     ("wind.gusts.*.duration_s", "s"),
     ("wind.gusts.*.start_s", "s"),
     ("wind.turbulence.airspeed_m_s", "m/s"),
+    ("wind.turbulence.components", ""),
     ("wind.turbulence.height_m", "m"),
+    ("wind.turbulence.max_frequency_hz", "Hz"),
     ("wind.turbulence.seed", ""),
     ("wind.turbulence.w20_m_s", "m/s"),
 ];

@@ -319,27 +319,31 @@ fn check_simulation(c: &mut Checker, s: &SimulationConfig) {
 fn check_solver(c: &mut Checker, s: &SolverConfig, t_end_s: f64) {
     c.within("solver.rtol", s.rtol, 1e-14, 1e-2, "finite and in [1e-14, 1e-2]");
     c.within("solver.atol", s.atol, f64::MIN_POSITIVE, 1.0, "finite, > 0 and <= 1");
+    c.check("solver.max_steps", s.max_steps, (1_000..=100_000_000).contains(&s.max_steps), "in 1e3..=1e8");
+    if let Some(max_step_s) = s.max_step_s {
+        check_step_cap(c, max_step_s, s.max_steps, t_end_s);
+    }
+}
+
+fn check_step_cap(c: &mut Checker, max_step_s: f64, max_steps: u64, t_end_s: f64) {
     let cap = if t_end_s.is_finite() && t_end_s > 0.0 { t_end_s } else { f64::INFINITY };
     c.check(
         "solver.max_step_s",
-        s.max_step_s,
-        s.max_step_s.is_finite() && s.max_step_s > 0.0 && s.max_step_s <= cap,
-        "finite, > 0 and <= simulation.t_end_s",
+        max_step_s,
+        max_step_s.is_finite() && max_step_s > 0.0 && max_step_s <= cap,
+        "finite, > 0 and <= simulation.t_end_s (or left out: no cap)",
     );
-    c.check("solver.max_steps", s.max_steps, (1_000..=100_000_000).contains(&s.max_steps), "in 1e3..=1e8");
     // `needed` may overflow to infinity (a denormal cap of 1e-315 s): still too many steps.
-    let needed = t_end_s / s.max_step_s;
-    if t_end_s.is_finite() && s.max_step_s > 0.0 && needed > s.max_steps as f64 {
+    let needed = t_end_s / max_step_s;
+    if t_end_s.is_finite() && max_step_s > 0.0 && needed > max_steps as f64 {
         c.check(
             "solver.max_step_s",
-            s.max_step_s,
+            max_step_s,
             false,
             &format!(
-                "at least simulation.t_end_s / solver.max_steps = {:e} s: a cap of {:e} s needs {needed:.3e} \
-                 steps, more than solver.max_steps = {}",
-                t_end_s / s.max_steps as f64,
-                s.max_step_s,
-                s.max_steps
+                "at least simulation.t_end_s / solver.max_steps = {:e} s: a cap of {max_step_s:e} s needs {needed:.3e} \
+                 steps, more than solver.max_steps = {max_steps}",
+                t_end_s / max_steps as f64,
             ),
         );
     }
@@ -430,6 +434,15 @@ fn check_wind(c: &mut Checker, w: &WindConfig) {
         c.within("wind.turbulence.w20_m_s", t.w20_m_s, 0.0, 50.0, "finite and in [0, 50] m/s");
         c.positive_up_to("wind.turbulence.height_m", t.height_m, 1e4, "m");
         c.positive_up_to("wind.turbulence.airspeed_m_s", t.airspeed_m_s, 1000.0, "m/s");
+        c.within(
+            "wind.turbulence.max_frequency_hz",
+            t.max_frequency_hz,
+            1.0,
+            1000.0,
+            "finite and in [1, 1000] Hz",
+        );
+        let components = t.components;
+        c.check("wind.turbulence.components", components, (4..=4096).contains(&components), "4 to 4096");
     }
 }
 
