@@ -211,10 +211,16 @@ fn sums_at_nodes(x0_m: f64, dx_m: f64, n: usize, harmonics: &[Harmonic]) -> Vec<
             let lane = |f: &dyn Fn(&Harmonic) -> f64| -> [f64; LANES] {
                 std::array::from_fn(|j| group.get(j).map_or(0.0, f))
             };
-            let (a, ak, ak2) = (lane(&|c| c.amplitude_m), lane(&|c| c.amplitude_m * c.k_rad_m), lane(&|c| c.amplitude_m * c.k_rad_m * c.k_rad_m));
-            let rotation: [(f64, f64); LANES] = std::array::from_fn(|j| group.get(j).map_or((0.0, 1.0), |c| (c.k_rad_m * dx_m).sin_cos()));
-            let mut phasor: [(f64, f64); LANES] =
-                std::array::from_fn(|j| group.get(j).map_or((0.0, 1.0), |c| (c.k_rad_m * x_start + c.phase_rad).sin_cos()));
+            let (a, ak, ak2) = (
+                lane(&|c| c.amplitude_m),
+                lane(&|c| c.amplitude_m * c.k_rad_m),
+                lane(&|c| c.amplitude_m * c.k_rad_m * c.k_rad_m),
+            );
+            let rotation: [(f64, f64); LANES] =
+                std::array::from_fn(|j| group.get(j).map_or((0.0, 1.0), |c| (c.k_rad_m * dx_m).sin_cos()));
+            let mut phasor: [(f64, f64); LANES] = std::array::from_fn(|j| {
+                group.get(j).map_or((0.0, 1.0), |c| (c.k_rad_m * x_start + c.phase_rad).sin_cos())
+            });
             for node in &mut out[start..start + chunk_len] {
                 for j in 0..LANES {
                     let (s, co) = phasor[j];
