@@ -61,18 +61,18 @@ fn sin_series(z2: f64) -> f64 {
     1.0 + z2 * p
 }
 
-/// A sum of cosines, stored in blocks of four (frequency, amplitude, phase: lane by lane), so
+/// A sum of cosines, stored in blocks of eight (frequency, amplitude, phase: lane by lane), so
 /// that evaluation is one loop the compiler vectorises (two SSE2 lanes per instruction on the
-/// portable x86-64 build) without reassociating any sum.
+/// portable x86-64 build, four with AVX2, eight with AVX-512) without reassociating any sum.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SpectralSum {
     blocks: Vec<Block>,
     len: usize,
 }
 
-const LANES: usize = 4;
+const LANES: usize = 8;
 
-/// Four components; a last block's unused lanes have amplitude zero.
+/// Eight components; a last block's unused lanes have amplitude zero.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct Block {
     frequency: [f64; LANES],
@@ -134,17 +134,53 @@ impl SpectralSum {
         self.components().map(|(_, a, _)| 0.5 * a * a).sum()
     }
 
-    /// `x(t)`.
+    /// `x(t)`. On an x86-64 with AVX2 or AVX-512 the same additions and multiplications run
+    /// four or eight lanes wide (no FMA: the bits are those of the portable two-lane build).
     #[inline]
     pub fn at(&self, t: f64) -> f64 {
-        let mut lanes = [0.0; LANES];
-        for b in &self.blocks {
-            for (l, lane) in lanes.iter_mut().enumerate() {
-                *lane += b.amplitude[l] * cos_turns(b.frequency[l] * t + b.phase_turns[l]);
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: AVX-512F is present on this CPU (checked just above).
+                return unsafe { sum_avx512(&self.blocks, t) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: AVX2 is present on this CPU (checked just above).
+                return unsafe { sum_avx2(&self.blocks, t) };
             }
         }
-        (lanes[0] + lanes[1]) + (lanes[2] + lanes[3])
+        sum_blocks(&self.blocks, t)
     }
+
+    /// `x(t)` by the portable path, whatever the CPU (to compare the two).
+    pub fn at_portable(&self, t: f64) -> f64 {
+        sum_blocks(&self.blocks, t)
+    }
+}
+
+#[inline(always)]
+fn sum_blocks(blocks: &[Block], t: f64) -> f64 {
+    let mut lanes = [0.0; LANES];
+    for b in blocks {
+        for (l, lane) in lanes.iter_mut().enumerate() {
+            *lane += b.amplitude[l] * cos_turns(b.frequency[l] * t + b.phase_turns[l]);
+        }
+    }
+    ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]))
+}
+
+/// [`sum_blocks`] compiled for AVX-512F (and not FMA, which would round differently).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn sum_avx512(blocks: &[Block], t: f64) -> f64 {
+    sum_blocks(blocks, t)
+}
+
+/// [`sum_blocks`] compiled for AVX2 (and not FMA, which would round differently).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn sum_avx2(blocks: &[Block], t: f64) -> f64 {
+    sum_blocks(blocks, t)
 }
 
 /// `components + 1` edges: 0, then log-spaced from `f_max / ratio` to `f_max`.
@@ -220,6 +256,34 @@ mod tests {
         for x in [0.0, 0.25, 0.5, -0.5, 1.0, 0.125, 1e6 + 0.25] {
             assert!((cos_turns(x) - (std::f64::consts::TAU * x).cos()).abs() < 1e-9, "{x}");
         }
+    }
+
+    #[test]
+    fn regress_the_wide_path_gives_the_portable_bits() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let s = SpectralSum::synthesise(|f| 1.0 / (1.0 + f * f), 20.0, 1e4, 61, &mut rng);
+        // Each wide path this CPU has, against the portable one, bit for bit.
+        #[cfg(target_arch = "x86_64")]
+        {
+            type Path = unsafe fn(&[Block], f64) -> f64;
+            let paths: [(&str, bool, Path); 2] = [
+                ("avx2", std::arch::is_x86_feature_detected!("avx2"), sum_avx2),
+                ("avx512f", std::arch::is_x86_feature_detected!("avx512f"), sum_avx512),
+            ];
+            for (name, present, wide) in paths {
+                if !present {
+                    eprintln!("SKIPPED: no {name} on this CPU");
+                    continue;
+                }
+                for k in 0..10_000 {
+                    let t = 0.0137 * f64::from(k) - 3.0;
+                    // SAFETY: the feature is present (checked above).
+                    let w = unsafe { wide(&s.blocks, t) };
+                    assert_eq!(w.to_bits(), s.at_portable(t).to_bits(), "{name}, t = {t}");
+                }
+            }
+        }
+        assert_eq!(s.at(0.7).to_bits(), s.at_portable(0.7).to_bits());
     }
 
     #[test]
