@@ -10,19 +10,20 @@
 //! A stationary point of `p` inside the step where `p` reaches zero, or comes within
 //! [`NEAR`] of it relative to the smaller end value, is a suspected graze: the integrator
 //! then evaluates the event function on its dense output there (and refines the extremum) to
-//! decide, and locates the root before it by Brent's method as for any crossing.
-
-use crate::Direction;
+//! decide. A confirmed graze holds two roots, one each way: a dip below zero falls before the
+//! extremum and rises after it, a bump above zero the reverse. Each is located by Brent's
+//! method as any crossing is, and the event's direction picks which it reports (`Either`: the
+//! first).
 
 /// A suspicion threshold: the cubic model's extremum within this share of the smaller end
 /// value of zero (the model is only third order; the dense output decides).
 const NEAR: f64 = 0.2;
 
-/// Where inside the step (`x` in (0, 1)) the cubic model of `g` may graze zero in
-/// `direction`, the ends showing no crossing.
-pub(crate) fn suspected(direction: Direction, (g0, g1): (f64, f64), (r0, r1): (f64, f64)) -> Option<f64> {
-    let falling = g0 > 0.0 && g1 > 0.0 && direction != Direction::Rising;
-    let rising = g0 < 0.0 && g1 < 0.0 && direction != Direction::Falling;
+/// Where inside the step (`x` in (0, 1)) the cubic model of `g` may graze zero, the ends
+/// showing no crossing (both positive: a dip; both negative: a bump).
+pub(crate) fn suspected((g0, g1): (f64, f64), (r0, r1): (f64, f64)) -> Option<f64> {
+    let falling = g0 > 0.0 && g1 > 0.0;
+    let rising = g0 < 0.0 && g1 < 0.0;
     if !(falling || rising) {
         return None;
     }
@@ -89,13 +90,13 @@ mod tests {
     #[test]
     fn analytic_a_parabola_dipping_below_zero_is_suspected_at_its_vertex() {
         // g = (x - 0.5)^2 - 0.01 on the step: ends 0.24, rates -1 and 1 (per unit x).
-        let x = suspected(Direction::Falling, (0.24, 0.24), (-1.0, 1.0)).unwrap();
+        let x = suspected((0.24, 0.24), (-1.0, 1.0)).unwrap();
         assert!((x - 0.5).abs() < 1e-12, "{x}");
-        // A rising event ignores it; a parabola staying well above zero is no suspect.
-        assert_eq!(suspected(Direction::Rising, (0.24, 0.24), (-1.0, 1.0)), None);
-        assert_eq!(suspected(Direction::Falling, (1.0, 1.0), (-0.1, 0.1)), None);
+        // The bump of -g likewise; a parabola staying well above zero is no suspect.
+        assert!((suspected((-0.24, -0.24), (1.0, -1.0)).unwrap() - 0.5).abs() < 1e-12);
+        assert_eq!(suspected((1.0, 1.0), (-0.1, 0.1)), None);
         // A crossing the ends already show is not a graze.
-        assert_eq!(suspected(Direction::Falling, (0.24, -0.1), (-1.0, 1.0)), None);
+        assert_eq!(suspected((0.24, -0.1), (-1.0, 1.0)), None);
     }
 
     #[test]

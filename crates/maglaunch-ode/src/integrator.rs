@@ -41,8 +41,8 @@ const MAX_FACTOR: f64 = 10.0;
 /// gusts sets off (measured: rejected/accepted 0.39 -> 0.19 on `takeoff-rough-track`, 0.22 -> 0.02 on `mc-takeoff-dispersions`).
 const PI_PROPORTIONAL: f64 = 0.6;
 const PI_INTEGRAL: f64 = 0.2;
-/// The error a step is credited with at least, for the controller (`dop853.f`'s 1e-4): an
-/// exact step grows the next by 0.9 * 1e4^(0.6/k), not without bound.
+/// The error a step is credited with at least, for the controller (`dop853.f`'s 1e-4): a run
+/// of exact steps grows each by 0.9 * 1e4^(0.4/k) (1.43 for DOP853), not without bound.
 const ERR_FLOOR: f64 = 1e-4;
 
 /// Work counters, as `summary.json` reports them.
@@ -513,8 +513,10 @@ impl<const N: usize> Integrator<N> {
         // k[0] is f(t, y) at the step end (the FSAL stage; the left limit on a tstop).
         sys.event_values_with_derivative(self.t_s, &self.y, &self.k[0], &mut self.g_new);
         if self.opts.graze_check {
+            // Backward: a step ending on a tstop has the left piece's derivative, and the
+            // right piece begins at its end.
             let (t, y, f) = (self.t_s, self.y, self.k[0]);
-            event_rates(sys, (t, &y, &f), &self.g_new, &mut self.g_probe, &mut self.rate_new);
+            event_rates(sys, (t, &y, &f), -1.0, &self.g_new, &mut self.g_probe, &mut self.rate_new);
         }
         for (i, spec) in specs.iter().enumerate() {
             if spec.direction.crossed(self.g_prev[i], self.g_new[i]) {
@@ -582,20 +584,20 @@ impl<const N: usize> Integrator<N> {
     fn rates_at_start<S: OdeSystem<N>>(&mut self, sys: &S) {
         if self.opts.graze_check && !self.g_prev.is_empty() {
             let (t, y, f) = (self.t_s, self.y, self.k[0]);
-            event_rates(sys, (t, &y, &f), &self.g_prev, &mut self.g_probe, &mut self.rate_prev);
+            event_rates(sys, (t, &y, &f), 1.0, &self.g_prev, &mut self.g_probe, &mut self.rate_prev);
         }
     }
 
     /// A graze of event `i` inside the last step (its ends show no crossing), if the cubic
-    /// model of its function suspects one and the dense output confirms it: the root before
-    /// the extremum.
+    /// model of its function suspects one and the dense output confirms it: of its two roots,
+    /// the one in the event's direction (`Either`: the first).
     fn graze_of<S: OdeSystem<N>>(&mut self, sys: &S, i: usize, direction: crate::Direction) -> Option<f64> {
         if !self.opts.graze_check {
             return None;
         }
         let h = self.t_s - self.t_old_s;
         let (g0, g1) = (self.g_prev[i], self.g_new[i]);
-        let x = graze::suspected(direction, (g0, g1), (h * self.rate_prev[i], h * self.rate_new[i]))?;
+        let x = graze::suspected((g0, g1), (h * self.rate_prev[i], h * self.rate_new[i]))?;
         self.ensure_dense(sys);
         let (a, b) = (self.t_old_s, self.t_s);
         let falling = g0 > 0.0;
@@ -615,25 +617,39 @@ impl<const N: usize> Integrator<N> {
         if !crossed(g_ext) {
             return None;
         }
-        Some(brent(&mut g_at, a, t_ext, g0, g_ext, self.opts.event_time_tol_s))
+        // A dip (g0 > 0) falls before the extremum and rises after it; a bump the reverse.
+        let before_is_wanted = match direction {
+            crate::Direction::Either => true,
+            crate::Direction::Falling => falling,
+            crate::Direction::Rising => !falling,
+        };
+        let tol = self.opts.event_time_tol_s;
+        Some(if before_is_wanted {
+            brent(&mut g_at, a, t_ext, g0, g_ext, tol)
+        } else {
+            brent(&mut g_at, t_ext, b, g_ext, g1, tol)
+        })
     }
 }
 
-/// `dg/dt` of every event function at `(t, y)` with `dydt = f`, by a forward difference along
-/// the motion (`g` the values there; `scratch` a buffer of their length).
+/// `dg/dt` of every event function at `(t, y)` with `dydt = f`, by a one-sided difference
+/// along the motion, ahead (`side` 1, at a step's start) or behind (-1, at its end), so that
+/// it stays on the step's side of a tstop (`g` the values there; `scratch` a buffer of their
+/// length).
 fn event_rates<S: OdeSystem<N>, const N: usize>(
     sys: &S,
     (t, y, f): (f64, &[f64; N], &[f64; N]),
+    side: f64,
     g: &[f64],
     scratch: &mut [f64],
     rates: &mut [f64],
 ) {
-    let dt = 1e-7 * (1.0 + t.abs());
-    let mut y_ahead = *y;
-    axpy(&mut y_ahead, dt, f);
-    sys.event_values(t + dt, &y_ahead, scratch);
-    for ((r, ahead), now) in rates.iter_mut().zip(scratch.iter()).zip(g) {
-        *r = (ahead - now) / dt;
+    let dt = side * 1e-7 * (1.0 + t.abs());
+    let mut y_there = *y;
+    axpy(&mut y_there, dt, f);
+    sys.event_values(t + dt, &y_there, scratch);
+    for ((r, there), now) in rates.iter_mut().zip(scratch.iter()).zip(g) {
+        *r = (there - now) / dt;
     }
 }
 

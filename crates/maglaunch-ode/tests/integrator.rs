@@ -321,14 +321,15 @@ fn analytic_the_step_controller_does_not_alternate_through_a_pulse_train() {
 
 /// Uniform acceleration: `h'' = 2` from `h(0) = 24.99, h'(0) = -10`, so `h = (t - 5)^2 - 0.01`:
 /// below ground only for 4.9 < t < 5.1, a graze a step of a second jumps over.
-struct Grazing;
+struct Grazing([EventSpec; 1]);
+const GRAZING: Grazing = Grazing([EventSpec { direction: Direction::Falling, terminal: true }]);
 impl OdeSystem<2> for Grazing {
     fn rhs(&self, _t: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
         dydt[0] = y[1];
         dydt[1] = 2.0;
     }
     fn events(&self) -> &[EventSpec] {
-        &[EventSpec { direction: Direction::Falling, terminal: true }]
+        &self.0
     }
     fn event_values(&self, _t: f64, y: &[f64; 2], out: &mut [f64]) {
         out[0] = y[0];
@@ -342,11 +343,19 @@ fn analytic_a_grazed_ground_contact_is_found_without_a_step_cap() {
     // finds the contact at t = 4.9; with a 1 s cap it is missed (both roots in one step), which
     // is what the cap's documentation says.
     let sol =
-        solve(&Grazing, Options::new(Method::Dop853, 1e-8, 1e-10), 0.0, [24.99, -10.0], 20.0, &[]).unwrap();
+        solve(&GRAZING, Options::new(Method::Dop853, 1e-8, 1e-10), 0.0, [24.99, -10.0], 20.0, &[]).unwrap();
     assert!(sol.stats.steps_accepted < 20, "steps of seconds: {:?}", sol.stats);
     assert_eq!(sol.events.len(), 1, "{:?}", sol.events);
     assert!((sol.t_s - 4.9).abs() < 1e-9, "contact at {}", sol.t_s);
     let capped = Options::new(Method::Dop853, 1e-8, 1e-10).max_step(1.0);
-    let missed = solve(&Grazing, capped, 0.0, [24.99, -10.0], 20.0, &[]).unwrap();
+    let missed = solve(&GRAZING, capped, 0.0, [24.99, -10.0], 20.0, &[]).unwrap();
     assert!(missed.events.is_empty() && missed.t_s == 20.0, "{:?} at {}", missed.events, missed.t_s);
+    // The dip's other root is a rising crossing: a rising event finds it at t = 5.1, and an
+    // either-way event the first, at 4.9.
+    for (direction, root) in [(Direction::Rising, 5.1), (Direction::Either, 4.9)] {
+        let sys = Grazing([EventSpec { direction, terminal: true }]);
+        let sol =
+            solve(&sys, Options::new(Method::Dop853, 1e-8, 1e-10), 0.0, [24.99, -10.0], 20.0, &[]).unwrap();
+        assert!((sol.t_s - root).abs() < 1e-9, "{direction:?}: {} ({:?})", sol.t_s, sol.events);
+    }
 }

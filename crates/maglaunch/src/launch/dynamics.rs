@@ -261,6 +261,10 @@ impl<const N: usize> Phase<N> for CartDynamics {
         self.models.motor.profile.switch_times_s()
     }
 
+    fn input_switch_times_s(&self) -> Vec<f64> {
+        self.models.wind.switch_times_s()
+    }
+
     fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
         self.outside_field_model(event, t_s, y)
     }

@@ -165,4 +165,8 @@ impl Phase<BODY_STATE_LEN> for FreeFlight {
     fn tstops_s(&self) -> Vec<f64> {
         Vec::new()
     }
+
+    fn input_switch_times_s(&self) -> Vec<f64> {
+        self.wind.switch_times_s()
+    }
 }

@@ -238,8 +238,14 @@ pub(crate) trait Phase<const N: usize>: OdeSystem<N> {
     fn event(&self, index: usize) -> Event;
     /// Appends the output row at `(t, y)`.
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>);
-    /// Times at which the right-hand side jumps (integrator restarts).
+    /// Times at which the motor's thrust switches (integrator restarts, recorded as
+    /// `thrust_change` events).
     fn tstops_s(&self) -> Vec<f64>;
+    /// Other times at which an input has a jump or a kink (a gust's ends): restarts too, not
+    /// recorded as events.
+    fn input_switch_times_s(&self) -> Vec<f64> {
+        Vec::new()
+    }
     /// The error a [`Meaning::ModelLimit`] event stands for, at `(t, y)`.
     fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
         RunError::ModelLimit { event: event.name(), t_s, state: y.to_vec() }
@@ -331,7 +337,9 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
         return Ok(PhaseEnd { t_s: t0_s, y: y0, ended: Ended::Finished });
     }
     let s = &span.solver;
-    let tstops = phase.tstops_s().into_iter().filter(|&t| t > t0_s).collect();
+    let thrust_switches = phase.tstops_s();
+    let inputs = phase.input_switch_times_s();
+    let tstops = thrust_switches.iter().chain(&inputs).copied().filter(|&t| t > t0_s).collect();
     let mut opts = Options::<N>::new(s.method, s.rtol, s.atol).max_step(s.max_step_s).tstops(tstops);
     opts.max_steps = s.max_steps;
     let rows = (span.output_rate_hz, span.rows);
@@ -368,7 +376,8 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
         }
         match outcome {
             StepOutcome::Internal => {}
-            StepOutcome::TstopReached(t) => rec.event(Event::ThrustChange, t),
+            StepOutcome::TstopReached(t) if thrust_switches.contains(&t) => rec.event(Event::ThrustChange, t),
+            StepOutcome::TstopReached(_) => {}
             StepOutcome::Finished => break None,
             StepOutcome::Terminal(hit) => break Some((phase.event(hit.index), hit.t_s)),
         }

@@ -372,6 +372,10 @@ impl<const N: usize> Phase<N> for Attached<'_> {
         self.0.assembly.models.motor.profile.switch_times_s()
     }
 
+    fn input_switch_times_s(&self) -> Vec<f64> {
+        self.0.assembly.models.wind.switch_times_s()
+    }
+
     fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
         self.0.assembly.outside_field_model(event, t_s, y)
     }
@@ -416,6 +420,10 @@ impl<const N: usize> Phase<N> for SeparatedCart {
 
     fn tstops_s(&self) -> Vec<f64> {
         self.0.models.motor.profile.switch_times_s()
+    }
+
+    fn input_switch_times_s(&self) -> Vec<f64> {
+        self.0.models.wind.switch_times_s()
     }
 
     fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {

@@ -16,9 +16,11 @@
 //! Within a bin the spectrum is taken as a power law between its edges to draw `f_i`; `P_i` is
 //! integrated by Gauss-Legendre in `ln f` (bin 0 in `f`).
 //!
-//! The same seed gives the same components on any machine (`rand_chacha`), and the sum is
-//! evaluated with IEEE additions and multiplications only ([`cos_turns`]), so it is the same
-//! to the bit everywhere; its value at `t` does not depend on when or how often it is asked.
+//! The same seed gives the same draws on any machine (`rand_chacha`); the components are made
+//! from them with `exp`, `ln` and `powf` (the same bits wherever the maths library is the
+//! same), and the sum is evaluated with IEEE additions and multiplications only
+//! ([`cos_turns`]), the same bits on every CPU path; its value at `t` does not depend on when
+//! or how often it is asked.
 //!
 //! Units: whatever `t` and `f` are in (s and Hz for the wind, m and cycles/m for a track);
 //! `S` in (unit of x)^2 per (unit of f). WARNING: a sum of finitely many cosines is Gaussian

@@ -85,10 +85,10 @@ impl DipShape {
             return Self::new(0.0);
         }
         // g(theta_half) falls with k from (1 + cos theta_half) / 2 > 1/2 at k = 0: bisect.
-        let (mut lo, mut hi) = (0.0, 4.0 / (1.0 - theta_half.cos()) + 1.0);
+        let (mut lo, mut hi) = (0.0, 2.0 / (0.5 * theta_half).sin().powi(2) + 1.0);
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
-            if Self::new(mid).g(theta_half.cos()).0 > 0.5 {
+            if Self::new(mid).g(2.0 * (0.5 * theta_half).sin().powi(2)).0 > 0.5 {
                 lo = mid;
             } else {
                 hi = mid;
@@ -97,19 +97,20 @@ impl DipShape {
         Self::new(0.5 * (lo + hi))
     }
 
-    /// `(g, dg/dtheta / (-sin theta))` at `cos theta`: `g = scale (e^(k (1 + c)) - 1)`, the
-    /// module's `g` with `e^(-2k)` taken out.
+    /// `(g, dg/dtheta / (-sin theta))` from `1 - cos theta` (given as `2 sin^2(theta / 2)`,
+    /// exact near the joint, where a narrow dip multiplies its error by k):
+    /// `g = scale (e^(k (1 + c)) - 1)`, the module's `g` with `e^(-2k)` taken out.
     #[inline]
-    fn g(&self, cos_theta: f64) -> (f64, f64) {
+    fn g(&self, one_minus_cos: f64) -> (f64, f64) {
         let k = self.kappa;
         if k == 0.0 {
-            return (0.5 * (1.0 + cos_theta), 0.5);
+            return (1.0 - 0.5 * one_minus_cos, 0.5);
         }
         if k > NARROW_KAPPA {
-            let e = (k * (cos_theta - 1.0)).exp();
+            let e = (-k * one_minus_cos).exp();
             return (e, k * e);
         }
-        let x = k * (1.0 + cos_theta);
+        let x = k * (2.0 - one_minus_cos);
         let e = x.exp();
         let rise = if k < SMALL_KAPPA { x.exp_m1() } else { e - 1.0 };
         (self.scale * rise, self.scale * k * e)
@@ -360,10 +361,12 @@ impl TrackProfile {
             }
         };
         if let Some((j, shape)) = &self.joints {
-            // theta = 2 pi x / p; the shape's cosine and sine by the exact-everywhere kernel.
+            // theta = 2 pi x / p: sin(theta / 2) = sin(pi turns), sin(theta), by the IEEE-only
+            // kernel.
             let turns = x_m / j.pitch_m;
-            let (cos_theta, sin_theta) = (cos_turns(turns), cos_turns(turns - 0.25));
-            let (g, slope_factor) = shape.g(cos_theta);
+            let half = cos_turns(0.5 * turns - 0.25);
+            let sin_theta = cos_turns(turns - 0.25);
+            let (g, slope_factor) = shape.g(2.0 * half * half);
             h -= j.depth_m * g;
             // dg/dx = -slope_factor sin(theta) 2 pi / p.
             dh += j.depth_m * slope_factor * sin_theta * std::f64::consts::TAU / j.pitch_m;
@@ -439,6 +442,21 @@ mod tests {
             })
             .fold(0.0, f64::max);
         assert!(worst < 0.05, "second differences of the curvature: {worst}");
+        // A very narrow dip (k ~ 5.6e11): depth and half-depth width hold (with 1 - cos taken
+        // as cos_turns' 1 - 4e-14 the dip was 2.5 % too deep here).
+        let narrow = TrackProfile::new(
+            Some(Joints { pitch_m: 100.0, depth_m: 1e-4, width_m: 1e-4 }),
+            (0.0, 0.0),
+            (0.1, 1.0),
+            1,
+        );
+        assert!((narrow.at(200.0).height_m + 1e-4).abs() < 1e-16, "{}", narrow.at(200.0).height_m);
+        assert!(
+            (narrow.at(200.0 + 2.5e-5).height_m + 0.5e-4).abs() < 1e-10,
+            "{}",
+            narrow.at(200.0 + 2.5e-5).height_m
+        );
+        assert!(narrow.at(200.0 + 1e-5).height_slope.is_finite());
         let wide = TrackProfile::new(
             Some(Joints { pitch_m: 0.1, depth_m: 2e-5, width_m: 0.1 }),
             (0.0, 0.0),

@@ -25,8 +25,9 @@
 //!
 //! Validity: heights 10-1000 ft (the scales are taken at 10 ft below it), a vehicle small
 //! against the scales. WARNING: the spectra are band-limited at `max_frequency_hz` (the
-//! variance above it is left out: below 1 % for Dryden, a few % for von Karman w at low
-//! height, see `retained_variance`); one airspeed for the whole run although the UAV
+//! variance above it is left out: at the 20 Hz default, 10 m and 20 m/s, 1.5 % of Dryden's
+//! sigma_w^2 and 5 % of von Karman's, more lower down; see `retained_variance`); heights above
+//! 1000 ft are taken at 1000 ft; one airspeed for the whole run although the UAV
 //! accelerates from rest; no rotary gust components (p, q, r of the air).
 
 use super::spectral::SpectralSum;

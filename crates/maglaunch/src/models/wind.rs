@@ -9,7 +9,8 @@
 //!
 //! The gust and turbulence directions are along the track (x), vertical (h up) and lateral.
 //! Turbulence is smooth in time; a half-sine gust has a kink at its ends (the 1-cosine gust
-//! is C1 there). WARNING: the wind is uniform in space (the
+//! is C1 there): those instants are step stops of every phase ([`WindField::switch_times_s`]).
+//! WARNING: the wind is uniform in space (the
 //! same at the cart and the UAV); turbulence is a statistical model, not a measured gust.
 
 use super::turbulence::Turbulence;
@@ -59,6 +60,13 @@ pub struct WindField {
 impl WindField {
     pub fn calm() -> Self {
         Self::default()
+    }
+
+    /// The instants at which a gust starts or ends: its shape has a kink there (the half-sine's
+    /// slope jumps, the 1-cosine's curvature), where the integrator restarts rather than steps
+    /// across (and a gust shorter than a step is not stepped over unseen).
+    pub fn switch_times_s(&self) -> Vec<f64> {
+        self.gusts.iter().flat_map(|g| [g.start_s, g.start_s + g.duration_s]).collect()
     }
 
     #[inline]
