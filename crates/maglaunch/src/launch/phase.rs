@@ -144,8 +144,9 @@ pub(crate) struct Recorder<'p> {
     pub events: Vec<EventRecord>,
     pub phases: Vec<PhaseRecord>,
     pub stats: Stats,
-    /// Each phase's work, in the order the phases ran (one taken back and run again counts
-    /// twice: the work was done).
+    /// Each phase's work, in the order the phases ran, one entry per phase run (one ending
+    /// at its start has an entry of no work; one taken back and run again counts twice: the
+    /// work was done).
     pub work: Vec<PhaseWork>,
     pub integrating: Duration,
 }
@@ -329,7 +330,12 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
         phase.record(t0_s, &y0, rec);
     }
     let mut record = PhaseRecord { phase: phase.kind(), start_s: t0_s, end_s: t0_s, ended_by: None };
-    if let Some(event) = event_at_start(phase, t0_s, &y0) {
+    let ends_at_start = event_at_start(phase, t0_s, &y0);
+    if ends_at_start.is_some() || t0_s >= span.t_end_s {
+        // No step: an entry of no work, so that every phase run has one.
+        rec.work.push(PhaseWork::of(phase.kind(), Stats::default(), None));
+    }
+    if let Some(event) = ends_at_start {
         return stop(phase, event, t0_s, y0, record, rec);
     }
     if t0_s >= span.t_end_s {
