@@ -523,6 +523,10 @@ mod tests {
             calm.work[0].steps_rejected * 5 < calm.work[0].steps_accepted
                 && calm.work[0].rough_model.is_none()
         );
+        // A phase that starts at the end time takes no step and still has its entry.
+        let mut none = Recorder::default();
+        run_phase(&smooth, (1.0, [1.0, 0.0]), &span, false, &[], &mut none).unwrap();
+        assert_eq!(none.work, [PhaseWork::of(PhaseKind::Cart, Stats::default(), None)]);
     }
 
     struct Smooth;
