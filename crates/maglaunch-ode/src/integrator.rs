@@ -182,6 +182,11 @@ impl<const N: usize> Integrator<N> {
         self.stats
     }
 
+    /// Start of the last accepted step, and the state there.
+    pub fn step_start(&self) -> (f64, &[f64; N]) {
+        (self.t_old_s, &self.y_old)
+    }
+
     /// Start of the last accepted step.
     pub fn t_old_s(&self) -> f64 {
         self.t_old_s
@@ -332,7 +337,8 @@ impl<const N: usize> Integrator<N> {
 
     fn take_accepted_step<S: OdeSystem<N>>(&mut self, sys: &S) -> Result<(), OdeError> {
         let (t_piece, piece_is_tstop) = self.piece_end();
-        let exponent = -1.0 / f64::from(self.tab.error_order + 1);
+        let k = f64::from(self.tab.error_order + 1);
+        let exponent = -1.0 / k;
         let mut rejected = false;
         let mut saw_non_finite = false;
         loop {
@@ -362,7 +368,6 @@ impl<const N: usize> Integrator<N> {
                 // PI control: the last accepted step's error damps the growth, so a run of
                 // disturbances (magnet joints, gusts) does not make every other step a reject.
                 let e = err.max(ERR_FLOOR);
-                let k = f64::from(self.tab.error_order + 1);
                 let pi = SAFETY * e.powf(-PI_PROPORTIONAL / k) * self.err_old.powf(PI_INTEGRAL / k);
                 self.err_old = e;
                 let mut factor = pi.min(MAX_FACTOR);

@@ -98,7 +98,7 @@ impl MonteCarlo {
             }
             let draw =
                 draw_of(base, &path, &d.distribution).map_err(|(value, allowed)| (value, allowed.to_owned()));
-            match draw.and_then(|draw| fits_field(base, &path, &d.distribution, draw)) {
+            match draw.and_then(|draw| fits_field(base, &path, &d.distribution).map(|()| draw)) {
                 Ok(draw) => {
                     paths.push(path);
                     draws.push(draw);
@@ -150,16 +150,11 @@ impl MonteCarlo {
 
 type Bad = (String, &'static str);
 
-/// `draw` if every value it may give is a value of the field at `path` (checked before any
+/// Whether every value the distribution may give is a value of the field at `path` (checked before any
 /// run: a uniform on a seed would make every run invalid): continuous draws need a field that
 /// takes fractions, whole draws one that takes whole numbers (and stay within what the runs
 /// table holds exactly), and every choice is a value of the field.
-fn fits_field(
-    base: &Base,
-    path: &ParamPath,
-    d: &DistributionConfig,
-    draw: Draw,
-) -> Result<Draw, (String, String)> {
+fn fits_field(base: &Base, path: &ParamPath, d: &DistributionConfig) -> Result<(), (String, String)> {
     let problem = |allowed: String| Err((as_written(d), allowed));
     match d {
         DistributionConfig::Normal(_)
@@ -191,7 +186,7 @@ fn fits_field(
             }
         }
     }
-    Ok(draw)
+    Ok(())
 }
 
 /// A distribution as the scenario writes it (`normal = { sd = -0.1 }`), for messages.

@@ -86,20 +86,21 @@ impl Grid {
     }
 }
 
-/// Whether the field at `path` takes whole numbers and no fractions (a seed, a count).
-fn takes_only_whole_numbers(base: &Base, path: &ParamPath) -> bool {
-    !base.accepts(path, &ParamValue::Number(1.5))
-        && base.accepts(path, &ParamValue::Other(toml::Value::Integer(1)))
+/// Which numbers the field at `path` takes: `Some(false)` any, `Some(true)` whole ones only (a
+/// seed, a count), `None` none (a word, a flag).
+fn numbers_taken(base: &Base, path: &ParamPath) -> Option<bool> {
+    if base.accepts(path, &ParamValue::Number(1.5)) {
+        Some(false)
+    } else {
+        base.accepts(path, &ParamValue::Other(toml::Value::Integer(1))).then_some(true)
+    }
 }
 
 /// Whether the field at `path` takes whole numbers only (`false`: any number); an error if it
 /// takes no number at all (a grid varies numbers: a word or a flag goes into a `--list`).
 fn whole_number_field(base: &Base, path: &ParamPath, spec: &str) -> Result<bool, ScenarioError> {
-    if base.accepts(path, &ParamValue::Number(1.5)) {
-        return Ok(false);
-    }
-    if base.accepts(path, &ParamValue::Other(toml::Value::Integer(1))) {
-        return Ok(true);
+    if let Some(whole) = numbers_taken(base, path) {
+        return Ok(whole);
     }
     let kind = base.value_at(path).map_or("not a number".to_owned(), |v| kind_of(&v));
     Err(ScenarioError::Batch {
@@ -148,7 +149,7 @@ impl RunList {
         }
         // A whole-number column's cells are read as integers, exactly (a seed beyond 2^53
         // included); a fraction there stays a number, which the field then refuses.
-        let whole: Vec<bool> = paths.iter().map(|p| takes_only_whole_numbers(base, p)).collect();
+        let whole: Vec<bool> = paths.iter().map(|p| numbers_taken(base, p) == Some(true)).collect();
         let cell = |text: &str, whole: bool| match text.trim().parse::<i64>() {
             Ok(i) if whole => ParamValue::Other(toml::Value::Integer(i)),
             _ => ParamValue::parse(text),

@@ -352,10 +352,14 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     let mut stepper = SampledStepper::starting_at(phase, opts, (t0_s, y0), span.t_end_s, rows, also_at_s)?;
     let mut rough_steps = Vec::new();
     let outcome = loop {
-        let (before, rejected_before) = ((stepper.t_s(), *stepper.state()), stepper.stats().steps_rejected);
+        let rejected_before = stepper.stats().steps_rejected;
         let step = stepper.step();
-        if stepper.stats().steps_rejected > rejected_before && rough_steps.len() < ROUGH_SAMPLES {
-            rough_steps.push((before, (stepper.t_s(), *stepper.state())));
+        if step.is_ok()
+            && stepper.stats().steps_rejected > rejected_before
+            && rough_steps.len() < ROUGH_SAMPLES
+        {
+            let (t0, y0) = stepper.step_start();
+            rough_steps.push(((t0, *y0), (stepper.t_s(), *stepper.state())));
         }
         if let Some(p) = rec.progress {
             p.note(stepper.t_s());
@@ -460,30 +464,17 @@ mod tests {
         assert!(c.contains("non-finite force"), "{c}");
     }
 
-    /// An oscillator forced by noise sampled at 200 Hz and interpolated linearly (as the old
-    /// sampled turbulence was): its slope jumps every 5 ms, an input that is not smooth, and
-    /// the work report names its model.
-    struct SquareWave;
-    impl OdeSystem<2> for SquareWave {
+    /// An oscillator `x'' = -x + input(t)`, its input a model of its own.
+    struct Forced {
+        input: fn(f64) -> f64,
+    }
+    impl OdeSystem<2> for Forced {
         fn rhs(&self, t: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
             dydt[0] = y[1];
-            dydt[1] = -y[0] + square(t);
+            dydt[1] = -y[0] + (self.input)(t);
         }
     }
-    fn square(t: f64) -> f64 {
-        // A fixed pseudo-random sample per 5 ms node (splitmix64 of its index), in [-1, 1].
-        let sample = |k: u64| {
-            let mut z = k.wrapping_add(0x9e37_79b9_7f4a_7c15);
-            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-            (z ^ (z >> 31)) as f64 / u64::MAX as f64 * 2.0 - 1.0
-        };
-        let r = t * 200.0;
-        let k = r.floor();
-        let f = r - k;
-        sample(k as u64) * (1.0 - f) + sample(k as u64 + 1) * f
-    }
-    impl Phase<2> for SquareWave {
+    impl Phase<2> for Forced {
         fn kind(&self) -> PhaseKind {
             PhaseKind::Cart
         }
@@ -495,8 +486,24 @@ mod tests {
             Vec::new()
         }
         fn model_forces_n(&self, t_s: f64, y: &[f64; 2]) -> Vec<(&'static str, f64)> {
-            vec![("spring", y[0].abs()), ("sampled noise", 2.0 + square(t_s))]
+            vec![("spring", y[0].abs()), ("sampled noise", 2.0 + (self.input)(t_s))]
         }
+    }
+
+    /// Noise sampled at 200 Hz and interpolated linearly (as the old sampled turbulence was):
+    /// its slope jumps every 5 ms, an input that is not smooth.
+    fn sampled_noise(t: f64) -> f64 {
+        // A fixed pseudo-random sample per 5 ms node (splitmix64 of its index), in [-1, 1].
+        let sample = |k: u64| {
+            let mut z = k.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            (z ^ (z >> 31)) as f64 / u64::MAX as f64 * 2.0 - 1.0
+        };
+        let r = t * 200.0;
+        let k = r.floor();
+        let f = r - k;
+        sample(k as u64) * (1.0 - f) + sample(k as u64 + 1) * f
     }
 
     #[test]
@@ -510,14 +517,14 @@ mod tests {
         };
         let span = Span { t_end_s: 1.0, output_rate_hz: 10.0, rows: Default::default(), solver };
         let mut rec = Recorder::default();
-        run_phase(&SquareWave, (0.0, [0.0, 0.0]), &span, false, &[], &mut rec).unwrap();
+        run_phase(&Forced { input: sampled_noise }, (0.0, [0.0, 0.0]), &span, false, &[], &mut rec).unwrap();
         let w = &rec.work[0];
         assert!(w.rejected_per_accepted > ROUGH_RATIO, "{w:?}");
         assert_eq!(w.rough_model, Some("sampled noise"), "{w:?}");
         assert!((w.rejected_per_accepted - w.steps_rejected as f64 / w.steps_accepted as f64).abs() < 1e-15);
         // The same oscillator unforced: smooth, few rejections and no model named.
         let mut calm = Recorder::default();
-        let smooth = Smooth;
+        let smooth = Forced { input: |_| 0.0 };
         run_phase(&smooth, (0.0, [1.0, 0.0]), &span, false, &[], &mut calm).unwrap();
         assert!(
             calm.work[0].steps_rejected * 5 < calm.work[0].steps_accepted
@@ -527,28 +534,5 @@ mod tests {
         let mut none = Recorder::default();
         run_phase(&smooth, (1.0, [1.0, 0.0]), &span, false, &[], &mut none).unwrap();
         assert_eq!(none.work, [PhaseWork::of(PhaseKind::Cart, Stats::default(), None)]);
-    }
-
-    struct Smooth;
-    impl OdeSystem<2> for Smooth {
-        fn rhs(&self, _: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
-            dydt[0] = y[1];
-            dydt[1] = -y[0];
-        }
-    }
-    impl Phase<2> for Smooth {
-        fn kind(&self) -> PhaseKind {
-            PhaseKind::Cart
-        }
-        fn event(&self, _: usize) -> Event {
-            unreachable!("no events")
-        }
-        fn record(&self, _: f64, _: &[f64; 2], _: &mut Recorder<'_>) {}
-        fn tstops_s(&self) -> Vec<f64> {
-            Vec::new()
-        }
-        fn model_forces_n(&self, _: f64, y: &[f64; 2]) -> Vec<(&'static str, f64)> {
-            vec![("spring", y[0].abs())]
-        }
     }
 }

@@ -128,6 +128,11 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
         self.it.stats()
     }
 
+    /// Where the last accepted step began, `(t, y)`.
+    pub fn step_start(&self) -> (f64, &[f64; N]) {
+        self.it.step_start()
+    }
+
     /// Time spent integrating (steps and dense output), not observing.
     pub fn integrating(&self) -> Duration {
         self.integrating

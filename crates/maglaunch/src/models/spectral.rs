@@ -187,16 +187,9 @@ unsafe fn sum_avx2(blocks: &[Block], t: f64) -> f64 {
 
 /// `components + 1` edges: 0, then log-spaced from `f_max / ratio` to `f_max`.
 fn bin_edges(f_max: f64, ratio: f64, components: usize) -> Vec<f64> {
-    let lo = f_max / ratio;
-    let steps = (components - 1).max(1) as f64;
-    let mut edges = vec![0.0];
-    if components == 1 {
-        edges.push(f_max);
-        return edges;
-    }
-    edges.extend((0..components).map(|k| lo * ratio.powf(k as f64 / steps)));
-    *edges.last_mut().unwrap_or(&mut 0.0) = f_max;
-    edges
+    let (lo, steps) = (f_max / ratio, (components - 1) as f64);
+    let log_edges = (0..components - 1).map(|k| lo * ratio.powf(k as f64 / steps));
+    std::iter::once(0.0).chain(log_edges).chain(std::iter::once(f_max)).collect()
 }
 
 /// Gauss-Legendre nodes and weights on [-1, 1], 8 points.

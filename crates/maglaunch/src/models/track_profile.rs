@@ -132,7 +132,8 @@ pub struct TrackProfile {
     table: Option<std::sync::Arc<Table>>,
 }
 
-/// `[h, h', h'', l, l', l'']` at `x0 + i dx`.
+/// `[h, dx h', dx^2 h'', l, dx l', dx^2 l'']` at `x0 + i dx` (the derivatives scaled as the
+/// Hermite basis takes them, once at build rather than in every evaluation).
 #[derive(Debug, Clone, PartialEq)]
 struct Table {
     x0_m: f64,
@@ -151,12 +152,10 @@ impl Table {
     /// The sums at `n` nodes from `x0_m`, `dx_m` apart: each harmonic's phasor rotated node
     /// to node.
     fn build(x0_m: f64, dx_m: f64, n: usize, vertical: &[Harmonic], lateral: &[Harmonic]) -> Self {
-        let mut nodes = vec![[0.0; 6]; n];
         let (v, l) = (sums_at_nodes(x0_m, dx_m, n, vertical), sums_at_nodes(x0_m, dx_m, n, lateral));
-        for ((node, v), l) in nodes.iter_mut().zip(&v).zip(&l) {
-            *node = [v[0], v[1], v[2], l[0], l[1], l[2]];
-        }
-        Self { x0_m, dx_m, nodes }
+        let (dx, dx2) = (dx_m, dx_m * dx_m);
+        let nodes = v.iter().zip(&l).map(|(v, l)| [v[0], dx * v[1], dx2 * v[2], l[0], dx * l[1], dx2 * l[2]]);
+        Self { x0_m, dx_m, nodes: nodes.collect() }
     }
 
     /// `[h, h', l, l']` at `x_m`, if inside the table.
@@ -187,11 +186,9 @@ impl Table {
             -12.0 * t2 + 28.0 * t3 - 15.0 * t4,
             0.5 * (3.0 * t2 - 8.0 * t3 + 5.0 * t4),
         ];
-        let dx = self.dx_m;
-        let ends =
-            |v: usize| [a[v], dx * a[v + 1], dx * dx * a[v + 2], b[v], dx * b[v + 1], dx * dx * b[v + 2]];
+        let ends = |v: usize| [a[v], a[v + 1], a[v + 2], b[v], b[v + 1], b[v + 2]];
         let dot = |w: &[f64; 6], e: &[f64; 6]| w.iter().zip(e).map(|(w, e)| w * e).sum::<f64>();
-        let (ev, el) = (ends(0), ends(3));
+        let (ev, el, dx) = (ends(0), ends(3), self.dx_m);
         Some([dot(&h, &ev), dot(&d, &ev) / dx, dot(&h, &el), dot(&d, &el) / dx])
     }
 }
@@ -205,7 +202,7 @@ const LANES: usize = 4;
 /// set exactly every [`RESEED_NODES`] nodes.
 fn sums_at_nodes(x0_m: f64, dx_m: f64, n: usize, harmonics: &[Harmonic]) -> Vec<[f64; 3]> {
     let mut out = vec![[0.0; 3]; n];
-    for start in (0..out.len()).step_by(RESEED_NODES) {
+    for start in (0..n).step_by(RESEED_NODES) {
         let chunk_len = RESEED_NODES.min(n - start);
         let x_start = x0_m + start as f64 * dx_m;
         for group in harmonics.chunks(LANES) {
@@ -379,6 +376,11 @@ impl TrackProfile {
 mod tests {
     use super::*;
 
+    /// Rails with joints and no random parts.
+    fn joints_only(pitch_m: f64, depth_m: f64, width_m: f64) -> TrackProfile {
+        TrackProfile::new(Some(Joints { pitch_m, depth_m, width_m }), (0.0, 0.0), (0.1, 1.0), 1)
+    }
+
     /// Flat exactly when there is nothing to measure: the context skips the rails then.
     #[test]
     fn analytic_flat_means_no_deviation_anywhere() {
@@ -399,12 +401,7 @@ mod tests {
 
     #[test]
     fn analytic_joint_dips_repeat_at_the_pitch_with_their_depth_width_and_a_consistent_slope() {
-        let p = TrackProfile::new(
-            Some(Joints { pitch_m: 0.25, depth_m: 1e-4, width_m: 0.05 }),
-            (0.0, 0.0),
-            (0.1, 1.0),
-            1,
-        );
+        let p = joints_only(0.25, 1e-4, 0.05);
         assert!(
             (p.at(0.5).height_m + 1e-4).abs() < 1e-16,
             "the bottom of a dip at a joint: {}",
@@ -427,12 +424,7 @@ mod tests {
     fn analytic_the_dip_is_smooth_and_a_pitch_wide_dip_is_the_raised_cosine() {
         // C-infinity: the curvature (slope differences) has no jump anywhere, where the raised
         // cosine's jumped by d (2 pi / w)^2 / 2 at its ends.
-        let p = TrackProfile::new(
-            Some(Joints { pitch_m: 0.1, depth_m: 2e-5, width_m: 0.02 }),
-            (0.0, 0.0),
-            (0.1, 1.0),
-            1,
-        );
+        let p = joints_only(0.1, 2e-5, 0.02);
         let h = 1e-5;
         let curvature = |x: f64| (p.at(x + h).height_slope - p.at(x - h).height_slope) / (2.0 * h);
         let worst = (1..2000)
@@ -444,12 +436,7 @@ mod tests {
         assert!(worst < 0.05, "second differences of the curvature: {worst}");
         // A very narrow dip (k ~ 5.6e11): depth and half-depth width hold (with 1 - cos taken
         // as cos_turns' 1 - 4e-14 the dip was 2.5 % too deep here).
-        let narrow = TrackProfile::new(
-            Some(Joints { pitch_m: 100.0, depth_m: 1e-4, width_m: 1e-4 }),
-            (0.0, 0.0),
-            (0.1, 1.0),
-            1,
-        );
+        let narrow = joints_only(100.0, 1e-4, 1e-4);
         assert!((narrow.at(200.0).height_m + 1e-4).abs() < 1e-16, "{}", narrow.at(200.0).height_m);
         assert!(
             (narrow.at(200.0 + 2.5e-5).height_m + 0.5e-4).abs() < 1e-10,
@@ -457,12 +444,7 @@ mod tests {
             narrow.at(200.0 + 2.5e-5).height_m
         );
         assert!(narrow.at(200.0 + 1e-5).height_slope.is_finite());
-        let wide = TrackProfile::new(
-            Some(Joints { pitch_m: 0.1, depth_m: 2e-5, width_m: 0.1 }),
-            (0.0, 0.0),
-            (0.1, 1.0),
-            1,
-        );
+        let wide = joints_only(0.1, 2e-5, 0.1);
         for i in 0..50 {
             let x = 0.002 * f64::from(i);
             let raised = -1e-5 * (1.0 + (std::f64::consts::TAU * x / 0.1).cos());
