@@ -43,19 +43,22 @@ pub fn cos_turns(x: f64) -> f64 {
     -z * sin_series(z * z)
 }
 
+/// The Taylor coefficients of `(sin(z) / z - 1) / z^2` in `z^2`: -1/3!, 1/5!, ..., 1/17!.
+const SIN_SERIES: [f64; 8] = [
+    -1.0 / 6.0,
+    1.0 / 120.0,
+    -1.0 / 5_040.0,
+    1.0 / 362_880.0,
+    -1.0 / 39_916_800.0,
+    1.0 / 6_227_020_800.0,
+    -1.0 / 1_307_674_368_000.0,
+    1.0 / 355_687_428_096_000.0,
+];
+
 /// `sin(z) / z` as a polynomial in `z^2`, for |z| <= pi/2.
 #[inline(always)]
 fn sin_series(z2: f64) -> f64 {
-    const C: [f64; 8] = [
-        -1.0 / 6.0,
-        1.0 / 120.0,
-        -1.0 / 5_040.0,
-        1.0 / 362_880.0,
-        -1.0 / 39_916_800.0,
-        1.0 / 6_227_020_800.0,
-        -1.0 / 1_307_674_368_000.0,
-        1.0 / 355_687_428_096_000.0,
-    ];
+    const C: [f64; 8] = SIN_SERIES;
     let mut p = C[7];
     for c in C[..7].iter().rev() {
         p = p * z2 + c;
@@ -64,8 +67,9 @@ fn sin_series(z2: f64) -> f64 {
 }
 
 /// A sum of cosines, stored in blocks of eight (frequency, amplitude, phase: lane by lane), so
-/// that evaluation is one loop the compiler vectorises (two SSE2 lanes per instruction on the
-/// portable x86-64 build, four with AVX2, eight with AVX-512) without reassociating any sum.
+/// that evaluation is one loop over lanes without reassociating any sum: two SSE2 lanes per
+/// instruction on the portable x86-64 build (the compiler's vectorisation), four with AVX2 and
+/// eight with AVX-512F (explicit intrinsics, `wide_sum!`).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SpectralSum {
     blocks: Vec<Block>,
@@ -168,22 +172,79 @@ fn sum_blocks(blocks: &[Block], t: f64) -> f64 {
             *lane += b.amplitude[l] * cos_turns(b.frequency[l] * t + b.phase_turns[l]);
         }
     }
+    reduce(&lanes)
+}
+
+/// The lanes' sum in one fixed order (a tree), the same on every path.
+#[inline(always)]
+fn reduce(lanes: &[f64; LANES]) -> f64 {
     ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]))
 }
 
-/// [`sum_blocks`] compiled for AVX-512F (and not FMA, which would round differently).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn sum_avx512(blocks: &[Block], t: f64) -> f64 {
-    sum_blocks(blocks, t)
+/// One wide path of [`sum_blocks`] in explicit intrinsics: `$width` lanes per register, the
+/// same operations lane by lane in the same order (multiply, add, subtract, absolute value; no
+/// FMA, which would round differently), so each lane's bits are the portable lane's. The
+/// portable `-z * s` becomes a subtraction of `z * s` from the lane: IEEE defines `x - y` as
+/// `x + (-y)` and rounds symmetrically, so the bits (signed zeros included) are the same.
+/// (Left to the autovectoriser, the compiler kept these loops two lanes wide.)
+macro_rules! wide_sum {
+    ($(#[$doc:meta])* $name:ident, $feature:literal, $width:literal, $set1:ident, $load:ident,
+     $store:ident, $add:ident, $sub:ident, $mul:ident, $abs:expr) => {
+        $(#[$doc])*
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        unsafe fn $name(blocks: &[Block], t: f64) -> f64 {
+            use std::arch::x86_64::*;
+            const ROUND: f64 = 6_755_399_441_055_744.0;
+            const C: [f64; 8] = SIN_SERIES;
+            let (tv, round, quarter, tau, one) =
+                ($set1(t), $set1(ROUND), $set1(0.25), $set1(std::f64::consts::TAU), $set1(1.0));
+            let mut acc = [$set1(0.0); LANES / $width];
+            for b in blocks {
+                for (h, lane) in acc.iter_mut().enumerate() {
+                    let at = h * $width;
+                    // SAFETY: `at + $width <= LANES`: each load reads inside the block's array.
+                    let (f, a, phi) = unsafe {
+                        (
+                            $load(b.frequency.as_ptr().add(at)),
+                            $load(b.amplitude.as_ptr().add(at)),
+                            $load(b.phase_turns.as_ptr().add(at)),
+                        )
+                    };
+                    let x = $add($mul(f, tv), phi);
+                    let r = $sub(x, $sub($add(x, round), round));
+                    let z = $mul(tau, $sub($abs(r), quarter));
+                    let z2 = $mul(z, z);
+                    let mut p = $set1(C[7]);
+                    for &c in C[..7].iter().rev() {
+                        p = $add($mul(p, z2), $set1(c));
+                    }
+                    let s = $add(one, $mul(z2, p));
+                    *lane = $sub(*lane, $mul(a, $mul(z, s)));
+                }
+            }
+            let mut lanes = [0.0; LANES];
+            for (h, lane) in acc.iter().enumerate() {
+                // SAFETY: the store writes `$width` values inside `lanes`.
+                unsafe { $store(lanes.as_mut_ptr().add(h * $width), *lane) };
+            }
+            reduce(&lanes)
+        }
+    };
 }
 
-/// [`sum_blocks`] compiled for AVX2 (and not FMA, which would round differently).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn sum_avx2(blocks: &[Block], t: f64) -> f64 {
-    sum_blocks(blocks, t)
-}
+wide_sum!(
+    /// [`sum_blocks`] for AVX2: two registers of four lanes per block.
+    sum_avx2, "avx2", 4, _mm256_set1_pd, _mm256_loadu_pd, _mm256_storeu_pd, _mm256_add_pd,
+    _mm256_sub_pd, _mm256_mul_pd,
+    |v| _mm256_and_pd(v, _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX)))
+);
+
+wide_sum!(
+    /// [`sum_blocks`] for AVX-512F: one register of eight lanes per block.
+    sum_avx512, "avx512f", 8, _mm512_set1_pd, _mm512_loadu_pd, _mm512_storeu_pd, _mm512_add_pd,
+    _mm512_sub_pd, _mm512_mul_pd, _mm512_abs_pd
+);
 
 /// `components + 1` edges: 0, then log-spaced from `f_max / ratio` to `f_max`.
 fn bin_edges(f_max: f64, ratio: f64, components: usize) -> Vec<f64> {

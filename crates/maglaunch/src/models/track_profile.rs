@@ -24,7 +24,7 @@
 //! and curvature at nodes 1/10 of the shortest wavelength apart, by rotating each harmonic's
 //! phasor from node to node: one complex product, no `sin_cos`, per harmonic and node) and
 //! interpolated by quintic Hermite polynomials, C2 across nodes (1.4e-6 of the amplitude at the
-//! shortest wavelength); the joints are evaluated directly. Both are smooth enough for the
+//! shortest wavelength), kept per interval in monomial form; the joints are evaluated directly. Both are smooth enough for the
 //! integrator to step across (a raised cosine's curvature jumps at its ends, a cubic table's
 //! at every node: each rejected steps).
 //!
@@ -132,13 +132,47 @@ pub struct TrackProfile {
     table: Option<std::sync::Arc<Table>>,
 }
 
-/// `[h, dx h', dx^2 h'', l, dx l', dx^2 l'']` at `x0 + i dx` (the derivatives scaled as the
-/// Hermite basis takes them, once at build rather than in every evaluation).
+/// The quintic Hermite interpolant of each interval in monomial form, for the height and the
+/// lateral deviation: `p(t) = c0 + c1 t + ... + c5 t^5` with `t = (x - x_i) / dx`, and its
+/// slope `dp/dx` as `d0 + d1 t + ... + d4 t^4` (the `c`'s derivative divided by `dx`): the
+/// basis is combined with the nodes' data once at build, so an evaluation is two Horner sums per
+/// channel.
 #[derive(Debug, Clone, PartialEq)]
 struct Table {
     x0_m: f64,
     dx_m: f64,
-    nodes: Vec<[f64; 6]>,
+    intervals: Vec<[Quintic; 2]>,
+}
+
+/// One channel's interpolant over one interval (see [`Table`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Quintic {
+    value: [f64; 6],
+    slope: [f64; 5],
+}
+
+impl Quintic {
+    /// The quintic with values `v`, slopes `s` and curvatures `q` at `t = 0` and `t = 1` (the
+    /// derivatives in `t`: `dx h'` and `dx^2 h''`), its slope per metre with `dx_m`.
+    fn hermite(v: [f64; 2], s: [f64; 2], q: [f64; 2], dx_m: f64) -> Self {
+        let dv = v[1] - v[0];
+        let value = [
+            v[0],
+            s[0],
+            0.5 * q[0],
+            10.0 * dv - 6.0 * s[0] - 4.0 * s[1] - 1.5 * q[0] + 0.5 * q[1],
+            -15.0 * dv + 8.0 * s[0] + 7.0 * s[1] + 1.5 * q[0] - q[1],
+            6.0 * dv - 3.0 * s[0] - 3.0 * s[1] - 0.5 * q[0] + 0.5 * q[1],
+        ];
+        let slope = std::array::from_fn(|k| (k + 1) as f64 * value[k + 1] / dx_m);
+        Self { value, slope }
+    }
+
+    #[inline]
+    fn at(&self, t: f64) -> (f64, f64) {
+        let horner = |c: &[f64]| c.iter().rev().fold(0.0, |acc, c| acc * t + c);
+        (horner(&self.value), horner(&self.slope))
+    }
 }
 
 /// Node spacing of the table: 1/10 of the shortest wavelength (quintic Hermite: an error of
@@ -149,59 +183,48 @@ const NODES_PER_WAVELENGTH: f64 = 10.0;
 const RESEED_NODES: usize = 64;
 
 impl Table {
-    /// The sums at `n` nodes from `x0_m`, `dx_m` apart: each harmonic's phasor rotated node
-    /// to node.
+    /// The sums at `n` nodes from `x0_m`, `dx_m` apart (each harmonic's phasor rotated node to
+    /// node), and the interpolant between each two.
     fn build(x0_m: f64, dx_m: f64, n: usize, vertical: &[Harmonic], lateral: &[Harmonic]) -> Self {
         let (v, l) = (sums_at_nodes(x0_m, dx_m, n, vertical), sums_at_nodes(x0_m, dx_m, n, lateral));
-        let (dx, dx2) = (dx_m, dx_m * dx_m);
-        let nodes = v.iter().zip(&l).map(|(v, l)| [v[0], dx * v[1], dx2 * v[2], l[0], dx * l[1], dx2 * l[2]]);
-        Self { x0_m, dx_m, nodes: nodes.collect() }
+        let quintic = |a: &[f64; 3], b: &[f64; 3]| {
+            Quintic::hermite(
+                [a[0], b[0]],
+                [dx_m * a[1], dx_m * b[1]],
+                [dx_m * dx_m * a[2], dx_m * dx_m * b[2]],
+                dx_m,
+            )
+        };
+        let intervals =
+            v.windows(2).zip(l.windows(2)).map(|(v, l)| [quintic(&v[0], &v[1]), quintic(&l[0], &l[1])]);
+        Self { x0_m, dx_m, intervals: intervals.collect() }
     }
 
     /// `[h, h', l, l']` at `x_m`, if inside the table.
+    #[inline]
     fn at(&self, x_m: f64) -> Option<[f64; 4]> {
         let r = (x_m - self.x0_m) / self.dx_m;
-        if !(r >= 0.0 && r < (self.nodes.len() - 1) as f64) {
+        if !(r >= 0.0 && r < self.intervals.len() as f64) {
             return None;
         }
         let i = r as usize;
+        let [h, l] = self.intervals.get(i)?;
         let t = r - i as f64;
-        let (a, b) = (&self.nodes[i], &self.nodes[i + 1]);
-        let (t2, t3) = (t * t, t * t * t);
-        let (t4, t5) = (t3 * t, t3 * t2);
-        // Quintic Hermite basis (value, slope, curvature at each end) and its derivative.
-        let h = [
-            1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5,
-            t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5,
-            0.5 * (t2 - 3.0 * t3 + 3.0 * t4 - t5),
-            10.0 * t3 - 15.0 * t4 + 6.0 * t5,
-            -4.0 * t3 + 7.0 * t4 - 3.0 * t5,
-            0.5 * (t3 - 2.0 * t4 + t5),
-        ];
-        let d = [
-            -30.0 * t2 + 60.0 * t3 - 30.0 * t4,
-            1.0 - 18.0 * t2 + 32.0 * t3 - 15.0 * t4,
-            0.5 * (2.0 * t - 9.0 * t2 + 12.0 * t3 - 5.0 * t4),
-            30.0 * t2 - 60.0 * t3 + 30.0 * t4,
-            -12.0 * t2 + 28.0 * t3 - 15.0 * t4,
-            0.5 * (3.0 * t2 - 8.0 * t3 + 5.0 * t4),
-        ];
-        let ends = |v: usize| [a[v], a[v + 1], a[v + 2], b[v], b[v + 1], b[v + 2]];
-        let dot = |w: &[f64; 6], e: &[f64; 6]| w.iter().zip(e).map(|(w, e)| w * e).sum::<f64>();
-        let (ev, el, dx) = (ends(0), ends(3), self.dx_m);
-        Some([dot(&h, &ev), dot(&d, &ev) / dx, dot(&h, &el), dot(&d, &el) / dx])
+        let ((h, dh), (l, dl)) = (h.at(t), l.at(t));
+        Some([h, dh, l, dl])
     }
 }
 
-/// Harmonics rotated side by side (independent phasors: their products pipeline and
-/// vectorise).
+/// Harmonics rotated side by side (independent phasors and partial sums: their products
+/// pipeline and vectorise).
 const LANES: usize = 4;
 
 /// `[sum a cos, -sum a k sin, -sum a k^2 cos]` of `harmonics` at `n` nodes from `x0_m`,
 /// `dx_m` apart: the phasor of each harmonic rotated by `e^(i k dx)` from node to node, and
-/// set exactly every [`RESEED_NODES`] nodes.
+/// set exactly every [`RESEED_NODES`] nodes. Each lane keeps its own partial sums (so the
+/// lanes are independent), added in one fixed order at the end.
 fn sums_at_nodes(x0_m: f64, dx_m: f64, n: usize, harmonics: &[Harmonic]) -> Vec<[f64; 3]> {
-    let mut out = vec![[0.0; 3]; n];
+    let mut partial = vec![[[0.0; LANES]; 3]; n];
     for start in (0..n).step_by(RESEED_NODES) {
         let chunk_len = RESEED_NODES.min(n - start);
         let x_start = x0_m + start as f64 * dx_m;
@@ -214,24 +237,25 @@ fn sums_at_nodes(x0_m: f64, dx_m: f64, n: usize, harmonics: &[Harmonic]) -> Vec<
                 lane(&|c| c.amplitude_m * c.k_rad_m),
                 lane(&|c| c.amplitude_m * c.k_rad_m * c.k_rad_m),
             );
-            let rotation: [(f64, f64); LANES] =
-                std::array::from_fn(|j| group.get(j).map_or((0.0, 1.0), |c| (c.k_rad_m * dx_m).sin_cos()));
-            let mut phasor: [(f64, f64); LANES] = std::array::from_fn(|j| {
-                group.get(j).map_or((0.0, 1.0), |c| (c.k_rad_m * x_start + c.phase_rad).sin_cos())
-            });
-            for node in &mut out[start..start + chunk_len] {
+            let unzip = |angle: &dyn Fn(&Harmonic) -> f64| {
+                let sc: [(f64, f64); LANES] =
+                    std::array::from_fn(|j| group.get(j).map_or((0.0, 1.0), |c| angle(c).sin_cos()));
+                (sc.map(|p| p.0), sc.map(|p| p.1))
+            };
+            let (rs, rc) = unzip(&|c| c.k_rad_m * dx_m);
+            let (mut s, mut co) = unzip(&|c| c.k_rad_m * x_start + c.phase_rad);
+            for node in &mut partial[start..start + chunk_len] {
                 for j in 0..LANES {
-                    let (s, co) = phasor[j];
-                    node[0] += a[j] * co;
-                    node[1] -= ak[j] * s;
-                    node[2] -= ak2[j] * co;
-                    let (rs, rc) = rotation[j];
-                    phasor[j] = (s * rc + co * rs, co * rc - s * rs);
+                    node[0][j] += a[j] * co[j];
+                    node[1][j] -= ak[j] * s[j];
+                    node[2][j] -= ak2[j] * co[j];
+                    (s[j], co[j]) = (s[j] * rc[j] + co[j] * rs[j], co[j] * rc[j] - s[j] * rs[j]);
                 }
             }
         }
     }
-    out
+    let total = |l: &[f64; LANES]| (l[0] + l[1]) + (l[2] + l[3]);
+    partial.iter().map(|p| [total(&p[0]), total(&p[1]), total(&p[2])]).collect()
 }
 
 /// The deviations at one point: rail top height (up) and its slope, rail centre (right) and
@@ -472,15 +496,20 @@ mod tests {
         // The table (rotated phasors, quintic Hermite) agrees with the sums (value and slope)
         // between its nodes, and outside it.
         let t = p.clone().tabulated((0.0, 20.0), band.0);
-        for x in [0.0, 0.0013, 3.1, 19.99, 25.0] {
+        let between_nodes = (0..4000).map(|i| 0.004_999 * f64::from(i));
+        // Bounds from the quintic's remainder (k dx)^6 / 46080 = 1.4e-6 of the amplitudes'
+        // sum at the shortest wavelength (k dx = 2 pi / 10); the slope's is taken 10x the
+        // value's per radian (a wrong coefficient errs by the amplitude itself).
+        let k_max = std::f64::consts::TAU / band.0;
+        let amplitudes = |h: &[Harmonic]| h.iter().map(|c| c.amplitude_m).sum::<f64>();
+        let (sum_v, sum_l) = (amplitudes(&p.vertical), amplitudes(&p.lateral));
+        for x in [0.0, 0.0013, 3.1, 19.99, 25.0].into_iter().chain(between_nodes) {
             let (a, b) = (p.at(x), t.at(x));
-            assert!((a.height_m - b.height_m).abs() < 1e-6 * 5e-5 + 1e-12, "h at {x}");
-            assert!(
-                (a.lateral_slope - b.lateral_slope).abs() < 1e-4 * 1e-3 + 1e-9,
-                "l' at {x}: {} {}",
-                a.lateral_slope,
-                b.lateral_slope
-            );
+            let close = |u: f64, v: f64, bound: f64| (u - v).abs() < bound;
+            assert!(close(a.height_m, b.height_m, 1.4e-6 * sum_v), "h at {x}");
+            assert!(close(a.height_slope, b.height_slope, 1.4e-5 * k_max * sum_v), "h' at {x}");
+            assert!(close(a.lateral_m, b.lateral_m, 1.4e-6 * sum_l), "l at {x}");
+            assert!(close(a.lateral_slope, b.lateral_slope, 1.4e-5 * k_max * sum_l), "l' at {x}");
         }
     }
 }
