@@ -209,7 +209,8 @@ fn regress_a_list_column_of_seeds_runs_each_seed_exactly() {
         .iter()
         .map(|r| {
             let m = batch::run_one(&b, &[(list.paths[0].clone(), r[0].clone())], &opts);
-            assert!(m.failure.is_none(), "{:?}", m.failure);
+            // Run, not refused (the uncontrolled glider may fail its climb-out: a verdict).
+            assert_ne!(m.outcome, batch::Outcome::Error, "{:?}", m.message);
             let at = batch::METRICS.iter().position(|m| m.name == "sep_t_s").unwrap();
             m.values[at].unwrap()
         })

@@ -113,12 +113,15 @@ fn regress_separated_cart_and_uav_keep_one_row_grid() {
     // A UAV stall (non-terminal) and the cart's track end (terminal) after separation.
     let stall = run("paper-takeoff-calm", &["uav.elevator_deg=-15"]);
     let names: Vec<&str> = stall.events.iter().map(|e| e.event.name()).collect();
-    assert_eq!(names, ["separation", "stall", "track_end"], "the case this test needs");
+    assert_eq!(names, ["separation", "climb_out_failed", "stall", "track_end"], "the case this test needs");
     assert_one_row_grid(&stall);
     // The UAV's ground contact ends the run: the cart's phase ends at the same instant.
     let fall =
         run("paper-takeoff-calm", &["uav.separation.on_lift=false", "uav.separation.track_length_m=4"]);
-    assert_eq!(failed_with(&fall), Some("ground_contact"));
+    // Released at 4 m, far below 1.2 times the stall speed: the climb-out fails at release,
+    // and the UAV falls to the ground.
+    assert_eq!(failed_with(&fall), Some("climb_out_failed"));
+    assert_eq!(fall.events.last().unwrap().event.name(), "ground_contact");
     assert_one_row_grid(&fall);
     let ground = fall.events.last().unwrap().t_s;
     assert_eq!(fall.cart.last().unwrap().t_s, ground);

@@ -35,7 +35,7 @@ const fn m(name: &'static str, unit: &'static str, meaning: &'static str) -> Met
 }
 
 /// The metric columns, in the order of [`RunMetrics::values`].
-pub const METRICS: [Metric; 18] = [
+pub const METRICS: [Metric; 22] = [
     m("sep_t_s", "s", "separation time"),
     m("sep_ground_speed_m_s", "m/s", "UAV ground speed at separation"),
     m("sep_airspeed_m_s", "m/s", "UAV airspeed at separation"),
@@ -53,6 +53,10 @@ pub const METRICS: [Metric; 18] = [
     m("uav_height_sep2s_m", "m", "UAV height 2 s after separation"),
     m("uav_airspeed_sep2s_m_s", "m/s", "UAV airspeed 2 s after separation"),
     m("uav_max_load_factor", "1", "UAV peak normal load factor"),
+    m("climb_out_complete", "1", "1: the takeoff climbed out, 0: its climb-out failed (empty: undecided)"),
+    m("climb_out_time_s", "s", "time from release to the safe height"),
+    m("climb_out_least_stall_margin", "1", "least airspeed over stall speed from release to the verdict"),
+    m("climb_out_peak_load_factor", "1", "largest load factor from release to the verdict"),
     m("end_t_s", "s", "time of the run's last row"),
 ];
 
@@ -98,7 +102,7 @@ impl RunMetrics {
     pub fn of(sim: &Simulation, run: &RunResult) -> Self {
         let (outcome, failure, failure_t_s) = match run.status {
             RunStatus::Completed => (Outcome::Completed, None, None),
-            RunStatus::Failed { event, t_s } => (Outcome::Failed, Some(event.name()), Some(t_s)),
+            RunStatus::Failed { event, t_s } => (Outcome::Failed, Some(event.failure_kind()), Some(t_s)),
         };
         let final_event = run.phases.last().and_then(|p| p.ended_by).map(|e| e.name());
         Self { outcome, failure, failure_t_s, final_event, message: None, values: values(sim, run) }
@@ -145,6 +149,7 @@ fn max_over<T>(rows: &[T], f: impl Fn(&T) -> f64) -> Option<f64> {
 
 fn values(sim: &Simulation, run: &RunResult) -> [Option<f64>; METRICS.len()] {
     let sep = run.separation.as_ref();
+    let climb = run.climb_out.as_ref();
     let stall = sim.uav().map(|u| u.stall_speed_m_s()).and_then(finite);
     let cart = &run.cart;
     // The cart's extremes by the summary's own definitions (none without cart rows).
@@ -168,6 +173,14 @@ fn values(sim: &Simulation, run: &RunResult) -> [Option<f64>; METRICS.len()] {
         after(2.0, |r| -r.obs.state.position_t_m.z),
         after(2.0, |r| r.obs.aero.airspeed_m_s),
         max_over(&run.uav, |r| r.obs.load_factor),
+        climb.and_then(|c| match c.verdict {
+            "complete" => Some(1.0),
+            "failed" => Some(0.0),
+            _ => None,
+        }),
+        climb.and_then(|c| c.time_to_safe_height_s),
+        climb.and_then(|c| c.least_stall_margin),
+        climb.and_then(|c| c.peak_load_factor),
         (!run.is_empty()).then(|| run.t_s(run.len() - 1)),
     ]
     .map(|v| v.and_then(finite))

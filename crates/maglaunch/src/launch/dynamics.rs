@@ -132,7 +132,7 @@ impl CartDynamics {
     }
 
     /// `dy/dt` at `(t, y)`, for any state length (`y.len() == self.state_len()`).
-    #[inline]
+    #[inline(always)]
     pub fn rhs_slice(&self, t_s: f64, y: &[f64], dydt: &mut [f64]) {
         let ctx = self.context(t_s, y);
         let acc = self.accelerations_in(&ctx);

@@ -13,7 +13,11 @@
 //! UAV: `separation` (attached phase only; its reason says which rule released the UAV)
 //! hands the run over to the separated phase; `ground_contact` (the CoM reaches the track
 //! plane, falling) is a terminal failure; `stall` (the angle of attack rises through the
-//! critical angle) is recorded only.
+//! critical angle) is recorded only. Flight control: `autopilot_engaged` (release plus the
+//! inhibit delay) and `autopilot_mode` (its detail the mode entered) are recorded only. The
+//! climb-out verdict of a takeoff: `climb_out_complete` (recorded) or `climb_out_failed` (its
+//! detail the reason: `stall_margin`, `load_factor`, `time_limit`, `ground_contact`), a
+//! failure of the launch that does not stop the flight; a run keeps the first of them only.
 //!
 //! [`Event::meaning`] is the one place that says what an event means; the run loop and the
 //! status use it for every run kind, so the same event has the same consequence whether the
@@ -48,6 +52,48 @@ impl SeparationReason {
     }
 }
 
+/// The autopilot's modes that an event can enter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AutopilotMode {
+    /// The altitude loop saturated at the climb pitch: climbing at it.
+    Climb,
+    /// The altitude loop out of saturation: capturing and holding the altitude.
+    AltitudeHold,
+}
+
+impl AutopilotMode {
+    pub fn name(self) -> &'static str {
+        match self {
+            AutopilotMode::Climb => "climb",
+            AutopilotMode::AltitudeHold => "altitude_hold",
+        }
+    }
+}
+
+/// Why a climb-out failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ClimbOutFailure {
+    /// The airspeed fell below the least multiple of the stall speed.
+    StallMargin,
+    /// The load factor rose above its limit.
+    LoadFactor,
+    /// The safe height was not reached within the time limit.
+    TimeLimit,
+    /// The UAV reached the ground first.
+    GroundContact,
+}
+
+impl ClimbOutFailure {
+    pub fn name(self) -> &'static str {
+        match self {
+            ClimbOutFailure::StallMargin => "stall_margin",
+            ClimbOutFailure::LoadFactor => "load_factor",
+            ClimbOutFailure::TimeLimit => "time_limit",
+            ClimbOutFailure::GroundContact => "ground_contact",
+        }
+    }
+}
+
 /// Something that happened during a run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Event {
@@ -69,6 +115,14 @@ pub enum Event {
     GroundContact,
     /// The UAV's angle of attack rose through the stall angle.
     Stall,
+    /// The autopilot took over (release plus its inhibit delay).
+    AutopilotEngaged,
+    /// The autopilot changed mode.
+    AutopilotMode { mode: AutopilotMode },
+    /// The UAV reached the safe height within the climb-out rule.
+    ClimbOutComplete,
+    /// The climb-out rule was broken first.
+    ClimbOutFailed { reason: ClimbOutFailure },
 }
 
 /// What an event means for the run, when it stops a phase.
@@ -96,6 +150,24 @@ impl Event {
             Event::Separation { .. } => "separation",
             Event::GroundContact => "ground_contact",
             Event::Stall => "stall",
+            Event::AutopilotEngaged => "autopilot_engaged",
+            Event::AutopilotMode { .. } => "autopilot_mode",
+            Event::ClimbOutComplete => "climb_out_complete",
+            Event::ClimbOutFailed { .. } => "climb_out_failed",
+        }
+    }
+
+    /// The kind a batch counts a failure under: the name, with a climb-out's reason
+    /// (`climb_out_failed/stall_margin`).
+    pub fn failure_kind(self) -> &'static str {
+        match self {
+            Event::ClimbOutFailed { reason } => match reason {
+                ClimbOutFailure::StallMargin => "climb_out_failed/stall_margin",
+                ClimbOutFailure::LoadFactor => "climb_out_failed/load_factor",
+                ClimbOutFailure::TimeLimit => "climb_out_failed/time_limit",
+                ClimbOutFailure::GroundContact => "climb_out_failed/ground_contact",
+            },
+            _ => self.name(),
         }
     }
 
@@ -114,6 +186,8 @@ impl Event {
     pub fn detail(self) -> Option<String> {
         match self {
             Event::Separation { reason } => Some(reason.name().to_owned()),
+            Event::AutopilotMode { mode } => Some(mode.name().to_owned()),
+            Event::ClimbOutFailed { reason } => Some(reason.name().to_owned()),
             _ => self.support().map(|s| format!("support {}", SUPPORT_NAMES[s])),
         }
     }
@@ -124,15 +198,20 @@ impl Event {
             | Event::LiftOff { .. }
             | Event::Derail { .. }
             | Event::TrackEnd
-            | Event::GroundContact => Meaning::Failure,
+            | Event::GroundContact
+            | Event::ClimbOutFailed { .. } => Meaning::Failure,
             Event::FieldRange { .. } => Meaning::ModelLimit,
             Event::Separation { .. } => Meaning::Handover,
-            Event::ThrustChange | Event::Stall => Meaning::Info,
+            Event::ThrustChange
+            | Event::Stall
+            | Event::AutopilotEngaged
+            | Event::AutopilotMode { .. }
+            | Event::ClimbOutComplete => Meaning::Info,
         }
     }
 
     /// One event of each kind (support 0, the lift rule): every name the summary can hold.
-    pub const KINDS: [Event; 9] = [
+    pub const KINDS: [Event; 13] = [
         Event::RailContact { support: 0 },
         Event::LiftOff { support: 0 },
         Event::Derail { support: 0 },
@@ -142,6 +221,10 @@ impl Event {
         Event::Separation { reason: SeparationReason::Lift },
         Event::GroundContact,
         Event::Stall,
+        Event::AutopilotEngaged,
+        Event::AutopilotMode { mode: AutopilotMode::Climb },
+        Event::ClimbOutComplete,
+        Event::ClimbOutFailed { reason: ClimbOutFailure::TimeLimit },
     ];
 
     /// What the event named `name` (as `summary.json` writes it) means; `None` for a name no
@@ -152,7 +235,16 @@ impl Event {
 
     /// Whether the event belongs to the cart (it ends the cart's phase after separation).
     pub fn is_cart_event(self) -> bool {
-        !matches!(self, Event::Separation { .. } | Event::GroundContact | Event::Stall)
+        !matches!(
+            self,
+            Event::Separation { .. }
+                | Event::GroundContact
+                | Event::Stall
+                | Event::AutopilotEngaged
+                | Event::AutopilotMode { .. }
+                | Event::ClimbOutComplete
+                | Event::ClimbOutFailed { .. }
+        )
     }
 }
 

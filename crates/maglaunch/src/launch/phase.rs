@@ -247,6 +247,16 @@ pub(crate) trait Phase<const N: usize>: OdeSystem<N> {
     fn input_switch_times_s(&self) -> Vec<f64> {
         Vec::new()
     }
+    /// Events at set times (an autopilot's engagement, a time limit): restarts, and each
+    /// recorded when its time is reached.
+    fn timed_events_s(&self) -> Vec<(f64, Event)> {
+        Vec::new()
+    }
+    /// Events of one group are decided once: after the first of them is recorded, the others
+    /// are no longer watched in this phase (no row, no record). `None`: not in a group.
+    fn once_group(&self, _event: Event) -> Option<u8> {
+        None
+    }
     /// The error a [`Meaning::ModelLimit`] event stands for, at `(t, y)`.
     fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
         RunError::ModelLimit { event: event.name(), t_s, state: y.to_vec() }
@@ -345,12 +355,16 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     let s = &span.solver;
     let thrust_switches = phase.tstops_s();
     let inputs = phase.input_switch_times_s();
-    let tstops = thrust_switches.iter().chain(&inputs).copied().filter(|&t| t > t0_s).collect();
+    let timed = phase.timed_events_s();
+    let timed_times = timed.iter().map(|(t, _)| *t);
+    let tstops =
+        thrust_switches.iter().chain(&inputs).copied().chain(timed_times).filter(|&t| t > t0_s).collect();
     let mut opts = Options::<N>::new(s.method, s.rtol, s.atol).max_step(s.max_step_s).tstops(tstops);
     opts.max_steps = s.max_steps;
     let rows = (span.output_rate_hz, span.rows);
     let mut stepper = SampledStepper::starting_at(phase, opts, (t0_s, y0), span.t_end_s, rows, also_at_s)?;
     let mut rough_steps = Vec::new();
+    let mut decided_groups: Vec<u8> = Vec::new();
     let outcome = loop {
         let rejected_before = stepper.stats().steps_rejected;
         let step = stepper.step();
@@ -381,15 +395,36 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
         for (t, y) in stepper.states() {
             phase.record(*t, y, rec);
         }
+        let mut decided = Vec::new();
         for hit in stepper.hits().iter().filter(|h| !h.terminal) {
-            rec.event(phase.event(hit.index), hit.t_s);
+            let event = phase.event(hit.index);
+            if phase.once_group(event).is_some_and(|g| decided_groups.contains(&g)) {
+                continue;
+            }
+            rec.event(event, hit.t_s);
+            decided.extend(phase.once_group(event));
         }
         match outcome {
             StepOutcome::Internal => {}
-            StepOutcome::TstopReached(t) if thrust_switches.contains(&t) => rec.event(Event::ThrustChange, t),
-            StepOutcome::TstopReached(_) => {}
+            StepOutcome::TstopReached(t) => {
+                if thrust_switches.contains(&t) {
+                    rec.event(Event::ThrustChange, t);
+                }
+                for (_, event) in timed.iter().filter(|(at, _)| *at == t) {
+                    if !phase.once_group(*event).is_some_and(|g| decided_groups.contains(&g)) {
+                        rec.event(*event, t);
+                        decided.extend(phase.once_group(*event));
+                    }
+                }
+            }
             StepOutcome::Finished => break None,
             StepOutcome::Terminal(hit) => break Some((phase.event(hit.index), hit.t_s)),
+        }
+        for g in decided {
+            decided_groups.push(g);
+            for i in (0..phase.events().len()).filter(|&i| phase.once_group(phase.event(i)) == Some(g)) {
+                stepper.mute(i);
+            }
         }
     };
     add_stats(rec, phase, &stepper, &rough_steps);

@@ -49,6 +49,16 @@ pub struct UavObservation {
     pub load_factor: f64,
     /// Flight-path angle (climb positive).
     pub gamma_rad: f64,
+    /// The surfaces, throttle and thrust of a UAV with flight control or a propeller (boxed:
+    /// the rows of the many UAVs without stay as small as they were).
+    pub controls: Option<Box<ControlRow>>,
+}
+
+/// A controlled or powered UAV's actuators and thrust at one row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlRow {
+    pub channels: crate::models::actuators::Channels,
+    pub thrust_n: f64,
 }
 
 /// The UAV's outputs at one row.

@@ -9,8 +9,8 @@
 
 use super::dynamics::CartDynamics;
 use super::error::RunError;
-use super::events::{Event, EventRecord, Meaning};
-use super::free_flight::FreeFlight;
+use super::events::{ClimbOutFailure, Event, EventRecord, Meaning};
+use super::free_flight::{ClimbOut, ClimbOutReport, FreeFlight, CONTROLLED_STATE_LEN};
 use super::phase::{run_phase, Ended, PhaseRecord, Recorder, SolverSettings, Span};
 use super::progress::StepProgress;
 use super::rows::{Observation, RowBuffers, UavRow};
@@ -109,6 +109,8 @@ pub struct RunResult {
     /// at separation, as the scenario says).
     pub thrust_profile: ThrustProfile,
     pub separation: Option<Separation>,
+    /// A takeoff's climb-out verdict and margins.
+    pub climb_out: Option<ClimbOutReport>,
 }
 
 impl RunResult {
@@ -159,15 +161,132 @@ fn applied_thrust(motor: &Motor, cart: &[Observation]) -> ThrustProfile {
     profile
 }
 
-/// The status of a run from its phases: failed at the earliest failure event that stopped a
-/// phase, else completed (a non-terminal event, such as a penalty-model rail contact, is
-/// recorded but fails nothing).
-pub fn status_of(phases: &[PhaseRecord]) -> RunStatus {
-    phases
-        .iter()
-        .filter_map(|p| p.ended_by.filter(|e| e.meaning() == Meaning::Failure).map(|e| (e, p.end_s)))
+/// The status of a run from its phases and events: failed at the earliest failure event that
+/// stopped a phase or failed the climb-out, else completed (another non-terminal event, such
+/// as a penalty-model rail contact, is recorded but fails nothing).
+pub fn status_of(phases: &[PhaseRecord], events: &[EventRecord]) -> RunStatus {
+    let stopped = phases.iter().filter_map(|p| p.ended_by.map(|e| (e, p.end_s)));
+    let climb_out =
+        events.iter().filter(|e| matches!(e.event, Event::ClimbOutFailed { .. })).map(|e| (e.event, e.t_s));
+    stopped
+        .filter(|(e, _)| e.meaning() == Meaning::Failure)
+        .chain(climb_out)
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(RunStatus::Completed, |(event, t_s)| RunStatus::Failed { event, t_s })
+}
+
+/// The climb-out verdict of a takeoff: only the first climb-out event is kept (the rule is
+/// decided once); a ground contact before any is a failure at its time, and a release already
+/// below the stall margin or above the load factor fails at the release.
+fn climb_out_verdict(
+    rec: &mut Recorder<'_>,
+    separation: Option<&Separation>,
+    rule: &ClimbOut,
+    stall_speed_m_s: f64,
+) {
+    let is_climb_out = |e: &Event| matches!(e, Event::ClimbOutComplete | Event::ClimbOutFailed { .. });
+    let Some(sep) = separation else {
+        rec.events.retain(|e| !is_climb_out(&e.event));
+        return;
+    };
+    let at_release = rec.uav.iter().find(|r| r.obs.t_s >= sep.t_s).and_then(|r| {
+        let margin = r.obs.aero.airspeed_m_s / stall_speed_m_s;
+        let reason = if margin < rule.min_stall_margin {
+            Some(ClimbOutFailure::StallMargin)
+        } else if r.obs.load_factor > rule.max_load_factor {
+            Some(ClimbOutFailure::LoadFactor)
+        } else {
+            None
+        };
+        reason.map(|reason| EventRecord { event: Event::ClimbOutFailed { reason }, t_s: sep.t_s })
+    });
+    let ground = rec.events.iter().find(|e| e.event == Event::GroundContact).map(|e| EventRecord {
+        event: Event::ClimbOutFailed { reason: ClimbOutFailure::GroundContact },
+        t_s: e.t_s,
+    });
+    let first = rec
+        .events
+        .iter()
+        .filter(|e| is_climb_out(&e.event))
+        .copied()
+        .chain(at_release)
+        .chain(ground)
+        .min_by(|a, b| a.t_s.total_cmp(&b.t_s));
+    rec.events.retain(|e| !is_climb_out(&e.event));
+    if let Some(verdict) = first {
+        let at = rec.events.partition_point(|e| e.t_s <= verdict.t_s);
+        rec.events.insert(at, verdict);
+    }
+}
+
+/// The climb-out's report from the verdict `climb_out_verdict` left in the events.
+fn climb_out_report(
+    rec: &Recorder<'_>,
+    separation: Option<&Separation>,
+    rule: &ClimbOut,
+    stall_speed_m_s: f64,
+) -> ClimbOutReport {
+    let verdict =
+        rec.events.iter().find(|e| matches!(e.event, Event::ClimbOutComplete | Event::ClimbOutFailed { .. }));
+    let (name, reason, t_s) = match (separation, verdict) {
+        (None, _) => ("not_released", None, None),
+        (Some(_), Some(v)) if v.event == Event::ClimbOutComplete => ("complete", None, Some(v.t_s)),
+        (Some(_), Some(v)) => ("failed", v.event.detail().and_then(|d| climb_out_reason(&d)), Some(v.t_s)),
+        (Some(_), None) => ("undecided", None, None),
+    };
+    let window =
+        |r: &&UavRow| separation.is_some_and(|s| r.obs.t_s >= s.t_s) && t_s.is_none_or(|t| r.obs.t_s <= t);
+    let rows: Vec<&UavRow> = rec.uav.iter().filter(window).collect();
+    let least = rows.iter().map(|r| r.obs.aero.airspeed_m_s / stall_speed_m_s).reduce(f64::min);
+    let peak = rows.iter().map(|r| r.obs.load_factor).reduce(f64::max);
+    ClimbOutReport {
+        verdict: name,
+        reason,
+        t_s,
+        time_to_safe_height_s: separation.zip(t_s).filter(|_| name == "complete").map(|(s, t)| t - s.t_s),
+        least_stall_margin: least.filter(|v| v.is_finite()),
+        peak_load_factor: peak.filter(|v| v.is_finite()),
+        safe_height_m: rule.safe_height_m,
+        within_s: rule.within_s,
+        min_stall_margin: rule.min_stall_margin,
+        max_load_factor: rule.max_load_factor,
+    }
+}
+
+/// The static name of a climb-out failure's reason.
+fn climb_out_reason(detail: &str) -> Option<&'static str> {
+    [
+        ClimbOutFailure::StallMargin,
+        ClimbOutFailure::LoadFactor,
+        ClimbOutFailure::TimeLimit,
+        ClimbOutFailure::GroundContact,
+    ]
+    .into_iter()
+    .map(ClimbOutFailure::name)
+    .find(|n| *n == detail)
+}
+
+/// Runs the UAV's phase `flight` from `(t0, body state)` with its own state length (13, or 21
+/// with flight control).
+fn fly(
+    flight: &FreeFlight,
+    (t0_s, body): (f64, &[f64; BODY_STATE_LEN]),
+    span: &Span,
+    record_start: bool,
+    also_at_s: &[f64],
+    rec: &mut Recorder<'_>,
+) -> Result<f64, RunError> {
+    match flight.state_len() {
+        BODY_STATE_LEN => {
+            let y0: [f64; BODY_STATE_LEN] = flight.initial_state(body);
+            Ok(run_phase(flight, (t0_s, y0), span, record_start, also_at_s, rec)?.t_s)
+        }
+        CONTROLLED_STATE_LEN => {
+            let y0: [f64; CONTROLLED_STATE_LEN] = flight.initial_state(body);
+            Ok(run_phase(flight, (t0_s, y0), span, record_start, also_at_s, rec)?.t_s)
+        }
+        n => Err(unsupported_len(n)),
+    }
 }
 
 impl Simulation {
@@ -236,7 +355,7 @@ impl Simulation {
                 (cart.models.motor.profile.clone(), None)
             }
             Plan::FreeFlight(uav) => {
-                run_phase(uav.as_ref(), (0.0, self.initial_state), &span, true, &[], &mut rec)?;
+                fly(uav, (0.0, &self.initial_state), &span, true, &[], &mut rec)?;
                 (ThrustProfile::default(), None)
             }
             Plan::Takeoff(tk) => match tk.assembly().state_len() {
@@ -248,7 +367,11 @@ impl Simulation {
                 n => return Err(unsupported_len(n)),
             },
         };
-        let status = status_of(&rec.phases);
+        let climb_out = self.uav().and_then(|u| u.climb_out.zip(Some(u))).map(|(rule, uav)| {
+            climb_out_verdict(&mut rec, separation.as_ref(), &rule, uav.stall_speed_m_s());
+            climb_out_report(&rec, separation.as_ref(), &rule, uav.stall_speed_m_s())
+        });
+        let status = status_of(&rec.phases, &rec.events);
         let s = &self.solver;
         Ok(RunResult {
             name: self.name.clone(),
@@ -269,6 +392,7 @@ impl Simulation {
             },
             thrust_profile,
             separation,
+            climb_out,
         })
     }
 
@@ -328,11 +452,13 @@ impl Simulation {
         span: &Span,
         rec: &mut Recorder<'_>,
     ) -> Result<(), RunError> {
-        let uav0 = (t_sep_s, tk.uav_state(&y_sep));
+        let body0 = tk.uav_state(&y_sep);
+        let uav0 = (t_sep_s, &body0);
+        let flight = tk.alone().starting_at(t_sep_s);
         let before = rec.mark();
-        let flight = run_phase(tk.alone(), uav0, span, false, &[], rec)?;
+        let flight_end_s = fly(&flight, uav0, span, false, &[], rec)?;
         let after_uav = rec.mark();
-        let cart_span = Span { t_end_s: flight.t_s, ..*span };
+        let cart_span = Span { t_end_s: flight_end_s, ..*span };
         let uav_events = rec.event_row_times_s_since(&before);
         run_phase(cart, (t_sep_s, y_sep), &cart_span, false, &uav_events, rec)?;
         let cart_events = rec.event_row_times_s_since(&after_uav);
@@ -342,7 +468,7 @@ impl Simulation {
             rec.move_after(&before, &after_uav);
         } else {
             rec.take_back(&before, &after_uav);
-            run_phase(tk.alone(), uav0, span, false, &cart_events, rec)?;
+            fly(&flight, uav0, span, false, &cart_events, rec)?;
         }
         rec.in_time_order();
         Ok(())

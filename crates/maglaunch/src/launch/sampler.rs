@@ -33,6 +33,8 @@ pub(crate) struct SampledStepper<'a, S, const N: usize> {
     instants: Vec<f64>,
     states: Vec<(f64, [f64; N])>,
     hits: Vec<EventHit>,
+    /// Events whose roots are ignored from now on (no row, no record).
+    muted: Vec<usize>,
     integrating: Duration,
 }
 
@@ -71,6 +73,7 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
             instants: Vec::new(),
             states: Vec::new(),
             hits: Vec::new(),
+            muted: Vec::new(),
             integrating: started.elapsed(),
         })
     }
@@ -80,7 +83,7 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
         let started = Instant::now();
         let outcome = self.it.step(self.sys)?;
         self.hits.clear();
-        self.hits.extend_from_slice(self.it.step_events());
+        self.hits.extend(self.it.step_events().iter().filter(|h| !self.muted.contains(&h.index)));
         // Buffers reused across steps: a step allocates only as the output grows.
         self.instants.clear();
         self.instants.extend(self.hits.iter().map(|h| h.t_s));
@@ -106,6 +109,11 @@ impl<'a, S: OdeSystem<N>, const N: usize> SampledStepper<'a, S, N> {
         }
         self.integrating += started.elapsed();
         Ok(outcome)
+    }
+
+    /// Ignores the roots of event `index` from the next step on.
+    pub fn mute(&mut self, index: usize) {
+        self.muted.push(index);
     }
 
     pub fn states(&self) -> &[(f64, [f64; N])] {

@@ -39,6 +39,7 @@ use crate::body::{BodyState, MassProperties, SingularMass, BODY_STATE_LEN};
 use crate::models::motor::Brake;
 use crate::models::payload::MountedUav;
 use crate::models::uav_aero::AeroLoads;
+use crate::models::uav_thrust::UavThrust;
 use crate::models::ForceContext;
 use crate::vehicle::uav::Uav;
 use maglaunch_ode::{Direction, EventSpec, OdeSystem};
@@ -143,8 +144,10 @@ impl Takeoff {
         let uav_to_cart = UnitQuaternion::from_euler_angles(0.0, mount.incidence_rad, 0.0);
         let mut assembly = cart.clone();
         assembly.cart.mass = combined(&cart.cart.mass, &uav.mass, &mount, &uav_to_cart)?;
-        assembly.models.payload =
-            Some(MountedUav::new(uav.aero, uav.controls, mount.position_b_m, uav_to_cart, site_altitude_m));
+        assembly.models.payload = Some(
+            MountedUav::new(uav.aero, uav.controls, mount.position_b_m, uav_to_cart, site_altitude_m)
+                .with_thrust(UavThrust { thrust_n: uav.thrust_n, propeller: uav.propeller }, uav.throttle),
+        );
         // The models after the payload keep their states' places only if it owns none: lay
         // them out again.
         assembly.models.place_states();
@@ -253,6 +256,14 @@ impl Takeoff {
         &self.free
     }
 
+    /// The same takeoff with the UAV flying as `free` after separation (its flight control
+    /// and climb-out rule).
+    #[must_use]
+    pub fn with_free_flight(mut self, free: FreeFlight) -> Self {
+        self.free = free;
+        self
+    }
+
     /// The separation figures from the rows recorded up to and including the separation row.
     pub(crate) fn separation_report(
         &self,
@@ -357,7 +368,7 @@ impl<const N: usize> Phase<N> for Attached<'_> {
         let (normal, ax) = tk.mount_force_in(&ctx, observed.acc, &aero);
         rec.cart.push(observed.obs);
         rec.uav.push(UavRow {
-            obs: tk.free.observe_with_aero(t_s, &tk.uav_state(y), aero),
+            obs: tk.free.observe_mounted(t_s, &tk.uav_state(y), aero),
             attached: true,
             mount_normal_force_n: normal,
             ax_m_s2: ax,

@@ -52,7 +52,7 @@ impl LevitationLaw {
 
     /// [`force_n`](Self::force_n) at the four supports' gaps, the same values to the bit
     /// (their exponentials computed side by side, [`exp_lanes`]).
-    #[inline]
+    #[inline(always)]
     pub fn forces_n(&self, gaps_m: [f64; SUPPORT_COUNT]) -> [f64; SUPPORT_COUNT] {
         // Plain loops: `array::map` and `from_fn` cost iterator code in the library's build.
         let lam = self.decay_length_m;
@@ -111,7 +111,7 @@ pub struct Levitation {
 
 impl Levitation {
     /// Upward force of each support, N (law plus damping).
-    #[inline]
+    #[inline(always)]
     pub fn support_forces_n(&self, ctx: &ForceContext) -> [f64; SUPPORT_COUNT] {
         let mut gaps = [0.0; SUPPORT_COUNT];
         for (g, s) in gaps.iter_mut().zip(&ctx.supports) {

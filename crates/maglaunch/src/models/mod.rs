@@ -8,8 +8,10 @@
 //! aerodynamics (`uav_aero`), its thrust (`uav_thrust`). No model reads another model's
 //! output. Each returns a [`Wrench`] about the body reference point in body axes.
 
+pub mod actuators;
 pub mod aero;
 pub mod atmosphere;
+pub mod autopilot;
 pub mod cart_models;
 pub mod contact;
 pub mod field_levitation;

@@ -269,7 +269,7 @@ impl ForceModel for Motor {
 
     /// `(T, 0, 0)` at arm `r_T = R p_B`: the moment `(0, r_z T, -r_y T)`; the normal force
     /// `(0, 0, F_n)` (track z is down) at the same arm.
-    #[inline]
+    #[inline(always)]
     fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
         let thrust = self.applied_thrust_n(ctx);
         let normal = self.normal_n(thrust);

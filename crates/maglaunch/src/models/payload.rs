@@ -5,10 +5,13 @@
 //! assembly's velocity at the mount point minus the wind, in UAV axes; the aerodynamic force
 //! and moment (about the UAV's CoM) are turned back into cart axes and applied at the mount.
 //! The UAV's weight is part of the assembly's mass properties (gravity acts at the combined
-//! CoM), so it is not added here.
+//! CoM), so it is not added here. Its propulsion (a constant thrust, or a propeller at the
+//! throttle it is held at: [`super::uav_thrust`]) acts along its body x axis through its CoM
+//! and is added to the force of its loads (so the mount force carries it too).
 
 use super::atmosphere::isa_density_kg_m3;
 use super::uav_aero::{AeroCoefficients, AeroLoads, Controls};
+use super::uav_thrust::UavThrust;
 use super::{ForceContext, ForceModel, LoadSum, ObservedLoads};
 use crate::wrench::Wrench;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -23,6 +26,9 @@ pub struct MountedUav {
     /// the loads turn four vectors in every evaluation of the attached assembly, a matrix
     /// product half the work of a quaternion's.
     uav_to_cart_m: Matrix3<f64>,
+    /// The UAV's propulsion and the throttle it is held at while mounted (`None`: no thrust,
+    /// the paper's unpowered UAV, whose mounted loads then cost what they did).
+    thrust: Option<(UavThrust, f64)>,
 }
 
 impl MountedUav {
@@ -34,7 +40,15 @@ impl MountedUav {
         site_altitude_m: f64,
     ) -> Self {
         let uav_to_cart_m = *uav_to_cart.to_rotation_matrix().matrix();
-        Self { aero, controls, mount_b_m, site_altitude_m, uav_to_cart_m }
+        Self { aero, controls, mount_b_m, site_altitude_m, uav_to_cart_m, thrust: None }
+    }
+
+    /// The same mounted UAV with its propulsion `thrust` at `throttle`.
+    #[must_use]
+    pub fn with_thrust(mut self, thrust: UavThrust, throttle: f64) -> Self {
+        let none = thrust.propeller.is_none() && thrust.thrust_n == 0.0;
+        self.thrust = (!none).then_some((thrust, throttle));
+        self
     }
 
     /// The UAV's aerodynamic state and loads (UAV axes) in the assembly's motion.
@@ -45,7 +59,11 @@ impl MountedUav {
         let to_uav = |v: &Vector3<f64>| self.uav_to_cart_m.tr_mul(v);
         let height = -(s.position_t_m + ctx.rot_b_to_t * self.mount_b_m).z;
         let rho = isa_density_kg_m3(self.site_altitude_m + height);
-        self.aero.loads(&to_uav(&v_air_cart), &to_uav(&s.omega_b_rad_s), rho, self.controls)
+        let mut loads = self.aero.loads(&to_uav(&v_air_cart), &to_uav(&s.omega_b_rad_s), rho, self.controls);
+        if let Some((thrust, throttle)) = &self.thrust {
+            loads.force_b_n.x += thrust.thrust_n(*throttle, &loads);
+        }
+        loads
     }
 
     /// A vector in UAV axes, in cart axes.

@@ -92,7 +92,7 @@ impl ForceModel for StatorGuide {
 
     /// In track axes: the lateral force `F_y` at arm `r_T` gives `r_T x (0, F_y, 0) =
     /// (-r_z F_y, 0, r_x F_y)`, written out.
-    #[inline]
+    #[inline(always)]
     fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
         if !self.coupled {
             return;

@@ -110,7 +110,7 @@ impl ForceModel for Suspension {
 
     /// The right-hand side's path: the closed-form law's forces are vertical, so its cross
     /// products are written out (no multiplications by zero components, no load records).
-    #[inline]
+    #[inline(always)]
     fn accumulate(&self, ctx: &ForceContext, sum: &mut LoadSum) {
         match self {
             Suspension::ClosedForm(l) => {

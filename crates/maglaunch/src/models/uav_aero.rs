@@ -8,16 +8,18 @@
 //! ```text
 //!   CL = (1 - s) (CL0 + CLa a + CLq q^ + CLde de) + s 2 sign(a) sin^2 a cos a
 //!   s  = [1 + e^(-M (a - a0)) + e^(M (a + a0))] / {[1 + e^(-M (a - a0))] [1 + e^(M (a + a0))]}
-//!   CD = CD0 + k CL^2 + CDde2 de^2          CY = CYb b
+//!   CD = CD0 + k CL^2 + CDde2 de^2          CY = CYb b + CYdr dr
 //!   Cm = Cm0 + Cma a + Cmq q^ + Cmde de
-//!   Cl = Clb b + Clp p^ + Clr r^ + Clda da  Cn = Cnb b + Cnp p^ + Cnr r^ + Cnda da
+//!   Cl = Clb b + Clp p^ + Clr r^ + Clda da + Cldr dr
+//!   Cn = Cnb b + Cnp p^ + Cnr r^ + Cnda da + Cndr dr
 //!   F  = qbar S (-CD V^ + CL l^ + CY y^),   l^ = (sin a, 0, -cos a)
 //!   M  = qbar S (b Cl, c Cm, b Cn)
 //! ```
 //!
 //! The stall blend is Beard & McLain's sigmoid (Small Unmanned Aircraft, 2012, eq. 4.10):
 //! `a0` the stall angle, `M` the blend rate. Control deflections in radians (elevator up
-//! negative-pitch convention: positive `de` trailing edge down).
+//! negative-pitch convention: positive `de` trailing edge down; rudder `dr` positive for a
+//! positive yawing moment through `Cndr`).
 //!
 //! WARNING: coefficients are engineering estimates (vortex lattice, strip theory, DATCOM
 //! style), not measurements; no propeller slipstream, no ground effect, linear beyond the
@@ -57,6 +59,10 @@ pub struct AeroCoefficients {
     pub cn_p: f64,
     pub cn_r: f64,
     pub cn_da: f64,
+    /// Rudder derivatives (the Bullit, a tailless wing, has no rudder: 0).
+    pub cy_dr: f64,
+    pub cl_dr: f64,
+    pub cn_dr: f64,
     pub stall_alpha_rad: f64,
     pub stall_blend_per_rad: f64,
 }
@@ -94,6 +100,9 @@ impl AeroCoefficients {
             cn_p: -0.01,
             cn_r: -0.03,
             cn_da: -0.01,
+            cy_dr: 0.0,
+            cl_dr: 0.0,
+            cn_dr: 0.0,
             stall_alpha_rad: 15f64.to_radians(),
             stall_blend_per_rad: 50.0,
         }
@@ -105,6 +114,7 @@ impl AeroCoefficients {
 pub struct Controls {
     pub elevator_rad: f64,
     pub aileron_rad: f64,
+    pub rudder_rad: f64,
 }
 
 /// Aerodynamic state and loads at one instant.
@@ -186,11 +196,13 @@ impl AeroCoefficients {
             (omega_b.x * b / (2.0 * speed), omega_b.y * ch / (2.0 * speed), omega_b.z * b / (2.0 * speed));
         let cl = self.lift_coefficient_sc(alpha, sin_a, cos_a, q_hat, c.elevator_rad);
         let cd = self.cd0 + self.k_induced * cl * cl + self.cd_de2 * c.elevator_rad * c.elevator_rad;
-        let cy = self.cy_beta * beta;
+        let cy = self.cy_beta * beta + self.cy_dr * c.rudder_rad;
         let cm = self.cm0 + self.cm_alpha * alpha + self.cm_q * q_hat + self.cm_de * c.elevator_rad;
+        let (da, dr) = (c.aileron_rad, c.rudder_rad);
         let cl_roll =
-            self.cl_beta * beta + self.cl_p * p_hat + self.cl_r * r_hat + self.cl_da * c.aileron_rad;
-        let cn = self.cn_beta * beta + self.cn_p * p_hat + self.cn_r * r_hat + self.cn_da * c.aileron_rad;
+            self.cl_beta * beta + self.cl_p * p_hat + self.cl_r * r_hat + self.cl_da * da + self.cl_dr * dr;
+        let cn =
+            self.cn_beta * beta + self.cn_p * p_hat + self.cn_r * r_hat + self.cn_da * da + self.cn_dr * dr;
         let qs = 0.5 * rho * speed * speed * self.wing_area_m2;
         let v_hat = v_air_b / speed;
         let lift_dir = Vector3::new(sin_a, 0.0, -cos_a);
@@ -221,10 +233,15 @@ pub struct UavAerodynamics {
 impl UavAerodynamics {
     /// The aerodynamic state and loads at the context's state.
     pub fn loads(&self, ctx: &ForceContext) -> AeroLoads {
+        self.loads_with(ctx, self.controls)
+    }
+
+    /// As [`loads`](Self::loads) with the surfaces at `controls` (an actuator's deflections).
+    pub fn loads_with(&self, ctx: &ForceContext, controls: Controls) -> AeroLoads {
         let s = &ctx.state;
         let v_air_b = s.velocity_b_m_s - ctx.to_body(&ctx.wind_t_m_s);
         let rho = isa_density_kg_m3(self.site_altitude_m - s.position_t_m.z);
-        self.coefficients.loads(&v_air_b, &s.omega_b_rad_s, rho, self.controls)
+        self.coefficients.loads(&v_air_b, &s.omega_b_rad_s, rho, controls)
     }
 }
 

@@ -147,6 +147,15 @@ pub const UAV_CHANNELS: &[Channel] = channels![Uav:
     "wind_h_m_s" "m/s" |r| -r.obs.wind_t_m_s.z;
 ];
 
+/// A controlled or powered UAV's actuators and thrust (as held while mounted, then as flown).
+pub const CONTROL_CHANNELS: &[Channel] = channels![Uav:
+    "uav_elevator_rad" "rad" |r| r.obs.controls.as_ref().map_or(f64::NAN, |c| c.channels.elevator_rad);
+    "uav_aileron_rad" "rad" |r| r.obs.controls.as_ref().map_or(f64::NAN, |c| c.channels.aileron_rad);
+    "uav_rudder_rad" "rad" |r| r.obs.controls.as_ref().map_or(f64::NAN, |c| c.channels.rudder_rad);
+    "uav_throttle" "1" |r| r.obs.controls.as_ref().map_or(f64::NAN, |c| c.channels.throttle);
+    "uav_thrust_n" "N" |r| r.obs.controls.as_ref().map_or(f64::NAN, |c| c.thrust_n);
+];
+
 /// The channels of `run`, in file order.
 pub fn channels_of(run: &RunResult) -> Vec<&'static Channel> {
     let mut c = vec![&TIME];
@@ -159,6 +168,9 @@ pub fn channels_of(run: &RunResult) -> Vec<&'static Channel> {
     if !run.uav.is_empty() {
         c.extend(UAV_CHANNELS);
     }
+    if run.uav.first().is_some_and(|r| r.obs.controls.is_some()) {
+        c.extend(CONTROL_CHANNELS);
+    }
     c
 }
 
@@ -168,6 +180,7 @@ pub fn channel(name: &str) -> Option<&'static Channel> {
         .chain(CART_CHANNELS)
         .chain(STABILISER_CHANNELS)
         .chain(UAV_CHANNELS)
+        .chain(CONTROL_CHANNELS)
         .find(|c| c.name == name)
 }
 
@@ -181,6 +194,7 @@ mod tests {
             .chain(CART_CHANNELS)
             .chain(STABILISER_CHANNELS)
             .chain(UAV_CHANNELS)
+            .chain(CONTROL_CHANNELS)
             .collect();
         let mut names: Vec<&str> = all.iter().map(|c| c.name).collect();
         names.sort_unstable();

@@ -1,8 +1,10 @@
 //! `summary.json`: scenario name, status, the cart's and the UAV's metrics (each where the run
-//! has that body), events, phases, the separation of a takeoff and solver figures. Everything
+//! has that body), events, phases, the separation and the climb-out verdict of a takeoff and
+//! solver figures. Everything
 //! in it is deterministic (the wall time is in `provenance.json`).
 
 use super::Exporter;
+use crate::launch::free_flight::ClimbOutReport;
 use crate::launch::metrics::{CartMetrics, UavMetrics};
 use crate::launch::takeoff::Separation;
 use crate::launch::{EventRecord, PhaseRecord, RunResult, RunStatus, SolverReport};
@@ -28,6 +30,9 @@ pub struct Summary<'a> {
     /// and the comparison with a conventional catapult).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub separation: Option<&'a Separation>,
+    /// Takeoffs: the climb-out verdict (the launch's success) and its margins.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub climb_out: Option<&'a ClimbOutReport>,
     pub solver: &'a SolverReport,
 }
 
@@ -41,6 +46,7 @@ impl<'a> Summary<'a> {
             events: &run.events,
             phases: &run.phases,
             separation: run.separation.as_ref(),
+            climb_out: run.climb_out.as_ref(),
             solver: &run.solver,
         }
     }

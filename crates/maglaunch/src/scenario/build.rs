@@ -10,7 +10,7 @@ use super::resources::Resources;
 use crate::body::{BodyState, MassProperties, BODY_STATE_LEN};
 use crate::control::lqr;
 use crate::frames::EulerAngles;
-use crate::launch::free_flight::FreeFlight;
+use crate::launch::free_flight::{ClimbOut, FlightControl, FreeFlight};
 use crate::launch::takeoff::{AfterSeparation, Mount, SeparationRule, Takeoff};
 use crate::launch::{
     BuiltCartModels, CartDynamics, CartModels, Plan, RowInterpolation, Simulation, SolverSettings,
@@ -19,6 +19,8 @@ use crate::launch::{
 use crate::magnetics::bars::{Bar, BarLayout};
 use crate::magnetics::support_table::{self, SupportFieldTable, SupportGeometry, TableError, TableRange};
 use crate::magnetics::FieldSource;
+use crate::models::actuators::{Actuator, Actuators, Channels};
+use crate::models::autopilot::{Autopilot, HeadingHold, Pid};
 use crate::models::contact::{ContactResponse, RailContact};
 use crate::models::field_levitation::FieldLevitation;
 use crate::models::gravity::Gravity;
@@ -29,6 +31,7 @@ use crate::models::suspension::Suspension;
 use crate::models::track_profile::{Joints, TrackProfile};
 use crate::models::turbulence::{SpectrumForm, Turbulence, TurbulenceSpec};
 use crate::models::uav_aero::Controls;
+use crate::models::uav_thrust::Propeller;
 use crate::models::wind::{gust_direction_t, Gust, GustShape, WindField};
 use crate::models::SUPPORT_COUNT;
 use crate::vehicle::cart::Cart;
@@ -162,8 +165,8 @@ pub(super) fn free_flight(cfg: &FreeFlightConfig) -> Result<Simulation, BuildErr
         s.rates_deg_s,
     );
     let sim = &cfg.simulation;
-    let system =
-        FreeFlight::new(uav(&cfg.uav)?, wind_field(&cfg.wind), sim.gravity_m_s2, sim.site_altitude_m);
+    let free = FreeFlight::new(uav(&cfg.uav)?, wind_field(&cfg.wind), sim.gravity_m_s2, sim.site_altitude_m);
+    let system = flight(&cfg.uav, free, false);
     Ok(Simulation {
         name: cfg.name.clone(),
         plan: Plan::FreeFlight(Box::new(system)),
@@ -446,9 +449,105 @@ fn uav(u: &UavConfig) -> Result<Uav, BuildError> {
     let aero = u.aero;
     let mass = MassProperties::new(u.mass_kg, Vector3::zeros(), u.inertia_kg_m2.tensor())
         .map_err(|e| BuildError::MassProperties { body: "UAV", reason: format!("{e:?}") })?;
-    let controls =
-        Controls { elevator_rad: u.elevator_deg.to_radians(), aileron_rad: u.aileron_deg.to_radians() };
-    Ok(Uav { mass, aero, controls, thrust_n: u.thrust_n })
+    let controls = Controls {
+        elevator_rad: u.elevator_deg.to_radians(),
+        aileron_rad: u.aileron_deg.to_radians(),
+        rudder_rad: 0.0,
+    };
+    let propeller = u
+        .propulsion
+        .map(|p| Propeller { static_thrust_n: p.static_thrust_n, pitch_speed_m_s: p.pitch_speed_m_s });
+    let throttle = u.propulsion.map_or(0.0, |p| p.throttle);
+    Ok(Uav { mass, aero, controls, thrust_n: u.thrust_n, propeller, throttle })
+}
+
+/// The UAV in flight: its flight control if it has an autopilot, and (takeoffs) its
+/// climb-out rule.
+fn flight(u: &UavConfig, free: FreeFlight, takeoff: bool) -> FreeFlight {
+    let free = match &u.autopilot {
+        Some(a) => {
+            let actuators = actuators(&u.actuators.unwrap_or_default());
+            let autopilot = autopilot(a, &actuators, &free.uav);
+            free.with_control(FlightControl { actuators, autopilot })
+        }
+        None => free,
+    };
+    if !takeoff {
+        return free;
+    }
+    let c = &u.climb_out;
+    free.with_climb_out(ClimbOut {
+        safe_height_m: c.safe_height_m,
+        within_s: c.within_s,
+        min_stall_margin: c.min_stall_margin,
+        max_load_factor: c.max_load_factor,
+    })
+}
+
+fn actuators(a: &ActuatorsConfig) -> Actuators {
+    let servo = |s: &ServoConfig| Actuator {
+        time_constant_s: s.time_constant_s,
+        rate_limit_per_s: s.rate_deg_s.to_radians(),
+        min: s.min_deg.to_radians(),
+        max: s.max_deg.to_radians(),
+    };
+    let t = &a.throttle;
+    Actuators {
+        elevator: servo(&a.elevator),
+        aileron: servo(&a.aileron),
+        rudder: servo(&a.rudder),
+        throttle: Actuator {
+            time_constant_s: t.time_constant_s,
+            rate_limit_per_s: t.rate_per_s,
+            min: 0.0,
+            max: 1.0,
+        },
+    }
+}
+
+/// The autopilot's loops; each loop's output range is its actuator's range seen from the
+/// loop (about the trim, through the surface's sign), so its anti-windup knows the true limit.
+fn autopilot(a: &AutopilotConfig, act: &Actuators, uav: &Uav) -> Autopilot {
+    let trim = Channels {
+        elevator_rad: uav.controls.elevator_rad,
+        aileron_rad: uav.controls.aileron_rad,
+        rudder_rad: uav.controls.rudder_rad,
+        throttle: uav.throttle,
+    };
+    let c = &uav.aero;
+    let signs = [c.cm_de.signum(), c.cl_da.signum(), c.cn_dr.signum()];
+    let pid = |g: &PidConfig, (lo, hi): (f64, f64)| Pid {
+        kp: g.kp,
+        ki: g.ki,
+        kd: g.kd,
+        min: lo,
+        max: hi,
+        tracking_s: a
+            .anti_windup
+            .then(|| g.tracking_s.unwrap_or(if g.kp > 0.0 && g.ki > 0.0 { g.kp / g.ki } else { 1.0 })),
+    };
+    // The demand u with trim + sign u in [min, max].
+    let seen = |act: &Actuator, trim: f64, sign: f64| {
+        let (a, b) = ((act.min - trim) * sign, (act.max - trim) * sign);
+        (a.min(b), a.max(b))
+    };
+    let (climb, least) = (a.climb_pitch_deg.to_radians(), a.min_pitch_deg.to_radians());
+    Autopilot {
+        inhibit_s: a.inhibit_s,
+        climb_pitch_rad: climb,
+        pitch: pid(&a.pitch, seen(&act.elevator, trim.elevator_rad, signs[0])),
+        roll: pid(&a.roll, seen(&act.aileron, trim.aileron_rad, signs[1])),
+        yaw_damper: a.yaw_damper_s,
+        altitude: a.altitude_m.map(|h| (h, pid(&a.altitude, (least, climb)))),
+        airspeed: a.airspeed_m_s.map(|v| (v, pid(&a.airspeed, (-trim.throttle, 1.0 - trim.throttle)))),
+        heading: a.heading.map(|h| HeadingHold {
+            heading_rad: h.heading_deg.to_radians(),
+            kp: h.kp,
+            max_roll_rad: h.max_roll_deg.to_radians(),
+        }),
+        trim,
+        signs,
+    }
 }
 
 fn takeoff(u: &UavConfig, cart: CartDynamics, site_altitude_m: f64) -> Result<Takeoff, BuildError> {
@@ -469,7 +568,8 @@ fn takeoff(u: &UavConfig, cart: CartDynamics, site_altitude_m: f64) -> Result<Ta
         BuildError::MassProperties { body: "cart and UAV assembly", reason: format!("{e:?}") }
     })?;
     t.catapult_peak_g = s.catapult_peak_g;
-    Ok(t)
+    let free = flight(u, t.alone().clone(), true);
+    Ok(t.with_free_flight(free))
 }
 
 fn solver_settings(s: &SolverConfig) -> SolverSettings {

@@ -595,6 +595,170 @@ pub struct UavConfig {
     pub thrust_n: f64,
     pub mount: MountConfig,
     pub separation: SeparationConfig,
+    /// A throttled propeller instead of the constant `thrust_n`.
+    pub propulsion: Option<PropulsionConfig>,
+    /// The servos and throttle as actuator states (with an autopilot; defaults if left out).
+    pub actuators: Option<ActuatorsConfig>,
+    pub autopilot: Option<AutopilotConfig>,
+    /// The rule that decides whether a takeoff succeeded (takeoffs only).
+    pub climb_out: ClimbOutConfig,
+}
+
+/// `[uav.propulsion]`: a fixed-pitch propeller's static curve (`models::uav_thrust`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PropulsionConfig {
+    /// Full-throttle thrust at rest.
+    pub static_thrust_n: f64,
+    /// Airspeed at which full-throttle thrust falls to zero.
+    pub pitch_speed_m_s: f64,
+    /// The throttle while mounted, and in flight without an autopilot (0-1).
+    pub throttle: f64,
+}
+
+impl Default for PropulsionConfig {
+    /// A 1 kg-class electric motor on an 8x6 in propeller at about 12,000 rpm [E]: static
+    /// thrust 9 N (0.7 of the Bullit's weight), pitch speed 6 in x 200 rev/s = 30 m/s.
+    fn default() -> Self {
+        Self { static_thrust_n: 9.0, pitch_speed_m_s: 30.0, throttle: 1.0 }
+    }
+}
+
+/// One control-surface servo: lag, slew rate and range.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ServoConfig {
+    pub time_constant_s: f64,
+    pub rate_deg_s: f64,
+    pub min_deg: f64,
+    pub max_deg: f64,
+}
+
+impl Default for ServoConfig {
+    /// A hobby servo [E]: 0.1 s per 60 deg unloaded is 600 deg/s; half of it under load; 30 ms
+    /// lag; +-20 deg.
+    fn default() -> Self {
+        Self { time_constant_s: 0.03, rate_deg_s: 300.0, min_deg: -20.0, max_deg: 20.0 }
+    }
+}
+
+/// The throttle's response (a fraction 0-1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ThrottleActuatorConfig {
+    pub time_constant_s: f64,
+    pub rate_per_s: f64,
+}
+
+impl Default for ThrottleActuatorConfig {
+    /// An ESC and motor spinning up [E]: 0.1 s lag, full range in 0.2 s.
+    fn default() -> Self {
+        Self { time_constant_s: 0.1, rate_per_s: 5.0 }
+    }
+}
+
+/// `[uav.actuators]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct ActuatorsConfig {
+    pub elevator: ServoConfig,
+    pub aileron: ServoConfig,
+    pub rudder: ServoConfig,
+    pub throttle: ThrottleActuatorConfig,
+}
+
+/// One PID loop's gains (`models::autopilot`): output units per input unit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PidConfig {
+    pub kp: f64,
+    #[serde(default)]
+    pub ki: f64,
+    #[serde(default)]
+    pub kd: f64,
+    /// Back-calculation tracking time; default `kp / ki` (or 1 s without `kp`).
+    #[serde(default)]
+    pub tracking_s: Option<f64>,
+}
+
+/// Heading hold: roll command per rad of heading error, and its limit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeadingConfig {
+    pub heading_deg: f64,
+    pub kp: f64,
+    pub max_roll_deg: f64,
+}
+
+/// `[uav.autopilot]`: the loops of `models::autopilot`, engaged after release.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AutopilotConfig {
+    /// Delay after release before the loops engage.
+    pub inhibit_s: f64,
+    /// The pitch held in the climb (the altitude loop's upper limit).
+    pub climb_pitch_deg: f64,
+    /// The altitude loop's lower limit.
+    pub min_pitch_deg: f64,
+    /// Hold this height above the track after the climb (none: hold the climb pitch).
+    pub altitude_m: Option<f64>,
+    /// Hold this airspeed with the throttle (none: the propulsion's throttle).
+    pub airspeed_m_s: Option<f64>,
+    /// Hold a heading with the roll loop (none: wings level).
+    pub heading: Option<HeadingConfig>,
+    /// Back-calculation on every loop (false: the integrals wind up).
+    pub anti_windup: bool,
+    /// Elevator rad per rad of pitch error (kd: per rad/s of pitch rate).
+    pub pitch: PidConfig,
+    /// Aileron rad per rad of roll error (kd: per rad/s of roll rate).
+    pub roll: PidConfig,
+    /// Rudder rad per rad/s of yaw rate.
+    pub yaw_damper_s: f64,
+    /// Pitch rad per m of altitude error (kd: per m/s of climb rate).
+    pub altitude: PidConfig,
+    /// Throttle per m/s of airspeed error.
+    pub airspeed: PidConfig,
+}
+
+impl Default for AutopilotConfig {
+    fn default() -> Self {
+        Self {
+            inhibit_s: 0.0,
+            climb_pitch_deg: 12.0,
+            min_pitch_deg: -5.0,
+            altitude_m: None,
+            airspeed_m_s: None,
+            heading: None,
+            anti_windup: true,
+            pitch: PidConfig { kp: 0.5, ki: 0.5, kd: 0.05, tracking_s: None },
+            roll: PidConfig { kp: 0.2, ki: 0.1, kd: 0.0, tracking_s: None },
+            yaw_damper_s: 0.0,
+            altitude: PidConfig { kp: 0.05, ki: 0.005, kd: 0.05, tracking_s: None },
+            airspeed: PidConfig { kp: 0.1, ki: 0.05, kd: 0.0, tracking_s: None },
+        }
+    }
+}
+
+/// `[uav.climb_out]`: the launch's verdict (`launch::free_flight::ClimbOut`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ClimbOutConfig {
+    /// Height of the UAV's CoM above the track that counts as safe.
+    pub safe_height_m: f64,
+    /// Time from release to reach it.
+    pub within_s: f64,
+    /// Least airspeed over the 1 g stall speed on the way.
+    pub min_stall_margin: f64,
+    /// Largest normal load factor on the way.
+    pub max_load_factor: f64,
+}
+
+impl Default for ClimbOutConfig {
+    /// 10 m within 5 s [E]; the takeoff safety speed's classic 1.2 Vs (FAR 25.107's V2 before
+    /// amendment 25-108); CS-23's normal-category limit load factor 3.8.
+    fn default() -> Self {
+        Self { safe_height_m: 10.0, within_s: 5.0, min_stall_margin: 1.2, max_load_factor: 3.8 }
+    }
 }
 
 impl Default for UavConfig {
@@ -615,6 +779,10 @@ impl Default for UavConfig {
             thrust_n: 0.0,
             mount: MountConfig::default(),
             separation: SeparationConfig::default(),
+            propulsion: None,
+            actuators: None,
+            autopilot: None,
+            climb_out: ClimbOutConfig::default(),
         }
     }
 }

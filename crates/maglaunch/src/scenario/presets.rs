@@ -43,8 +43,20 @@ pub const PRESETS: &[Preset] = &[
         "beyond the paper: the calm takeoff on magnet joints and a random rail irregularity, with motor normal force and ripple"
     ),
     preset!(
+        "takeoff-autopilot-calm",
+        "beyond the paper: the calm takeoff, the UAV powered and under an autopilot after release, 12 s"
+    ),
+    preset!(
+        "takeoff-autopilot-tailwind",
+        "beyond the paper: the takeoff in a 5 m/s tailwind, the UAV powered and under an autopilot, 12 s"
+    ),
+    preset!(
         "mc-takeoff-dispersions",
         "Monte Carlo of the calm takeoff: mass, CoM, incidence, thrust, height, wind scatter"
+    ),
+    preset!(
+        "mc-takeoff-autopilot",
+        "Monte Carlo of the powered takeoff under an autopilot, with mc-takeoff-dispersions' scatter"
     ),
     preset!(
         "sweep-com-thrust",

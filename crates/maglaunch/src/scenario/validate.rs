@@ -387,6 +387,7 @@ fn check_uav(c: &mut Checker, u: &UavConfig) {
     c.within("uav.elevator_deg", u.elevator_deg, -45.0, 45.0, "finite and in [-45, 45] deg");
     c.within("uav.aileron_deg", u.aileron_deg, -45.0, 45.0, "finite and in [-45, 45] deg");
     c.within("uav.thrust_n", u.thrust_n, -1e5, 1e5, "finite and within +-1e5 N");
+    check_flight_control(c, u);
     u.mount.position.check("uav.mount.position", c);
     c.within("uav.mount.incidence_deg", u.mount.incidence_deg, -30.0, 30.0, "finite and in [-30, 30] deg");
     c.up_to("uav.mount.latch_force_n", u.mount.latch_force_n, 1e6, "N");
@@ -411,6 +412,127 @@ fn check_uav(c: &mut Checker, u: &UavConfig) {
             "true, or give airspeed_m_s or track_length_m: something must release the UAV",
         );
     }
+}
+
+/// `[uav.propulsion]`, `[uav.actuators]`, `[uav.autopilot]` and `[uav.climb_out]`.
+fn check_flight_control(c: &mut Checker, u: &UavConfig) {
+    if let Some(p) = &u.propulsion {
+        c.positive_up_to("uav.propulsion.static_thrust_n", p.static_thrust_n, 1e5, "N");
+        c.positive_up_to("uav.propulsion.pitch_speed_m_s", p.pitch_speed_m_s, 1000.0, "m/s");
+        c.within("uav.propulsion.throttle", p.throttle, 0.0, 1.0, "finite and in [0, 1]");
+        if u.thrust_n != 0.0 {
+            c.check(
+                "uav.thrust_n",
+                u.thrust_n,
+                false,
+                "0 with [uav.propulsion] (one thrust model: the propeller's)",
+            );
+        }
+    }
+    if u.actuators.is_some() && u.autopilot.is_none() {
+        c.check(
+            "uav.actuators",
+            "given",
+            false,
+            "only with [uav.autopilot], which drives them (without one the surfaces hold their mounted settings)",
+        );
+    }
+    let act = u.actuators.unwrap_or_default();
+    for (name, s) in [("elevator", &act.elevator), ("aileron", &act.aileron), ("rudder", &act.rudder)] {
+        let at = |k: &str| format!("uav.actuators.{name}.{k}");
+        c.within(&at("time_constant_s"), s.time_constant_s, 1e-3, 10.0, "finite and in [0.001, 10] s");
+        c.positive_up_to(&at("rate_deg_s"), s.rate_deg_s, 1e5, "deg/s");
+        c.within(&at("min_deg"), s.min_deg, -60.0, 0.0, "finite and in [-60, 0] deg");
+        c.within(&at("max_deg"), s.max_deg, 0.0, 60.0, "finite and in [0, 60] deg");
+    }
+    c.within(
+        "uav.actuators.throttle.time_constant_s",
+        act.throttle.time_constant_s,
+        1e-3,
+        10.0,
+        "finite and in [0.001, 10] s",
+    );
+    c.positive_up_to("uav.actuators.throttle.rate_per_s", act.throttle.rate_per_s, 1e3, "1/s");
+    if u.autopilot.is_some() {
+        let (e, a) = (u.elevator_deg, u.aileron_deg);
+        c.check(
+            "uav.elevator_deg",
+            e,
+            (act.elevator.min_deg..=act.elevator.max_deg).contains(&e),
+            "within the elevator actuator's range [min_deg, max_deg]",
+        );
+        c.check(
+            "uav.aileron_deg",
+            a,
+            (act.aileron.min_deg..=act.aileron.max_deg).contains(&a),
+            "within the aileron actuator's range [min_deg, max_deg]",
+        );
+    }
+    if let Some(a) = &u.autopilot {
+        check_autopilot(c, a, u.propulsion.is_some());
+    }
+    let r = &u.climb_out;
+    c.positive_up_to("uav.climb_out.safe_height_m", r.safe_height_m, 1e4, "m");
+    c.positive_up_to("uav.climb_out.within_s", r.within_s, 1e4, "s");
+    c.within("uav.climb_out.min_stall_margin", r.min_stall_margin, 0.0, 10.0, "finite and in [0, 10]");
+    c.within("uav.climb_out.max_load_factor", r.max_load_factor, 1.0, 100.0, "finite and in [1, 100]");
+}
+
+fn check_autopilot(c: &mut Checker, a: &AutopilotConfig, powered: bool) {
+    c.within("uav.autopilot.inhibit_s", a.inhibit_s, 0.0, 1e4, "finite and in [0, 1e4] s");
+    c.within("uav.autopilot.climb_pitch_deg", a.climb_pitch_deg, -30.0, 45.0, "finite and in [-30, 45] deg");
+    c.check(
+        "uav.autopilot.min_pitch_deg",
+        a.min_pitch_deg,
+        a.min_pitch_deg.is_finite() && a.min_pitch_deg >= -45.0 && a.min_pitch_deg < a.climb_pitch_deg,
+        "finite, at least -45 deg and below climb_pitch_deg",
+    );
+    if let Some(h) = a.altitude_m {
+        c.positive_up_to("uav.autopilot.altitude_m", h, 1e4, "m");
+    }
+    if let Some(v) = a.airspeed_m_s {
+        c.positive_up_to("uav.autopilot.airspeed_m_s", v, 1000.0, "m/s");
+        if !powered {
+            c.check(
+                "uav.autopilot.airspeed_m_s",
+                v,
+                false,
+                "only with [uav.propulsion] (the loop drives the throttle)",
+            );
+        }
+    }
+    if let Some(h) = &a.heading {
+        c.within(
+            "uav.autopilot.heading.heading_deg",
+            h.heading_deg,
+            -360.0,
+            360.0,
+            "finite and in [-360, 360] deg",
+        );
+        c.within("uav.autopilot.heading.kp", h.kp, 0.0, 100.0, "finite and in [0, 100]");
+        c.within(
+            "uav.autopilot.heading.max_roll_deg",
+            h.max_roll_deg,
+            0.0,
+            80.0,
+            "finite and in [0, 80] deg",
+        );
+    }
+    for (name, g) in
+        [("pitch", &a.pitch), ("roll", &a.roll), ("altitude", &a.altitude), ("airspeed", &a.airspeed)]
+    {
+        let at = |k: &str| format!("uav.autopilot.{name}.{k}");
+        c.within(&at("kp"), g.kp, 0.0, 1e3, "finite and in [0, 1000]");
+        c.within(&at("ki"), g.ki, 0.0, 1e3, "finite and in [0, 1000]");
+        c.within(&at("kd"), g.kd, 0.0, 1e3, "finite and in [0, 1000]");
+        if let Some(t) = g.tracking_s {
+            c.within(&at("tracking_s"), t, 1e-3, 1e4, "finite and in [0.001, 1e4] s");
+        }
+    }
+    if a.airspeed.kd != 0.0 {
+        c.check("uav.autopilot.airspeed.kd", a.airspeed.kd, false, "0 (the airspeed's rate is not sensed)");
+    }
+    c.within("uav.autopilot.yaw_damper_s", a.yaw_damper_s, 0.0, 100.0, "finite and in [0, 100] s");
 }
 
 fn check_wind(c: &mut Checker, w: &WindConfig) {
@@ -490,6 +612,14 @@ fn check_free_flight(f: &FreeFlightConfig) -> Result<(), ValidationError> {
     c.within("free_flight.roll_deg", s.roll_deg, -180.0, 180.0, "finite and in [-180, 180] deg");
     check_motion_start(&mut c, "free_flight", [s.pitch_deg, s.yaw_deg], &[0.0; 3], &s.rates_deg_s);
     check_uav(&mut c, &f.uav);
+    if f.uav.climb_out != ClimbOutConfig::default() {
+        c.check(
+            "uav.climb_out",
+            "given",
+            false,
+            "only in a takeoff (a free flight has no release to climb out from)",
+        );
+    }
     check_wind(&mut c, &f.wind);
     check_simulation(&mut c, &f.simulation);
     c.within(

@@ -1,9 +1,10 @@
 //! The UAV: a rigid body (reference point at its CoM) with the aerodynamic model of
-//! `models::uav_aero`, fixed control deflections and an optional constant thrust along the
-//! body x axis (the paper's takeoffs are unpowered).
+//! `models::uav_aero`, its control deflections as mounted, and a constant thrust or a
+//! throttled propeller along the body x axis (the paper's takeoffs are unpowered).
 
 use crate::body::MassProperties;
 use crate::models::uav_aero::{AeroCoefficients, Controls};
+use crate::models::uav_thrust::Propeller;
 use nalgebra::{Matrix3, Vector3};
 
 #[derive(Debug, Clone, PartialEq)]
@@ -12,7 +13,11 @@ pub struct Uav {
     pub mass: MassProperties,
     pub aero: AeroCoefficients,
     pub controls: Controls,
+    /// Constant thrust along body x (without a propeller).
     pub thrust_n: f64,
+    pub propeller: Option<Propeller>,
+    /// The throttle held while mounted, and in flight without an autopilot (0-1).
+    pub throttle: f64,
 }
 
 impl Uav {
@@ -23,6 +28,13 @@ impl Uav {
         let inertia = Matrix3::new(0.0184, 0.0, -ixz, 0.0, 0.0367, 0.0, -ixz, 0.0, 0.0550);
         let mass = MassProperties::new(1.27, Vector3::zeros(), inertia)
             .expect("Table 1 inertia is positive definite");
-        Self { mass, aero: AeroCoefficients::bullit(), controls: Controls::default(), thrust_n: 0.0 }
+        Self {
+            mass,
+            aero: AeroCoefficients::bullit(),
+            controls: Controls::default(),
+            thrust_n: 0.0,
+            propeller: None,
+            throttle: 0.0,
+        }
     }
 }
