@@ -37,6 +37,10 @@ fn run_batch<T: Send>(
         .build()
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     let progress = Progress::default();
+    // NumPy's C API is loaded on first use, by Python code that a pending Ctrl-C interrupts
+    // (the numpy crate then panics): load it now, before the batch, not while its results
+    // are converted.
+    let _ = numpy::PyArray1::<f64>::zeros(py, 0, false);
     std::thread::scope(|s| {
         let worker = s.spawn(|| pool.install(|| work(&progress)));
         let mut interrupt = None;
@@ -50,7 +54,8 @@ fn run_batch<T: Send>(
             }
         }
         let joined = worker.join();
-        if let Some(e) = interrupt {
+        // A Ctrl-C in the batch's last 20 ms stops it too (its results are not converted).
+        if let Some(e) = interrupt.or_else(|| py.check_signals().err()) {
             return Err(e);
         }
         match joined {

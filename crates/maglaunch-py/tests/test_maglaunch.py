@@ -76,7 +76,7 @@ def test_timeseries_equals_the_clis_csv_with_dtype_and_length(tmp_path):
     csv = pd.read_csv(tmp_path / "x" / "timeseries.csv")
     run = maglaunch.run("paper-takeoff-calm")
     assert list(run.timeseries) == list(csv.columns)
-    assert len(run) == len(csv) == 6002  # 6 s at 1 kHz, the t = 0 row and the separation row
+    assert len(run) == len(csv) == 6003  # 6 s at 1 kHz, the t = 0 row, the separation row and the climb-out verdict's
     for name, values in run.timeseries.items():
         assert values.dtype == np.float64 and values.ndim == 1 and len(values) == len(run), name
         assert np.array_equal(values, csv[name].to_numpy(dtype=np.float64), equal_nan=True), name
@@ -87,7 +87,7 @@ def test_timeseries_equals_the_clis_csv_with_dtype_and_length(tmp_path):
 
 def test_output_rate_sets_the_rows():
     run = maglaunch.run("paper-takeoff-calm", output_rate_hz=100)
-    assert len(run) == 602  # 6 s at 100 Hz, the t = 0 row and the separation row
+    assert len(run) == 603  # 6 s at 100 Hz, the t = 0 row, the separation row and the climb-out verdict's
     assert run.timeseries["t_s"][1] == pytest.approx(0.01)
 
 
@@ -327,7 +327,7 @@ def test_ctrl_c_stops_a_batch_with_keyboard_interrupt_and_writes_nothing(tmp_pat
         import maglaunch, sys
         print("started", flush=True)
         try:
-            maglaunch.mc("mc-takeoff-dispersions", runs=400, out={str(out)!r})
+            maglaunch.mc("mc-takeoff-dispersions", runs=4000, out={str(out)!r})
         except KeyboardInterrupt:
             print("KeyboardInterrupt", flush=True)
             sys.exit(3)

@@ -80,7 +80,7 @@ impl MassProperties {
     }
 
     /// Body-frame accelerations `(v', w')` under the wrench `w` about O.
-    #[inline]
+    #[inline(always)]
     pub fn accelerations(
         &self,
         v_b: &Vector3<f64>,

@@ -235,14 +235,19 @@ impl FreeFlight {
 
     #[inline(always)]
     fn evaluate(&self, ctx: &ForceContext, y: &[f64]) -> Evaluation {
-        let channels = match self.control {
-            Some(_) => Channels::from_slice(&y[BODY_STATE_LEN..]),
-            None => self.fixed_channels(),
-        };
-        let controls = Controls {
-            elevator_rad: channels.elevator_rad,
-            aileron_rad: channels.aileron_rad,
-            rudder_rad: channels.rudder_rad,
+        let (channels, controls) = match self.control {
+            Some(_) => {
+                let c = Channels::from_slice(&y[BODY_STATE_LEN..]);
+                (
+                    c,
+                    Controls {
+                        elevator_rad: c.elevator_rad,
+                        aileron_rad: c.aileron_rad,
+                        rudder_rad: c.rudder_rad,
+                    },
+                )
+            }
+            None => (self.fixed_channels(), self.uav.controls),
         };
         let aero = self.aero.loads_with(ctx, controls);
         let thrust_n = self.thrust.thrust_n(channels.throttle, &aero);
