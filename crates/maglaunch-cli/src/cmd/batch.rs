@@ -302,26 +302,19 @@ fn write_files(dir: &Path, table: &Table, summary: &BatchSummary) -> std::io::Re
 
 fn print_summary(s: &BatchSummary, out: &Path) {
     let st = &s.stats;
-    let [lo, hi] = maglaunch::batch::stats::wilson95(st.completed, st.runs.max(1));
+    let (p, [lo, hi]) = st.completed_rate();
     println!(
-        "{} of {}: {} runs, {} completed (a takeoff's: launched and climbed out)  p = {:.4}  (95 % Wilson [{lo:.4}, {hi:.4}])",
+        "{} of {}: {} runs, {} completed (a takeoff's: launched and climbed out)  p = {p:.4}  (95 % Wilson [{lo:.4}, {hi:.4}])",
         s.info.kind.name(),
         s.info.scenario,
         st.runs,
         st.completed,
-        st.completed as f64 / st.runs.max(1) as f64
     );
-    if let Some(c) = st.metrics.get("climb_out_complete") {
-        let errors = ["invalid", "numerical", "model_limit", "outside_field_model"];
-        let unrun: usize =
-            st.failures.iter().filter(|f| errors.contains(&f.kind.as_str())).map(|f| f.count).sum();
-        let takeoffs = st.runs - unrun;
-        if c.count < takeoffs {
-            println!(
-                "  note: {} of {takeoffs} takeoffs ended before their climb-out was decided (lengthen simulation.t_end_s)",
-                takeoffs - c.count
-            );
-        }
+    if st.undecided_climb_outs > 0 {
+        println!(
+            "  note: {} takeoffs ended before their climb-out was decided (lengthen simulation.t_end_s)",
+            st.undecided_climb_outs
+        );
     }
     for f in &st.failures {
         println!(

@@ -130,14 +130,12 @@ pub fn report_md(s: &BatchSummary, figures: &[(String, String)]) -> String {
         info.scenario
     );
     let seed = info.seed.map(|s| format!(", seed {s}")).unwrap_or_default();
+    let (p, [lo, hi]) = st.completed_rate();
     let _ = writeln!(
         md,
-        "{} runs{seed}; {} completed (for a takeoff: launched and climbed out), p = {:.4} (95 % Wilson [{:.4}, {:.4}]). Inputs: {}.\n",
+        "{} runs{seed}; {} completed (for a takeoff: launched and climbed out), p = {p:.4} (95 % Wilson [{lo:.4}, {hi:.4}]). Inputs: {}.\n",
         st.runs,
         st.completed,
-        st.completed as f64 / st.runs.max(1) as f64,
-        super::stats::wilson95(st.completed, st.runs.max(1))[0],
-        super::stats::wilson95(st.completed, st.runs.max(1))[1],
         info.inputs.join(", ")
     );
     let _ = writeln!(

@@ -156,12 +156,26 @@ pub struct BatchStats {
     #[serde(skip)]
     pub runs: usize,
     pub completed: usize,
+    /// Takeoffs that released the UAV but ended before their climb-out was decided (counted
+    /// as completed; the run was too short for the rule's time limit). Not in `mc.json`: the
+    /// runs table has the empty `climb_out_complete` cells.
+    #[serde(skip)]
+    pub undecided_climb_outs: usize,
     pub metrics: BTreeMap<String, MetricStats>,
     pub failures: Vec<FailureRate>,
     /// Spearman's rho of each metric (outer key) with each numeric input (inner key), where
     /// it is defined (three or more runs with both, neither constant).
     #[serde(serialize_with = "defined_only")]
     pub sensitivity: BTreeMap<String, BTreeMap<String, Option<f64>>>,
+}
+
+impl BatchStats {
+    /// The share of completed runs (for takeoffs: launched and climbed out) and its Wilson
+    /// score interval at 95 %.
+    pub fn completed_rate(&self) -> (f64, [f64; 2]) {
+        let n = self.runs.max(1);
+        (self.completed as f64 / n as f64, wilson95(self.completed, n))
+    }
 }
 
 /// The sensitivities without the undefined ones (no `null` in `mc.json`).
@@ -197,9 +211,16 @@ pub fn batch_stats(table: &Table, inputs: &[String]) -> BatchStats {
         let rho = numeric_inputs.iter().map(|(name, x)| ((*name).clone(), spearman(x, values))).collect();
         sensitivity.insert(m.name.to_owned(), rho);
     }
+    let released = floats("sep_t_s").unwrap_or_default();
+    let verdicts = floats("climb_out_complete").unwrap_or_default();
     BatchStats {
         runs: table.rows(),
         completed: status.iter().filter(|s| s.as_deref() == Some("completed")).count(),
+        undecided_climb_outs: released
+            .iter()
+            .zip(verdicts)
+            .filter(|(s, v)| s.is_some() && v.is_none())
+            .count(),
         metrics,
         failures: failure_rates(&failures),
         sensitivity,

@@ -79,11 +79,6 @@ impl Actuators {
             self.throttle.rate(command.throttle, d.throttle),
         ]
     }
-
-    /// The actuators in the order of their states.
-    pub fn each(&self) -> [&Actuator; Channels::LEN] {
-        [&self.elevator, &self.aileron, &self.rudder, &self.throttle]
-    }
 }
 
 #[cfg(test)]
