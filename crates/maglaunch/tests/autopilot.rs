@@ -32,12 +32,18 @@ fn regress_actuators_never_exceed_their_deflection_and_rate_limits() {
             "uav.autopilot.pitch.kp=8.0",
             "uav.actuators.elevator={time_constant_s = 0.02, rate_deg_s = 60.0, min_deg = -6.0, max_deg = 4.0}",
             "simulation.t_end_s=6.0",
+            // The rate limit's onsets are kinks in the deflection's slope: at the preset's rtol
+            // 1e-8 the rows' dense output rounds them, and the rate between rows 1 ms apart
+            // overshot the limit by up to 1.6e-5 of it; at 1e-10 the steps shrink onto the kinks
+            // (1.3e-12 seen), so the rows can be held to 1e-6 of the limit.
+            "solver.rtol=1e-10",
+            "solver.atol=1e-12",
         ],
     );
     let rows = free_rows(&r);
     let (lo, hi) = ((-6f64).to_radians(), 4f64.to_radians());
     let (mut at_range, mut at_rate) = (false, false);
-    // Rates from the 1 kHz rows (dense output: 1e-5 of the limit allowed for its error).
+    // Rates from the 1 kHz rows (dense output: 1e-6 of the limit allowed for its error).
     for w in rows.windows(2) {
         let (a, b) = (elevator(w[0]), elevator(w[1]));
         assert!(
@@ -47,7 +53,7 @@ fn regress_actuators_never_exceed_their_deflection_and_rate_limits() {
         );
         let rate = (b - a) / (w[1].obs.t_s - w[0].obs.t_s);
         assert!(
-            rate.abs() <= rate_deg_s.to_radians() * (1.0 + 1e-5),
+            rate.abs() <= rate_deg_s.to_radians() * (1.0 + 1e-6),
             "rate {rate} rad/s at {}",
             w[1].obs.t_s
         );

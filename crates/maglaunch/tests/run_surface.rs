@@ -25,7 +25,7 @@ fn regress_takeoff_thrust_segments_are_those_applied() {
     // 50 N until separation, then the default brake (-20 N) until the cart stops: never the
     // profile's 50 N for the whole 6 s.
     let r = run("paper-takeoff-calm", &[]);
-    let sep = r.separation.unwrap();
+    let sep = r.separation.as_ref().unwrap();
     let segs = CartMetrics::of(&r).unwrap().thrust_segments;
     assert_eq!(segs.len(), 2, "{segs:?}");
     assert_eq!((segs[0].start_s, segs[0].end_s, segs[0].thrust_n), (0.0, sep.t_s, 50.0));
@@ -45,7 +45,7 @@ fn regress_takeoff_thrust_segments_are_those_applied() {
     let cut = run("paper-takeoff-calm", &["uav.separation.cart_thrust_after=\"cut\""]);
     let segs = CartMetrics::of(&cut).unwrap().thrust_segments;
     assert_eq!(segs.len(), 1, "cut: thrust ends at separation");
-    assert_eq!(segs[0].end_s, cut.separation.unwrap().t_s);
+    assert_eq!(segs[0].end_s, cut.separation.as_ref().unwrap().t_s);
 }
 
 #[test]
@@ -317,7 +317,9 @@ fn analytic_thrust_lag_follows_the_first_order_step_response() {
     // A takeoff with the lag runs through all its phases with the extra state.
     let tk = run("paper-takeoff-calm", &["motor.thrust_lag_s=0.05"]);
     assert!(tk.separation.is_some() && tk.status == RunStatus::Completed);
-    assert!(tk.separation.unwrap().t_s > run("paper-takeoff-calm", &[]).separation.unwrap().t_s);
+    assert!(
+        tk.separation.as_ref().unwrap().t_s > run("paper-takeoff-calm", &[]).separation.as_ref().unwrap().t_s
+    );
 }
 
 #[test]

@@ -120,7 +120,7 @@ fn analytic_mount_force_carries_the_weight_at_rest_and_vanishes_at_separation() 
     // At rest the cradle carries the weight, up to the small vertical acceleration of a cart
     // released 0.002 mm off its exact equilibrium (0.1 %).
     assert!((r.uav[0].mount_normal_force_n - w).abs() < 1e-2 * w, "{} vs {w}", r.uav[0].mount_normal_force_n);
-    let t_sep = r.separation.unwrap().t_s;
+    let t_sep = r.separation.as_ref().unwrap().t_s;
     let at_sep = r.uav.iter().rfind(|u| u.attached).unwrap();
     assert!(
         (at_sep.obs.t_s - t_sep).abs() < 1e-9 && at_sep.mount_normal_force_n.abs() < 1e-6,
@@ -136,7 +136,7 @@ fn xval_wind_trends_of_figure_15() {
     // later and longer; the airspeed at separation is the same (lift = weight).
     let (calm, head, tail) =
         (run("paper-takeoff-calm"), run("paper-takeoff-headwind"), run("paper-takeoff-tailwind"));
-    let [c, h, t] = [&calm, &head, &tail].map(|r| r.separation.unwrap());
+    let [c, h, t] = [&calm, &head, &tail].map(|r| r.separation.as_ref().unwrap());
     assert!(h.t_s < c.t_s && h.distance_m < c.distance_m && h.ground_speed_m_s < c.ground_speed_m_s);
     assert!(t.t_s > c.t_s && t.distance_m > c.distance_m && t.ground_speed_m_s > c.ground_speed_m_s);
     assert!((h.airspeed_m_s - c.airspeed_m_s).abs() < 0.05 && (t.airspeed_m_s - c.airspeed_m_s).abs() < 0.05);
@@ -145,7 +145,7 @@ fn xval_wind_trends_of_figure_15() {
 #[test]
 fn analytic_unpowered_uav_climbs_and_slows_after_separation() {
     let r = run("paper-takeoff-calm");
-    let t_sep = r.separation.unwrap().t_s;
+    let t_sep = r.separation.as_ref().unwrap().t_s;
     let after: Vec<_> = r.uav.iter().filter(|u| u.obs.t_s >= t_sep).collect();
     let h = |u: &&maglaunch::launch::UavRow| -u.obs.state.position_t_m.z;
     let top = after.iter().map(h).fold(f64::NEG_INFINITY, f64::max);

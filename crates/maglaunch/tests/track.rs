@@ -94,7 +94,7 @@ fn regress_the_rough_track_takeoff_flies_and_the_flat_track_is_unchanged() {
     let rough = load_simulation("takeoff-rough-track", &[]).unwrap().run().unwrap();
     assert_eq!(rough.status, RunStatus::Completed, "{:?}", rough.status);
     let calm = load_simulation("paper-takeoff-calm", &[]).unwrap().run().unwrap();
-    let (a, b) = (rough.separation.unwrap(), calm.separation.unwrap());
+    let (a, b) = (rough.separation.as_ref().unwrap(), calm.separation.as_ref().unwrap());
     assert!((a.t_s - b.t_s).abs() < 0.05 && (a.ground_speed_m_s - b.ground_speed_m_s).abs() < 0.5);
     let spread = |r: &maglaunch::launch::RunResult| {
         let g: Vec<f64> = r.cart.iter().filter(|o| o.t_s > 0.5 && o.t_s < 2.0).map(|o| o.gaps_m[0]).collect();

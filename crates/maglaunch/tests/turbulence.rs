@@ -239,5 +239,5 @@ fn regress_a_seed_is_one_realisation_whatever_the_run_length() {
     }
     let turbulent = mid.uav.iter().any(|r| r.obs.wind_t_m_s.z.abs() > 0.05);
     assert!(turbulent, "the preset's turbulence moves the air");
-    assert_eq!(mid.separation.unwrap().t_s, long.separation.unwrap().t_s);
+    assert_eq!(mid.separation.as_ref().unwrap().t_s, long.separation.as_ref().unwrap().t_s);
 }

@@ -1,5 +1,7 @@
 //! `maglaunch modes SCENARIO [--at T] [--json]`: the cart's trim (static gaps, pitch and roll
-//! under its CoM offset) and the modes of its dynamics linearised there.
+//! under its CoM offset) and the modes of its dynamics linearised there; for a UAV its glide
+//! or, under an autopilot, the steady flight it holds, the closed loop's modes and each loop's
+//! gain and phase margins.
 
 use crate::Outcome;
 use maglaunch::analysis::modes::{modes, ModesReport};
@@ -42,8 +44,9 @@ fn print(r: &ModesReport) {
         r.scenario, t.at_t_s, t.iterations, t.residual
     );
     if let (Some(v), Some(alpha)) = (t.airspeed_m_s, t.alpha_rad) {
+        let what = if r.loops.is_empty() { "steady glide" } else { "steady flight under the autopilot" };
         println!(
-            "  steady glide at {:.1} m: airspeed {v:.4} m/s, alpha {alpha:.6} rad, pitch {:.6} rad, flight path {:.6} rad",
+            "  {what} at {:.1} m: airspeed {v:.4} m/s, alpha {alpha:.6} rad, pitch {:.6} rad, flight path {:.6} rad",
             t.height_m,
             t.pitch_rad,
             t.pitch_rad - alpha
@@ -70,6 +73,20 @@ fn print(r: &ModesReport) {
             tau,
             dominant.join(", ")
         );
+    }
+    if !r.loops.is_empty() {
+        println!("  loops broken at the actuator's input (gain margin at the phase crossover, phase margin at the gain crossover):");
+        let opt = |v: Option<f64>, digits: usize| v.map_or("none".to_owned(), |x| format!("{x:.digits$}"));
+        for l in &r.loops {
+            println!(
+                "  {:<10} gain margin {:>8} dB at {:>9} rad/s, phase margin {:>8} deg at {:>9} rad/s",
+                l.channel,
+                opt(l.gain_margin_db, 2),
+                opt(l.phase_crossover_rad_s, 3),
+                opt(l.phase_margin_deg, 2),
+                opt(l.gain_crossover_rad_s, 3)
+            );
+        }
     }
 }
 

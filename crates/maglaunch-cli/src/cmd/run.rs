@@ -123,6 +123,8 @@ fn print_summary(run: &RunResult) {
             s.distance_m,
             s.peak_accel_g
         );
+        let armed = s.armed_s.map(|t| format!(" (armed at {t:.4} s)")).unwrap_or_default();
+        println!("    released by: {}{armed}", s.rule);
     }
     if let Some(u) = UavMetrics::of(run) {
         println!(

@@ -36,14 +36,33 @@
 //! Units SI; frequencies in Hz. Validity: small motions about the trim; where the support
 //! law is not smooth (contact, a support off the field table) the linearisation means nothing.
 //!
+//! **Under an autopilot** (a UAV with `[uav.autopilot]`, flying alone or, for a takeoff, the
+//! UAV after its release): the trim is the steady flight the autopilot holds
+//! ([`controlled_trim`]: level at its altitude target, wings level on its heading, at its
+//! airspeed target), the actuators at their commands and the integrals holding them; the
+//! state adds the four actuator deflections and the four integrals (20 in all), and the
+//! modes are the closed loop's. Each loop is also broken at its actuator's input (elevator;
+//! aileron; rudder with a yaw damper; throttle with an airspeed hold), linearised with that
+//! input and the autopilot's command as output, and its gain and phase margins reported
+//! (`control::margins`). Modes whose eigenvector lies mostly in the actuators or the
+//! integrals are named `actuator` and `integral`. The autopilot's engagement is taken as done
+//! (the trim time is at least its engagement) and its loops unsaturated (a trim that needs a
+//! saturated loop is refused).
+//!
 //! WARNING: the attached assembly's modes (cart carrying the UAV) are not computed yet: a
-//! takeoff is refused.
+//! takeoff without an autopilot is refused.
 
+use crate::body::BODY_STATE_LEN;
 pub use crate::control::linear::Trim;
-use crate::control::linear::{glide_trim, linearise, minimal_rhs, trim, TrimError};
+use crate::control::linear::{
+    controlled_trim, glide_trim, linearise, linearise_io, minimal_rhs, trim, TrimError,
+};
+use crate::control::margins::margins;
+pub use crate::control::margins::LoopMargins;
 use crate::launch::free_flight::FreeFlight;
+use crate::launch::free_flight::CONTROLLED_STATE_LEN;
 use crate::launch::{CartDynamics, Plan, Simulation, CART_STATE_LEN};
-use maglaunch_ode::OdeSystem;
+use crate::models::actuators::Channels;
 use nalgebra::{Complex, DMatrix, DVector, Vector3};
 use serde::Serialize;
 
@@ -51,7 +70,7 @@ use serde::Serialize;
 #[derive(Debug, thiserror::Error)]
 pub enum ModesError {
     #[error(
-        "modes are computed for the cart alone and the UAV alone; `{0}` is a takeoff (the attached assembly's modes are not yet supported)"
+        "modes are computed for the cart alone and the UAV alone (or under its autopilot after release); `{0}` is a takeoff without an autopilot (the attached assembly's modes are not yet supported)"
     )]
     Unsupported(String),
     #[error(transparent)]
@@ -103,13 +122,20 @@ pub struct ModesReport {
     /// track-wise acceleration; zero for a cart at rest): the linear model is
     /// `x' = drift + A x`.
     pub drift: Vec<f64>,
+    /// The full state at the trim (the run's state layout: body, then the models' states).
+    pub trim_state: Vec<f64>,
+    /// Under an autopilot: each loop broken at its actuator's input, with its margins.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub loops: Vec<LoopMargins>,
 }
 
 /// Trim, linearise and analyse the cart of `sim` at time `at_t_s` (for its thrust and wind).
 pub fn modes(sim: &Simulation, at_t_s: f64) -> Result<ModesReport, ModesError> {
     let d = match &sim.plan {
         Plan::Cart(d) => d,
+        Plan::FreeFlight(f) if f.control.is_some() => return controlled_modes(sim, f, at_t_s),
         Plan::FreeFlight(f) => return uav_modes(sim, f, at_t_s),
+        Plan::Takeoff(t) if t.alone().control.is_some() => return controlled_modes(sim, t.alone(), at_t_s),
         Plan::Takeoff(_) => return Err(ModesError::Unsupported(sim.name.clone())),
     };
     let trim_state = trim(d, &sim.initial_state, at_t_s)?;
@@ -131,6 +157,8 @@ pub fn modes(sim: &Simulation, at_t_s: f64) -> Result<ModesReport, ModesError> {
         state_names: names,
         a_matrix,
         drift,
+        trim_state: y0.to_vec(),
+        loops: Vec::new(),
     })
 }
 
@@ -231,8 +259,17 @@ fn uav_motions(v: &DVector<Complex<f64>>, speed: f64, lambda: f64) -> Vec<(Strin
     ])
 }
 
-/// Names the UAV's modes the aircraft way (see the module docs).
+/// Names the UAV's modes the aircraft way (see the module docs); under an autopilot first
+/// those of its actuators and integrals.
 fn name_uav_modes(modes: &mut [Mode]) {
+    for m in modes.iter_mut() {
+        m.name = match m.main_motion() {
+            "actuators" => Some("actuator"),
+            "integrals" => Some("integral"),
+            _ => None,
+        };
+    }
+    let named = |m: &Mode| m.name.is_some();
     let longitudinal = |m: &Mode| {
         m.dominant
             .iter()
@@ -241,8 +278,9 @@ fn name_uav_modes(modes: &mut [Mode]) {
             .sum::<f64>()
             >= 0.5
     };
-    let mut osc_lon: Vec<usize> =
-        (0..modes.len()).filter(|&i| modes[i].kind == "oscillatory" && longitudinal(&modes[i])).collect();
+    let mut osc_lon: Vec<usize> = (0..modes.len())
+        .filter(|&i| !named(&modes[i]) && modes[i].kind == "oscillatory" && longitudinal(&modes[i]))
+        .collect();
     osc_lon.sort_by(|&a, &b| modes[b].natural_frequency_hz.total_cmp(&modes[a].natural_frequency_hz));
     if let Some(&i) = osc_lon.first() {
         modes[i].name = Some(if osc_lon.len() > 1 { "short_period" } else { "phugoid" });
@@ -254,7 +292,11 @@ fn name_uav_modes(modes: &mut [Mode]) {
         m.name = Some(if longitudinal(m) { "longitudinal" } else { "dutch_roll" });
     }
     let mut real_lat: Vec<usize> = (0..modes.len())
-        .filter(|&i| matches!(modes[i].kind, "subsidence" | "divergence") && !longitudinal(&modes[i]))
+        .filter(|&i| {
+            !named(&modes[i])
+                && matches!(modes[i].kind, "subsidence" | "divergence")
+                && !longitudinal(&modes[i])
+        })
         .collect();
     real_lat.sort_by(|&a, &b| modes[b].eigenvalue_re.abs().total_cmp(&modes[a].eigenvalue_re.abs()));
     if let Some(&i) = real_lat.first() {
@@ -276,12 +318,7 @@ fn name_uav_modes(modes: &mut [Mode]) {
 fn uav_modes(sim: &Simulation, f: &FreeFlight, at_t_s: f64) -> Result<ModesReport, ModesError> {
     let (trim, y0) = glide_trim(f, &sim.initial_state, at_t_s)?;
     let speed = Vector3::new(y0[7], y0[8], y0[9]).norm();
-    let rhs = |y: &[f64], dy: &mut [f64]| {
-        let (mut ya, mut da) = ([0.0; 13], [0.0; 13]);
-        ya.copy_from_slice(y);
-        f.rhs(at_t_s, &ya, &mut da);
-        dy.copy_from_slice(&da);
-    };
+    let rhs = |y: &[f64], dy: &mut [f64]| f.rhs_slice(at_t_s, y, dy);
     let a = linearise(&rhs, &y0);
     let drift = minimal_rhs(&rhs, &y0, &[0.0; 12]);
     let eig_scale = |v: &DVector<Complex<f64>>| {
@@ -295,5 +332,156 @@ fn uav_modes(sim: &Simulation, f: &FreeFlight, at_t_s: f64) -> Result<ModesRepor
         .map(String::from)
         .to_vec();
     let a_matrix = (0..a.nrows()).map(|i| a.row(i).iter().copied().collect()).collect();
-    Ok(ModesReport { scenario: sim.name.clone(), trim, modes, state_names: names, a_matrix, drift })
+    Ok(ModesReport {
+        scenario: sim.name.clone(),
+        trim,
+        modes,
+        state_names: names,
+        a_matrix,
+        drift,
+        trim_state: y0.to_vec(),
+        loops: Vec::new(),
+    })
+}
+
+/// The minimal state's names of a UAV (12), with flight control's eight after them.
+fn uav_state_names(controlled: bool) -> Vec<String> {
+    let mut names: Vec<String> =
+        ["x", "y", "z", "dtheta_x", "dtheta_y", "dtheta_z", "u", "v", "w", "p", "q", "r"]
+            .map(String::from)
+            .to_vec();
+    if controlled {
+        names.extend(
+            ["elevator", "aileron", "rudder", "throttle"]
+                .iter()
+                .chain(&["pitch_integral", "roll_integral", "altitude_integral", "airspeed_integral"])
+                .map(|s| (*s).to_owned()),
+        );
+    }
+    names
+}
+
+/// The autopilot's loops worth breaking: `(channel index, name)`.
+fn active_loops(f: &FreeFlight) -> Vec<(usize, &'static str)> {
+    let ap = f.control.expect("a controlled UAV").autopilot;
+    let mut loops = vec![(0, "elevator"), (1, "aileron")];
+    if ap.yaw_damper != 0.0 {
+        loops.push((2, "rudder"));
+    }
+    if ap.airspeed.is_some() {
+        loops.push((3, "throttle"));
+    }
+    loops
+}
+
+/// The UAV under its autopilot: the steady flight it holds, the closed loop's modes, and each
+/// loop broken at its actuator (see the module docs).
+fn controlled_modes(sim: &Simulation, f: &FreeFlight, at_t_s: f64) -> Result<ModesReport, ModesError> {
+    let t_s = at_t_s.max(f.engage_s());
+    let start = f.initial_state::<CONTROLLED_STATE_LEN>(&body_start(sim));
+    let (trim, y0) = controlled_trim(f, &start, t_s)?;
+    let speed = trim.airspeed_m_s.unwrap_or(1.0);
+    let rhs = |y: &[f64], dy: &mut [f64]| f.rhs_slice(t_s, y, dy);
+    let a = linearise(&rhs, &y0);
+    let drift = minimal_rhs(&rhs, &y0, &vec![0.0; y0.len() - 1]);
+    let eig_scale = |v: &DVector<Complex<f64>>| {
+        let av = a.map(|x| Complex::new(x, 0.0)) * v;
+        av.norm() / v.norm().max(f64::MIN_POSITIVE)
+    };
+    let mut modes = modes_of(&a, &|v| controlled_motions(v, speed, eig_scale(v)))?;
+    name_uav_modes(&mut modes);
+    let trim_commands = Channels::from_slice(&y0[BODY_STATE_LEN..]).to_array();
+    let loops = active_loops(f)
+        .into_iter()
+        .map(|(k, name)| {
+            let io = |y: &[f64], u: f64, dy: &mut [f64]| {
+                let commands = f.rhs_loop_broken(t_s, y, dy, k, u).expect("a controlled UAV");
+                commands.to_array()[k]
+            };
+            margins(name, &linearise_io(&io, &y0, trim_commands[k]))
+        })
+        .collect();
+    let a_matrix = (0..a.nrows()).map(|i| a.row(i).iter().copied().collect()).collect();
+    Ok(ModesReport {
+        scenario: sim.name.clone(),
+        trim,
+        modes,
+        state_names: uav_state_names(true),
+        a_matrix,
+        drift,
+        trim_state: y0,
+        loops,
+    })
+}
+
+/// The UAV's body state the run starts from (a free flight's; a takeoff's UAV is trimmed at
+/// its autopilot's targets, so only its heading and height matter, and those are the
+/// autopilot's or the track's).
+fn body_start(sim: &Simulation) -> [f64; BODY_STATE_LEN] {
+    let mut body = [0.0; BODY_STATE_LEN];
+    let n = sim.initial_state.len().min(BODY_STATE_LEN);
+    body[..n].copy_from_slice(&sim.initial_state[..n]);
+    body
+}
+
+/// A controlled UAV's eigenvector motions: the body's as [`uav_motions`], the actuators' and
+/// the integrals' as the size of their parts (rad of deflection, and the integrals in their
+/// loops' output units).
+fn controlled_motions(v: &DVector<Complex<f64>>, speed: f64, lambda: f64) -> Vec<(String, f64)> {
+    let part = |r: std::ops::Range<usize>| r.map(|i| v[i].norm_sqr()).sum::<f64>().sqrt();
+    let body = uav_motions(v, speed, lambda);
+    let body_size = v.rows(0, 12).norm();
+    let (act, int) = (part(12..16), part(16..20));
+    let total = (body_size * body_size + act * act + int * int).max(f64::MIN_POSITIVE);
+    if act * act / total >= 0.5 {
+        return vec![("actuators".into(), act * act / total)];
+    }
+    if int * int / total >= 0.5 {
+        return vec![("integrals".into(), int * int / total)];
+    }
+    body
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::margins::{closed, return_ratio};
+    use crate::scenario::Scenario;
+
+    #[test]
+    fn analytic_each_broken_loop_closes_to_the_closed_loop_and_its_gain_margin_is_the_limit() {
+        let sim = Scenario::load("takeoff-autopilot-calm", &[]).unwrap().build().unwrap();
+        let Plan::Takeoff(tk) = &sim.plan else { panic!("a takeoff") };
+        let f = tk.alone();
+        let t_s = f.engage_s();
+        let start = f.initial_state::<CONTROLLED_STATE_LEN>(&body_start(&sim));
+        let (_, y0) = controlled_trim(f, &start, t_s).unwrap();
+        let a = linearise(&|y: &[f64], dy: &mut [f64]| f.rhs_slice(t_s, y, dy), &y0);
+        let commands = Channels::from_slice(&y0[BODY_STATE_LEN..]).to_array();
+        let mut limits_checked = 0;
+        for (k, name) in active_loops(f) {
+            let io = |y: &[f64], u: f64, dy: &mut [f64]| {
+                f.rhs_loop_broken(t_s, y, dy, k, u).unwrap().to_array()[k]
+            };
+            let m = linearise_io(&io, &y0, commands[k]);
+            // Closing the broken loop (u = y) gives back the closed loop's Jacobian.
+            let diff = (closed(&m) - &a).abs().max();
+            assert!(diff < 1e-6 * a.abs().max(), "{name}: {diff}");
+            // The loop's gain raised by its gain margin puts a closed-loop pole on the
+            // imaginary axis at the phase crossover.
+            let r = margins(name, &m);
+            if let (Some(gm_db), Some(w)) = (r.gain_margin_db, r.phase_crossover_rad_s) {
+                let gain = 10f64.powf(gm_db / 20.0);
+                let l = return_ratio(&m, w) * gain;
+                assert!((l.re + 1.0).abs() < 1e-9 && l.im.abs() < 1e-9, "{name}: {l}");
+                let scaled =
+                    crate::control::margins::siso(m.a.clone(), m.b.clone() * gain, m.c.clone(), m.d * gain);
+                let eig = closed(&scaled).complex_eigenvalues();
+                let on_axis = eig.iter().any(|p| p.re.abs() < 1e-6 * w && (p.im.abs() - w).abs() < 1e-6 * w);
+                assert!(on_axis, "{name}: no pole at +-{w}j in {eig}");
+                limits_checked += 1;
+            }
+        }
+        assert!(limits_checked >= 1, "the roll loop has a finite gain margin");
+    }
 }

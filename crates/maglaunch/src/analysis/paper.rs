@@ -318,10 +318,11 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
 
 /// Section 5: separation, the wind trends, the flight after separation, the gust.
 pub fn takeoff_claims(r: &TakeoffRuns<'_>) -> Vec<Claim> {
-    let sep = |run: &RunResult| run.separation;
-    let get = |run: &RunResult, f: fn(&crate::launch::takeoff::Separation) -> f64| {
-        sep(run).map_or(f64::NAN, |s| f(&s))
-    };
+    fn sep(run: &RunResult) -> Option<&crate::launch::takeoff::Separation> {
+        run.separation.as_ref()
+    }
+    let get =
+        |run: &RunResult, f: fn(&crate::launch::takeoff::Separation) -> f64| sep(run).map_or(f64::NAN, f);
     let calm = r.calm;
     let after = |run: &RunResult| -> (f64, f64) {
         // UAV climb after separation (max height - height at separation) and speed change.

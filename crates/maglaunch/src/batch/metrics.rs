@@ -209,7 +209,7 @@ mod tests {
         let run = sim.run().unwrap();
         let m = RunMetrics::of(&sim, &run);
         assert_eq!(m.outcome, Outcome::Completed);
-        let sep = run.separation.unwrap();
+        let sep = run.separation.as_ref().unwrap();
         assert_eq!(m.value("sep_t_s"), Some(sep.t_s));
         // The paper (section 5.1): separation near 2.2 s at about 24 m/s; the margin over
         // the stall speed (10.6 m/s, uav_aero's regression) is then about 2.2.

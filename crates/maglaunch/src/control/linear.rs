@@ -3,8 +3,10 @@
 //! UAV's steady glide by Newton's method, and the Jacobian of a body's right-hand side on a
 //! minimal state (see `analysis::modes` for the method and its checks).
 
-use crate::launch::free_flight::FreeFlight;
+use crate::body::BODY_STATE_LEN;
+use crate::launch::free_flight::{FreeFlight, CONTROLLED_STATE_LEN};
 use crate::launch::{CartDynamics, CART_STATE_LEN};
+use crate::models::actuators::Channels;
 use maglaunch_ode::OdeSystem;
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 use serde::Serialize;
@@ -22,6 +24,9 @@ pub enum TrimError {
         clearance_m * 1e3
     )]
     Grounded { gaps_m: [f64; 4], clearance_m: f64 },
+    /// The autopilot's steady flight needs a command outside its loop's limits.
+    #[error("no trim under the autopilot: {0} (check its targets, limits and the propulsion)")]
+    Unholdable(&'static str),
 }
 
 /// The equilibrium found.
@@ -110,6 +115,10 @@ fn newton(
             for i in 0..r.len() {
                 jac[(i, j)] = (rp[i] - rm[i]) / (2.0 * h);
             }
+        }
+        if !jac.iter().all(|v| v.is_finite()) {
+            // A model with no answer near `x` (nalgebra's SVD does not return on NaN).
+            break;
         }
         let svd = jac.svd(true, true);
         let smax = svd.singular_values.max();
@@ -264,4 +273,148 @@ pub(crate) fn glide_trim(f: &FreeFlight, start: &[f64], t_s: f64) -> Result<(Tri
         alpha_rad: Some(x[1]),
     };
     Ok((trim, y))
+}
+
+/// The controlled UAV's trim unknowns `[V, alpha, elevator, throttle]` as its full state at
+/// `height_m` (see [`controlled_trim`]), and why the autopilot cannot hold it, if it cannot
+/// (a loop's output outside its limits).
+fn controlled_state(f: &FreeFlight, t_s: f64, height_m: f64, x: &[f64]) -> (Vec<f64>, Option<&'static str>) {
+    let c = f.control.expect("a controlled UAV");
+    let ap = &c.autopilot;
+    let (speed, alpha, elevator, throttle) = (x[0], x[1], x[2], x[3]);
+    // Level with an altitude hold; otherwise the pitch hold's climb.
+    let pitch = if ap.altitude.is_some() { alpha } else { ap.climb_pitch_rad };
+    let yaw = ap.heading.map_or(0.0, |h| h.heading_rad);
+    let q = UnitQuaternion::from_euler_angles(0.0, pitch, yaw);
+    let air_b = Vector3::new(speed * alpha.cos(), 0.0, speed * alpha.sin());
+    let v_b = air_b + q.inverse() * f.wind.velocity_t_m_s(t_s);
+    let mut y = vec![0.0; CONTROLLED_STATE_LEN];
+    y[2] = -height_m;
+    y[3..7].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+    y[7..10].copy_from_slice(v_b.as_slice());
+    let trim = &ap.trim;
+    let d = Channels { elevator_rad: elevator, throttle, ..*trim };
+    y[BODY_STATE_LEN..BODY_STATE_LEN + Channels::LEN].copy_from_slice(&d.to_array());
+    // The integrals that hold the deflections with every error at zero: the pitch loop's
+    // demand is its integral (through the elevator's sign), the altitude loop's pitch command
+    // its integral, the airspeed loop's throttle above the trim its integral.
+    let integrals = &mut y[BODY_STATE_LEN + Channels::LEN..];
+    let mut outside = None;
+    integrals[0] = ap.signs[0] * (elevator - trim.elevator_rad);
+    if !(ap.pitch.min..=ap.pitch.max).contains(&integrals[0]) {
+        outside = Some("the steady flight's elevator is outside the pitch loop's range");
+    }
+    if let Some((_, pid)) = &ap.altitude {
+        integrals[2] = pitch;
+        if !(pid.min..=pid.max).contains(&pitch) {
+            outside = Some("the level-flight pitch is outside the altitude hold's pitch range");
+        }
+    }
+    if let Some((_, pid)) = &ap.airspeed {
+        integrals[3] = throttle - trim.throttle;
+        if !(pid.min..=pid.max).contains(&integrals[3]) {
+            outside = Some("the throttle that holds the airspeed is outside the airspeed loop's range");
+        }
+    }
+    (y, outside)
+}
+
+/// The steady flight an autopilot holds, by Newton's method: wings level on its heading, at
+/// its altitude target level (without one: climbing at the climb pitch, at `start`'s
+/// height), at its airspeed target (without one: at the throttle trim); unknowns airspeed,
+/// angle of attack, elevator and throttle; residuals the body accelerations `u'`, `w'`, `q'`
+/// and the airspeed (or throttle) condition. The actuators sit at their commands and the
+/// integrals hold them, so every state's rate but the position's is zero.
+pub(crate) fn controlled_trim(
+    f: &FreeFlight,
+    start: &[f64],
+    t_s: f64,
+) -> Result<(Trim, Vec<f64>), TrimError> {
+    let c = f.control.expect("a controlled UAV");
+    let ap = &c.autopilot;
+    let height_m = ap.altitude.map_or(-start[2], |(h, _)| h);
+    let speed0 = ap.airspeed.map_or(Vector3::new(start[7], start[8], start[9]).norm().max(1.0), |(v, _)| v);
+    let residual_of = |x: &[f64]| {
+        let (y, _) = controlled_state(f, t_s, height_m, x);
+        let mut dy = vec![0.0; y.len()];
+        f.rhs_slice(t_s, &y, &mut dy);
+        let last = match ap.airspeed {
+            Some((v, _)) => x[0] - v,
+            None => x[3] - ap.trim.throttle,
+        };
+        vec![dy[7], dy[9], dy[11], last]
+    };
+    let fd_step = |_: usize, xj: f64| 1e-7 * xj.abs().max(1.0);
+    let x0 = vec![speed0, 0.05, ap.trim.elevator_rad, ap.trim.throttle];
+    let (x, residual, iterations) = newton(&residual_of, x0, &fd_step, 1e-10)?;
+    let (y, outside) = controlled_state(f, t_s, height_m, &x);
+    if let Some(why) = outside {
+        return Err(TrimError::Unholdable(why));
+    }
+    let e = crate::frames::EulerAngles::from_rotation(
+        crate::frames::attitude_from_components(&y[3..7]).to_rotation_matrix().matrix(),
+    );
+    let trim = Trim {
+        at_t_s: t_s,
+        lateral_m: 0.0,
+        height_m,
+        roll_rad: 0.0,
+        pitch_rad: e.pitch_rad,
+        yaw_rad: e.yaw_rad,
+        gaps_m: [f64::NAN; 4],
+        residual,
+        iterations,
+        track_accel_m_s2: 0.0,
+        airspeed_m_s: Some(x[0]),
+        alpha_rad: Some(x[1]),
+    };
+    Ok((trim, y))
+}
+
+/// A right-hand side with one input and one output: `(y, u, dy) -> output`.
+pub(crate) type RhsIo<'a> = dyn Fn(&[f64], f64, &mut [f64]) -> f64 + 'a;
+
+/// A state-space model `x' = A x + B u`, `y = C x + D u` of one input and one output.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SisoModel {
+    pub a: DMatrix<f64>,
+    pub b: DVector<f64>,
+    pub c: DVector<f64>,
+    pub d: f64,
+}
+
+/// The linearisation about `y0` of a system with one input `u` (about `u0`) and one output:
+/// `rhs_io(y, u, dy)` writes the full state's derivative and returns the output. The state is
+/// the minimal one of [`linearise`]; steps as there, and 1e-6 (of the input's unit) for `u`.
+pub(crate) fn linearise_io(rhs_io: &RhsIo<'_>, y0: &[f64], u0: f64) -> SisoModel {
+    let n = y0.len() - 1;
+    let eval = |dx: &[f64], u: f64| {
+        let y = perturbed(y0, dx);
+        let mut dy = vec![0.0; y.len()];
+        let out = rhs_io(&y, u, &mut dy);
+        let mut f = Vec::with_capacity(n);
+        f.extend_from_slice(&dy[..3]);
+        f.extend_from_slice(&y[10..13]);
+        f.extend_from_slice(&dy[7..13]);
+        f.extend_from_slice(&dy[CART_STATE_LEN..]);
+        (f, out)
+    };
+    let mut a = DMatrix::zeros(n, n);
+    let mut c = DVector::zeros(n);
+    for j in 0..n {
+        let h = if j < 6 { 1e-7 } else { 1e-6 };
+        let (mut dp, mut dm) = (vec![0.0; n], vec![0.0; n]);
+        dp[j] = h;
+        dm[j] = -h;
+        let ((fp, op), (fm, om)) = (eval(&dp, u0), eval(&dm, u0));
+        for i in 0..n {
+            a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+        c[j] = (op - om) / (2.0 * h);
+    }
+    let h = 1e-6;
+    let zero = vec![0.0; n];
+    let ((fp, op), (fm, om)) = (eval(&zero, u0 + h), eval(&zero, u0 - h));
+    let b = DVector::from_fn(n, |i, _| (fp[i] - fm[i]) / (2.0 * h));
+    SisoModel { a, b, c, d: (op - om) / (2.0 * h) }
 }

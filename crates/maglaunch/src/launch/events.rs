@@ -11,7 +11,10 @@
 //! `thrust_change` marks the motor profile's switch times (integrator restarts).
 //!
 //! UAV: `separation` (attached phase only; its reason says which rule released the UAV)
-//! hands the run over to the separated phase; `ground_contact` (the CoM reaches the track
+//! hands the run over to the separated phase; with a dwell (`uav.separation.dwell_s`) the
+//! lift rule's condition first arms the release (`release_armed`) and the release follows
+//! if the condition still holds after the dwell; `release_disarmed` marks a condition that
+//! was lost first (both hand over to the attached phase watching for the other); `ground_contact` (the CoM reaches the track
 //! plane, falling) is a terminal failure; `stall` (the angle of attack rises through the
 //! critical angle) is recorded only. Flight control: `autopilot_engaged` (release plus the
 //! inhibit delay) and `autopilot_mode` (its detail the mode entered) are recorded only. The
@@ -111,6 +114,10 @@ pub enum Event {
     ThrustChange,
     /// The UAV left the cart.
     Separation { reason: SeparationReason },
+    /// The lift rule's condition began to hold: the release follows after the dwell.
+    ReleaseArmed,
+    /// The lift rule's condition stopped holding before the dwell was over.
+    ReleaseDisarmed,
     /// The UAV's CoM reached the ground plane.
     GroundContact,
     /// The UAV's angle of attack rose through the stall angle.
@@ -148,6 +155,8 @@ impl Event {
             Event::TrackEnd => "track_end",
             Event::ThrustChange => "thrust_change",
             Event::Separation { .. } => "separation",
+            Event::ReleaseArmed => "release_armed",
+            Event::ReleaseDisarmed => "release_disarmed",
             Event::GroundContact => "ground_contact",
             Event::Stall => "stall",
             Event::AutopilotEngaged => "autopilot_engaged",
@@ -201,7 +210,7 @@ impl Event {
             | Event::GroundContact
             | Event::ClimbOutFailed { .. } => Meaning::Failure,
             Event::FieldRange { .. } => Meaning::ModelLimit,
-            Event::Separation { .. } => Meaning::Handover,
+            Event::Separation { .. } | Event::ReleaseArmed | Event::ReleaseDisarmed => Meaning::Handover,
             Event::ThrustChange
             | Event::Stall
             | Event::AutopilotEngaged
@@ -211,7 +220,7 @@ impl Event {
     }
 
     /// One event of each kind (support 0, the lift rule): every name the summary can hold.
-    pub const KINDS: [Event; 13] = [
+    pub const KINDS: [Event; 15] = [
         Event::RailContact { support: 0 },
         Event::LiftOff { support: 0 },
         Event::Derail { support: 0 },
@@ -219,6 +228,8 @@ impl Event {
         Event::TrackEnd,
         Event::ThrustChange,
         Event::Separation { reason: SeparationReason::Lift },
+        Event::ReleaseArmed,
+        Event::ReleaseDisarmed,
         Event::GroundContact,
         Event::Stall,
         Event::AutopilotEngaged,
@@ -238,6 +249,8 @@ impl Event {
         !matches!(
             self,
             Event::Separation { .. }
+                | Event::ReleaseArmed
+                | Event::ReleaseDisarmed
                 | Event::GroundContact
                 | Event::Stall
                 | Event::AutopilotEngaged

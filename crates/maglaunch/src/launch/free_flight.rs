@@ -329,6 +329,47 @@ impl FreeFlight {
     }
 }
 
+impl FreeFlight {
+    /// The state derivative at `(t, y)`, either state length ([`FreeFlight::state_len`]).
+    pub fn rhs_slice(&self, t_s: f64, y: &[f64], dydt: &mut [f64]) {
+        fn with<const N: usize>(f: &FreeFlight, t_s: f64, y: &[f64], dydt: &mut [f64]) {
+            let (y, mut dy): ([f64; N], [f64; N]) = (y.try_into().expect("N states"), [0.0; N]);
+            f.rhs(t_s, &y, &mut dy);
+            dydt.copy_from_slice(&dy);
+        }
+        match y.len() {
+            CONTROLLED_STATE_LEN => with::<CONTROLLED_STATE_LEN>(self, t_s, y, dydt),
+            _ => with::<BODY_STATE_LEN>(self, t_s, y, dydt),
+        }
+    }
+
+    /// The state derivative with the actuator of channel `channel` ([`Channels`] order)
+    /// driven by `command` instead of the autopilot, and the autopilot's commands there: the
+    /// loop broken at that actuator's input (the margins of `analysis::modes`). `y` and
+    /// `dydt` have [`CONTROLLED_STATE_LEN`] states; `None` without flight control. (The
+    /// channels' actuators are independent: the closed loop's derivative with one actuator's
+    /// rate taken at `command` instead.)
+    pub fn rhs_loop_broken(
+        &self,
+        t_s: f64,
+        y: &[f64],
+        dydt: &mut [f64],
+        channel: usize,
+        command: f64,
+    ) -> Option<Channels> {
+        let c = self.control?;
+        self.rhs_slice(t_s, y, dydt);
+        let ctx = self.context(t_s, y);
+        let law = self.evaluate(&ctx, y).law?;
+        let mut driving = law.commands.to_array();
+        driving[channel] = command;
+        let deflections = Channels::from_slice(&y[BODY_STATE_LEN..]);
+        let rates = c.actuators.rates(&Channels::from_slice(&driving), &deflections);
+        dydt[BODY_STATE_LEN + channel] = rates[channel];
+        Some(law.commands)
+    }
+}
+
 impl<const N: usize> OdeSystem<N> for FreeFlight {
     fn rhs(&self, t_s: f64, y: &[f64; N], dydt: &mut [f64; N]) {
         let ctx = self.context(t_s, y);

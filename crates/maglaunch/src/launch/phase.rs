@@ -252,6 +252,11 @@ pub(crate) trait Phase<const N: usize>: OdeSystem<N> {
     fn timed_events_s(&self) -> Vec<(f64, Event)> {
         Vec::new()
     }
+    /// A terminal event at a set time (an armed release after its dwell): the phase ends
+    /// there with it, unless another terminal event ends it first.
+    fn timed_stop(&self) -> Option<(f64, Event)> {
+        None
+    }
     /// Events of one group are decided once: after the first of them is recorded, the others
     /// are no longer watched in this phase (no row, no record). `None`: not in a group.
     fn once_group(&self, _event: Event) -> Option<u8> {
@@ -356,7 +361,8 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     let thrust_switches = phase.tstops_s();
     let inputs = phase.input_switch_times_s();
     let timed = phase.timed_events_s();
-    let timed_times = timed.iter().map(|(t, _)| *t);
+    let timed_stop = phase.timed_stop();
+    let timed_times = timed.iter().chain(&timed_stop).map(|(t, _)| *t);
     let tstops =
         thrust_switches.iter().chain(&inputs).copied().chain(timed_times).filter(|&t| t > t0_s).collect();
     let mut opts = Options::<N>::new(s.method, s.rtol, s.atol).max_step(s.max_step_s).tstops(tstops);
@@ -415,6 +421,9 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
                         rec.event(*event, t);
                         decided.extend(phase.once_group(*event));
                     }
+                }
+                if let Some((_, event)) = timed_stop.filter(|(at, _)| *at == t) {
+                    break Some((event, t));
                 }
             }
             StepOutcome::Finished => break None,

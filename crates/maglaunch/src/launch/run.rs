@@ -423,13 +423,21 @@ impl Simulation {
         span: &Span,
         rec: &mut Recorder<'_>,
     ) -> Result<(ThrustProfile, Option<Separation>), RunError> {
-        let attached = tk.attached();
         let y0: [f64; N] = tk.assembly().initial_state(&self.initial_state);
-        let end = run_phase(&attached, (0.0, y0), span, true, &[], rec)?;
-        let Ended::Stopped(Event::Separation { reason }) = end.ended else {
-            return Ok((tk.cart.models.motor.profile.clone(), None));
+        // A dwelling lift rule hands over between watching and armed attached phases.
+        let (mut start, mut armed_at_s, mut first) = ((0.0, y0), None, true);
+        let (end, reason) = loop {
+            let end = run_phase(&tk.attached(armed_at_s), start, span, first, &[], rec)?;
+            first = false;
+            armed_at_s = match end.ended {
+                Ended::Stopped(Event::Separation { reason }) => break (end, reason),
+                Ended::Stopped(Event::ReleaseArmed) => Some(end.t_s),
+                Ended::Stopped(Event::ReleaseDisarmed) => None,
+                _ => return Ok((tk.cart.models.motor.profile.clone(), None)),
+            };
+            start = (end.t_s, end.y);
         };
-        let separation = tk.separation_report(&rec.uav, &rec.cart, end.t_s, reason);
+        let separation = tk.separation_report(&rec.uav, &rec.cart, end.t_s, reason, armed_at_s);
         let cart = tk.separated_cart(end.t_s);
         self.side_by_side(tk, &cart, (end.t_s, end.y), span, rec)?;
         Ok((applied_thrust(&cart.0.models.motor, &rec.cart), Some(separation)))

@@ -9,9 +9,19 @@
 //! It falls to zero when the lift (with the vertical part of the other aerodynamic forces)
 //! carries the weight: the paper's separation rule.
 //!
-//! **Separation** is a terminal event, the first of: the normal force falling below minus the
-//! latch force (lift reaching weight), a commanded airspeed, the release point along the
-//! track. Both bodies continue from the same state and no longer act on each other, so each
+//! **Separation** is a terminal event, the first rule to fire of: the lift rule (the normal
+//! force falling below minus the latch preload: lift carrying the weight plus the preload),
+//! a commanded airspeed, the release point along the track. The lift rule may be gated by a
+//! least airspeed and a least ground speed (all must hold: one event function, the largest
+//! of `N + preload` in N and each speed's shortfall in m/s, at or below zero while all
+//! hold) and held for a dwell: the condition then arms the release (`release_armed`, which
+//! ends the attached phase watching for it) and an armed attached phase releases the UAV at
+//! arming plus the dwell unless the condition is lost first (`release_disarmed`, back to
+//! watching). The armed phase watches the condition with a hysteresis of
+//! [`RELEASE_HYSTERESIS`] (the arming root may sit on either side of the zero), so a phase
+//! does not disarm at its own start. (A gust that lifts the UAV off early at too low an
+//! airspeed is what the gates and the dwell are for: launchers latch the UAV until both
+//! lift and speed are there.) Both bodies continue from the same state and no longer act on each other, so each
 //! is a phase of its own, integrated with its own steps over the same output grid: the UAV
 //! **alone** ([`FreeFlight`], 13 states) and the **separated** cart (its own mass again, its
 //! thrust braking to a stop (the default), cut or continuing as the scenario says). The UAV
@@ -56,14 +66,27 @@ pub struct Mount {
     pub latch_force_n: f64,
 }
 
-/// What ends the attached phase (the first that happens).
+/// What ends the attached phase (the first rule that fires).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SeparationRule {
     /// Release when the mount's normal force falls to minus the latch force.
     pub on_lift: bool,
+    /// The lift rule waits for this airspeed.
+    pub min_airspeed_m_s: Option<f64>,
+    /// The lift rule waits for this ground speed (of the UAV's CoM).
+    pub min_ground_speed_m_s: Option<f64>,
+    /// The lift rule's conditions must hold this long (0: release at once).
+    pub dwell_s: f64,
+    /// Release at this airspeed, whatever the lift.
     pub airspeed_m_s: Option<f64>,
+    /// Release when the cart's reference point reaches this distance along the track.
     pub track_length_m: Option<f64>,
 }
+
+/// The band (N for the force, m/s for a speed gate) by which the lift rule's condition must
+/// rise above zero to disarm an armed release: far above the arming root's error (about
+/// 1e-11 at the event tolerance), far below any physical change.
+pub const RELEASE_HYSTERESIS: f64 = 1e-6;
 
 /// The cart's thrust after separation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,13 +116,20 @@ pub struct Takeoff {
     free: FreeFlight,
     uav_to_cart: UnitQuaternion<f64>,
     attached_events: Vec<EventSpec>,
+    /// The attached phase's events once the release is armed (the lift rule's rising).
+    armed_events: Vec<EventSpec>,
 }
 
 /// The separation, as `summary.json` reports it.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Separation {
     pub t_s: f64,
     pub reason: SeparationReason,
+    /// The rule that fired, in words with its settings.
+    pub rule: String,
+    /// When a dwelling lift rule's condition began to hold (the last arming).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub armed_s: Option<f64>,
     pub ground_speed_m_s: f64,
     pub airspeed_m_s: f64,
     pub distance_m: f64,
@@ -154,6 +184,8 @@ impl Takeoff {
         let mut attached_events = assembly.event_specs().to_vec();
         attached_events.push(EventSpec { direction: Direction::Falling, terminal: true });
         attached_events.extend([EventSpec { direction: Direction::Rising, terminal: true }; 2]);
+        let mut armed_events = attached_events.clone();
+        armed_events[assembly.event_specs().len()].direction = Direction::Rising;
         let free = FreeFlight::new(
             uav.clone(),
             cart.models.wind.clone(),
@@ -172,6 +204,7 @@ impl Takeoff {
             free,
             uav_to_cart,
             attached_events,
+            armed_events,
         })
     }
 
@@ -202,12 +235,17 @@ impl Takeoff {
         self.mount_force_in(&ctx, self.assembly.accelerations_in(&ctx), &self.payload().loads(&ctx))
     }
 
-    /// As [`mount_force`](Self::mount_force), with the assembly's derivative at `(t, y)`
-    /// known: only the UAV's aerodynamics are evaluated.
-    pub fn mount_force_with(&self, t_s: f64, y: &[f64], dy: &[f64]) -> (f64, f64) {
-        let acc = (Vector3::new(dy[7], dy[8], dy[9]), Vector3::new(dy[10], dy[11], dy[12]));
+    /// The mount's normal force and the UAV's airspeed at `(t, y)`; with the assembly's
+    /// derivative `dy` there known, only the UAV's aerodynamics are evaluated.
+    #[inline]
+    fn mount_force_and_airspeed(&self, t_s: f64, y: &[f64], dy: Option<&[f64]>) -> (f64, f64) {
         let ctx = self.assembly.context(t_s, y);
-        self.mount_force_in(&ctx, acc, &self.payload().loads(&ctx))
+        let acc = match dy {
+            Some(dy) => (Vector3::new(dy[7], dy[8], dy[9]), Vector3::new(dy[10], dy[11], dy[12])),
+            None => self.assembly.accelerations_in(&ctx),
+        };
+        let aero = self.payload().loads(&ctx);
+        (self.mount_force_in(&ctx, acc, &aero).0, aero.airspeed_m_s)
     }
 
     fn payload(&self) -> &MountedUav {
@@ -241,9 +279,55 @@ impl Takeoff {
         self.payload().loads(&self.assembly.context(t_s, y))
     }
 
-    /// The attached phase.
-    pub(crate) fn attached(&self) -> Attached<'_> {
-        Attached(self)
+    /// The attached phase, watching for the release (`armed_at_s: None`) or with the release
+    /// armed at that time (a dwelling lift rule).
+    pub(crate) fn attached(&self, armed_at_s: Option<f64>) -> Attached<'_> {
+        Attached { tk: self, armed_at_s }
+    }
+
+    /// The lift rule's condition from the mount's normal force and the UAV's airspeed at
+    /// assembly state `y`: at or below zero while the rule and all its gates hold.
+    #[inline]
+    fn lift_condition(&self, normal_n: f64, airspeed_m_s: f64, y: &[f64]) -> f64 {
+        let r = &self.rule;
+        let mut g = normal_n + self.mount.latch_force_n;
+        if let Some(v) = r.min_airspeed_m_s {
+            g = g.max(v - airspeed_m_s);
+        }
+        if let Some(v) = r.min_ground_speed_m_s {
+            g = g.max(v - self.uav_ground_speed_m_s(y));
+        }
+        g
+    }
+
+    /// The UAV's ground speed while it rides the assembly at state `y`: its CoM's, `v + w x r`.
+    fn uav_ground_speed_m_s(&self, y: &[f64]) -> f64 {
+        let s = BodyState::from_slice(y);
+        (s.velocity_b_m_s + s.omega_b_rad_s.cross(&self.mount.position_b_m)).norm()
+    }
+
+    /// The rule that released the UAV, in words with its settings (for the summary).
+    pub fn rule_fired(&self, reason: SeparationReason) -> String {
+        let r = &self.rule;
+        match reason {
+            SeparationReason::Lift => {
+                let preload = self.mount.latch_force_n;
+                let mut all = vec![match preload {
+                    0.0 => "lift carries the weight".to_owned(),
+                    p => format!("lift carries the weight plus the {p} N latch preload"),
+                }];
+                all.extend(r.min_airspeed_m_s.map(|v| format!("airspeed >= {v} m/s")));
+                all.extend(r.min_ground_speed_m_s.map(|v| format!("ground speed >= {v} m/s")));
+                let held = if r.dwell_s > 0.0 { format!(", held {} s", r.dwell_s) } else { String::new() };
+                format!("{}{held}", all.join(" and "))
+            }
+            SeparationReason::Airspeed => {
+                format!("airspeed reached {} m/s", r.airspeed_m_s.unwrap_or(f64::NAN))
+            }
+            SeparationReason::ReleasePoint => {
+                format!("cart reached {} m along the track", r.track_length_m.unwrap_or(f64::NAN))
+            }
+        }
     }
 
     /// The cart's phase after separation at `t_sep`.
@@ -271,6 +355,7 @@ impl Takeoff {
         cart: &[Observation],
         t_s: f64,
         reason: SeparationReason,
+        armed_s: Option<f64>,
     ) -> Separation {
         let g = self.cart.models.gravity.g_m_s2;
         let (Some(last_uav), Some(last_cart)) = (uav.last(), cart.last()) else {
@@ -280,6 +365,8 @@ impl Takeoff {
         Separation {
             t_s,
             reason,
+            rule: self.rule_fired(reason),
+            armed_s: armed_s.filter(|_| reason == SeparationReason::Lift),
             ground_speed_m_s: last_uav.obs.velocity_t_m_s.norm(),
             airspeed_m_s: last_uav.obs.aero.airspeed_m_s,
             distance_m: last_cart.state.position_t_m.x,
@@ -313,35 +400,56 @@ impl Takeoff {
 }
 
 /// The attached phase as an ODE system: the assembly (its 13 body states and its models'
-/// own, `N` in all) plus the separation events.
-pub(crate) struct Attached<'a>(&'a Takeoff);
+/// own, `N` in all) plus the separation events; with a dwelling lift rule, watching for
+/// the release or with it armed since `armed_at_s`.
+pub(crate) struct Attached<'a> {
+    tk: &'a Takeoff,
+    armed_at_s: Option<f64>,
+}
 
 impl Attached<'_> {
-    fn separation_values(&self, t_s: f64, y: &[f64], normal_n: impl FnOnce() -> f64, out: &mut [f64]) {
-        let tk = self.0;
+    /// The separation rules' event values; `mount` gives the mount's normal force and the
+    /// UAV's airspeed at `(t, y)` (one evaluation of its aerodynamics serves both).
+    fn separation_values(&self, t_s: f64, y: &[f64], mount: impl FnOnce() -> (f64, f64), out: &mut [f64]) {
+        let tk = self.tk;
+        let r = &tk.rule;
         let n = tk.assembly.event_specs().len();
         tk.assembly.event_values_slice(y, &mut out[..n]);
-        out[n] = if tk.rule.on_lift { normal_n() + tk.mount.latch_force_n } else { 1.0 };
-        out[n + 1] = tk.rule.airspeed_m_s.map_or(-1.0, |v| tk.mounted_aero(t_s, y).airspeed_m_s - v);
-        out[n + 2] = tk.rule.track_length_m.map_or(-1.0, |l| y[0] - l);
+        out[n] = 1.0;
+        out[n + 1] = -1.0;
+        if r.on_lift {
+            let (normal, airspeed) = mount();
+            let g = tk.lift_condition(normal, airspeed, y);
+            out[n] = if self.armed_at_s.is_some() { g - RELEASE_HYSTERESIS } else { g };
+            if let Some(v) = r.airspeed_m_s {
+                out[n + 1] = airspeed - v;
+            }
+        } else if let Some(v) = r.airspeed_m_s {
+            out[n + 1] = tk.mounted_aero(t_s, y).airspeed_m_s - v;
+        }
+        out[n + 2] = r.track_length_m.map_or(-1.0, |l| y[0] - l);
     }
 }
 
 impl<const N: usize> OdeSystem<N> for Attached<'_> {
     fn rhs(&self, t_s: f64, y: &[f64; N], dydt: &mut [f64; N]) {
-        self.0.assembly.rhs_slice(t_s, y, dydt);
+        self.tk.assembly.rhs_slice(t_s, y, dydt);
     }
 
     fn events(&self) -> &[EventSpec] {
-        &self.0.attached_events
+        if self.armed_at_s.is_some() {
+            &self.tk.armed_events
+        } else {
+            &self.tk.attached_events
+        }
     }
 
     fn event_values(&self, t_s: f64, y: &[f64; N], out: &mut [f64]) {
-        self.separation_values(t_s, y, || self.0.mount_force(t_s, y).0, out);
+        self.separation_values(t_s, y, || self.tk.mount_force_and_airspeed(t_s, y, None), out);
     }
 
     fn event_values_with_derivative(&self, t_s: f64, y: &[f64; N], dydt: &[f64; N], out: &mut [f64]) {
-        self.separation_values(t_s, y, || self.0.mount_force_with(t_s, y, dydt).0, out);
+        self.separation_values(t_s, y, || self.tk.mount_force_and_airspeed(t_s, y, Some(dydt)), out);
     }
 }
 
@@ -351,15 +459,23 @@ impl<const N: usize> Phase<N> for Attached<'_> {
     }
 
     fn event(&self, index: usize) -> Event {
-        let n = self.0.assembly.event_specs().len();
+        let tk = self.tk;
+        let n = tk.assembly.event_specs().len();
         match index.checked_sub(n) {
-            None => self.0.assembly.event_kind(index),
+            None => tk.assembly.event_kind(index),
+            Some(0) if self.armed_at_s.is_some() => Event::ReleaseDisarmed,
+            Some(0) if tk.rule.dwell_s > 0.0 => Event::ReleaseArmed,
             Some(k) => Event::Separation { reason: SEPARATION_REASONS[k] },
         }
     }
 
+    fn timed_stop(&self) -> Option<(f64, Event)> {
+        let armed = self.armed_at_s?;
+        Some((armed + self.tk.rule.dwell_s, Event::Separation { reason: SeparationReason::Lift }))
+    }
+
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>) {
-        let tk = self.0;
+        let tk = self.tk;
         let ctx = tk.assembly.context(t_s, y);
         let observed = tk.assembly.observe_in(&ctx);
         // One evaluation of the UAV's aerodynamics serves the assembly's load, the mount force
@@ -376,19 +492,19 @@ impl<const N: usize> Phase<N> for Attached<'_> {
     }
 
     fn model_forces_n(&self, t_s: f64, y: &[f64; N]) -> Vec<(&'static str, f64)> {
-        self.0.assembly.model_forces_n(t_s, y)
+        self.tk.assembly.model_forces_n(t_s, y)
     }
 
     fn tstops_s(&self) -> Vec<f64> {
-        self.0.assembly.models.motor.profile.switch_times_s()
+        self.tk.assembly.models.motor.profile.switch_times_s()
     }
 
     fn input_switch_times_s(&self) -> Vec<f64> {
-        self.0.assembly.models.wind.switch_times_s()
+        self.tk.assembly.models.wind.switch_times_s()
     }
 
     fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
-        self.0.assembly.outside_field_model(event, t_s, y)
+        self.tk.assembly.outside_field_model(event, t_s, y)
     }
 }
 

@@ -557,8 +557,14 @@ fn takeoff(u: &UavConfig, cart: CartDynamics, site_altitude_m: f64) -> Result<Ta
         latch_force_n: u.mount.latch_force_n,
     };
     let s = &u.separation;
-    let rule =
-        SeparationRule { on_lift: s.on_lift, airspeed_m_s: s.airspeed_m_s, track_length_m: s.track_length_m };
+    let rule = SeparationRule {
+        on_lift: s.on_lift,
+        min_airspeed_m_s: s.min_airspeed_m_s,
+        min_ground_speed_m_s: s.min_ground_speed_m_s,
+        dwell_s: s.dwell_s,
+        airspeed_m_s: s.airspeed_m_s,
+        track_length_m: s.track_length_m,
+    };
     let after = match s.cart_thrust_after {
         AfterSeparationConfig::Continue => AfterSeparation::Continue,
         AfterSeparationConfig::Cut => AfterSeparation::Cut,

@@ -818,13 +818,25 @@ pub enum AfterSeparationConfig {
     Brake,
 }
 
-/// When the UAV leaves the cart (the first that happens) and what the cart does after.
+/// When the UAV leaves the cart (the first rule that fires) and what the cart does after.
+/// The lift rule (`on_lift`: the mount's normal force falls to minus the latch preload
+/// `uav.mount.latch_force_n`, lift carrying the weight plus the preload) may be gated by a
+/// least airspeed and a least ground speed (all of them must hold) and held for a dwell;
+/// `airspeed_m_s` and `track_length_m` release on their own, whatever the lift.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SeparationConfig {
-    /// Release when the mount's normal force falls to zero (lift carries the weight).
+    /// Release when the mount's normal force falls to minus the latch preload.
     pub on_lift: bool,
+    /// The lift rule waits for this airspeed.
+    pub min_airspeed_m_s: Option<f64>,
+    /// The lift rule waits for this ground speed.
+    pub min_ground_speed_m_s: Option<f64>,
+    /// The lift rule's conditions must hold this long before the release (0: at once).
+    pub dwell_s: f64,
+    /// Release at this airspeed, whatever the lift.
     pub airspeed_m_s: Option<f64>,
+    /// Release when the cart reaches this distance along the track.
     pub track_length_m: Option<f64>,
     pub cart_thrust_after: AfterSeparationConfig,
     pub brake_thrust_n: f64,
@@ -837,6 +849,9 @@ impl Default for SeparationConfig {
     fn default() -> Self {
         Self {
             on_lift: true,
+            min_airspeed_m_s: None,
+            min_ground_speed_m_s: None,
+            dwell_s: 0.0,
             airspeed_m_s: None,
             track_length_m: None,
             cart_thrust_after: AfterSeparationConfig::Brake,

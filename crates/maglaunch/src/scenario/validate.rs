@@ -398,6 +398,22 @@ fn check_uav(c: &mut Checker, u: &UavConfig) {
     if let Some(l) = s.track_length_m {
         c.positive_up_to("uav.separation.track_length_m", l, 1e5, "m");
     }
+    if let Some(v) = s.min_airspeed_m_s {
+        c.positive_up_to("uav.separation.min_airspeed_m_s", v, 1000.0, "m/s");
+    }
+    if let Some(v) = s.min_ground_speed_m_s {
+        c.positive_up_to("uav.separation.min_ground_speed_m_s", v, 1000.0, "m/s");
+    }
+    c.within("uav.separation.dwell_s", s.dwell_s, 0.0, 10.0, "finite and in [0, 10] s");
+    let gated = s.min_airspeed_m_s.is_some() || s.min_ground_speed_m_s.is_some() || s.dwell_s > 0.0;
+    if gated && !s.on_lift {
+        c.check(
+            "uav.separation.on_lift",
+            false,
+            false,
+            "true when min_airspeed_m_s, min_ground_speed_m_s or dwell_s is given: they gate the lift rule",
+        );
+    }
     if s.cart_thrust_after == AfterSeparationConfig::Brake {
         c.positive_up_to("uav.separation.brake_thrust_n", s.brake_thrust_n, 1e6, "N");
     } else {
