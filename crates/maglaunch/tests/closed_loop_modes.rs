@@ -144,3 +144,43 @@ fn regress_the_autopilots_loops_have_margins_and_a_stable_closed_loop() {
     assert_eq!(r.state_names.len(), 20);
     assert_eq!(r.a_matrix.len(), 20);
 }
+
+#[test]
+fn xval_the_designed_preset_flies_the_short_period_its_design_placed() {
+    use maglaunch::analysis::pitch_design::{place_short_period, DesignError};
+    let sim = support::scenario("takeoff-autopilot-calm", &[]).build().unwrap();
+    let d = place_short_period(&sim, 0.65, 18.0).unwrap();
+    let (re, im) = d.after;
+    assert!(
+        (re + 0.65 * 18.0).abs() < 1e-6 && (im - 18.0 * (1.0f64 - 0.65 * 0.65).sqrt()).abs() < 1e-6,
+        "{d:?}"
+    );
+    // The preset carries the design's gains to their 4 printed digits.
+    let scenario = support::scenario("takeoff-autopilot-designed", &[]);
+    let cfg = scenario.launch().unwrap();
+    let pitch = &cfg.uav.as_ref().unwrap().autopilot.as_ref().unwrap().pitch;
+    assert!((pitch.kp - d.kp).abs() <= 5e-5 && (pitch.kd - d.kd).abs() <= 5e-6, "{pitch:?} vs {d:?}");
+    // Its closed loop has the short period there (to what 4 digits of the gains allow).
+    let designed =
+        modes(&support::scenario("takeoff-autopilot-designed", &[]).build().unwrap(), 0.0).unwrap();
+    let sp = mode(&designed, "short_period");
+    assert!(
+        (sp.damping_ratio - 0.65).abs() < 2e-3
+            && (sp.natural_frequency_hz * std::f64::consts::TAU - 18.0).abs() < 0.05,
+        "{sp:?}"
+    );
+    // Placing the pair where the gains already put it changes nothing.
+    let before = mode(&modes(&sim, 0.0).unwrap(), "short_period").clone();
+    let wn = before.natural_frequency_hz * std::f64::consts::TAU;
+    let same = place_short_period(&sim, before.damping_ratio, wn).unwrap();
+    assert!(
+        same.iterations <= 1 && (same.kp - 0.5).abs() < 1e-6 && (same.kd - 0.05).abs() < 1e-7,
+        "{same:?}"
+    );
+    // A target no positive gains reach, and one that is no target, are refused.
+    assert!(matches!(place_short_period(&sim, 0.7, 15.0), Err(DesignError::NoConvergence { .. })));
+    assert!(matches!(place_short_period(&sim, 1.2, 18.0), Err(DesignError::Target { .. })));
+    // The designed launch climbs out.
+    let run = support::run("takeoff-autopilot-designed", &[]);
+    assert_eq!(run.climb_out.as_ref().unwrap().verdict, "complete");
+}

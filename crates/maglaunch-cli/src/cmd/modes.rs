@@ -5,6 +5,7 @@
 
 use crate::Outcome;
 use maglaunch::analysis::modes::{modes, ModesReport};
+use maglaunch::analysis::pitch_design::{place_short_period, PitchDesign};
 use maglaunch::scenario::Scenario;
 
 /// `maglaunch modes`'s arguments.
@@ -20,6 +21,22 @@ pub struct Args {
     pub json: bool,
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub overrides: Vec<String>,
+    /// Place the closed loop's short period at this damping ratio and natural frequency
+    /// (rad/s) by the pitch loop's kp and kd; the modes printed are then the designed loop's.
+    #[arg(long, value_name = "ZETA,WN_RAD_S")]
+    pub place_short_period: Option<String>,
+}
+
+/// `ZETA,WN_RAD_S` as two numbers.
+fn target(text: &str) -> anyhow::Result<(f64, f64)> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let numbers: Option<Vec<f64>> = parts.iter().map(|p| p.parse::<f64>().ok()).collect();
+    match numbers.as_deref() {
+        Some(&[zeta, wn]) => Ok((zeta, wn)),
+        _ => anyhow::bail!(
+            "--place-short-period {text:?}: expected ZETA,WN_RAD_S (a damping ratio in (0, 1) and a natural frequency in rad/s), e.g. 0.7,15"
+        ),
+    }
 }
 
 pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
@@ -27,14 +44,43 @@ pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
     if !(at_t_s.is_finite() && at_t_s >= 0.0) {
         anyhow::bail!("--at {at_t_s} is out of range: it must be a finite time >= 0 s");
     }
-    let sim = Scenario::load(scenario, overrides)?.build()?;
+    let mut sim = Scenario::load(scenario, overrides)?.build()?;
+    let mut design = None;
+    if let Some(text) = &a.place_short_period {
+        let (zeta, wn) = target(text)?;
+        let d = place_short_period(&sim, zeta, wn)?;
+        let mut designed = overrides.to_vec();
+        designed.push(format!("uav.autopilot.pitch.kp={}", d.kp));
+        designed.push(format!("uav.autopilot.pitch.kd={}", d.kd));
+        sim = Scenario::load(scenario, &designed)?.build()?;
+        design = Some(d);
+    }
     let report = modes(&sim, at_t_s)?;
+    if let Some(d) = &design {
+        if !json {
+            print_design(d);
+        }
+    }
     if json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        let mut value = serde_json::to_value(&report)?;
+        if let Some(d) = &design {
+            value["pitch_design"] = serde_json::to_value(d)?;
+        }
+        println!("{}", serde_json::to_string_pretty(&value)?);
     } else {
         print(&report);
     }
     Ok(Outcome::Ok)
+}
+
+fn print_design(d: &PitchDesign) {
+    let (zeta_wn, wd) = (-d.after.0, d.after.1);
+    let wn = zeta_wn.hypot(wd);
+    println!(
+        "pitch loop placed in {} Newton steps: kp = {:.6}, kd = {:.6} (short period {:.4} {:+.4}j -> {:.4} {:+.4}j: zeta {:.4}, wn {:.4} rad/s)",
+        d.iterations, d.kp, d.kd, d.before.0, d.before.1, d.after.0, d.after.1, zeta_wn / wn, wn
+    );
+    println!("  to fly it: --set uav.autopilot.pitch.kp={} --set uav.autopilot.pitch.kd={}", d.kp, d.kd);
 }
 
 fn print(r: &ModesReport) {

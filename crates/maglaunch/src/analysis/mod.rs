@@ -6,3 +6,4 @@ pub mod design;
 pub mod envelope;
 pub mod modes;
 pub mod paper;
+pub mod pitch_design;

@@ -378,8 +378,7 @@ fn active_loops(f: &FreeFlight) -> Vec<(usize, &'static str)> {
 /// loop broken at its actuator (see the module docs).
 fn controlled_modes(sim: &Simulation, f: &FreeFlight, at_t_s: f64) -> Result<ModesReport, ModesError> {
     let t_s = at_t_s.max(f.engage_s());
-    let start = f.initial_state::<CONTROLLED_STATE_LEN>(&body_start(sim));
-    let (trim, y0) = controlled_trim(f, &start, t_s)?;
+    let (trim, y0) = controlled_trim(f, &controlled_start(sim, f), t_s)?;
     let speed = trim.airspeed_m_s.unwrap_or(1.0);
     let rhs = |y: &[f64], dy: &mut [f64]| f.rhs_slice(t_s, y, dy);
     let a = linearise(&rhs, &y0);
@@ -412,6 +411,12 @@ fn controlled_modes(sim: &Simulation, f: &FreeFlight, at_t_s: f64) -> Result<Mod
         trim_state: y0,
         loops,
     })
+}
+
+/// The controlled UAV's state the trim starts from: its body state (below), the actuators at
+/// their trims, the integrals at zero.
+pub(crate) fn controlled_start(sim: &Simulation, f: &FreeFlight) -> [f64; CONTROLLED_STATE_LEN] {
+    f.initial_state::<CONTROLLED_STATE_LEN>(&body_start(sim))
 }
 
 /// The UAV's body state the run starts from (a free flight's; a takeoff's UAV is trimmed at
@@ -454,8 +459,7 @@ mod tests {
         let Plan::Takeoff(tk) = &sim.plan else { panic!("a takeoff") };
         let f = tk.alone();
         let t_s = f.engage_s();
-        let start = f.initial_state::<CONTROLLED_STATE_LEN>(&body_start(&sim));
-        let (_, y0) = controlled_trim(f, &start, t_s).unwrap();
+        let (_, y0) = controlled_trim(f, &controlled_start(&sim, f), t_s).unwrap();
         let a = linearise(&|y: &[f64], dy: &mut [f64]| f.rhs_slice(t_s, y, dy), &y0);
         let commands = Channels::from_slice(&y0[BODY_STATE_LEN..]).to_array();
         let mut limits_checked = 0;

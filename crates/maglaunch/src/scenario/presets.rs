@@ -47,6 +47,10 @@ pub const PRESETS: &[Preset] = &[
         "beyond the paper: the calm takeoff, the UAV powered and under an autopilot after release, 12 s"
     ),
     preset!(
+        "takeoff-autopilot-designed",
+        "beyond the paper: takeoff-autopilot-calm with its pitch loop placed on the linearisation, 12 s"
+    ),
+    preset!(
         "takeoff-autopilot-tailwind",
         "beyond the paper: the takeoff in a 5 m/s tailwind, the UAV powered and under an autopilot, 12 s"
     ),
