@@ -1,7 +1,7 @@
 //! `maglaunch modes` of the UAV under its autopilot (issue 26, item 4): the closed loop's poles
 //! against the nonlinear flight's response to a small disturbance from the same trim.
 
-use maglaunch::analysis::modes::{modes, ModesReport};
+use maglaunch::analysis::modes::{modes, Mode, ModesReport};
 use maglaunch::launch::free_flight::{FreeFlight, CONTROLLED_STATE_LEN};
 use maglaunch::launch::Plan;
 use maglaunch_ode::{solve, Method, Options};
@@ -72,7 +72,21 @@ fn nearest(found: &[Complex<f64>], f_hz: f64, zeta: f64) -> (f64, f64) {
     ((f - f_hz).abs() / f_hz, (z - zeta).abs() / zeta)
 }
 
-fn mode<'a>(r: &'a ModesReport, name: &str) -> &'a maglaunch::analysis::modes::Mode {
+/// Every mode of `modes` has a pole of `found` within 3 % in frequency and damping.
+fn assert_rings_at(found: &[Complex<f64>], modes: &[&Mode]) {
+    for m in modes {
+        let (df, dz) = nearest(found, m.frequency_hz, m.damping_ratio);
+        assert!(
+            df < 0.03 && dz < 0.03,
+            "{:?}: {} Hz, zeta {}: off by {df:.4}, {dz:.4}; {found:?}",
+            m.name,
+            m.frequency_hz,
+            m.damping_ratio
+        );
+    }
+}
+
+fn mode<'a>(r: &'a ModesReport, name: &str) -> &'a Mode {
     r.modes
         .iter()
         .filter(|m| m.name == Some(name))
@@ -97,16 +111,8 @@ fn xval_closed_loop_poles_ring_in_the_nonlinear_flight() {
     let lon = response(&r, &f, &[(9, 0.2)], 8.0);
     let q: Vec<f64> = lon.iter().map(|y| y[11]).collect();
     let poles = matrix_pencil(&q);
-    for name in ["short_period", "phugoid"] {
-        let m = mode(&r, name);
-        let (df, dz) = nearest(&poles, m.frequency_hz, m.damping_ratio);
-        assert!(
-            df < 0.03 && dz < 0.03,
-            "{name}: {} Hz, zeta {}: off by {df:.4}, {dz:.4}; {poles:?}",
-            m.frequency_hz,
-            m.damping_ratio
-        );
-    }
+    let lon_modes: Vec<_> = ["short_period", "phugoid"].iter().map(|n| mode(&r, n)).collect();
+    assert_rings_at(&poles, &lon_modes);
     // Lateral: a 0.2 m/s kick in v (0.6 deg of sideslip); the roll rate rings with the Dutch
     // roll and the roll loop's oscillation.
     let lat = response(&r, &f, &[(8, 0.2)], 8.0);
@@ -114,15 +120,7 @@ fn xval_closed_loop_poles_ring_in_the_nonlinear_flight() {
     let poles = matrix_pencil(&p);
     let lateral: Vec<_> = r.modes.iter().filter(|m| m.name == Some("dutch_roll")).collect();
     assert_eq!(lateral.len(), 2, "{:?}", r.modes);
-    for m in lateral {
-        let (df, dz) = nearest(&poles, m.frequency_hz, m.damping_ratio);
-        assert!(
-            df < 0.03 && dz < 0.03,
-            "{} Hz, zeta {}: off by {df:.4}, {dz:.4}; {poles:?}",
-            m.frequency_hz,
-            m.damping_ratio
-        );
-    }
+    assert_rings_at(&poles, &lateral);
 }
 
 #[test]

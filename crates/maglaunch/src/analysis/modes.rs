@@ -129,6 +129,23 @@ pub struct ModesReport {
     pub loops: Vec<LoopMargins>,
 }
 
+impl ModesReport {
+    /// The report of `sim`'s trim (and its full state), its linear model `a` with
+    /// `drift`, its modes and, under an autopilot, its loops.
+    fn new(
+        sim: &Simulation,
+        (trim, trim_state): (Trim, Vec<f64>),
+        modes: Vec<Mode>,
+        state_names: Vec<String>,
+        a: &DMatrix<f64>,
+        drift: Vec<f64>,
+        loops: Vec<LoopMargins>,
+    ) -> Self {
+        let a_matrix = (0..a.nrows()).map(|i| a.row(i).iter().copied().collect()).collect();
+        Self { scenario: sim.name.clone(), trim, modes, state_names, a_matrix, drift, trim_state, loops }
+    }
+}
+
 /// Trim, linearise and analyse the cart of `sim` at time `at_t_s` (for its thrust and wind).
 pub fn modes(sim: &Simulation, at_t_s: f64) -> Result<ModesReport, ModesError> {
     let d = match &sim.plan {
@@ -149,17 +166,7 @@ pub fn modes(sim: &Simulation, at_t_s: f64) -> Result<ModesReport, ModesError> {
             .map(String::from)
             .to_vec();
     names.extend((CART_STATE_LEN..d.state_len()).map(|i| format!("model_state_{}", i - CART_STATE_LEN)));
-    let a_matrix = (0..a.nrows()).map(|i| a.row(i).iter().copied().collect()).collect();
-    Ok(ModesReport {
-        scenario: sim.name.clone(),
-        trim: trim_report,
-        modes,
-        state_names: names,
-        a_matrix,
-        drift,
-        trim_state: y0.to_vec(),
-        loops: Vec::new(),
-    })
+    Ok(ModesReport::new(sim, (trim_report, y0.to_vec()), modes, names, &a, drift, Vec::new()))
 }
 
 /// An eigenvector of `a` for the eigenvalue `lambda`, by inverse iteration.
@@ -331,17 +338,7 @@ fn uav_modes(sim: &Simulation, f: &FreeFlight, at_t_s: f64) -> Result<ModesRepor
     let names = ["x", "y", "z", "dtheta_x", "dtheta_y", "dtheta_z", "u", "v", "w", "p", "q", "r"]
         .map(String::from)
         .to_vec();
-    let a_matrix = (0..a.nrows()).map(|i| a.row(i).iter().copied().collect()).collect();
-    Ok(ModesReport {
-        scenario: sim.name.clone(),
-        trim,
-        modes,
-        state_names: names,
-        a_matrix,
-        drift,
-        trim_state: y0.to_vec(),
-        loops: Vec::new(),
-    })
+    Ok(ModesReport::new(sim, (trim, y0.to_vec()), modes, names, &a, drift, Vec::new()))
 }
 
 /// The minimal state's names of a UAV (12), with flight control's eight after them.
@@ -400,17 +397,7 @@ fn controlled_modes(sim: &Simulation, f: &FreeFlight, at_t_s: f64) -> Result<Mod
             margins(name, &linearise_io(&io, &y0, trim_commands[k]))
         })
         .collect();
-    let a_matrix = (0..a.nrows()).map(|i| a.row(i).iter().copied().collect()).collect();
-    Ok(ModesReport {
-        scenario: sim.name.clone(),
-        trim,
-        modes,
-        state_names: uav_state_names(true),
-        a_matrix,
-        drift,
-        trim_state: y0,
-        loops,
-    })
+    Ok(ModesReport::new(sim, (trim, y0), modes, uav_state_names(true), &a, drift, loops))
 }
 
 /// The controlled UAV's state the trim starts from: its body state (below), the actuators at

@@ -51,6 +51,33 @@ pub struct Trim {
     pub alpha_rad: Option<f64>,
 }
 
+impl Trim {
+    /// A UAV's wings-level trim at `t_s`: `(lateral, height)` position, `(pitch, yaw)`,
+    /// `(airspeed, alpha)`, and Newton's `(residual, iterations)`; no supports.
+    fn of_uav(
+        t_s: f64,
+        (lateral_m, height_m): (f64, f64),
+        (pitch_rad, yaw_rad): (f64, f64),
+        (airspeed_m_s, alpha_rad): (f64, f64),
+        (residual, iterations): (f64, usize),
+    ) -> Self {
+        Self {
+            at_t_s: t_s,
+            lateral_m,
+            height_m,
+            roll_rad: 0.0,
+            pitch_rad,
+            yaw_rad,
+            gaps_m: [f64::NAN; 4],
+            residual,
+            iterations,
+            track_accel_m_s2: 0.0,
+            airspeed_m_s: Some(airspeed_m_s),
+            alpha_rad: Some(alpha_rad),
+        }
+    }
+}
+
 /// The cart's trim at `t_s` from `initial` and its linearisation there: `(A, trim state)`.
 pub fn cart_linearisation(
     d: &CartDynamics,
@@ -258,20 +285,8 @@ pub(crate) fn glide_trim(f: &FreeFlight, start: &[f64], t_s: f64) -> Result<(Tri
     let residual_of = |x: &[f64]| glide_residual(f, t_s, &glide_state(start, x)).to_vec();
     let (x, residual, iterations) = newton(&residual_of, vec![speed, 0.05, e.pitch_rad], &fd_step, 1e-11)?;
     let y = glide_state(start, &x);
-    let trim = Trim {
-        at_t_s: t_s,
-        lateral_m: y[1],
-        height_m: -y[2],
-        roll_rad: 0.0,
-        pitch_rad: x[2],
-        yaw_rad: 0.0,
-        gaps_m: [f64::NAN; 4],
-        residual,
-        iterations,
-        track_accel_m_s2: 0.0,
-        airspeed_m_s: Some(x[0]),
-        alpha_rad: Some(x[1]),
-    };
+    let attitude = (x[2], 0.0);
+    let trim = Trim::of_uav(t_s, (y[1], -y[2]), attitude, (x[0], x[1]), (residual, iterations));
     Ok((trim, y))
 }
 
@@ -354,20 +369,8 @@ pub(crate) fn controlled_trim(
     let e = crate::frames::EulerAngles::from_rotation(
         crate::frames::attitude_from_components(&y[3..7]).to_rotation_matrix().matrix(),
     );
-    let trim = Trim {
-        at_t_s: t_s,
-        lateral_m: 0.0,
-        height_m,
-        roll_rad: 0.0,
-        pitch_rad: e.pitch_rad,
-        yaw_rad: e.yaw_rad,
-        gaps_m: [f64::NAN; 4],
-        residual,
-        iterations,
-        track_accel_m_s2: 0.0,
-        airspeed_m_s: Some(x[0]),
-        alpha_rad: Some(x[1]),
-    };
+    let attitude = (e.pitch_rad, e.yaw_rad);
+    let trim = Trim::of_uav(t_s, (0.0, height_m), attitude, (x[0], x[1]), (residual, iterations));
     Ok((trim, y))
 }
 
