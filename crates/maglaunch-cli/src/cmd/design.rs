@@ -145,7 +145,7 @@ fn print(r: &DesignResult) {
         "  {:<18} {:>10} {:>8} {:>10} {:>9} {:>11} {:>10}",
         "case", "status", "sep s", "V/Vstall", "peak g", "cart stop m", "cart m/s"
     );
-    let f = |x: Option<f64>, p: usize| x.map_or_else(|| "-".into(), |v| format!("{v:.p$}"));
+    let f = |x: Option<f64>, digits: usize| super::fixed_or(x, digits, "-");
     for c in &r.cases {
         let status = c.failure.map_or_else(|| c.status.to_owned(), |f| format!("{}: {f}", c.status));
         println!(

@@ -108,7 +108,7 @@ fn print(r: &ModesReport) {
         let dominant: Vec<String> =
             m.dominant.iter().map(|(n, s)| format!("{n} {:.0} %", 100.0 * s)).collect();
         let period = if m.frequency_hz > 0.0 { format!("{:.4}", 1.0 / m.frequency_hz) } else { "-".into() };
-        let tau = m.time_constant_s.map_or("-".into(), |t| format!("{t:.4}"));
+        let tau = super::fixed_or(m.time_constant_s, 4, "-");
         println!(
             "  {:<16} {:<12} {:>10.4} {:>10} {:>10.4} {:>12}  {}",
             m.name.unwrap_or("-"),
@@ -122,7 +122,7 @@ fn print(r: &ModesReport) {
     }
     if !r.loops.is_empty() {
         println!("  loops broken at the actuator's input (gain margin at the phase crossover, phase margin at the gain crossover):");
-        let opt = |v: Option<f64>, digits: usize| v.map_or("none".to_owned(), |x| format!("{x:.digits$}"));
+        let opt = |v: Option<f64>, digits: usize| super::fixed_or(v, digits, "none");
         for l in &r.loops {
             println!(
                 "  {:<10} gain margin {:>8} dB at {:>9} rad/s, phase margin {:>8} deg at {:>9} rad/s",

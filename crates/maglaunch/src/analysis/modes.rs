@@ -55,14 +55,13 @@
 use crate::body::BODY_STATE_LEN;
 pub use crate::control::linear::Trim;
 use crate::control::linear::{
-    controlled_trim, glide_trim, linearise, linearise_io, minimal_rhs, trim, TrimError,
+    controlled_trim, glide_trim, linearise, linearise_io, minimal_rhs, trim, SisoModel, TrimError,
 };
 use crate::control::margins::margins;
 pub use crate::control::margins::LoopMargins;
 use crate::launch::free_flight::FreeFlight;
 use crate::launch::free_flight::CONTROLLED_STATE_LEN;
 use crate::launch::{CartDynamics, Plan, Simulation, CART_STATE_LEN};
-use crate::models::actuators::Channels;
 use nalgebra::{Complex, DMatrix, DVector, Vector3};
 use serde::Serialize;
 
@@ -148,11 +147,12 @@ impl ModesReport {
 
 /// Trim, linearise and analyse the cart of `sim` at time `at_t_s` (for its thrust and wind).
 pub fn modes(sim: &Simulation, at_t_s: f64) -> Result<ModesReport, ModesError> {
+    if let Some(f) = controlled_uav(sim) {
+        return controlled_modes(sim, f, at_t_s);
+    }
     let d = match &sim.plan {
         Plan::Cart(d) => d,
-        Plan::FreeFlight(f) if f.control.is_some() => return controlled_modes(sim, f, at_t_s),
         Plan::FreeFlight(f) => return uav_modes(sim, f, at_t_s),
-        Plan::Takeoff(t) if t.alone().control.is_some() => return controlled_modes(sim, t.alone(), at_t_s),
         Plan::Takeoff(_) => return Err(ModesError::Unsupported(sim.name.clone())),
     };
     let trim_state = trim(d, &sim.initial_state, at_t_s)?;
@@ -328,12 +328,7 @@ fn uav_modes(sim: &Simulation, f: &FreeFlight, at_t_s: f64) -> Result<ModesRepor
     let rhs = |y: &[f64], dy: &mut [f64]| f.rhs_slice(at_t_s, y, dy);
     let a = linearise(&rhs, &y0);
     let drift = minimal_rhs(&rhs, &y0, &[0.0; 12]);
-    let eig_scale = |v: &DVector<Complex<f64>>| {
-        // The eigenvalue the vector belongs to: |A v| / |v|.
-        let av = a.map(|x| Complex::new(x, 0.0)) * v;
-        av.norm() / v.norm().max(f64::MIN_POSITIVE)
-    };
-    let mut modes = modes_of(&a, &|v| uav_motions(v, speed, eig_scale(v)))?;
+    let mut modes = modes_of(&a, &|v| uav_motions(v, speed, eigenvalue_size(&a, v)))?;
     name_uav_modes(&mut modes);
     let names = ["x", "y", "z", "dtheta_x", "dtheta_y", "dtheta_z", "u", "v", "w", "p", "q", "r"]
         .map(String::from)
@@ -380,29 +375,41 @@ fn controlled_modes(sim: &Simulation, f: &FreeFlight, at_t_s: f64) -> Result<Mod
     let rhs = |y: &[f64], dy: &mut [f64]| f.rhs_slice(t_s, y, dy);
     let a = linearise(&rhs, &y0);
     let drift = minimal_rhs(&rhs, &y0, &vec![0.0; y0.len() - 1]);
-    let eig_scale = |v: &DVector<Complex<f64>>| {
-        let av = a.map(|x| Complex::new(x, 0.0)) * v;
-        av.norm() / v.norm().max(f64::MIN_POSITIVE)
-    };
-    let mut modes = modes_of(&a, &|v| controlled_motions(v, speed, eig_scale(v)))?;
+    let mut modes = modes_of(&a, &|v| controlled_motions(v, speed, eigenvalue_size(&a, v)))?;
     name_uav_modes(&mut modes);
-    let trim_commands = Channels::from_slice(&y0[BODY_STATE_LEN..]).to_array();
-    let loops = active_loops(f)
-        .into_iter()
-        .map(|(k, name)| {
-            let io = |y: &[f64], u: f64, dy: &mut [f64]| {
-                let commands = f.rhs_loop_broken(t_s, y, dy, k, u).expect("a controlled UAV");
-                commands.to_array()[k]
-            };
-            margins(name, &linearise_io(&io, &y0, trim_commands[k]))
-        })
-        .collect();
+    let loops =
+        active_loops(f).into_iter().map(|(k, name)| margins(name, &broken_loop(f, t_s, &y0, k))).collect();
     Ok(ModesReport::new(sim, (trim, y0), modes, uav_state_names(true), &a, drift, loops))
+}
+
+/// The size of the eigenvalue the eigenvector `v` of `a` belongs to: `|A v| / |v|`.
+fn eigenvalue_size(a: &DMatrix<f64>, v: &DVector<Complex<f64>>) -> f64 {
+    let av = a.map(|x| Complex::new(x, 0.0)) * v;
+    av.norm() / v.norm().max(f64::MIN_POSITIVE)
+}
+
+/// The UAV under an autopilot in `sim`: a free flight's, or a takeoff's after release.
+pub(crate) fn controlled_uav(sim: &Simulation) -> Option<&FreeFlight> {
+    match &sim.plan {
+        Plan::FreeFlight(f) if f.control.is_some() => Some(f),
+        Plan::Takeoff(t) if t.alone().control.is_some() => Some(t.alone()),
+        _ => None,
+    }
+}
+
+/// The loop of channel `k` broken at its actuator's input, linearised at the trim `y0`: input
+/// the actuator's command (about the trim deflection), output the autopilot's command.
+fn broken_loop(f: &FreeFlight, t_s: f64, y0: &[f64], k: usize) -> SisoModel {
+    let io = |y: &[f64], u: f64, dy: &mut [f64]| {
+        let commands = f.rhs_loop_broken(t_s, y, dy, k, u).expect("a controlled UAV");
+        commands.to_array()[k]
+    };
+    linearise_io(&io, y0, y0[BODY_STATE_LEN + k])
 }
 
 /// The controlled UAV's state the trim starts from: its body state (below), the actuators at
 /// their trims, the integrals at zero.
-pub(crate) fn controlled_start(sim: &Simulation, f: &FreeFlight) -> [f64; CONTROLLED_STATE_LEN] {
+fn controlled_start(sim: &Simulation, f: &FreeFlight) -> [f64; CONTROLLED_STATE_LEN] {
     f.initial_state::<CONTROLLED_STATE_LEN>(&body_start(sim))
 }
 
@@ -448,13 +455,9 @@ mod tests {
         let t_s = f.engage_s();
         let (_, y0) = controlled_trim(f, &controlled_start(&sim, f), t_s).unwrap();
         let a = linearise(&|y: &[f64], dy: &mut [f64]| f.rhs_slice(t_s, y, dy), &y0);
-        let commands = Channels::from_slice(&y0[BODY_STATE_LEN..]).to_array();
         let mut limits_checked = 0;
         for (k, name) in active_loops(f) {
-            let io = |y: &[f64], u: f64, dy: &mut [f64]| {
-                f.rhs_loop_broken(t_s, y, dy, k, u).unwrap().to_array()[k]
-            };
-            let m = linearise_io(&io, &y0, commands[k]);
+            let m = broken_loop(f, t_s, &y0, k);
             // Closing the broken loop (u = y) gives back the closed loop's Jacobian.
             let diff = (closed(&m) - &a).abs().max();
             assert!(diff < 1e-6 * a.abs().max(), "{name}: {diff}");
@@ -465,8 +468,7 @@ mod tests {
                 let gain = 10f64.powf(gm_db / 20.0);
                 let l = return_ratio(&m, w) * gain;
                 assert!((l.re + 1.0).abs() < 1e-9 && l.im.abs() < 1e-9, "{name}: {l}");
-                let scaled =
-                    crate::control::margins::siso(m.a.clone(), m.b.clone() * gain, m.c.clone(), m.d * gain);
+                let scaled = SisoModel { b: m.b.clone() * gain, d: m.d * gain, ..m.clone() };
                 let eig = closed(&scaled).complex_eigenvalues();
                 let on_axis = eig.iter().any(|p| p.re.abs() < 1e-6 * w && (p.im.abs() - w).abs() < 1e-6 * w);
                 assert!(on_axis, "{name}: no pole at +-{w}j in {eig}");

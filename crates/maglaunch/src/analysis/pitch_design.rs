@@ -13,7 +13,7 @@
 //! steady flight ([`super::modes`]: the 20 minimal states of the UAV with its actuators'
 //! lags and its loops' integrals), tracked from the current gains' short period as the
 //! nearest eigenvalue at each step. The trim does not depend on `(kp, kd)` (every error is zero
-//! there; the integrals hold the deflections), so it is solved once. The integral gain `ki`
+//! there; the integrals hold the deflections), so the one of the modes report is used. The integral gain `ki`
 //! and the outer loops stay as the scenario gives them: they move the slower modes, which the
 //! report lists after the design.
 //!
@@ -21,10 +21,9 @@
 //! WARNING: placing the pair says nothing of the other poles: read the whole mode list and
 //! the margins (`maglaunch modes`) after a design.
 
-use super::modes::{controlled_start, ModesError};
-use crate::control::linear::{controlled_trim, linearise};
-use crate::launch::free_flight::FreeFlight;
-use crate::launch::{Plan, Simulation};
+use super::modes::{controlled_uav, ModesError};
+use crate::control::linear::linearise;
+use crate::launch::Simulation;
 use nalgebra::Complex;
 use serde::Serialize;
 
@@ -52,33 +51,23 @@ pub enum DesignError {
     NoConvergence { iterations: usize, re: f64, im: f64, kp: f64, kd: f64, before_re: f64, before_im: f64 },
 }
 
-/// The UAV under control in `sim` (a free flight's or a takeoff's after release).
-fn controlled(sim: &Simulation) -> Option<&FreeFlight> {
-    match &sim.plan {
-        Plan::FreeFlight(f) if f.control.is_some() => Some(f),
-        Plan::Takeoff(t) if t.alone().control.is_some() => Some(t.alone()),
-        _ => None,
-    }
-}
-
 /// Places the short period of `sim`'s UAV at `zeta` and `wn_rad_s` (see the module docs).
 pub fn place_short_period(sim: &Simulation, zeta: f64, wn_rad_s: f64) -> Result<PitchDesign, DesignError> {
     if !(zeta > 0.0 && zeta < 1.0 && wn_rad_s > 0.0 && wn_rad_s <= 500.0) {
         return Err(DesignError::Target { zeta, wn_rad_s });
     }
-    let f = controlled(sim).ok_or_else(|| DesignError::NoAutopilot(sim.name.clone()))?;
+    let f = controlled_uav(sim).ok_or_else(|| DesignError::NoAutopilot(sim.name.clone()))?;
     let report = super::modes::modes(sim, 0.0)?;
     let sp = report.modes.iter().find(|m| m.name == Some("short_period")).ok_or(ModesError::NoEigenvalues)?;
     let before = Complex::new(sp.eigenvalue_re, sp.eigenvalue_im);
-    let t_s = report.trim.at_t_s;
-    let (_, y0) = controlled_trim(f, &controlled_start(sim, f), t_s).map_err(ModesError::from)?;
+    let (t_s, y0) = (report.trim.at_t_s, &report.trim_state);
     let target = Complex::new(-zeta * wn_rad_s, wn_rad_s * (1.0 - zeta * zeta).sqrt());
     // The short period at gains (kp, kd): the closed loop's eigenvalue nearest `near`.
     let pole = |kp: f64, kd: f64, near: Complex<f64>| {
         let mut g = f.clone();
         let c = g.control.as_mut().expect("controlled");
         (c.autopilot.pitch.kp, c.autopilot.pitch.kd) = (kp, kd);
-        let a = linearise(&|y: &[f64], dy: &mut [f64]| g.rhs_slice(t_s, y, dy), &y0);
+        let a = linearise(&|y: &[f64], dy: &mut [f64]| g.rhs_slice(t_s, y, dy), y0);
         let eig = a.complex_eigenvalues();
         eig.iter().copied().min_by(|x, y| (x - near).norm().total_cmp(&(y - near).norm())).unwrap_or(near)
     };

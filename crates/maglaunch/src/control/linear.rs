@@ -233,7 +233,12 @@ pub(crate) fn minimal_rhs(rhs: &Rhs<'_>, y0: &[f64], dx: &[f64]) -> Vec<f64> {
     let y = perturbed(y0, dx);
     let mut dy = vec![0.0; y.len()];
     rhs(&y, &mut dy);
-    let mut f = Vec::with_capacity(dx.len());
+    minimal_derivative(&y, &dy)
+}
+
+/// The full state `y`'s derivative `dy` on the minimal state.
+fn minimal_derivative(y: &[f64], dy: &[f64]) -> Vec<f64> {
+    let mut f = Vec::with_capacity(y.len() - 1);
     f.extend_from_slice(&dy[..3]);
     f.extend_from_slice(&y[10..13]);
     f.extend_from_slice(&dy[7..13]);
@@ -242,20 +247,15 @@ pub(crate) fn minimal_rhs(rhs: &Rhs<'_>, y0: &[f64], dx: &[f64]) -> Vec<f64> {
 }
 
 pub(crate) fn linearise(rhs: &Rhs<'_>, y0: &[f64]) -> DMatrix<f64> {
-    let n = y0.len() - 1;
-    let mut a = DMatrix::zeros(n, n);
-    for j in 0..n {
-        let h = if j < 6 { 1e-7 } else { 1e-6 };
-        let mut dp = vec![0.0; n];
-        dp[j] = h;
-        let mut dm = vec![0.0; n];
-        dm[j] = -h;
-        let (fp, fm) = (minimal_rhs(rhs, y0, &dp), minimal_rhs(rhs, y0, &dm));
-        for i in 0..n {
-            a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
-        }
-    }
-    a
+    linearise_io(
+        &|y: &[f64], _: f64, dy: &mut [f64]| {
+            rhs(y, dy);
+            0.0
+        },
+        y0,
+        0.0,
+    )
+    .a
 }
 
 /// The UAV's trim unknowns `[V, alpha, theta]` as a full state at the start position.
@@ -395,12 +395,7 @@ pub(crate) fn linearise_io(rhs_io: &RhsIo<'_>, y0: &[f64], u0: f64) -> SisoModel
         let y = perturbed(y0, dx);
         let mut dy = vec![0.0; y.len()];
         let out = rhs_io(&y, u, &mut dy);
-        let mut f = Vec::with_capacity(n);
-        f.extend_from_slice(&dy[..3]);
-        f.extend_from_slice(&y[10..13]);
-        f.extend_from_slice(&dy[7..13]);
-        f.extend_from_slice(&dy[CART_STATE_LEN..]);
-        (f, out)
+        (minimal_derivative(&y, &dy), out)
     };
     let mut a = DMatrix::zeros(n, n);
     let mut c = DVector::zeros(n);

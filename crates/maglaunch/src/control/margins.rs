@@ -20,7 +20,7 @@
 //! 2005), section 2.4.
 
 use super::linear::SisoModel;
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::{Complex, DMatrix};
 use serde::Serialize;
 
 /// The margins of one broken loop (see the module docs).
@@ -128,25 +128,21 @@ pub fn closed(m: &SisoModel) -> DMatrix<f64> {
     &m.a + &m.b * m.c.transpose() / (1.0 - m.d)
 }
 
-/// A SISO model from its matrices (for tests and callers with a model of their own).
-pub fn siso(a: DMatrix<f64>, b: DVector<f64>, c: DVector<f64>, d: f64) -> SisoModel {
-    SisoModel { a, b, c, d }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::DVector;
 
     /// `L(s) = k / (s (s + 1) (s + 2))` as a broken loop: `u = y` with `y = -k x1` and
     /// `x1' = x2, x2' = x3, x3' = -2 x2 - 3 x3 + u` (`x1 = u / (s (s+1) (s+2))`).
     fn third_order(k: f64) -> SisoModel {
         let a = DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -2.0, -3.0]);
-        siso(
+        SisoModel {
             a,
-            DVector::from_column_slice(&[0.0, 0.0, 1.0]),
-            DVector::from_column_slice(&[-k, 0.0, 0.0]),
-            0.0,
-        )
+            b: DVector::from_column_slice(&[0.0, 0.0, 1.0]),
+            c: DVector::from_column_slice(&[-k, 0.0, 0.0]),
+            d: 0.0,
+        }
     }
 
     #[test]
@@ -173,12 +169,12 @@ mod tests {
     #[test]
     fn analytic_a_loop_without_crossovers_has_no_margins_to_report() {
         // L = 0.1 / (s + 1): |L| < 1 everywhere, its phase never reaches -180 deg.
-        let m = siso(
-            DMatrix::from_element(1, 1, -1.0),
-            DVector::from_element(1, 1.0),
-            DVector::from_element(1, -0.1),
-            0.0,
-        );
+        let m = SisoModel {
+            a: DMatrix::from_element(1, 1, -1.0),
+            b: DVector::from_element(1, 1.0),
+            c: DVector::from_element(1, -0.1),
+            d: 0.0,
+        };
         let r = margins("test", &m);
         assert_eq!((r.gain_margin_db, r.phase_margin_deg), (None, None));
         assert_eq!(wrap_deg(-180.0), 180.0);

@@ -300,10 +300,9 @@ impl Takeoff {
         g
     }
 
-    /// The UAV's ground speed while it rides the assembly at state `y`: its CoM's, `v + w x r`.
+    /// The UAV's ground speed while it rides the assembly at state `y` (its CoM's).
     fn uav_ground_speed_m_s(&self, y: &[f64]) -> f64 {
-        let s = BodyState::from_slice(y);
-        (s.velocity_b_m_s + s.omega_b_rad_s.cross(&self.mount.position_b_m)).norm()
+        BodyState::from_slice(&self.uav_state(y)).velocity_b_m_s.norm()
     }
 
     /// The rule that released the UAV, in words with its settings (for the summary).
