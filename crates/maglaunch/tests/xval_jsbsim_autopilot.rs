@@ -116,40 +116,27 @@ fn assert_rates_inside_the_limits(run: &RunResult) {
     }
 }
 
+/// The case as it stands follows JSBSim, inside the actuators' rate limits.
+fn assert_follows_jsbsim(case: &Case) {
+    let run = fly(case, &[]);
+    assert_rates_inside_the_limits(&run);
+    let s = report(case.name, &[], worst_shares(&maglaunch_rows(&run), &jsbsim_rows(case.jsbsim_csv)));
+    assert!(s.iter().all(|&x| x < TOLERANCE), "pitch, airspeed, height: {s:?} of their swings");
+}
+
 #[test]
 fn xval_a_pitch_command_step_follows_jsbsim() {
-    let run = fly(&PITCH_STEP, &[]);
-    assert_rates_inside_the_limits(&run);
-    let s = report(
-        PITCH_STEP.name,
-        &[],
-        worst_shares(&maglaunch_rows(&run), &jsbsim_rows(PITCH_STEP.jsbsim_csv)),
-    );
-    assert!(s.iter().all(|&x| x < TOLERANCE), "pitch, airspeed, height: {s:?} of their swings");
+    assert_follows_jsbsim(&PITCH_STEP);
 }
 
 #[test]
 fn xval_an_airspeed_step_follows_jsbsim() {
-    let run = fly(&AIRSPEED_STEP, &[]);
-    assert_rates_inside_the_limits(&run);
-    let s = report(
-        AIRSPEED_STEP.name,
-        &[],
-        worst_shares(&maglaunch_rows(&run), &jsbsim_rows(AIRSPEED_STEP.jsbsim_csv)),
-    );
-    assert!(s.iter().all(|&x| x < TOLERANCE), "pitch, airspeed, height: {s:?} of their swings");
+    assert_follows_jsbsim(&AIRSPEED_STEP);
 }
 
 #[test]
 fn xval_an_altitude_capture_follows_jsbsim() {
-    let run = fly(&ALTITUDE_CAPTURE, &[]);
-    assert_rates_inside_the_limits(&run);
-    let s = report(
-        ALTITUDE_CAPTURE.name,
-        &[],
-        worst_shares(&maglaunch_rows(&run), &jsbsim_rows(ALTITUDE_CAPTURE.jsbsim_csv)),
-    );
-    assert!(s.iter().all(|&x| x < TOLERANCE), "pitch, airspeed, height: {s:?} of their swings");
+    assert_follows_jsbsim(&ALTITUDE_CAPTURE);
 }
 
 /// The comparison can fail: a UAV that differs from the one JSBSim flies in one setting is
