@@ -825,8 +825,10 @@ fn regress_an_interrupted_batch_or_envelope_leaves_its_output_directory_as_it_wa
         "paper-takeoff-calm",
         "--param",
         "uav.mass_kg",
+        // The nominal 1.27 kg (a 1 kg UAV fails its climb-out at once: the envelope would end
+        // before the signal, in 0.1 s, and the test with it).
         "--lo",
-        "1",
+        "1.27",
         "--hi",
         "8",
         "--tol",
