@@ -347,6 +347,11 @@ pub(crate) fn controlled_trim(
 ) -> Result<(Trim, Vec<f64>), TrimError> {
     let c = f.control.expect("a controlled UAV");
     let ap = &c.autopilot;
+    if ap.approach.is_some() {
+        return Err(TrimError::Unholdable(
+            "an approach descends along its path, which is not a steady flight (linearise the UAV without [uav.autopilot.approach], holding altitude_m)",
+        ));
+    }
     let height_m = ap.altitude.map_or(-start[2], |(h, _)| h);
     let speed0 = ap.airspeed.map_or(Vector3::new(start[7], start[8], start[9]).norm().max(1.0), |(v, _)| v);
     let residual_of = |x: &[f64]| {

@@ -62,6 +62,8 @@ pub enum AutopilotMode {
     Climb,
     /// The altitude loop out of saturation: capturing and holding the altitude.
     AltitudeHold,
+    /// An approach's flare begins (its path leaves the glide path).
+    Flare,
 }
 
 impl AutopilotMode {
@@ -69,6 +71,7 @@ impl AutopilotMode {
         match self {
             AutopilotMode::Climb => "climb",
             AutopilotMode::AltitudeHold => "altitude_hold",
+            AutopilotMode::Flare => "flare",
         }
     }
 }

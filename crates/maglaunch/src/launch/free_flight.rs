@@ -14,7 +14,9 @@
 //! Events: `ground_contact` (the CoM reaches the ground plane z = 0 of the track frame,
 //! terminal failure); `stall` (the angle of attack rises through the critical angle; recorded
 //! only); with an altitude loop, `autopilot_mode` (its output leaves or enters saturation at
-//! the climb pitch: `altitude_hold`, `climb`); at `start + inhibit`, `autopilot_engaged`. On a
+//! the climb pitch: `altitude_hold`, `climb`); with an approach that flares, `autopilot_mode`
+//! `flare` where the CoM passes the flare's start along the track; at `start + inhibit`,
+//! `autopilot_engaged`. On a
 //! takeoff, the climb-out rule ([`ClimbOut`]): `climb_out_complete` when the CoM rises through
 //! the safe height, `climb_out_failed` when the airspeed falls through the least multiple of
 //! the stall speed, the load factor rises through its limit, or the time limit passes first
@@ -165,6 +167,10 @@ impl FreeFlight {
             kinds.push(Event::AutopilotMode { mode: AutopilotMode::AltitudeHold });
             kinds.push(Event::AutopilotMode { mode: AutopilotMode::Climb });
         }
+        if self.flare().is_some() {
+            events.push(spec(Direction::Rising, false));
+            kinds.push(Event::AutopilotMode { mode: AutopilotMode::Flare });
+        }
         if self.climb_out.is_some() {
             events.extend([spec(Direction::Rising, false), spec(Direction::Falling, false)]);
             events.push(spec(Direction::Falling, false));
@@ -173,6 +179,12 @@ impl FreeFlight {
             kinds.push(Event::ClimbOutFailed { reason: ClimbOutFailure::LoadFactor });
         }
         (self.events, self.kinds) = (events, kinds);
+    }
+
+    /// Where along the track an approach's flare starts (none without an approach that flares).
+    fn flare(&self) -> Option<f64> {
+        let approach = self.control.and_then(|c| c.autopilot.approach)?;
+        (approach.flare_height_m > 0.0).then(|| approach.flare_x_m())
     }
 
     /// The number of states: 13, or [`CONTROLLED_STATE_LEN`] with flight control.
@@ -261,6 +273,10 @@ impl FreeFlight {
                 height_m: -ctx.state.position_t_m.z,
                 climb_rate_m_s: -ctx.velocity_t_m_s.z,
                 airspeed_m_s: aero.airspeed_m_s,
+                track_x_m: ctx.state.position_t_m.x,
+                lateral_m: ctx.state.position_t_m.y,
+                ground_speed_x_m_s: ctx.velocity_t_m_s.x,
+                ground_speed_y_m_s: ctx.velocity_t_m_s.y,
             };
             let integrals = &y[BODY_STATE_LEN + Channels::LEN..];
             c.autopilot.law(&sensed, integrals, ctx.t_s >= self.engage_s())
@@ -403,6 +419,10 @@ impl<const N: usize> OdeSystem<N> for FreeFlight {
             out[k] = law.climb_margin_rad;
             out[k + 1] = law.climb_margin_rad;
             k += 2;
+        }
+        if let Some(x_f) = self.flare() {
+            out[k] = ctx.state.position_t_m.x - x_f;
+            k += 1;
         }
         if let Some(rule) = &self.climb_out {
             let load_factor = -e.aero.force_b_n.z / self.uav.mass.mass_kg / self.gravity.g_m_s2;

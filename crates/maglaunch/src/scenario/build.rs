@@ -20,7 +20,7 @@ use crate::magnetics::bars::{Bar, BarLayout};
 use crate::magnetics::support_table::{self, SupportFieldTable, SupportGeometry, TableError, TableRange};
 use crate::magnetics::FieldSource;
 use crate::models::actuators::{Actuator, Actuators, Channels};
-use crate::models::autopilot::{Autopilot, HeadingHold, Pid};
+use crate::models::autopilot::{Approach, Autopilot, HeadingHold, Pid};
 use crate::models::contact::{ContactResponse, RailContact};
 use crate::models::field_levitation::FieldLevitation;
 use crate::models::gravity::Gravity;
@@ -166,7 +166,7 @@ pub(super) fn free_flight(cfg: &FreeFlightConfig) -> Result<Simulation, BuildErr
     );
     let sim = &cfg.simulation;
     let free = FreeFlight::new(uav(&cfg.uav)?, wind_field(&cfg.wind), sim.gravity_m_s2, sim.site_altitude_m);
-    let system = flight(&cfg.uav, free, false);
+    let system = flight(&cfg.uav, free, false)?;
     Ok(Simulation {
         name: cfg.name.clone(),
         plan: Plan::FreeFlight(Box::new(system)),
@@ -463,24 +463,46 @@ fn uav(u: &UavConfig) -> Result<Uav, BuildError> {
 
 /// The UAV in flight: its flight control if it has an autopilot, and (takeoffs) its
 /// climb-out rule.
-fn flight(u: &UavConfig, free: FreeFlight, takeoff: bool) -> FreeFlight {
+fn flight(u: &UavConfig, free: FreeFlight, takeoff: bool) -> Result<FreeFlight, BuildError> {
     let free = match &u.autopilot {
         Some(a) => {
             let actuators = actuators(&u.actuators.unwrap_or_default());
-            let autopilot = autopilot(a, &actuators, &free.uav);
+            let autopilot = autopilot(a, &actuators, &free.uav)?;
             free.with_control(FlightControl { actuators, autopilot })
         }
         None => free,
     };
     if !takeoff {
-        return free;
+        return Ok(free);
     }
     let c = &u.climb_out;
-    free.with_climb_out(ClimbOut {
+    Ok(free.with_climb_out(ClimbOut {
         safe_height_m: c.safe_height_m,
         within_s: c.within_s,
         min_stall_margin: c.min_stall_margin,
         max_load_factor: c.max_load_factor,
+    }))
+}
+
+/// The approach of `[uav.autopilot.approach]`, its flare designed for the airspeed loop's
+/// target (validation guarantees one, and a flare that can join the path).
+fn approach(p: &ApproachConfig, design_speed_m_s: f64) -> Result<Approach, BuildError> {
+    Approach::new(
+        p.aim_x_m,
+        p.aim_height_m,
+        p.glide_deg.to_radians(),
+        p.flare_height_m,
+        p.touchdown_sink_m_s,
+        design_speed_m_s,
+        (p.intercept_per_m, p.max_intercept_deg.to_radians()),
+        (p.course_kp, p.max_roll_deg.to_radians()),
+    )
+    .map_err(|e| BuildError::Section {
+        section: "uav.autopilot.approach",
+        message: format!(
+            "the flare ends at a slope of {} (sink rate over speed), not below the glide path's {}",
+            e.flare_slope, e.glide_slope
+        ),
     })
 }
 
@@ -507,7 +529,7 @@ fn actuators(a: &ActuatorsConfig) -> Actuators {
 
 /// The autopilot's loops; each loop's output range is its actuator's range seen from the
 /// loop (about the trim, through the surface's sign), so its anti-windup knows the true limit.
-fn autopilot(a: &AutopilotConfig, act: &Actuators, uav: &Uav) -> Autopilot {
+fn autopilot(a: &AutopilotConfig, act: &Actuators, uav: &Uav) -> Result<Autopilot, BuildError> {
     let trim = Channels {
         elevator_rad: uav.controls.elevator_rad,
         aileron_rad: uav.controls.aileron_rad,
@@ -532,13 +554,20 @@ fn autopilot(a: &AutopilotConfig, act: &Actuators, uav: &Uav) -> Autopilot {
         (a.min(b), a.max(b))
     };
     let (climb, least) = (a.climb_pitch_deg.to_radians(), a.min_pitch_deg.to_radians());
-    Autopilot {
+    let approach = match (&a.approach, a.airspeed_m_s) {
+        (Some(p), Some(v)) => Some(approach(p, v)?),
+        _ => None,
+    };
+    // An approach flies the altitude loop along its path (the target height then unused).
+    let altitude_m = a.altitude_m.or(a.approach.map(|p| p.aim_height_m));
+    Ok(Autopilot {
         inhibit_s: a.inhibit_s,
         climb_pitch_rad: climb,
         pitch: pid(&a.pitch, seen(&act.elevator, trim.elevator_rad, signs[0])),
         roll: pid(&a.roll, seen(&act.aileron, trim.aileron_rad, signs[1])),
         yaw_damper: a.yaw_damper_s,
-        altitude: a.altitude_m.map(|h| (h, pid(&a.altitude, (least, climb)))),
+        altitude: altitude_m.map(|h| (h, pid(&a.altitude, (least, climb)))),
+        approach,
         airspeed: a.airspeed_m_s.map(|v| (v, pid(&a.airspeed, (-trim.throttle, 1.0 - trim.throttle)))),
         heading: a.heading.map(|h| HeadingHold {
             heading_rad: h.heading_deg.to_radians(),
@@ -547,7 +576,7 @@ fn autopilot(a: &AutopilotConfig, act: &Actuators, uav: &Uav) -> Autopilot {
         }),
         trim,
         signs,
-    }
+    })
 }
 
 fn takeoff(u: &UavConfig, cart: CartDynamics, site_altitude_m: f64) -> Result<Takeoff, BuildError> {
@@ -574,7 +603,7 @@ fn takeoff(u: &UavConfig, cart: CartDynamics, site_altitude_m: f64) -> Result<Ta
         BuildError::MassProperties { body: "cart and UAV assembly", reason: format!("{e:?}") }
     })?;
     t.catapult_peak_g = s.catapult_peak_g;
-    let free = flight(u, t.alone().clone(), true);
+    let free = flight(u, t.alone().clone(), true)?;
     Ok(t.with_free_flight(free))
 }
 

@@ -690,6 +690,64 @@ pub struct HeadingConfig {
     pub max_roll_deg: f64,
 }
 
+/// `[uav.autopilot.approach]`: a glide path to an aim point on the track's centre line, a
+/// flare, and the localiser that holds the line (`models::autopilot::Approach`). It replaces
+/// the altitude hold's target and the heading hold; the airspeed loop's target is its design
+/// speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ApproachConfig {
+    /// Along the track, where the glide path meets the aim height.
+    pub aim_x_m: f64,
+    /// Height above the track (of the UAV's CoM) that the flare ends at.
+    pub aim_height_m: f64,
+    /// The glide path's angle below the horizontal.
+    #[serde(default = "ApproachConfig::default_glide_deg")]
+    pub glide_deg: f64,
+    /// Height above the aim at which the flare starts (0: none).
+    #[serde(default = "ApproachConfig::default_flare_height_m")]
+    pub flare_height_m: f64,
+    /// Sink rate at the end of the flare, at the design speed.
+    #[serde(default = "ApproachConfig::default_touchdown_sink_m_s")]
+    pub touchdown_sink_m_s: f64,
+    /// The localiser's `k`: how sharply it turns toward the line per metre of offset.
+    #[serde(default = "ApproachConfig::default_intercept_per_m")]
+    pub intercept_per_m: f64,
+    /// The localiser's largest heading toward the line, far from it.
+    #[serde(default = "ApproachConfig::default_max_intercept_deg")]
+    pub max_intercept_deg: f64,
+    /// Roll per rad of course error (the ground track's direction), and its limit.
+    #[serde(default = "ApproachConfig::default_course_kp")]
+    pub course_kp: f64,
+    #[serde(default = "ApproachConfig::default_max_roll_deg")]
+    pub max_roll_deg: f64,
+}
+
+impl ApproachConfig {
+    /// A small UAV's approach (Beard and McLain use a few degrees): 4 deg.
+    fn default_glide_deg() -> f64 {
+        4.0
+    }
+    fn default_flare_height_m() -> f64 {
+        2.0
+    }
+    fn default_touchdown_sink_m_s() -> f64 {
+        0.3
+    }
+    fn default_intercept_per_m() -> f64 {
+        0.05
+    }
+    fn default_max_intercept_deg() -> f64 {
+        30.0
+    }
+    fn default_course_kp() -> f64 {
+        1.0
+    }
+    fn default_max_roll_deg() -> f64 {
+        20.0
+    }
+}
+
 /// `[uav.autopilot]`: the loops of `models::autopilot`, engaged after release.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -706,6 +764,8 @@ pub struct AutopilotConfig {
     pub airspeed_m_s: Option<f64>,
     /// Hold a heading with the roll loop (none: wings level).
     pub heading: Option<HeadingConfig>,
+    /// Fly an approach (instead of `altitude_m` and `heading`).
+    pub approach: Option<ApproachConfig>,
     /// Back-calculation on every loop (false: the integrals wind up).
     pub anti_windup: bool,
     /// Elevator rad per rad of pitch error (kd: per rad/s of pitch rate).
@@ -729,6 +789,7 @@ impl Default for AutopilotConfig {
             altitude_m: None,
             airspeed_m_s: None,
             heading: None,
+            approach: None,
             anti_windup: true,
             pitch: PidConfig { kp: 0.5, ki: 0.5, kd: 0.05, tracking_s: None },
             roll: PidConfig { kp: 0.2, ki: 0.1, kd: 0.0, tracking_s: None },

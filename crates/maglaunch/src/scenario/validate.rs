@@ -534,6 +534,9 @@ fn check_autopilot(c: &mut Checker, a: &AutopilotConfig, powered: bool) {
             "finite and in [0, 80] deg",
         );
     }
+    if let Some(p) = &a.approach {
+        check_approach(c, a, p);
+    }
     for (name, g) in
         [("pitch", &a.pitch), ("roll", &a.roll), ("altitude", &a.altitude), ("airspeed", &a.airspeed)]
     {
@@ -549,6 +552,53 @@ fn check_autopilot(c: &mut Checker, a: &AutopilotConfig, powered: bool) {
         c.check("uav.autopilot.airspeed.kd", a.airspeed.kd, false, "0 (the airspeed's rate is not sensed)");
     }
     c.within("uav.autopilot.yaw_damper_s", a.yaw_damper_s, 0.0, 100.0, "finite and in [0, 100] s");
+}
+
+/// `[uav.autopilot.approach]`: its own ranges, the loops it needs and replaces, and a flare
+/// that ends shallower than the glide path (`L = h_f / (tan(gamma) - w_td / V)` positive).
+fn check_approach(c: &mut Checker, a: &AutopilotConfig, p: &ApproachConfig) {
+    let at = |k: &str| format!("uav.autopilot.approach.{k}");
+    c.within(&at("aim_x_m"), p.aim_x_m, -1e5, 1e5, "finite and within +-1e5 m");
+    c.within(&at("aim_height_m"), p.aim_height_m, 0.0, 1e3, "finite and in [0, 1000] m");
+    c.within(&at("glide_deg"), p.glide_deg, 0.5, 20.0, "finite and in [0.5, 20] deg");
+    c.within(&at("flare_height_m"), p.flare_height_m, 0.0, 100.0, "finite and in [0, 100] m");
+    c.within(&at("touchdown_sink_m_s"), p.touchdown_sink_m_s, 0.01, 10.0, "finite and in [0.01, 10] m/s");
+    c.within(&at("intercept_per_m"), p.intercept_per_m, 0.0, 10.0, "finite and in [0, 10] 1/m");
+    c.within(&at("max_intercept_deg"), p.max_intercept_deg, 0.0, 90.0, "finite and in [0, 90] deg");
+    c.within(&at("course_kp"), p.course_kp, 0.0, 100.0, "finite and in [0, 100]");
+    c.within(&at("max_roll_deg"), p.max_roll_deg, 0.0, 80.0, "finite and in [0, 80] deg");
+    if let Some(h) = a.altitude_m {
+        c.check(
+            "uav.autopilot.altitude_m",
+            h,
+            false,
+            "absent with [uav.autopilot.approach] (its glide path is the altitude loop's target)",
+        );
+    }
+    if a.heading.is_some() {
+        c.check("uav.autopilot.heading", "given", false, "absent with [uav.autopilot.approach] (its localiser steers the roll loop by the course over the ground)");
+    }
+    let Some(v) = a.airspeed_m_s else {
+        c.check(
+            "uav.autopilot.airspeed_m_s",
+            "none",
+            false,
+            "given with [uav.autopilot.approach] (the approach speed, the flare's design speed)",
+        );
+        return;
+    };
+    let (glide, sink) = (p.glide_deg.to_radians().tan(), p.touchdown_sink_m_s / v);
+    if p.flare_height_m > 0.0 && v > 0.0 && glide.is_finite() && sink >= glide {
+        c.check(
+            &at("touchdown_sink_m_s"),
+            p.touchdown_sink_m_s,
+            false,
+            &format!(
+                "below airspeed_m_s tan(glide_deg) = {:.4} m/s, the glide path's own sink rate (a flare that ends steeper than its path cannot join it)",
+                v * glide
+            ),
+        );
+    }
 }
 
 fn check_wind(c: &mut Checker, w: &WindConfig) {
