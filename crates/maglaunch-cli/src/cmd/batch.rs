@@ -304,7 +304,7 @@ fn print_summary(s: &BatchSummary, out: &Path) {
     let st = &s.stats;
     let (p, [lo, hi]) = st.completed_rate();
     println!(
-        "{} of {}: {} runs, {} completed (a takeoff's: launched and climbed out)  p = {p:.4}  (95 % Wilson [{lo:.4}, {hi:.4}])",
+        "{} of {}: {} runs, {} completed (a takeoff's: launched and climbed out; a landing's: down on the mount)  p = {p:.4}  (95 % Wilson [{lo:.4}, {hi:.4}])",
         s.info.kind.name(),
         s.info.scenario,
         st.runs,

@@ -126,6 +126,19 @@ fn print_summary(run: &RunResult) {
         let armed = s.armed_s.map(|t| format!(" (armed at {t:.4} s)")).unwrap_or_default();
         println!("    released by: {}{armed}", s.rule);
     }
+    if let Some(t) = &run.touchdown {
+        let where_ = if t.on_mount { "on the mount" } else { "OFF the mount (missed)" };
+        println!(
+            "  touchdown at {:.4} s {where_}: {:+.3} m along, {:+.3} m across; relative speed {:+.3} m/s along, {:+.3} m/s across, sink {:.3} m/s; cart at {:.2} m/s",
+            t.t_s,
+            t.along_m,
+            t.across_m,
+            t.relative_speed_along_m_s,
+            t.relative_speed_across_m_s,
+            t.relative_sink_m_s,
+            t.cart_speed_m_s
+        );
+    }
     if let Some(u) = UavMetrics::of(run) {
         println!(
             "  UAV: height {:.2}..{:.2} m, airspeed {:.2}..{:.2} m/s, max load factor {:.2}, final flight path {:.4} rad",

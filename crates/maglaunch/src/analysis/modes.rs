@@ -72,6 +72,10 @@ pub enum ModesError {
         "modes are computed for the cart alone and the UAV alone (or under its autopilot after release); `{0}` is a takeoff without an autopilot (the attached assembly's modes are not yet supported)"
     )]
     Unsupported(String),
+    #[error(
+        "`{0}` is a landing: its approach descends and its cart tracks the UAV, with no steady state to linearise about (the cart's modes: the scenario without [uav] and [landing]; the UAV's: a free flight holding altitude_m)"
+    )]
+    Landing(String),
     #[error(transparent)]
     NoTrim(#[from] TrimError),
     #[error(
@@ -154,6 +158,7 @@ pub fn modes(sim: &Simulation, at_t_s: f64) -> Result<ModesReport, ModesError> {
         Plan::Cart(d) => d,
         Plan::FreeFlight(f) => return uav_modes(sim, f, at_t_s),
         Plan::Takeoff(_) => return Err(ModesError::Unsupported(sim.name.clone())),
+        Plan::Landing(_) => return Err(ModesError::Landing(sim.name.clone())),
     };
     let trim_state = trim(d, &sim.initial_state, at_t_s)?;
     let (trim_report, y0) = trim_state;

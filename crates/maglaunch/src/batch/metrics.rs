@@ -35,7 +35,7 @@ const fn m(name: &'static str, unit: &'static str, meaning: &'static str) -> Met
 }
 
 /// The metric columns, in the order of [`RunMetrics::values`].
-pub const METRICS: [Metric; 22] = [
+pub const METRICS: [Metric; 27] = [
     m("sep_t_s", "s", "separation time"),
     m("sep_ground_speed_m_s", "m/s", "UAV ground speed at separation"),
     m("sep_airspeed_m_s", "m/s", "UAV airspeed at separation"),
@@ -57,6 +57,15 @@ pub const METRICS: [Metric; 22] = [
     m("climb_out_time_s", "s", "time from release to the safe height"),
     m("climb_out_least_stall_margin", "1", "least airspeed over stall speed from release to the verdict"),
     m("climb_out_peak_load_factor", "1", "largest load factor from release to the verdict"),
+    m(
+        "touchdown_on_mount",
+        "1",
+        "1: a landing's UAV came down on the mount, 0: off it (empty: no touchdown)",
+    ),
+    m("touchdown_along_m", "m", "UAV CoM ahead of the mount point at the touchdown"),
+    m("touchdown_across_m", "m", "UAV CoM right of the mount point at the touchdown"),
+    m("touchdown_speed_along_m_s", "m/s", "UAV speed over the mount's along the track at the touchdown"),
+    m("touchdown_sink_m_s", "m/s", "UAV sink rate toward the mount at the touchdown"),
     m("end_t_s", "s", "time of the run's last row"),
 ];
 
@@ -150,6 +159,7 @@ fn max_over<T>(rows: &[T], f: impl Fn(&T) -> f64) -> Option<f64> {
 fn values(sim: &Simulation, run: &RunResult) -> [Option<f64>; METRICS.len()] {
     let sep = run.separation.as_ref();
     let climb = run.climb_out.as_ref();
+    let touchdown = run.touchdown.as_ref();
     let stall = sim.uav().map(|u| u.stall_speed_m_s()).and_then(finite);
     let cart = &run.cart;
     // The cart's extremes by the summary's own definitions (none without cart rows).
@@ -181,6 +191,11 @@ fn values(sim: &Simulation, run: &RunResult) -> [Option<f64>; METRICS.len()] {
         climb.and_then(|c| c.time_to_safe_height_s),
         climb.and_then(|c| c.least_stall_margin),
         climb.and_then(|c| c.peak_load_factor),
+        touchdown.map(|t| if t.on_mount { 1.0 } else { 0.0 }),
+        touchdown.map(|t| t.along_m),
+        touchdown.map(|t| t.across_m),
+        touchdown.map(|t| t.relative_speed_along_m_s),
+        touchdown.map(|t| t.relative_sink_m_s),
         (!run.is_empty()).then(|| run.t_s(run.len() - 1)),
     ]
     .map(|v| v.and_then(finite))

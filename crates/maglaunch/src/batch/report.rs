@@ -133,7 +133,7 @@ pub fn report_md(s: &BatchSummary, figures: &[(String, String)]) -> String {
     let (p, [lo, hi]) = st.completed_rate();
     let _ = writeln!(
         md,
-        "{} runs{seed}; {} completed (for a takeoff: launched and climbed out), p = {p:.4} (95 % Wilson [{lo:.4}, {hi:.4}]). Inputs: {}.\n",
+        "{} runs{seed}; {} completed (for a takeoff: launched and climbed out; for a landing: down on the mount), p = {p:.4} (95 % Wilson [{lo:.4}, {hi:.4}]). Inputs: {}.\n",
         st.runs,
         st.completed,
         info.inputs.join(", ")

@@ -22,6 +22,11 @@
 //! detail the reason: `stall_margin`, `load_factor`, `time_limit`, `ground_contact`), a
 //! failure of the launch that does not stop the flight; a run keeps the first of them only.
 //!
+//! Landing (`launch::landing`): `cart_tracking` (the UAV within the start distance behind
+//! the mount point, rising) hands over to the approach phase whose motor tracks the UAV;
+//! `touchdown` (the UAV's CoM down at the mount point's height, falling) ends the approach;
+//! one outside the mount's window is recorded as `missed_capture`, a failure.
+//!
 //! [`Event::meaning`] is the one place that says what an event means; the run loop and the
 //! status use it for every run kind, so the same event has the same consequence whether the
 //! cart runs alone, carries a UAV, or the UAV flies alone. Names appear only at the output
@@ -133,6 +138,12 @@ pub enum Event {
     ClimbOutComplete,
     /// The climb-out rule was broken first.
     ClimbOutFailed { reason: ClimbOutFailure },
+    /// A landing's cart began to track the UAV.
+    CartTracking,
+    /// A landing's UAV came down to the mount point's height, within the mount's window.
+    Touchdown,
+    /// A landing's UAV came down to the mount's height outside its window: it missed the cart.
+    MissedCapture,
 }
 
 /// What an event means for the run, when it stops a phase.
@@ -166,6 +177,9 @@ impl Event {
             Event::AutopilotMode { .. } => "autopilot_mode",
             Event::ClimbOutComplete => "climb_out_complete",
             Event::ClimbOutFailed { .. } => "climb_out_failed",
+            Event::CartTracking => "cart_tracking",
+            Event::Touchdown => "touchdown",
+            Event::MissedCapture => "missed_capture",
         }
     }
 
@@ -211,9 +225,14 @@ impl Event {
             | Event::Derail { .. }
             | Event::TrackEnd
             | Event::GroundContact
-            | Event::ClimbOutFailed { .. } => Meaning::Failure,
+            | Event::ClimbOutFailed { .. }
+            | Event::MissedCapture => Meaning::Failure,
             Event::FieldRange { .. } => Meaning::ModelLimit,
-            Event::Separation { .. } | Event::ReleaseArmed | Event::ReleaseDisarmed => Meaning::Handover,
+            Event::Separation { .. }
+            | Event::ReleaseArmed
+            | Event::ReleaseDisarmed
+            | Event::CartTracking
+            | Event::Touchdown => Meaning::Handover,
             Event::ThrustChange
             | Event::Stall
             | Event::AutopilotEngaged
@@ -223,7 +242,7 @@ impl Event {
     }
 
     /// One event of each kind (support 0, the lift rule): every name the summary can hold.
-    pub const KINDS: [Event; 15] = [
+    pub const KINDS: [Event; 18] = [
         Event::RailContact { support: 0 },
         Event::LiftOff { support: 0 },
         Event::Derail { support: 0 },
@@ -239,6 +258,9 @@ impl Event {
         Event::AutopilotMode { mode: AutopilotMode::Climb },
         Event::ClimbOutComplete,
         Event::ClimbOutFailed { reason: ClimbOutFailure::TimeLimit },
+        Event::CartTracking,
+        Event::Touchdown,
+        Event::MissedCapture,
     ];
 
     /// What the event named `name` (as `summary.json` writes it) means; `None` for a name no
@@ -260,6 +282,9 @@ impl Event {
                 | Event::AutopilotMode { .. }
                 | Event::ClimbOutComplete
                 | Event::ClimbOutFailed { .. }
+                | Event::CartTracking
+                | Event::Touchdown
+                | Event::MissedCapture
         )
     }
 }

@@ -6,13 +6,15 @@
 //! events and what they mean), `sampler` (fixed-rate output from dense output); `phase` (the
 //! phase trait and the one run loop); `dynamics` (the cart's equations of motion with its
 //! model list, the cart phase), `free_flight` (the UAV alone), `takeoff` (the UAV on the cart:
-//! attached and separated phases); `run` ([`Simulation`], its [`Plan`], [`RunResult`]);
+//! attached and separated phases), `landing` (the UAV's approach to the cart tracking it);
+//! `run` ([`Simulation`], its [`Plan`], [`RunResult`]);
 //! `metrics` (one run's metrics, for the summary and the batch alike).
 
 mod dynamics;
 mod error;
 mod events;
 pub mod free_flight;
+pub mod landing;
 pub mod metrics;
 mod phase;
 mod progress;

@@ -44,6 +44,8 @@ pub enum PhaseKind {
     Separated,
     /// The UAV alone: a free flight, or the UAV after separation.
     UavAlone,
+    /// A landing's approach: the cart and the UAV apart, the cart's motor tracking the UAV.
+    Approach,
 }
 
 /// One phase of a finished run, as the summary lists it.
@@ -192,6 +194,17 @@ impl<'p> Recorder<'p> {
     pub fn event_row_times_s_since(&self, from: &Mark) -> Vec<f64> {
         let since = &self.events[from.events..];
         since.iter().filter(|e| e.event != Event::ThrustChange).map(|e| e.t_s).collect()
+    }
+
+    /// Renames the last recorded `from` event, and the phase it ended, to `to` (a landing's
+    /// touchdown outside the mount's window is a missed capture).
+    pub fn relabel_last_event(&mut self, from: Event, to: Event) {
+        if let Some(e) = self.events.iter_mut().rev().find(|e| e.event == from) {
+            e.event = to;
+        }
+        if let Some(p) = self.phases.iter_mut().rev().find(|p| p.ended_by == Some(from)) {
+            p.ended_by = Some(to);
+        }
     }
 
     /// Removes the UAV rows, events and phases recorded between `from` and `to` (a UAV

@@ -1,6 +1,7 @@
 //! A ready-to-run [`Simulation`] (an immutable template, run as often as wanted) and its
 //! plan of phases: the cart alone; a takeoff (attached, then the UAV alone beside the
-//! separated cart); a free flight (the UAV alone).
+//! separated cart); a free flight (the UAV alone); a landing (the approach, the cart tracking
+//! the UAV, to the touchdown).
 //!
 //! Every plan runs through the one loop ([`phase::run_phase`](super::phase)); the run's status
 //! is decided in one place ([`status_of`]) from the typed events, so the same event means the
@@ -11,6 +12,7 @@ use super::dynamics::CartDynamics;
 use super::error::RunError;
 use super::events::{ClimbOutFailure, Event, EventRecord, Meaning};
 use super::free_flight::{ClimbOut, ClimbOutReport, FreeFlight, CONTROLLED_STATE_LEN};
+use super::landing::{approach_start, ApproachPhase, Landing, TouchdownReport, UAV_STATES};
 use super::phase::{run_phase, Ended, PhaseRecord, Recorder, SolverSettings, Span};
 use super::progress::StepProgress;
 use super::rows::{Observation, RowBuffers, UavRow};
@@ -30,6 +32,8 @@ pub enum Plan {
     Takeoff(Box<Takeoff>),
     /// The UAV alone from a given state.
     FreeFlight(Box<FreeFlight>),
+    /// The UAV's approach to the cart, the cart tracking it, to the touchdown.
+    Landing(Box<Landing>),
 }
 
 /// A ready-to-run launch: built from a validated scenario, never changed by running it.
@@ -111,6 +115,8 @@ pub struct RunResult {
     pub separation: Option<Separation>,
     /// A takeoff's climb-out verdict and margins.
     pub climb_out: Option<ClimbOutReport>,
+    /// A landing's touchdown (none if the UAV never came down to the mount's height).
+    pub touchdown: Option<TouchdownReport>,
 }
 
 impl RunResult {
@@ -296,6 +302,7 @@ impl Simulation {
             Plan::Cart(c) => Some(c),
             Plan::Takeoff(t) => Some(&t.cart),
             Plan::FreeFlight(_) => None,
+            Plan::Landing(l) => Some(&l.cart),
         }
     }
 
@@ -305,6 +312,7 @@ impl Simulation {
             Plan::Cart(_) => None,
             Plan::Takeoff(t) => Some(t.alone()),
             Plan::FreeFlight(f) => Some(f),
+            Plan::Landing(l) => Some(&l.uav),
         }
     }
 
@@ -339,9 +347,10 @@ impl Simulation {
         let (cart_rows, uav_rows) = match &self.plan {
             Plan::Cart(_) => (true, false),
             Plan::FreeFlight(_) => (false, true),
-            Plan::Takeoff(_) => (true, true),
+            Plan::Takeoff(_) | Plan::Landing(_) => (true, true),
         };
         let mut rec = Recorder::with_room(&span, 0.0, (cart_rows, uav_rows), rows, progress);
+        let mut touchdown = None;
         let (thrust_profile, separation) = match &self.plan {
             Plan::Cart(cart) => {
                 match cart.state_len() {
@@ -366,6 +375,16 @@ impl Simulation {
                 17 => self.run_takeoff::<17>(tk, &span, &mut rec)?,
                 n => return Err(unsupported_len(n)),
             },
+            Plan::Landing(l) => {
+                touchdown = match l.cart.state_len() {
+                    14 => self.run_landing::<14, 36>(l, &span, &mut rec)?,
+                    15 => self.run_landing::<15, 37>(l, &span, &mut rec)?,
+                    16 => self.run_landing::<16, 38>(l, &span, &mut rec)?,
+                    17 => self.run_landing::<17, 39>(l, &span, &mut rec)?,
+                    n => return Err(unsupported_len(n)),
+                };
+                (applied_thrust(&l.cart.models.motor, &rec.cart), None)
+            }
         };
         let climb_out = self.uav().and_then(|u| u.climb_out.zip(Some(u))).map(|(rule, uav)| {
             climb_out_verdict(&mut rec, separation.as_ref(), &rule, uav.stall_speed_m_s());
@@ -393,7 +412,32 @@ impl Simulation {
             thrust_profile,
             separation,
             climb_out,
+            touchdown,
         })
+    }
+
+    /// A landing with `NC` cart states (`N = NC + 21 + 1`: the UAV's, the tracking integral): the approach watching for the
+    /// tracking to start, then tracking, to the touchdown; one outside the mount's window is
+    /// recorded as a missed capture.
+    fn run_landing<const NC: usize, const N: usize>(
+        &self,
+        l: &Landing,
+        span: &Span,
+        rec: &mut Recorder<'_>,
+    ) -> Result<Option<TouchdownReport>, RunError> {
+        let y0: [f64; N] = approach_start::<NC, N>(l, &self.initial_state);
+        let mut end = run_phase(&ApproachPhase::<NC>::new(l, false), (0.0, y0), span, true, &[], rec)?;
+        if end.ended == Ended::Stopped(Event::CartTracking) {
+            end = run_phase(&ApproachPhase::<NC>::new(l, true), (end.t_s, end.y), span, false, &[], rec)?;
+        }
+        if end.ended != Ended::Stopped(Event::Touchdown) {
+            return Ok(None);
+        }
+        let report = l.touchdown_report(end.t_s, &end.y[..NC], &end.y[NC..NC + UAV_STATES]);
+        if !report.on_mount {
+            rec.relabel_last_event(Event::Touchdown, Event::MissedCapture);
+        }
+        Ok(Some(report))
     }
 
     /// The cart alone with `N` states (its 13 body states and its models' own).

@@ -431,6 +431,7 @@ impl Attached<'_> {
 }
 
 impl<const N: usize> OdeSystem<N> for Attached<'_> {
+    #[inline]
     fn rhs(&self, t_s: f64, y: &[f64; N], dydt: &mut [f64; N]) {
         self.tk.assembly.rhs_slice(t_s, y, dydt);
     }

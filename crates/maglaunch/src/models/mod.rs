@@ -84,7 +84,9 @@ pub struct ForceContext {
 
 impl ForceContext {
     /// The context of a free rigid body (no supports): the UAV in flight, with the wind at
-    /// this instant.
+    /// this instant. (Inlined into the UAV's right-hand side: out of line, since the landing's
+    /// phases were added, it cost 0.6 % of a calm takeoff's integration.)
+    #[inline(always)]
     pub fn free_body(
         t_s: f64,
         state: BodyState,

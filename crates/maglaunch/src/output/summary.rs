@@ -5,6 +5,7 @@
 
 use super::Exporter;
 use crate::launch::free_flight::ClimbOutReport;
+use crate::launch::landing::TouchdownReport;
 use crate::launch::metrics::{CartMetrics, UavMetrics};
 use crate::launch::takeoff::Separation;
 use crate::launch::{EventRecord, PhaseRecord, RunResult, RunStatus, SolverReport};
@@ -33,6 +34,9 @@ pub struct Summary<'a> {
     /// Takeoffs: the climb-out verdict (the launch's success) and its margins.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub climb_out: Option<&'a ClimbOutReport>,
+    /// Landings: the touchdown's relative state (offsets, speeds, attitude) on the mount.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub touchdown: Option<&'a TouchdownReport>,
     pub solver: &'a SolverReport,
 }
 
@@ -47,6 +51,7 @@ impl<'a> Summary<'a> {
             phases: &run.phases,
             separation: run.separation.as_ref(),
             climb_out: run.climb_out.as_ref(),
+            touchdown: run.touchdown.as_ref(),
             solver: &run.solver,
         }
     }

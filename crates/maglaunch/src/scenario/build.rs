@@ -11,6 +11,7 @@ use crate::body::{BodyState, MassProperties, BODY_STATE_LEN};
 use crate::control::lqr;
 use crate::frames::EulerAngles;
 use crate::launch::free_flight::{ClimbOut, FlightControl, FreeFlight};
+use crate::launch::landing::{CartTracking, Landing, LandingMount};
 use crate::launch::takeoff::{AfterSeparation, Mount, SeparationRule, Takeoff};
 use crate::launch::{
     BuiltCartModels, CartDynamics, CartModels, Plan, RowInterpolation, Simulation, SolverSettings,
@@ -117,9 +118,10 @@ pub(super) fn simulation(cfg: &ScenarioConfig, res: &Resources) -> Result<Simula
             st.law = law;
         }
     }
-    let plan = match &cfg.uav {
-        Some(u) => Plan::Takeoff(Box::new(takeoff(u, dynamics, cfg.simulation.site_altitude_m)?)),
-        None => Plan::Cart(Box::new(dynamics)),
+    let plan = match (&cfg.uav, &cfg.landing) {
+        (Some(u), Some(l)) => Plan::Landing(Box::new(landing(u, l, dynamics, &cfg.simulation)?)),
+        (Some(u), None) => Plan::Takeoff(Box::new(takeoff(u, dynamics, cfg.simulation.site_altitude_m)?)),
+        (None, _) => Plan::Cart(Box::new(dynamics)),
     };
     Ok(Simulation {
         name: cfg.name.clone(),
@@ -605,6 +607,43 @@ fn takeoff(u: &UavConfig, cart: CartDynamics, site_altitude_m: f64) -> Result<Ta
     t.catapult_peak_g = s.catapult_peak_g;
     let free = flight(u, t.alone().clone(), true)?;
     Ok(t.with_free_flight(free))
+}
+
+/// A landing: the cart (its motor's lag driven by the tracking law), the UAV under its
+/// approach autopilot from `[landing]`'s start, in the cart's wind.
+fn landing(
+    u: &UavConfig,
+    l: &LandingConfig,
+    cart: CartDynamics,
+    sim: &SimulationConfig,
+) -> Result<Landing, BuildError> {
+    let free = FreeFlight::new(uav(u)?, cart.models.wind.clone(), sim.gravity_m_s2, sim.site_altitude_m);
+    let s = &l.uav_start;
+    let uav_start = body_state(
+        Vector3::new(s.x_m, s.y_m, -s.height_m),
+        [s.roll_deg, s.pitch_deg, s.yaw_deg],
+        s.velocity_m_s,
+        s.rates_deg_s,
+    );
+    let t = &l.tracking;
+    Ok(Landing {
+        uav: flight(u, free, false)?,
+        cart,
+        uav_start,
+        mount: LandingMount {
+            position_b_m: u.mount.position.body_m(),
+            incidence_rad: u.mount.incidence_deg.to_radians(),
+            window_along_m: l.window_along_m,
+            window_across_m: l.window_across_m,
+        },
+        tracking: CartTracking {
+            natural_frequency_rad_s: t.natural_frequency_rad_s,
+            damping_ratio: t.damping_ratio,
+            integral_rate_per_s: t.integral_rate_per_s,
+            max_thrust_n: t.max_thrust_n,
+            start_behind_m: t.start_behind_m,
+        },
+    })
 }
 
 fn solver_settings(s: &SolverConfig) -> SolverSettings {

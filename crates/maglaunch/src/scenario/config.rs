@@ -40,9 +40,12 @@ pub struct ScenarioConfig {
     pub simulation: SimulationConfig,
     #[serde(default)]
     pub solver: SolverConfig,
-    /// A UAV on the cart: the run is a takeoff.
+    /// A UAV on the cart: the run is a takeoff (or, with `[landing]`, a landing).
     #[serde(default)]
     pub uav: Option<UavConfig>,
+    /// The UAV's approach to the cart: the run is a landing (`launch::landing`).
+    #[serde(default)]
+    pub landing: Option<LandingConfig>,
     #[serde(default)]
     pub wind: WindConfig,
     /// The envelope search's default parameter and bracket for this scenario.
@@ -688,6 +691,66 @@ pub struct HeadingConfig {
     pub heading_deg: f64,
     pub kp: f64,
     pub max_roll_deg: f64,
+}
+
+/// `[landing]`: the UAV flies its approach (`[uav.autopilot.approach]`) from `uav_start`
+/// down to the cart, whose motor tracks it (`launch::landing`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LandingConfig {
+    /// Where and how the UAV starts (as `[free_flight]`).
+    pub uav_start: FreeFlightStart,
+    /// The cart's tracking law.
+    #[serde(default)]
+    pub tracking: TrackingConfig,
+    /// How far from the mount point (along, across the track) a touchdown still counts.
+    #[serde(default = "LandingConfig::default_window_along_m")]
+    pub window_along_m: f64,
+    #[serde(default = "LandingConfig::default_window_across_m")]
+    pub window_across_m: f64,
+}
+
+impl LandingConfig {
+    /// Half the Bullit's root chord: its CoM within 0.15 m of the mount point [E].
+    fn default_window_along_m() -> f64 {
+        0.15
+    }
+    /// Within the cart's rail gauge [E].
+    fn default_window_across_m() -> f64 {
+        0.08
+    }
+}
+
+/// `[landing.tracking]`: the motor's PD law on the UAV's position and speed relative to the
+/// mount point (`launch::landing::CartTracking`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrackingConfig {
+    pub natural_frequency_rad_s: f64,
+    pub damping_ratio: f64,
+    /// The integral's weight against the position error (0: a PD law, which a drag offsets).
+    pub integral_rate_per_s: f64,
+    /// The motor's largest force either way.
+    pub max_thrust_n: f64,
+    /// The law starts when the UAV's CoM is this far behind the mount point.
+    pub start_behind_m: f64,
+}
+
+impl Default for TrackingConfig {
+    /// The closed loop's three poles at -1.5 rad/s (`(s + p)^3`: `wn = sqrt(3) p`, `zeta =
+    /// sqrt(3) / 2`, `wi = p / 3`; the error settles in a few seconds, well inside the 7 s the
+    /// calm approach leaves from the start to the touchdown), the paper's 50 N, started 10 m
+    /// behind (`v^2 / (2 a_max)` for 18 m/s at 16 m/s^2, the catch-up at full thrust).
+    fn default() -> Self {
+        let pole = 1.5;
+        Self {
+            natural_frequency_rad_s: 3f64.sqrt() * pole,
+            damping_ratio: 3f64.sqrt() / 2.0,
+            integral_rate_per_s: pole / 3.0,
+            max_thrust_n: 50.0,
+            start_behind_m: 10.0,
+        }
+    }
 }
 
 /// `[uav.autopilot.approach]`: a glide path to an aim point on the track's centre line, a

@@ -55,6 +55,10 @@ pub const PRESETS: &[Preset] = &[
         "beyond the paper: the takeoff in a 5 m/s tailwind, the UAV powered and under an autopilot, 12 s"
     ),
     preset!(
+        "landing-calm",
+        "beyond the paper: the UAV's approach under its autopilot to the cart that tracks it, calm air, to the touchdown"
+    ),
+    preset!(
         "mc-takeoff-dispersions",
         "Monte Carlo of the calm takeoff: mass, CoM, incidence, thrust, height, wind scatter"
     ),

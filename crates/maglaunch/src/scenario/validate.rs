@@ -23,6 +23,9 @@ impl ScenarioConfig {
         if let Some(u) = &self.uav {
             check_uav(&mut c, u);
         }
+        if let Some(l) = &self.landing {
+            check_landing(&mut c, self, l);
+        }
         check_wind(&mut c, &self.wind);
         self.model_sections.validate(&mut c);
         c.within(
@@ -552,6 +555,90 @@ fn check_autopilot(c: &mut Checker, a: &AutopilotConfig, powered: bool) {
         c.check("uav.autopilot.airspeed.kd", a.airspeed.kd, false, "0 (the airspeed's rate is not sensed)");
     }
     c.within("uav.autopilot.yaw_damper_s", a.yaw_damper_s, 0.0, 100.0, "finite and in [0, 100] s");
+}
+
+/// `[landing]`: its ranges, the UAV and approach it flies, the motor the tracking law drives
+/// (a thrust lag, no profile), and no takeoff settings that a landing would leave unused.
+fn check_landing(c: &mut Checker, cfg: &ScenarioConfig, l: &LandingConfig) {
+    let s = &l.uav_start;
+    c.within("landing.uav_start.x_m", s.x_m, -1e5, 1e5, "finite and within +-1e5 m");
+    c.within("landing.uav_start.y_m", s.y_m, -1e4, 1e4, "finite and within +-1e4 m");
+    c.positive_up_to("landing.uav_start.height_m", s.height_m, 1e4, "m");
+    for (k, v) in s.velocity_m_s.iter().enumerate() {
+        c.within(
+            &format!("landing.uav_start.velocity_m_s[{k}]"),
+            *v,
+            -1e3,
+            1e3,
+            "finite and within +-1000 m/s",
+        );
+    }
+    for (name, v) in [("roll_deg", s.roll_deg), ("pitch_deg", s.pitch_deg), ("yaw_deg", s.yaw_deg)] {
+        c.within(&format!("landing.uav_start.{name}"), v, -180.0, 180.0, "finite and in [-180, 180] deg");
+    }
+    for (k, v) in s.rates_deg_s.iter().enumerate() {
+        c.within(
+            &format!("landing.uav_start.rates_deg_s[{k}]"),
+            *v,
+            -1e4,
+            1e4,
+            "finite and within +-1e4 deg/s",
+        );
+    }
+    let t = &l.tracking;
+    c.positive_up_to("landing.tracking.natural_frequency_rad_s", t.natural_frequency_rad_s, 100.0, "rad/s");
+    c.within("landing.tracking.damping_ratio", t.damping_ratio, 0.0, 10.0, "finite and in [0, 10]");
+    // The cubic's Routh-Hurwitz condition: 2 zeta wn > wi, else the closed loop is unstable.
+    c.check(
+        "landing.tracking.integral_rate_per_s",
+        t.integral_rate_per_s,
+        t.integral_rate_per_s >= 0.0
+            && t.integral_rate_per_s < 2.0 * t.damping_ratio * t.natural_frequency_rad_s,
+        "at least 0 and below 2 damping_ratio natural_frequency_rad_s (the closed loop's stability)",
+    );
+    c.positive_up_to("landing.tracking.max_thrust_n", t.max_thrust_n, 1e6, "N");
+    c.within("landing.tracking.start_behind_m", t.start_behind_m, 0.0, 1e4, "finite and in [0, 1e4] m");
+    c.positive_up_to("landing.window_along_m", l.window_along_m, 100.0, "m");
+    c.positive_up_to("landing.window_across_m", l.window_across_m, 100.0, "m");
+    let Some(u) = &cfg.uav else {
+        c.check("uav", "none", false, "given with [landing]: the UAV that lands");
+        return;
+    };
+    if u.autopilot.and_then(|a| a.approach).is_none() {
+        c.check("uav.autopilot.approach", "none", false, "given with [landing]: the UAV flies its approach");
+    }
+    if cfg.motor.thrust_lag_s.is_none() {
+        c.check(
+            "motor.thrust_lag_s",
+            "none",
+            false,
+            "given with [landing]: the tracking law drives the motor's lag",
+        );
+    }
+    if !cfg.motor.thrust_profile.is_empty() {
+        c.check(
+            "motor.thrust_profile",
+            format!("{} segments", cfg.motor.thrust_profile.len()),
+            false,
+            "empty with [landing] (the tracking law drives the motor)",
+        );
+    }
+    if u.separation != SeparationConfig::default() {
+        c.check(
+            "uav.separation",
+            "given",
+            false,
+            "absent with [landing] (a takeoff's release: unused by a landing)",
+        );
+    }
+    if u.climb_out != ClimbOutConfig::default() {
+        c.check(
+            "uav.climb_out",
+            "given",
+            false,
+            "absent with [landing] (a takeoff's verdict: unused by a landing)",
+        );
+    }
 }
 
 /// `[uav.autopilot.approach]`: its own ranges, the loops it needs and replaces, and a flare
