@@ -159,13 +159,7 @@ fn check_lift(cfg: &ScenarioConfig, suspension: &Suspension, supported_kg: f64) 
 
 /// A free flight: the UAV alone from its `[free_flight]` start.
 pub(super) fn free_flight(cfg: &FreeFlightConfig) -> Result<Simulation, BuildError> {
-    let s = &cfg.free_flight;
-    let y0 = body_state(
-        Vector3::new(s.x_m, s.y_m, -s.height_m),
-        [s.roll_deg, s.pitch_deg, s.yaw_deg],
-        s.velocity_m_s,
-        s.rates_deg_s,
-    );
+    let y0 = start_state(&cfg.free_flight);
     let sim = &cfg.simulation;
     let free = FreeFlight::new(uav(&cfg.uav)?, wind_field(&cfg.wind), sim.gravity_m_s2, sim.site_altitude_m);
     let system = flight(&cfg.uav, free, false)?;
@@ -383,6 +377,16 @@ fn initial_state(i: &InitialConfig) -> [f64; CART_STATE_LEN] {
         [i.roll_deg, i.pitch_deg, i.yaw_deg],
         i.velocity_m_s,
         i.rates_deg_s,
+    )
+}
+
+/// The UAV's body state from a free flight's (or a landing's) start.
+fn start_state(s: &FreeFlightStart) -> [f64; BODY_STATE_LEN] {
+    body_state(
+        Vector3::new(s.x_m, s.y_m, -s.height_m),
+        [s.roll_deg, s.pitch_deg, s.yaw_deg],
+        s.velocity_m_s,
+        s.rates_deg_s,
     )
 }
 
@@ -618,13 +622,7 @@ fn landing(
     sim: &SimulationConfig,
 ) -> Result<Landing, BuildError> {
     let free = FreeFlight::new(uav(u)?, cart.models.wind.clone(), sim.gravity_m_s2, sim.site_altitude_m);
-    let s = &l.uav_start;
-    let uav_start = body_state(
-        Vector3::new(s.x_m, s.y_m, -s.height_m),
-        [s.roll_deg, s.pitch_deg, s.yaw_deg],
-        s.velocity_m_s,
-        s.rates_deg_s,
-    );
+    let uav_start = start_state(&l.uav_start);
     let t = &l.tracking;
     Ok(Landing {
         uav: flight(u, free, false)?,
