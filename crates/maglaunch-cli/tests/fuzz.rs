@@ -408,11 +408,24 @@ fn prepare(case: &Case, seeds: &[(String, Table)]) -> Prepared {
         Garbage::Truncate(at) => {
             let mut b = text.into_bytes();
             b.truncate(at % (b.len() + 1));
+            // The cut may leave a shorter number (`atol = 1e-1` of `1e-10`) or drop keys:
+            // the key on the last line, and the keys cut away, are the case's too.
+            touched.extend(cut_keys(&String::from_utf8_lossy(&b)));
             b
         }
         Garbage::Bytes(b) => b.clone(),
     };
     Prepared { text, overrides, touched }
+}
+
+/// The keys a truncation touched: the key of the last line it left (its value possibly cut)
+/// and the last table header's name (whose later keys it dropped).
+fn cut_keys(text: &str) -> Vec<String> {
+    let last = text.lines().last().unwrap_or("");
+    let header =
+        text.lines().rev().find_map(|l| l.trim().strip_prefix('[').map(|h| h.trim_matches(['[', ']'])));
+    let key = last.split_once('=').map(|(k, _)| k.trim().trim_matches('"').to_owned());
+    key.into_iter().chain(header.map(str::to_owned)).collect()
 }
 
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
