@@ -152,3 +152,15 @@ fn regress_a_landing_that_cannot_be_flown_is_refused_with_every_problem() {
     }
     assert!(s.validate().is_ok());
 }
+
+#[test]
+fn regress_the_wind_presets_come_down_on_the_mount_and_report_what_the_wind_left() {
+    // Into 5 m/s the UAV covers the flare at 13 m/s over the track: it sinks at about 13/18 of
+    // the 0.3 m/s asked (0.211). Across 3 m/s from 5 m off the line the localiser brings its
+    // track within the 8 cm window, but not onto the line: the summary says how far (4.5 cm).
+    let head = support::run("landing-headwind", &[]).touchdown.expect("a touchdown");
+    assert!(head.on_mount && (head.relative_sink_m_s / (0.3 * 13.0 / 18.0) - 1.0).abs() < 0.05, "{head:?}");
+    assert!((head.cart_speed_m_s - 13.0).abs() < 0.5, "the cart meets the UAV at its ground speed: {head:?}");
+    let cross = support::run("landing-crosswind", &[]).touchdown.expect("a touchdown");
+    assert!(cross.on_mount && cross.across_m.abs() > 0.01 && cross.across_m.abs() < 0.08, "{cross:?}");
+}

@@ -59,6 +59,14 @@ pub const PRESETS: &[Preset] = &[
         "beyond the paper: the UAV's approach under its autopilot to the cart that tracks it, calm air, to the touchdown"
     ),
     preset!(
+        "landing-headwind",
+        "beyond the paper: landing-calm into a 5 m/s headwind, to the touchdown"
+    ),
+    preset!(
+        "landing-crosswind",
+        "beyond the paper: landing-calm in a 3 m/s crosswind from 5 m off the line: the lateral offset at the touchdown"
+    ),
+    preset!(
         "mc-takeoff-dispersions",
         "Monte Carlo of the calm takeoff: mass, CoM, incidence, thrust, height, wind scatter"
     ),
