@@ -3,7 +3,8 @@
 
 use maglaunch::launch::{Event, RunResult};
 use maglaunch::models::autopilot::Approach;
-use maglaunch::scenario::Scenario;
+
+mod support;
 
 /// A free flight 400 m before the aim point, on the 4 deg glide path at 18 m/s, 10 m right of
 /// the centre line, near the level trim (elevator, throttle) of `reference/jsbsim-autopilot`.
@@ -31,15 +32,12 @@ atol = 1e-10
 "#;
 
 fn fly(set: &[&str]) -> RunResult {
-    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    let s = Scenario::from_toml(APPROACH, "approach", &set, None).expect("the scenario loads");
-    s.build().expect("it builds").run().expect("it runs")
+    support::run_text(APPROACH, "approach", set)
 }
 
 /// The approach as the scenario builds it.
 fn approach_of(set: &[&str]) -> Approach {
-    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    let sim = Scenario::from_toml(APPROACH, "approach", &set, None).unwrap().build().unwrap();
+    let sim = support::scenario_text(APPROACH, "approach", set).build().unwrap();
     let maglaunch::launch::Plan::FreeFlight(f) = &sim.plan else { panic!("a free flight") };
     f.control.and_then(|c| c.autopilot.approach).expect("an approach")
 }
@@ -121,31 +119,22 @@ fn analytic_the_flare_is_a_path_over_the_track_so_its_sink_rate_follows_the_grou
 #[test]
 fn regress_an_approach_that_cannot_be_flown_is_refused_with_every_problem() {
     // A 30 deg glide path beside an altitude hold and a heading hold, and no airspeed loop.
-    let set: Vec<String> = [
+    let set = [
         "uav.autopilot.approach.glide_deg=30.0",
         "uav.autopilot.altitude_m=20.0",
         "uav.autopilot.heading={heading_deg = 0.0, kp = 1.0, max_roll_deg = 20.0}",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let s = Scenario::from_toml(APPROACH, "approach", &set, None).unwrap();
-    let e = s.validate().expect_err("refused").to_string();
+    ];
+    let e = support::scenario_text(APPROACH, "approach", &set).validate().expect_err("refused").to_string();
     for field in ["uav.autopilot.approach.glide_deg", "uav.autopilot.altitude_m", "uav.autopilot.heading"] {
         assert!(e.contains(field), "{field} not named in: {e}");
     }
     // A flare that ends steeper than its path: 1.5 m/s at 18 m/s against tan 4 deg = 0.070.
-    let steep = Scenario::from_toml(
-        APPROACH,
-        "approach",
-        &["uav.autopilot.approach.touchdown_sink_m_s=1.5".to_string()],
-        None,
-    )
-    .unwrap();
+    let steep =
+        support::scenario_text(APPROACH, "approach", &["uav.autopilot.approach.touchdown_sink_m_s=1.5"]);
     let e = steep.validate().expect_err("refused").to_string();
     assert!(e.contains("uav.autopilot.approach.touchdown_sink_m_s") && e.contains("1.2587"), "{e}");
     // No airspeed loop: the flare has no design speed.
     let unpaced = APPROACH.replace("airspeed_m_s = 18.0\n", "");
-    let e = Scenario::from_toml(&unpaced, "approach", &[], None).unwrap().validate().expect_err("refused");
+    let e = support::scenario_text(&unpaced, "approach", &[]).validate().expect_err("refused");
     assert!(e.to_string().contains("uav.autopilot.airspeed_m_s"), "{e}");
 }

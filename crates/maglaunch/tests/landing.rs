@@ -131,16 +131,15 @@ fn regress_a_motor_too_weak_to_catch_up_misses_the_uav() {
 #[test]
 fn regress_a_landing_that_cannot_be_flown_is_refused_with_every_problem() {
     let s = support::scenario("landing-calm", &[]);
-    let set: Vec<String> = [
-        "motor.thrust_profile=[{until_s = 1.0, thrust_n = 5.0}]",
-        "uav.separation.dwell_s=0.1",
-        "landing.tracking.integral_rate_per_s=10.0",
-        "landing.window_along_m=-1.0",
-    ]
-    .iter()
-    .map(|x| x.to_string())
-    .collect();
-    let bad = maglaunch::scenario::Scenario::load("landing-calm", &set).unwrap();
+    let bad = support::scenario(
+        "landing-calm",
+        &[
+            "motor.thrust_profile=[{until_s = 1.0, thrust_n = 5.0}]",
+            "uav.separation.dwell_s=0.1",
+            "landing.tracking.integral_rate_per_s=10.0",
+            "landing.window_along_m=-1.0",
+        ],
+    );
     let e = bad.validate().expect_err("refused").to_string();
     for field in [
         "motor.thrust_profile",

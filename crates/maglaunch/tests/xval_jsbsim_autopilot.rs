@@ -7,7 +7,8 @@
 //! its swing (max - min over the 20 s) at every row.
 
 use maglaunch::launch::RunResult;
-use maglaunch::scenario::Scenario;
+
+mod support;
 
 /// A row: time and the compared channels.
 type Row = (f64, [f64; 3]);
@@ -54,9 +55,7 @@ fn jsbsim_rows(csv: &str) -> Vec<Row> {
 }
 
 fn fly(case: &Case, set: &[&str]) -> RunResult {
-    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    let s = Scenario::from_toml(case.scenario, case.name, &set, None).expect("the scenario loads");
-    s.build().expect("it builds").run().expect("it runs")
+    support::run_text(case.scenario, case.name, set)
 }
 
 /// maglaunch's rows in the reference's channels.

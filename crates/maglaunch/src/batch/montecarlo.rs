@@ -203,15 +203,16 @@ fn draw_of(base: &Base, path: &ParamPath, d: &DistributionConfig) -> Result<Draw
     let finite = |x: f64| x.is_finite();
     match d {
         DistributionConfig::Normal(NormalConfig { mean, sd, lo, hi }) => {
+            let scenario_mean = mean.is_none().then(|| base.number_at(path));
+            let mean = mean.or(scenario_mean.flatten());
             // A mean from the scenario is part of what is refused: name its field and value.
-            let written = match mean {
-                Some(_) => as_written(d),
-                None => {
-                    let at = base.number_at(path).map_or("not a number".to_owned(), |v| v.to_string());
+            let written = || match scenario_mean {
+                Some(at) => {
+                    let at = at.map_or("not a number".to_owned(), |v| v.to_string());
                     format!("{} about the scenario's {path} = {at}", as_written(d))
                 }
+                None => as_written(d),
             };
-            let mean = mean.or_else(|| base.number_at(path));
             let Some(mean) = mean.filter(|m| finite(*m)) else {
                 return Err((
                     as_written(d),
@@ -224,11 +225,11 @@ fn draw_of(base: &Base, path: &ParamPath, d: &DistributionConfig) -> Result<Draw
             let reachable = lo < hi && overlap >= 0.1 * sd;
             if !(finite(*sd) && *sd > 0.0) || lo.is_nan() || hi.is_nan() || !reachable {
                 return Err((
-                    written,
+                    written(),
                     "a normal with finite sd > 0; truncated, lo < hi keeping 0.1 sd or more of mean +- 3 sd",
                 ));
             }
-            let dist = Normal::new(mean, *sd).map_err(|_| (written, "a valid normal"))?;
+            let dist = Normal::new(mean, *sd).map_err(|_| (written(), "a valid normal"))?;
             Ok(Draw::Normal { dist, lo, hi })
         }
         DistributionConfig::Uniform(UniformConfig { lo, hi }) => {

@@ -213,17 +213,20 @@ impl<'a, const NC: usize> ApproachPhase<'a, NC> {
     }
 }
 
-/// The initial state of an approach: the cart's `cart0` and the UAV's start, its actuators at
-/// their trims and its integrals at zero, the tracking integral at zero.
-pub(crate) fn approach_start<const NC: usize, const N: usize>(landing: &Landing, cart0: &[f64]) -> [f64; N] {
+/// The initial state of an approach: the cart's from its body state `cart0` (its models' own
+/// states at zero), the UAV's start (its actuators at their trims, its integrals at zero), the
+/// tracking integral at zero.
+pub(crate) fn approach_start<const NC: usize, const N: usize>(
+    landing: &Landing,
+    cart0: &[f64; BODY_STATE_LEN],
+) -> [f64; N] {
     let mut y = [0.0; N];
-    y[..CART_BODY].copy_from_slice(&cart0[..CART_BODY]);
+    let cart: [f64; NC] = landing.cart.initial_state(cart0);
     let uav: [f64; UAV_STATES] = landing.uav.initial_state(&landing.uav_start);
+    y[..NC].copy_from_slice(&cart);
     y[NC..NC + UAV_STATES].copy_from_slice(&uav);
     y
 }
-
-const CART_BODY: usize = super::CART_STATE_LEN;
 
 impl<const NC: usize, const N: usize> OdeSystem<N> for ApproachPhase<'_, NC> {
     fn rhs(&self, t_s: f64, y: &[f64; N], dydt: &mut [f64; N]) {

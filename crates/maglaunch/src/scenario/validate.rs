@@ -560,31 +560,7 @@ fn check_autopilot(c: &mut Checker, a: &AutopilotConfig, powered: bool) {
 /// `[landing]`: its ranges, the UAV and approach it flies, the motor the tracking law drives
 /// (a thrust lag, no profile), and no takeoff settings that a landing would leave unused.
 fn check_landing(c: &mut Checker, cfg: &ScenarioConfig, l: &LandingConfig) {
-    let s = &l.uav_start;
-    c.within("landing.uav_start.x_m", s.x_m, -1e5, 1e5, "finite and within +-1e5 m");
-    c.within("landing.uav_start.y_m", s.y_m, -1e4, 1e4, "finite and within +-1e4 m");
-    c.positive_up_to("landing.uav_start.height_m", s.height_m, 1e4, "m");
-    for (k, v) in s.velocity_m_s.iter().enumerate() {
-        c.within(
-            &format!("landing.uav_start.velocity_m_s[{k}]"),
-            *v,
-            -1e3,
-            1e3,
-            "finite and within +-1000 m/s",
-        );
-    }
-    for (name, v) in [("roll_deg", s.roll_deg), ("pitch_deg", s.pitch_deg), ("yaw_deg", s.yaw_deg)] {
-        c.within(&format!("landing.uav_start.{name}"), v, -180.0, 180.0, "finite and in [-180, 180] deg");
-    }
-    for (k, v) in s.rates_deg_s.iter().enumerate() {
-        c.within(
-            &format!("landing.uav_start.rates_deg_s[{k}]"),
-            *v,
-            -1e4,
-            1e4,
-            "finite and within +-1e4 deg/s",
-        );
-    }
+    check_start(c, "landing.uav_start", &l.uav_start);
     let t = &l.tracking;
     c.positive_up_to("landing.tracking.natural_frequency_rad_s", t.natural_frequency_rad_s, 100.0, "rad/s");
     c.within("landing.tracking.damping_ratio", t.damping_ratio, 0.0, 10.0, "finite and in [0, 10]");
@@ -751,19 +727,24 @@ impl FreeFlightConfig {
     }
 }
 
+/// A UAV's start in the air (`[free_flight]`, `[landing] uav_start`), at `table`.
+fn check_start(c: &mut Checker, table: &str, s: &FreeFlightStart) {
+    let at = |k: &str| format!("{table}.{k}");
+    c.within(&at("x_m"), s.x_m, -1e6, 1e6, "finite and within +-1e6 m");
+    c.within(&at("y_m"), s.y_m, -1e6, 1e6, "finite and within +-1e6 m");
+    c.within(&at("height_m"), s.height_m, f64::MIN_POSITIVE, 11_000.0, "finite, > 0 and <= 11000 m");
+    for (k, v) in s.velocity_m_s.iter().enumerate() {
+        c.within(&at(&format!("velocity_m_s[{k}]")), *v, -300.0, 300.0, "finite and within +-300 m/s");
+    }
+    c.within(&at("roll_deg"), s.roll_deg, -180.0, 180.0, "finite and in [-180, 180] deg");
+    check_motion_start(c, table, [s.pitch_deg, s.yaw_deg], &[0.0; 3], &s.rates_deg_s);
+}
+
 /// Every problem of a free-flight scenario.
 fn check_free_flight(f: &FreeFlightConfig) -> Result<(), ValidationError> {
     let mut c = Checker::default();
     check_name(&mut c, &f.name);
-    let s = &f.free_flight;
-    c.within("free_flight.x_m", s.x_m, -1e6, 1e6, "finite and within +-1e6 m");
-    c.within("free_flight.y_m", s.y_m, -1e6, 1e6, "finite and within +-1e6 m");
-    c.within("free_flight.height_m", s.height_m, f64::MIN_POSITIVE, 11_000.0, "finite, > 0 and <= 11000 m");
-    for (k, v) in s.velocity_m_s.iter().enumerate() {
-        c.within(&format!("free_flight.velocity_m_s[{k}]"), *v, -300.0, 300.0, "finite and within +-300 m/s");
-    }
-    c.within("free_flight.roll_deg", s.roll_deg, -180.0, 180.0, "finite and in [-180, 180] deg");
-    check_motion_start(&mut c, "free_flight", [s.pitch_deg, s.yaw_deg], &[0.0; 3], &s.rates_deg_s);
+    check_start(&mut c, "free_flight", &f.free_flight);
     check_uav(&mut c, &f.uav);
     if f.uav.climb_out != ClimbOutConfig::default() {
         c.check(

@@ -7,8 +7,24 @@ use maglaunch::scenario::Scenario;
 
 /// The preset (or scenario file) with the `--set` style assignments `set`, loaded.
 pub fn scenario(preset: &str, set: &[&str]) -> Scenario {
-    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let set = owned(set);
     Scenario::load(preset, &set).unwrap_or_else(|e| panic!("{preset} {set:?}: {e}"))
+}
+
+/// Scenario TOML `text` (its origin named `name`) with `set` applied, loaded.
+pub fn scenario_text(text: &str, name: &str, set: &[&str]) -> Scenario {
+    let set = owned(set);
+    Scenario::from_toml(text, name, &set, None).unwrap_or_else(|e| panic!("{name} {set:?}: {e}"))
+}
+
+/// [`scenario_text`], built and run to its end.
+pub fn run_text(text: &str, name: &str, set: &[&str]) -> RunResult {
+    let s = scenario_text(text, name, set);
+    s.build().unwrap_or_else(|e| panic!("{name}: {e}")).run().unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+fn owned(set: &[&str]) -> Vec<String> {
+    set.iter().map(|s| s.to_string()).collect()
 }
 
 /// The preset with `set` applied, built and run to its end.
