@@ -139,6 +139,9 @@ fn print_summary(run: &RunResult) {
             t.cart_speed_m_s
         );
     }
+    if let Some(l) = &run.landing {
+        print_landing(l);
+    }
     if let Some(u) = UavMetrics::of(run) {
         println!(
             "  UAV: height {:.2}..{:.2} m, airspeed {:.2}..{:.2} m/s, max load factor {:.2}, final flight path {:.4} rad",
@@ -177,4 +180,32 @@ fn print_summary(run: &RunResult) {
             w.phase, w.steps_rejected, w.steps_accepted
         );
     }
+}
+
+/// A landing's capture, loads, gaps and stop, as the run's lines say them.
+fn print_landing(l: &maglaunch::launch::touchdown::LandingReport) {
+    let at = |t: Option<f64>, what: &str| t.map_or(format!("not {what}"), |t| format!("{what} at {t:.4} s"));
+    println!(
+        "  landing: {}, {}; stopping distance {}; {:.1} m of track left",
+        at(l.captured_t_s, "captured"),
+        at(l.stopped_t_s, "stopped"),
+        l.stopping_distance_m.map_or("-".to_owned(), |d| format!("{d:.2} m")),
+        l.track_left_m
+    );
+    let cradle = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.1} N"));
+    println!(
+        "    loads on the UAV: pads {:.1} N (friction {:.1} N), cradle {}, braking {}; peak {:.1} N of {:.1} N allowed",
+        l.peak_pad_load_n,
+        l.peak_pad_friction_n,
+        cradle(l.peak_cradle_load_n),
+        cradle(l.peak_braking_load_n),
+        l.peak_interface_load_n,
+        l.max_interface_load_n
+    );
+    println!(
+        "    least gap {:.3} mm at support {} (at the touchdown {:.3} mm)",
+        l.least_gap_m * 1e3,
+        l.least_gap_support,
+        l.gap_at_touchdown_m * 1e3
+    );
 }

@@ -25,7 +25,16 @@
 //! Landing (`launch::landing`): `cart_tracking` (the UAV within the start distance behind
 //! the mount point, rising) hands over to the approach phase whose motor tracks the UAV;
 //! `touchdown` (the UAV's CoM down at the mount point's height, falling) ends the approach;
-//! one outside the mount's window is recorded as `missed_capture`, a failure.
+//! one outside the mount's window is recorded as `missed_capture`, a failure. On the pads:
+//! `captured` (the latch's window met, falling) hands over to the captured braking phase,
+//! which `stopped` (the cart's speed down to [`STOPPED_SPEED_M_S`], falling) ends: the
+//! landing's success. Failures on the pads: `bounce` (the UAV risen the bounce clearance above
+//! them), `missed_capture` (it slid out of the mount's window, or the latch's window was not
+//! met within its time), both terminal, and `hard_landing` (the pads' or the cradle's force on
+//! the UAV above its limit), recorded once and failing the run without stopping it (the
+//! summary's peak loads then say by how much). `pad_load_peak` and `least_gap` are rows
+//! only, at the local maxima of the pads' force and the minima of each support's gap, so that
+//! the peaks a report reads from the rows are the integrator's, not the output grid's.
 //!
 //! [`Event::meaning`] is the one place that says what an event means; the run loop and the
 //! status use it for every run kind, so the same event has the same consequence whether the
@@ -144,7 +153,23 @@ pub enum Event {
     Touchdown,
     /// A landing's UAV came down to the mount's height outside its window: it missed the cart.
     MissedCapture,
+    /// The latch closed on the UAV: cart and UAV are one assembly.
+    Captured,
+    /// The captured assembly stands still.
+    Stopped,
+    /// The UAV rose off the pads after the touchdown.
+    Bounce,
+    /// The pads or the cradle pressed the UAV harder than its limit.
+    HardLanding,
+    /// A local maximum of the pads' force (a row only).
+    PadLoadPeak,
+    /// A local minimum of support `support`'s gap (a row only).
+    LeastGap { support: usize },
 }
+
+/// The cart's speed (m/s) at which a captured assembly counts as stopped: a fifth of the
+/// brake's band, where the brake's force has fallen to a fifth.
+pub const STOPPED_SPEED_M_S: f64 = 0.01;
 
 /// What an event means for the run, when it stops a phase.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -155,8 +180,10 @@ pub enum Meaning {
     ModelLimit,
     /// The run goes on in its next phase.
     Handover,
-    /// Recorded only.
+    /// Recorded only (a terminal one ends the run without failing it: a landing's `stopped`).
     Info,
+    /// A row at an extremum a report reads; not recorded as an event.
+    Extremum,
 }
 
 impl Event {
@@ -180,6 +207,12 @@ impl Event {
             Event::CartTracking => "cart_tracking",
             Event::Touchdown => "touchdown",
             Event::MissedCapture => "missed_capture",
+            Event::Captured => "captured",
+            Event::Stopped => "stopped",
+            Event::Bounce => "bounce",
+            Event::HardLanding => "hard_landing",
+            Event::PadLoadPeak => "pad_load_peak",
+            Event::LeastGap { .. } => "least_gap",
         }
     }
 
@@ -203,7 +236,8 @@ impl Event {
             Event::RailContact { support }
             | Event::LiftOff { support }
             | Event::Derail { support }
-            | Event::FieldRange { support } => Some(support),
+            | Event::FieldRange { support }
+            | Event::LeastGap { support } => Some(support),
             _ => None,
         }
     }
@@ -226,23 +260,34 @@ impl Event {
             | Event::TrackEnd
             | Event::GroundContact
             | Event::ClimbOutFailed { .. }
-            | Event::MissedCapture => Meaning::Failure,
+            | Event::MissedCapture
+            | Event::Bounce
+            | Event::HardLanding => Meaning::Failure,
             Event::FieldRange { .. } => Meaning::ModelLimit,
             Event::Separation { .. }
             | Event::ReleaseArmed
             | Event::ReleaseDisarmed
             | Event::CartTracking
-            | Event::Touchdown => Meaning::Handover,
+            | Event::Touchdown
+            | Event::Captured => Meaning::Handover,
             Event::ThrustChange
             | Event::Stall
             | Event::AutopilotEngaged
             | Event::AutopilotMode { .. }
-            | Event::ClimbOutComplete => Meaning::Info,
+            | Event::ClimbOutComplete
+            | Event::Stopped => Meaning::Info,
+            Event::PadLoadPeak | Event::LeastGap { .. } => Meaning::Extremum,
         }
     }
 
+    /// A failure that fails the run when it is recorded, though it stops no phase (a
+    /// climb-out's verdict, a hard landing).
+    pub fn fails_when_recorded(self) -> bool {
+        matches!(self, Event::ClimbOutFailed { .. } | Event::HardLanding)
+    }
+
     /// One event of each kind (support 0, the lift rule): every name the summary can hold.
-    pub const KINDS: [Event; 18] = [
+    pub const KINDS: [Event; 24] = [
         Event::RailContact { support: 0 },
         Event::LiftOff { support: 0 },
         Event::Derail { support: 0 },
@@ -261,6 +306,12 @@ impl Event {
         Event::CartTracking,
         Event::Touchdown,
         Event::MissedCapture,
+        Event::Captured,
+        Event::Stopped,
+        Event::Bounce,
+        Event::HardLanding,
+        Event::PadLoadPeak,
+        Event::LeastGap { support: 0 },
     ];
 
     /// What the event named `name` (as `summary.json` writes it) means; `None` for a name no
@@ -285,6 +336,10 @@ impl Event {
                 | Event::CartTracking
                 | Event::Touchdown
                 | Event::MissedCapture
+                | Event::Captured
+                | Event::Bounce
+                | Event::HardLanding
+                | Event::PadLoadPeak
         )
     }
 }

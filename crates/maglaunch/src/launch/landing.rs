@@ -26,17 +26,19 @@
 //! constant drag (without the integral the drag would leave `F / (m_c wn^2)`: 2.5 m for the
 //! calm preset's 6.9 N at 18 m/s).
 //!
-//! **Touchdown**: the UAV's CoM descends to the mount point's height (the event `touchdown`,
+//! **Touchdown**: the UAV's CoM descends to the mount point's height, measured along the
+//! mount's normal (the cart's body z: where the pads begin to compress; the event `touchdown`,
 //! falling). Within the mount's window along and across the track it is a touchdown; outside
-//! it the UAV has missed the cart (`missed_capture`, a failure). The run ends there for now:
-//! the pads' contact, the capture latch and the braking are issue 27's next part. The
-//! summary's `touchdown` block gives the relative state: offsets, the relative speeds along,
-//! across and down, the UAV's attitude against the mount's.
+//! it the UAV has missed the cart (`missed_capture`, a failure). The summary's `touchdown`
+//! block gives the relative state: offsets, the relative speeds along, across and down, the
+//! UAV's attitude against the mount's. The pads' contact, the latch and the braking that
+//! follow are [`touchdown`](super::touchdown)'s phases.
 //!
 //! Frames: track frame T (x along the track, y right, z down); heights are up (`-z`). Units SI.
 //! WARNING: the tracking law senses the UAV's state ideally (no measurement delay or noise);
 //! the motor's force limit is symmetric and independent of speed.
 
+use super::assembly::Assembly;
 use super::dynamics::CartDynamics;
 use super::error::RunError;
 use super::events::Event;
@@ -44,6 +46,7 @@ use super::free_flight::{FreeFlight, CONTROLLED_STATE_LEN};
 use super::phase::{Phase, PhaseKind, Recorder};
 use crate::body::{BodyState, BODY_STATE_LEN};
 use crate::frames::EulerAngles;
+use crate::models::mount_pads::MountPads;
 use maglaunch_ode::{Direction, EventSpec, OdeSystem};
 use nalgebra::Vector3;
 
@@ -75,7 +78,20 @@ pub struct LandingMount {
     pub window_across_m: f64,
 }
 
-/// A landing template: the approach phases are made from it.
+/// When the latch closes on a UAV on the pads (besides the mount's window along and across).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CaptureWindow {
+    /// The UAV's speed over the mount in the mount's plane.
+    pub max_speed_m_s: f64,
+    /// Its speed toward the pads.
+    pub max_sink_m_s: f64,
+    /// Its pitch and roll against the mount's.
+    pub max_attitude_rad: f64,
+    /// After the touchdown: a window not met by then is a missed capture.
+    pub within_s: f64,
+}
+
+/// A landing template: the approach, contact and captured phases are made from it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Landing {
     /// The cart, its motor with a thrust lag (the tracking law drives it).
@@ -86,6 +102,17 @@ pub struct Landing {
     pub uav_start: [f64; BODY_STATE_LEN],
     pub mount: LandingMount,
     pub tracking: CartTracking,
+    /// The mount's pads (the contact phase).
+    pub pads: MountPads,
+    pub capture: CaptureWindow,
+    /// The largest force of the pads or the cradle on the UAV (above it: `hard_landing`).
+    pub max_interface_load_n: f64,
+    /// The UAV this far above the pads after the touchdown has bounced.
+    pub bounce_clearance_m: f64,
+    /// The motor's braking force after the capture.
+    pub brake_thrust_n: f64,
+    /// Cart and UAV as one body after the capture (the takeoff's attached assembly).
+    pub assembly: Assembly,
 }
 
 /// The touchdown, as `summary.json` reports it.
@@ -113,7 +140,7 @@ pub struct TouchdownReport {
 }
 
 /// The mount point's track position and velocity at the cart state `y`.
-fn mount_point(mount_b_m: &Vector3<f64>, y: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
+pub(crate) fn mount_point(mount_b_m: &Vector3<f64>, y: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
     let s = BodyState::from_slice(y);
     let rot = s.attitude.to_rotation_matrix();
     let arm = rot * mount_b_m;
@@ -122,14 +149,14 @@ fn mount_point(mount_b_m: &Vector3<f64>, y: &[f64]) -> (Vector3<f64>, Vector3<f6
 }
 
 /// The UAV's CoM position and velocity, track frame, at its state `y`.
-fn uav_point(y: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
+pub(crate) fn uav_point(y: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
     let s = BodyState::from_slice(y);
     (s.position_t_m, s.attitude * s.velocity_b_m_s)
 }
 
 impl Landing {
     /// The motor's lag: its time constant and its state's index in the cart's states.
-    fn lag(&self) -> (f64, usize) {
+    pub(crate) fn lag(&self) -> (f64, usize) {
         let lag = self.cart.models.motor.lag.expect("validation asks a landing's motor for a thrust lag");
         (lag.time_constant_s, super::CART_STATE_LEN + lag.state_index)
     }
@@ -208,8 +235,8 @@ impl<'a, const NC: usize> ApproachPhase<'a, NC> {
 
     /// The phase's state split into the cart's and the UAV's (the tracking integral is last).
     fn split<const N: usize>(y: &[f64; N]) -> ([f64; NC], [f64; UAV_STATES]) {
-        let (c, u) = y.split_at(NC);
-        (c.try_into().expect("NC cart states"), u[..UAV_STATES].try_into().expect("21 UAV states"))
+        let (c, u, _) = split_joined::<NC, N>(y);
+        (c, u)
     }
 }
 
@@ -228,20 +255,57 @@ pub(crate) fn approach_start<const NC: usize, const N: usize>(
     y
 }
 
+impl Landing {
+    /// The two bodies' derivatives apart, each under its own forces, into `dc` and `du`, and
+    /// the tracking integral's rate (the motor's lag follows the tracking law, zero before it
+    /// starts, not the profile).
+    pub(crate) fn apart_rhs<const NC: usize>(
+        &self,
+        tracking: bool,
+        t_s: f64,
+        (yc, yu, integral): (&[f64; NC], &[f64; UAV_STATES], f64),
+        (dc, du): (&mut [f64; NC], &mut [f64; UAV_STATES]),
+    ) -> f64 {
+        self.cart.rhs_slice(t_s, yc, dc);
+        <FreeFlight as OdeSystem<UAV_STATES>>::rhs(&self.uav, t_s, yu, du);
+        let (tau_s, lag) = self.lag();
+        let (commanded_n, integral_rate) =
+            if tracking { self.tracking_law(yc, yu, integral) } else { (0.0, 0.0) };
+        dc[lag] = (commanded_n - yc[lag]) / tau_s;
+        integral_rate
+    }
+}
+
+/// The joined state `y` split into the cart's, the UAV's and the tracking integral.
+pub(crate) fn split_joined<const NC: usize, const N: usize>(
+    y: &[f64; N],
+) -> ([f64; NC], [f64; UAV_STATES], f64) {
+    let (c, u) = y.split_at(NC);
+    (
+        c.try_into().expect("NC cart states"),
+        u[..UAV_STATES].try_into().expect("21 UAV states"),
+        y[NC + UAV_STATES],
+    )
+}
+
+/// Writes the two bodies' derivatives and the integral's rate into the joined `dydt`.
+pub(crate) fn join_derivative<const NC: usize, const N: usize>(
+    dc: &[f64; NC],
+    du: &[f64; UAV_STATES],
+    integral_rate: f64,
+    dydt: &mut [f64; N],
+) {
+    dydt[..NC].copy_from_slice(dc);
+    dydt[NC..NC + UAV_STATES].copy_from_slice(du);
+    dydt[NC + UAV_STATES] = integral_rate;
+}
+
 impl<const NC: usize, const N: usize> OdeSystem<N> for ApproachPhase<'_, NC> {
     fn rhs(&self, t_s: f64, y: &[f64; N], dydt: &mut [f64; N]) {
-        let (yc, yu) = Self::split(y);
+        let (yc, yu, integral) = split_joined::<NC, N>(y);
         let (mut dc, mut du) = ([0.0; NC], [0.0; UAV_STATES]);
-        self.landing.cart.rhs_slice(t_s, &yc, &mut dc);
-        <FreeFlight as OdeSystem<UAV_STATES>>::rhs(&self.landing.uav, t_s, &yu, &mut du);
-        // The motor's lag follows the tracking law (zero before it starts), not the profile.
-        let (tau_s, lag) = self.landing.lag();
-        let (commanded_n, integral_rate) =
-            if self.tracking { self.landing.tracking_law(&yc, &yu, y[NC + UAV_STATES]) } else { (0.0, 0.0) };
-        dc[lag] = (commanded_n - yc[lag]) / tau_s;
-        dydt[..NC].copy_from_slice(&dc);
-        dydt[NC..NC + UAV_STATES].copy_from_slice(&du);
-        dydt[NC + UAV_STATES] = integral_rate;
+        let rate = self.landing.apart_rhs(self.tracking, t_s, (&yc, &yu, integral), (&mut dc, &mut du));
+        join_derivative(&dc, &du, rate, dydt);
     }
 
     fn events(&self) -> &[EventSpec] {
@@ -264,8 +328,10 @@ impl<const NC: usize, const N: usize> OdeSystem<N> for ApproachPhase<'_, NC> {
             out[k] = p_u.x - (p_m.x - self.landing.tracking.start_behind_m);
             k += 1;
         }
-        // Heights up: the UAV's CoM above the mount point.
-        out[k] = p_m.z - p_u.z;
+        // The UAV's CoM above the mount point along the mount's normal (the cart's body z):
+        // the pads' compression, negated, so that the contact starts at none.
+        let normal_t = BodyState::from_slice(&yc).attitude * Vector3::z();
+        out[k] = -(p_u - p_m).dot(&normal_t);
     }
 }
 

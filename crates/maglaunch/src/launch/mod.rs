@@ -10,6 +10,7 @@
 //! `run` ([`Simulation`], its [`Plan`], [`RunResult`]);
 //! `metrics` (one run's metrics, for the summary and the batch alike).
 
+pub mod assembly;
 mod dynamics;
 mod error;
 mod events;
@@ -22,7 +23,9 @@ mod rows;
 mod run;
 mod sampler;
 pub mod takeoff;
+pub mod touchdown;
 
+pub use assembly::Assembly;
 pub use dynamics::{BuiltCartModels, CartDynamics, CartModels, ModelSections, CART_STATE_LEN};
 pub use error::RunError;
 pub use events::{Event, EventRecord, Meaning, SeparationReason};

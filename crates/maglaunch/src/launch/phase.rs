@@ -46,6 +46,10 @@ pub enum PhaseKind {
     UavAlone,
     /// A landing's approach: the cart and the UAV apart, the cart's motor tracking the UAV.
     Approach,
+    /// A landing's UAV on the mount's pads, before the latch closes.
+    Contact,
+    /// A landing's captured assembly, braked to a stop.
+    Captured,
 }
 
 /// One phase of a finished run, as the summary lists it.
@@ -270,6 +274,11 @@ pub(crate) trait Phase<const N: usize>: OdeSystem<N> {
     fn timed_stop(&self) -> Option<(f64, Event)> {
         None
     }
+    /// The largest step this phase allows (below the solver's), where its own dynamics are
+    /// faster than its start shows (the pads' contact starts with no force).
+    fn max_step_s(&self) -> Option<f64> {
+        None
+    }
     /// Events of one group are decided once: after the first of them is recorded, the others
     /// are no longer watched in this phase (no row, no record). `None`: not in a group.
     fn once_group(&self, _event: Event) -> Option<u8> {
@@ -378,7 +387,8 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
     let timed_times = timed.iter().chain(&timed_stop).map(|(t, _)| *t);
     let tstops =
         thrust_switches.iter().chain(&inputs).copied().chain(timed_times).filter(|&t| t > t0_s).collect();
-    let mut opts = Options::<N>::new(s.method, s.rtol, s.atol).max_step(s.max_step_s).tstops(tstops);
+    let max_step_s = phase.max_step_s().map_or(s.max_step_s, |h| h.min(s.max_step_s));
+    let mut opts = Options::<N>::new(s.method, s.rtol, s.atol).max_step(max_step_s).tstops(tstops);
     opts.max_steps = s.max_steps;
     let rows = (span.output_rate_hz, span.rows);
     let mut stepper = SampledStepper::starting_at(phase, opts, (t0_s, y0), span.t_end_s, rows, also_at_s)?;
@@ -417,7 +427,10 @@ pub(crate) fn run_phase<P: Phase<N>, const N: usize>(
         let mut decided = Vec::new();
         for hit in stepper.hits().iter().filter(|h| !h.terminal) {
             let event = phase.event(hit.index);
-            if phase.once_group(event).is_some_and(|g| decided_groups.contains(&g)) {
+            // An extremum has its row (the stepper's), and no record.
+            if event.meaning() == Meaning::Extremum
+                || phase.once_group(event).is_some_and(|g| decided_groups.contains(&g))
+            {
                 continue;
             }
             rec.event(event, hit.t_s);

@@ -18,6 +18,7 @@ use super::progress::StepProgress;
 use super::rows::{Observation, RowBuffers, UavRow};
 use super::sampler::RowInterpolation;
 use super::takeoff::{SeparatedCart, Separation, Takeoff};
+use super::touchdown::{captured_start, CapturedPhase, ContactPhase, LandingReport};
 use crate::body::BODY_STATE_LEN;
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
 use serde::ser::SerializeStruct;
@@ -117,6 +118,8 @@ pub struct RunResult {
     pub climb_out: Option<ClimbOutReport>,
     /// A landing's touchdown (none if the UAV never came down to the mount's height).
     pub touchdown: Option<TouchdownReport>,
+    /// What followed a landing's touchdown on the mount: capture, loads, gaps, the stop.
+    pub landing: Option<LandingReport>,
 }
 
 impl RunResult {
@@ -168,15 +171,14 @@ fn applied_thrust(motor: &Motor, cart: &[Observation]) -> ThrustProfile {
 }
 
 /// The status of a run from its phases and events: failed at the earliest failure event that
-/// stopped a phase or failed the climb-out, else completed (another non-terminal event, such
+/// stopped a phase or fails when recorded (a climb-out's verdict, a hard landing), else completed (another non-terminal event, such
 /// as a penalty-model rail contact, is recorded but fails nothing).
 pub fn status_of(phases: &[PhaseRecord], events: &[EventRecord]) -> RunStatus {
     let stopped = phases.iter().filter_map(|p| p.ended_by.map(|e| (e, p.end_s)));
-    let climb_out =
-        events.iter().filter(|e| matches!(e.event, Event::ClimbOutFailed { .. })).map(|e| (e.event, e.t_s));
+    let recorded = events.iter().filter(|e| e.event.fails_when_recorded()).map(|e| (e.event, e.t_s));
     stopped
         .filter(|(e, _)| e.meaning() == Meaning::Failure)
-        .chain(climb_out)
+        .chain(recorded)
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(RunStatus::Completed, |(event, t_s)| RunStatus::Failed { event, t_s })
 }
@@ -350,7 +352,7 @@ impl Simulation {
             Plan::Takeoff(_) | Plan::Landing(_) => (true, true),
         };
         let mut rec = Recorder::with_room(&span, 0.0, (cart_rows, uav_rows), rows, progress);
-        let mut touchdown = None;
+        let (mut touchdown, mut landing) = (None, None);
         let (thrust_profile, separation) = match &self.plan {
             Plan::Cart(cart) => {
                 match cart.state_len() {
@@ -376,7 +378,7 @@ impl Simulation {
                 n => return Err(unsupported_len(n)),
             },
             Plan::Landing(l) => {
-                touchdown = match l.cart.state_len() {
+                (touchdown, landing) = match l.cart.state_len() {
                     14 => self.run_landing::<14, 36>(l, &span, &mut rec)?,
                     15 => self.run_landing::<15, 37>(l, &span, &mut rec)?,
                     16 => self.run_landing::<16, 38>(l, &span, &mut rec)?,
@@ -413,6 +415,7 @@ impl Simulation {
             separation,
             climb_out,
             touchdown,
+            landing,
         })
     }
 
@@ -424,20 +427,33 @@ impl Simulation {
         l: &Landing,
         span: &Span,
         rec: &mut Recorder<'_>,
-    ) -> Result<Option<TouchdownReport>, RunError> {
+    ) -> Result<(Option<TouchdownReport>, Option<LandingReport>), RunError> {
         let y0: [f64; N] = approach_start::<NC, N>(l, &self.initial_state);
         let mut end = run_phase(&ApproachPhase::<NC>::new(l, false), (0.0, y0), span, true, &[], rec)?;
         if end.ended == Ended::Stopped(Event::CartTracking) {
             end = run_phase(&ApproachPhase::<NC>::new(l, true), (end.t_s, end.y), span, false, &[], rec)?;
         }
         if end.ended != Ended::Stopped(Event::Touchdown) {
-            return Ok(None);
+            return Ok((None, None));
         }
-        let report = l.touchdown_report(end.t_s, &end.y[..NC], &end.y[NC..NC + UAV_STATES]);
-        if !report.on_mount {
+        let touchdown = l.touchdown_report(end.t_s, &end.y[..NC], &end.y[NC..NC + UAV_STATES]);
+        if !touchdown.on_mount {
             rec.relabel_last_event(Event::Touchdown, Event::MissedCapture);
+            return Ok((Some(touchdown), None));
         }
-        Ok(Some(report))
+        let contact =
+            run_phase(&ContactPhase::<NC>::new(l, end.t_s), (end.t_s, end.y), span, false, &[], rec)?;
+        let (mut captured_s, mut stopped_s) = (None, None);
+        if contact.ended == Ended::Stopped(Event::Captured) {
+            captured_s = Some(contact.t_s);
+            let hard = rec.events.iter().any(|e| e.event == Event::HardLanding);
+            let phase = CapturedPhase::new(l, contact.t_s, !hard);
+            let y: [f64; NC] = captured_start::<NC, N>(l, &contact.y);
+            let braked = run_phase(&phase, (contact.t_s, y), span, false, &[], rec)?;
+            stopped_s = (braked.ended == Ended::Stopped(Event::Stopped)).then_some(braked.t_s);
+        }
+        let report = l.landing_report((&rec.cart, &rec.uav), touchdown.t_s, captured_s, stopped_s);
+        Ok((Some(touchdown), Some(report)))
     }
 
     /// The cart alone with `N` states (its 13 body states and its models' own).

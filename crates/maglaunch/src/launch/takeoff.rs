@@ -1,11 +1,10 @@
 //! The takeoff (paper section 5): the UAV rides the levitating cart, lifts off it, flies on.
 //!
-//! **Attached**: cart and UAV are one rigid assembly (13 states). Its mass properties combine
-//! both bodies; the UAV's aerodynamics act on it at the mount ([`MountedUav`]). The mount's
-//! interface force follows from the UAV's own Newton equation,
-//! `F_mount = m_u a_u - F_aero - m_u g`, with `a_u` the acceleration of the UAV's CoM as part
-//! of the assembly; its normal component (vertical in the track frame, pressing the UAV up
-//! positive: the cradle carries the UAV's weight, a pusher its thrust) is recorded every step.
+//! **Attached**: cart and UAV are one rigid [`Assembly`] (13 states and the cart's models'):
+//! the combined mass, the UAV's aerodynamics at the mount, and the mount's interface force
+//! from the UAV's own Newton equation, `F_mount = m_u a_u - F_aero - m_u g`; its normal
+//! component (vertical in the track frame, pressing the UAV up positive: the cradle carries
+//! the UAV's weight, a pusher its thrust) is recorded every step.
 //! It falls to zero when the lift (with the vertical part of the other aerodynamic forces)
 //! carries the weight: the paper's separation rule.
 //!
@@ -39,32 +38,20 @@
 //! then holds it; the summary lists it as a segment of `-F_brake` from separation until the
 //! cart's speed first falls within the brake's speed band.
 
+use super::assembly::Assembly;
+pub use super::assembly::Mount;
 use super::dynamics::CartDynamics;
 use super::error::RunError;
 use super::events::{Event, SeparationReason};
 use super::free_flight::FreeFlight;
 use super::phase::{Phase, PhaseKind, Recorder};
 use super::rows::{Observation, UavRow};
-use crate::body::{BodyState, MassProperties, SingularMass, BODY_STATE_LEN};
+use crate::body::{BodyState, SingularMass, BODY_STATE_LEN};
 use crate::models::motor::Brake;
-use crate::models::payload::MountedUav;
 use crate::models::uav_aero::AeroLoads;
-use crate::models::uav_thrust::UavThrust;
-use crate::models::ForceContext;
 use crate::vehicle::uav::Uav;
 use maglaunch_ode::{Direction, EventSpec, OdeSystem};
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-
-/// Where and how the UAV sits on the cart.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Mount {
-    /// UAV CoM from the cart's reference point, cart body axes.
-    pub position_b_m: Vector3<f64>,
-    /// Nose-up incidence of the UAV on the cart.
-    pub incidence_rad: f64,
-    /// Extra pull the latch holds before release (N).
-    pub latch_force_n: f64,
-}
+use nalgebra::Vector3;
 
 /// What ends the attached phase (the first rule that fires).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,9 +99,8 @@ pub struct Takeoff {
     pub site_altitude_m: f64,
     /// For the summary's comparison with a conventional catapult.
     pub catapult_peak_g: f64,
-    assembly: CartDynamics,
+    assembly: Assembly,
     free: FreeFlight,
-    uav_to_cart: UnitQuaternion<f64>,
     attached_events: Vec<EventSpec>,
     /// The attached phase's events once the release is armed (the lift rule's rising).
     armed_events: Vec<EventSpec>,
@@ -141,24 +127,6 @@ pub struct Separation {
     pub catapult_over_magnetic: f64,
 }
 
-/// Mass properties of cart and UAV as one body about the cart's reference point.
-fn combined(
-    cart: &MassProperties,
-    uav: &MassProperties,
-    mount: &Mount,
-    uav_to_cart: &UnitQuaternion<f64>,
-) -> Result<MassProperties, SingularMass> {
-    let (mc, mu) = (cart.mass_kg, uav.mass_kg);
-    let m = mc + mu;
-    let com = (cart.com_b_m * mc + mount.position_b_m * mu) / m;
-    let shift = |mass: f64, r: Vector3<f64>| mass * (Matrix3::identity() * r.dot(&r) - r * r.transpose());
-    let r_uav = uav_to_cart.to_rotation_matrix();
-    let j_uav = r_uav.matrix() * uav.inertia_com_kg_m2 * r_uav.matrix().transpose();
-    let j =
-        cart.inertia_com_kg_m2 + shift(mc, cart.com_b_m - com) + j_uav + shift(mu, mount.position_b_m - com);
-    MassProperties::new(m, com, j)
-}
-
 const SEPARATION_REASONS: [SeparationReason; 3] =
     [SeparationReason::Lift, SeparationReason::Airspeed, SeparationReason::ReleasePoint];
 
@@ -171,21 +139,13 @@ impl Takeoff {
         after: AfterSeparation,
         site_altitude_m: f64,
     ) -> Result<Self, SingularMass> {
-        let uav_to_cart = UnitQuaternion::from_euler_angles(0.0, mount.incidence_rad, 0.0);
-        let mut assembly = cart.clone();
-        assembly.cart.mass = combined(&cart.cart.mass, &uav.mass, &mount, &uav_to_cart)?;
-        assembly.models.payload = Some(
-            MountedUav::new(uav.aero, uav.controls, mount.position_b_m, uav_to_cart, site_altitude_m)
-                .with_thrust(UavThrust { thrust_n: uav.thrust_n, propeller: uav.propeller }, uav.throttle),
-        );
-        // The models after the payload keep their states' places only if it owns none: lay
-        // them out again.
-        assembly.models.place_states();
-        let mut attached_events = assembly.event_specs().to_vec();
+        let assembly = Assembly::new(&cart, &uav, mount, site_altitude_m)?;
+        let cart_events = assembly.dynamics.event_specs();
+        let mut attached_events = cart_events.to_vec();
         attached_events.push(EventSpec { direction: Direction::Falling, terminal: true });
         attached_events.extend([EventSpec { direction: Direction::Rising, terminal: true }; 2]);
         let mut armed_events = attached_events.clone();
-        armed_events[assembly.event_specs().len()].direction = Direction::Rising;
+        armed_events[cart_events.len()].direction = Direction::Rising;
         let free = FreeFlight::new(
             uav.clone(),
             cart.models.wind.clone(),
@@ -202,7 +162,6 @@ impl Takeoff {
             catapult_peak_g: 10.0,
             assembly,
             free,
-            uav_to_cart,
             attached_events,
             armed_events,
         })
@@ -210,73 +169,37 @@ impl Takeoff {
 
     /// The assembly: the cart's models with the UAV's mass and its mounted aerodynamics.
     pub fn assembly(&self) -> &CartDynamics {
-        &self.assembly
+        &self.assembly.dynamics
     }
 
     /// The UAV's own state, rigidly carried by the assembly at cart state `y`.
     pub fn uav_state(&self, y: &[f64]) -> [f64; BODY_STATE_LEN] {
-        let s = BodyState::from_slice(y);
-        let to_uav = self.uav_to_cart.inverse();
-        let u = BodyState {
-            position_t_m: s.position_t_m + s.attitude * self.mount.position_b_m,
-            attitude: s.attitude * self.uav_to_cart,
-            velocity_b_m_s: to_uav * (s.velocity_b_m_s + s.omega_b_rad_s.cross(&self.mount.position_b_m)),
-            omega_b_rad_s: to_uav * s.omega_b_rad_s,
-        };
-        let mut out = [0.0; BODY_STATE_LEN];
-        u.write(&mut out);
-        out
+        self.assembly.uav_state(y)
     }
 
     /// Normal force of the mount on the UAV (pressing it up positive) and the UAV's
     /// longitudinal acceleration, at assembly state `y` (costs one RHS evaluation).
     pub fn mount_force(&self, t_s: f64, y: &[f64]) -> (f64, f64) {
-        let ctx = self.assembly.context(t_s, y);
-        self.mount_force_in(&ctx, self.assembly.accelerations_in(&ctx), &self.payload().loads(&ctx))
+        self.assembly.mount_force(t_s, y)
     }
 
     /// The mount's normal force and the UAV's airspeed at `(t, y)`; with the assembly's
     /// derivative `dy` there known, only the UAV's aerodynamics are evaluated.
     #[inline]
     fn mount_force_and_airspeed(&self, t_s: f64, y: &[f64], dy: Option<&[f64]>) -> (f64, f64) {
-        let ctx = self.assembly.context(t_s, y);
+        let asm = &self.assembly;
+        let ctx = asm.dynamics.context(t_s, y);
         let acc = match dy {
             Some(dy) => (Vector3::new(dy[7], dy[8], dy[9]), Vector3::new(dy[10], dy[11], dy[12])),
-            None => self.assembly.accelerations_in(&ctx),
+            None => asm.dynamics.accelerations_in(&ctx),
         };
-        let aero = self.payload().loads(&ctx);
-        (self.mount_force_in(&ctx, acc, &aero).0, aero.airspeed_m_s)
-    }
-
-    fn payload(&self) -> &MountedUav {
-        self.assembly.models.payload.as_ref().expect("the assembly carries the UAV")
-    }
-
-    /// The mount force in the assembly's context `ctx` with its body accelerations `acc` and
-    /// the UAV's aerodynamic loads `aero` there (UAV axes).
-    fn mount_force_in(
-        &self,
-        ctx: &ForceContext,
-        acc: (Vector3<f64>, Vector3<f64>),
-        aero: &AeroLoads,
-    ) -> (f64, f64) {
-        let s = &ctx.state;
-        let (v_dot, w_dot) = acc;
-        let (w, r) = (s.omega_b_rad_s, self.mount.position_b_m);
-        let a_uav_b = v_dot + w.cross(&s.velocity_b_m_s) + w_dot.cross(&r) + w.cross(&w.cross(&r));
-        let aero_b = self.payload().to_cart(&aero.force_b_n);
-        let m_u = self.uav.mass.mass_kg;
-        let weight_b = ctx.to_body(&Vector3::new(0.0, 0.0, m_u * self.cart.models.gravity.g_m_s2));
-        let f_mount = m_u * a_uav_b - aero_b - weight_b;
-        // The cradle carries the vertical load, a pusher the longitudinal one: the normal
-        // force is the vertical (track frame) component, zero when lift carries the weight.
-        let up_b = ctx.to_body(&Vector3::new(0.0, 0.0, -1.0));
-        (f_mount.dot(&up_b), (ctx.rot_b_to_t * a_uav_b).x)
+        let aero = asm.payload().loads(&ctx);
+        (asm.mount_force_in(&ctx, acc, &aero).0, aero.airspeed_m_s)
     }
 
     /// The UAV's aerodynamic state while it rides the assembly at state `y` (UAV axes).
     fn mounted_aero(&self, t_s: f64, y: &[f64]) -> AeroLoads {
-        self.payload().loads(&self.assembly.context(t_s, y))
+        self.assembly.payload().loads(&self.assembly.dynamics.context(t_s, y))
     }
 
     /// The attached phase, watching for the release (`armed_at_s: None`) or with the release
@@ -412,8 +335,8 @@ impl Attached<'_> {
     fn separation_values(&self, t_s: f64, y: &[f64], mount: impl FnOnce() -> (f64, f64), out: &mut [f64]) {
         let tk = self.tk;
         let r = &tk.rule;
-        let n = tk.assembly.event_specs().len();
-        tk.assembly.event_values_slice(y, &mut out[..n]);
+        let n = tk.assembly().event_specs().len();
+        tk.assembly().event_values_slice(y, &mut out[..n]);
         out[n] = 1.0;
         out[n + 1] = -1.0;
         if r.on_lift {
@@ -433,7 +356,7 @@ impl Attached<'_> {
 impl<const N: usize> OdeSystem<N> for Attached<'_> {
     #[inline]
     fn rhs(&self, t_s: f64, y: &[f64; N], dydt: &mut [f64; N]) {
-        self.tk.assembly.rhs_slice(t_s, y, dydt);
+        self.tk.assembly().rhs_slice(t_s, y, dydt);
     }
 
     fn events(&self) -> &[EventSpec] {
@@ -460,9 +383,9 @@ impl<const N: usize> Phase<N> for Attached<'_> {
 
     fn event(&self, index: usize) -> Event {
         let tk = self.tk;
-        let n = tk.assembly.event_specs().len();
+        let n = tk.assembly().event_specs().len();
         match index.checked_sub(n) {
-            None => tk.assembly.event_kind(index),
+            None => tk.assembly().event_kind(index),
             Some(0) if self.armed_at_s.is_some() => Event::ReleaseDisarmed,
             Some(0) if tk.rule.dwell_s > 0.0 => Event::ReleaseArmed,
             Some(k) => Event::Separation { reason: SEPARATION_REASONS[k] },
@@ -475,36 +398,23 @@ impl<const N: usize> Phase<N> for Attached<'_> {
     }
 
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>) {
-        let tk = self.tk;
-        let ctx = tk.assembly.context(t_s, y);
-        let observed = tk.assembly.observe_in(&ctx);
-        // One evaluation of the UAV's aerodynamics serves the assembly's load, the mount force
-        // and the UAV's outputs (the same airflow: the mount point is the UAV's CoM).
-        let aero = observed.payload.expect("the assembly carries the UAV");
-        let (normal, ax) = tk.mount_force_in(&ctx, observed.acc, &aero);
-        rec.cart.push(observed.obs);
-        rec.uav.push(UavRow {
-            obs: tk.free.observe_mounted(t_s, &tk.uav_state(y), aero),
-            attached: true,
-            mount_normal_force_n: normal,
-            ax_m_s2: ax,
-        });
+        self.tk.assembly.record(&self.tk.free, t_s, y, rec);
     }
 
     fn model_forces_n(&self, t_s: f64, y: &[f64; N]) -> Vec<(&'static str, f64)> {
-        self.tk.assembly.model_forces_n(t_s, y)
+        self.tk.assembly().model_forces_n(t_s, y)
     }
 
     fn tstops_s(&self) -> Vec<f64> {
-        self.tk.assembly.models.motor.profile.switch_times_s()
+        self.tk.assembly().models.motor.profile.switch_times_s()
     }
 
     fn input_switch_times_s(&self) -> Vec<f64> {
-        self.tk.assembly.models.wind.switch_times_s()
+        self.tk.assembly().models.wind.switch_times_s()
     }
 
     fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
-        self.tk.assembly.outside_field_model(event, t_s, y)
+        self.tk.assembly().outside_field_model(event, t_s, y)
     }
 }
 

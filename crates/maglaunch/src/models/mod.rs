@@ -19,6 +19,7 @@ pub mod gravity;
 pub mod levitation;
 pub mod magnetic_drag;
 pub mod motor;
+pub mod mount_pads;
 pub mod payload;
 pub mod registry;
 pub mod spectral;

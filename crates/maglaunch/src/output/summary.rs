@@ -8,6 +8,7 @@ use crate::launch::free_flight::ClimbOutReport;
 use crate::launch::landing::TouchdownReport;
 use crate::launch::metrics::{CartMetrics, UavMetrics};
 use crate::launch::takeoff::Separation;
+use crate::launch::touchdown::LandingReport;
 use crate::launch::{EventRecord, PhaseRecord, RunResult, RunStatus, SolverReport};
 use serde::Serialize;
 use std::io;
@@ -37,6 +38,10 @@ pub struct Summary<'a> {
     /// Landings: the touchdown's relative state (offsets, speeds, attitude) on the mount.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub touchdown: Option<&'a TouchdownReport>,
+    /// Landings on the mount: the capture, the peak loads on the UAV, the cart's least gap,
+    /// the stop.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub landing: Option<&'a LandingReport>,
     pub solver: &'a SolverReport,
 }
 
@@ -52,6 +57,7 @@ impl<'a> Summary<'a> {
             separation: run.separation.as_ref(),
             climb_out: run.climb_out.as_ref(),
             touchdown: run.touchdown.as_ref(),
+            landing: run.landing.as_ref(),
             solver: &run.solver,
         }
     }

@@ -11,8 +11,9 @@ use crate::body::{BodyState, MassProperties, BODY_STATE_LEN};
 use crate::control::lqr;
 use crate::frames::EulerAngles;
 use crate::launch::free_flight::{ClimbOut, FlightControl, FreeFlight};
-use crate::launch::landing::{CartTracking, Landing, LandingMount};
+use crate::launch::landing::{CaptureWindow, CartTracking, Landing, LandingMount};
 use crate::launch::takeoff::{AfterSeparation, Mount, SeparationRule, Takeoff};
+use crate::launch::Assembly;
 use crate::launch::{
     BuiltCartModels, CartDynamics, CartModels, Plan, RowInterpolation, Simulation, SolverSettings,
     CART_STATE_LEN,
@@ -26,6 +27,7 @@ use crate::models::contact::{ContactResponse, RailContact};
 use crate::models::field_levitation::FieldLevitation;
 use crate::models::gravity::Gravity;
 use crate::models::levitation::{Levitation, LevitationLaw};
+use crate::models::mount_pads::MountPads;
 use crate::models::registry::BuildContext;
 use crate::models::stabiliser::ControlLaw;
 use crate::models::suspension::Suspension;
@@ -621,12 +623,38 @@ fn landing(
     cart: CartDynamics,
     sim: &SimulationConfig,
 ) -> Result<Landing, BuildError> {
-    let free = FreeFlight::new(uav(u)?, cart.models.wind.clone(), sim.gravity_m_s2, sim.site_altitude_m);
+    let vehicle = uav(u)?;
+    let mount = Mount {
+        position_b_m: u.mount.position.body_m(),
+        incidence_rad: u.mount.incidence_deg.to_radians(),
+        latch_force_n: u.mount.latch_force_n,
+    };
+    let assembly = Assembly::new(&cart, &vehicle, mount, sim.site_altitude_m).map_err(|e| {
+        BuildError::MassProperties { body: "cart and UAV assembly", reason: format!("{e:?}") }
+    })?;
+    let free = FreeFlight::new(vehicle, cart.models.wind.clone(), sim.gravity_m_s2, sim.site_altitude_m);
     let uav_start = start_state(&l.uav_start);
     let t = &l.tracking;
+    let (p, w) = (&l.pads, &l.capture);
     Ok(Landing {
         uav: flight(u, free, false)?,
         cart,
+        pads: MountPads {
+            stiffness_n_m: p.stiffness_n_m,
+            damping_n_s_m: p.damping_n_s_m,
+            friction: p.friction,
+            slip_speed_m_s: p.slip_speed_m_s,
+        },
+        capture: CaptureWindow {
+            max_speed_m_s: w.max_speed_m_s,
+            max_sink_m_s: w.max_sink_m_s,
+            max_attitude_rad: w.max_attitude_deg.to_radians(),
+            within_s: w.within_s,
+        },
+        max_interface_load_n: l.max_interface_load_n,
+        bounce_clearance_m: l.bounce_clearance_m,
+        brake_thrust_n: l.brake_thrust_n,
+        assembly,
         uav_start,
         mount: LandingMount {
             position_b_m: u.mount.position.body_m(),

@@ -708,6 +708,21 @@ pub struct LandingConfig {
     pub window_along_m: f64,
     #[serde(default = "LandingConfig::default_window_across_m")]
     pub window_across_m: f64,
+    /// The mount's pads the UAV touches down on.
+    #[serde(default)]
+    pub pads: PadsConfig,
+    /// When the latch closes on the UAV.
+    #[serde(default)]
+    pub capture: CaptureConfig,
+    /// The largest force the pads or the cradle may put on the UAV (above it: `hard_landing`).
+    #[serde(default = "LandingConfig::default_max_interface_load_n")]
+    pub max_interface_load_n: f64,
+    /// The UAV this far above the pads after the touchdown has bounced (`bounce`).
+    #[serde(default = "LandingConfig::default_bounce_clearance_m")]
+    pub bounce_clearance_m: f64,
+    /// The motor's braking force after the capture, until the cart stands still.
+    #[serde(default = "LandingConfig::default_brake_thrust_n")]
+    pub brake_thrust_n: f64,
 }
 
 impl LandingConfig {
@@ -718,6 +733,62 @@ impl LandingConfig {
     /// Within the cart's rail gauge [E].
     fn default_window_across_m() -> f64 {
         0.08
+    }
+    /// 8 g of the 1.27 kg Bullit, below the 10 g a catapult gives a launched UAV [E].
+    fn default_max_interface_load_n() -> f64 {
+        100.0
+    }
+    /// Twice the pads' compression under the UAV's weight at the default stiffness [E].
+    fn default_bounce_clearance_m() -> f64 {
+        0.002
+    }
+    /// The paper's motor force, reversed [E].
+    fn default_brake_thrust_n() -> f64 {
+        50.0
+    }
+}
+
+/// `[landing.pads]`: the mount's compliant pads (`models::mount_pads`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PadsConfig {
+    pub stiffness_n_m: f64,
+    pub damping_n_s_m: f64,
+    /// Coulomb's coefficient along the cart.
+    pub friction: f64,
+    /// Below this sliding speed the friction falls linearly to zero.
+    pub slip_speed_m_s: f64,
+}
+
+impl Default for PadsConfig {
+    /// Rubber pads [E]: 20 kN/m carries the 1.27 kg Bullit at 125 rad/s (20 Hz), 0.6 mm under
+    /// its weight, 2.4 mm at a 0.3 m/s touchdown (48 N, 3.9 g); 100 N s/m is a damping ratio
+    /// of 0.31 with it; rubber on a composite skid, mu = 0.5.
+    fn default() -> Self {
+        Self { stiffness_n_m: 2.0e4, damping_n_s_m: 100.0, friction: 0.5, slip_speed_m_s: 0.01 }
+    }
+}
+
+/// `[landing.capture]`: the latch's window. It closes when the UAV is in contact with the
+/// pads, within the mount's window along and across, and all of these hold.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CaptureConfig {
+    /// The UAV's speed over the mount in the mount's plane.
+    pub max_speed_m_s: f64,
+    /// Its speed toward the pads (the pads have taken the sink).
+    pub max_sink_m_s: f64,
+    /// Its pitch and roll against the mount's.
+    pub max_attitude_deg: f64,
+    /// After the touchdown; a window never met by then is a missed capture.
+    pub within_s: f64,
+}
+
+impl Default for CaptureConfig {
+    /// [E] a latch's jaws: 0.5 m/s of slip, 0.05 m/s of sink (a sixth of the calm approach's
+    /// 0.3 m/s: the pads have stopped the UAV), 5 deg, 1 s.
+    fn default() -> Self {
+        Self { max_speed_m_s: 0.5, max_sink_m_s: 0.05, max_attitude_deg: 5.0, within_s: 1.0 }
     }
 }
 

@@ -576,6 +576,7 @@ fn check_landing(c: &mut Checker, cfg: &ScenarioConfig, l: &LandingConfig) {
     c.within("landing.tracking.start_behind_m", t.start_behind_m, 0.0, 1e4, "finite and in [0, 1e4] m");
     c.positive_up_to("landing.window_along_m", l.window_along_m, 100.0, "m");
     c.positive_up_to("landing.window_across_m", l.window_across_m, 100.0, "m");
+    check_touchdown(c, l);
     let Some(u) = &cfg.uav else {
         c.check("uav", "none", false, "given with [landing]: the UAV that lands");
         return;
@@ -615,6 +616,23 @@ fn check_landing(c: &mut Checker, cfg: &ScenarioConfig, l: &LandingConfig) {
             "absent with [landing] (a takeoff's verdict: unused by a landing)",
         );
     }
+}
+
+/// `[landing]`'s pads, latch, limits and brake.
+fn check_touchdown(c: &mut Checker, l: &LandingConfig) {
+    let p = &l.pads;
+    c.positive_up_to("landing.pads.stiffness_n_m", p.stiffness_n_m, 1e8, "N/m");
+    c.up_to("landing.pads.damping_n_s_m", p.damping_n_s_m, 1e6, "N s/m");
+    c.within("landing.pads.friction", p.friction, 0.0, 2.0, "finite and in [0, 2]");
+    c.positive_up_to("landing.pads.slip_speed_m_s", p.slip_speed_m_s, 1.0, "m/s");
+    let w = &l.capture;
+    c.positive_up_to("landing.capture.max_speed_m_s", w.max_speed_m_s, 100.0, "m/s");
+    c.positive_up_to("landing.capture.max_sink_m_s", w.max_sink_m_s, 10.0, "m/s");
+    c.positive_up_to("landing.capture.max_attitude_deg", w.max_attitude_deg, 90.0, "deg");
+    c.positive_up_to("landing.capture.within_s", w.within_s, 100.0, "s");
+    c.positive_up_to("landing.max_interface_load_n", l.max_interface_load_n, 1e7, "N");
+    c.positive_up_to("landing.bounce_clearance_m", l.bounce_clearance_m, 1.0, "m");
+    c.positive_up_to("landing.brake_thrust_n", l.brake_thrust_n, 1e6, "N");
 }
 
 /// `[uav.autopilot.approach]`: its own ranges, the loops it needs and replaces, and a flare
