@@ -18,7 +18,7 @@
 //! per cent of its amplitude, far more than the interpolant's error.
 
 use crate::launch::metrics;
-use crate::launch::{Observation, RunError, RunResult, RunStatus, Simulation, UavRow};
+use crate::launch::{Observation, Plan, RunError, RunResult, RunStatus, Simulation, UavRow};
 use crate::scenario::ScenarioError;
 
 /// A metric's column: its name (unit in the name, for people), its declared unit (for
@@ -35,7 +35,7 @@ const fn m(name: &'static str, unit: &'static str, meaning: &'static str) -> Met
 }
 
 /// The metric columns, in the order of [`RunMetrics::values`].
-pub const METRICS: [Metric; 27] = [
+pub const METRICS: [Metric; 32] = [
     m("sep_t_s", "s", "separation time"),
     m("sep_ground_speed_m_s", "m/s", "UAV ground speed at separation"),
     m("sep_airspeed_m_s", "m/s", "UAV airspeed at separation"),
@@ -65,7 +65,12 @@ pub const METRICS: [Metric; 27] = [
     m("touchdown_along_m", "m", "UAV CoM ahead of the mount point at the touchdown"),
     m("touchdown_across_m", "m", "UAV CoM right of the mount point at the touchdown"),
     m("touchdown_speed_along_m_s", "m/s", "UAV speed over the mount's along the track at the touchdown"),
+    m("touchdown_speed_across_m_s", "m/s", "UAV speed over the mount's across the track at the touchdown"),
     m("touchdown_sink_m_s", "m/s", "UAV sink rate toward the mount at the touchdown"),
+    m("captured", "1", "1: a landing's latch closed on the UAV, 0: it did not (empty: not a landing)"),
+    m("landing_peak_load_n", "N", "largest force of the pads or the cradle on the UAV after the touchdown"),
+    m("landing_least_gap_m", "m", "smallest support gap from the touchdown on"),
+    m("stopping_distance_m", "m", "cart travel from the capture to the stop (or the run's end)"),
     m("end_t_s", "s", "time of the run's last row"),
 ];
 
@@ -159,7 +164,7 @@ fn max_over<T>(rows: &[T], f: impl Fn(&T) -> f64) -> Option<f64> {
 fn values(sim: &Simulation, run: &RunResult) -> [Option<f64>; METRICS.len()] {
     let sep = run.separation.as_ref();
     let climb = run.climb_out.as_ref();
-    let touchdown = run.touchdown.as_ref();
+    let (touchdown, landing) = (run.touchdown.as_ref(), run.landing.as_ref());
     let stall = sim.uav().map(|u| u.stall_speed_m_s()).and_then(finite);
     let cart = &run.cart;
     // The cart's extremes by the summary's own definitions (none without cart rows).
@@ -195,7 +200,18 @@ fn values(sim: &Simulation, run: &RunResult) -> [Option<f64>; METRICS.len()] {
         touchdown.map(|t| t.along_m),
         touchdown.map(|t| t.across_m),
         touchdown.map(|t| t.relative_speed_along_m_s),
+        touchdown.map(|t| t.relative_speed_across_m_s),
         touchdown.map(|t| t.relative_sink_m_s),
+        matches!(sim.plan, Plan::Landing(_)).then(|| {
+            if landing.is_some_and(|l| l.captured_t_s.is_some()) {
+                1.0
+            } else {
+                0.0
+            }
+        }),
+        landing.map(|l| l.peak_interface_load_n),
+        landing.map(|l| l.least_gap_m),
+        landing.and_then(|l| l.stopping_distance_m),
         (!run.is_empty()).then(|| run.t_s(run.len() - 1)),
     ]
     .map(|v| v.and_then(finite))

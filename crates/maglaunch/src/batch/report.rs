@@ -114,6 +114,30 @@ pub fn write_batch(
     Ok(())
 }
 
+/// A landing batch's P(capture) with its Wilson interval and the inputs it depends on
+/// (Spearman's rho with the `captured` column, strongest first); nothing for other batches.
+fn capture_md(md: &mut String, st: &super::stats::BatchStats) {
+    let Some(m) = st.metrics.get("captured").filter(|m| m.count > 0) else { return };
+    let captured = (m.mean.unwrap_or(0.0) * m.count as f64).round() as usize;
+    let [lo, hi] = super::stats::wilson95(captured, m.count);
+    let p = captured as f64 / m.count as f64;
+    let _ =
+        writeln!(md, "P(capture) = {captured} / {} = {p:.4} (95 % Wilson [{lo:.4}, {hi:.4}]).\n", m.count);
+    let mut rho: Vec<(&String, f64)> = st
+        .sensitivity
+        .get("captured")
+        .map(|by| by.iter().filter_map(|(input, r)| Some((input, (*r)?))).collect())
+        .unwrap_or_default();
+    rho.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+    if !rho.is_empty() {
+        let _ = writeln!(md, "| input | Spearman rho with `captured` |\n|---|---|");
+        for (input, r) in rho {
+            let _ = writeln!(md, "| {input} | {r:+.3} |");
+        }
+        md.push('\n');
+    }
+}
+
 fn num(x: Option<f64>) -> String {
     x.map_or_else(|| "-".into(), |v| format!("{v:.6}"))
 }
@@ -133,11 +157,12 @@ pub fn report_md(s: &BatchSummary, figures: &[(String, String)]) -> String {
     let (p, [lo, hi]) = st.completed_rate();
     let _ = writeln!(
         md,
-        "{} runs{seed}; {} completed (for a takeoff: launched and climbed out; for a landing: down on the mount), p = {p:.4} (95 % Wilson [{lo:.4}, {hi:.4}]). Inputs: {}.\n",
+        "{} runs{seed}; {} completed (for a takeoff: launched and climbed out; for a landing: captured, without a failure), p = {p:.4} (95 % Wilson [{lo:.4}, {hi:.4}]). Inputs: {}.\n",
         st.runs,
         st.completed,
         info.inputs.join(", ")
     );
+    capture_md(&mut md, st);
     let _ = writeln!(
         md,
         "## Failures\n\n| kind | runs | probability | Wilson 95 % interval |\n|---|---|---|---|"

@@ -244,7 +244,7 @@ impl<'p> Recorder<'p> {
         self.events.sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
     }
 
-    fn event(&mut self, event: Event, t_s: f64) {
+    pub fn event(&mut self, event: Event, t_s: f64) {
         self.events.push(EventRecord { event, t_s });
     }
 }

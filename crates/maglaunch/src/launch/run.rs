@@ -10,7 +10,7 @@
 
 use super::dynamics::CartDynamics;
 use super::error::RunError;
-use super::events::{ClimbOutFailure, Event, EventRecord, Meaning};
+use super::events::{ClimbOutFailure, Event, EventRecord, Meaning, STOPPED_SPEED_M_S};
 use super::free_flight::{ClimbOut, ClimbOutReport, FreeFlight, CONTROLLED_STATE_LEN};
 use super::landing::{approach_start, ApproachPhase, Landing, TouchdownReport, UAV_STATES};
 use super::phase::{run_phase, Ended, PhaseRecord, Recorder, SolverSettings, Span};
@@ -19,7 +19,7 @@ use super::rows::{Observation, RowBuffers, UavRow};
 use super::sampler::RowInterpolation;
 use super::takeoff::{SeparatedCart, Separation, Takeoff};
 use super::touchdown::{captured_start, CapturedPhase, ContactPhase, LandingReport};
-use crate::body::BODY_STATE_LEN;
+use crate::body::{BodyState, BODY_STATE_LEN};
 use crate::models::motor::{Motor, ThrustProfile, ThrustSegment};
 use serde::ser::SerializeStruct;
 use serde::Serialize;
@@ -449,8 +449,12 @@ impl Simulation {
             let hard = rec.events.iter().any(|e| e.event == Event::HardLanding);
             let phase = CapturedPhase::new(l, contact.t_s, !hard);
             let y: [f64; NC] = captured_start::<NC, N>(l, &contact.y);
-            let braked = run_phase(&phase, (contact.t_s, y), span, false, &[], rec)?;
-            stopped_s = (braked.ended == Ended::Stopped(Event::Stopped)).then_some(braked.t_s);
+            let at_rest = BodyState::from_slice(&y).velocity_t_m_s().x.abs() <= STOPPED_SPEED_M_S;
+            if at_rest {
+                rec.event(Event::Stopped, contact.t_s);
+            }
+            run_phase(&phase.already_stopped(at_rest), (contact.t_s, y), span, false, &[], rec)?;
+            stopped_s = rec.events.iter().find(|e| e.event == Event::Stopped).map(|e| e.t_s);
         }
         let report = l.landing_report((&rec.cart, &rec.uav), touchdown.t_s, captured_s, stopped_s);
         Ok((Some(touchdown), Some(report)))

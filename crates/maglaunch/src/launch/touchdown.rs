@@ -8,8 +8,11 @@
 //! derivative (`MassProperties::accelerations` at zero velocity and rates is exactly that
 //! linear part). The phase ends at the first of:
 //! - `captured` (handover): the latch's window met: in contact (compression >= 0), the UAV's
-//!   speed over the mount within `max_speed_m_s` in the mount's plane and `max_sink_m_s`
-//!   toward it, its pitch and roll against the mount's within `max_attitude_rad`. One event
+//!   speed over the mount within `max_speed_m_s` in the mount's plane, its speed into the
+//!   pads down to `max_sink_m_s` (one-sided: the pads have stopped its sink, and a UAV they
+//!   throw back up may still be caught while it touches them; a two-sided window would be
+//!   met only for microseconds at the stiff pads' largest compression, between two steps),
+//!   its pitch and roll against the mount's within `max_attitude_rad`. One event
 //!   function, the largest of each ratio to its limit less one and `-d / clearance`: at or
 //!   below zero exactly when all hold;
 //! - `bounce`: the UAV `bounce_clearance_m` above the pads (its compression at minus that);
@@ -17,13 +20,16 @@
 //!   latch's window not met within `within_s` of the touchdown (a timed stop);
 //! - any of the cart's and the UAV's own terminal events.
 //!
-//! `hard_landing` is recorded (once) where the pads' normal force rises through the limit.
+//! `hard_landing` is recorded (once) where the pads' force on the UAV (normal and friction)
+//! rises through the limit.
 //!
 //! **Captured**: the takeoff's rigid [`Assembly`] from the latch's instant, its state from
 //! [`Assembly::captured_state`] (momentum kept) and the cart's model states (the motor's lag
-//! among them), braked by the motor (`brake_thrust_n`, through its lag) until the cart's
-//! speed falls to [`STOPPED_SPEED_M_S`] (`stopped`, the landing's end). `hard_landing` is
-//! watched on the cradle's normal force too, unless the pads already recorded it.
+//! among them), braked by the motor (`brake_thrust_n`, through its lag); `stopped` is
+//! recorded (once) when the cart's speed first falls to [`STOPPED_SPEED_M_S`] (at the
+//! capture if it is already there), and the brake then holds the assembly to the run's end,
+//! where it floats at its static sink. `hard_landing` is watched on the cradle's and the
+//! pusher's force together too (`hypot(N, m_u a_x)`), unless the pads already recorded it.
 //!
 //! **Extrema as rows**: the contact phase has a row at each local maximum of the pads' normal
 //! force (where `N' = k d' + c d''` falls through zero, `d''` from the phase's own
@@ -172,7 +178,7 @@ impl<'a, const NC: usize> ContactPhase<'a, NC> {
         let (pitch, roll) = relative_attitude_rad(self.landing, yc, yu);
         let ratios = [
             in_plane / w.max_speed_m_s,
-            load.closing_m_s.abs() / w.max_sink_m_s,
+            load.closing_m_s / w.max_sink_m_s,
             pitch.abs() / w.max_attitude_rad,
             roll.abs() / w.max_attitude_rad,
         ];
@@ -321,6 +327,8 @@ pub(crate) struct CapturedPhase<'a> {
     /// The assembly with its motor braking from the capture on.
     assembly: Assembly,
     watch_hard_landing: bool,
+    /// Whether the stop is still to come (else the cart was at rest at the capture).
+    watch_stop: bool,
     events: Vec<EventSpec>,
     kinds: Vec<Event>,
 }
@@ -337,14 +345,19 @@ impl<'a> CapturedPhase<'a> {
         let cart = &assembly.dynamics;
         let mut events = cart.event_specs().to_vec();
         let mut kinds: Vec<Event> = (0..events.len()).map(|i| cart.event_kind(i)).collect();
-        events.push(EventSpec { direction: Direction::Falling, terminal: true });
+        events.push(EventSpec { direction: Direction::Falling, terminal: false });
         kinds.push(Event::Stopped);
         events.push(EventSpec { direction: Direction::Falling, terminal: false });
         kinds.push(Event::HardLanding);
         let (specs, gaps): (Vec<_>, Vec<_>) = least_gap_events().unzip();
         events.extend(specs);
         kinds.extend(gaps);
-        Self { landing, assembly, watch_hard_landing, events, kinds }
+        Self { landing, assembly, watch_hard_landing, watch_stop: true, events, kinds }
+    }
+
+    /// The same phase for a cart already at rest at the capture (`stopped` recorded there).
+    pub fn already_stopped(self, at_rest: bool) -> Self {
+        Self { watch_stop: !at_rest, ..self }
     }
 }
 
@@ -362,9 +375,14 @@ impl<const N: usize> OdeSystem<N> for CapturedPhase<'_> {
         let cart = &self.assembly.dynamics;
         let n = cart.event_specs().len();
         cart.event_values_slice(y, &mut out[..n]);
-        out[n] = BodyState::from_slice(y).velocity_t_m_s().x.abs() - STOPPED_SPEED_M_S;
+        out[n] = if self.watch_stop {
+            BodyState::from_slice(y).velocity_t_m_s().x.abs() - STOPPED_SPEED_M_S
+        } else {
+            1.0
+        };
         out[n + 1] = if self.watch_hard_landing {
-            self.landing.max_interface_load_n - self.assembly.mount_force(t_s, y).0.abs()
+            let (normal_n, ax_m_s2) = self.assembly.mount_force(t_s, y);
+            self.landing.max_interface_load_n - normal_n.hypot(self.landing.uav.uav.mass.mass_kg * ax_m_s2)
         } else {
             1.0
         };
@@ -394,7 +412,11 @@ impl<const N: usize> Phase<N> for CapturedPhase<'_> {
     }
 
     fn once_group(&self, event: Event) -> Option<u8> {
-        (event == Event::HardLanding).then_some(0)
+        match event {
+            Event::HardLanding => Some(0),
+            Event::Stopped => Some(1),
+            _ => None,
+        }
     }
 
     fn model_limit(&self, event: Event, t_s: f64, y: &[f64; N]) -> RunError {
@@ -420,7 +442,8 @@ pub struct LandingReport {
     /// longitudinal one (the braking's, `m_u a_x`).
     pub peak_cradle_load_n: Option<f64>,
     pub peak_braking_load_n: Option<f64>,
-    /// The largest of the pads' and the cradle's normal loads, and its limit.
+    /// The largest force on the UAV, and its limit: the pads' (normal and friction) or the
+    /// cradle's and the pusher's together.
     pub peak_interface_load_n: f64,
     pub max_interface_load_n: f64,
     /// The supports' least gap from the touchdown on, which support, and the least gap at
@@ -430,6 +453,8 @@ pub struct LandingReport {
     pub gap_at_touchdown_m: f64,
     /// The cart's travel from the capture to the stop (or the run's end).
     pub stopping_distance_m: Option<f64>,
+    /// The supports' mean gap at the run's end (after a stop: the static sink with the UAV).
+    pub final_mean_gap_m: f64,
     /// The track left ahead of the cart at the run's end.
     pub track_left_m: f64,
 }
@@ -461,6 +486,8 @@ impl Landing {
         let m_u = self.uav.uav.mass.mass_kg;
         let cradle = captured_s.map(|_| peak(&mut captured().map(|(_, u)| u.mount_normal_force_n.abs())));
         let braking = captured_s.map(|_| peak(&mut captured().map(|(_, u)| (m_u * u.ax_m_s2).abs())));
+        let held = peak(&mut captured().map(|(_, u)| u.mount_normal_force_n.hypot(m_u * u.ax_m_s2)));
+        let on_pads = peak(&mut pads.iter().map(|p| p.on_uav_t_n.norm()));
         let (least_gap_m, support) = rows()
             .flat_map(|(c, _)| c.gaps_m.into_iter().enumerate())
             .map(|(i, g)| (g, i))
@@ -471,6 +498,9 @@ impl Landing {
             t.and_then(|t| rows().find(|(c, _)| c.t_s >= t)).map(|(c, _)| c.state.position_t_m.x)
         };
         let x_end = cart.last().map_or(f64::NAN, |c| c.state.position_t_m.x);
+        let x_stop = stopped_s.and_then(|t| x_at(Some(t))).unwrap_or(x_end);
+        let final_mean_gap_m =
+            cart.last().map_or(f64::NAN, |c| c.gaps_m.iter().sum::<f64>() / SUPPORT_COUNT as f64);
         LandingReport {
             captured_t_s: captured_s,
             stopped_t_s: stopped_s,
@@ -478,12 +508,13 @@ impl Landing {
             peak_pad_friction_n: peak(&mut pads.iter().map(|p| p.friction_n)),
             peak_cradle_load_n: cradle,
             peak_braking_load_n: braking,
-            peak_interface_load_n: peak_pad_load_n.max(cradle.unwrap_or(0.0)),
+            peak_interface_load_n: on_pads.max(held),
             max_interface_load_n: self.max_interface_load_n,
             least_gap_m,
             least_gap_support: SUPPORT_NAMES[support],
             gap_at_touchdown_m: at_touchdown,
-            stopping_distance_m: x_at(captured_s).map(|x0| x_end - x0),
+            stopping_distance_m: x_at(captured_s).map(|x0| x_stop - x0),
+            final_mean_gap_m,
             track_left_m: self.cart.track_length_m - x_end,
         }
     }

@@ -629,7 +629,9 @@ fn landing(
         incidence_rad: u.mount.incidence_deg.to_radians(),
         latch_force_n: u.mount.latch_force_n,
     };
-    let assembly = Assembly::new(&cart, &vehicle, mount, sim.site_altitude_m).map_err(|e| {
+    // The latch cuts the UAV's engine: the captured assembly carries it at zero throttle.
+    let captured = Uav { throttle: 0.0, ..vehicle.clone() };
+    let assembly = Assembly::new(&cart, &captured, mount, sim.site_altitude_m).map_err(|e| {
         BuildError::MassProperties { body: "cart and UAV assembly", reason: format!("{e:?}") }
     })?;
     let free = FreeFlight::new(vehicle, cart.models.wind.clone(), sim.gravity_m_s2, sim.site_altitude_m);

@@ -67,6 +67,10 @@ pub const PRESETS: &[Preset] = &[
         "beyond the paper: landing-calm in a 3 m/s crosswind from 5 m off the line: the lateral offset at the touchdown"
     ),
     preset!(
+        "mc-landing-dispersions",
+        "Monte Carlo of the landing: sink rate, tracking start, lateral offset, wind and turbulence scatter"
+    ),
+    preset!(
         "mc-takeoff-dispersions",
         "Monte Carlo of the calm takeoff: mass, CoM, incidence, thrust, height, wind scatter"
     ),
