@@ -7,7 +7,7 @@ import { chromium } from "playwright-core";
 import { pathToFileURL } from "node:url";
 import path from "node:path";
 
-const [page_path, shots] = process.argv.slice(2);
+const [page_path, shots, expectPhase] = process.argv.slice(2);
 const failures = [];
 const fail = (m) => failures.push(m);
 
@@ -65,6 +65,10 @@ try {
   console.log(`after the slider: ${JSON.stringify(moved)}`);
   if (moved.hash === first.hash) fail("moving the slider did not change the frame");
   if (moved.differ < 0.01 * moved.width * moved.height) fail("the moved frame is blank");
+  // A phase the HUD must name at 60 % of the run (a landing: captured), if asked.
+  const hudText = await page.locator("#hud").textContent();
+  console.log(`HUD at 60 %: ${hudText}`);
+  if (expectPhase && !hudText.includes(expectPhase)) fail(`the HUD at 60 % does not say "${expectPhase}": ${hudText}`);
 
   // Play at 2x for 0.6 s of wall time: the replay's time advances (by 1.2 s at 60 frames a
   // second; at least 0.3 s is required, for a slow software renderer), then pause.

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The 3-D replay in a real browser: writes `maglaunch view` pages of a takeoff in a gust (cart,
 # UAV, wind) and of the lateral cart run (cart alone), opens each in Debian's headless
-# Chromium through playwright-core (tests/viewer/check.mjs) and checks that the scene is drawn,
+# Chromium through playwright-core (tests/viewer/check.mjs), and of a landing in a crosswind
+# (approach, pads, capture, braking), and checks that the scene is drawn,
 # that no console error is logged, that nothing is fetched, and that the slider and play move
 # the replay. Installs Chromium (apt) and playwright-core (npm, pinned in package-lock.json) if
 # absent; where either cannot be installed it prints SKIPPED and why, and exits 0 without
@@ -28,12 +29,14 @@ cp "$here/package.json" "$here/package-lock.json" "$here/check.mjs" "$work/"
 (cd "$work" && npm ci --no-audit --no-fund --silent >/dev/null 2>&1) || skip "playwright-core could not be installed from npm"
 
 status=0
-for preset in paper-gust-headwind paper-lateral; do
+# Each preset with the phase the HUD must name at 60 % of the run ("-": none asked).
+for case in paper-gust-headwind:- paper-lateral:- landing-crosswind:captured; do
+  preset="${case%%:*}" phase="${case#*:}"
   "$bin" run "$preset" --out "$work/$preset" >/dev/null
   "$bin" view "$work/$preset" --out "$work/$preset.html"
   mkdir -p "$work/shots-$preset"
   echo "== $preset"
-  (cd "$work" && timeout 180 node check.mjs "$work/$preset.html" "$work/shots-$preset") || status=1
+  (cd "$work" && timeout 180 node check.mjs "$work/$preset.html" "$work/shots-$preset" "${phase#-}") || status=1
 done
 if [ "$status" = 0 ]; then echo "viewer test PASSED"; else echo "viewer test FAILED"; fi
 exit "$status"

@@ -1,5 +1,6 @@
 //! The standard figures of one or several runs: trajectory, speeds, accelerations, attitude,
-//! gaps, forces and, when the cart moves sideways, the lateral motion. Several runs overlay in
+//! gaps, forces, when the cart moves sideways the lateral motion, the UAV of a takeoff, and a
+//! landing's touchdown, capture and braking. Several runs overlay in
 //! each panel (one series per run); with `diff`, the runs after the first are drawn as their
 //! difference from the first at the first's times (against the first's x on panels whose x
 //! axis is not time: the trajectory's height differences along the track). Every time axis
@@ -17,8 +18,8 @@ pub struct Options {
 }
 
 /// Names of the standard figures, in the order they are made.
-pub const STANDARD: [&str; 8] =
-    ["trajectory", "speeds", "accelerations", "attitude", "gaps", "forces", "lateral", "takeoff"];
+pub const STANDARD: [&str; 9] =
+    ["trajectory", "speeds", "accelerations", "attitude", "gaps", "forces", "lateral", "takeoff", "landing"];
 
 /// One quantity of a time panel: column, legend label, scale to display units.
 type Quantity = (&'static str, &'static str, f64);
@@ -102,7 +103,7 @@ pub fn standard(name: &str, runs: &[RunTable], opts: Options) -> Result<Option<F
         format!("{what}: {}", names.join(" vs "))
     };
     // The cart's figures need a cart in every run (a free flight has the UAV only).
-    let cart_figure = STANDARD.contains(&name) && name != "takeoff";
+    let cart_figure = STANDARD.contains(&name) && name != "takeoff" && name != "landing";
     if cart_figure && !runs.iter().all(|r| r.has("cart_x_m")) {
         return Ok(None);
     }
@@ -261,7 +262,79 @@ pub fn standard(name: &str, runs: &[RunTable], opts: Options) -> Result<Option<F
             ],
         ),
         "takeoff" => return Ok(None),
+        "landing" if runs.iter().all(|r| r.has("rel_along_m") && r.has("cart_x_m")) => {
+            let near: Vec<RunTable> = runs.iter().map(around_touchdown).collect();
+            landing_figure(&near, title("The landing, from 1.5 s before the touchdown"), diff)?
+        }
+        "landing" => return Ok(None),
         other => return Err(PlotError::UnknownFigure { name: other.into(), known: STANDARD.join(", ") }),
     };
     Ok(Some(fig))
+}
+
+/// The rows of `run` from 1.5 s before its touchdown (the UAV's first row at or below the
+/// mount point's height) to 2.5 s after it, with the markers there; all of it without one.
+fn around_touchdown(run: &RunTable) -> RunTable {
+    let (Ok(t), Ok(h)) = (run.column("t_s"), run.column("rel_h_m")) else { return run.clone() };
+    let Some(t_td) = t.iter().zip(h).find(|(_, h)| **h <= 0.0).map(|(t, _)| *t) else { return run.clone() };
+    let (from, to) = (t_td - 1.5, t_td + 2.5);
+    let keep: Vec<bool> = t.iter().map(|t| (from..=to).contains(t)).collect();
+    let data = run
+        .data
+        .iter()
+        .map(|c| c.iter().zip(&keep).filter(|(_, k)| **k).map(|(v, _)| *v).collect())
+        .collect();
+    let markers = run.markers.iter().filter(|m| (from..=to).contains(&m.t_s)).cloned().collect();
+    RunTable { data, markers, ..run.clone() }
+}
+
+/// The landing's figure: the UAV against the mount point, the relative speeds, the loads on
+/// the UAV with the motor's thrust, the cart's gaps.
+fn landing_figure(runs: &[RunTable], title: String, diff: bool) -> Result<Figure, PlotError> {
+    Ok(Figure::new(
+        title,
+        vec![
+            panel(
+                runs,
+                "UAV CoM against the mount point",
+                T,
+                "offset [m]",
+                &[("rel_along_m", "along", 1.0), ("rel_across_m", "across", 1.0), ("rel_h_m", "height", 1.0)],
+                diff,
+            )?,
+            panel(
+                runs,
+                "UAV speed over the mount point",
+                T,
+                "speed [m/s]",
+                &[("rel_vx_m_s", "along", 1.0), ("rel_vy_m_s", "across", 1.0), ("rel_vh_m_s", "up", 1.0)],
+                diff,
+            )?,
+            panel(
+                runs,
+                "loads on the UAV (pads, then cradle) and the motor's thrust",
+                T,
+                "force [N]",
+                &[
+                    ("mount_normal_force_n", "normal", 1.0),
+                    ("pad_friction_n", "pad friction", 1.0),
+                    ("thrust_n", "motor thrust", 1.0),
+                ],
+                diff,
+            )?,
+            panel(
+                runs,
+                "support gaps",
+                T,
+                "gap [mm]",
+                &[
+                    ("gap_fl_m", "front-left", 1e3),
+                    ("gap_fr_m", "front-right", 1e3),
+                    ("gap_rl_m", "rear-left", 1e3),
+                    ("gap_rr_m", "rear-right", 1e3),
+                ],
+                diff,
+            )?,
+        ],
+    ))
 }

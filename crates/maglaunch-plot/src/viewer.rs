@@ -83,12 +83,14 @@ impl Geometry {
     }
 }
 
-/// What the page shows: the run, its geometry, its separation time and the exaggeration of
+/// What the page shows: the run, its geometry, its separation or touchdown time and the exaggeration of
 /// the cart's offsets and angles.
 pub struct Replay<'a> {
     pub run: &'a RunTable,
     pub geometry: Geometry,
     pub separation_t_s: Option<f64>,
+    /// A landing's touchdown: from it on the UAV rides the (exaggerated) cart.
+    pub touchdown_t_s: Option<f64>,
     pub exaggeration: f64,
 }
 
@@ -137,6 +139,8 @@ fn data_json(r: &Replay<'_>) -> Result<String, PlotError> {
     push_number(&mut s, r.exaggeration);
     s += ",\"separation_t_s\":";
     push_option(&mut s, r.separation_t_s);
+    s += ",\"touchdown_t_s\":";
+    push_option(&mut s, r.touchdown_t_s);
     let g = &r.geometry;
     s += ",\"geometry\":{\"half_wheelbase_m\":";
     push_number(&mut s, g.half_wheelbase_m);
@@ -223,7 +227,7 @@ h1{{font-size:15px;margin:4px 0}}
 <body>
 <div id="app"><div id="scene"></div>
 <div id="side"><h1>{name}</h1>
-<div>Cart heights, lateral offsets and angles drawn <b id="exaggeration-note"></b> (they are millimetres); the UAV at true scale. The green gate and the dashed green line mark the separation.</div>
+<div>Cart heights, lateral offsets and angles drawn <b id="exaggeration-note"></b> (they are millimetres); the UAV at true scale. The green gate and the dashed green line mark the separation, an orange gate a landing's touchdown.</div>
 <div id="plots"></div></div></div>
 <div id="hud"></div>
 <div id="bar">
@@ -277,8 +281,14 @@ mod tests {
             data: vec![vec![0.0, 0.5, 1.0], vec![0.0, f64::NAN, 1e308]],
         };
         let g = Geometry::of_scenario(None);
-        let page =
-            html(&Replay { run: &run, geometry: g, separation_t_s: None, exaggeration: 50.0 }).unwrap();
+        let page = html(&Replay {
+            run: &run,
+            geometry: g,
+            separation_t_s: None,
+            touchdown_t_s: None,
+            exaggeration: 50.0,
+        })
+        .unwrap();
         let data = &page[page.find("id=\"run-data\"").unwrap()..];
         let data = &data[data.find('>').unwrap() + 1..data.find("</script>").unwrap()];
         assert!(!data.contains('<') && !data.contains('&'), "{data}");

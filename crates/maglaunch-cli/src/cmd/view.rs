@@ -43,6 +43,7 @@ pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
         run: &run,
         geometry: Geometry::of_scenario(scenario.as_ref()),
         separation_t_s: summary["separation"]["t_s"].as_f64(),
+        touchdown_t_s: summary["touchdown"]["t_s"].as_f64().filter(|_| summary["landing"].is_object()),
         exaggeration,
     };
     let page = html(&replay)?;

@@ -10,7 +10,9 @@
 //
 // The cart's heights, lateral offsets and angles are millimetres and milliradians on a 1.4 m
 // track gauge: they are drawn multiplied by an exaggeration factor (shown on screen), and the
-// UAV rides the exaggerated cart while attached (then keeps the offset it had at separation).
+// UAV rides the exaggerated cart while attached (then keeps the offset it had at separation);
+// a landing's UAV flies with the offset the cart has at the touchdown, and rides it from then
+// on (on the pads, then captured).
 (function () {
   "use strict";
   const data = JSON.parse(document.getElementById("run-data").textContent);
@@ -25,6 +27,10 @@
   let exaggeration = data.exaggeration;
   const tSep = data.separation_t_s;
   const iSep = tSep === null ? -1 : col.t_s.findIndex((t) => t >= tSep);
+  const tTd = data.touchdown_t_s ?? null;
+  const iTd = tTd === null ? -1 : col.t_s.findIndex((t) => t >= tTd);
+  // The row whose exaggerated cart offset the UAV is drawn with at row i.
+  const rideRow = (i) => (iSep >= 0 && i > iSep ? iSep : iTd >= 0 && i < iTd ? iTd : i);
 
   // ---- scene -------------------------------------------------------------------------------
   const host = document.getElementById("scene");
@@ -67,6 +73,14 @@
     // The separation point: a green gate across the track.
     const x = val("cart_x_m", iSep);
     const gate = box(0.02, 0.6, 2 * geo.half_gauge_m + 0.3, 0x1f9d55);
+    gate.position.set(x, 0.3, 0);
+    scene.add(gate);
+  }
+
+  if (iTd >= 0 && hasCart) {
+    // The touchdown point: an orange gate across the track.
+    const x = val("cart_x_m", iTd);
+    const gate = box(0.02, 0.6, 2 * geo.half_gauge_m + 0.3, 0xe07b1f);
     gate.position.set(x, 0.3, 0);
     scene.add(gate);
   }
@@ -115,7 +129,7 @@
     const pts = [];
     for (let i = 0; i < n; i += Math.max(1, Math.floor(n / 2000))) {
       if (!Number.isFinite(val("uav_x_m", i))) continue;
-      const j = iSep >= 0 && i > iSep ? iSep : i;
+      const j = rideRow(i);
       const lift = hasCart ? (exaggeration - 1) * (val("cart_h_m", j) || 0) : 0;
       pts.push(new THREE.Vector3(val("uav_x_m", i), val("uav_h_m", i) + lift, val("uav_y_m", i) || 0));
     }
@@ -142,7 +156,7 @@
     }
     if (hasUav && Number.isFinite(val("uav_x_m", i))) {
       // Ride the exaggerated cart while attached; keep the separation's offset after.
-      const j = iSep >= 0 && i > iSep ? iSep : i;
+      const j = rideRow(i);
       const lift = hasCart ? (k - 1) * (val("cart_h_m", j) || 0) : 0;
       const side = hasCart ? (k - 1) * (val("cart_y_m", j) || 0) : 0;
       uav.position.set(val("uav_x_m", i), val("uav_h_m", i) + lift, val("uav_y_m", i) + side);
@@ -272,13 +286,15 @@
   const fmt = (v, d) => (Number.isFinite(v) ? v.toFixed(d) : "-");
   const updateHud = (i) => {
     const attached = val("attached", i);
-    const phase = !hasCart ? "UAV alone" : !hasUav ? "cart" : attached >= 0.5 ? "attached" : "separated";
+    const landingPhase = i < iTd ? "approach" : attached >= 0.5 ? "captured" : "on the pads";
+    const phase = !hasCart ? "UAV alone" : !hasUav ? "cart" : iTd >= 0 ? landingPhase : attached >= 0.5 ? "attached" : "separated";
     const gaps = ["gap_fl_m", "gap_fr_m", "gap_rl_m", "gap_rr_m"].map((c) => val(c, i)).filter(Number.isFinite);
     hud.textContent =
       `t = ${fmt(col.t_s[i], 3)} s   ${phase}` +
       (hasCart ? `   cart x ${fmt(val("cart_x_m", i), 2)} m, v_x ${fmt(val("cart_vx_m_s", i), 2)} m/s, min gap ${fmt(1e3 * Math.min(...gaps), 2)} mm` : "") +
       (hasUav ? `   UAV h ${fmt(val("uav_h_m", i), 2)} m, airspeed ${fmt(val("uav_airspeed_m_s", i), 2)} m/s` : "") +
-      (tSep !== null ? `   separation at ${fmt(tSep, 3)} s` : "");
+      (tSep !== null ? `   separation at ${fmt(tSep, 3)} s` : "") +
+      (tTd !== null ? `   touchdown at ${fmt(tTd, 3)} s` : "");
   };
   const resize = () => {
     const w = host.clientWidth || 800;

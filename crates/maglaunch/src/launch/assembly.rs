@@ -207,7 +207,8 @@ impl Assembly {
     }
 
     /// The assembly's rows at `(t, y)`: the cart's and the UAV's as it rides the cart
-    /// (`flight` observes it), with the mount's force.
+    /// (`flight` observes it), with the mount's force (a landing's rows then mark the UAV at
+    /// the mount point: [`UavRow::relative`] zero).
     pub(crate) fn record(&self, flight: &FreeFlight, t_s: f64, y: &[f64], rec: &mut Recorder<'_>) {
         let ctx = self.dynamics.context(t_s, y);
         let observed = self.dynamics.observe_in(&ctx);
@@ -221,6 +222,7 @@ impl Assembly {
             attached: true,
             mount_normal_force_n: normal,
             ax_m_s2: ax,
+            relative: None,
         });
     }
 }

@@ -167,8 +167,8 @@ pub enum Event {
     LeastGap { support: usize },
 }
 
-/// The cart's speed (m/s) at which a captured assembly counts as stopped: a fifth of the
-/// brake's band, where the brake's force has fallen to a fifth.
+/// The cart's speed (m/s) at which a captured assembly counts as stopped (1 cm/s: the
+/// brake's force has fallen to a fiftieth of its full size or less).
 pub const STOPPED_SPEED_M_S: f64 = 0.01;
 
 /// What an event means for the run, when it stops a phase.

@@ -341,6 +341,7 @@ impl FreeFlight {
             attached: false,
             mount_normal_force_n: 0.0,
             ax_m_s2: (ctx.rot_b_to_t * a_b).x,
+            relative: None,
         }
     }
 }

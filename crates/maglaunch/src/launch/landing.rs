@@ -44,6 +44,7 @@ use super::error::RunError;
 use super::events::Event;
 use super::free_flight::{FreeFlight, CONTROLLED_STATE_LEN};
 use super::phase::{Phase, PhaseKind, Recorder};
+use super::rows::MountRelative;
 use crate::body::{BodyState, BODY_STATE_LEN};
 use crate::frames::EulerAngles;
 use crate::models::mount_pads::MountPads;
@@ -174,6 +175,13 @@ impl Landing {
         let integral_gain = m * wn * wn * wi;
         let back = if integral_gain > 0.0 { (commanded - unsaturated) * wn / integral_gain } else { 0.0 };
         (commanded, e + back)
+    }
+
+    /// The UAV against the mount point at the cart state `yc` and the UAV state `yu`, with
+    /// the pads' friction `pad_friction_n`.
+    pub(crate) fn relative(&self, yc: &[f64], yu: &[f64], pad_friction_n: f64) -> MountRelative {
+        let ((p_m, v_m), (p_u, v_u)) = (mount_point(&self.mount.position_b_m, yc), uav_point(yu));
+        MountRelative { offset_t_m: p_u - p_m, velocity_t_m_s: v_u - v_m, pad_friction_n }
     }
 
     /// The touchdown's report at the cart state `yc` and the UAV state `yu`.
@@ -347,7 +355,9 @@ impl<const NC: usize, const N: usize> Phase<N> for ApproachPhase<'_, NC> {
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>) {
         let (yc, yu) = Self::split(y);
         rec.cart.push(self.landing.cart.observe(t_s, &yc));
-        rec.uav.push(self.landing.uav.row(t_s, &yu));
+        let mut row = self.landing.uav.row(t_s, &yu);
+        row.relative = Some(Box::new(self.landing.relative(&yc, &yu, 0.0)));
+        rec.uav.push(row);
     }
 
     fn tstops_s(&self) -> Vec<f64> {

@@ -31,6 +31,6 @@ pub use error::RunError;
 pub use events::{Event, EventRecord, Meaning, SeparationReason};
 pub use phase::{PhaseKind, PhaseRecord, PhaseWork, SolverSettings, ROUGH_RATIO};
 pub use progress::StepProgress;
-pub use rows::{Observation, RowBuffers, UavObservation, UavRow};
+pub use rows::{MountRelative, Observation, RowBuffers, UavObservation, UavRow};
 pub use run::{status_of, Plan, RunResult, RunStatus, Simulation, SolverReport};
 pub use sampler::RowInterpolation;

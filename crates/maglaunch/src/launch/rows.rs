@@ -69,6 +69,19 @@ pub struct UavRow {
     pub mount_normal_force_n: f64,
     /// Longitudinal acceleration of the UAV's CoM (track x).
     pub ax_m_s2: f64,
+    /// A landing's UAV against the mount point (boxed: the takeoffs' rows stay as small).
+    pub relative: Option<Box<MountRelative>>,
+}
+
+/// A landing's UAV against the cart's mount point, track frame (z down).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MountRelative {
+    /// UAV CoM minus mount point.
+    pub offset_t_m: Vector3<f64>,
+    /// UAV CoM velocity minus the mount point's.
+    pub velocity_t_m_s: Vector3<f64>,
+    /// The pads' friction on the UAV (N; zero off the pads and after the capture).
+    pub pad_friction_n: f64,
 }
 
 /// Row vectors a run records into: a batch hands each run those of the run before (see

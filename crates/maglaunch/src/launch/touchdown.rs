@@ -269,6 +269,7 @@ impl<const NC: usize, const N: usize> Phase<N> for ContactPhase<'_, NC> {
         let mut uav = l.uav.row(t_s, &yu);
         uav.ax_m_s2 += (uav.obs.state.attitude * on_uav.0).x;
         uav.mount_normal_force_n = load.normal_n;
+        uav.relative = Some(Box::new(l.relative(&yc, &yu, load.friction_n)));
         rec.cart.push(cart);
         rec.uav.push(uav);
     }
@@ -337,10 +338,16 @@ impl<'a> CapturedPhase<'a> {
     /// From the capture at `captured_s`; `watch_hard_landing` unless the pads recorded one.
     pub fn new(landing: &'a Landing, captured_s: f64, watch_hard_landing: bool) -> Self {
         let mut assembly = landing.assembly.clone();
+        // Within its band the brake is a speed feedback of gain F / band through the motor's
+        // lag tau: `M v'' + v' / tau + (F / band) v / (M tau)`, damped 0.707 at band = 2 F tau / M
+        // (0.49 m/s for 50 N, 20 ms, 4.07 kg). The takeoff's 0.05 m/s band, with the lag, rings
+        // at 17 Hz with the cart's pitch for as long as the brake holds.
+        let (tau_s, _) = landing.lag();
+        let band = 2.0 * landing.brake_thrust_n * tau_s / assembly.dynamics.cart.mass.mass_kg;
         assembly.dynamics.models.motor.brake = Some(Brake {
             from_s: captured_s,
             thrust_n: landing.brake_thrust_n,
-            speed_band_m_s: Brake::SPEED_BAND_M_S,
+            speed_band_m_s: band.max(Brake::SPEED_BAND_M_S),
         });
         let cart = &assembly.dynamics;
         let mut events = cart.event_specs().to_vec();
@@ -401,6 +408,9 @@ impl<const N: usize> Phase<N> for CapturedPhase<'_> {
 
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>) {
         self.assembly.record(&self.landing.uav, t_s, y, rec);
+        if let Some(row) = rec.uav.last_mut() {
+            row.relative = Some(Box::default());
+        }
     }
 
     fn tstops_s(&self) -> Vec<f64> {
@@ -432,15 +442,19 @@ impl<const N: usize> Phase<N> for CapturedPhase<'_> {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct LandingReport {
     /// When the latch closed (none: it never did).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub captured_t_s: Option<f64>,
     /// When the captured assembly stood still.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub stopped_t_s: Option<f64>,
     /// The pads' largest normal force on the UAV, and their largest friction.
     pub peak_pad_load_n: f64,
     pub peak_pad_friction_n: f64,
     /// The cradle's largest normal force on the UAV after the capture, and the largest
     /// longitudinal one (the braking's, `m_u a_x`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_cradle_load_n: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_braking_load_n: Option<f64>,
     /// The largest force on the UAV, and its limit: the pads' (normal and friction) or the
     /// cradle's and the pusher's together.
@@ -452,6 +466,7 @@ pub struct LandingReport {
     pub least_gap_support: &'static str,
     pub gap_at_touchdown_m: f64,
     /// The cart's travel from the capture to the stop (or the run's end).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub stopping_distance_m: Option<f64>,
     /// The supports' mean gap at the run's end (after a stop: the static sink with the UAV).
     pub final_mean_gap_m: f64,

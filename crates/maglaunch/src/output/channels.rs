@@ -9,7 +9,9 @@
 //! damping, plus any penalty contact force); `fz_*` the upward force of each support, `u_*`
 //! each support's lateral offset from its rail's centre line, `fy_*` its lateral force (track
 //! y). UAV channels: the UAV's CoM, attitude, rates and aerodynamic state; `attached` is 1
-//! while it rides the cart.
+//! while it rides the cart. A landing's: the UAV's offset (`rel_along_m`, `rel_across_m`,
+//! `rel_h_m`) and velocity against the mount point, and the pads' friction; the mount's
+//! normal force is the pads' before the capture, the cradle's after it.
 //!
 //! A channel is defined where its body has a row: cart channels for the cart, attached and
 //! separated phases (a cart run, a takeoff until the cart's phase ends), UAV channels for a
@@ -156,6 +158,17 @@ pub const CONTROL_CHANNELS: &[Channel] = channels![Uav:
     "uav_thrust_n" "N" |r| r.obs.controls.as_ref().map_or(f64::NAN, |c| c.thrust_n);
 ];
 
+/// A landing's UAV against the mount point (track frame, h up), and the pads' friction.
+pub const LANDING_CHANNELS: &[Channel] = channels![Uav:
+    "rel_along_m" "m" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.offset_t_m.x);
+    "rel_across_m" "m" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.offset_t_m.y);
+    "rel_h_m" "m" |r| r.relative.as_ref().map_or(f64::NAN, |m| -m.offset_t_m.z);
+    "rel_vx_m_s" "m/s" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.velocity_t_m_s.x);
+    "rel_vy_m_s" "m/s" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.velocity_t_m_s.y);
+    "rel_vh_m_s" "m/s" |r| r.relative.as_ref().map_or(f64::NAN, |m| -m.velocity_t_m_s.z);
+    "pad_friction_n" "N" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.pad_friction_n);
+];
+
 /// The channels of `run`, in file order.
 pub fn channels_of(run: &RunResult) -> Vec<&'static Channel> {
     let mut c = vec![&TIME];
@@ -171,6 +184,9 @@ pub fn channels_of(run: &RunResult) -> Vec<&'static Channel> {
     if run.uav.first().is_some_and(|r| r.obs.controls.is_some()) {
         c.extend(CONTROL_CHANNELS);
     }
+    if run.uav.first().is_some_and(|r| r.relative.is_some()) {
+        c.extend(LANDING_CHANNELS);
+    }
     c
 }
 
@@ -181,6 +197,7 @@ pub fn channel(name: &str) -> Option<&'static Channel> {
         .chain(STABILISER_CHANNELS)
         .chain(UAV_CHANNELS)
         .chain(CONTROL_CHANNELS)
+        .chain(LANDING_CHANNELS)
         .find(|c| c.name == name)
 }
 
@@ -195,6 +212,7 @@ mod tests {
             .chain(STABILISER_CHANNELS)
             .chain(UAV_CHANNELS)
             .chain(CONTROL_CHANNELS)
+            .chain(LANDING_CHANNELS)
             .collect();
         let mut names: Vec<&str> = all.iter().map(|c| c.name).collect();
         names.sort_unstable();
