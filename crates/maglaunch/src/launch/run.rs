@@ -1,7 +1,7 @@
 //! A ready-to-run [`Simulation`] (an immutable template, run as often as wanted) and its
 //! plan of phases: the cart alone; a takeoff (attached, then the UAV alone beside the
 //! separated cart); a free flight (the UAV alone); a landing (the approach, the cart tracking
-//! the UAV, to the touchdown).
+//! the UAV, the touchdown on the pads, the capture, the braking).
 //!
 //! Every plan runs through the one loop ([`phase::run_phase`](super::phase)); the run's status
 //! is decided in one place ([`status_of`]) from the typed events, so the same event means the
@@ -33,7 +33,8 @@ pub enum Plan {
     Takeoff(Box<Takeoff>),
     /// The UAV alone from a given state.
     FreeFlight(Box<FreeFlight>),
-    /// The UAV's approach to the cart, the cart tracking it, to the touchdown.
+    /// The UAV's approach to the cart, the cart tracking it; the touchdown on the pads, the
+    /// capture, the braking.
     Landing(Box<Landing>),
 }
 
@@ -419,9 +420,10 @@ impl Simulation {
         })
     }
 
-    /// A landing with `NC` cart states (`N = NC + 21 + 1`: the UAV's, the tracking integral): the approach watching for the
-    /// tracking to start, then tracking, to the touchdown; one outside the mount's window is
-    /// recorded as a missed capture.
+    /// A landing with `NC` cart states (`N = NC + 21 + 1`: the UAV's, the tracking integral):
+    /// the approach watching for the tracking to start, then tracking, to the touchdown (one
+    /// outside the mount's window is recorded as a missed capture); the UAV on the pads; after
+    /// the capture the assembly (`NC` states) braked to a stop and held to the run's end.
     fn run_landing<const NC: usize, const N: usize>(
         &self,
         l: &Landing,

@@ -56,11 +56,11 @@ pub const PRESETS: &[Preset] = &[
     ),
     preset!(
         "landing-calm",
-        "beyond the paper: the UAV's approach under its autopilot to the cart that tracks it, calm air, to the touchdown"
+        "beyond the paper: the UAV's approach under its autopilot to the cart that tracks it, calm air: touchdown, capture, braking"
     ),
     preset!(
         "landing-headwind",
-        "beyond the paper: landing-calm into a 5 m/s headwind, to the touchdown"
+        "beyond the paper: landing-calm into a 5 m/s headwind: the capture at 13 m/s and the stop"
     ),
     preset!(
         "landing-crosswind",
