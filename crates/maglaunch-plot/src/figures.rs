@@ -272,11 +272,13 @@ pub fn standard(name: &str, runs: &[RunTable], opts: Options) -> Result<Option<F
     Ok(Some(fig))
 }
 
-/// The rows of `run` from 1.5 s before its touchdown (the UAV's first row at or below the
-/// mount point's height) to 2.5 s after it, with the markers there; all of it without one.
+/// The rows of `run` from 1.5 s before its touchdown (its `touchdown` marker) to 2.5 s after
+/// it, with the markers there; all of it without one.
 fn around_touchdown(run: &RunTable) -> RunTable {
-    let (Ok(t), Ok(h)) = (run.column("t_s"), run.column("rel_h_m")) else { return run.clone() };
-    let Some(t_td) = t.iter().zip(h).find(|(_, h)| **h <= 0.0).map(|(t, _)| *t) else { return run.clone() };
+    let Ok(t) = run.column("t_s") else { return run.clone() };
+    let Some(t_td) = run.markers.iter().find(|m| m.label == "touchdown").map(|m| m.t_s) else {
+        return run.clone();
+    };
     let (from, to) = (t_td - 1.5, t_td + 2.5);
     let keep: Vec<bool> = t.iter().map(|t| (from..=to).contains(t)).collect();
     let data = run

@@ -56,7 +56,7 @@ fn regress_every_standard_figure_of_a_run_renders() {
     let dir = temp("standard");
     let run = load_simulation("paper-lateral", &[]).unwrap().run().unwrap();
     let t = [RunTable::from_run(&run)];
-    for name in STANDARD.iter().filter(|n| **n != "takeoff") {
+    for name in STANDARD.iter().filter(|n| !["takeoff", "landing"].contains(*n)) {
         let fig =
             standard(name, &t, Options::default()).unwrap().expect("the lateral run has every cart figure");
         check_png(&fig, &dir.join(format!("{name}.png")));
@@ -64,6 +64,22 @@ fn regress_every_standard_figure_of_a_run_renders() {
     assert!(standard("takeoff", &t, Options::default()).unwrap().is_none(), "no UAV, no takeoff figure");
     let takeoff = [RunTable::from_run(&load_simulation("paper-takeoff-calm", &[]).unwrap().run().unwrap())];
     check_png(&standard("takeoff", &takeoff, Options::default()).unwrap().unwrap(), &dir.join("takeoff.png"));
+    for no_landing in [&t, &takeoff] {
+        assert!(standard("landing", no_landing, Options::default()).unwrap().is_none(), "no landing figure");
+    }
+    // A landing's figure: its four panels from 1.5 s before the touchdown to 2.5 s after.
+    let run = load_simulation("landing-calm", &[]).unwrap().run().unwrap();
+    let t_td = run.touchdown.as_ref().unwrap().t_s;
+    let landing = [RunTable::from_run(&run)];
+    let fig = standard("landing", &landing, Options::default()).unwrap().expect("a landing figure");
+    assert_eq!(fig.panels.len(), 4);
+    let xs = fig.panels.iter().flat_map(|p| &p.series).flat_map(|s| s.x.iter().copied());
+    let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
+    assert!(
+        lo >= t_td - 1.5 && lo < t_td - 1.4 && hi <= t_td + 2.5 && hi > t_td + 2.4,
+        "{lo}..{hi} about {t_td}"
+    );
+    check_png(&fig, &dir.join("landing.png"));
     let fig = standard("speeds", &t, Options::default()).unwrap().unwrap();
     render(&fig, &dir.join("speeds.svg")).unwrap();
     assert!(std::fs::read_to_string(dir.join("speeds.svg")).unwrap().contains("<svg"));

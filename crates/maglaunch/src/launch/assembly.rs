@@ -192,30 +192,56 @@ impl Assembly {
         acc: (Vector3<f64>, Vector3<f64>),
         aero: &AeroLoads,
     ) -> (f64, f64) {
-        let s = &ctx.state;
-        let (v_dot, w_dot) = acc;
-        let (w, r) = (s.omega_b_rad_s, self.mount.position_b_m);
-        let a_uav_b = v_dot + w.cross(&s.velocity_b_m_s) + w_dot.cross(&r) + w.cross(&w.cross(&r));
-        let aero_b = self.payload().to_cart(&aero.force_b_n);
-        let m_u = self.uav_mass.mass_kg;
-        let weight_b = ctx.to_body(&Vector3::new(0.0, 0.0, m_u * self.dynamics.models.gravity.g_m_s2));
-        let f_mount = m_u * a_uav_b - aero_b - weight_b;
+        let (f_mount, a_uav_b) = self.interface_b(ctx, acc, aero);
         // The cradle carries the vertical load, a pusher the longitudinal one: the normal
         // force is the vertical (track frame) component, zero when lift carries the weight.
         let up_b = ctx.to_body(&Vector3::new(0.0, 0.0, -1.0));
         (f_mount.dot(&up_b), (ctx.rot_b_to_t * a_uav_b).x)
     }
 
+    /// The mount's whole force on the UAV (track frame, N) at assembly state `y`: the
+    /// cradle's, the pusher's and any side load (costs one RHS evaluation).
+    pub fn interface_t_n(&self, t_s: f64, y: &[f64]) -> Vector3<f64> {
+        let ctx = self.dynamics.context(t_s, y);
+        let acc = self.dynamics.accelerations_in(&ctx);
+        ctx.rot_b_to_t * self.interface_b(&ctx, acc, &self.payload().loads(&ctx)).0
+    }
+
+    /// The mount's force on the UAV and the UAV's acceleration, body axes.
+    #[inline(always)]
+    fn interface_b(
+        &self,
+        ctx: &ForceContext,
+        (v_dot, w_dot): (Vector3<f64>, Vector3<f64>),
+        aero: &AeroLoads,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let s = &ctx.state;
+        let (w, r) = (s.omega_b_rad_s, self.mount.position_b_m);
+        let a_uav_b = v_dot + w.cross(&s.velocity_b_m_s) + w_dot.cross(&r) + w.cross(&w.cross(&r));
+        let aero_b = self.payload().to_cart(&aero.force_b_n);
+        let m_u = self.uav_mass.mass_kg;
+        let weight_b = ctx.to_body(&Vector3::new(0.0, 0.0, m_u * self.dynamics.models.gravity.g_m_s2));
+        (m_u * a_uav_b - aero_b - weight_b, a_uav_b)
+    }
+
     /// The assembly's rows at `(t, y)`: the cart's and the UAV's as it rides the cart
-    /// (`flight` observes it), with the mount's force (a landing's rows then mark the UAV at
-    /// the mount point: [`UavRow::relative`] zero).
-    pub(crate) fn record(&self, flight: &FreeFlight, t_s: f64, y: &[f64], rec: &mut Recorder<'_>) {
+    /// (`flight` observes it), with the mount's normal force; returns the mount's whole force
+    /// on the UAV (track frame).
+    pub(crate) fn record(
+        &self,
+        flight: &FreeFlight,
+        t_s: f64,
+        y: &[f64],
+        rec: &mut Recorder<'_>,
+    ) -> Vector3<f64> {
         let ctx = self.dynamics.context(t_s, y);
         let observed = self.dynamics.observe_in(&ctx);
         // One evaluation of the UAV's aerodynamics serves the assembly's load, the mount force
         // and the UAV's outputs (the same airflow: the mount point is the UAV's CoM).
         let aero = observed.payload.expect("the assembly carries the UAV");
-        let (normal, ax) = self.mount_force_in(&ctx, observed.acc, &aero);
+        let (f_mount_b, a_uav_b) = self.interface_b(&ctx, observed.acc, &aero);
+        let up_b = ctx.to_body(&Vector3::new(0.0, 0.0, -1.0));
+        let (normal, ax) = (f_mount_b.dot(&up_b), (ctx.rot_b_to_t * a_uav_b).x);
         rec.cart.push(observed.obs);
         rec.uav.push(UavRow {
             obs: flight.observe_mounted(t_s, &self.uav_state(y), aero),
@@ -224,5 +250,6 @@ impl Assembly {
             ax_m_s2: ax,
             relative: None,
         });
+        ctx.rot_b_to_t * f_mount_b
     }
 }

@@ -28,8 +28,8 @@
 //! among them), braked by the motor (`brake_thrust_n`, through its lag); `stopped` is
 //! recorded (once) when the cart's speed first falls to [`STOPPED_SPEED_M_S`] (at the
 //! capture if it is already there), and the brake then holds the assembly to the run's end,
-//! where it floats at its static sink. `hard_landing` is watched on the cradle's and the
-//! pusher's force together too (`hypot(N, m_u a_x)`), unless the pads already recorded it.
+//! where it floats at its static sink. `hard_landing` is watched on the mount's whole force on
+//! the UAV too (the cradle's, the pusher's and any side load), unless the pads recorded it.
 //!
 //! **Extrema as rows**: the contact phase has a row at each local maximum of the pads' normal
 //! force (where `N' = k d' + c d''` falls through zero, `d''` from the phase's own
@@ -50,7 +50,7 @@ use super::events::{Event, STOPPED_SPEED_M_S};
 use super::free_flight::FreeFlight;
 use super::landing::{join_derivative, mount_point, split_joined, uav_point, Landing, UAV_STATES};
 use super::phase::{Phase, PhaseKind, Recorder};
-use super::rows::{Observation, UavRow};
+use super::rows::{MountRelative, Observation, UavRow};
 use crate::body::{BodyState, BODY_STATE_LEN};
 use crate::frames::EulerAngles;
 use crate::models::motor::Brake;
@@ -269,7 +269,7 @@ impl<const NC: usize, const N: usize> Phase<N> for ContactPhase<'_, NC> {
         let mut uav = l.uav.row(t_s, &yu);
         uav.ax_m_s2 += (uav.obs.state.attitude * on_uav.0).x;
         uav.mount_normal_force_n = load.normal_n;
-        uav.relative = Some(Box::new(l.relative(&yc, &yu, load.friction_n)));
+        uav.relative = Some(Box::new(l.relative(&yc, &yu, load.friction_n, load.on_uav_t_n.x)));
         rec.cart.push(cart);
         rec.uav.push(uav);
     }
@@ -388,8 +388,7 @@ impl<const N: usize> OdeSystem<N> for CapturedPhase<'_> {
             1.0
         };
         out[n + 1] = if self.watch_hard_landing {
-            let (normal_n, ax_m_s2) = self.assembly.mount_force(t_s, y);
-            self.landing.max_interface_load_n - normal_n.hypot(self.landing.uav.uav.mass.mass_kg * ax_m_s2)
+            self.landing.max_interface_load_n - self.assembly.interface_t_n(t_s, y).norm()
         } else {
             1.0
         };
@@ -407,9 +406,9 @@ impl<const N: usize> Phase<N> for CapturedPhase<'_> {
     }
 
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>) {
-        self.assembly.record(&self.landing.uav, t_s, y, rec);
+        let mount_t = self.assembly.record(&self.landing.uav, t_s, y, rec);
         if let Some(row) = rec.uav.last_mut() {
-            row.relative = Some(Box::default());
+            row.relative = Some(Box::new(MountRelative { along_n: mount_t.x, ..MountRelative::default() }));
         }
     }
 
@@ -450,8 +449,8 @@ pub struct LandingReport {
     /// The pads' largest normal force on the UAV, and their largest friction.
     pub peak_pad_load_n: f64,
     pub peak_pad_friction_n: f64,
-    /// The cradle's largest normal force on the UAV after the capture, and the largest
-    /// longitudinal one (the braking's, `m_u a_x`).
+    /// The cradle's largest normal force on the UAV after the capture, and the pusher's
+    /// largest along the track (the braking's).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_cradle_load_n: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -492,16 +491,18 @@ impl Landing {
         captured_s: Option<f64>,
         stopped_s: Option<f64>,
     ) -> LandingReport {
+        // The contact phase's rows are the UAV's free ones (its last at the capture), the
+        // captured phase's the mounted ones.
         let rows = || cart.iter().zip(uav).filter(move |(c, _)| c.t_s >= touchdown_s);
-        let on_pads = || rows().filter(|(c, _)| captured_s.is_none_or(|t| c.t_s < t));
-        let captured = || rows().filter(|(c, _)| captured_s.is_some_and(|t| c.t_s >= t));
+        let on_pads = || rows().filter(|(_, u)| !u.attached);
+        let captured = || rows().filter(|(_, u)| u.attached);
         let pads: Vec<PadLoad> = on_pads().map(|(c, u)| self.pads_at_rows(c, u)).collect();
         let peak = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0_f64, f64::max);
         let peak_pad_load_n = peak(&mut pads.iter().map(|p| p.normal_n));
-        let m_u = self.uav.uav.mass.mass_kg;
+        let along = |u: &UavRow| u.relative.as_ref().map_or(0.0, |m| m.along_n);
         let cradle = captured_s.map(|_| peak(&mut captured().map(|(_, u)| u.mount_normal_force_n.abs())));
-        let braking = captured_s.map(|_| peak(&mut captured().map(|(_, u)| (m_u * u.ax_m_s2).abs())));
-        let held = peak(&mut captured().map(|(_, u)| u.mount_normal_force_n.hypot(m_u * u.ax_m_s2)));
+        let braking = captured_s.map(|_| peak(&mut captured().map(|(_, u)| along(u).abs())));
+        let held = peak(&mut captured().map(|(_, u)| u.mount_normal_force_n.hypot(along(u))));
         let on_pads = peak(&mut pads.iter().map(|p| p.on_uav_t_n.norm()));
         let (least_gap_m, support) = rows()
             .flat_map(|(c, _)| c.gaps_m.into_iter().enumerate())

@@ -10,8 +10,9 @@
 //! each support's lateral offset from its rail's centre line, `fy_*` its lateral force (track
 //! y). UAV channels: the UAV's CoM, attitude, rates and aerodynamic state; `attached` is 1
 //! while it rides the cart. A landing's: the UAV's offset (`rel_along_m`, `rel_across_m`,
-//! `rel_h_m`) and velocity against the mount point, and the pads' friction; the mount's
-//! normal force is the pads' before the capture, the cradle's after it.
+//! `rel_h_m`) and velocity against the mount point, the pads' friction and the mount's force
+//! along the track (the pads', then the pusher's); the mount's normal force is the pads'
+//! before the capture, the cradle's after it.
 //!
 //! A channel is defined where its body has a row: cart channels for the cart, attached and
 //! separated phases (a cart run, a takeoff until the cart's phase ends), UAV channels for a
@@ -167,6 +168,7 @@ pub const LANDING_CHANNELS: &[Channel] = channels![Uav:
     "rel_vy_m_s" "m/s" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.velocity_t_m_s.y);
     "rel_vh_m_s" "m/s" |r| r.relative.as_ref().map_or(f64::NAN, |m| -m.velocity_t_m_s.z);
     "pad_friction_n" "N" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.pad_friction_n);
+    "mount_along_force_n" "N" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.along_n);
 ];
 
 /// The channels of `run`, in file order.
