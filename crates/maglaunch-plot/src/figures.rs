@@ -89,6 +89,14 @@ fn panel(
 
 const T: Quantity = ("t_s", "time t [s]", 1.0);
 
+/// The four supports' gaps, in millimetres.
+const SUPPORT_GAPS_MM: [Quantity; 4] = [
+    ("gap_fl_m", "front-left", 1e3),
+    ("gap_fr_m", "front-right", 1e3),
+    ("gap_rl_m", "rear-left", 1e3),
+    ("gap_rr_m", "rear-right", 1e3),
+];
+
 fn moves_sideways(runs: &[RunTable]) -> bool {
     runs.iter().any(|r| r.column("cart_y_m").is_ok_and(|y| y.iter().any(|v| v.abs() > 1e-6)))
 }
@@ -174,12 +182,7 @@ pub fn standard(name: &str, runs: &[RunTable], opts: Options) -> Result<Option<F
                 "gap between support bottom and rail top",
                 T,
                 "gap [mm]",
-                &[
-                    ("gap_fl_m", "front-left", 1e3),
-                    ("gap_fr_m", "front-right", 1e3),
-                    ("gap_rl_m", "rear-left", 1e3),
-                    ("gap_rr_m", "rear-right", 1e3),
-                ],
+                &SUPPORT_GAPS_MM,
                 diff,
             )?],
         ),
@@ -324,19 +327,7 @@ fn landing_figure(runs: &[RunTable], title: String, diff: bool) -> Result<Figure
                 ],
                 diff,
             )?,
-            panel(
-                runs,
-                "support gaps",
-                T,
-                "gap [mm]",
-                &[
-                    ("gap_fl_m", "front-left", 1e3),
-                    ("gap_fr_m", "front-right", 1e3),
-                    ("gap_rl_m", "rear-left", 1e3),
-                    ("gap_rr_m", "rear-right", 1e3),
-                ],
-                diff,
-            )?,
+            panel(runs, "support gaps", T, "gap [mm]", &SUPPORT_GAPS_MM, diff)?,
         ],
     ))
 }
