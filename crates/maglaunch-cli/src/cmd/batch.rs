@@ -304,12 +304,15 @@ fn print_summary(s: &BatchSummary, out: &Path) {
     let st = &s.stats;
     let (p, [lo, hi]) = st.completed_rate();
     println!(
-        "{} of {}: {} runs, {} completed (a takeoff's: launched and climbed out; a landing's: down on the mount)  p = {p:.4}  (95 % Wilson [{lo:.4}, {hi:.4}])",
+        "{} of {}: {} runs, {} completed (a takeoff's: launched and climbed out; a landing's: captured, without a failure)  p = {p:.4}  (95 % Wilson [{lo:.4}, {hi:.4}])",
         s.info.kind.name(),
         s.info.scenario,
         st.runs,
         st.completed,
     );
+    if let Some((captured, runs, p, [lo, hi])) = st.capture_rate() {
+        println!("  P(capture) = {captured} / {runs} = {p:.4}  (95 % Wilson [{lo:.4}, {hi:.4}])");
+    }
     if st.undecided_climb_outs > 0 {
         println!(
             "  note: {} takeoffs ended before their climb-out was decided (lengthen simulation.t_end_s)",

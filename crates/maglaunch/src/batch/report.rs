@@ -117,12 +117,8 @@ pub fn write_batch(
 /// A landing batch's P(capture) with its Wilson interval and the inputs it depends on
 /// (Spearman's rho with the `captured` column, strongest first); nothing for other batches.
 fn capture_md(md: &mut String, st: &super::stats::BatchStats) {
-    let Some(m) = st.metrics.get("captured").filter(|m| m.count > 0) else { return };
-    let captured = (m.mean.unwrap_or(0.0) * m.count as f64).round() as usize;
-    let [lo, hi] = super::stats::wilson95(captured, m.count);
-    let p = captured as f64 / m.count as f64;
-    let _ =
-        writeln!(md, "P(capture) = {captured} / {} = {p:.4} (95 % Wilson [{lo:.4}, {hi:.4}]).\n", m.count);
+    let Some((captured, runs, p, [lo, hi])) = st.capture_rate() else { return };
+    let _ = writeln!(md, "P(capture) = {captured} / {runs} = {p:.4} (95 % Wilson [{lo:.4}, {hi:.4}]).\n");
     let mut rho: Vec<(&String, f64)> = st
         .sensitivity
         .get("captured")

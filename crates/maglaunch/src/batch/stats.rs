@@ -178,6 +178,16 @@ impl BatchStats {
     }
 }
 
+impl BatchStats {
+    /// A landing batch's captures: how many of how many runs, the share and its Wilson score
+    /// interval at 95 % (`None` for a batch without landings).
+    pub fn capture_rate(&self) -> Option<(usize, usize, f64, [f64; 2])> {
+        let m = self.metrics.get("captured").filter(|m| m.count > 0)?;
+        let captured = (m.mean.unwrap_or(0.0) * m.count as f64).round() as usize;
+        Some((captured, m.count, captured as f64 / m.count as f64, wilson95(captured, m.count)))
+    }
+}
+
 /// The sensitivities without the undefined ones (no `null` in `mc.json`).
 fn defined_only<S: serde::Serializer>(
     m: &BTreeMap<String, BTreeMap<String, Option<f64>>>,
