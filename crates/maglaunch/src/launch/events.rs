@@ -27,8 +27,8 @@
 //! `touchdown` (the UAV's CoM down at the mount point's height, falling) ends the approach;
 //! one outside the mount's window is recorded as `missed_capture`, a failure. On the pads:
 //! `captured` (the latch's window met, falling) hands over to the captured braking phase,
-//! which `stopped` (the cart's speed down to [`STOPPED_SPEED_M_S`], falling) ends: the
-//! landing's success. Failures on the pads: `bounce` (the UAV risen the bounce clearance above
+//! which records `stopped` once (the cart's speed down to [`STOPPED_SPEED_M_S`], falling)
+//! and goes on, the brake holding the assembly, to the run's end. Failures on the pads: `bounce` (the UAV risen the bounce clearance above
 //! them), `missed_capture` (it slid out of the mount's window, or the latch's window was not
 //! met within its time), both terminal, and `hard_landing` (the pads' or the cradle's force on
 //! the UAV above its limit), recorded once and failing the run without stopping it (the
@@ -180,7 +180,7 @@ pub enum Meaning {
     ModelLimit,
     /// The run goes on in its next phase.
     Handover,
-    /// Recorded only (a terminal one ends the run without failing it: a landing's `stopped`).
+    /// Recorded only.
     Info,
     /// A row at an extremum a report reads; not recorded as an event.
     Extremum,
