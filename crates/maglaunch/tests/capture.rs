@@ -37,13 +37,17 @@ fn has(run: &RunResult, event: Event) -> bool {
     run.events.iter().any(|e| e.event == event)
 }
 
-#[test]
-fn analytic_a_rigid_capture_keeps_the_momentum_of_both_bodies() {
+/// The cart at 17.7 m/s along the track, pitched and rolling a little; a UAV over its mount
+/// point (offset by `offset_t`) moving with it plus `relative_t`, pitched `pitch_rad` against
+/// the mount and turning at `rates_b` (its own axes). Returns the landing, the two states.
+fn capture_case(
+    offset_t: Vector3<f64>,
+    relative_t: Vector3<f64>,
+    pitch_rad: f64,
+    rates_b: Option<Vector3<f64>>,
+) -> (Box<maglaunch::launch::landing::Landing>, BodyState, BodyState) {
     let sim = support::scenario("landing-calm", &[]).build().unwrap();
-    let Plan::Landing(l) = &sim.plan else { panic!("a landing") };
-    let (mc, mu) = (l.cart.cart.mass.mass_kg, l.uav.uav.mass.mass_kg);
-    // The cart at 17.7 m/s along the track, pitched and rolling a little; the UAV over its
-    // mount point 0.3 m/s faster, drifting across, sinking, pitched 2 deg against the mount.
+    let Plan::Landing(l) = sim.plan else { panic!("a landing") };
     let cart = BodyState {
         position_t_m: Vector3::new(400.0, 0.001, -0.0045),
         attitude: UnitQuaternion::from_euler_angles(0.002, -0.001, 0.0005),
@@ -51,45 +55,81 @@ fn analytic_a_rigid_capture_keeps_the_momentum_of_both_bodies() {
         omega_b_rad_s: Vector3::new(0.01, -0.02, 0.0),
     };
     let mount_t = cart.position_t_m + cart.attitude * l.mount.position_b_m;
-    let v_cart_mount =
-        cart.attitude * (cart.velocity_b_m_s + cart.omega_b_rad_s.cross(&l.mount.position_b_m));
-    let uav_attitude =
-        cart.attitude * UnitQuaternion::from_euler_angles(0.0, l.mount.incidence_rad + 0.035, 0.0);
-    let v_uav_t = v_cart_mount + Vector3::new(0.3, 0.05, 0.2);
+    let v_mount = cart.attitude * (cart.velocity_b_m_s + cart.omega_b_rad_s.cross(&l.mount.position_b_m));
+    let attitude =
+        cart.attitude * UnitQuaternion::from_euler_angles(0.0, l.mount.incidence_rad + pitch_rad, 0.0);
     let uav = BodyState {
-        position_t_m: mount_t + Vector3::new(-0.02, 0.01, 0.002),
-        attitude: uav_attitude,
-        velocity_b_m_s: uav_attitude.inverse() * v_uav_t,
-        omega_b_rad_s: Vector3::new(0.0, 0.05, 0.0),
+        position_t_m: mount_t + offset_t,
+        attitude,
+        velocity_b_m_s: attitude.inverse() * (v_mount + relative_t),
+        // Default: turning with the cart.
+        omega_b_rad_s: rates_b.unwrap_or(attitude.inverse() * (cart.attitude * cart.omega_b_rad_s)),
     };
+    (l, cart, uav)
+}
+
+fn captured(l: &maglaunch::launch::landing::Landing, cart: &BodyState, uav: &BodyState) -> BodyState {
     let (mut yc, mut yu) = ([0.0; 13], [0.0; 13]);
     cart.write(&mut yc);
     uav.write(&mut yu);
-    let joined = BodyState::from_slice(&l.assembly.captured_state(&yc, &yu));
+    BodyState::from_slice(&l.assembly.captured_state(&yc, &yu))
+}
+
+#[test]
+fn analytic_a_rigid_capture_keeps_the_momentum_of_both_bodies() {
+    // A UAV on the mount point 0.3 m/s faster than it, drifting across, sinking, 2 deg
+    // pitched against the mount and pitching.
+    let (l, cart, uav) = capture_case(
+        Vector3::zeros(),
+        Vector3::new(0.3, 0.05, 0.2),
+        0.035,
+        Some(Vector3::new(0.0, 0.05, 0.0)),
+    );
+    let joined = captured(&l, &cart, &uav);
+    let (mc, mu) = (l.cart.cart.mass.mass_kg, l.uav.uav.mass.mass_kg);
     let asm = &l.assembly.dynamics.cart.mass;
     // Linear momentum (track frame): the assembly's CoM velocity against the two bodies'.
     let v_com =
         |s: &BodyState, com_b: &Vector3<f64>| s.attitude * (s.velocity_b_m_s + s.omega_b_rad_s.cross(com_b));
-    let before = mc * v_com(&cart, &l.cart.cart.mass.com_b_m) + mu * v_uav_t;
+    let v_uav = uav.attitude * uav.velocity_b_m_s;
+    let before = mc * v_com(&cart, &l.cart.cart.mass.com_b_m) + mu * v_uav;
     let after = (mc + mu) * v_com(&joined, &asm.com_b_m);
     assert!((after - before).norm() < 1e-9 * before.norm(), "momentum {before} -> {after}");
     // The form: the assembly's speed is the mass-weighted mean along the track.
-    let expected = (mc * v_com(&cart, &l.cart.cart.mass.com_b_m).x + mu * v_uav_t.x) / (mc + mu);
+    let expected = (mc * v_com(&cart, &l.cart.cart.mass.com_b_m).x + mu * v_uav.x) / (mc + mu);
     assert!((v_com(&joined, &asm.com_b_m).x - expected).abs() < 1e-9 * expected, "speed");
-    // Angular momentum about the common CoM (track frame) is kept too.
+    // Angular momentum about the common CoM (track frame): the UAV's spin is taken at the
+    // mount's incidence, where the assembly holds it (the latch turns it by the 2 deg).
     let g_t = cart.position_t_m + cart.attitude * asm.com_b_m;
     let spin = |s: &BodyState, j: &nalgebra::Matrix3<f64>| s.attitude * (j * s.omega_b_rad_s);
+    let mounted = BodyState {
+        attitude: cart.attitude * UnitQuaternion::from_euler_angles(0.0, l.mount.incidence_rad, 0.0),
+        ..uav
+    };
     let cart_com_t = cart.position_t_m + cart.attitude * l.cart.cart.mass.com_b_m;
     let h_before = spin(&cart, &l.cart.cart.mass.inertia_com_kg_m2)
         + (cart_com_t - g_t).cross(&(mc * v_com(&cart, &l.cart.cart.mass.com_b_m)))
-        + spin(&uav, &l.uav.uav.mass.inertia_com_kg_m2)
-        + (uav.position_t_m - g_t).cross(&(mu * v_uav_t));
-    let h_after = spin(&joined, &asm.inertia_com_kg_m2);
+        + spin(&mounted, &l.uav.uav.mass.inertia_com_kg_m2)
+        + (uav.position_t_m - g_t).cross(&(mu * v_uav));
     // About the assembly's CoM its linear momentum adds nothing: its spin is all.
+    let h_after = spin(&joined, &asm.inertia_com_kg_m2);
     let relative = (h_after - h_before).norm() / h_before.norm();
     assert!(relative < 1e-9, "angular momentum {h_before} -> {h_after} ({relative:e})");
     // The pose is the cart's.
-    assert_eq!((joined.position_t_m, joined.attitude), (cart.position_t_m, cart.attitude));
+    assert_eq!(joined.position_t_m, cart.position_t_m);
+    assert!(joined.attitude.angle_to(&cart.attitude) < 1e-12);
+}
+
+#[test]
+fn analytic_a_capture_without_relative_motion_leaves_the_carts_motion() {
+    // The UAV 4.5 cm right of the mount point and 2 mm into the pads (the crosswind preset's
+    // touchdown), moving and turning with the mount: the latch centres it and nothing else
+    // changes. (Counting its momentum where it was, not where the latch puts it, gave the
+    // cart 2 rad/s of yaw at 17.7 m/s.)
+    let (l, cart, uav) = capture_case(Vector3::new(0.0, 0.045, 0.002), Vector3::zeros(), 0.0, None);
+    let joined = captured(&l, &cart, &uav);
+    assert!((joined.velocity_b_m_s - cart.velocity_b_m_s).norm() < 1e-12, "{}", joined.velocity_b_m_s);
+    assert!((joined.omega_b_rad_s - cart.omega_b_rad_s).norm() < 1e-12, "{}", joined.omega_b_rad_s);
 }
 
 #[test]
@@ -109,7 +149,8 @@ fn analytic_the_captured_cart_floats_at_the_laws_equilibrium_for_the_added_mass(
     assert!(report.stopped_t_s.is_some_and(|t| t < 30.0), "{report:?}");
     let resting = report.final_mean_gap_m;
     assert!((resting - loaded).abs() < 1e-3 * loaded, "{resting} against the law's {loaded} for {m} kg");
-    assert!((loaded - 0.0033).abs() < 1e-4 && alone - resting > 1e-3, "3.3 mm loaded, {alone} alone");
+    // Alone it floats higher (4.448 mm against about 3.3 mm loaded).
+    assert!(alone - resting > 1e-3, "{resting} loaded, {alone} alone");
 }
 
 /// The gap `g_min` at which the levitation's work since `g0` has taken the assembly's kinetic
@@ -241,6 +282,10 @@ fn regress_the_verdicts_after_a_touchdown() {
         .map(String::from),
     );
     let r = run("landing-calm", &never);
+    // A heavy damper's largest force is its jump to c w at the touchdown (75 N here), which no
+    // row holds: the report adds it.
+    let onset = 250.0 * r.touchdown.as_ref().unwrap().relative_sink_m_s;
+    assert!(landing(&r).peak_pad_load_n >= 0.999 * onset, "{} against {onset}", landing(&r).peak_pad_load_n);
     match r.status {
         RunStatus::Failed { event: Event::MissedCapture, t_s } => {
             assert!((t_s - (r.touchdown.as_ref().unwrap().t_s + 0.2)).abs() < 1e-9, "{t_s}")

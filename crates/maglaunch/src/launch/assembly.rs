@@ -13,7 +13,8 @@
 //!
 //! **Capture** (a landing's latch, [`Assembly::captured_state`]): the two bodies become one
 //! at an instant, the latch's impulse internal, so the linear momentum and the angular
-//! momentum about O are those of the two bodies just before:
+//! momentum about O are those of the two bodies just before, the UAV counted where the latch
+//! puts it (at the mount point, at the mount's incidence):
 //!
 //! ```text
 //!   [ P  ]   [ M I       -M s(r_g) ] [ v ]      P   = m_c (v_c + w_c x r_gc) + m_u u_u
@@ -21,10 +22,11 @@
 //!                                                     + J_u w_u + r_u x m_u u_u
 //! ```
 //!
-//! (cart body axes; `u_u`, `w_u` the UAV's velocity and rates, `r_u` its CoM from O, `J_u`
-//! its inertia turned into the cart's axes): the assembly keeps the cart's pose and takes the
-//! `(v, w)` that solve it. The UAV is put at the mount point: the pads' last compression (a
-//! few millimetres) is closed at once, and the relative motion's energy is lost to the latch
+//! (cart body axes; `u_u`, `w_u` the UAV's velocity and rates, `r_u` the mount point, `J_u`
+//! its inertia at the mount's incidence): the assembly keeps the cart's pose and takes the
+//! `(v, w)` that solve it. A UAV moving with the mount point leaves the cart's motion as it
+//! was. The latch centres the UAV at once: the pads' last compression (millimetres) and its
+//! offset in the window (centimetres) are closed, and the relative motion's energy is lost
 //! (a perfectly inelastic capture).
 //!
 //! Frames: cart body B (x forward, z down), track T. Units SI.
@@ -142,8 +144,11 @@ impl Assembly {
         let (v_c, w_c) = (c.velocity_b_m_s, c.omega_b_rad_s);
         let u_u = to_cart * u.velocity_b_m_s;
         let w_u = to_cart * u.omega_b_rad_s;
-        let r_u = c.attitude.inverse() * (u.position_t_m - c.position_t_m);
-        let rot = to_cart.to_rotation_matrix();
+        // The UAV as the assembly holds it: at the mount point, at the mount's incidence. (Its
+        // momentum taken where it actually is, the latch's centring of it, up to the window's
+        // size, would turn into a spin: 4.5 cm across at 17.5 m/s gave the cart 2 rad/s of yaw.)
+        let r_u = self.mount.position_b_m;
+        let rot = self.uav_to_cart.to_rotation_matrix();
         let j_u = rot.matrix() * self.uav_mass.inertia_com_kg_m2 * rot.matrix().transpose();
         let p = mc * (v_c + w_c.cross(&r_gc)) + mu * u_u;
         let h = self.cart_mass.inertia_ref_kg_m2 * w_c

@@ -178,16 +178,16 @@ impl Landing {
     }
 
     /// The UAV against the mount point at the cart state `yc` and the UAV state `yu`, with
-    /// the pads' friction `pad_friction_n` and their force along the track `along_n`.
+    /// the pads' friction `pad_friction_n` and the mount's whole force on the UAV `force_t_n`.
     pub(crate) fn relative(
         &self,
         yc: &[f64],
         yu: &[f64],
         pad_friction_n: f64,
-        along_n: f64,
+        force_t_n: Vector3<f64>,
     ) -> MountRelative {
         let ((p_m, v_m), (p_u, v_u)) = (mount_point(&self.mount.position_b_m, yc), uav_point(yu));
-        MountRelative { offset_t_m: p_u - p_m, velocity_t_m_s: v_u - v_m, pad_friction_n, along_n }
+        MountRelative { offset_t_m: p_u - p_m, velocity_t_m_s: v_u - v_m, pad_friction_n, force_t_n }
     }
 
     /// The touchdown's report at the cart state `yc` and the UAV state `yu`.
@@ -362,7 +362,7 @@ impl<const NC: usize, const N: usize> Phase<N> for ApproachPhase<'_, NC> {
         let (yc, yu) = Self::split(y);
         rec.cart.push(self.landing.cart.observe(t_s, &yc));
         let mut row = self.landing.uav.row(t_s, &yu);
-        row.relative = Some(Box::new(self.landing.relative(&yc, &yu, 0.0, 0.0)));
+        row.relative = Some(Box::new(self.landing.relative(&yc, &yu, 0.0, Vector3::zeros())));
         rec.uav.push(row);
     }
 

@@ -82,9 +82,9 @@ pub struct MountRelative {
     pub velocity_t_m_s: Vector3<f64>,
     /// The pads' friction on the UAV (N; zero off the pads and after the capture).
     pub pad_friction_n: f64,
-    /// The mount's force on the UAV along the track (N): the pads' before the capture, the
-    /// pusher's after it (the braking's).
-    pub along_n: f64,
+    /// The mount's whole force on the UAV (track frame, N): the pads' before the capture,
+    /// the cradle's, the pusher's and any side load after it.
+    pub force_t_n: Vector3<f64>,
 }
 
 /// Row vectors a run records into: a batch hands each run those of the run before (see

@@ -34,7 +34,8 @@
 //! **Extrema as rows**: the contact phase has a row at each local maximum of the pads' normal
 //! force (where `N' = k d' + c d''` falls through zero, `d''` from the phase's own
 //! derivative), both phases one at each local minimum of every support's gap (its rate rising
-//! through zero). The report's peaks and least gaps are read from the rows, so they are the
+//! through zero). A heavy damper's largest force is Kelvin-Voigt's jump to `c d'` at the
+//! touchdown itself, which the report adds. The report's peaks and least gaps are read from the rows, so they are the
 //! integrator's extrema, not the output grid's samples. (At a least gap the cart is lowest
 //! and its heave's upward acceleration, so the cradle's load, nearly largest: the cradle's
 //! peak is read at those rows and the grid's.)
@@ -107,11 +108,10 @@ pub(crate) fn relative_attitude_rad(l: &Landing, yc: &[f64], yu: &[f64]) -> (f64
     (eu.pitch_rad - (ec.pitch_rad + l.mount.incidence_rad), eu.roll_rad - ec.roll_rad)
 }
 
-/// Each support's gap rate (m/s, opening positive) at the cart state `y`.
-fn gap_rates_m_s(cart: &super::dynamics::CartDynamics, y: &[f64]) -> [f64; SUPPORT_COUNT] {
-    let s = BodyState::from_slice(y);
-    let rot = s.attitude.to_rotation_matrix();
-    cart.cart.supports_b_m().map(|p_b| -(rot * (s.velocity_b_m_s + s.omega_b_rad_s.cross(&p_b))).z)
+/// Each support's gap rate (m/s, opening positive) at `(t, y)`: measured from the rail under
+/// it, as the levitation sees it (a rough track's slope included).
+fn gap_rates_m_s(cart: &super::dynamics::CartDynamics, t_s: f64, y: &[f64]) -> [f64; SUPPORT_COUNT] {
+    cart.context(t_s, y).supports.map(|k| k.gap_rate_m_s)
 }
 
 /// The contact phase (see the module docs): the joined state of the approach.
@@ -244,7 +244,7 @@ impl<const NC: usize, const N: usize> OdeSystem<N> for ContactPhase<'_, NC> {
         own[2] = l.max_interface_load_n - load.on_uav_t_n.norm();
         own[3] = self.capture_condition(&yc, &yu, &load, &relative, &normal_t);
         own[4] = self.pad_force_rate(t_s, y, &load);
-        own[5..].copy_from_slice(&gap_rates_m_s(&l.cart, &yc));
+        own[5..].copy_from_slice(&gap_rates_m_s(&l.cart, t_s, &yc));
     }
 }
 
@@ -269,7 +269,7 @@ impl<const NC: usize, const N: usize> Phase<N> for ContactPhase<'_, NC> {
         let mut uav = l.uav.row(t_s, &yu);
         uav.ax_m_s2 += (uav.obs.state.attitude * on_uav.0).x;
         uav.mount_normal_force_n = load.normal_n;
-        uav.relative = Some(Box::new(l.relative(&yc, &yu, load.friction_n, load.on_uav_t_n.x)));
+        uav.relative = Some(Box::new(l.relative(&yc, &yu, load.friction_n, load.on_uav_t_n)));
         rec.cart.push(cart);
         rec.uav.push(uav);
     }
@@ -288,6 +288,10 @@ impl<const NC: usize, const N: usize> Phase<N> for ContactPhase<'_, NC> {
     fn max_step_s(&self) -> Option<f64> {
         let (mc, mu) = (self.landing.cart.cart.mass.mass_kg, self.landing.uav.uav.mass.mass_kg);
         Some(0.5 / self.landing.pads.natural_frequency_rad_s(mc * mu / (mc + mu)))
+    }
+
+    fn timed_events_s(&self) -> Vec<(f64, Event)> {
+        Phase::<UAV_STATES>::timed_events_s(&self.landing.uav)
     }
 
     fn timed_stop(&self) -> Option<(f64, Event)> {
@@ -339,7 +343,7 @@ impl<'a> CapturedPhase<'a> {
     pub fn new(landing: &'a Landing, captured_s: f64, watch_hard_landing: bool) -> Self {
         let mut assembly = landing.assembly.clone();
         // Within its band the brake is a speed feedback of gain F / band through the motor's
-        // lag tau: `M v'' + v' / tau + (F / band) v / (M tau)`, damped 0.707 at band = 2 F tau / M
+        // lag tau: `v'' + v' / tau + F v / (band M tau) = 0`, damped 0.707 at band = 2 F tau / M
         // (0.49 m/s for 50 N, 20 ms, 4.07 kg). The takeoff's 0.05 m/s band, with the lag, rings
         // at 17 Hz with the cart's pitch for as long as the brake holds.
         let (tau_s, _) = landing.lag();
@@ -392,7 +396,7 @@ impl<const N: usize> OdeSystem<N> for CapturedPhase<'_> {
         } else {
             1.0
         };
-        out[n + 2..].copy_from_slice(&gap_rates_m_s(cart, y));
+        out[n + 2..].copy_from_slice(&gap_rates_m_s(cart, t_s, y));
     }
 }
 
@@ -408,7 +412,7 @@ impl<const N: usize> Phase<N> for CapturedPhase<'_> {
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>) {
         let mount_t = self.assembly.record(&self.landing.uav, t_s, y, rec);
         if let Some(row) = rec.uav.last_mut() {
-            row.relative = Some(Box::new(MountRelative { along_n: mount_t.x, ..MountRelative::default() }));
+            row.relative = Some(Box::new(MountRelative { force_t_n: mount_t, ..MountRelative::default() }));
         }
     }
 
@@ -474,6 +478,15 @@ pub struct LandingReport {
 }
 
 impl Landing {
+    /// The pads' load just after the contact begins, at the rows `cart` and `uav`.
+    fn pads_onset_at_rows(&self, cart: &Observation, uav: &UavRow) -> PadLoad {
+        let (mut yc, mut yu) = ([0.0; BODY_STATE_LEN], [0.0; BODY_STATE_LEN]);
+        cart.state.write(&mut yc);
+        uav.obs.state.write(&mut yu);
+        let ((_, v_m), (_, v_u)) = (mount_point(&self.mount.position_b_m, &yc), uav_point(&yu));
+        self.pads.onset(&(v_u - v_m), &(cart.state.attitude * Vector3::z()))
+    }
+
     /// The pads' load between the bodies of the rows `cart` and `uav` (one instant).
     fn pads_at_rows(&self, cart: &Observation, uav: &UavRow) -> PadLoad {
         let (mut yc, mut yu) = ([0.0; BODY_STATE_LEN], [0.0; BODY_STATE_LEN]);
@@ -496,13 +509,15 @@ impl Landing {
         let rows = || cart.iter().zip(uav).filter(move |(c, _)| c.t_s >= touchdown_s);
         let on_pads = || rows().filter(|(_, u)| !u.attached);
         let captured = || rows().filter(|(_, u)| u.attached);
-        let pads: Vec<PadLoad> = on_pads().map(|(c, u)| self.pads_at_rows(c, u)).collect();
+        let mut pads: Vec<PadLoad> = on_pads().map(|(c, u)| self.pads_at_rows(c, u)).collect();
+        // Kelvin-Voigt's jump at the touchdown (the touchdown row has none yet).
+        pads.extend(on_pads().next().map(|(c, u)| self.pads_onset_at_rows(c, u)));
         let peak = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0_f64, f64::max);
         let peak_pad_load_n = peak(&mut pads.iter().map(|p| p.normal_n));
-        let along = |u: &UavRow| u.relative.as_ref().map_or(0.0, |m| m.along_n);
+        let mount = |u: &UavRow| u.relative.as_ref().map_or(Vector3::zeros(), |m| m.force_t_n);
         let cradle = captured_s.map(|_| peak(&mut captured().map(|(_, u)| u.mount_normal_force_n.abs())));
-        let braking = captured_s.map(|_| peak(&mut captured().map(|(_, u)| along(u).abs())));
-        let held = peak(&mut captured().map(|(_, u)| u.mount_normal_force_n.hypot(along(u))));
+        let braking = captured_s.map(|_| peak(&mut captured().map(|(_, u)| mount(u).x.abs())));
+        let held = peak(&mut captured().map(|(_, u)| mount(u).norm()));
         let on_pads = peak(&mut pads.iter().map(|p| p.on_uav_t_n.norm()));
         let (least_gap_m, support) = rows()
             .flat_map(|(c, _)| c.gaps_m.into_iter().enumerate())

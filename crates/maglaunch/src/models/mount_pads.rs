@@ -15,7 +15,7 @@
 //! `n` is the cart's body z axis (down) in the track frame, `p_m`, `v_m` the mount point's
 //! position and velocity (the UAV's CoM when mounted), `p_u`, `v_u` the UAV's CoM. The pads
 //! carry the UAV as a spring of stiffness `k` (N/m) and a damper `c` (N s/m); `mu` is the
-//! friction coefficient along the cart; below the slip speed `v_s` (m/s) the friction falls
+//! friction coefficient in the mount's plane; below the slip speed `v_s` (m/s) the friction falls
 //! linearly to zero (the regularisation keeps the force continuous for the integrator: a
 //! stuck UAV creeps at `v_s F / (mu N)`).
 //!
@@ -59,7 +59,17 @@ impl MountPads {
         relative_t_m_s: &Vector3<f64>,
         normal_t: &Vector3<f64>,
     ) -> PadLoad {
-        let compression_m = offset_t_m.dot(normal_t);
+        self.load_at(offset_t_m.dot(normal_t), relative_t_m_s, normal_t)
+    }
+
+    /// The load just after the contact begins, at the UAV's relative velocity `relative_t_m_s`:
+    /// the damper's `c d'` alone (Kelvin-Voigt jumps to it; with a heavy damper it is the
+    /// largest force of the impact).
+    pub fn onset(&self, relative_t_m_s: &Vector3<f64>, normal_t: &Vector3<f64>) -> PadLoad {
+        self.load_at(f64::MIN_POSITIVE, relative_t_m_s, normal_t)
+    }
+
+    fn load_at(&self, compression_m: f64, relative_t_m_s: &Vector3<f64>, normal_t: &Vector3<f64>) -> PadLoad {
         let closing_m_s = relative_t_m_s.dot(normal_t);
         let normal_n = if compression_m > 0.0 {
             (self.stiffness_n_m * compression_m + self.damping_n_s_m * closing_m_s).max(0.0)
@@ -79,7 +89,8 @@ impl MountPads {
         }
     }
 
-    /// The pads' natural frequency with the UAV's mass `m` on them (rad/s).
+    /// The pads' natural frequency with the mass `mass_kg` on them (rad/s; the two bodies'
+    /// reduced mass for the contact's own frequency).
     pub fn natural_frequency_rad_s(&self, mass_kg: f64) -> f64 {
         (self.stiffness_n_m / mass_kg).sqrt()
     }
@@ -106,5 +117,8 @@ mod tests {
         assert_eq!(pads().load(&Vector3::new(0.0, 0.0, -0.001), &Vector3::zeros(), &down).normal_n, 0.0);
         let pulling = pads().load(&Vector3::new(0.0, 0.0, 0.001), &Vector3::new(0.0, 0.0, -0.5), &down);
         assert_eq!((pulling.normal_n, pulling.on_uav_t_n), (0.0, Vector3::zeros()));
+        // At the onset the damper alone: c d'.
+        let onset = pads().onset(&Vector3::new(0.0, 0.0, 0.3), &down);
+        assert!((onset.normal_n - 100.0 * 0.3).abs() < 1e-9, "{onset:?}");
     }
 }

@@ -11,7 +11,7 @@
 //! y). UAV channels: the UAV's CoM, attitude, rates and aerodynamic state; `attached` is 1
 //! while it rides the cart. A landing's: the UAV's offset (`rel_along_m`, `rel_across_m`,
 //! `rel_h_m`) and velocity against the mount point, the pads' friction and the mount's force
-//! along the track (the pads', then the pusher's); the mount's normal force is the pads'
+//! along and across the track (the pads', then the pusher's and the side load); the mount's normal force is the pads'
 //! before the capture, the cradle's after it.
 //!
 //! A channel is defined where its body has a row: cart channels for the cart, attached and
@@ -168,7 +168,8 @@ pub const LANDING_CHANNELS: &[Channel] = channels![Uav:
     "rel_vy_m_s" "m/s" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.velocity_t_m_s.y);
     "rel_vh_m_s" "m/s" |r| r.relative.as_ref().map_or(f64::NAN, |m| -m.velocity_t_m_s.z);
     "pad_friction_n" "N" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.pad_friction_n);
-    "mount_along_force_n" "N" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.along_n);
+    "mount_along_force_n" "N" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.force_t_n.x);
+    "mount_across_force_n" "N" |r| r.relative.as_ref().map_or(f64::NAN, |m| m.force_t_n.y);
 ];
 
 /// The channels of `run`, in file order.
