@@ -31,9 +31,9 @@
 //! where it floats at its static sink. `hard_landing` is watched on the mount's whole force on
 //! the UAV too (the cradle's, the pusher's and any side load), unless the pads recorded it.
 //!
-//! **Extrema as rows**: the contact phase has a row at each local maximum of the pads' normal
-//! force (where `N' = k d' + c d''` falls through zero, `d''` from the phase's own
-//! derivative), both phases one at each local minimum of every support's gap (its rate rising
+//! **Extrema as rows**: the contact phase has a row at each local maximum of the pads' whole
+//! force on the UAV (normal and friction: where its rate, a central difference along the
+//! phase's own derivative, falls through zero), both phases one at each local minimum of every support's gap (its rate rising
 //! through zero). A heavy damper's largest force is Kelvin-Voigt's jump to `c d'` at the
 //! touchdown itself, which the report adds. The report's peaks and least gaps are read from the rows, so they are the
 //! integrator's extrema, not the output grid's samples. (At a least gap the cart is lowest
@@ -186,27 +186,26 @@ impl<'a, const NC: usize> ContactPhase<'a, NC> {
         window.max(-load.compression_m / self.landing.bounce_clearance_m)
     }
 
-    /// The pads' normal force's rate `k d' + c d''` at `(t, y)` while they push, else -1 (the
-    /// second derivative from the phase's own derivative: one more evaluation of it).
+    /// The rate of the pads' whole force on the UAV, `d|F|/dt`, at `(t, y)` while they push,
+    /// else -1: a central difference along the phase's own derivative (one more evaluation of
+    /// it; 1 us either side, far inside the pads' 0.3 ms and up quarter periods: a relative error
+    /// of about 1e-9 where the force turns).
     fn pad_force_rate<const N: usize>(&self, t_s: f64, y: &[f64; N], load: &PadLoad) -> f64 {
+        const H_S: f64 = 1e-6;
         if load.normal_n <= 0.0 {
             return -1.0;
         }
         let mut dy = [0.0; N];
         self.rhs(t_s, y, &mut dy);
-        let acceleration_t = |y: &[f64], d: &[f64], arm_b: &Vector3<f64>| {
-            let s = BodyState::from_slice(y);
-            let (v_dot, w_dot) = (Vector3::new(d[7], d[8], d[9]), Vector3::new(d[10], d[11], d[12]));
-            let w = s.omega_b_rad_s;
-            s.attitude * (v_dot + w.cross(&s.velocity_b_m_s) + w_dot.cross(arm_b) + w.cross(&w.cross(arm_b)))
+        let force_at = |sign: f64| {
+            let mut z = *y;
+            for (zk, dk) in z.iter_mut().zip(&dy) {
+                *zk += sign * H_S * dk;
+            }
+            let (yc, yu, _) = split_joined::<NC, N>(&z);
+            pads_between(self.landing, &yc, &yu).0.on_uav_t_n.norm()
         };
-        let (cart, uav) = (&y[..NC], &y[NC..NC + UAV_STATES]);
-        let a_mount = acceleration_t(cart, &dy[..NC], &self.landing.mount.position_b_m);
-        let a_uav = acceleration_t(uav, &dy[NC..NC + UAV_STATES], &Vector3::zeros());
-        let normal_t = BodyState::from_slice(cart).attitude * Vector3::z();
-        let closing_rate = (a_uav - a_mount).dot(&normal_t);
-        let pads = &self.landing.pads;
-        pads.stiffness_n_m * load.closing_m_s + pads.damping_n_s_m * closing_rate
+        (force_at(1.0) - force_at(-1.0)) / (2.0 * H_S)
     }
 }
 
