@@ -86,6 +86,16 @@ fn combined(
     MassProperties::new(m, com, j)
 }
 
+/// The mount's normal force on the UAV and the UAV's longitudinal acceleration (track x)
+/// from the mount's force `f_mount_b` and the UAV's acceleration `a_uav_b` (body axes). The
+/// cradle carries the vertical load, a pusher the longitudinal one: the normal force is the
+/// vertical (track frame) component, zero when lift carries the weight.
+#[inline(always)]
+fn normal_and_ax(ctx: &ForceContext, f_mount_b: &Vector3<f64>, a_uav_b: &Vector3<f64>) -> (f64, f64) {
+    let up_b = ctx.to_body(&Vector3::new(0.0, 0.0, -1.0));
+    (f_mount_b.dot(&up_b), (ctx.rot_b_to_t * a_uav_b).x)
+}
+
 /// The skew matrix `s(r)` with `s(r) w = r x w`.
 fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
@@ -198,10 +208,7 @@ impl Assembly {
         aero: &AeroLoads,
     ) -> (f64, f64) {
         let (f_mount, a_uav_b) = self.interface_b(ctx, acc, aero);
-        // The cradle carries the vertical load, a pusher the longitudinal one: the normal
-        // force is the vertical (track frame) component, zero when lift carries the weight.
-        let up_b = ctx.to_body(&Vector3::new(0.0, 0.0, -1.0));
-        (f_mount.dot(&up_b), (ctx.rot_b_to_t * a_uav_b).x)
+        normal_and_ax(ctx, &f_mount, &a_uav_b)
     }
 
     /// The mount's whole force on the UAV (track frame, N) at assembly state `y`: the
@@ -245,8 +252,7 @@ impl Assembly {
         // and the UAV's outputs (the same airflow: the mount point is the UAV's CoM).
         let aero = observed.payload.expect("the assembly carries the UAV");
         let (f_mount_b, a_uav_b) = self.interface_b(&ctx, observed.acc, &aero);
-        let up_b = ctx.to_body(&Vector3::new(0.0, 0.0, -1.0));
-        let (normal, ax) = (f_mount_b.dot(&up_b), (ctx.rot_b_to_t * a_uav_b).x);
+        let (normal, ax) = normal_and_ax(&ctx, &f_mount_b, &a_uav_b);
         rec.cart.push(observed.obs);
         rec.uav.push(UavRow {
             obs: flight.observe_mounted(t_s, &self.uav_state(y), aero),

@@ -177,28 +177,41 @@ impl Landing {
         (commanded, e + back)
     }
 
-    /// The UAV against the mount point at the cart state `yc` and the UAV state `yu`, with
-    /// the pads' friction `pad_friction_n` and the mount's whole force on the UAV `force_t_n`.
-    pub(crate) fn relative(
-        &self,
-        yc: &[f64],
-        yu: &[f64],
-        pad_friction_n: f64,
-        force_t_n: Vector3<f64>,
-    ) -> MountRelative {
+    /// The UAV's CoM against the mount point at the cart state `yc` and the UAV state `yu`:
+    /// its offset and its velocity (track frame).
+    pub(crate) fn offset_from_mount(&self, yc: &[f64], yu: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
         let ((p_m, v_m), (p_u, v_u)) = (mount_point(&self.mount.position_b_m, yc), uav_point(yu));
-        MountRelative { offset_t_m: p_u - p_m, velocity_t_m_s: v_u - v_m, pad_friction_n, force_t_n }
+        (p_u - p_m, v_u - v_m)
+    }
+
+    /// The UAV's pitch and roll against the mount's (the cart's and the incidence) at the
+    /// cart state `yc` and the UAV's `yu`.
+    pub(crate) fn relative_attitude_rad(&self, yc: &[f64], yu: &[f64]) -> (f64, f64) {
+        let euler = |y: &[f64]| {
+            EulerAngles::from_rotation(BodyState::from_slice(y).attitude.to_rotation_matrix().matrix())
+        };
+        let (ec, eu) = (euler(yc), euler(yu));
+        (eu.pitch_rad - (ec.pitch_rad + self.mount.incidence_rad), eu.roll_rad - ec.roll_rad)
+    }
+
+    /// Each body's force models' force magnitudes (N) at `(t, yc, yu)`, the cart's first.
+    pub(crate) fn apart_forces_n(
+        &self,
+        t_s: f64,
+        yc: &[f64],
+        yu: &[f64; UAV_STATES],
+    ) -> Vec<(&'static str, f64)> {
+        let mut forces = self.cart.model_forces_n(t_s, yc);
+        forces.extend(Phase::<UAV_STATES>::model_forces_n(&self.uav, t_s, yu));
+        forces
     }
 
     /// The touchdown's report at the cart state `yc` and the UAV state `yu`.
     pub fn touchdown_report(&self, t_s: f64, yc: &[f64], yu: &[f64]) -> TouchdownReport {
-        let ((p_m, v_m), (p_u, v_u)) = (mount_point(&self.mount.position_b_m, yc), uav_point(yu));
-        let (cart, uav) = (BodyState::from_slice(yc), BodyState::from_slice(yu));
-        let (ec, eu) = (
-            EulerAngles::from_rotation(cart.attitude.to_rotation_matrix().matrix()),
-            EulerAngles::from_rotation(uav.attitude.to_rotation_matrix().matrix()),
-        );
-        let (along_m, across_m) = (p_u.x - p_m.x, p_u.y - p_m.y);
+        let ((_, v_m), (_, v_u)) = (mount_point(&self.mount.position_b_m, yc), uav_point(yu));
+        let (offset, relative) = (self.offset_from_mount(yc, yu), v_u - v_m);
+        let (along_m, across_m) = (offset.0.x, offset.0.y);
+        let (relative_pitch_rad, relative_roll_rad) = self.relative_attitude_rad(yc, yu);
         let m = &self.mount;
         let wind = self.uav.wind.velocity_t_m_s(t_s);
         TouchdownReport {
@@ -206,11 +219,11 @@ impl Landing {
             on_mount: along_m.abs() <= m.window_along_m && across_m.abs() <= m.window_across_m,
             along_m,
             across_m,
-            relative_speed_along_m_s: v_u.x - v_m.x,
-            relative_speed_across_m_s: v_u.y - v_m.y,
-            relative_sink_m_s: v_u.z - v_m.z,
-            relative_pitch_rad: eu.pitch_rad - (ec.pitch_rad + m.incidence_rad),
-            relative_roll_rad: eu.roll_rad - ec.roll_rad,
+            relative_speed_along_m_s: relative.x,
+            relative_speed_across_m_s: relative.y,
+            relative_sink_m_s: relative.z,
+            relative_pitch_rad,
+            relative_roll_rad,
             cart_speed_m_s: v_m.x,
             uav_airspeed_m_s: (v_u - wind).norm(),
             window_along_m: m.window_along_m,
@@ -219,32 +232,65 @@ impl Landing {
     }
 }
 
+/// The events of a phase over both bodies apart: the cart's, then the UAV's, then the
+/// phase's own ([`JoinedEvents::push`]).
+pub(crate) struct JoinedEvents {
+    pub specs: Vec<EventSpec>,
+    pub kinds: Vec<Event>,
+    cart: usize,
+    uav: usize,
+}
+
+impl JoinedEvents {
+    /// The two bodies' own events.
+    pub fn of(landing: &Landing) -> Self {
+        let cart_specs = landing.cart.event_specs();
+        let uav_specs = <FreeFlight as OdeSystem<UAV_STATES>>::events(&landing.uav);
+        let specs = cart_specs.iter().chain(uav_specs).copied().collect();
+        let mut kinds: Vec<Event> = (0..cart_specs.len()).map(|i| landing.cart.event_kind(i)).collect();
+        kinds.extend((0..uav_specs.len()).map(|i| Phase::<UAV_STATES>::event(&landing.uav, i)));
+        Self { specs, kinds, cart: cart_specs.len(), uav: uav_specs.len() }
+    }
+
+    /// Appends one of the phase's own events.
+    pub fn push(&mut self, kind: Event, direction: Direction, terminal: bool) {
+        self.specs.push(EventSpec { direction, terminal });
+        self.kinds.push(kind);
+    }
+
+    /// Writes the two bodies' event values at `(t, yc, yu)` into `out`; returns the rest of
+    /// it, for the phase's own.
+    pub fn body_values<'o>(
+        &self,
+        landing: &Landing,
+        t_s: f64,
+        (yc, yu): (&[f64], &[f64; UAV_STATES]),
+        out: &'o mut [f64],
+    ) -> &'o mut [f64] {
+        let (cart, rest) = out.split_at_mut(self.cart);
+        let (uav, own) = rest.split_at_mut(self.uav);
+        landing.cart.event_values_slice(yc, cart);
+        <FreeFlight as OdeSystem<UAV_STATES>>::event_values(&landing.uav, t_s, yu, uav);
+        own
+    }
+}
+
 /// The approach phase with `NC` cart states, then the UAV's 21 and the tracking integral (see
 /// the module docs): before the tracking starts (watching for it) or after.
 pub(crate) struct ApproachPhase<'a, const NC: usize> {
     landing: &'a Landing,
     tracking: bool,
-    events: Vec<EventSpec>,
-    kinds: Vec<Event>,
-    /// The cart's events come first, then the UAV's, then the landing's own.
-    cart_events: usize,
-    uav_events: usize,
+    events: JoinedEvents,
 }
 
 impl<'a, const NC: usize> ApproachPhase<'a, NC> {
     pub fn new(landing: &'a Landing, tracking: bool) -> Self {
-        let cart_specs = landing.cart.event_specs();
-        let uav_specs = <FreeFlight as OdeSystem<UAV_STATES>>::events(&landing.uav);
-        let mut events: Vec<EventSpec> = cart_specs.iter().chain(uav_specs).copied().collect();
-        let mut kinds: Vec<Event> = (0..cart_specs.len()).map(|i| landing.cart.event_kind(i)).collect();
-        kinds.extend((0..uav_specs.len()).map(|i| Phase::<UAV_STATES>::event(&landing.uav, i)));
+        let mut events = JoinedEvents::of(landing);
         if !tracking {
-            events.push(EventSpec { direction: Direction::Rising, terminal: true });
-            kinds.push(Event::CartTracking);
+            events.push(Event::CartTracking, Direction::Rising, true);
         }
-        events.push(EventSpec { direction: Direction::Falling, terminal: true });
-        kinds.push(Event::Touchdown);
-        Self { landing, tracking, events, kinds, cart_events: cart_specs.len(), uav_events: uav_specs.len() }
+        events.push(Event::Touchdown, Direction::Falling, true);
+        Self { landing, tracking, events }
     }
 
     /// The phase's state split into the cart's and the UAV's (the tracking integral is last).
@@ -323,29 +369,22 @@ impl<const NC: usize, const N: usize> OdeSystem<N> for ApproachPhase<'_, NC> {
     }
 
     fn events(&self) -> &[EventSpec] {
-        &self.events
+        &self.events.specs
     }
 
     fn event_values(&self, t_s: f64, y: &[f64; N], out: &mut [f64]) {
         let (yc, yu) = Self::split(y);
-        let (nc, nu) = (self.cart_events, self.uav_events);
-        self.landing.cart.event_values_slice(&yc, &mut out[..nc]);
-        <FreeFlight as OdeSystem<UAV_STATES>>::event_values(
-            &self.landing.uav,
-            t_s,
-            &yu,
-            &mut out[nc..nc + nu],
-        );
-        let ((p_m, _), (p_u, _)) = (mount_point(&self.landing.mount.position_b_m, &yc), uav_point(&yu));
-        let mut k = nc + nu;
+        let own = self.events.body_values(self.landing, t_s, (&yc, &yu), out);
+        let (offset, _) = self.landing.offset_from_mount(&yc, &yu);
+        let mut k = 0;
         if !self.tracking {
-            out[k] = p_u.x - (p_m.x - self.landing.tracking.start_behind_m);
+            own[k] = offset.x + self.landing.tracking.start_behind_m;
             k += 1;
         }
         // The UAV's CoM above the mount point along the mount's normal (the cart's body z):
         // the pads' compression, negated, so that the contact starts at none.
         let normal_t = BodyState::from_slice(&yc).attitude * Vector3::z();
-        out[k] = -(p_u - p_m).dot(&normal_t);
+        own[k] = -offset.dot(&normal_t);
     }
 }
 
@@ -355,14 +394,16 @@ impl<const NC: usize, const N: usize> Phase<N> for ApproachPhase<'_, NC> {
     }
 
     fn event(&self, index: usize) -> Event {
-        self.kinds[index]
+        self.events.kinds[index]
     }
 
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>) {
         let (yc, yu) = Self::split(y);
         rec.cart.push(self.landing.cart.observe(t_s, &yc));
         let mut row = self.landing.uav.row(t_s, &yu);
-        row.relative = Some(Box::new(self.landing.relative(&yc, &yu, 0.0, Vector3::zeros())));
+        let (offset_t_m, velocity_t_m_s) = self.landing.offset_from_mount(&yc, &yu);
+        row.relative =
+            Some(Box::new(MountRelative { offset_t_m, velocity_t_m_s, ..MountRelative::default() }));
         rec.uav.push(row);
     }
 
@@ -385,8 +426,6 @@ impl<const NC: usize, const N: usize> Phase<N> for ApproachPhase<'_, NC> {
 
     fn model_forces_n(&self, t_s: f64, y: &[f64; N]) -> Vec<(&'static str, f64)> {
         let (yc, yu) = Self::split(y);
-        let mut forces = self.landing.cart.model_forces_n(t_s, &yc);
-        forces.extend(Phase::<UAV_STATES>::model_forces_n(&self.landing.uav, t_s, &yu));
-        forces
+        self.landing.apart_forces_n(t_s, &yc, &yu)
     }
 }

@@ -449,13 +449,13 @@ impl Simulation {
         if contact.ended == Ended::Stopped(Event::Captured) {
             captured_s = Some(contact.t_s);
             let hard = rec.events.iter().any(|e| e.event == Event::HardLanding);
-            let phase = CapturedPhase::new(l, contact.t_s, !hard);
             let y: [f64; NC] = captured_start::<NC, N>(l, &contact.y);
             let at_rest = BodyState::from_slice(&y).velocity_t_m_s().x.abs() <= STOPPED_SPEED_M_S;
             if at_rest {
                 rec.event(Event::Stopped, contact.t_s);
             }
-            run_phase(&phase.already_stopped(at_rest), (contact.t_s, y), span, false, &[], rec)?;
+            let phase = CapturedPhase::new(l, contact.t_s, !hard, !at_rest);
+            run_phase(&phase, (contact.t_s, y), span, false, &[], rec)?;
             stopped_s = rec.events.iter().find(|e| e.event == Event::Stopped).map(|e| e.t_s);
         }
         let report = l.landing_report((&rec.cart, &rec.uav), touchdown.t_s, captured_s, stopped_s);

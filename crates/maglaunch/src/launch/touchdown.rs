@@ -48,12 +48,10 @@
 use super::assembly::Assembly;
 use super::error::RunError;
 use super::events::{Event, STOPPED_SPEED_M_S};
-use super::free_flight::FreeFlight;
-use super::landing::{join_derivative, mount_point, split_joined, uav_point, Landing, UAV_STATES};
+use super::landing::{join_derivative, split_joined, uav_point, JoinedEvents, Landing, UAV_STATES};
 use super::phase::{Phase, PhaseKind, Recorder};
 use super::rows::{MountRelative, Observation, UavRow};
 use crate::body::{BodyState, BODY_STATE_LEN};
-use crate::frames::EulerAngles;
 use crate::models::motor::Brake;
 use crate::models::mount_pads::PadLoad;
 use crate::models::SUPPORT_COUNT;
@@ -62,13 +60,25 @@ use crate::wrench::Wrench;
 use maglaunch_ode::{Direction, EventSpec, OdeSystem};
 use nalgebra::Vector3;
 
-/// The pads between the cart at state `yc` and the UAV at `yu`: their load, the contact
-/// point (track frame) and the mount's normal.
-fn pads_between(l: &Landing, yc: &[f64], yu: &[f64]) -> (PadLoad, Vector3<f64>, Vector3<f64>) {
-    let ((p_m, v_m), (p_u, v_u)) = (mount_point(&l.mount.position_b_m, yc), uav_point(yu));
+/// The pads between the bodies at one instant (track frame).
+struct Contact {
+    load: PadLoad,
+    /// Where the pads push the cart: the UAV's CoM put onto the mount's plane.
+    point_t: Vector3<f64>,
+    /// The mount's normal (the cart's body z).
+    normal_t: Vector3<f64>,
+    /// The UAV's CoM against the mount point: offset and velocity.
+    offset_t: Vector3<f64>,
+    relative_t: Vector3<f64>,
+}
+
+/// The pads between the cart at state `yc` and the UAV at `yu`.
+fn pads_between(l: &Landing, yc: &[f64], yu: &[f64]) -> Contact {
+    let (offset_t, relative_t) = l.offset_from_mount(yc, yu);
     let normal_t = BodyState::from_slice(yc).attitude * Vector3::z();
-    let load = l.pads.load(&(p_u - p_m), &(v_u - v_m), &normal_t);
-    (load, p_u - normal_t * load.compression_m, normal_t)
+    let load = l.pads.load(&offset_t, &relative_t, &normal_t);
+    let point_t = uav_point(yu).0 - normal_t * load.compression_m;
+    Contact { load, point_t, normal_t, offset_t, relative_t }
 }
 
 /// The body accelerations `(v', w')` the pads add to the cart (`yc`) and the UAV (`yu`).
@@ -98,16 +108,6 @@ fn add_accelerations(d: &mut [f64], (v_dot, w_dot): (Vector3<f64>, Vector3<f64>)
     }
 }
 
-/// The UAV's pitch and roll against the mount's (the cart's and the incidence) at the cart
-/// state `yc` and the UAV's `yu`.
-pub(crate) fn relative_attitude_rad(l: &Landing, yc: &[f64], yu: &[f64]) -> (f64, f64) {
-    let euler = |y: &[f64]| {
-        EulerAngles::from_rotation(BodyState::from_slice(y).attitude.to_rotation_matrix().matrix())
-    };
-    let (ec, eu) = (euler(yc), euler(yu));
-    (eu.pitch_rad - (ec.pitch_rad + l.mount.incidence_rad), eu.roll_rad - ec.roll_rad)
-}
-
 /// Each support's gap rate (m/s, opening positive) at `(t, y)`: measured from the rail under
 /// it, as the levitation sees it (a rough track's slope included).
 fn gap_rates_m_s(cart: &super::dynamics::CartDynamics, t_s: f64, y: &[f64]) -> [f64; SUPPORT_COUNT] {
@@ -118,10 +118,7 @@ fn gap_rates_m_s(cart: &super::dynamics::CartDynamics, t_s: f64, y: &[f64]) -> [
 pub(crate) struct ContactPhase<'a, const NC: usize> {
     landing: &'a Landing,
     touchdown_s: f64,
-    events: Vec<EventSpec>,
-    kinds: Vec<Event>,
-    cart_events: usize,
-    uav_events: usize,
+    events: JoinedEvents,
 }
 
 /// The contact phase's own events, after the cart's and the UAV's.
@@ -142,40 +139,22 @@ fn least_gap_events() -> impl Iterator<Item = (EventSpec, Event)> {
 
 impl<'a, const NC: usize> ContactPhase<'a, NC> {
     pub fn new(landing: &'a Landing, touchdown_s: f64) -> Self {
-        let cart_specs = landing.cart.event_specs();
-        let uav_specs = <FreeFlight as OdeSystem<UAV_STATES>>::events(&landing.uav);
-        let mut events: Vec<EventSpec> = cart_specs.iter().chain(uav_specs).copied().collect();
-        let mut kinds: Vec<Event> = (0..cart_specs.len()).map(|i| landing.cart.event_kind(i)).collect();
-        kinds.extend((0..uav_specs.len()).map(|i| Phase::<UAV_STATES>::event(&landing.uav, i)));
+        let mut events = JoinedEvents::of(landing);
         for (kind, direction, terminal) in CONTACT_EVENTS {
-            events.push(EventSpec { direction, terminal });
-            kinds.push(kind);
+            events.push(kind, direction, terminal);
         }
-        let (specs, gaps): (Vec<_>, Vec<_>) = least_gap_events().unzip();
-        events.extend(specs);
-        kinds.extend(gaps);
-        Self {
-            landing,
-            touchdown_s,
-            events,
-            kinds,
-            cart_events: cart_specs.len(),
-            uav_events: uav_specs.len(),
+        for (spec, kind) in least_gap_events() {
+            events.push(kind, spec.direction, spec.terminal);
         }
+        Self { landing, touchdown_s, events }
     }
 
     /// The capture latch's condition: at or below zero while its window holds.
-    fn capture_condition(
-        &self,
-        yc: &[f64],
-        yu: &[f64],
-        load: &PadLoad,
-        relative_t: &Vector3<f64>,
-        normal_t: &Vector3<f64>,
-    ) -> f64 {
+    fn capture_condition(&self, yc: &[f64], yu: &[f64], contact: &Contact) -> f64 {
         let w = &self.landing.capture;
-        let in_plane = (relative_t - normal_t * load.closing_m_s).norm();
-        let (pitch, roll) = relative_attitude_rad(self.landing, yc, yu);
+        let load = &contact.load;
+        let in_plane = (contact.relative_t - contact.normal_t * load.closing_m_s).norm();
+        let (pitch, roll) = self.landing.relative_attitude_rad(yc, yu);
         let ratios = [
             in_plane / w.max_speed_m_s,
             load.closing_m_s / w.max_sink_m_s,
@@ -203,7 +182,7 @@ impl<'a, const NC: usize> ContactPhase<'a, NC> {
                 *zk += sign * H_S * dk;
             }
             let (yc, yu, _) = split_joined::<NC, N>(&z);
-            pads_between(self.landing, &yc, &yu).0.on_uav_t_n.norm()
+            pads_between(self.landing, &yc, &yu).load.on_uav_t_n.norm()
         };
         (force_at(1.0) - force_at(-1.0)) / (2.0 * H_S)
     }
@@ -215,9 +194,9 @@ impl<const NC: usize, const N: usize> OdeSystem<N> for ContactPhase<'_, NC> {
         let (yc, yu, integral) = split_joined::<NC, N>(y);
         let (mut dc, mut du) = ([0.0; NC], [0.0; UAV_STATES]);
         let rate = l.apart_rhs(true, t_s, (&yc, &yu, integral), (&mut dc, &mut du));
-        let (load, point_t, _) = pads_between(l, &yc, &yu);
-        if load.on_uav_t_n != Vector3::zeros() {
-            let (on_cart, on_uav) = pad_accelerations(l, &yc, &yu, &load, &point_t);
+        let contact = pads_between(l, &yc, &yu);
+        if contact.load.on_uav_t_n != Vector3::zeros() {
+            let (on_cart, on_uav) = pad_accelerations(l, &yc, &yu, &contact.load, &contact.point_t);
             add_accelerations(&mut dc, on_cart);
             add_accelerations(&mut du, on_uav);
         }
@@ -225,24 +204,20 @@ impl<const NC: usize, const N: usize> OdeSystem<N> for ContactPhase<'_, NC> {
     }
 
     fn events(&self) -> &[EventSpec] {
-        &self.events
+        &self.events.specs
     }
 
     fn event_values(&self, t_s: f64, y: &[f64; N], out: &mut [f64]) {
         let l = self.landing;
         let (yc, yu, _) = split_joined::<NC, N>(y);
-        let (nc, nu) = (self.cart_events, self.uav_events);
-        l.cart.event_values_slice(&yc, &mut out[..nc]);
-        <FreeFlight as OdeSystem<UAV_STATES>>::event_values(&l.uav, t_s, &yu, &mut out[nc..nc + nu]);
-        let ((p_m, v_m), (p_u, v_u)) = (mount_point(&l.mount.position_b_m, &yc), uav_point(&yu));
-        let (load, _, normal_t) = pads_between(l, &yc, &yu);
-        let (offset, relative) = (p_u - p_m, v_u - v_m);
-        let own = &mut out[nc + nu..];
+        let own = self.events.body_values(l, t_s, (&yc, &yu), out);
+        let contact = pads_between(l, &yc, &yu);
+        let (load, offset) = (&contact.load, &contact.offset_t);
         own[0] = load.compression_m + l.bounce_clearance_m;
         own[1] = (l.mount.window_along_m - offset.x.abs()).min(l.mount.window_across_m - offset.y.abs());
         own[2] = l.max_interface_load_n - load.on_uav_t_n.norm();
-        own[3] = self.capture_condition(&yc, &yu, &load, &relative, &normal_t);
-        own[4] = self.pad_force_rate(t_s, y, &load);
+        own[3] = self.capture_condition(&yc, &yu, &contact);
+        own[4] = self.pad_force_rate(t_s, y, load);
         own[5..].copy_from_slice(&gap_rates_m_s(&l.cart, t_s, &yc));
     }
 }
@@ -253,7 +228,7 @@ impl<const NC: usize, const N: usize> Phase<N> for ContactPhase<'_, NC> {
     }
 
     fn event(&self, index: usize) -> Event {
-        self.kinds[index]
+        self.events.kinds[index]
     }
 
     /// The rows of the bodies apart, their accelerations with the pads' (the UAV's row gives
@@ -261,14 +236,19 @@ impl<const NC: usize, const N: usize> Phase<N> for ContactPhase<'_, NC> {
     fn record(&self, t_s: f64, y: &[f64; N], rec: &mut Recorder<'_>) {
         let l = self.landing;
         let (yc, yu, _) = split_joined::<NC, N>(y);
-        let (load, point_t, _) = pads_between(l, &yc, &yu);
+        let Contact { load, point_t, offset_t, relative_t, .. } = pads_between(l, &yc, &yu);
         let (on_cart, on_uav) = pad_accelerations(l, &yc, &yu, &load, &point_t);
         let mut cart = l.cart.observe(t_s, &yc);
         cart.acceleration_t_m_s2 += cart.state.attitude * on_cart.0;
         let mut uav = l.uav.row(t_s, &yu);
         uav.ax_m_s2 += (uav.obs.state.attitude * on_uav.0).x;
         uav.mount_normal_force_n = load.normal_n;
-        uav.relative = Some(Box::new(l.relative(&yc, &yu, load.friction_n, load.on_uav_t_n)));
+        uav.relative = Some(Box::new(MountRelative {
+            offset_t_m: offset_t,
+            velocity_t_m_s: relative_t,
+            pad_friction_n: load.friction_n,
+            force_t_n: load.on_uav_t_n,
+        }));
         rec.cart.push(cart);
         rec.uav.push(uav);
     }
@@ -308,9 +288,8 @@ impl<const NC: usize, const N: usize> Phase<N> for ContactPhase<'_, NC> {
     fn model_forces_n(&self, t_s: f64, y: &[f64; N]) -> Vec<(&'static str, f64)> {
         let l = self.landing;
         let (yc, yu, _) = split_joined::<NC, N>(y);
-        let mut forces = l.cart.model_forces_n(t_s, &yc);
-        forces.extend(Phase::<UAV_STATES>::model_forces_n(&l.uav, t_s, &yu));
-        forces.push(("mount pads", pads_between(l, &yc, &yu).0.on_uav_t_n.norm()));
+        let mut forces = l.apart_forces_n(t_s, &yc, &yu);
+        forces.push(("mount pads", pads_between(l, &yc, &yu).load.on_uav_t_n.norm()));
         forces
     }
 }
@@ -338,8 +317,9 @@ pub(crate) struct CapturedPhase<'a> {
 }
 
 impl<'a> CapturedPhase<'a> {
-    /// From the capture at `captured_s`; `watch_hard_landing` unless the pads recorded one.
-    pub fn new(landing: &'a Landing, captured_s: f64, watch_hard_landing: bool) -> Self {
+    /// From the capture at `captured_s`; `watch_hard_landing` unless the pads recorded one,
+    /// `watch_stop` unless the cart was at rest at the capture (`stopped` recorded there).
+    pub fn new(landing: &'a Landing, captured_s: f64, watch_hard_landing: bool, watch_stop: bool) -> Self {
         let mut assembly = landing.assembly.clone();
         // Within its band the brake is a speed feedback of gain F / band through the motor's
         // lag tau: `v'' + v' / tau + F v / (band M tau) = 0`, damped 0.707 at band = 2 F tau / M
@@ -362,12 +342,7 @@ impl<'a> CapturedPhase<'a> {
         let (specs, gaps): (Vec<_>, Vec<_>) = least_gap_events().unzip();
         events.extend(specs);
         kinds.extend(gaps);
-        Self { landing, assembly, watch_hard_landing, watch_stop: true, events, kinds }
-    }
-
-    /// The same phase for a cart already at rest at the capture (`stopped` recorded there).
-    pub fn already_stopped(self, at_rest: bool) -> Self {
-        Self { watch_stop: !at_rest, ..self }
+        Self { landing, assembly, watch_hard_landing, watch_stop, events, kinds }
     }
 }
 
@@ -477,23 +452,6 @@ pub struct LandingReport {
 }
 
 impl Landing {
-    /// The pads' load just after the contact begins, at the rows `cart` and `uav`.
-    fn pads_onset_at_rows(&self, cart: &Observation, uav: &UavRow) -> PadLoad {
-        let (mut yc, mut yu) = ([0.0; BODY_STATE_LEN], [0.0; BODY_STATE_LEN]);
-        cart.state.write(&mut yc);
-        uav.obs.state.write(&mut yu);
-        let ((_, v_m), (_, v_u)) = (mount_point(&self.mount.position_b_m, &yc), uav_point(&yu));
-        self.pads.onset(&(v_u - v_m), &(cart.state.attitude * Vector3::z()))
-    }
-
-    /// The pads' load between the bodies of the rows `cart` and `uav` (one instant).
-    fn pads_at_rows(&self, cart: &Observation, uav: &UavRow) -> PadLoad {
-        let (mut yc, mut yu) = ([0.0; BODY_STATE_LEN], [0.0; BODY_STATE_LEN]);
-        cart.state.write(&mut yc);
-        uav.obs.state.write(&mut yu);
-        pads_between(self, &yc, &yu).0
-    }
-
     /// The report from the rows recorded from the touchdown at `touchdown_s` on, with the
     /// capture's and the stop's times.
     pub(crate) fn landing_report(
@@ -504,20 +462,26 @@ impl Landing {
         stopped_s: Option<f64>,
     ) -> LandingReport {
         // The contact phase's rows are the UAV's free ones (its last at the capture), the
-        // captured phase's the mounted ones.
+        // captured phase's the mounted ones; each holds the mount's force on the UAV.
         let rows = || cart.iter().zip(uav).filter(move |(c, _)| c.t_s >= touchdown_s);
+        let relative = |u: &UavRow| u.relative.as_deref().copied().unwrap_or_default();
         let on_pads = || rows().filter(|(_, u)| !u.attached);
         let captured = || rows().filter(|(_, u)| u.attached);
-        let mut pads: Vec<PadLoad> = on_pads().map(|(c, u)| self.pads_at_rows(c, u)).collect();
-        // Kelvin-Voigt's jump at the touchdown (the touchdown row has none yet).
-        pads.extend(on_pads().next().map(|(c, u)| self.pads_onset_at_rows(c, u)));
         let peak = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0_f64, f64::max);
-        let peak_pad_load_n = peak(&mut pads.iter().map(|p| p.normal_n));
-        let mount = |u: &UavRow| u.relative.as_ref().map_or(Vector3::zeros(), |m| m.force_t_n);
+        // Kelvin-Voigt's jump at the touchdown, which its row (the approach's last) has not.
+        let onset = on_pads()
+            .next()
+            .map(|(c, u)| self.pads.onset(&relative(u).velocity_t_m_s, &(c.state.attitude * Vector3::z())));
+        let onset_n = |f: fn(&PadLoad) -> f64| onset.as_ref().map_or(0.0, f);
+        let peak_pad_load_n =
+            peak(&mut on_pads().map(|(_, u)| u.mount_normal_force_n)).max(onset_n(|p| p.normal_n));
+        let peak_pad_friction_n =
+            peak(&mut on_pads().map(|(_, u)| relative(u).pad_friction_n)).max(onset_n(|p| p.friction_n));
+        let on_pads = peak(&mut on_pads().map(|(_, u)| relative(u).force_t_n.norm()))
+            .max(onset_n(|p| p.on_uav_t_n.norm()));
         let cradle = captured_s.map(|_| peak(&mut captured().map(|(_, u)| u.mount_normal_force_n.abs())));
-        let braking = captured_s.map(|_| peak(&mut captured().map(|(_, u)| mount(u).x.abs())));
-        let held = peak(&mut captured().map(|(_, u)| mount(u).norm()));
-        let on_pads = peak(&mut pads.iter().map(|p| p.on_uav_t_n.norm()));
+        let braking = captured_s.map(|_| peak(&mut captured().map(|(_, u)| relative(u).force_t_n.x.abs())));
+        let held = peak(&mut captured().map(|(_, u)| relative(u).force_t_n.norm()));
         let (least_gap_m, support) = rows()
             .flat_map(|(c, _)| c.gaps_m.into_iter().enumerate())
             .map(|(i, g)| (g, i))
@@ -535,7 +499,7 @@ impl Landing {
             captured_t_s: captured_s,
             stopped_t_s: stopped_s,
             peak_pad_load_n,
-            peak_pad_friction_n: peak(&mut pads.iter().map(|p| p.friction_n)),
+            peak_pad_friction_n,
             peak_cradle_load_n: cradle,
             peak_braking_load_n: braking,
             peak_interface_load_n: on_pads.max(held),
