@@ -57,6 +57,14 @@ enum Command {
     },
     /// Run every paper preset and print the paper's claims beside ours.
     Paper(cmd::paper::Args),
+    /// Print the scenario files' JSON Schema (for editors: `#:schema`), or with --markdown
+    /// the scenario reference (docs/scenarios.md): every key, unit, default and range.
+    Schema(cmd::reference::SchemaArgs),
+    /// Print a preset or scenario file resolved (every default written out), each key
+    /// commented with its meaning, unit and allowed range.
+    Show(cmd::reference::ShowArgs),
+    /// Write a commented starter scenario NAME.toml from a preset (and the schema beside it).
+    Init(cmd::reference::InitArgs),
 }
 
 /// Outcome of a subcommand, mapped to the documented exit codes.
@@ -122,6 +130,9 @@ fn main() -> ExitCode {
         Command::View(a) => cmd::view::execute(&a),
         Command::Fit { what } => cmd::fit::execute(&what),
         Command::Paper(a) => cmd::paper::execute(&a),
+        Command::Schema(a) => cmd::reference::execute_schema(&a),
+        Command::Show(a) => cmd::reference::execute_show(&a),
+        Command::Init(a) => cmd::reference::execute_init(&a),
     };
     match result {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,

@@ -490,16 +490,39 @@ fn regress_a_run_directory_reproduces_itself_byte_for_byte() {
 }
 
 #[test]
-fn regress_without_out_a_run_gets_a_directory_named_after_its_scenario() {
+fn regress_without_out_variants_of_a_scenario_get_directories_of_their_own() {
     let cwd = temp_dir("default-out");
     std::fs::create_dir_all(&cwd).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_maglaunch"))
+    let run = |sets: &[&str]| {
+        let mut args = vec!["run", "paper-longitudinal"];
+        sets.iter().for_each(|s| args.extend(["--set", s]));
+        let o = Command::new(env!("CARGO_BIN_EXE_maglaunch")).args(&args).current_dir(&cwd).output().unwrap();
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", text(&o.stderr));
+        // The directory it chose, from its `wrote DIR/summary.json` line.
+        let stdout = text(&o.stdout);
+        let line = stdout.lines().find(|l| l.trim().starts_with("wrote ") && l.ends_with("summary.json"));
+        let path =
+            line.unwrap_or_else(|| panic!("no wrote line: {stdout}")).trim().trim_start_matches("wrote ");
+        Path::new(path).parent().unwrap().to_str().unwrap().to_owned()
+    };
+    let plain = run(&["simulation.output_rate_hz=10"][..0]);
+    assert_eq!(plain, "out/paper-longitudinal");
+    let short = run(&["simulation.t_end_s=0.1"]);
+    let shorter = run(&["simulation.t_end_s=0.05"]);
+    let two = run(&["simulation.t_end_s=0.1", "cart.mass_kg=1.5"]);
+    for dir in [&short, &shorter, &two] {
+        assert!(dir.starts_with("out/paper-longitudinal-") && dir.len() == plain.len() + 9, "{dir}");
+        assert!(cwd.join(dir).join("timeseries.csv").exists(), "{dir}");
+    }
+    assert!(short != shorter && short != two && shorter != two, "{short} {shorter} {two}");
+    // The same variant again finds its own directory (and refuses to overwrite it).
+    let again = Command::new(env!("CARGO_BIN_EXE_maglaunch"))
         .args(["run", "paper-longitudinal", "--set", "simulation.t_end_s=0.1"])
         .current_dir(&cwd)
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
-    assert!(cwd.join("out/paper-longitudinal/timeseries.csv").exists());
+    assert_eq!(again.status.code(), Some(2));
+    assert!(text(&again.stderr).contains(&short), "{}", text(&again.stderr));
     std::fs::remove_dir_all(&cwd).unwrap();
 }
 
@@ -1068,4 +1091,85 @@ fn regress_a_resume_refuses_the_kept_runs_of_another_batch() {
     );
     assert!(!out.exists());
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn regress_init_writes_a_commented_starter_that_validates_and_runs_as_its_preset() {
+    let dir = temp_dir("init");
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = dir.to_str().unwrap();
+    let o = maglaunch(&["init", "my-cart", "--dir", d]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let starter = std::fs::read_to_string(dir.join("my-cart.toml")).unwrap();
+    assert!(starter.starts_with("#:schema ./maglaunch.schema.json\n"), "{starter}");
+    assert!(starter.contains("name = \"my-cart\""));
+    assert!(starter.contains("# Mass of the cart"), "keys commented from the reference");
+    assert!(starter.contains("[kg]"), "units in the comments");
+    assert!(starter.contains("# [F] 4.07 kg in all with the UAV"), "the preset's provenance kept");
+    let schema: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("maglaunch.schema.json")).unwrap()).unwrap();
+    assert!(schema["oneOf"].is_array());
+    let file = dir.join("my-cart.toml");
+    let o = maglaunch(&["validate", file.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    // It runs, and as the preset it started from (the name and description aside).
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    assert_eq!(
+        maglaunch(&["run", file.to_str().unwrap(), "--out", a.to_str().unwrap()]).status.code(),
+        Some(0)
+    );
+    assert_eq!(
+        maglaunch(&["run", "paper-takeoff-calm", "--out", b.to_str().unwrap()]).status.code(),
+        Some(0)
+    );
+    let series = |d: &Path| std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
+    assert_eq!(series(&a), series(&b), "the starter runs differently from its preset");
+    // A second init does not overwrite the user's file.
+    let again = maglaunch(&["init", "my-cart", "--dir", d]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(text(&again.stderr).contains("exists; --force replaces it"), "{}", text(&again.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn regress_validate_lists_every_missing_required_key_in_one_run() {
+    let dir = temp_dir("missing");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("empty.toml");
+    std::fs::write(&file, "description = \"a scenario with every required key left out\"\n").unwrap();
+    let o = maglaunch(&["validate", file.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o.stderr);
+    for key in [
+        "name",
+        "cart.mass_kg",
+        "cart.com",
+        "cart.inertia_kg_m2.xx",
+        "cart.inertia_kg_m2.yy",
+        "cart.inertia_kg_m2.zz",
+        "cart.half_wheelbase_m",
+        "cart.half_gauge_m",
+        "levitation",
+        "simulation.t_end_s",
+    ] {
+        assert!(err.contains(&format!("  - {key}: missing")), "{key} not listed:\n{err}");
+    }
+    assert!(err.contains("10 problems"), "{err}");
+    assert!(err.contains("cart.mass_kg: missing (required: number in kg, e.g. 1.408"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn regress_show_prints_the_resolved_scenario_commented() {
+    let o = maglaunch(&["show", "paper-longitudinal", "--set", "cart.mass_kg=1.5"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let shown = text(&o.stdout);
+    let table: toml::Table = shown.parse().expect("show prints TOML");
+    assert_eq!(table["cart"]["mass_kg"].as_float(), Some(1.5), "the override applied");
+    assert_eq!(table["simulation"]["max_rows"].as_integer(), Some(1_000_000), "defaults written out");
+    assert!(shown.contains("decay_length_m = 0.003131  # [D]"), "the preset's tags kept");
+    assert!(shown.contains("Allowed: finite and in [1e-3, 1e5] kg."), "ranges from the validator");
+    let o = maglaunch(&["schema", "--markdown"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(text(&o.stdout).contains("- **`cart.mass_kg`**: number, in kg, **required**."));
 }

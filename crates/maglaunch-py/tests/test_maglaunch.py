@@ -14,13 +14,20 @@ import threading
 import time
 from pathlib import Path
 
+import jsonschema
 import numpy as np
 import pandas as pd
 import pytest
 
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python < 3.11
+    import tomli as tomllib
+
 import maglaunch
 
 CLI = os.environ.get("MAGLAUNCH_CLI", "maglaunch")
+ROOT = Path(__file__).resolve().parents[3]
 
 MC_CONFIG = """
 [montecarlo]
@@ -348,3 +355,46 @@ def test_help_explains():
     assert "summary.json" in maglaunch.Run.__doc__ and "ScenarioError" in maglaunch.run.__doc__
     assert "problems" in maglaunch.ScenarioError.__doc__
     assert "path" in (maglaunch.Scenario.__doc__ or "")
+
+
+def _schema_validator():
+    schema = json.loads(cli("schema").stdout)
+    jsonschema.Draft202012Validator.check_schema(schema)
+    return jsonschema.Draft202012Validator(schema)
+
+
+def _errors(validator, data):
+    return [f"{'.'.join(map(str, e.absolute_path))}: {e.message}" for e in validator.iter_errors(data)]
+
+
+def test_the_schema_validates_every_shipped_scenario_preset_and_starter(tmp_path):
+    """`maglaunch schema` checked with the `jsonschema` package (an independent validator):
+    every file in scenarios/ as written, every preset resolved (`show`, every default written
+    out) and a starter from `init` are valid."""
+    validator = _schema_validator()
+    files = sorted((ROOT / "scenarios").glob("*.toml"))
+    assert len(files) >= 20
+    for f in files:
+        assert _errors(validator, tomllib.loads(f.read_text())) == [], f.name
+        shown = tomllib.loads(cli("show", f.stem).stdout)
+        assert _errors(validator, shown) == [], f"show {f.stem}"
+    cli("init", "my-cart", "--dir", tmp_path)
+    assert _errors(validator, tomllib.loads((tmp_path / "my-cart.toml").read_text())) == []
+
+
+def test_the_schema_refuses_a_misspelt_key_a_missing_one_and_a_wrong_type():
+    validator = _schema_validator()
+    good = tomllib.loads((ROOT / "scenarios" / "paper-longitudinal.toml").read_text())
+    misspelt = json.loads(json.dumps(good))
+    misspelt["cart"]["masss_kg"] = misspelt["cart"].pop("mass_kg")
+    assert not validator.is_valid(misspelt)
+    missing = json.loads(json.dumps(good))
+    del missing["simulation"]["t_end_s"]
+    assert not validator.is_valid(missing)
+    wrong = json.loads(json.dumps(good))
+    wrong["solver"]["method"] = "euler"
+    assert not validator.is_valid(wrong)
+    glide = tomllib.loads((ROOT / "scenarios" / "free-flight-glide.toml").read_text())
+    assert validator.is_valid(glide)
+    glide["free_flight"]["heigth_m"] = 1.0
+    assert not validator.is_valid(glide)

@@ -23,13 +23,20 @@ pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
 
 /// A point on a body as a scenario gives it, from the body's reference point: x forward,
 /// y right, height *up* (m). The models' files take their points in this form.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+/// The axes are the body's own and turn with it; the cart's reference point is its geometric
+/// centre at the level of the support bottoms.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PointConfig {
+    /// Distance of the point forward of the body's reference point, along the body x axis.
+    /// Negative values lie behind it.
     #[serde(default)]
     pub x_m: f64,
+    /// Distance of the point to the right of the body's reference point, along the body y axis.
+    /// Negative values lie to the left.
     #[serde(default)]
     pub y_m: f64,
+    /// Height of the point above the body's reference point, positive up (minus the body z).
     #[serde(default)]
     pub height_m: f64,
 }

@@ -39,10 +39,28 @@ impl fmt::Display for ValidationError {
 pub struct Problems {
     problems: Vec<Problem>,
     prefix: String,
+    /// Every check's `(path, allowed)`, passed or not, when recording: the ranges the
+    /// scenario reference prints are the validator's own ([`recording`](Self::recording)).
+    checked: Option<Vec<(String, String)>>,
 }
 
 impl Problems {
+    /// A collector that also records every check it is given (see [`checked`](Self::checked)).
+    pub fn recording() -> Self {
+        Self { checked: Some(Vec::new()), ..Self::default() }
+    }
+
+    /// The `(path, allowed)` of every check made, in order (empty unless [`recording`]).
+    ///
+    /// [`recording`]: Self::recording
+    pub fn checked(&self) -> &[(String, String)] {
+        self.checked.as_deref().unwrap_or_default()
+    }
+
     pub fn check(&mut self, path: &str, value: impl fmt::Display, ok: bool, allowed: &str) {
+        if let Some(checked) = &mut self.checked {
+            checked.push((format!("{}{path}", self.prefix), allowed.to_owned()));
+        }
         if !ok {
             // Numbers in their shortest form: 1e300, not three hundred digits.
             let text = value.to_string();

@@ -27,7 +27,8 @@ pub struct BatchArgs {
     /// Override a scenario field of every run (repeatable).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub overrides: Vec<String>,
-    /// Output directory (default: out/sweep-NAME, out/mc-NAME or out/design-NAME).
+    /// Output directory (default: out/sweep-NAME, out/mc-NAME or out/design-NAME, with a
+    /// digest of the changed inputs appended when --set, --grid, --config... are given).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Replace a non-empty output directory.
@@ -154,6 +155,23 @@ impl std::ops::Deref for Common<'_> {
 }
 
 impl Common<'_> {
+    /// The inputs that change every run (a digest of them names the default directory).
+    pub fn changed_inputs(&self) -> Vec<String> {
+        let mut inputs = self.overrides.clone();
+        if self.sample_rate_hz != 100.0 {
+            inputs.push(format!("sample_rate_hz={}", self.sample_rate_hz));
+        }
+        inputs
+    }
+
+    /// A Monte Carlo's changed inputs: those and its `--config` file (not `--shard`: the
+    /// shards of one batch share its directory).
+    fn mc_inputs(&self, config: Option<&Path>) -> Vec<String> {
+        let mut inputs = self.changed_inputs();
+        inputs.extend(config.map(|p| format!("config={}", p.display())));
+        inputs
+    }
+
     pub(crate) fn base(&self) -> anyhow::Result<Base> {
         Ok(Base::new(Scenario::load(self.scenario, &self.overrides)?)?)
     }
@@ -343,6 +361,7 @@ fn print_summary(s: &BatchSummary, out: &Path) {
 /// `maglaunch sweep`.
 fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result<Outcome> {
     let started = Instant::now();
+    let (grid_args, list_arg) = (grids, list);
     let base = c.base()?;
     let list = match list {
         Some(p) => {
@@ -364,7 +383,13 @@ fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result
     }
     let sweep = Sweep::new(&base, list, grids)?;
     let total = sweep.len().unwrap_or(0) as u64;
-    let out = c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/sweep-{}", base.scenario().name())));
+    let changed = [
+        c.changed_inputs(),
+        grid_args.to_vec(),
+        list_arg.iter().map(|p| format!("list={}", p.display())).collect(),
+    ]
+    .concat();
+    let out = super::out_dir(c.out.as_deref(), &format!("sweep-{}", base.scenario().name()), &changed);
     // Claimed (one writer at a time) until the output is published.
     let _claim = maglaunch::output::check_target(&out, c.force)?;
     let (opts, pool, progress) = (c.options()?, c.pool()?, Progress::default());
@@ -446,7 +471,7 @@ fn mc(c: Common<'_>, config: Option<&Path>, shard: Option<Shard>) -> anyhow::Res
     let (opts, pool, progress) = (c.options()?, c.pool()?, Progress::default());
     let Some(shard) = shard else {
         let out =
-            c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/mc-{}", base.scenario().name())));
+            super::out_dir(c.out.as_deref(), &format!("mc-{}", base.scenario().name()), &c.mc_inputs(config));
         // Claimed (one writer at a time) until the output is published.
         let _claim = maglaunch::output::check_target(&out, c.force)?;
         let inputs = mc.runs_in(0..mc.runs);
@@ -529,7 +554,8 @@ fn plan(
     if !(1..=mc.runs.min(1_000_000)).contains(&shards) {
         bail!("--shards = {shards}: must be 1 to the number of runs ({}, at most 1000000)", mc.runs);
     }
-    let dir = c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/mc-{}", base.scenario().name())));
+    let dir =
+        super::out_dir(c.out.as_deref(), &format!("mc-{}", base.scenario().name()), &c.mc_inputs(config));
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let dir = std::fs::canonicalize(&dir).with_context(|| format!("cannot resolve {}", dir.display()))?;
     let exe = std::env::current_exe()?;

@@ -9,7 +9,7 @@ use maglaunch::analysis::design::{
 };
 use maglaunch::batch::{Base, ParamValue};
 use maglaunch::output::{publish_dir, write_atomically, write_json_atomically, write_provenance, Provenance};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// `maglaunch design`'s arguments.
 #[derive(clap::Args)]
@@ -78,8 +78,13 @@ pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
         );
     }
     let base = c.base()?;
-    let out =
-        c.out.clone().unwrap_or_else(|| PathBuf::from(format!("out/design-{}", base.scenario().name())));
+    let mut changed = c.changed_inputs();
+    changed.extend([format!("thrust={}", a.thrust), format!("track={}", a.track)]);
+    changed.extend(
+        a.switch.iter().map(|s| format!("switch={s}")).chain(a.cases.iter().map(|s| format!("case={s}"))),
+    );
+    changed.extend([format!("calm_only={}", a.calm_only), format!("airspeed_factor={}", a.airspeed_factor)]);
+    let out = super::out_dir(c.out.as_deref(), &format!("design-{}", base.scenario().name()), &changed);
     // Claimed (one writer at a time) until the output is published.
     let _claim = maglaunch::output::check_target(&out, c.force)?;
     let var = |path: &str, text: &str, flag: &str| -> anyhow::Result<Variable> {

@@ -37,10 +37,13 @@ pub struct Args {
     /// limit depends on it.
     #[arg(long = "run-length")]
     pub run_length_s: Option<f64>,
+    /// Override a scenario field of every run, e.g. --set track.contact_clearance_m=0.004.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub overrides: Vec<String>,
-    #[arg(long, default_value = "out/envelope")]
-    pub out: PathBuf,
+    /// Output directory (default: out/envelope-NAME, with a digest of the changed inputs
+    /// appended when --param, --lo, --set... are given).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// Replace a non-empty output directory.
     #[arg(long)]
     pub force: bool,
@@ -52,7 +55,8 @@ pub fn execute(a: Args) -> anyhow::Result<Outcome> {
         bail!("`{}` is a free flight: envelope searches a launch", a.scenario)
     };
     // Claimed (one writer at a time) until the output is published.
-    let _claim = maglaunch::output::check_target(&a.out, a.force)?;
+    let out = super::out_dir(a.out.as_deref(), &format!("envelope-{}", cfg.name), &changed_inputs(&a));
+    let _claim = maglaunch::output::check_target(&out, a.force)?;
     let started = std::time::Instant::now();
     let defaults = cfg.envelope.clone();
     let param = a.param.or(defaults.as_ref().map(|e| e.param.clone()));
@@ -77,11 +81,11 @@ pub fn execute(a: Args) -> anyhow::Result<Outcome> {
         ..Provenance::of_scenario(format!("envelope {} --param {}", a.scenario, spec.param), &base)
     };
     let resolved = base.resolved_toml()?;
-    publish_dir(&a.out, a.force, |d| {
+    publish_dir(&out, a.force, |d| {
         write_json_atomically(&d.join("envelope.json"), &result)?;
         write_provenance(d, &provenance, Some(&resolved))
     })?;
-    let path = a.out.join("envelope.json");
+    let path = out.join("envelope.json");
     print(&result, defaults.filter(|_| same_param).and_then(|e| e.paper_limit.map(|p| (p, e.paper_note))));
     println!("  wrote {}", path.display());
     Ok(Outcome::Ok)
@@ -118,4 +122,24 @@ fn print(r: &EnvelopeResult, paper: Option<(f64, Option<String>)>) {
             note.map(|n| format!("; {n}")).unwrap_or_default()
         );
     }
+}
+
+/// The arguments that change the search (a digest of them names the default directory).
+fn changed_inputs(a: &Args) -> Vec<String> {
+    let mut inputs = a.overrides.clone();
+    let given = [
+        ("param", a.param.clone()),
+        ("lo", a.lo.map(|v| v.to_string())),
+        ("hi", a.hi.map(|v| v.to_string())),
+        ("tol", a.tol.map(|v| v.to_string())),
+        ("run_length", a.run_length_s.map(|v| v.to_string())),
+    ];
+    inputs.extend(given.into_iter().filter_map(|(k, v)| v.map(|v| format!("{k}={v}"))));
+    if a.points != 3 {
+        inputs.push(format!("points={}", a.points));
+    }
+    if a.scan != maglaunch::analysis::envelope::DEFAULT_SCAN_POINTS {
+        inputs.push(format!("scan={}", a.scan));
+    }
+    inputs
 }

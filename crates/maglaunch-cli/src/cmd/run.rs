@@ -8,7 +8,7 @@ use maglaunch::launch::metrics::{CartMetrics, UavMetrics};
 use maglaunch::launch::{RowBuffers, RunResult, RunStatus, StepProgress};
 use maglaunch::output::{write_run_as, Provenance, SeriesFormat};
 use maglaunch::scenario::Scenario;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// `maglaunch run`'s arguments.
@@ -16,7 +16,8 @@ use std::time::{Duration, Instant};
 pub struct Args {
     /// Preset name (see `maglaunch presets`) or path to a scenario TOML file.
     pub scenario: String,
-    /// Output directory (default: out/SCENARIO_NAME).
+    /// Output directory (default: out/NAME, or out/NAME-DIGEST with --set: a digest of the
+    /// overrides, so that variants of one scenario do not collide).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Override a scenario field, e.g. --set cart.mass_kg=1.5 (repeatable).
@@ -52,7 +53,7 @@ pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
     let (scenario, out, overrides, force, format) =
         (a.scenario.as_str(), a.out.as_deref(), &a.overrides[..], a.force, SeriesFormat::from(a.format));
     let loaded = Scenario::load(scenario, overrides)?;
-    let out: PathBuf = out.map_or_else(|| Path::new("out").join(loaded.name()), Path::to_path_buf);
+    let out = super::out_dir(out, loaded.name(), overrides);
     // Refuse before the work, not after it.
     // Claimed (one writer at a time) until the output is published.
     let _claim = maglaunch::output::check_target(&out, force)?;

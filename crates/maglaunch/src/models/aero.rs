@@ -19,14 +19,23 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// `[aero]`: the cart's drag and lift areas.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AeroConfig {
+    /// Cart drag area CdA: drag force per dynamic pressure, against the cart's velocity
+    /// relative to the air, at the CoM. 0 for the paper's Sec. 4 cart, whose braking implies no
+    /// drag (docs/parameters.md section 1); docs/parameters.md section 5 fits the takeoffs'
+    /// total CdA and gives the cart its share.
     #[serde(default)]
     pub cda_m2: f64,
     /// Cart lift area (upward force per dynamic pressure).
+    /// The lift acts straight up in the track frame, at the CoM, and unloads the supports;
+    /// negative values press the cart down. Unknown from the paper: its levitation force
+    /// follows the gust (Paper Fig. 17b), which needs some lift (docs/parameters.md section 5).
     #[serde(default)]
     pub cla_m2: f64,
+    /// Air density for the cart's drag and lift, constant over the run.
+    /// The UAV's own aerodynamics use the standard atmosphere at `simulation.site_altitude_m`.
     #[serde(default = "default_density")]
     pub air_density_kg_m3: f64,
 }

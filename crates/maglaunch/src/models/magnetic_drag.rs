@@ -29,10 +29,14 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// `[magnetic_drag]`: the cart's eddy-current drag.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MagneticDragConfig {
     /// Drag force per unit of along-track speed, the whole cart, N s/m; 0 switches it off.
+    /// Eddy-current drag, split equally over the four support bottoms, each against its own
+    /// along-track speed. Not in the paper: identify it from a measured deceleration of the
+    /// coasting cart (the linear law holds only well below the conductor's characteristic
+    /// speed, Reitz 1970).
     pub c_n_s_m: f64,
 }
 

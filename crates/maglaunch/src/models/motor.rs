@@ -30,37 +30,57 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// `[motor]`: the linear motor's thrust and its side effects.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MotorConfig {
-    /// Constant-thrust segments from t = 0; zero thrust after the last.
+    /// The commanded thrust against time: constant-thrust segments from t = 0; zero thrust
+    /// after the last. The thrust acts along the track (the stator's axis, track frame x
+    /// whatever the cart's attitude), positive in the launch direction. Paper Sec. 4: +20 N
+    /// for 1 s, then -20 N for 1 s; Paper Sec. 5: 50 N (docs/parameters.md sections 1 and 5).
+    /// In a takeoff, `uav.separation.cart_thrust_after` may cut it at the separation or brake
+    /// instead; a landing leaves it empty, its tracking law driving the motor.
     #[serde(default)]
     pub thrust_profile: Vec<ThrustSegmentConfig>,
     /// Where the thrust acts (default: the reference point).
+    /// A point on the cart, from its reference point; the normal force acts there too.
+    /// docs/parameters.md section 1 puts it at the CoM's height, so that the thrust alone puts
+    /// no pitching moment about the CoM.
     #[serde(default)]
     pub application_point: PointConfig,
     /// Time constant of a first-order lag of the applied thrust behind the commanded one
     /// (`models::thrust_lag`); absent: the thrust follows the profile at once (the paper).
+    /// Required with `[landing]`, whose tracking law drives the lag.
     #[serde(default)]
     pub thrust_lag_s: Option<f64>,
+    /// Constant part of the motor's normal (attraction) force on the cart.
     /// The motor's normal (attraction) force on the cart, down at the application point:
     /// a constant part and a part per newton of thrust (0: none, as in the paper).
+    /// Down is along the track frame's z; a negative value pushes the cart up.
     #[serde(default)]
     pub normal_force_n: f64,
+    /// Part of the motor's normal (attraction) force per newton of thrust: it adds this times
+    /// the magnitude of the applied thrust to `normal_force_n` (0: none, as in the paper).
     #[serde(default)]
     pub normal_force_per_thrust: f64,
     /// Thrust ripple: the applied thrust times `1 + ripple sin(2 pi x / pole_pitch)`.
+    /// A relative amplitude; x is the cart reference point's position along the track
+    /// (0: none, as in the paper).
     #[serde(default)]
     pub thrust_ripple: f64,
+    /// Pole pitch of the linear motor: the period of the thrust ripple along the track.
     #[serde(default = "default_pole_pitch")]
     pub pole_pitch_m: f64,
 }
 
 /// One segment of `[motor] thrust_profile`: `thrust_n` until `until_s`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ThrustSegmentConfig {
+    /// Time at which the segment ends; it starts where the previous one ends (the first at
+    /// t = 0), so the ends must increase strictly.
     pub until_s: f64,
+    /// Thrust during the segment, along the track: positive pushes in the launch direction,
+    /// negative brakes a cart moving forward.
     pub thrust_n: f64,
 }
 

@@ -56,7 +56,7 @@ pub trait Section: ForceModel + Sized {
     /// The section's type. Its `Default` is the model switched off (or at the value the
     /// documentation gives), so that a scenario without the section runs without the model
     /// and its keys can still be swept.
-    type Config: Debug + Clone + PartialEq + Default + Serialize + DeserializeOwned;
+    type Config: Debug + Clone + PartialEq + Default + Serialize + DeserializeOwned + schemars::JsonSchema;
 
     /// The unit of each numeric key of the section (`("c_n_s_m", "N s/m")`; `"1"` for a
     /// dimensionless one): what batch tables label the key's column with.
@@ -215,7 +215,7 @@ macro_rules! cart_models {
         }
 
         /// The scenario sections of the own-section models, one field per section.
-        #[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+        #[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
         #[serde(deny_unknown_fields)]
         pub struct ModelSections {
             $(

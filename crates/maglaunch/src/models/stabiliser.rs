@@ -37,40 +37,59 @@ use serde::{Deserialize, Serialize};
 
 /// `[stabiliser]`: two lateral actuators at `+-half_spacing_m` along the cart's centre line
 /// (at `height_m` above the support bottoms) under a PD law on their lateral positions.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StabiliserConfig {
     /// Proportional gain, N/m of an actuator point's lateral offset.
+    /// Each actuator commands `-(kp y + kd y')`, with y its own point's offset from the track's
+    /// centre line (track frame y, positive right). With `law = "lqr"` the PD gains only start
+    /// the design's iteration and must stabilise the cart's lateral motion.
     pub kp_n_m: f64,
     /// Derivative gain, N s/m.
+    /// It multiplies the actuator point's lateral speed along the track frame's y.
     pub kd_n_s_m: f64,
     /// Force limit of each actuator, N.
+    /// The command is clipped to +-this; the LQR design also weights the force by it
+    /// (Bryson's rule).
     pub force_limit_n: f64,
     /// The drive's bandwidth (a first-order lag of time constant 1 / (2 pi f)), Hz.
+    /// The applied force follows the clipped command through this lag.
     pub bandwidth_hz: f64,
+    /// Half the distance between the two actuators, fore and aft of the cart's reference point
+    /// on its centre line (x = +-this, body axes).
     #[serde(default = "default_actuator_half_spacing")]
     pub half_spacing_m: f64,
+    /// Height of the two actuator points above the cart's reference point (the level of the
+    /// support bottoms), positive up.
     #[serde(default = "default_actuator_height")]
     pub height_m: f64,
     /// `pd` (the gains above) or `lqr` (state feedback designed from the cart's linearisation
     /// at the start, weights by Bryson's rule; the PD gains start the design's iteration).
     #[serde(default)]
     pub law: StabiliserLaw,
-    /// The LQR's acceptable lateral offset, roll and yaw (Bryson's rule).
+    /// The LQR's acceptable lateral offset of the cart's reference point (Bryson's rule).
+    /// With `lqr_roll_rad` and `lqr_yaw_rad` it gives the LQR's acceptable lateral offset, roll
+    /// and yaw: each state is weighted by one over its square. Used only with `law = "lqr"`.
     #[serde(default = "default_lqr_offset")]
     pub lqr_offset_m: f64,
+    /// The LQR's acceptable roll angle (Bryson's rule); used only with `law = "lqr"`.
     #[serde(default = "default_lqr_roll")]
     pub lqr_roll_rad: f64,
+    /// The LQR's acceptable yaw angle (Bryson's rule); used only with `law = "lqr"`.
     #[serde(default = "default_lqr_yaw")]
     pub lqr_yaw_rad: f64,
 }
 
 /// `[stabiliser] law`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum StabiliserLaw {
+    /// PD law on each actuator point's own lateral position and speed (`kp_n_m`, `kd_n_s_m`).
     #[default]
     Pd,
+    /// State feedback on the cart's lateral offset, roll, yaw, lateral speed, and roll and yaw
+    /// rates: an LQR designed when the scenario is built, from the cart's linearisation at the
+    /// start without the stabiliser (`control::lqr`).
     Lqr,
 }
 

@@ -27,15 +27,25 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// `[stator]`: the guide shoes (every key optional, defaults as documented above).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct StatorConfig {
+    /// Whether the cart is coupled to the motor stator, whose guide holds it to the track's
+    /// centre line; `false` detaches it and the guide applies no force.
+    /// Paper Sec. 4: the stator restricts the cart's lateral motion (Sec. 4.1); Sec. 4.2
+    /// detaches the cart (docs/parameters.md section 3, "Stator coupling").
     pub coupled: bool,
-    /// Guide shoes at x = +-this on the centreline.
+    /// Half the distance between the two guide shoes, fore and aft of the cart's reference point.
+    /// Guide shoes at x = +-this on the centreline (body axes).
     pub shoe_half_spacing_m: f64,
+    /// Height of the two guide shoes above the cart's reference point (the level of the
+    /// support bottoms), positive up.
     pub shoe_height_m: f64,
-    /// Per shoe.
+    /// Lateral stiffness of each guide shoe, pulling it back to the track's centre line along
+    /// the track frame's y. Per shoe. A compliant penalty, not an ideal constraint: the default
+    /// keeps lateral motion to micrometres and leaves the integrator's steps long.
     pub stiffness_n_m: f64,
+    /// Lateral damping of each guide shoe, against the shoe's speed along the track frame's y.
     pub damping_n_s_m: f64,
 }
 

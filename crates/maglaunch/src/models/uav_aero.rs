@@ -33,37 +33,101 @@ use nalgebra::Vector3;
 
 /// The coefficient set and the reference geometry; in a scenario, `[uav.aero]` with these
 /// keys (any left out keep the Bullit's value).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct AeroCoefficients {
+    /// Reference wing area S: the area all force and moment coefficients are referred to.
+    /// Paper Table 1.
     pub wing_area_m2: f64,
+    /// Wing span b: reference length of the rolling and yawing moments and of the
+    /// non-dimensional roll and yaw rates p b / 2V and r b / 2V. Paper Table 1.
     pub span_m: f64,
+    /// Mean aerodynamic chord c: reference length of the pitching moment and of the
+    /// non-dimensional pitch rate q c / 2V. Paper Table 1 (MAC).
     pub chord_m: f64,
+    /// Lift coefficient at zero angle of attack, pitch rate and elevator (CL0).
+    /// docs/parameters.md section 4.
     pub cl0: f64,
+    /// Lift-curve slope CLalpha: lift coefficient per radian of angle of attack, below the stall.
+    /// docs/parameters.md section 4.
     pub cl_alpha: f64,
+    /// Lift coefficient per unit of non-dimensional pitch rate q c / 2V (CLq).
+    /// docs/parameters.md section 4.
     pub cl_q: f64,
+    /// Lift coefficient per radian of elevator deflection, positive trailing edge down (CLde).
+    /// docs/parameters.md section 4.
     pub cl_de: f64,
+    /// Drag coefficient at zero lift and zero elevator (CD0).
+    /// docs/parameters.md section 4.
     pub cd0: f64,
+    /// Induced-drag factor k: the drag coefficient grows by k CL^2.
+    /// docs/parameters.md section 4: k = 1 / (pi e AR) with an Oswald factor e of 0.8.
     pub k_induced: f64,
+    /// Elevator drag: the drag coefficient grows by this times the elevator deflection squared
+    /// (CDde2). docs/parameters.md section 4.
     pub cd_de2: f64,
+    /// Pitching-moment coefficient about the CoM at zero angle of attack, pitch rate and
+    /// elevator, positive nose up (Cm0). docs/parameters.md section 4.
     pub cm0: f64,
+    /// Pitch stiffness Cmalpha: pitching-moment coefficient about the CoM per radian of angle of
+    /// attack; negative is statically stable. docs/parameters.md section 4 (static margin 8 %
+    /// of the MAC).
     pub cm_alpha: f64,
+    /// Pitch damping Cmq: pitching-moment coefficient per unit of non-dimensional pitch rate
+    /// q c / 2V; negative damps. docs/parameters.md section 4.
     pub cm_q: f64,
+    /// Elevator power Cmde: pitching-moment coefficient per radian of elevator deflection
+    /// (positive trailing edge down, which a negative Cmde turns into a nose-down moment).
+    /// docs/parameters.md section 4.
     pub cm_de: f64,
+    /// Side-force coefficient CYbeta per radian of sideslip, positive along the body y axis
+    /// (right). Sideslip is positive with the relative wind from the right.
+    /// docs/parameters.md section 4.
     pub cy_beta: f64,
+    /// Rolling-moment (not lift) coefficient per radian of sideslip, the dihedral effect
+    /// (Clbeta). A positive rolling moment puts the right side down; a negative Clbeta is
+    /// stable. docs/parameters.md section 4.
     pub cl_beta: f64,
+    /// Roll damping Clp: rolling-moment coefficient per unit of non-dimensional roll rate
+    /// p b / 2V. docs/parameters.md section 4.
     pub cl_p: f64,
+    /// Rolling-moment coefficient per unit of non-dimensional yaw rate r b / 2V (Clr).
+    /// docs/parameters.md section 4.
     pub cl_r: f64,
+    /// Aileron power Clda: rolling-moment coefficient per radian of aileron deflection.
+    /// docs/parameters.md section 4.
     pub cl_da: f64,
+    /// Weathercock stability Cnbeta: yawing-moment coefficient per radian of sideslip; positive
+    /// (nose right) turns the nose into the relative wind, which is stable.
+    /// docs/parameters.md section 4.
     pub cn_beta: f64,
+    /// Yawing-moment coefficient per unit of non-dimensional roll rate p b / 2V (Cnp).
+    /// docs/parameters.md section 4.
     pub cn_p: f64,
+    /// Yaw damping Cnr: yawing-moment coefficient per unit of non-dimensional yaw rate r b / 2V.
+    /// docs/parameters.md section 4.
     pub cn_r: f64,
+    /// Aileron yaw Cnda: yawing-moment coefficient per radian of aileron deflection; of the
+    /// opposite sign to `cl_da` it is adverse yaw. docs/parameters.md section 4.
     pub cn_da: f64,
+    /// Side-force coefficient per radian of rudder deflection (CYdr).
     /// Rudder derivatives (the Bullit, a tailless wing, has no rudder: 0).
     pub cy_dr: f64,
+    /// Rolling-moment coefficient per radian of rudder deflection (Cldr); 0 for the Bullit,
+    /// which has no rudder.
     pub cl_dr: f64,
+    /// Rudder power Cndr: yawing-moment coefficient per radian of rudder deflection; 0 for the
+    /// Bullit, which has no rudder. Positive rudder is taken as the deflection that yaws the
+    /// nose right, so a working rudder has this positive.
     pub cn_dr: f64,
+    /// Stall angle a0: the angle of attack on which the sigmoid blending the lift from the
+    /// linear law into flat-plate lift is centred (likewise at -a0). Also the critical angle
+    /// of the free flight's `stall` event.
+    /// docs/parameters.md section 4 ("Stall").
     pub stall_alpha_rad: f64,
+    /// Blend rate M of the stall sigmoid: how sharply the lift passes from the linear law to
+    /// flat-plate lift about the stall angle (Beard & McLain 2012, eq. 4.10).
+    /// docs/parameters.md section 4 ("Stall").
     pub stall_blend_per_rad: f64,
 }
 

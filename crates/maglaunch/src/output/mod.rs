@@ -23,7 +23,7 @@ pub use csv_table::{format_number, TimeseriesCsv};
 pub use lock::{claim, LockError, OutputLock};
 pub use parquet_table::{timeseries_table, TimeseriesParquet};
 pub use provenance::{Provenance, COMMIT};
-pub use publish::{check_target, publish_dir, publish_into, resolve_link, OutputError};
+pub use publish::{check_target, default_dir, publish_dir, publish_into, resolve_link, OutputError};
 pub use summary::{Summary, SummaryJson};
 pub use utc::utc_now;
 

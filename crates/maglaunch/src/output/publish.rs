@@ -41,6 +41,24 @@ pub fn resolve_link(path: &Path) -> Result<PathBuf, OutputError> {
 /// Claims `dir` for this process ([`claim`]) and checks that it may be written: absent,
 /// empty, or replaced by request. The claim lasts as long as the returned lock: hold it until
 /// the output is published.
+/// The default output directory of a command: `out/STEM` for the scenario as it is, and
+/// `out/STEM-DIGEST` when the command changes it (`--set`, a grid, a bracket...): the first 8
+/// hex digits of the SHA-256 of `inputs` in order. Two variants of one preset never share a
+/// directory, and the same command finds its own again.
+pub fn default_dir(stem: &str, inputs: &[String]) -> PathBuf {
+    use sha2::{Digest, Sha256};
+    if inputs.is_empty() {
+        return Path::new("out").join(stem);
+    }
+    let mut hash = Sha256::new();
+    for input in inputs {
+        hash.update(input.as_bytes());
+        hash.update([0]);
+    }
+    let digest: String = hash.finalize().iter().take(4).map(|b| format!("{b:02x}")).collect();
+    Path::new("out").join(format!("{stem}-{digest}"))
+}
+
 pub fn check_target(dir: &Path, force: bool) -> Result<OutputLock, OutputError> {
     let dir = &resolve_link(dir)?;
     let lock = claim(dir)?;

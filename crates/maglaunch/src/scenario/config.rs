@@ -13,31 +13,51 @@ pub use crate::models::stabiliser::{StabiliserConfig, StabiliserLaw};
 pub use crate::models::stator::StatorConfig;
 use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// A launch scenario (a file without a `[free_flight]` table): the cart on its rails, alone,
+/// with a UAV taking off from it, or with a UAV landing on it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioConfig {
+    /// The scenario's name: it labels the outputs, reports and cluster jobs, and names the
+    /// default output directory (`out/NAME`).
     pub name: String,
+    /// A one-line description of the scenario for its reader; free text, not used by the run.
     #[serde(default)]
     pub description: String,
+    /// The launch cart: its mass, centre of mass, inertia and support layout.
     pub cart: CartConfig,
-    /// A file whose `[levitation]` table is merged under this one's (a fitted support model).
+    /// A file whose `[levitation]` table is merged under this one's (a fitted support model),
+    /// e.g. the one `maglaunch fit levitation` writes. Its path is relative to the scenario
+    /// file; a key both files give is refused.
     #[serde(default)]
     pub levitation_file: Option<String>,
+    /// The superconducting supports' levitation: the closed-form law or the field model (Paper
+    /// Sec. 3; docs/parameters.md sections 2 and 3).
     pub levitation: LevitationConfig,
+    /// The linear motor driving the cart: its thrust profile, lag, point of application and
+    /// side effects.
     #[serde(default)]
     pub motor: MotorConfig,
+    /// The cart's own aerodynamic drag and lift.
     #[serde(default)]
     pub aero: AeroConfig,
+    /// The motor stator's lateral guidance of the cart (Paper Sec. 4: coupled in Sec. 4.1,
+    /// detached in Sec. 4.2).
     #[serde(default)]
     pub stator: StatorConfig,
     /// Active lateral stabilisation by the linear motor (absent: none, as in the paper).
     #[serde(default)]
     pub stabiliser: Option<StabiliserConfig>,
+    /// The rails: their spacing, the supports' contact with them, the track's length and its
+    /// irregularities.
     #[serde(default)]
     pub track: TrackConfig,
+    /// The cart's state at t = 0: position, attitude, velocity and body rates.
     #[serde(default)]
     pub initial: InitialConfig,
+    /// The run's length, output rate, gravity and site altitude.
     pub simulation: SimulationConfig,
+    /// The ODE integrator: method, tolerances and step limits.
     #[serde(default)]
     pub solver: SolverConfig,
     /// A UAV on the cart: the run is a takeoff (or, with `[landing]`, a landing).
@@ -46,6 +66,8 @@ pub struct ScenarioConfig {
     /// The UAV's approach to the cart: the run is a landing (`launch::landing`).
     #[serde(default)]
     pub landing: Option<LandingConfig>,
+    /// The wind over the track, the same at the cart and the UAV: a constant part, gusts and
+    /// turbulence (absent: calm).
     #[serde(default)]
     pub wind: WindConfig,
     /// The envelope search's default parameter and bracket for this scenario.
@@ -78,18 +100,26 @@ impl ScenarioConfig {
 }
 
 /// `[sweep]`: grid axes `PATH=LO:HI:N`, as `--grid` takes them.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SweepConfig {
+    /// The grid's axes, each `PATH=LO:HI:N`: N equally spaced values of a `--set` path from LO
+    /// to HI inclusive. The runs are the full-factorial grid, the last axis varying fastest;
+    /// `--grid` on the command line replaces this list.
     pub grid: Vec<String>,
 }
 
 /// `[montecarlo]`: how many runs, the seed of their streams, and what scatters.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MonteCarloConfig {
+    /// How many runs the Monte Carlo makes.
     pub runs: u64,
+    /// Seed of the runs' random streams: run i draws from a ChaCha8 stream keyed by this seed
+    /// on stream i, so its inputs depend only on the seed and i (not on threads or shards).
     pub seed: u64,
+    /// The scattered inputs, one `[[montecarlo.dispersion]]` table each, drawn in the order
+    /// listed.
     #[serde(default, rename = "dispersion")]
     pub dispersions: Vec<DispersionConfig>,
 }
@@ -98,86 +128,120 @@ pub struct MonteCarloConfig {
 /// from, e.g. `{ path = "uav.mass_kg", normal = { sd = 0.038 } }`. Read strictly: unknown
 /// keys are refused, on the dispersion and inside its distribution, and exactly one
 /// distribution must be given.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(try_from = "DispersionTable")]
 pub struct DispersionConfig {
+    /// The scenario field whose value is drawn, as a `--set` path (e.g. `uav.mass_kg`,
+    /// `motor.thrust_profile.0.thrust_n`); no two dispersions may name the same path.
     pub path: String,
+    /// The distribution the value is drawn from: exactly one of `normal`, `uniform`,
+    /// `triangular`, `integer` or `choice`.
     #[serde(flatten)]
     pub distribution: DistributionConfig,
 }
 
 /// The distributions a dispersion may use (one key of the dispersion's table, its keys its
 /// parameters' only).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum DistributionConfig {
+    /// A normal distribution, optionally truncated (`normal = { sd, mean, lo, hi }`).
     Normal(NormalConfig),
+    /// A uniform distribution over `[lo, hi)` (`uniform = { lo, hi }`).
     Uniform(UniformConfig),
+    /// A triangular distribution over `[lo, hi]` with its peak at `mode`
+    /// (`triangular = { lo, mode, hi }`).
     Triangular(TriangularConfig),
+    /// A whole number, uniform over `lo..=hi` (`integer = { lo, hi }`), e.g. a turbulence seed.
     Integer(IntegerConfig),
+    /// One of a list of values, with equal chances (`choice = { values }`).
     Choice(ChoiceConfig),
 }
 
 /// Normal with standard deviation `sd` about `mean` (default: the scenario's value),
 /// optionally truncated to `[lo, hi]` (by rejection).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NormalConfig {
+    /// Mean of the normal (absent: the scenario's own value of the field, any `--set` applied).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mean: Option<f64>,
+    /// Standard deviation of the normal.
     pub sd: f64,
+    /// Lower truncation bound: a draw below it is rejected and drawn again (absent: no bound).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lo: Option<f64>,
+    /// Upper truncation bound: a draw above it is rejected and drawn again (absent: no bound).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hi: Option<f64>,
 }
 
 /// Uniform over `[lo, hi)`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct UniformConfig {
+    /// Lower end of the interval (included).
     pub lo: f64,
+    /// Upper end of the interval (excluded).
     pub hi: f64,
 }
 
 /// Triangular over `[lo, hi]` with its peak at `mode`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TriangularConfig {
+    /// Lower end of the distribution.
     pub lo: f64,
+    /// The most likely value: the triangle's peak.
     pub mode: f64,
+    /// Upper end of the distribution.
     pub hi: f64,
 }
 
 /// A whole number, uniform over `lo..=hi` (e.g. a turbulence seed per run).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct IntegerConfig {
+    /// Smallest whole number drawn (included).
     pub lo: i64,
+    /// Largest whole number drawn (included).
     pub hi: i64,
 }
 
 /// One of `values` (any scenario values), with equal chances.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ChoiceConfig {
+    /// The values to choose from, each one the field accepts (numbers, strings, arrays or
+    /// tables).
+    #[schemars(with = "Vec<serde_json::Value>")]
     pub values: Vec<toml::Value>,
 }
 
 /// A dispersion's table as written: the path and one optional key per distribution, checked
 /// into a [`DispersionConfig`].
-#[derive(Deserialize)]
+#[derive(Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 struct DispersionTable {
+    /// The scenario field whose value is drawn, as a `--set` path (e.g. `uav.mass_kg`,
+    /// `motor.thrust_profile.0.thrust_n`); no two dispersions may name the same path.
     path: String,
+    /// A normal distribution, optionally truncated (`{ sd, mean, lo, hi }`); give exactly one
+    /// distribution.
     #[serde(default)]
     normal: Option<NormalConfig>,
+    /// A uniform distribution over `[lo, hi)`; give exactly one distribution.
     #[serde(default)]
     uniform: Option<UniformConfig>,
+    /// A triangular distribution over `[lo, hi]` with its peak at `mode`; give exactly one
+    /// distribution.
     #[serde(default)]
     triangular: Option<TriangularConfig>,
+    /// A whole number, uniform over `lo..=hi` (e.g. a turbulence seed); give exactly one
+    /// distribution.
     #[serde(default)]
     integer: Option<IntegerConfig>,
+    /// One of `values`, with equal chances; give exactly one distribution.
     #[serde(default)]
     choice: Option<ChoiceConfig>,
 }
@@ -219,11 +283,15 @@ impl TryFrom<DispersionTable> for DispersionConfig {
 const DISTRIBUTIONS: &str = "normal, uniform, triangular, integer, choice";
 
 /// Default parameter (a `--set` path) and bracket of `maglaunch envelope` for this scenario.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EnvelopeConfig {
+    /// The parameter the envelope search varies, as a `--set` path (e.g. `cart.com.x_m`);
+    /// `--param` replaces it.
     pub param: String,
+    /// Lower end of the search bracket, where the runs should pass; `--lo` replaces it.
     pub lo: f64,
+    /// Upper end of the search bracket, where the runs should fail; `--hi` replaces it.
     pub hi: f64,
     /// The paper's value of this limit, for the printout.
     #[serde(default)]
@@ -235,16 +303,22 @@ pub struct EnvelopeConfig {
 
 /// Inertia tensor about the CoM, body axes. Products of inertia are the integrals
 /// `Ixy = int x y dm` etc.; the tensor is `[[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], ...]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct InertiaConfig {
+    /// Moment of inertia Ixx about the body x axis (roll).
     pub xx: f64,
+    /// Moment of inertia Iyy about the body y axis (pitch).
     pub yy: f64,
+    /// Moment of inertia Izz about the body z axis (yaw, z down).
     pub zz: f64,
+    /// Product of inertia `Ixy = int x y dm` (0 for a body symmetric about its x-z plane).
     #[serde(default)]
     pub xy: f64,
+    /// Product of inertia `Ixz = int x z dm` (the Bullit's Izx of Paper Table 1, -0.00021).
     #[serde(default)]
     pub xz: f64,
+    /// Product of inertia `Iyz = int y z dm` (0 for a body symmetric about its x-z plane).
     #[serde(default)]
     pub yz: f64,
 }
@@ -258,18 +332,34 @@ impl InertiaConfig {
     }
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// `[cart]`: the launch cart, a rigid frame on four superconducting supports
+/// (docs/parameters.md section 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CartConfig {
+    /// Mass of the cart alone, without the UAV. docs/parameters.md: 1.408 kg for the paper's
+    /// Sec. 4 cart (section 1: 20 N giving 14.2 m/s^2), 2.80 kg for its Sec. 5 takeoff cart
+    /// (section 5, fitted).
     pub mass_kg: f64,
-    /// Centre of mass.
+    /// Centre of mass, from the cart's reference point (the centre of the four support
+    /// bottoms): x forward, y right, height up. Paper Sec. 4.1 puts it 0.1 m ahead of the
+    /// geometric centre; its height is an estimate (docs/parameters.md section 1).
     pub com: PointConfig,
+    /// Inertia tensor of the cart about its centre of mass, body axes (an estimate from a mass
+    /// model, docs/parameters.md section 1).
     pub inertia_kg_m2: InertiaConfig,
+    /// Half the distance between the front and rear supports, which sit at x = +- this from the
+    /// reference point. Fitted to the paper's settled pitch of -0.005 rad (Paper Sec. 4.1,
+    /// Fig. 9a; docs/parameters.md section 1).
     pub half_wheelbase_m: f64,
+    /// Half the distance between the left and right supports, which sit at y = +- this from the
+    /// reference point. An estimate (docs/parameters.md section 1); the rails lie under the
+    /// supports unless `track.rail_half_spacing_m` is given.
     pub half_gauge_m: f64,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+/// Which support model gives the levitation forces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum LevitationModel {
     /// The closed-form vertical law of parameters.md section 2 (fast; no lateral force).
@@ -279,31 +369,52 @@ pub enum LevitationModel {
     Field,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// `[levitation]`: the force of the four superconducting supports on the cart (Paper Sec. 3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LevitationConfig {
+    /// Which support model computes the forces: `closed_form` (a vertical law only) or `field`
+    /// (from the rail's field, with lateral forces and torque).
     #[serde(default)]
     pub model: LevitationModel,
-    /// Closed form: Meissner force of one support at zero gap.
+    /// Closed form: Meissner force of one support at zero gap. It is `F0` in
+    /// `F0 exp(-g / lambda)`, required by `model = "closed_form"` and unused by the field
+    /// model. The paper's supports give 28.42 N, derived from 5.4 N at 5.2 mm (Paper Sec. 3,
+    /// Fig. 5a) and a quarter of the weight at the 6.6 mm equilibrium (Paper Sec. 4.1;
+    /// docs/parameters.md section 2).
     #[serde(default)]
     pub f0_n: Option<f64>,
-    /// Closed form: decay length of the Meissner force.
+    /// Closed form: decay length of the Meissner force. It is `lambda` in
+    /// `F0 exp(-g / lambda)`, required by the closed form and unused by the field model;
+    /// derived with `f0_n` from the same two paper points (docs/parameters.md section 2).
     #[serde(default)]
     pub decay_length_m: Option<f64>,
-    /// Field-cooling height d_FC; absent for zero-field cooling.
+    /// Field-cooling height d_FC; absent for zero-field cooling. It is the gap at which the
+    /// supports' bulks were cooled in the rails' field (Paper Sec. 3 and 4.2: d_FC = 3 mm) and
+    /// sets the flux pinning in both models: the closed form's frozen-image distance and the
+    /// field model's frozen moment (docs/parameters.md section 2).
     #[serde(default)]
     pub field_cooling_height_m: Option<f64>,
     /// Frozen-image distance minus d_FC (2.2 mm fits the paper's d_FC = 3 mm curve; 0 is an
-    /// ideal hard superconductor).
+    /// ideal hard superconductor). The closed form's image distance is
+    /// `field_cooling_height_m + image_offset_m`; the field model scales its frozen moment by
+    /// the field at that distance (docs/parameters.md section 2).
     #[serde(default = "default_image_offset")]
     pub image_offset_m: f64,
-    /// Heave damping ratio; give this or `damping_n_s_m`, not both.
+    /// Heave damping ratio; give this or `damping_n_s_m`, not both. Either model turns it into
+    /// a per-support coefficient `zeta sqrt(k m)`: k one support's stiffness where it carries a
+    /// quarter of the weight, m the supported mass (the cart's, plus the UAV's when one is
+    /// given). The paper scenarios' 0.061 is fitted to the 7.16 mm maximum height (Paper
+    /// Sec. 4.1; docs/parameters.md section 1).
     #[serde(default)]
     pub damping_ratio: Option<f64>,
-    /// Vertical damping coefficient per support.
+    /// Vertical damping coefficient per support. Each support feels `-c dg/dt` on its gap rate;
+    /// with neither this nor `damping_ratio` the supports are undamped.
     #[serde(default)]
     pub damping_n_s_m: Option<f64>,
-    /// Lateral damping coefficient per support (field model; the paper: undamped).
+    /// Lateral damping coefficient per support (field model; the paper: undamped). Each support
+    /// feels `-c du/dt` on its lateral rate (Paper Sec. 4.2: "The cart vibrations are not
+    /// damped").
     #[serde(default)]
     pub lateral_damping_n_s_m: f64,
     /// The field model's settings (used when `model = "field"`).
@@ -311,27 +422,40 @@ pub struct LevitationConfig {
     pub field: FieldConfig,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// The direction of a rail bar's vertical magnetisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Magnetisation {
+    /// Magnetised upward, toward the rail surface (the effective GABRIEL rail's two side bars,
+    /// docs/parameters.md section 3).
     Up,
+    /// Magnetised downward, away from the rail surface (the effective GABRIEL rail's centre
+    /// bar).
     Down,
 }
 
 /// One permanent-magnet bar of a rail's cross-section (from the rail centre line, tops flush
 /// with the rail surface).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BarConfig {
+    /// Lateral position of the bar's left edge (the smaller y), from the rail centre line,
+    /// positive right.
     pub y_min_m: f64,
+    /// Lateral position of the bar's right edge (the larger y), from the rail centre line,
+    /// positive right.
     pub y_max_m: f64,
+    /// Vertical thickness of the bar, whose top is flush with the rail surface.
     pub height_m: f64,
+    /// Whether the bar is magnetised up or down.
     pub magnetisation: Magnetisation,
+    /// Remanent flux density B_r of the bar's magnet (the effective rail's 1.2 T is an NdFeB
+    /// estimate, docs/parameters.md section 3).
     pub remanence_t: f64,
 }
 
 /// Which part of the flux-pinning force `grad(m . B)` the field model applies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum LateralPinning {
     /// The vertical part only (with the full aligning torque): what reproduces the paper's
@@ -371,23 +495,47 @@ impl<'de> Deserialize<'de> for LateralPinning {
 /// The field-based support model. The rail is the effective GABRIEL rail of parameters.md
 /// section 3 unless `bars` or `map_file` (a CSV grid `y_m, z_m, by_t, bz_t`, path relative to
 /// the scenario file) says otherwise.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct FieldConfig {
+    /// The rail's cross-section as permanent-magnet bars (absent: the effective GABRIEL rail of
+    /// docs/parameters.md section 3); not together with `map_file`.
     pub bars: Option<Vec<BarConfig>>,
+    /// A field map of the rail from a finite-element program: a CSV grid `y_m, z_m, by_t, bz_t`
+    /// (lateral position from the rail centre, height above the magnet tops, `bz_t` positive
+    /// up), its path relative to the scenario file; not together with `bars`.
     pub map_file: Option<String>,
+    /// Height of the superconductor's effective plane above the support bottom, where the
+    /// support samples the rail's field (docs/parameters.md section 3).
     pub plane_height_m: f64,
+    /// Lateral width over which a support averages the rail's field (docs/parameters.md
+    /// section 3).
     pub support_width_m: f64,
+    /// Effective diamagnetic volume V_eff of one support's bulks: the Meissner energy is
+    /// `V_eff <|B|^2> / (2 mu0)` (docs/parameters.md section 3).
     pub meissner_volume_m3: f64,
-    /// Frozen moment at the reference cooling height.
+    /// Frozen moment at the reference cooling height (`moment_reference_cooling_height_m`); the
+    /// field model scales it to `levitation.field_cooling_height_m` by the frozen-image law.
+    /// The paper's 5.4 N over 20.6 T/m gives 0.262 A m^2 (Paper Sec. 3, Eq. 8, Fig. 5;
+    /// docs/parameters.md section 2).
     pub frozen_moment_a_m2: f64,
+    /// The cooling height at which `frozen_moment_a_m2` holds: the paper's measured
+    /// field-cooled case, d_FC = 3 mm (Paper Sec. 3).
     pub moment_reference_cooling_height_m: f64,
     /// Which part of the pinning force acts: `reduced` (vertical only, the paper's model) or
     /// `full` (the energy-conserving field-cooled bulk).
     pub lateral_pinning: LateralPinning,
+    /// Grid spacing, in lateral offset and gap, of the support table the field model
+    /// interpolates (the rail's field averaged over a support, built once per geometry).
     pub table_step_m: f64,
+    /// Extent of the support table in lateral offset from the rail centre, +- this; a support
+    /// that leaves the table stops the run with an error (`field_range`).
     pub table_u_max_m: f64,
+    /// Smallest gap in the support table; a support that leaves the table stops the run with an
+    /// error (`field_range`).
     pub table_g_min_m: f64,
+    /// Largest gap in the support table; it must also cover `levitation.field_cooling_height_m`
+    /// plus `levitation.image_offset_m`.
     pub table_g_max_m: f64,
 }
 
@@ -414,7 +562,8 @@ fn default_image_offset() -> f64 {
     0.0022
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+/// What a support reaching the rails' contact clearance does to the run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum OnContact {
     /// Stop the run at the contact (a failure, exit code 1).
@@ -424,18 +573,28 @@ pub enum OnContact {
     Penalty,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// `[track]`: the rails (level, and straight unless `irregularity` is given), the supports'
+/// contact with them and the track's length.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrackConfig {
     /// Rail centre lines at y = +- this (default: the cart's half-gauge, supports centred).
     pub rail_half_spacing_m: Option<f64>,
-    /// Gap at which a support counts as touching the rail.
+    /// Gap at which a support counts as touching the rail (the `rail_contact` event). About
+    /// 4 mm reproduces the paper's 16 cm longitudinal limit (Paper Sec. 6; docs/parameters.md
+    /// section 6).
     pub contact_clearance_m: f64,
     /// Gap above which a support has left the rails (default 20 mm: the end of the measured
     /// force curve, where the levitation force is ~0.5 % of its value at contact).
     pub lift_off_gap_m: f64,
+    /// What a support reaching the contact clearance does: `stop` ends the run (a failure),
+    /// `penalty` pushes back with a spring-damper and goes on.
     pub on_contact: OnContact,
+    /// Stiffness of the penalty contact per support, on its penetration below the clearance
+    /// (used only with `on_contact = "penalty"`).
     pub contact_stiffness_n_m: f64,
+    /// Damping of the penalty contact per support, on its penetration rate (used only with
+    /// `on_contact = "penalty"`; the contact force never pulls).
     pub contact_damping_n_s_m: f64,
     /// Track x of the end of the track (default 100 m, an assumption: the paper gives no
     /// length; it holds a takeoff's run to separation, about 28 m, and the braking after).
@@ -447,7 +606,7 @@ pub struct TrackConfig {
 
 /// `[track.irregularity]`: magnet-joint dips at a pitch and random vertical and lateral
 /// profiles of a flat one-sided PSD over a band of wavelengths.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct IrregularityConfig {
     /// Distance between magnet joints (0: no joints).
@@ -460,8 +619,12 @@ pub struct IrregularityConfig {
     pub vertical_psd_m3: f64,
     /// One-sided PSD of the rail centre's lateral position (0: none).
     pub lateral_psd_m3: f64,
+    /// Shortest wavelength of the random profiles' band: their flat PSD spans spatial
+    /// frequencies from 1 / `wavelength_max_m` to 1 / this.
     pub wavelength_min_m: f64,
+    /// Longest wavelength of the random profiles' band.
     pub wavelength_max_m: f64,
+    /// Seed of the random profiles' frequencies and phases: the same seed gives the same rails.
     pub seed: u64,
 }
 
@@ -497,16 +660,29 @@ impl Default for TrackConfig {
 
 /// Initial state: the reference point's position and velocity in the track frame, attitude
 /// and body rates. Velocity is `[x, y, up]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct InitialConfig {
+    /// Position of the cart's reference point along the track, from the start of the track
+    /// (track frame x).
     pub x_m: f64,
+    /// Lateral position of the cart's reference point, positive right of the track's centre
+    /// line (Paper Sec. 4.2 starts 2 mm to the side).
     pub lateral_offset_m: f64,
+    /// Height of the cart's reference point (the support bottoms' level) above the magnet tops:
+    /// a level cart's gap. Paper Sec. 4.1 starts at the 6.6 mm equilibrium.
     pub height_m: f64,
+    /// Initial roll angle of the cart, positive right side down (Z-Y-X Euler angles of the body
+    /// against the track frame).
     pub roll_deg: f64,
+    /// Initial pitch angle of the cart, positive nose up.
     pub pitch_deg: f64,
+    /// Initial yaw angle of the cart, positive nose right.
     pub yaw_deg: f64,
+    /// Initial velocity of the cart's reference point, track frame `[x, y, up]`.
     pub velocity_m_s: [f64; 3],
+    /// Initial body rates `[p, q, r]` of the cart about its body x, y and z axes (x forward, y
+    /// right, z down).
     pub rates_deg_s: [f64; 3],
 }
 
@@ -525,15 +701,23 @@ impl Default for InitialConfig {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// `[simulation]`: the run's length and output rate, gravity and the site's altitude.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationConfig {
+    /// End time of the run, which starts at t = 0; a terminal event may end it sooner.
     pub t_end_s: f64,
+    /// Rate of the output rows: the time series is sampled on this grid, plus a row at every
+    /// event (the batches, `sweep` and `mc`, sample at their `--sample-rate-hz` instead).
     #[serde(default = "default_rate")]
     pub output_rate_hz: f64,
+    /// Gravitational acceleration, down the track frame's vertical (the rails are level, as in
+    /// Paper Sec. 4).
     #[serde(default = "default_gravity")]
     pub gravity_m_s2: f64,
-    /// Altitude of the launcher above sea level (air density of the standard atmosphere).
+    /// Altitude of the launcher above sea level (air density of the standard atmosphere). The
+    /// UAV's aerodynamics take their density from it; the cart's drag and lift use
+    /// `aero.air_density_kg_m3`.
     #[serde(default)]
     pub site_altitude_m: f64,
     /// Most output rows a run may write (`t_end_s * output_rate_hz`): a larger output is
@@ -554,19 +738,27 @@ fn default_gravity() -> f64 {
     crate::frames::STANDARD_GRAVITY_M_S2
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+/// The explicit Runge-Kutta pair of the integrator (`maglaunch-ode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum MethodConfig {
+    /// Dormand-Prince 5(4), with 4th-order dense output.
     Dopri5,
+    /// Hairer's DOP853: 8th order, with 7th-order dense output.
     #[default]
     Dop853,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// `[solver]`: the adaptive integrator of the equations of motion.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SolverConfig {
+    /// The Runge-Kutta pair that integrates the equations of motion.
     pub method: MethodConfig,
+    /// Relative error tolerance: each step's error estimate, every state component scaled by
+    /// `atol + rtol max(|y0|, |y1|)`, is held to at most 1 in the RMS over the components.
     pub rtol: f64,
+    /// Absolute error tolerance per state component (see `rtol`).
     pub atol: f64,
     /// A cap on the step (none by default: the tolerances set the steps). With a cap, two roots
     /// of one event function that far apart or more are both seen; without one, every step's
@@ -585,30 +777,43 @@ impl Default for SolverConfig {
 }
 
 /// The UAV riding the cart (a takeoff). Defaults are the Bullit of parameters.md section 4.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct UavConfig {
+    /// Mass of the UAV (the Bullit's 1.27 kg: Paper Table 1).
     pub mass_kg: f64,
-    /// About the CoM, body axes (products as integrals: the Bullit's Izx is xz = -0.00021).
+    /// The UAV's inertia tensor about its CoM, body axes (products as integrals: the Bullit's
+    /// Izx is xz = -0.00021; Paper Table 1).
     pub inertia_kg_m2: InertiaConfig,
+    /// The UAV's aerodynamic coefficients and reference geometry (`[uav.aero]`; a key left out
+    /// keeps the Bullit's estimate of docs/parameters.md section 4).
     pub aero: crate::models::uav_aero::AeroCoefficients,
+    /// Elevator deflection held on the cart and, without an autopilot, in flight; positive
+    /// trailing edge down. With an autopilot it is the pitch loop's trim.
     pub elevator_deg: f64,
+    /// Aileron deflection held on the cart and, without an autopilot, in flight; positive gives
+    /// a positive rolling moment through `uav.aero.cl_da`. With an autopilot it is the roll
+    /// loop's trim.
     pub aileron_deg: f64,
     /// Constant propeller thrust along the body x axis (the paper's takeoffs: 0).
     pub thrust_n: f64,
+    /// Where and at what incidence the UAV sits on the cart, and the latch's preload.
     pub mount: MountConfig,
+    /// When the UAV leaves the cart, and what the cart's motor does after (takeoffs only).
     pub separation: SeparationConfig,
     /// A throttled propeller instead of the constant `thrust_n`.
     pub propulsion: Option<PropulsionConfig>,
     /// The servos and throttle as actuator states (with an autopilot; defaults if left out).
     pub actuators: Option<ActuatorsConfig>,
+    /// The flight controller engaged after release (absent: the surfaces and throttle hold
+    /// their set values); a landing needs one with an approach.
     pub autopilot: Option<AutopilotConfig>,
     /// The rule that decides whether a takeoff succeeded (takeoffs only).
     pub climb_out: ClimbOutConfig,
 }
 
 /// `[uav.propulsion]`: a fixed-pitch propeller's static curve (`models::uav_thrust`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PropulsionConfig {
     /// Full-throttle thrust at rest.
@@ -628,12 +833,16 @@ impl Default for PropulsionConfig {
 }
 
 /// One control-surface servo: lag, slew rate and range.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ServoConfig {
+    /// Time constant of the servo's first-order lag behind its command.
     pub time_constant_s: f64,
+    /// Largest slew rate of the surface, either way.
     pub rate_deg_s: f64,
+    /// Lower deflection limit of the surface.
     pub min_deg: f64,
+    /// Upper deflection limit of the surface.
     pub max_deg: f64,
 }
 
@@ -646,10 +855,13 @@ impl Default for ServoConfig {
 }
 
 /// The throttle's response (a fraction 0-1).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ThrottleActuatorConfig {
+    /// Time constant of the throttle's first-order lag behind its command (the ESC and motor
+    /// spinning up).
     pub time_constant_s: f64,
+    /// Largest rate of change of the throttle fraction, per second.
     pub rate_per_s: f64,
 }
 
@@ -660,42 +872,54 @@ impl Default for ThrottleActuatorConfig {
     }
 }
 
-/// `[uav.actuators]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+/// `[uav.actuators]`: the servos and the throttle, each a first-order lag with a rate limit and
+/// a range (`models::actuators`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ActuatorsConfig {
+    /// The elevator servo.
     pub elevator: ServoConfig,
+    /// The aileron servo.
     pub aileron: ServoConfig,
+    /// The rudder servo (driven by the autopilot's yaw damper only).
     pub rudder: ServoConfig,
+    /// The throttle's response.
     pub throttle: ThrottleActuatorConfig,
 }
 
 /// One PID loop's gains (`models::autopilot`): output units per input unit.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PidConfig {
+    /// Proportional gain: output per unit of error.
     pub kp: f64,
+    /// Integral gain: the integral's rate per unit of error (0: no integral).
     #[serde(default)]
     pub ki: f64,
+    /// Derivative gain, on the measured rate rather than the error (no kick on a command step).
     #[serde(default)]
     pub kd: f64,
-    /// Back-calculation tracking time; default `kp / ki` (or 1 s without `kp`).
+    /// Back-calculation tracking time; default `kp / ki` (or 1 s unless both `kp` and `ki` are
+    /// positive). Used only with `anti_windup`.
     #[serde(default)]
     pub tracking_s: Option<f64>,
 }
 
 /// Heading hold: roll command per rad of heading error, and its limit.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct HeadingConfig {
+    /// Heading to hold: the yaw angle from the track's x axis, positive nose right.
     pub heading_deg: f64,
+    /// Roll command per unit of heading error (rad per rad).
     pub kp: f64,
+    /// Largest roll command, either way.
     pub max_roll_deg: f64,
 }
 
 /// `[landing]`: the UAV flies its approach (`[uav.autopilot.approach]`) from `uav_start`
 /// down to the cart, whose motor tracks it (`launch::landing`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LandingConfig {
     /// Where and how the UAV starts (as `[free_flight]`).
@@ -703,9 +927,12 @@ pub struct LandingConfig {
     /// The cart's tracking law.
     #[serde(default)]
     pub tracking: TrackingConfig,
-    /// How far from the mount point (along, across the track) a touchdown still counts.
+    /// How far from the mount point along the track a touchdown still counts (the UAV's CoM,
+    /// either way; `window_across_m` is the same across the track).
     #[serde(default = "LandingConfig::default_window_along_m")]
     pub window_along_m: f64,
+    /// How far from the mount point across the track a touchdown still counts (the UAV's CoM,
+    /// either way).
     #[serde(default = "LandingConfig::default_window_across_m")]
     pub window_across_m: f64,
     /// The mount's pads the UAV touches down on.
@@ -749,12 +976,15 @@ impl LandingConfig {
 }
 
 /// `[landing.pads]`: the mount's compliant pads (`models::mount_pads`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PadsConfig {
+    /// Stiffness of the pads: normal force per metre of the UAV's compression into them.
     pub stiffness_n_m: f64,
+    /// Damping of the pads: normal force per m/s of the compression rate (the pads never pull).
     pub damping_n_s_m: f64,
-    /// Coulomb's coefficient along the cart.
+    /// Coulomb's coefficient along the cart (the friction acts in the whole mount plane, along
+    /// and across).
     pub friction: f64,
     /// Below this sliding speed the friction falls linearly to zero.
     pub slip_speed_m_s: f64,
@@ -771,16 +1001,17 @@ impl Default for PadsConfig {
 
 /// `[landing.capture]`: the latch's window. It closes when the UAV is in contact with the
 /// pads, within the mount's window along and across, and all of these hold.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct CaptureConfig {
-    /// The UAV's speed over the mount in the mount's plane.
+    /// The latch's limit on the UAV's speed over the mount in the mount's plane.
     pub max_speed_m_s: f64,
-    /// Its speed toward the pads (the pads have taken the sink).
+    /// The latch's limit on the UAV's speed toward the pads (the pads have taken the sink).
     pub max_sink_m_s: f64,
-    /// Its pitch and roll against the mount's.
+    /// The latch's limit on the UAV's pitch and roll against the mount's.
     pub max_attitude_deg: f64,
-    /// After the touchdown; a window never met by then is a missed capture.
+    /// Time after the touchdown within which the latch's window must be met; a window never met
+    /// by then is a missed capture.
     pub within_s: f64,
 }
 
@@ -792,12 +1023,15 @@ impl Default for CaptureConfig {
     }
 }
 
-/// `[landing.tracking]`: the motor's PD law on the UAV's position and speed relative to the
+/// `[landing.tracking]`: the motor's PID law on the UAV's position and speed relative to the
 /// mount point (`launch::landing::CartTracking`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrackingConfig {
+    /// Natural frequency `wn` of the tracking law: the thrust is
+    /// `m_c (wn^2 (e + wi I) + 2 zeta wn e')` on the UAV's offset e from the mount point.
     pub natural_frequency_rad_s: f64,
+    /// Damping ratio `zeta` of the tracking law.
     pub damping_ratio: f64,
     /// The integral's weight against the position error (0: a PD law, which a drag offsets).
     pub integral_rate_per_s: f64,
@@ -828,7 +1062,7 @@ impl Default for TrackingConfig {
 /// flare, and the localiser that holds the line (`models::autopilot::Approach`). It replaces
 /// the altitude hold's target and the heading hold; the airspeed loop's target is its design
 /// speed.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ApproachConfig {
     /// Along the track, where the glide path meets the aim height.
@@ -853,6 +1087,7 @@ pub struct ApproachConfig {
     /// Roll per rad of course error (the ground track's direction), and its limit.
     #[serde(default = "ApproachConfig::default_course_kp")]
     pub course_kp: f64,
+    /// The localiser's largest roll command, either way (see `course_kp`).
     #[serde(default = "ApproachConfig::default_max_roll_deg")]
     pub max_roll_deg: f64,
 }
@@ -883,14 +1118,14 @@ impl ApproachConfig {
 }
 
 /// `[uav.autopilot]`: the loops of `models::autopilot`, engaged after release.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct AutopilotConfig {
     /// Delay after release before the loops engage.
     pub inhibit_s: f64,
     /// The pitch held in the climb (the altitude loop's upper limit).
     pub climb_pitch_deg: f64,
-    /// The altitude loop's lower limit.
+    /// The altitude loop's lower limit on its pitch command.
     pub min_pitch_deg: f64,
     /// Hold this height above the track after the climb (none: hold the climb pitch).
     pub altitude_m: Option<f64>,
@@ -935,7 +1170,7 @@ impl Default for AutopilotConfig {
 }
 
 /// `[uav.climb_out]`: the launch's verdict (`launch::free_flight::ClimbOut`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ClimbOutConfig {
     /// Height of the UAV's CoM above the track that counts as safe.
@@ -983,12 +1218,18 @@ impl Default for UavConfig {
 }
 
 /// Where the UAV sits on the cart.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct MountConfig {
-    /// The UAV's CoM on the cart.
+    /// The UAV's CoM on the cart, from the cart's reference point (x forward, y right, height
+    /// up); in a landing, the point the UAV lands on.
     pub position: PointConfig,
+    /// Nose-up pitch of the UAV's body axes against the cart's: its angle of attack while a
+    /// level cart runs in still air. 2.2 deg gives CL 0.12, lift equal to weight at 24 m/s
+    /// (docs/parameters.md section 5).
     pub incidence_deg: f64,
+    /// Preload of the latch holding the UAV down: the lift rule releases when lift carries the
+    /// weight plus this (0: no preload).
     pub latch_force_n: f64,
 }
 
@@ -1002,10 +1243,13 @@ impl Default for MountConfig {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+/// What the cart's motor does after the UAV's release.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum AfterSeparationConfig {
+    /// The motor keeps to its thrust profile after the release.
     Continue,
+    /// The motor's thrust stops at the release; the cart coasts.
     Cut,
     /// Reverse thrust `brake_thrust_n` until the cart stops (the default; the paper's
     /// section 4.1 brakes its cart with -20 N).
@@ -1018,7 +1262,7 @@ pub enum AfterSeparationConfig {
 /// `uav.mount.latch_force_n`, lift carrying the weight plus the preload) may be gated by a
 /// least airspeed and a least ground speed (all of them must hold) and held for a dwell;
 /// `airspeed_m_s` and `track_length_m` release on their own, whatever the lift.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SeparationConfig {
     /// Release when the mount's normal force falls to minus the latch preload.
@@ -1033,7 +1277,11 @@ pub struct SeparationConfig {
     pub airspeed_m_s: Option<f64>,
     /// Release when the cart reaches this distance along the track.
     pub track_length_m: Option<f64>,
+    /// What the cart's motor does after the release: `continue` its profile, `cut` it, or
+    /// `brake` the cart to a stop.
     pub cart_thrust_after: AfterSeparationConfig,
+    /// Size of the braking force of `cart_thrust_after = "brake"`, against the cart's motion
+    /// until it stops, then holding it (Paper Sec. 4 brakes its cart with 20 N).
     pub brake_thrust_n: f64,
     /// Peak acceleration of a conventional catapult, for the summary's comparison (the paper:
     /// "often exceeding 10 g").
@@ -1056,22 +1304,34 @@ impl Default for SeparationConfig {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// The time profile of a discrete gust.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum GustShapeConfig {
+    /// `A sin(pi (t - t_s) / d)` over the gust's duration: the paper's gust (Paper Sec. 5.2,
+    /// Eq. 9).
     HalfSine,
+    /// `A/2 (1 - cos(2 pi (t - t_s) / d))`: the discrete 1-cosine gust of MIL-F-8785C and
+    /// CS-25.341.
     OneMinusCosine,
 }
 
 /// One gust: along the track (`x`, positive with the launch: a tailwind), vertical (`h`, up)
 /// or lateral (`y`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GustConfig {
+    /// The gust's time profile: `half_sine` (the paper's Eq. 9) or `one_minus_cosine`.
     pub shape: GustShapeConfig,
+    /// Peak gust speed A along `axis`, signed: along x a positive gust is a tailwind, a
+    /// negative one a headwind (Paper Sec. 5.2: 5 m/s).
     pub amplitude_m_s: f64,
+    /// Time t_s at which the gust begins (Paper Sec. 5.2: 2.3 s).
     pub start_s: f64,
+    /// Duration d of the gust (Paper Sec. 5.2: 1 s).
     pub duration_s: f64,
+    /// Direction of the gust: `"x"` along the track, `"y"` lateral (positive right) or `"h"`
+    /// vertical (positive up).
     #[serde(default = "default_gust_axis")]
     pub axis: String,
 }
@@ -1081,24 +1341,29 @@ fn default_gust_axis() -> String {
 }
 
 /// The spectrum of continuous turbulence.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum TurbulenceModelConfig {
+    /// The Dryden spectra of MIL-F-8785C.
     #[default]
     Dryden,
+    /// The von Karman spectra of MIL-F-8785C.
     VonKarman,
 }
 
 /// Continuous turbulence (MIL-F-8785C low altitude), Dryden or von Karman, synthesised as a
 /// smooth function of time (`models::turbulence`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TurbulenceConfig {
-    /// `dryden` or `von_karman`.
+    /// The spectral form: `dryden` or `von_karman`.
     #[serde(default)]
     pub model: TurbulenceModelConfig,
-    /// Wind speed at 20 ft, m/s.
+    /// Wind speed at 20 ft, m/s. It sets the intensities (MIL-F-8785C low altitude:
+    /// `sigma_w = 0.1 W20`).
     pub w20_m_s: f64,
+    /// Seed of the turbulence's random components: the same seed gives the same turbulence,
+    /// whatever the run's length, output rate or phases.
     pub seed: u64,
     /// Height the scales and intensities are taken at (m above ground).
     #[serde(default = "default_turbulence_height")]
@@ -1109,7 +1374,7 @@ pub struct TurbulenceConfig {
     /// The highest frequency synthesised, Hz (the spectrum above it is left out).
     #[serde(default = "default_turbulence_max_frequency")]
     pub max_frequency_hz: f64,
-    /// Cosines per axis.
+    /// Cosines per axis: how many the turbulence of each axis is synthesised from.
     #[serde(default = "default_turbulence_components")]
     pub components: u64,
 }
@@ -1136,11 +1401,15 @@ fn default_turbulence_components() -> u64 {
 pub const TURBULENCE_MAX_FREQUENCY_HZ: f64 = 20.0;
 
 /// The wind, in the track frame: `[x, y, h]` (x with the launch: positive is a tailwind).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct WindConfig {
+    /// Constant wind `[x, y, h]`: the air's velocity over the ground, track frame (x positive
+    /// with the launch: a tailwind; y right; h up). Paper Sec. 5.1: a 5 m/s head- or tailwind.
     pub constant_m_s: [f64; 3],
+    /// Discrete gusts, added to the constant wind.
     pub gusts: Vec<GustConfig>,
+    /// Continuous turbulence, added to the rest (absent: none).
     pub turbulence: Option<TurbulenceConfig>,
 }
 
@@ -1148,38 +1417,56 @@ pub struct WindConfig {
 /// initial state) is one; its `[uav]`, `[wind]`, `[simulation]` and `[solver]` tables are
 /// those of a takeoff (the mount and separation settings are not used).
 /// Where and how the UAV starts: track frame (h up), Euler angles in degrees, body rates.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FreeFlightStart {
+    /// Position of the UAV's CoM along the track (track frame x).
     #[serde(default)]
     pub x_m: f64,
+    /// Lateral position of the UAV's CoM, positive right of the track's centre line.
     #[serde(default)]
     pub y_m: f64,
+    /// Height of the UAV's CoM above the track plane (reaching it is `ground_contact`).
     pub height_m: f64,
-    /// `[x, y, up]`, track frame.
+    /// Initial velocity of the UAV's CoM over the ground: `[x, y, up]`, track frame.
     pub velocity_m_s: [f64; 3],
+    /// Initial roll angle of the UAV, positive right wing down.
     #[serde(default)]
     pub roll_deg: f64,
+    /// Initial pitch angle of the UAV, positive nose up.
     #[serde(default)]
     pub pitch_deg: f64,
+    /// Initial yaw angle of the UAV from the track's x axis, positive nose right.
     #[serde(default)]
     pub yaw_deg: f64,
+    /// Initial body rates `[p, q, r]` about the UAV's body x, y and z axes (z down).
     #[serde(default)]
     pub rates_deg_s: [f64; 3],
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// A free-flight scenario (a file with a `[free_flight]` table): the UAV alone in the air, no
+/// cart.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FreeFlightConfig {
+    /// The scenario's name: it labels the outputs, reports and cluster jobs, and names the
+    /// default output directory (`out/NAME`).
     pub name: String,
+    /// A one-line description of the scenario for its reader; free text, not used by the run.
     #[serde(default)]
     pub description: String,
+    /// The UAV's initial state; this table makes the file a free flight.
     pub free_flight: FreeFlightStart,
+    /// The UAV (default: the Bullit of docs/parameters.md section 4); its mount and separation
+    /// settings are unused and `climb_out` must be left out.
     #[serde(default)]
     pub uav: UavConfig,
+    /// The wind the UAV flies in, track frame (absent: calm).
     #[serde(default)]
     pub wind: WindConfig,
+    /// The run's length, output rate, gravity and site altitude.
     pub simulation: SimulationConfig,
+    /// The ODE integrator: method, tolerances and step limits.
     #[serde(default)]
     pub solver: SolverConfig,
     /// Dispersions for `maglaunch mc` (ignored by a single run).

@@ -13,7 +13,7 @@
 //! `[` would overflow the stack).
 
 use super::config::{FreeFlightConfig, ModelSections, ScenarioConfig};
-use super::Config;
+use super::{schema, Config};
 use serde::de::DeserializeOwned;
 use toml::{Table, Value};
 
@@ -40,6 +40,10 @@ impl Kind {
 /// lists every problem, each with its path. Returns the configuration and its
 /// [`resolved_table`] (what the shape check compared against).
 pub fn typed(value: &Value, kind: Kind) -> Result<(Config, Table), String> {
+    let keys = key_problems(value, kind);
+    if !keys.is_empty() {
+        return Err(listed(&keys));
+    }
     let config = typed_fields(value, kind)?;
     let resolved = resolved_table(&config)?;
     let mut problems = Vec::new();
@@ -94,6 +98,94 @@ fn typed_as<T: DeserializeOwned>(value: &Value) -> Result<T, String> {
             format!("{path}: {message}")
         }
     })
+}
+
+/// Every key that is missing (required, no default) or unknown, anywhere in the file, from
+/// the types' schema: one round, not one serde error per attempt. A missing table is
+/// reported as its required keys; each missing key with its unit and a preset's value.
+pub fn key_problems(value: &Value, kind: Kind) -> Vec<String> {
+    let (launch, free) = schema::structural();
+    let node = match kind {
+        Kind::Launch => launch,
+        Kind::FreeFlight => free,
+    };
+    let mut out = Vec::new();
+    let json = serde_json::to_value(value).unwrap_or_default();
+    check_keys(node, &json, "", &mut out);
+    out
+}
+
+fn check_keys(node: &serde_json::Value, given: &serde_json::Value, path: &str, out: &mut Vec<String>) {
+    let at = |k: &str| if path.is_empty() { k.to_owned() } else { format!("{path}.{k}") };
+    if let (Some((props, required)), Some(table)) = (schema::table_of(node), given.as_object()) {
+        let closed = schema::without_null(node).get("additionalProperties") == Some(&false.into());
+        for (key, sub) in table {
+            match props.get(key) {
+                Some(child) => check_keys(child, sub, &at(key), out),
+                None if closed => out.push(unknown_key(&at(key), key, &props)),
+                None => {}
+            }
+        }
+        for key in required.iter().filter(|k| !table.contains_key(*k)) {
+            missing_keys(&props[key], &at(key), out);
+        }
+    } else if let (Some(item), Some(items)) = (schema::array_of_tables(node), given.as_array()) {
+        for (i, sub) in items.iter().enumerate() {
+            check_keys(&item, sub, &at(&i.to_string()), out);
+        }
+    }
+}
+
+/// A missing key: itself if it holds a value, its required keys if it is a table (itself if
+/// it has none).
+fn missing_keys(node: &serde_json::Value, path: &str, out: &mut Vec<String>) {
+    if let Some((props, required)) = schema::table_of(node) {
+        if required.is_empty() {
+            let keys: Vec<&str> = props.keys().map(String::as_str).collect();
+            out.push(format!(
+                "{path}: missing table (its keys {} have defaults: `{{}}` takes them)",
+                keys.join(", ")
+            ));
+        }
+        for key in &required {
+            missing_keys(&props[key], &format!("{path}.{key}"), out);
+        }
+        return;
+    }
+    let pattern = schema::pattern_of(path);
+    let mut what = schema::kind_of(node);
+    let unit = super::units::unit_of(&pattern).or_else(|| super::units::unit_of(&format!("{pattern}.*")));
+    if let Some(unit) = unit.filter(|u| !u.is_empty() && *u != "1") {
+        what.push_str(&format!(" in {unit}"));
+    }
+    if let Some((value, preset)) = schema::examples().get(&pattern) {
+        what.push_str(&format!(", e.g. {value} as in {preset}"));
+    }
+    out.push(format!("{path}: missing (required: {what})"));
+}
+
+fn unknown_key(path: &str, key: &str, props: &serde_json::Map<String, serde_json::Value>) -> String {
+    let closest = props
+        .keys()
+        .map(|k| (strsim::jaro_winkler(key, k), k))
+        .filter(|(score, _)| *score > 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, k)| format!("did you mean `{k}`? "))
+        .unwrap_or_default();
+    let keys: Vec<&str> = props.keys().map(String::as_str).collect();
+    format!("{path}: unknown key ({closest}allowed here: {})", keys.join(", "))
+}
+
+/// Problems as one message: inline if one, a list if several.
+fn listed(problems: &[String]) -> String {
+    match problems {
+        [one] => one.clone(),
+        many => format!(
+            "{} problems:\n{}",
+            many.len(),
+            many.iter().map(|p| format!("  - {p}")).collect::<Vec<_>>().join("\n")
+        ),
+    }
 }
 
 /// Where the given TOML has a shape serde accepted but did not mean: an array where a table

@@ -12,22 +12,35 @@ impl ScenarioConfig {
     /// Checks every field; returns all problems found.
     pub fn validate(&self) -> Result<(), ValidationError> {
         let mut c = Checker::default();
-        check_name(&mut c, &self.name);
-        check_cart(&mut c, &self.cart);
-        check_levitation(&mut c, &self.levitation);
-        self.held_sections().validate(&mut c);
-        check_track(&mut c, &self.track);
-        check_initial(&mut c, &self.initial, &self.track);
-        check_simulation(&mut c, &self.simulation);
-        check_solver(&mut c, &self.solver, self.simulation.t_end_s);
+        self.check_into(&mut c);
+        c.into_result()
+    }
+
+    /// The `(path, allowed)` of every check this scenario's validation makes: the allowed
+    /// ranges the scenario reference prints, from the validator itself.
+    pub fn checked_ranges(&self) -> Vec<(String, String)> {
+        let mut c = Checker::recording();
+        self.check_into(&mut c);
+        c.checked().to_vec()
+    }
+
+    fn check_into(&self, c: &mut Checker) {
+        check_name(c, &self.name);
+        check_cart(c, &self.cart);
+        check_levitation(c, &self.levitation);
+        self.held_sections().validate(c);
+        check_track(c, &self.track);
+        check_initial(c, &self.initial, &self.track);
+        check_simulation(c, &self.simulation);
+        check_solver(c, &self.solver, self.simulation.t_end_s);
         if let Some(u) = &self.uav {
-            check_uav(&mut c, u);
+            check_uav(c, u);
         }
         if let Some(l) = &self.landing {
-            check_landing(&mut c, self, l);
+            check_landing(c, self, l);
         }
-        check_wind(&mut c, &self.wind);
-        self.model_sections.validate(&mut c);
+        check_wind(c, &self.wind);
+        self.model_sections.validate(c);
         c.within(
             "simulation.site_altitude_m",
             self.simulation.site_altitude_m,
@@ -52,7 +65,6 @@ impl ScenarioConfig {
                 c.check("envelope.paper_limit", p, p.is_finite(), "a finite number");
             }
         }
-        c.into_result()
     }
 }
 
@@ -741,7 +753,16 @@ fn check_motion_start(
 impl FreeFlightConfig {
     /// Checks every field; returns all problems found.
     pub fn validate(&self) -> Result<(), ValidationError> {
-        check_free_flight(self)
+        let mut c = Checker::default();
+        check_free_flight(&mut c, self);
+        c.into_result()
+    }
+
+    /// The `(path, allowed)` of every check this scenario's validation makes.
+    pub fn checked_ranges(&self) -> Vec<(String, String)> {
+        let mut c = Checker::recording();
+        check_free_flight(&mut c, self);
+        c.checked().to_vec()
     }
 }
 
@@ -759,11 +780,10 @@ fn check_start(c: &mut Checker, table: &str, s: &FreeFlightStart) {
 }
 
 /// Every problem of a free-flight scenario.
-fn check_free_flight(f: &FreeFlightConfig) -> Result<(), ValidationError> {
-    let mut c = Checker::default();
-    check_name(&mut c, &f.name);
-    check_start(&mut c, "free_flight", &f.free_flight);
-    check_uav(&mut c, &f.uav);
+fn check_free_flight(c: &mut Checker, f: &FreeFlightConfig) {
+    check_name(c, &f.name);
+    check_start(c, "free_flight", &f.free_flight);
+    check_uav(c, &f.uav);
     if f.uav.climb_out != ClimbOutConfig::default() {
         c.check(
             "uav.climb_out",
@@ -772,8 +792,8 @@ fn check_free_flight(f: &FreeFlightConfig) -> Result<(), ValidationError> {
             "only in a takeoff (a free flight has no release to climb out from)",
         );
     }
-    check_wind(&mut c, &f.wind);
-    check_simulation(&mut c, &f.simulation);
+    check_wind(c, &f.wind);
+    check_simulation(c, &f.simulation);
     c.within(
         "simulation.site_altitude_m",
         f.simulation.site_altitude_m,
@@ -781,6 +801,5 @@ fn check_free_flight(f: &FreeFlightConfig) -> Result<(), ValidationError> {
         11_000.0,
         "finite and in [-500, 11000] m",
     );
-    check_solver(&mut c, &f.solver, f.simulation.t_end_s);
-    c.into_result()
+    check_solver(c, &f.solver, f.simulation.t_end_s);
 }
