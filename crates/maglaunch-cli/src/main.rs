@@ -10,12 +10,20 @@ mod cmd;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
-/// Simulate UAV launches from a superconducting maglev launcher cart.
+/// Simulate the takeoff and landing of fixed-wing UAVs on a magnetic-levitation launcher:
+/// a cart carried by YBCO superconductors over permanent-magnet rails, pushed by a linear
+/// motor (the GABRIEL launcher, Electronics 2023, 12, 2883).
 #[derive(Parser)]
-#[command(name = "maglaunch", version, about, long_about = None)]
-#[command(
-    after_help = "Exit codes: 0 ok, 1 a run hit a failure event, 2 bad input or error, 130 interrupted (outputs left as they were)."
-)]
+#[command(name = "maglaunch", version, long_about = None)]
+#[command(after_help = "First steps:
+  maglaunch paper                        reproduce the paper: its claims beside ours, figures, report.html
+  maglaunch run paper-takeoff-calm       one takeoff: timeseries.csv, summary.json in out/paper-takeoff-calm
+  maglaunch init my-cart                 a commented scenario of your own (my-cart.toml) to edit and run
+
+`maglaunch presets` lists the built-in scenarios; `maglaunch show PRESET` prints one with every
+key explained; docs/scenarios.md is the whole reference.
+
+Exit codes: 0 ok, 1 a run hit a failure event, 2 bad input or error, 130 interrupted (outputs left as they were).")]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -1173,3 +1173,58 @@ fn regress_show_prints_the_resolved_scenario_commented() {
     assert_eq!(o.status.code(), Some(0));
     assert!(text(&o.stdout).contains("- **`cart.mass_kg`**: number, in kg, **required**."));
 }
+
+/// The subcommands `maglaunch [PARENT] --help` lists.
+fn subcommands(parent: &[&str]) -> Vec<String> {
+    let mut args = parent.to_vec();
+    args.push("--help");
+    let help = text(&maglaunch(&args).stdout);
+    let Some(section) = help.split("Commands:\n").nth(1) else { return Vec::new() };
+    section
+        .lines()
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|name| *name != "help")
+        .map(str::to_owned)
+        .collect()
+}
+
+#[test]
+fn regress_every_command_and_argument_has_a_help_text() {
+    let top = text(&maglaunch(&["--help"]).stdout);
+    assert!(top.contains("magnetic-levitation launcher"), "the top level says what the tool is:\n{top}");
+    for first in ["maglaunch paper", "maglaunch run paper-takeoff-calm", "maglaunch init my-cart"] {
+        assert!(top.contains(first), "the first steps name `{first}`:\n{top}");
+    }
+    let mut commands: Vec<Vec<String>> = Vec::new();
+    for sub in subcommands(&[]) {
+        let nested = subcommands(&[&sub]);
+        commands.push(vec![sub.clone()]);
+        commands.extend(nested.into_iter().map(|n| vec![sub.clone(), n]));
+    }
+    assert!(commands.len() >= 18, "{commands:?}");
+    let mut undocumented = Vec::new();
+    for command in &commands {
+        let mut args: Vec<&str> = command.iter().map(String::as_str).collect();
+        args.push("-h");
+        let help = text(&maglaunch(&args).stdout);
+        let about = help.lines().next().unwrap_or_default();
+        if about.trim().is_empty() || about.starts_with("Usage") {
+            undocumented.push(format!("{}: no description", command.join(" ")));
+        }
+        let lines: Vec<&str> = help.lines().collect();
+        let indent = |l: &str| l.len() - l.trim_start().len();
+        for (i, line) in lines.iter().enumerate() {
+            let entry = line.trim_start();
+            let is_entry = (2..=6).contains(&indent(line)) && entry.starts_with(['-', '<', '[']);
+            // An entry's description follows its flags after two spaces or more, or (clap's
+            // layout when descriptions are long) on the next line, indented deeper.
+            let same_line = entry.split_once("  ").is_some_and(|(_, d)| !d.trim().is_empty());
+            let next_line = lines.get(i + 1).is_some_and(|n| indent(n) >= 8 && !n.trim().is_empty());
+            if is_entry && !same_line && !next_line {
+                undocumented.push(format!("{}: {}", command.join(" "), entry.trim()));
+            }
+        }
+    }
+    assert!(undocumented.is_empty(), "without a help text:\n{}", undocumented.join("\n"));
+}

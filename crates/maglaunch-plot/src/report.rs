@@ -72,7 +72,7 @@ pub fn markdown(r: &ReportInputs<'_>) -> String {
     s += "Electronics 2023, 12, 2883. Every number under *ours* comes from the runs of this report; \
           a claim is reproduced when ours lies within its tolerance: half the paper's last printed digit, \
           at least 1 % of the paper's value. Each claim's *kind* says what it tests: *predicted* claims \
-          test the model; *fitted* ones are targets a parameter of parameters.md was chosen to hit, \
+          test the model; *fitted* ones are targets a parameter of docs/parameters.md was chosen to hit, \
           *inputs* are set by the scenario. The headline counts predicted claims only.\n\n";
     for (sec, heading, figs) in SECTIONS {
         let _ = writeln!(s, "## {heading}\n");

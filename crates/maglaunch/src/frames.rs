@@ -2,7 +2,7 @@
 //!
 //! **Track frame T**: origin on the top surface of the magnets at the start of the track,
 //! midway between the two rails; x along the track in the launch direction, y to the right,
-//! z down (flight-mechanics axes, parameters.md "Conventions"). Heights and gaps are reported
+//! z down (flight-mechanics axes, docs/parameters.md "Conventions"). Heights and gaps are reported
 //! positive *up*, i.e. `h = -z`.
 //!
 //! **Body frame B** (cart): origin at the cart's reference point, its geometric centre at the

@@ -26,7 +26,7 @@ fn xval_lateral_offset_limit_is_near_the_papers_5_4_mm() {
 
 #[test]
 fn xval_longitudinal_com_limit_is_16_cm_with_a_4_mm_clearance() {
-    // Paper section 6: beyond 16 cm the cart strikes the rails; parameters.md: it takes a
+    // Paper section 6: beyond 16 cm the cart strikes the rails; docs/parameters.md: it takes a
     // contact clearance of ~4 mm. Within 5 %; without the clearance the limit is beyond 20 cm.
     let clearance = vec!["track.contact_clearance_m=0.004".to_string()];
     let r =

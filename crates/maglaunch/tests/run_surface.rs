@@ -184,7 +184,7 @@ fn damping_ratio(sim: &maglaunch::launch::Simulation, m_kg: f64) -> f64 {
 
 #[test]
 fn regress_takeoff_damping_ratio_is_that_of_the_loaded_assembly() {
-    // parameters.md: zeta = 0.061 for the takeoff configuration (cart 2.80 kg + UAV 1.27 kg).
+    // docs/parameters.md: zeta = 0.061 for the takeoff configuration (cart 2.80 kg + UAV 1.27 kg).
     let sim = Scenario::load("paper-takeoff-calm", &[]).unwrap().build().unwrap();
     let Plan::Takeoff(tk) = &sim.plan else { panic!("a takeoff") };
     assert_eq!(tk.assembly().cart.mass.mass_kg, 4.07);

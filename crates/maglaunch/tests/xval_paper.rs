@@ -1,5 +1,5 @@
 //! The paper's section 4.1 numbers (Electronics 2023, 12, 2883), reproduced by the
-//! `paper-longitudinal` preset with parameters.md's reconstruction, and a check that the
+//! `paper-longitudinal` preset with docs/parameters.md's reconstruction, and a check that the
 //! claims table is computed from the run, not typed in.
 
 use maglaunch::analysis::paper::longitudinal_claims;

@@ -56,6 +56,8 @@ impl BatchArgs {
 /// `maglaunch sweep`'s arguments.
 #[derive(clap::Args)]
 pub struct SweepArgs {
+    /// Preset name (see `maglaunch presets`) or path to a scenario TOML file: the base every
+    /// run changes.
     pub scenario: String,
     /// A full-factorial axis PATH=LO:HI:N (repeatable; the last varies fastest).
     #[arg(long = "grid", value_name = "PATH=LO:HI:N")]
@@ -73,6 +75,7 @@ pub struct SweepArgs {
 pub struct McArgs {
     #[command(subcommand)]
     pub plan: Option<McCommand>,
+    /// Preset name or scenario file, with a [montecarlo] table (or give --config).
     pub scenario: Option<String>,
     /// A file with a [montecarlo] table (instead of the scenario's).
     #[arg(long)]
@@ -88,7 +91,9 @@ pub struct McArgs {
 pub enum McCommand {
     /// Write the resolved scenario and scripts that run it as N shards and merge them.
     Plan {
+        /// Preset name or scenario file, with a [montecarlo] table (or give --config).
         scenario: String,
+        /// A file with a [montecarlo] table (instead of the scenario's).
         #[arg(long)]
         config: Option<PathBuf>,
         /// Number of shards (job array tasks).
@@ -108,6 +113,7 @@ pub enum McCommand {
 /// `maglaunch merge`'s arguments.
 #[derive(clap::Args)]
 pub struct MergeArgs {
+    /// The directory the shards were written into (`mc --shard I/N --out DIR`).
     pub dir: PathBuf,
     /// The number of runs the shards must hold together (each exactly once).
     #[arg(long)]
@@ -115,6 +121,7 @@ pub struct MergeArgs {
     /// Publish into this directory instead of DIR.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace a non-empty output directory.
     #[arg(long)]
     pub force: bool,
 }

@@ -14,6 +14,7 @@ use std::path::Path;
 /// `maglaunch design`'s arguments.
 #[derive(clap::Args)]
 pub struct Args {
+    /// Preset name or scenario file: the takeoff whose thrust and track are designed.
     pub scenario: String,
     /// Bounds of the motor thrust (N).
     #[arg(long, default_value = "20:80", value_name = "LO:HI")]

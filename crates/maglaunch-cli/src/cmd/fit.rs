@@ -15,6 +15,7 @@ pub enum Command {
     /// Fit the levitation force law to force-gap measurements (CSV: gap_mm or gap_m, force_n,
     /// optional cooling = zfc or the FC height in mm).
     Levitation {
+        /// The measurements' CSV file (e.g. reference/synthetic-levitation/measurements.csv).
         measurements: std::path::PathBuf,
         /// Field-cooling height of rows without a `cooling` column (mm); default ZFC.
         #[arg(long, value_name = "MM")]

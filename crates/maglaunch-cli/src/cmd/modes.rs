@@ -19,6 +19,7 @@ pub struct Args {
     /// The report as JSON (trim, modes, state matrix).
     #[arg(long)]
     pub json: bool,
+    /// Override a scenario field first, e.g. --set cart.mass_kg=1.5 (repeatable).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub overrides: Vec<String>,
     /// Place the closed loop's short period at this damping ratio and natural frequency

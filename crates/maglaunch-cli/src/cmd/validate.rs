@@ -8,7 +8,9 @@ use maglaunch::scenario::Scenario;
 /// `maglaunch validate`'s arguments.
 #[derive(clap::Args)]
 pub struct Args {
+    /// Preset name (see `maglaunch presets`) or path to a scenario TOML file.
     pub scenario: String,
+    /// Override a scenario field first, e.g. --set cart.mass_kg=1.5 (repeatable).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub overrides: Vec<String>,
 }

@@ -31,14 +31,14 @@ pub struct Claim {
     pub note: Option<&'static str>,
 }
 
-/// What a claim is to the reconstruction (the tags of parameters.md): only a *predicted*
+/// What a claim is to the reconstruction (the tags of docs/parameters.md): only a *predicted*
 /// claim tests the model; an input or a fit target comes out because a value was chosen so.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ClaimKind {
     /// The scenario sets it (an initial condition) or it is computed from paper numbers alone.
     Input,
-    /// A parameter of parameters.md was fitted ([F], [D]) so that this number comes out.
+    /// A parameter of docs/parameters.md was fitted ([F], [D]) so that this number comes out.
     Fitted,
     /// Nothing was fitted to it.
     Predicted,

@@ -42,7 +42,7 @@ pub struct BarLayout {
 }
 
 impl BarLayout {
-    /// parameters.md section 3: three bars, centre down, sides up, 1.2 T.
+    /// docs/parameters.md section 3: three bars, centre down, sides up, 1.2 T.
     pub fn gabriel_effective() -> Self {
         let bar = |y_min_m: f64, y_max_m: f64, direction: f64| Bar {
             y_min_m,

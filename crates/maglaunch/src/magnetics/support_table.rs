@@ -330,7 +330,7 @@ mod tests {
 
     #[test]
     fn xval_lateral_stiffness_and_limit_match_parameters_md() {
-        // parameters.md section 3 lists k_y and u_b from the same rail model (computed there
+        // docs/parameters.md section 3 lists k_y and u_b from the same rail model (computed there
         // independently of this code): g = 2.0/2.88/5.0/6.6 mm -> k_y = 156/85/35/28 N/m and
         // u_b = 5.7/5.7/7.4/10.9 mm. Tolerance 4 % (their figures are rounded, and their
         // quadrature is not ours).

@@ -1,5 +1,5 @@
 //! Superconducting support model on the track field (paper sections 3 and 4.2;
-//! parameters.md section 3): Meissner repulsion and lateral centring, flux pinning with the
+//! docs/parameters.md section 3): Meissner repulsion and lateral centring, flux pinning with the
 //! moment frozen at the field-cooling height, the aligning torque, and damping.
 //!
 //! Per support, with `u` its lateral offset from its rail's centre line and `g` its gap, the

@@ -1,5 +1,5 @@
 //! Superconducting levitation of each support, closed-form vertical law (paper section 3,
-//! parameters.md section 2).
+//! docs/parameters.md section 2).
 //!
 //! Per support (four YBCO bulks), with `g` the gap between support bottom and rail top:
 //!
@@ -136,7 +136,7 @@ mod tests {
     #[test]
     fn xval_law_passes_the_papers_two_points() {
         // Paper section 3: 5.4 N at 5.2 mm; weight/4 = 1.408 * 9.80665 / 4 = 3.452 N at 6.6 mm.
-        // F0 and lambda are printed to 4 digits in parameters.md: 0.2 % tolerance.
+        // F0 and lambda are printed to 4 digits in docs/parameters.md: 0.2 % tolerance.
         assert!((zfc().force_n(5.2e-3) - 5.4).abs() / 5.4 < 2e-3);
         assert!((zfc().force_n(6.6e-3) - 3.452).abs() / 3.452 < 2e-3);
     }
@@ -157,7 +157,7 @@ mod tests {
             let slope = (law.force_n(g + h) - law.force_n(g - h)) / (2.0 * h);
             assert!((law.stiffness_n_m(g) + slope).abs() < 1e-6 * slope.abs());
         }
-        // parameters.md: 1103 N/m per support at 6.6 mm (ZFC).
+        // docs/parameters.md: 1103 N/m per support at 6.6 mm (ZFC).
         assert!((zfc().stiffness_n_m(6.6e-3) - 1103.0).abs() < 2.0);
     }
 

@@ -1,7 +1,7 @@
 //! Linear-motor thrust: a piecewise-constant time profile along the track (the stator's axis).
 //!
 //! `F_T = (T(t), 0, 0)` applied at a body point (default: on the centreline at CoM height,
-//! so that thrust alone puts no pitching moment about the CoM; parameters.md section 1).
+//! so that thrust alone puts no pitching moment about the CoM; docs/parameters.md section 1).
 //! Segments `[t_{k-1}, t_k)` carry thrust `T_k`; after the last segment the thrust is zero.
 //! The segment ends are discontinuities of the RHS: the run hands them to the integrator as
 //! restart times, and the profile is left-continuous there as the integrator expects

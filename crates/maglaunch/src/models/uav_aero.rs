@@ -138,7 +138,7 @@ impl Default for AeroCoefficients {
 }
 
 impl AeroCoefficients {
-    /// parameters.md section 4: the Bullit (Table 1 geometry, estimated coefficients).
+    /// docs/parameters.md section 4: the Bullit (Table 1 geometry, estimated coefficients).
     pub fn bullit() -> Self {
         Self {
             wing_area_m2: 0.295,
@@ -339,10 +339,10 @@ mod tests {
 
     #[test]
     fn regress_bullit_stall_blend() {
-        // parameters.md section 4: "CLmax 0.8 at 15 deg": the linear lift reaches 0.81 there.
+        // docs/parameters.md section 4: "CLmax 0.8 at 15 deg": the linear lift reaches 0.81 there.
         // The sigmoid centred at 15 deg (rate 50/rad) takes half the flat-plate value at the
         // stall angle, so the blended curve peaks lower before stall: 0.617 at 12.6 deg, a stall
-        // speed of 10.6 m/s at 1.27 kg instead of parameters.md's 9.3 m/s (which takes
+        // speed of 10.6 m/s at 1.27 kg instead of docs/parameters.md's 9.3 m/s (which takes
         // CLmax = 0.8). Beyond, the flat plate takes over (0.77 at 55 deg, deep stall).
         let a = AeroCoefficients::bullit();
         assert!((a.cl_alpha * a.stall_alpha_rad - 0.81).abs() < 0.01);

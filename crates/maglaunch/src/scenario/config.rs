@@ -362,7 +362,7 @@ pub struct CartConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum LevitationModel {
-    /// The closed-form vertical law of parameters.md section 2 (fast; no lateral force).
+    /// The closed-form vertical law of docs/parameters.md section 2 (fast; no lateral force).
     #[default]
     ClosedForm,
     /// The support model on the track field (lateral forces, pinning, torque).
@@ -492,7 +492,7 @@ impl<'de> Deserialize<'de> for LateralPinning {
     }
 }
 
-/// The field-based support model. The rail is the effective GABRIEL rail of parameters.md
+/// The field-based support model. The rail is the effective GABRIEL rail of docs/parameters.md
 /// section 3 unless `bars` or `map_file` (a CSV grid `y_m, z_m, by_t, bz_t`, path relative to
 /// the scenario file) says otherwise.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -776,7 +776,7 @@ impl Default for SolverConfig {
     }
 }
 
-/// The UAV riding the cart (a takeoff). Defaults are the Bullit of parameters.md section 4.
+/// The UAV riding the cart (a takeoff). Defaults are the Bullit of docs/parameters.md section 4.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct UavConfig {
