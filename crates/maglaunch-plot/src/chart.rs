@@ -93,6 +93,8 @@ pub struct Marker {
     pub kind: MarkerKind,
     /// Palette index of the run it belongs to; `None`: the kind's colour.
     pub color: Option<usize>,
+    /// Something the cart alone does (a thrust switch): not drawn on the UAV's panels.
+    pub of_cart: bool,
 }
 
 /// Quantities drawn against a right-hand axis of their own (the wind beside a force).
@@ -140,6 +142,14 @@ impl Panel {
         self
     }
 
+    /// Keeps the markers that concern the panel's body when it shows only the UAV's
+    /// quantities (a channel `uav_*`): the cart's own (its thrust switches) are left out.
+    pub fn keep_markers_of(&mut self, channels: &[&str]) {
+        if !channels.is_empty() && channels.iter().all(|c| c.starts_with("uav_")) {
+            self.markers.retain(|m| !m.of_cart);
+        }
+    }
+
     #[must_use]
     pub fn with_secondary(mut self, secondary: Secondary) -> Self {
         self.secondary = Some(secondary);
@@ -184,6 +194,10 @@ pub enum LegendPlace {
 pub struct PanelReport {
     pub legend: LegendPlace,
     pub covered_px: usize,
+    /// Pixels of the series under a marker's label, and pairs of labels that overlap (both
+    /// kept at 0 by the layout: the labels' rows sit above the data).
+    pub label_covered_px: usize,
+    pub label_overlaps: usize,
     /// Drawn pixels the placement looked at (a check that it looked at something).
     pub drawn_px: usize,
 }
@@ -342,9 +356,39 @@ impl Plan {
         Self { x, y, y2 }
     }
 
-    /// Every pixel the panel draws inside `plot`: its series (both axes), its markers' lines
-    /// and their labels' boxes.
-    fn drawn(&self, p: &Panel, plot: Rect, label_box: &dyn Fn(&str) -> (i32, i32)) -> Vec<(i32, i32)> {
+    /// Raises the top of the y axes so that the rows the markers' labels take at the top of
+    /// `plot` lie above every curve: a label never hides data (nor the data a label).
+    fn make_room_for_labels(&mut self, p: &Panel, plot: Rect, label_box: &dyn Fn(&str) -> (i32, i32)) {
+        let Some(band_px) = marker_layout(p, self.x, plot, label_box)
+            .iter()
+            .filter_map(|(_, _, label)| label.map(|r| r.y1 - plot.y0 + 4))
+            .max()
+        else {
+            return;
+        };
+        let factor = band_px as f64 / (plot.y1 - plot.y0 - band_px).max(20) as f64;
+        let raise = |(lo, hi): (f64, f64)| (lo, hi + (hi - lo) * factor);
+        self.y2 = self.y2.map(raise);
+        self.y = raise(self.y);
+    }
+
+    /// The series' pixels under a marker label, and the pairs of labels that overlap.
+    fn label_clashes(&self, p: &Panel, plot: Rect, label_box: &dyn Fn(&str) -> (i32, i32)) -> (usize, usize) {
+        let labels: Vec<Rect> =
+            marker_layout(p, self.x, plot, label_box).iter().filter_map(|l| l.2).collect();
+        let series = self.series_px(p, plot);
+        let under = series.iter().filter(|pt| labels.iter().any(|r| r.contains(**pt, 0))).count();
+        let overlaps = labels
+            .iter()
+            .enumerate()
+            .flat_map(|(i, a)| labels[i + 1..].iter().map(move |b| (a, b)))
+            .filter(|(a, b)| a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1)
+            .count();
+        (under, overlaps)
+    }
+
+    /// Every pixel the panel's series draw inside `plot` (both axes).
+    fn series_px(&self, p: &Panel, plot: Rect) -> Vec<(i32, i32)> {
         let xa = Axis { lo: self.x.0, hi: self.x.1, px0: plot.x0, px1: plot.x1 };
         let ya = Axis { lo: self.y.0, hi: self.y.1, px0: plot.y1, px1: plot.y0 };
         let mut out = Vec::new();
@@ -367,6 +411,14 @@ impl Plan {
                 add(s, &ya2);
             }
         }
+        out.retain(|pt| plot.contains(*pt, 0));
+        out
+    }
+
+    /// Every pixel the panel draws inside `plot`: its series (both axes), its markers' lines
+    /// and their labels' boxes.
+    fn drawn(&self, p: &Panel, plot: Rect, label_box: &dyn Fn(&str) -> (i32, i32)) -> Vec<(i32, i32)> {
+        let mut out = self.series_px(p, plot);
         for (_, x, label) in marker_layout(p, self.x, plot, label_box) {
             trace(&[(x, plot.y0), (x, plot.y1)], &mut out);
             if let Some(r) = label {
@@ -513,13 +565,14 @@ fn build_chart<'a, DB: DrawingBackend>(
 }
 
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<PanelReport, Err> {
-    let plan = Plan::of(p);
+    let mut plan = Plan::of(p);
     let entries = legend_entries(p);
     let size = legend_size(&entries);
     let label_box = |t: &str| text_box(MARKER_FONT, t);
     // The caption is drawn when the chart is built: decide the layout on the area's geometry
     // (a chart built on a copy of the area's rectangle would draw the caption twice).
     let probe = plot_rect_of(area, &plan);
+    plan.make_room_for_labels(p, probe, &label_box);
     let drawn = plan.drawn(p, probe, &label_box);
     let inside = if entries.is_empty() { None } else { free_place(probe, size, &drawn) };
     let outside = !entries.is_empty() && inside.is_none();
@@ -576,7 +629,8 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> R
         LegendPlace::Inside(r) => covered(&r, &drawn),
         _ => 0,
     };
-    Ok(PanelReport { legend, covered_px, drawn_px: drawn.len() })
+    let (label_covered_px, label_overlaps) = plan.label_clashes(p, plot, &label_box);
+    Ok(PanelReport { legend, covered_px, label_covered_px, label_overlaps, drawn_px: drawn.len() })
 }
 
 /// The plot rectangle a chart built on `area` will have (the same builder, no drawing).

@@ -76,13 +76,16 @@ fn panel(
             } else {
                 Series::line(name, run.scaled(x.0, x.2)?, ys)
             };
-            p.series.push(s.color(k * qs.len() + j));
+            let (left, right_side) = left_counterpart(qs, j);
+            let s = s.color(k * qs.len() + left);
+            p.series.push(if right_side { s.dashed() } else { s });
         }
     }
     if x.0 == T.0 {
         let marks: Vec<(&[crate::Marker], usize)> =
             runs.iter().enumerate().map(|(k, r)| (r.markers.as_slice(), k * qs.len())).collect();
         p.markers = timeline::merged(&marks);
+        p.keep_markers_of(&qs.iter().map(|q| q.0).collect::<Vec<_>>());
     }
     Ok(p)
 }
@@ -96,6 +99,24 @@ const SUPPORT_GAPS_MM: [Quantity; 4] = [
     ("gap_rl_m", "rear-left", 1e3),
     ("gap_rr_m", "rear-right", 1e3),
 ];
+
+/// Where a right-hand support's quantity (`gap_fr_m`, `fy_rr_n`) has its left-hand twin among
+/// `qs`: the twin's index (its colour) and `true` (drawn dashed), so that a symmetric run's
+/// left and right traces, which coincide, both show: colour by position, dash by side.
+fn left_counterpart(qs: &[Quantity], j: usize) -> (usize, bool) {
+    let twin = |name: &str| {
+        let parts: Vec<&str> = name.split('_').collect();
+        let at = parts.iter().position(|p| matches!(*p, "fr" | "rr"))?;
+        let mut left = parts.clone();
+        let code = if parts[at] == "fr" { "fl" } else { "rl" };
+        left[at] = code;
+        Some(left.join("_"))
+    };
+    match twin(qs[j].0).and_then(|left| qs.iter().position(|q| q.0 == left)) {
+        Some(i) => (i, true),
+        None => (j, false),
+    }
+}
 
 fn moves_sideways(runs: &[RunTable]) -> bool {
     runs.iter().any(|r| r.column("cart_y_m").is_ok_and(|y| y.iter().any(|v| v.abs() > 1e-6)))

@@ -218,6 +218,7 @@ fn overlay(
     }
     if x.0 == T.0 {
         p.markers = markers_of(runs);
+        p.keep_markers_of(&[y.0]);
     }
     Ok(p)
 }

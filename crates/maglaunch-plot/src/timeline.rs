@@ -21,7 +21,14 @@ fn event_marker(name: &str, detail: Option<&str>, t_s: f64) -> Marker {
         Some(d) => format!("{words} ({})", d.trim_start_matches("support ")),
         None => words,
     };
-    Marker { t_s, end_s: None, label, kind: event_kind(Event::meaning_of_name(name)), color: None }
+    Marker {
+        t_s,
+        end_s: None,
+        label,
+        kind: event_kind(Event::meaning_of_name(name)),
+        color: None,
+        of_cart: false,
+    }
 }
 
 fn newtons(f: f64) -> String {
@@ -35,7 +42,7 @@ fn thrust_markers(segments: &[(f64, f64, f64)], t_end_s: f64) -> Vec<Marker> {
     let mut out = Vec::new();
     let mut at = |t_s: f64, from: f64, to: f64| {
         let label = format!("thrust {} -> {} N", newtons(from), newtons(to));
-        out.push(Marker { t_s, end_s: None, label, kind: MarkerKind::Event, color: None });
+        out.push(Marker { t_s, end_s: None, label, kind: MarkerKind::Event, color: None, of_cart: true });
     };
     for w in segments.windows(2) {
         if w[0].2 != w[1].2 {
@@ -59,6 +66,7 @@ fn gust_marker(start_s: f64, duration_s: f64, amplitude_m_s: f64, axis: &str) ->
         label: format!("gust {} m/s along {axis}", newtons(amplitude_m_s.abs())),
         kind: MarkerKind::Window,
         color: None,
+        of_cart: false,
     }
 }
 

@@ -42,6 +42,8 @@ fn check_png(fig: &Figure, path: &Path) {
             panel.title,
             r.legend
         );
+        assert_eq!(r.label_covered_px, 0, "{}: {}: an event label covers data", path.display(), panel.title);
+        assert_eq!(r.label_overlaps, 0, "{}: {}: event labels overlap", path.display(), panel.title);
     }
 }
 
@@ -161,7 +163,10 @@ fn regress_time_axes_mark_separation_thrust_switches_and_the_gust() {
     let calm = run_table("paper-takeoff-calm", &[]);
     let speeds = standard("takeoff", std::slice::from_ref(&calm), Options::default()).unwrap().unwrap();
     let labels: Vec<&str> = speeds.panels[1].markers.iter().map(|m| m.label.as_str()).collect();
-    assert!(labels.contains(&"separation (lift)") && labels.contains(&"thrust 50 -> -20 N"), "{labels:?}");
+    // The UAV's speeds: its separation, not the cart's thrust switch (drawn on the cart's panels).
+    assert!(labels.contains(&"separation (lift)") && !labels.contains(&"thrust 50 -> -20 N"), "{labels:?}");
+    let forces = standard("forces", std::slice::from_ref(&calm), Options::default()).unwrap().unwrap();
+    assert!(forces.panels[0].markers.iter().any(|m| m.label == "thrust 50 -> -20 N"));
     let sep = speeds.panels[1].markers.iter().find(|m| m.label.starts_with("separation")).unwrap();
     assert!((sep.t_s - 2.17).abs() < 0.05, "the paper's 2.2 s separation: {}", sep.t_s);
     assert!(speeds.panels[0].markers.is_empty(), "the UAV path's x axis is distance: no time markers");
@@ -225,4 +230,30 @@ fn regress_degrees_turn_attitude_axes_into_degrees() {
     let (r, d) = (&rad.panels[0].series[0].y, &deg.panels[0].series[0].y);
     let i = r.iter().position(|v| v.abs() > 1e-4).unwrap();
     assert!((d[i] / r[i] - 180.0 / std::f64::consts::PI).abs() < 1e-9);
+}
+
+#[test]
+fn regress_left_and_right_traces_differ_and_the_uav_carries_no_cart_events() {
+    let calm = run_table("paper-takeoff-calm", &[]);
+    let opts = Options::default();
+    let gaps = standard("gaps", std::slice::from_ref(&calm), opts).unwrap().unwrap();
+    let series = &gaps.panels[0].series;
+    let by = |label: &str| series.iter().find(|s| s.label == label).unwrap();
+    // Colour by position, dash by side: a symmetric run's coinciding traces both show.
+    assert_eq!(by("front-right").color, by("front-left").color);
+    assert!(by("front-right").dashed && !by("front-left").dashed);
+    assert_eq!(by("rear-right").color, by("rear-left").color);
+    assert_ne!(by("front-left").color, by("rear-left").color);
+    // The cart's thrust switches mark the cart's panels, not the UAV's.
+    let has_thrust = |p: &maglaunch_plot::Panel| p.markers.iter().any(|m| m.label.starts_with("thrust"));
+    let forces = standard("forces", std::slice::from_ref(&calm), opts).unwrap().unwrap();
+    assert!(has_thrust(&forces.panels[0]), "the cart's forces lost the thrust switches");
+    let takeoff = standard("takeoff", std::slice::from_ref(&calm), opts).unwrap().unwrap();
+    let uav_panels: Vec<_> =
+        takeoff.panels.iter().filter(|p| p.series.iter().all(|s| !s.label.contains("mount"))).collect();
+    assert!(!uav_panels.is_empty());
+    for p in uav_panels.iter().skip(1) {
+        assert!(!has_thrust(p), "{}: a thrust switch on the UAV's panel", p.title);
+        assert!(p.markers.iter().any(|m| m.label.starts_with("separation")), "{}", p.title);
+    }
 }

@@ -67,8 +67,9 @@ fn run_batch<T: Send>(
 
 /// A table's columns for Python: `(name, values)` each.
 type Columns<'py> = Vec<(String, Bound<'py, PyAny>)>;
-/// A batch's result for Python: its columns and its statistics as JSON.
-type BatchOut<'py> = (Columns<'py>, String);
+/// A batch's result for Python: its columns, its statistics as JSON and its columns' units
+/// (`""` for a column that is not a quantity).
+type BatchOut<'py> = (Columns<'py>, String, std::collections::BTreeMap<String, String>);
 
 /// A runs table for Python: `(name, values)` per column, values an int64 or float64 array
 /// (NaN where a run has no value) or a list of str / None.
@@ -103,7 +104,7 @@ fn finish_batch<'py>(
         .map_err(io_error)?;
     }
     let stats = serde_json::to_string(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    Ok((table_columns(py, table)?, stats))
+    Ok((table_columns(py, table)?, stats, table.units()))
 }
 
 fn batch_options(sample_rate_hz: f64) -> PyResult<BatchOptions> {

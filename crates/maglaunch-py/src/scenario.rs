@@ -4,9 +4,11 @@ use crate::convert::{py_to_toml, toml_to_py};
 use crate::errors::{guarded, scenario_error};
 use maglaunch::batch::{Base, ParamValue};
 use maglaunch::scenario::presets::PRESETS;
+use maglaunch::scenario::reference::{key_paths, reference, unit_of_key};
 use maglaunch::scenario::{Scenario, ScenarioError as CoreScenarioError};
-use pyo3::exceptions::PyKeyError;
+use pyo3::exceptions::{PyKeyError, PyRuntimeError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 /// A loaded scenario, read and changed by path (`sc["cart.com.x_m"] = 0.12`); validated
 /// when it is built to run.
@@ -102,6 +104,39 @@ impl PyScenario {
     /// `scenario.toml`; `maglaunch run FILE` runs it again).
     pub(crate) fn to_toml(&self, py: Python<'_>) -> PyResult<String> {
         guarded(|| self.scenario().resolved_toml().map_err(|e| scenario_error(py, &e)))
+    }
+
+    /// Every key that holds a value, with every default written out, as a dict of path ->
+    /// unit (`"kg"`, `"1"` for a dimensionless one, `""` for one that is not a quantity), in
+    /// the scenario file's order of tables: `sc.keys()["cart.mass_kg"] == "kg"`.
+    fn keys<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        guarded(|| {
+            let text = self.scenario().resolved_toml().map_err(|e| scenario_error(py, &e))?;
+            let table: toml::Table = text.parse().map_err(|e| PyRuntimeError::new_err(format!("{e}")))?;
+            let out = PyDict::new(py);
+            for path in key_paths(&table) {
+                out.set_item(&path, unit_of_key(&path))?;
+            }
+            Ok(out)
+        })
+    }
+
+    /// The reference of the key at `path` (as docs/scenarios.md gives it): a dict with
+    /// `kind`, `unit`, `default`, `required`, `allowed` (a list), `description` and `example`.
+    fn describe<'py>(&self, py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyDict>> {
+        let Some(f) = reference().field(path) else {
+            return Err(PyKeyError::new_err(format!("{path}: no such key in the scenario reference")));
+        };
+        let out = PyDict::new(py);
+        out.set_item("path", &f.path)?;
+        out.set_item("kind", &f.kind)?;
+        out.set_item("unit", f.unit.unwrap_or(""))?;
+        out.set_item("default", &f.default)?;
+        out.set_item("required", f.required)?;
+        out.set_item("allowed", &f.allowed)?;
+        out.set_item("description", &f.description)?;
+        out.set_item("example", f.example.as_ref().map(|(v, _)| v.clone()))?;
+        Ok(out)
     }
 
     /// A copy to change independently.

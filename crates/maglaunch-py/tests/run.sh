@@ -21,7 +21,7 @@ python3 -m venv "$work/venv"
 py="$work/venv/bin/python"
 "$py" -m pip install --quiet --disable-pip-version-check \
     "maturin==1.16.0" "pytest>=8,<10" "numpy>=1.21" "pandas>=1.3" "matplotlib>=3.5" \
-    "jsonschema>=4.18,<5" "tomli>=2; python_version < '3.11'"
+    "jsonschema>=4.18,<5" "pyarrow>=12" "tomli>=2; python_version < '3.11'"
 echo "== building the wheel (maturin build --release)"
 (cd "$root" && "$work/venv/bin/maturin" build --release --locked --manifest-path "$here/Cargo.toml" \
     --interpreter "$py" --out "$work/wheels")

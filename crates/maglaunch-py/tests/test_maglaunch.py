@@ -17,6 +17,7 @@ from pathlib import Path
 import jsonschema
 import numpy as np
 import pandas as pd
+import pyarrow.parquet as pq
 import pytest
 
 try:
@@ -398,3 +399,46 @@ def test_the_schema_refuses_a_misspelt_key_a_missing_one_and_a_wrong_type():
     assert validator.is_valid(glide)
     glide["free_flight"]["heigth_m"] = 1.0
     assert not validator.is_valid(glide)
+
+
+def test_to_pandas_keeps_the_units():
+    run = maglaunch.run("paper-longitudinal", output_rate_hz=50.0)
+    df = run.to_pandas()
+    units = df.attrs["units"]
+    assert set(units) == set(df.columns)
+    assert units["cart_x_m"] == "m" and units["t_s"] == "s" and units["thrust_n"] == "N"
+
+
+def test_runs_tables_carry_a_unit_on_every_column_and_whole_numbers_as_integers(tmp_path):
+    runs, _ = maglaunch.mc("mc-takeoff-dispersions", runs=8, out=tmp_path / "mc")
+    units = runs.attrs["units"]
+    assert set(units) == set(runs.columns)
+    assert units["wind.constant_m_s.0"] == "m/s" and units["uav.mass_kg"] == "kg"
+    assert units["min_gap_m"] == "m" and units["run"] == "" and units["wind.turbulence.seed"] == ""
+    assert runs["wind.turbulence.seed"].dtype == np.int64
+    assert runs["run"].dtype == np.int64
+    # The file as another reader sees it: a unit in every field's metadata, integer columns.
+    schema = pq.read_schema(tmp_path / "mc" / "runs.parquet")
+    for field in schema:
+        assert field.metadata is not None and b"unit" in field.metadata, field.name
+        assert field.metadata[b"unit"].decode() == units[field.name], field.name
+    assert str(schema.field("wind.turbulence.seed").type) == "int64"
+    assert str(schema.field("sep_t_s").type) == "double"
+
+
+def test_a_scenario_lists_its_keys_with_their_units_and_describes_each():
+    sc = maglaunch.load("paper-takeoff-calm")
+    keys = sc.keys()
+    assert len(keys) > 100
+    assert keys["cart.mass_kg"] == "kg"
+    assert keys["motor.thrust_profile.0.thrust_n"] == "N"
+    assert keys["uav.inertia_kg_m2.xx"] == "kg m^2"
+    assert keys["name"] == "" and keys["solver.rtol"] == "1"
+    # Every key is one the scenario can be read (and set) at.
+    for path in keys:
+        assert path in sc, path
+    doc = sc.describe("cart.mass_kg")
+    assert doc["unit"] == "kg" and doc["required"] is True
+    assert "Mass" in doc["description"] and doc["allowed"]
+    with pytest.raises(KeyError):
+        sc.describe("cart.mass")

@@ -5,6 +5,7 @@ use maglaunch::analysis::envelope::{find_limit, EnvelopeSpec};
 use maglaunch::batch::montecarlo::MonteCarlo;
 use maglaunch::batch::shards::{self, Shard};
 use maglaunch::batch::stats::{batch_stats, mean_sd};
+use maglaunch::batch::InputKind;
 use maglaunch::batch::{self, Base, BatchOptions, Progress, Values};
 use maglaunch::scenario::config::{
     ChoiceConfig, DispersionConfig, DistributionConfig, MonteCarloConfig, NormalConfig, TriangularConfig,
@@ -156,7 +157,7 @@ fn regress_every_shard_of_a_word_choice_has_text_columns_and_a_mixed_choice_is_r
     let b = base("paper-longitudinal");
     let words = vec![toml::Value::String("dopri5".into()), toml::Value::String("dop853".into())];
     let m = mc(&b, 20, vec![("solver.method", DistributionConfig::Choice(ChoiceConfig { values: words }))]);
-    assert_eq!(m.numeric_inputs(), [false]);
+    assert_eq!(m.input_kinds(), [InputKind::Text]);
     let kinds: Vec<bool> = (0..20)
         .map(|i| {
             let t = table_in_pool(1, &b, &m, i..i + 1);
@@ -189,7 +190,7 @@ fn regress_every_shard_of_a_word_choice_has_text_columns_and_a_mixed_choice_is_r
             DistributionConfig::Choice(ChoiceConfig { values: vec![1.4.into(), 1.5.into()] }),
         )],
     );
-    assert_eq!(numeric.numeric_inputs(), [true], "a choice of numbers is a number column");
+    assert_eq!(numeric.input_kinds(), [InputKind::Float], "a choice of numbers is a number column");
 }
 
 #[test]

@@ -71,12 +71,13 @@ fn xval_runs_parquet_columns_carry_their_declared_units() {
             .find(|m| m.name == name)
             .map(|m| m.unit)
             .or_else(|| unit_of(name))
-            .or((name == "failure_t_s").then_some("s"))
-            .filter(|u| !u.is_empty());
-        assert_eq!(units.get(name).map(String::as_str), declared, "column {name}");
+            .or((name == "failure_t_s").then_some("s"));
+        assert!(declared.is_some() || ["run", "status", "failure", "final_event", "message"].contains(&name));
+        assert_eq!(units.get(name).map(String::as_str), Some(declared.unwrap_or("")), "column {name}");
     }
-    // Not a quantity: no unit.
+    // Every column declared; not a quantity: "".
+    assert_eq!(units.len(), back.columns.len());
     for name in ["run", "status", "message"] {
-        assert!(!units.contains_key(name), "{name}");
+        assert_eq!(units.get(name).map(String::as_str), Some(""), "{name}");
     }
 }

@@ -405,7 +405,7 @@ fn sweep(c: Common<'_>, grids: &[String], list: Option<&Path>) -> anyhow::Result
     let batch = blocks::Batch {
         base: &base,
         paths: &paths,
-        numeric: batch::numeric_inputs(&paths, &inputs),
+        kinds: batch::input_kinds(&paths, &inputs),
         inputs: &inputs,
         metadata: batch::sweep_metadata(&base, &sweep, &inputs, &opts),
     };
@@ -485,7 +485,7 @@ fn mc(c: Common<'_>, config: Option<&Path>, shard: Option<Shard>) -> anyhow::Res
         let batch = blocks::Batch {
             base: &base,
             paths: mc.paths(),
-            numeric: mc.numeric_inputs(),
+            kinds: mc.input_kinds(),
             inputs: &inputs,
             metadata: batch::montecarlo_metadata(&base, &mc, &opts),
         };

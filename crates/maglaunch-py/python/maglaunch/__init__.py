@@ -140,10 +140,13 @@ class Run:
         return f"<maglaunch.Run {self.summary['scenario']}: {self.status}, {len(self)} rows>"
 
     def to_pandas(self):
-        """The time series as a pandas DataFrame (columns as in timeseries.csv)."""
+        """The time series as a pandas DataFrame (columns as in timeseries.csv), the units in
+        ``df.attrs["units"]`` (column -> unit)."""
         import pandas as pd
 
-        return pd.DataFrame(self.timeseries)
+        df = pd.DataFrame(self.timeseries)
+        df.attrs["units"] = dict(self.units)
+        return df
 
     def write(self, out: Union[str, "os.PathLike[str]"], force: bool = False, format: str = "csv") -> List[str]:
         """Writes the run's files into the directory ``out`` as ``maglaunch run --out`` does
@@ -176,14 +179,17 @@ def run(
     return result
 
 
-def _table(columns: Sequence[Tuple[str, Any]]):
-    """A runs table: a pandas DataFrame when pandas is installed, else a dict of arrays."""
+def _table(columns: Sequence[Tuple[str, Any]], units: Mapping[str, str]):
+    """A runs table: a pandas DataFrame when pandas is installed (its columns' units in
+    ``df.attrs["units"]``, ``""`` for a column that is not a quantity), else a dict of arrays."""
     table = {name: values for name, values in columns}
     try:
         import pandas as pd
     except ImportError:
         return table
-    return pd.DataFrame(table)
+    df = pd.DataFrame(table)
+    df.attrs["units"] = dict(units)
+    return df
 
 
 def sweep(
@@ -210,8 +216,8 @@ def sweep(
     if list is not None:
         text = _native.read_list(os.fspath(list))  # capped as the command line caps it
     out = None if out is None else os.fspath(out)
-    columns, stats = _native.sweep(sc, specs, text, threads, float(sample_rate_hz), out, force)
-    return _table(columns), json.loads(stats)
+    columns, stats, units = _native.sweep(sc, specs, text, threads, float(sample_rate_hz), out, force)
+    return _table(columns, units), json.loads(stats)
 
 
 def _grid_specs(grid: Any) -> List[str]:
@@ -295,8 +301,8 @@ def mc(
         if dispersions is not None:
             table["dispersion"] = _dispersions(dispersions)
     out = None if out is None else os.fspath(out)
-    columns, stats = _native.mc(sc, table, threads, float(sample_rate_hz), out, force)
-    return _table(columns), json.loads(stats)
+    columns, stats, units = _native.mc(sc, table, threads, float(sample_rate_hz), out, force)
+    return _table(columns, units), json.loads(stats)
 
 
 def _native_montecarlo_of(sc: Scenario) -> Dict[str, Any]:

@@ -35,6 +35,10 @@ class Scenario:
         """Raises ScenarioError listing every problem."""
     def to_toml(self) -> str:
         """The scenario with every default written out (runs again with `maglaunch run`)."""
+    def keys(self) -> Dict[str, str]:
+        """Every key holding a value (defaults written out): path -> unit ("" if not a quantity)."""
+    def describe(self, path: str) -> Dict[str, Any]:
+        """The key's reference: kind, unit, default, required, allowed, description, example."""
     def copy(self) -> "Scenario": ...
     def __copy__(self) -> "Scenario": ...
 
@@ -59,7 +63,7 @@ def sweep(
     sample_rate_hz: float = ...,
     out: Optional[str] = ...,
     force: bool = ...,
-) -> Tuple[Columns, str]: ...
+) -> Tuple[Columns, str, Dict[str, str]]: ...
 def mc(
     scenario: Scenario,
     montecarlo: Optional[Dict[str, Any]] = ...,
@@ -67,7 +71,7 @@ def mc(
     sample_rate_hz: float = ...,
     out: Optional[str] = ...,
     force: bool = ...,
-) -> Tuple[Columns, str]: ...
+) -> Tuple[Columns, str, Dict[str, str]]: ...
 def envelope(
     scenario: Scenario, param: str, lo: float, hi: float, tol: Optional[float] = ..., points: int = ...
 ) -> str: ...

@@ -33,9 +33,9 @@ pub struct Batch<'a> {
     pub base: &'a Base,
     pub paths: &'a [ParamPath],
     /// Whether each input column is numeric, decided for the whole batch
-    /// ([`numeric_inputs`](super::numeric_inputs) of a sweep's runs, a Monte Carlo's
-    /// [`numeric_inputs`](super::montecarlo::MonteCarlo::numeric_inputs)).
-    pub numeric: Vec<bool>,
+    /// ([`input_kinds`](super::input_kinds) of a sweep's runs, a Monte Carlo's
+    /// [`input_kinds`](super::montecarlo::MonteCarlo::input_kinds)).
+    pub kinds: Vec<super::InputKind>,
     pub inputs: &'a [RunInputs],
     pub metadata: Vec<(String, String)>,
 }
@@ -88,7 +88,7 @@ pub fn run(
             None => {
                 let inputs = &batch.inputs[block.start as usize..block.end as usize];
                 let rows = run_all(batch.base, inputs, opts, progress)?;
-                let mut table = runs_table_of_kinds(batch.paths, &batch.numeric, inputs, &rows);
+                let mut table = runs_table_of_kinds(batch.paths, &batch.kinds, inputs, &rows);
                 table.metadata.extend(batch.metadata.iter().cloned());
                 shards::write_shard(dir, &shard, &table)?;
                 table

@@ -140,19 +140,42 @@ pub fn run_all(
 /// The runs table: `run`, the inputs (numbers, or text for choices), then the outcome and
 /// the metrics, then the error message.
 pub fn runs_table(paths: &[ParamPath], inputs: &[RunInputs], rows: &[RunMetrics]) -> Table {
-    runs_table_of_kinds(paths, &numeric_inputs(paths, inputs), inputs, rows)
+    runs_table_of_kinds(paths, &input_kinds(paths, inputs), inputs, rows)
 }
 
-/// Whether each input column is numeric over `inputs` (every value a number): a batch run in
-/// blocks decides it over all its runs, so that every block's table has the same columns.
-pub fn numeric_inputs(paths: &[ParamPath], inputs: &[RunInputs]) -> Vec<bool> {
-    (0..paths.len()).map(|k| inputs.iter().all(|r| r.values[k].1.as_f64().is_some())).collect()
+/// The kind of an input column: whole numbers (a seed, a count), numbers, or text (a choice
+/// of names).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InputKind {
+    Int,
+    Float,
+    Text,
 }
 
-/// [`runs_table`] with each input column's kind given (`numeric[k]`: a float column).
+impl InputKind {
+    /// The kind a column of these values has: whole numbers if every value is a TOML integer,
+    /// numbers if every one is a number, else text.
+    pub fn of<'a>(mut values: impl Iterator<Item = &'a ParamValue> + Clone) -> Self {
+        if values.clone().all(|v| v.as_i64().is_some()) {
+            InputKind::Int
+        } else if values.all(|v| v.as_f64().is_some()) {
+            InputKind::Float
+        } else {
+            InputKind::Text
+        }
+    }
+}
+
+/// Each input column's kind over `inputs`: a batch run in blocks decides it over all its
+/// runs, so that every block's table has the same columns.
+pub fn input_kinds(paths: &[ParamPath], inputs: &[RunInputs]) -> Vec<InputKind> {
+    (0..paths.len()).map(|k| InputKind::of(inputs.iter().map(|r| &r.values[k].1))).collect()
+}
+
+/// [`runs_table`] with each input column's kind given.
 pub fn runs_table_of_kinds(
     paths: &[ParamPath],
-    numeric: &[bool],
+    kinds: &[InputKind],
     inputs: &[RunInputs],
     rows: &[RunMetrics],
 ) -> Table {
@@ -170,10 +193,11 @@ pub fn runs_table_of_kinds(
     }];
     for (k, path) in paths.iter().enumerate() {
         let cells: Vec<&ParamValue> = inputs.iter().map(|r| &r.values[k].1).collect();
-        let values = if numeric[k] {
-            Values::Float(cells.iter().map(|v| v.as_f64()).collect())
-        } else {
-            Values::Text(cells.iter().map(|v| Some(v.to_text())).collect())
+        let values = match kinds[k] {
+            // Every cell is a whole number (the kind says so); 0 is never written.
+            InputKind::Int => Values::Int(cells.iter().map(|v| v.as_i64().unwrap_or_default()).collect()),
+            InputKind::Float => Values::Float(cells.iter().map(|v| v.as_f64()).collect()),
+            InputKind::Text => Values::Text(cells.iter().map(|v| Some(v.to_text())).collect()),
         };
         columns.push(Column { name: path.to_string(), values });
     }
@@ -188,14 +212,20 @@ pub fn runs_table_of_kinds(
     Table { columns, metadata: vec![runs_table_units(paths)] }
 }
 
-/// The runs table's units as its `maglaunch.units` metadata: each input's declared unit
-/// ([`crate::scenario::units`]), `failure_t_s` in s, each metric's own; no entry for a
-/// column that is not a quantity (run, status, texts).
+/// The runs table's units as its `maglaunch.units` metadata, one entry per column: each
+/// input's declared unit ([`crate::scenario::units`]), `failure_t_s` in s, each metric's own,
+/// and `""` for a column that is not a quantity (the run's index, a seed, the texts).
 fn runs_table_units(paths: &[ParamPath]) -> (String, String) {
-    let inputs = paths.iter().filter_map(|p| Some((p.to_string(), unit_of(p.as_str())?)));
+    let not_a_quantity = |name: &str| (name.to_owned(), "");
+    let inputs = paths.iter().map(|p| (p.to_string(), unit_of(p.as_str()).unwrap_or("")));
     let metrics = METRICS.iter().map(|m| (m.name.to_owned(), m.unit));
-    let units = inputs.chain(std::iter::once(("failure_t_s".to_owned(), "s"))).chain(metrics);
-    units_entry(units.filter(|(_, u)| !u.is_empty()))
+    let texts = ["status", "failure", "final_event", "message"].map(not_a_quantity);
+    let units = std::iter::once(not_a_quantity("run"))
+        .chain(inputs)
+        .chain(texts)
+        .chain(std::iter::once(("failure_t_s".to_owned(), "s")))
+        .chain(metrics);
+    units_entry(units)
 }
 
 /// Why a batch did not give its table.
@@ -249,7 +279,7 @@ pub fn montecarlo_table(
 ) -> Result<Table, BatchError> {
     let inputs = mc.runs_in(range);
     let rows = run_all(base, &inputs, opts, progress)?;
-    let mut table = runs_table_of_kinds(mc.paths(), &mc.numeric_inputs(), &inputs, &rows);
+    let mut table = runs_table_of_kinds(mc.paths(), &mc.input_kinds(), &inputs, &rows);
     table.metadata.extend(montecarlo_metadata(base, mc, opts));
     Ok(table)
 }

@@ -11,7 +11,7 @@
 //! triangular, whole numbers uniform on `lo..=hi`, and an equally likely choice from a list.
 
 use super::params::{Base, ParamPath, ParamValue, MAX_EXACT_WHOLE};
-use super::RunInputs;
+use super::{InputKind, RunInputs};
 use crate::scenario::config::{
     ChoiceConfig, DistributionConfig, IntegerConfig, MonteCarloConfig, NormalConfig, TriangularConfig,
     UniformConfig,
@@ -120,16 +120,19 @@ impl MonteCarlo {
         &self.paths
     }
 
-    /// Whether each input column is numeric, by its dispersion (not by the values a block
-    /// happened to draw): every distribution but a choice with a value that is not a number.
-    /// So that every shard and block of a batch has the columns of the whole batch.
-    pub fn numeric_inputs(&self) -> Vec<bool> {
-        let number = |v: &toml::Value| matches!(v, toml::Value::Integer(_) | toml::Value::Float(_));
+    /// Each input column's kind, by its dispersion (not by the values a block happened to
+    /// draw), so that every shard and block of a batch has the columns of the whole batch:
+    /// whole numbers for an integer dispersion (and a choice of integers), text for a choice
+    /// with a value that is not a number, numbers otherwise.
+    pub fn input_kinds(&self) -> Vec<InputKind> {
         self.draws
             .iter()
             .map(|d| match d {
-                Draw::Choice(values) => values.iter().all(number),
-                _ => true,
+                Draw::Integer(_) => InputKind::Int,
+                Draw::Choice(values) => InputKind::of(
+                    values.iter().map(|v| ParamValue::Other(v.clone())).collect::<Vec<_>>().iter(),
+                ),
+                _ => InputKind::Float,
             })
             .collect()
     }

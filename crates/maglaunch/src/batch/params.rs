@@ -79,6 +79,14 @@ impl ParamValue {
         }
     }
 
+    /// The whole number, if the value is a TOML integer (a seed, a count).
+    pub fn as_i64(&self) -> Option<i64> {
+        match self {
+            ParamValue::Other(toml::Value::Integer(i)) => Some(*i),
+            _ => None,
+        }
+    }
+
     /// The value as a table cell's text (strings without quotes).
     pub fn to_text(&self) -> String {
         match self {

@@ -542,3 +542,28 @@ fn split_comment(line: &str) -> (&str, Option<String>) {
     }
     (line, None)
 }
+
+/// Every key of a resolved scenario that holds a value, as a path (an array of tables' elements
+/// by index: `motor.thrust_profile.0.thrust_n`; an array of numbers is one key), in the
+/// table's order.
+pub fn key_paths(resolved: &toml::Table) -> Vec<String> {
+    fn walk(value: &toml::Value, path: &str, out: &mut Vec<String>) {
+        let at = |k: &str| if path.is_empty() { k.to_owned() } else { format!("{path}.{k}") };
+        match value {
+            toml::Value::Table(t) => t.iter().for_each(|(k, v)| walk(v, &at(k), out)),
+            toml::Value::Array(a) if !a.is_empty() && a.iter().all(toml::Value::is_table) => {
+                a.iter().enumerate().for_each(|(i, v)| walk(v, &at(&i.to_string()), out))
+            }
+            _ => out.push(path.to_owned()),
+        }
+    }
+    let mut out = Vec::new();
+    walk(&toml::Value::Table(resolved.clone()), "", &mut out);
+    out
+}
+
+/// The declared unit of the key at `path` (an array's elements' for an array), `""` for a
+/// key that is not a quantity or is not declared.
+pub fn unit_of_key(path: &str) -> &'static str {
+    units::unit_of(path).or_else(|| units::unit_of(&format!("{path}.*"))).unwrap_or("")
+}
