@@ -1228,3 +1228,70 @@ fn regress_every_command_and_argument_has_a_help_text() {
     }
     assert!(undocumented.is_empty(), "without a help text:\n{}", undocumented.join("\n"));
 }
+
+#[test]
+fn regress_batch_reports_are_self_contained_pages_of_what_a_reader_asks() {
+    let dir = temp_dir("batch-report");
+    let mc = dir.join("mc");
+    let o = maglaunch(&[
+        "mc",
+        "mc-takeoff-dispersions",
+        "--set",
+        "montecarlo.runs=40",
+        "--set",
+        "wind.turbulence.w20_m_s=8",
+        "--out",
+        mc.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let page = std::fs::read_to_string(mc.join("report.html")).unwrap();
+    for section in [
+        "Outcome",
+        "What separates failures from successes",
+        "The inputs as drawn",
+        "Convergence",
+        "Key metrics",
+    ] {
+        assert!(page.contains(&format!("<h2>{section}")), "no section {section}");
+    }
+    // Self-contained: no script, no external reference (the SVG namespace aside).
+    assert!(!page.contains("<script") && !page.contains(" src=") && !page.contains("href="));
+    assert_eq!(page.matches("http").count(), page.matches("http://www.w3.org/2000/svg").count());
+    // The seed is an identifier, not a quantity; lengths in mm and angles in degrees.
+    assert!(page.contains("<code>wind.turbulence.seed</code>: whole numbers with more than 20 values"));
+    assert!(page.contains("<code>wind.turbulence.seed</code>: 40 distinct whole numbers"));
+    assert!(page.contains("smallest support gap [mm]"), "the gap not in mm");
+    assert!(
+        !page.contains("[m]<") && page.contains("uav.mount.position.x_m [mm]"),
+        "a short length not in mm"
+    );
+    // The failures (in 8 m/s turbulence some runs fail) by kind, with the inputs' AUC.
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(mc.join("mc.json")).unwrap()).unwrap();
+    let failures = summary["failures"].as_array().unwrap();
+    for f in failures {
+        assert!(page.contains(f["kind"].as_str().unwrap()), "failure kind {} not in the page", f["kind"]);
+    }
+    if !failures.is_empty() {
+        assert!(page.contains("AUC, all failures"));
+    }
+    // A 2-D sweep: a heat map per quantity, one cell per run.
+    let sweep = dir.join("sweep");
+    let o = maglaunch(&[
+        "sweep",
+        "paper-takeoff-calm",
+        "--grid",
+        "cart.com.x_m=-0.05:0.05:3",
+        "--grid",
+        "motor.thrust_profile.0.thrust_n=40:60:4",
+        "--out",
+        sweep.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let page = std::fs::read_to_string(sweep.join("report.html")).unwrap();
+    let grid = page.split("<h2>Over the grid</h2>").nth(1).expect("a 2-D sweep has heat maps");
+    let first = grid.split("</figure>").next().unwrap();
+    // 12 cells and the frame.
+    assert_eq!(first.matches("<rect").count(), 12 + 1, "{first}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

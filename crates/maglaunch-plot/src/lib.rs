@@ -6,6 +6,7 @@
 //! (`assets/`, Bitstream Vera licence): no C font stack, nothing fetched.
 
 pub mod batch_figures;
+pub mod batch_report;
 mod chart;
 pub mod figures;
 mod font;

@@ -305,7 +305,8 @@ fn publish(
     Ok(())
 }
 
-/// The figures (figures/*.png) and then the table, statistics and report linking them.
+/// The figures (figures/*.png), the table, statistics and report linking them, and the
+/// self-contained report.html.
 fn write_files(dir: &Path, table: &Table, summary: &BatchSummary) -> std::io::Result<()> {
     use maglaunch_plot::batch_figures::{histograms, margin_cdf, scatter};
     let figures_dir = dir.join("figures");
@@ -322,7 +323,9 @@ fn write_files(dir: &Path, table: &Table, summary: &BatchSummary) -> std::io::Re
             links.push((caption.to_owned(), format!("figures/{file}")));
         }
     }
-    write_batch(dir, table, summary, &links).map_err(std::io::Error::other)
+    write_batch(dir, table, summary, &links).map_err(std::io::Error::other)?;
+    let page = maglaunch_plot::batch_report::html(table, summary);
+    maglaunch::output::write_atomically(&dir.join("report.html"), |w| w.write_all(page.as_bytes()))
 }
 
 fn print_summary(s: &BatchSummary, out: &Path) {
