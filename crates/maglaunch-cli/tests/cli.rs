@@ -228,9 +228,20 @@ fn regress_modes_prints_the_trim_and_the_modes_and_refuses_what_it_cannot_do() {
     for name in ["steady glide", "short_period", "phugoid", "dutch_roll", "roll_subsidence", "spiral"] {
         assert!(out.contains(name), "{name}: {out}");
     }
-    let o = maglaunch(&["modes", "paper-takeoff-calm"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o.stderr).contains("not yet supported"), "{}", text(&o.stderr));
+    // A takeoff before the release: the cart carrying the UAV. Closed-form law
+    // F = f0 exp(-h / d) per support: the assembly (2.80 + 1.27 kg) floats at
+    // h = d ln(4 f0 / (M g)), and heaves at sqrt(g / d) / 2 pi, damped by zeta = 0.061.
+    let o = maglaunch(&["modes", "paper-takeoff-calm", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(&text(&o.stdout)).unwrap();
+    let (f0, d, m, g, zeta): (f64, f64, f64, f64, f64) = (28.42, 0.003131, 2.80 + 1.27, 9.80665, 0.061);
+    let height = d * (4.0 * f0 / (m * g)).ln();
+    let trim_h = v["trim"]["height_m"].as_f64().unwrap();
+    assert!((trim_h - height).abs() < 2e-6, "trim height {trim_h} m, the law's {height} m");
+    let heave = v["modes"].as_array().unwrap().iter().find(|m| m["dominant"][0][0] == "heave").unwrap();
+    let f = (g / d).sqrt() / (2.0 * std::f64::consts::PI) * (1.0 - zeta * zeta).sqrt();
+    let got = heave["frequency_hz"].as_f64().unwrap();
+    assert!((got / f - 1.0).abs() < 2e-3, "heave {got} Hz, the law's {f} Hz");
     let o = maglaunch(&["modes", "paper-lateral", "--at=-1"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("--at -1 is out of range"), "{}", text(&o.stderr));

@@ -49,8 +49,14 @@
 //! (the trim time is at least its engagement) and its loops unsaturated (a trim that needs a
 //! saturated loop is refused).
 //!
-//! WARNING: the attached assembly's modes (cart carrying the UAV) are not computed yet: a
-//! takeoff without an autopilot is refused.
+//! **A takeoff without an autopilot**: the attached assembly's (the cart carrying the UAV,
+//! one rigid body with the combined mass and inertia, the UAV's aerodynamics on the mount),
+//! trimmed and linearised as the cart alone is: at rest (zero velocities, so the UAV's lift
+//! is that of the wind alone) under the thrust and wind at `--at`.
+//!
+//! WARNING: the assembly's trim is static: at speed the UAV's lift unloads the supports
+//! (the gaps grow as the airspeed does), which this trim does not follow; the modes at a
+//! given airspeed need a run's state, not a trim.
 
 use crate::body::BODY_STATE_LEN;
 pub use crate::control::linear::Trim;
@@ -68,10 +74,6 @@ use serde::Serialize;
 /// Why modes cannot be computed.
 #[derive(Debug, thiserror::Error)]
 pub enum ModesError {
-    #[error(
-        "modes are computed for the cart alone and the UAV alone (or under its autopilot after release); `{0}` is a takeoff without an autopilot (the attached assembly's modes are not yet supported)"
-    )]
-    Unsupported(String),
     #[error(
         "`{0}` is a landing: its approach descends and its cart tracks the UAV, with no steady state to linearise about (the cart's modes: the scenario without [uav] and [landing]; the UAV's: a free flight holding altitude_m)"
     )]
@@ -157,7 +159,8 @@ pub fn modes(sim: &Simulation, at_t_s: f64) -> Result<ModesReport, ModesError> {
     let d = match &sim.plan {
         Plan::Cart(d) => d,
         Plan::FreeFlight(f) => return uav_modes(sim, f, at_t_s),
-        Plan::Takeoff(_) => return Err(ModesError::Unsupported(sim.name.clone())),
+        // Before the release: the cart carrying the UAV, one rigid assembly.
+        Plan::Takeoff(t) => t.assembly(),
         Plan::Landing(_) => return Err(ModesError::Landing(sim.name.clone())),
     };
     let trim_state = trim(d, &sim.initial_state, at_t_s)?;
