@@ -566,14 +566,20 @@ fn range(v: &[Option<f64>]) -> (f64, f64) {
     }
 }
 
-/// Round tick values over `(lo, hi)`: steps of 1, 2 or 5 times a power of ten, about five.
+/// Round tick values over `(lo, hi)`: the step of 1, 2 or 5 times a power of ten that gives
+/// the nearest to five ticks.
 pub fn ticks((lo, hi): (f64, f64)) -> Vec<f64> {
     let raw = (hi - lo) / 5.0;
     if !(raw.is_finite() && raw > 0.0) {
         return vec![lo];
     }
     let power = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * power).find(|s| *s >= raw).unwrap_or(10.0 * power);
+    let count = |s: f64| ((hi - lo) / s - 5.0).abs();
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * power)
+        .min_by(|a, b| count(*a).total_cmp(&count(*b)))
+        .unwrap_or(power);
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
     (first..=last).map(|k| k as f64 * step).collect()
@@ -818,7 +824,7 @@ mod tests {
         assert_eq!(t.len(), 6);
         assert!((t[3] - 0.6).abs() < 1e-12 && t[5] == 1.0, "{t:?}");
         let t = ticks((2.3, 7.9));
-        assert!(t.iter().all(|v| (2.3..=7.9).contains(v)) && t.len() >= 3, "{t:?}");
+        assert!(t.iter().all(|v| (2.3..=7.9).contains(v)) && t.len() >= 4, "{t:?}");
         assert_eq!(tick_text(0.30000000000000004), "0.3");
     }
 }

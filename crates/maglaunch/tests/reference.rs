@@ -7,7 +7,7 @@
 //!   none), and `show`'s commented TOML reads back as the same scenario;
 //! - a file missing every required key is answered with all of them, in one error.
 
-use maglaunch::scenario::reference::{commented_toml, file_comments, reference, schema};
+use maglaunch::scenario::reference::{commented_toml, file_comments, key_paths, reference, schema};
 use maglaunch::scenario::schema::pattern_of;
 use maglaunch::scenario::{presets::PRESETS, units, Scenario, ScenarioError};
 use std::path::Path;
@@ -64,25 +64,12 @@ fn analytic_every_key_has_a_meaning_and_every_quantity_a_unit() {
     assert!(no_unit.is_empty(), "numeric keys without a declared unit (scenario/units.rs): {no_unit:?}");
 }
 
-/// Every leaf path of a TOML table (array indices as given).
-fn leaves(value: &toml::Value, path: &str, out: &mut Vec<String>) {
-    let at = |k: &str| if path.is_empty() { k.to_owned() } else { format!("{path}.{k}") };
-    match value {
-        toml::Value::Table(t) => t.iter().for_each(|(k, v)| leaves(v, &at(k), out)),
-        toml::Value::Array(a) if !a.is_empty() && a.iter().all(toml::Value::is_table) => {
-            a.iter().enumerate().for_each(|(i, v)| leaves(v, &at(&i.to_string()), out))
-        }
-        _ => out.push(path.to_owned()),
-    }
-}
-
 #[test]
 fn xval_every_key_of_every_preset_is_in_the_reference_and_show_reads_back() {
     for preset in PRESETS {
         let loaded = Scenario::load(preset.name, &[]).unwrap();
         let resolved: toml::Table = loaded.resolved_toml().unwrap().parse().unwrap();
-        let mut paths = Vec::new();
-        leaves(&toml::Value::Table(resolved.clone()), "", &mut paths);
+        let paths = key_paths(&resolved);
         // An empty array of tables (`wind.gusts = []`) is a leaf here and a table there.
         let known = |p: &str| reference().field(p).is_some() || reference().table(p).is_some();
         let missing: Vec<&String> = paths.iter().filter(|p| !known(p)).collect();
