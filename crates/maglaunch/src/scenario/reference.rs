@@ -232,7 +232,13 @@ fn walk(
         kind: kind_of(node),
         unit: units::unit_of(path).or_else(|| units::unit_of(&format!("{path}.*"))).filter(|u| !u.is_empty()),
         default: default.as_ref().and_then(toml_text),
-        allowed: context.ranges.get(path).map(|s| s.iter().cloned().collect()).unwrap_or_default(),
+        // An array's checks are made element by element (`rates_deg_s[2]`).
+        allowed: context
+            .ranges
+            .get(path)
+            .or_else(|| context.ranges.get(&format!("{path}.*")))
+            .map(|s| s.iter().cloned().collect())
+            .unwrap_or_default(),
         description: description_of(node),
         required,
         example: context.examples.get(path).cloned(),

@@ -40,11 +40,17 @@ impl Kind {
 /// lists every problem, each with its path. Returns the configuration and its
 /// [`resolved_table`] (what the shape check compared against).
 pub fn typed(value: &Value, kind: Kind) -> Result<(Config, Table), String> {
-    let keys = key_problems(value, kind);
-    if !keys.is_empty() {
-        return Err(listed(&keys));
-    }
-    let config = typed_fields(value, kind)?;
+    // serde stops at the first problem; on any, the keys are checked against the types'
+    // schema for every missing and unknown one at once (a valid file never pays for the
+    // schema: it is built on the first refusal).
+    let config = typed_fields(value, kind).map_err(|first| {
+        let keys = key_problems(value, kind);
+        if keys.is_empty() {
+            first
+        } else {
+            listed(&keys)
+        }
+    })?;
     let resolved = resolved_table(&config)?;
     let mut problems = Vec::new();
     shape_problems(value, &Value::Table(resolved.clone()), "", &mut problems);
