@@ -48,7 +48,7 @@ while IFS= read -r line; do
     if [[ "$line" == *"(exit 1)"* ]]; then expected=1; fi
     command="${line#cargo run --release -- }"
     started=$(date +%s.%N)
-    output="$(bash -c "\"$cli\" $command" 2>&1)"
+    output="$(bash -c "\"$cli\" $command" 2>&1 </dev/null)"
     status=$?
     took=$(echo "$(date +%s.%N) - $started" | bc)
     printf '%3d  exit %d  %6.2f s  %s\n' "$n" "$status" "$took" "${command%%#*}"
@@ -58,4 +58,8 @@ while IFS= read -r line; do
         exit 1
     fi
 done <<<"$commands"
+if [ "$n" -ne "$count" ]; then
+    echo "FAILED: $n of the $count tour commands ran"
+    exit 1
+fi
 echo "PASSED: $n tour commands ran as written"

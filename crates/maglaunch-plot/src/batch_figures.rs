@@ -69,7 +69,7 @@ pub fn scatter(table: &Table, inputs: &[String]) -> Option<Figure> {
     let panels: Vec<Panel> = inputs
         .iter()
         .filter_map(|input| {
-            let x = table.column(input).and_then(Values::floats)?;
+            let x = table.column(input).and_then(Values::numbers)?;
             let (px, py): (Vec<f64>, Vec<f64>) =
                 x.iter().zip(y).filter_map(|(a, b)| Some(((*a)?, (*b)?))).unzip();
             (!px.is_empty()).then(|| {

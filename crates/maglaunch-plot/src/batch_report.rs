@@ -80,8 +80,14 @@ struct Report<'a> {
     table: &'a Table,
     summary: &'a BatchSummary,
     classes: Vec<Class>,
+    /// The failure kinds, most frequent first (their colours by this order).
+    kinds: Vec<String>,
     units: BTreeMap<String, String>,
 }
+
+/// At most this many points in a scatter (every k-th run beyond), and vertices in a running
+/// estimate: a page stays a few MB for a million runs.
+const MAX_POINTS: usize = 5000;
 
 impl<'a> Report<'a> {
     fn new(table: &'a Table, summary: &'a BatchSummary) -> Self {
@@ -90,7 +96,7 @@ impl<'a> Report<'a> {
             _ => vec![None; table.rows()],
         };
         let (status, failure) = (text("status"), text("failure"));
-        let classes = status
+        let classes: Vec<Class> = status
             .iter()
             .zip(&failure)
             .map(|(s, f)| match s.as_deref() {
@@ -98,23 +104,18 @@ impl<'a> Report<'a> {
                 _ => Some(f.clone().or_else(|| s.clone()).unwrap_or_else(|| "error".into())),
             })
             .collect();
-        Self { table, summary, classes, units: table.units() }
+        let kinds = kinds_of(&classes);
+        Self { table, summary, classes, kinds, units: table.units() }
     }
 
     fn kinds(&self) -> Vec<String> {
-        let mut kinds: BTreeMap<String, usize> = BTreeMap::new();
-        for c in self.classes.iter().flatten() {
-            *kinds.entry(c.clone()).or_default() += 1;
-        }
-        let mut v: Vec<(String, usize)> = kinds.into_iter().collect();
-        v.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
-        v.into_iter().map(|(k, _)| k).collect()
+        self.kinds.clone()
     }
 
     fn colour(&self, class: &Class) -> &'static str {
         match class {
             None => SUCCESS,
-            Some(k) => PALETTE[self.kinds().iter().position(|x| x == k).unwrap_or(0) % PALETTE.len()],
+            Some(k) => PALETTE[self.kinds.iter().position(|x| x == k).unwrap_or(0) % PALETTE.len()],
         }
     }
 
@@ -299,9 +300,10 @@ impl<'a> Report<'a> {
         let Some((_, x_name)) = ranked.first() else { return };
         let (Some((x, xl)), Some((y, yl))) = (self.quantity(x_name), self.quantity(&y_name)) else { return };
         let mut plot = Svg::new(&xl, &yl, range(&x), range(&y));
-        // Successes first, failures over them.
+        // Successes first, failures over them; every k-th run of a large batch.
+        let every = self.classes.len().div_ceil(MAX_POINTS).max(1);
         for pass in [false, true] {
-            for (k, class) in self.classes.iter().enumerate() {
+            for (k, class) in self.classes.iter().enumerate().step_by(every) {
                 if class.is_some() != pass {
                     continue;
                 }
@@ -315,7 +317,12 @@ impl<'a> Report<'a> {
             let c = self.colour(&Some(k.clone()));
             (k, c)
         }));
-        let caption = format!("Each run by its outcome: {xl} against {yl}.");
+        let thinned = if every > 1 {
+            format!(" (every {every}th run of {})", self.classes.len())
+        } else {
+            String::new()
+        };
+        let caption = format!("Each run by its outcome: {} against {}{thinned}.", esc(&xl), esc(&yl));
         figure(h, &plot.finish(&legend), &caption);
     }
 
@@ -423,7 +430,14 @@ impl<'a> Report<'a> {
 
     /// A sweep's grid: heat maps over two numeric inputs, or the metrics against one.
     fn grid(&self, h: &mut String) {
-        let (numeric, _, _) = self.split_inputs();
+        // The sweep's axes: every input of numbers, whole numbers included.
+        let numeric: Vec<&String> = self
+            .summary
+            .info
+            .inputs
+            .iter()
+            .filter(|i| self.table.column(i).is_some_and(|c| c.numbers().is_some()))
+            .collect();
         let success: Vec<Option<f64>> =
             self.classes.iter().map(|c| Some(if c.is_none() { 1.0 } else { 0.0 })).collect();
         let mut maps: Vec<(Vec<Option<f64>>, String)> = vec![(success, "success (1) or failure (0)".into())];
@@ -440,7 +454,7 @@ impl<'a> Report<'a> {
                     for (a, b) in pts {
                         plot.point(a, b, SUCCESS);
                     }
-                    figure(h, &plot.finish(&[]), &format!("{yl} against {xl}"));
+                    figure(h, &plot.finish(&[]), &esc(&format!("{yl} against {xl}")));
                 }
             }
             [a, b] => {
@@ -453,12 +467,23 @@ impl<'a> Report<'a> {
                 h.push_str("<h2>Over the grid</h2>\n");
                 for (z, zl) in maps {
                     let svg = heat_map(&x, &y, &z, (&xs, &ys), (&xl, &yl, &zl));
-                    figure(h, &svg, &format!("{zl} over {xl} and {yl}"));
+                    figure(h, &svg, &esc(&format!("{zl} over {xl} and {yl}")));
                 }
             }
             _ => {}
         }
     }
+}
+
+/// The failure kinds of `classes`, most frequent first.
+fn kinds_of(classes: &[Class]) -> Vec<String> {
+    let mut kinds: BTreeMap<String, usize> = BTreeMap::new();
+    for c in classes.iter().flatten() {
+        *kinds.entry(c.clone()).or_default() += 1;
+    }
+    let mut v: Vec<(String, usize)> = kinds.into_iter().collect();
+    v.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    v.into_iter().map(|(k, _)| k).collect()
 }
 
 fn esc(s: &str) -> String {
@@ -731,9 +756,13 @@ fn histogram_svg(v: &[f64], label: &str) -> String {
 fn running_estimate(hits: &[bool], name: &str) -> String {
     let mut k = 0usize;
     let (mut x, mut p, mut lo, mut hi) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let every = hits.len().div_ceil(MAX_POINTS).max(1);
     for (i, hit) in hits.iter().enumerate() {
         k += usize::from(*hit);
         let n = i + 1;
+        if n % every != 0 && n != hits.len() {
+            continue;
+        }
         let [a, b] = maglaunch::batch::stats::wilson95(k, n);
         x.push(n as f64);
         p.push(k as f64 / n as f64);

@@ -152,3 +152,14 @@ fn xval_unknown_and_missing_keys_reported_together_with_suggestions() {
     assert!(has("simulation.t_end: unknown key (did you mean `t_end_s`?"), "{problems:#?}");
     assert!(has("simulation.t_end_s: missing"), "{problems:#?}");
 }
+
+#[test]
+fn xval_a_type_error_is_reported_beside_the_unknown_keys() {
+    let text = Scenario::load("paper-longitudinal", &[]).unwrap().resolved_toml().unwrap();
+    let text =
+        text.replace("t_end_s = ", "t_end = ").replace("half_gauge_m = 0.08", "half_gauge_m = \"wide\"");
+    let problems = parse_problems(&text);
+    let has = |s: &str| problems.iter().any(|p| p.contains(s));
+    assert!(has("simulation.t_end: unknown key"), "{problems:#?}");
+    assert!(has("cart.half_gauge_m: invalid type: string \"wide\", expected a number"), "{problems:#?}");
+}

@@ -79,12 +79,15 @@ pub fn execute(a: &Args) -> anyhow::Result<Outcome> {
         );
     }
     let base = c.base()?;
+    // The arguments given other than their defaults (a digest of them names the directory).
     let mut changed = c.changed_inputs();
-    changed.extend([format!("thrust={}", a.thrust), format!("track={}", a.track)]);
+    changed.extend((a.thrust != "20:80").then(|| format!("thrust={}", a.thrust)));
+    changed.extend((a.track != "40:150").then(|| format!("track={}", a.track)));
     changed.extend(
         a.switch.iter().map(|s| format!("switch={s}")).chain(a.cases.iter().map(|s| format!("case={s}"))),
     );
-    changed.extend([format!("calm_only={}", a.calm_only), format!("airspeed_factor={}", a.airspeed_factor)]);
+    changed.extend(a.calm_only.then(|| "calm_only".to_owned()));
+    changed.extend((a.airspeed_factor != 1.3).then(|| format!("airspeed_factor={}", a.airspeed_factor)));
     let out = super::out_dir(c.out.as_deref(), &format!("design-{}", base.scenario().name()), &changed);
     // Claimed (one writer at a time) until the output is published.
     let _claim = maglaunch::output::check_target(&out, c.force)?;

@@ -211,8 +211,9 @@ pub fn batch_stats(table: &Table, inputs: &[String]) -> BatchStats {
         Some(Values::Text(v)) => v.clone(),
         _ => Vec::new(),
     };
-    let numeric_inputs: Vec<(&String, &[Option<f64>])> =
-        inputs.iter().filter_map(|name| Some((name, floats(name)?))).collect();
+    // Whole-number inputs too (a sweep over a count): a rank correlation needs only an order.
+    let numeric_inputs: Vec<(&String, Vec<Option<f64>>)> =
+        inputs.iter().filter_map(|name| Some((name, table.column(name)?.numbers()?))).collect();
     let mut metrics = BTreeMap::new();
     let mut sensitivity = BTreeMap::new();
     for m in super::METRICS {

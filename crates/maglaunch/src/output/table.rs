@@ -85,6 +85,15 @@ impl Values {
         }
     }
 
+    /// The numbers of a float or whole-number column (`None` for text).
+    pub fn numbers(&self) -> Option<Vec<Option<f64>>> {
+        match self {
+            Values::Float(v) => Some(v.clone()),
+            Values::Int(v) => Some(v.iter().map(|x| Some(*x as f64)).collect()),
+            Values::Text(_) => None,
+        }
+    }
+
     fn cell(&self, i: usize, num: &mut zmij::Buffer) -> String {
         match self {
             Values::Int(v) => v[i].to_string(),

@@ -149,6 +149,11 @@ impl Context {
                 }
             }
         }
+        // One check's texts for several presets (or elements) differ in the values they
+        // quote (`(here 12000 ...)`, the previous segment's end): one text, `...` where they do.
+        for texts in ranges.values_mut() {
+            *texts = merged_variants(texts);
+        }
         Self { ranges, examples: examples().clone() }
     }
 }
@@ -161,6 +166,7 @@ impl Reference {
         let mut launch = launch;
         let mut free = free;
         walk(&mut launch, "", true, None, &context, &mut collected);
+        allow_levitation_file(&mut launch);
         let mut free_only = Collected::default();
         walk(&mut free, "", true, None, &context, &mut free_only);
         let known: BTreeSet<String> = collected.fields.iter().map(|f| f.path.clone()).collect();
@@ -245,6 +251,19 @@ fn walk(
     };
     annotate(node, &field);
     out.fields.push(field);
+}
+
+/// In a file as an editor sees it, `[levitation]` may come from `levitation_file` (the parser
+/// checks the keys after the merge, so its own schema requires the table).
+fn allow_levitation_file(launch: &mut Value) {
+    let Some(map) = launch.as_object_mut() else { return };
+    if let Some(required) = map.get_mut("required").and_then(Value::as_array_mut) {
+        required.retain(|k| k != "levitation");
+    }
+    map.insert(
+        "anyOf".into(),
+        serde_json::json!([{ "required": ["levitation"] }, { "required": ["levitation_file"] }]),
+    );
 }
 
 /// Top-level keys in the file's order; others sorted.
@@ -572,4 +591,79 @@ pub fn key_paths(resolved: &toml::Table) -> Vec<String> {
 /// key that is not a quantity or is not declared.
 pub fn unit_of_key(path: &str) -> &'static str {
     units::unit_of(path).or_else(|| units::unit_of(&format!("{path}.*"))).unwrap_or("")
+}
+
+/// Texts that differ only in their numbers, as one text with `...` where the numbers differ.
+fn merged_variants(texts: &BTreeSet<String>) -> BTreeSet<String> {
+    let mut groups: BTreeMap<Vec<String>, Vec<Vec<String>>> = BTreeMap::new();
+    for text in texts {
+        let (skeleton, numbers) = split_numbers(text);
+        groups.entry(skeleton).or_default().push(numbers);
+    }
+    groups
+        .into_iter()
+        .map(|(skeleton, variants)| {
+            let mut out = String::new();
+            for (i, part) in skeleton.iter().enumerate() {
+                out.push_str(part);
+                if let Some(first) = variants[0].get(i) {
+                    let same = variants.iter().all(|v| v.get(i) == Some(first));
+                    out.push_str(if same { first } else { "..." });
+                }
+            }
+            out
+        })
+        .collect()
+}
+
+/// A text's parts between its numbers, and its numbers (`"> 1 (here 2)"` -> `["> ", " (here ",
+/// ")"]`, `["1", "2"]`).
+fn split_numbers(text: &str) -> (Vec<String>, Vec<String>) {
+    let (mut parts, mut numbers, mut current, mut number) =
+        (Vec::new(), Vec::new(), String::new(), String::new());
+    let chars: Vec<char> = text.chars().collect();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        let starts = c.is_ascii_digit() && (i == 0 || !chars[i - 1].is_alphanumeric() && chars[i - 1] != '_');
+        if starts {
+            while i < chars.len()
+                && (chars[i].is_ascii_digit()
+                    || chars[i] == '.' && chars.get(i + 1).is_some_and(char::is_ascii_digit)
+                    || chars[i] == 'e' && chars.get(i + 1).is_some_and(|n| n.is_ascii_digit() || *n == '-'))
+            {
+                number.push(chars[i]);
+                if chars[i] == 'e' && chars.get(i + 1) == Some(&'-') {
+                    i += 1;
+                    number.push('-');
+                }
+                i += 1;
+            }
+            parts.push(std::mem::take(&mut current));
+            numbers.push(std::mem::take(&mut number));
+            continue;
+        }
+        current.push(c);
+        i += 1;
+    }
+    parts.push(current);
+    (parts, numbers)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn analytic_texts_that_differ_in_their_numbers_merge_into_one() {
+        let texts: BTreeSet<String> =
+            ["finite and > 0 (ends increasing)", "finite and > 1 (ends increasing)", "in [1e-3, 1e5] kg"]
+                .map(String::from)
+                .into();
+        let merged: Vec<String> = merged_variants(&texts).into_iter().collect();
+        assert_eq!(merged, ["finite and > ... (ends increasing)", "in [1e-3, 1e5] kg"]);
+        let (parts, numbers) = split_numbers("t_end_s * rate <= 1000000 rows (here 12000.5)");
+        assert_eq!(numbers, ["1000000", "12000.5"]);
+        assert_eq!(parts, ["t_end_s * rate <= ", " rows (here ", ")"]);
+    }
 }

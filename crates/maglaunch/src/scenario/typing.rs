@@ -44,7 +44,11 @@ pub fn typed(value: &Value, kind: Kind) -> Result<(Config, Table), String> {
     // schema for every missing and unknown one at once (a valid file never pays for the
     // schema: it is built on the first refusal).
     let config = typed_fields(value, kind).map_err(|first| {
-        let keys = key_problems(value, kind);
+        let mut keys = key_problems(value, kind);
+        // serde's own error beside them, unless it is one of the keys' (a type error is not).
+        if !keys.is_empty() && !first.contains("unknown field") && !first.contains("missing field") {
+            keys.push(first.clone());
+        }
         if keys.is_empty() {
             first
         } else {
@@ -133,7 +137,9 @@ fn check_keys(node: &serde_json::Value, given: &serde_json::Value, path: &str, o
             }
         }
         for key in required.iter().filter(|k| !table.contains_key(*k)) {
-            missing_keys(&props[key], &at(key), out);
+            if let Some(child) = props.get(key) {
+                missing_keys(child, &at(key), out);
+            }
         }
     } else if let (Some(item), Some(items)) = (schema::array_of_tables(node), given.as_array()) {
         for (i, sub) in items.iter().enumerate() {
@@ -154,7 +160,9 @@ fn missing_keys(node: &serde_json::Value, path: &str, out: &mut Vec<String>) {
             ));
         }
         for key in &required {
-            missing_keys(&props[key], &format!("{path}.{key}"), out);
+            if let Some(child) = props.get(key) {
+                missing_keys(child, &format!("{path}.{key}"), out);
+            }
         }
         return;
     }
