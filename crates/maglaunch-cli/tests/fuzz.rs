@@ -583,10 +583,13 @@ fn names_a_touched_field(stderr: &str, touched: &[String]) -> bool {
         .flat_map(|p| p.split('.'))
         .filter(|k| k.parse::<usize>().is_err() && k.len() > 1);
     // A file that is not TOML is located by line; a missing key and a bad flag are named by
-    // serde's and clap's own messages.
+    // serde's and clap's own messages, and by the key check's (`PATH: missing (required: ...)`,
+    // `PATH: missing table`: a truncation drops keys the case did not touch).
     let located = stderr.contains("line ")
         || stderr.contains("UTF-8")
         || stderr.contains("missing field `")
+        || stderr.contains(": missing (required: ")
+        || stderr.contains(": missing table (")
         || stderr.contains("Usage: maglaunch");
     located || keys.into_iter().any(|k| stderr.contains(k))
 }
