@@ -3,30 +3,16 @@
 // no console error or page error is logged, nothing is fetched from any network, the time
 // slider moves the replay (the frame changes), play advances time, and the linked plots exist.
 // Usage: node check.mjs PAGE.html SCREENSHOT_DIR
-import { chromium } from "playwright-core";
-import { pathToFileURL } from "node:url";
+import { launch, open } from "./browser.mjs";
 import path from "node:path";
 
 const [page_path, shots, expectPhase] = process.argv.slice(2);
 const failures = [];
 const fail = (m) => failures.push(m);
 
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-  args: [
-    "--headless=new", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-    "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync",
-  ],
-});
+const browser = await launch();
 try {
-  const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
-  const errors = [];
-  page.on("console", (m) => { if (m.type() === "error") errors.push(`console: ${m.text()}`); });
-  page.on("pageerror", (e) => errors.push(`page error: ${e.message}`));
-  const requests = [];
-  page.on("request", (r) => requests.push(r.url()));
-  const url = pathToFileURL(path.resolve(page_path)).href;
-  await page.goto(url, { waitUntil: "load" });
+  const { page, errors, requests } = await open(browser, page_path, { width: 1400, height: 900 });
   await page.waitForFunction(() => window.maglaunchViewer && window.maglaunchViewer.ready, null, { timeout: 30000 });
 
   // What the WebGL canvas shows: pixels unlike the background, and a digest of them.

@@ -3,27 +3,15 @@
 // drawn with a real size, the points and cells inside them, the sections the batch asks for,
 // no console or page error, nothing fetched. Saves a full-page screenshot.
 // Usage: node report.mjs REPORT.html SCREENSHOT.png SECTION...
-import { chromium } from "playwright-core";
-import { pathToFileURL } from "node:url";
+import { launch, open } from "./browser.mjs";
 import path from "node:path";
 
 const [page_path, shot, ...sections] = process.argv.slice(2);
 const failures = [];
 const fail = (m) => failures.push(m);
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-  args: ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync"],
-});
+const browser = await launch();
 try {
-  const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
-  const errors = [];
-  page.on("console", (m) => { if (m.type() === "error") errors.push(`console: ${m.text()}`); });
-  page.on("pageerror", (e) => errors.push(`page error: ${e.message}`));
-  const requests = [];
-  page.on("request", (r) => requests.push(r.url()));
-  const url = pathToFileURL(path.resolve(page_path)).href;
-  await page.goto(url, { waitUntil: "load" });
+  const { page, errors, requests } = await open(browser, page_path, { width: 1200, height: 900 });
   const seen = await page.evaluate(() => {
     const svgs = [...document.querySelectorAll("figure svg")];
     return {

@@ -26,7 +26,7 @@ fi
 command -v node >/dev/null || skip "no Node.js to drive the browser"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-cp "$here/package.json" "$here/package-lock.json" "$here/check.mjs" "$here/report.mjs" "$work/"
+cp "$here/package.json" "$here/package-lock.json" "$here/check.mjs" "$here/report.mjs" "$here/browser.mjs" "$work/"
 (cd "$work" && npm ci --no-audit --no-fund --silent >/dev/null 2>&1) || skip "playwright-core could not be installed from npm"
 
 status=0

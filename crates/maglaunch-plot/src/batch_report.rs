@@ -108,10 +108,6 @@ impl<'a> Report<'a> {
         Self { table, summary, classes, kinds, units: table.units() }
     }
 
-    fn kinds(&self) -> Vec<String> {
-        self.kinds.clone()
-    }
-
     fn colour(&self, class: &Class) -> &'static str {
         match class {
             None => SUCCESS,
@@ -215,10 +211,10 @@ impl<'a> Report<'a> {
             );
         } else {
             // Each failure kind of at least 5 runs gets its own column.
-            let kinds: Vec<String> = self
-                .kinds()
-                .into_iter()
-                .filter(|k| self.classes.iter().filter(|c| c.as_deref() == Some(k)).count() >= 5)
+            let kinds: Vec<&String> = self
+                .kinds
+                .iter()
+                .filter(|k| self.classes.iter().filter(|c| c.as_ref() == Some(*k)).count() >= 5)
                 .collect();
             let mut rows: Vec<(f64, String)> = Vec::new();
             for input in &numeric {
@@ -313,10 +309,7 @@ impl<'a> Report<'a> {
             }
         }
         let mut legend = vec![("success".to_owned(), SUCCESS)];
-        legend.extend(self.kinds().into_iter().map(|k| {
-            let c = self.colour(&Some(k.clone()));
-            (k, c)
-        }));
+        legend.extend(self.kinds.iter().map(|k| (k.clone(), self.colour(&Some(k.clone())))));
         let thinned = if every > 1 {
             format!(" (every {every}th run of {})", self.classes.len())
         } else {
@@ -466,7 +459,7 @@ impl<'a> Report<'a> {
                 }
                 h.push_str("<h2>Over the grid</h2>\n");
                 for (z, zl) in maps {
-                    let svg = heat_map(&x, &y, &z, (&xs, &ys), (&xl, &yl, &zl));
+                    let svg = heat_map(&x, &y, &z, (&xs, &ys), (&xl, &yl));
                     figure(h, &svg, &esc(&format!("{zl} over {xl} and {yl}")));
                 }
             }
@@ -783,7 +776,7 @@ fn heat_map(
     y: &[Option<f64>],
     z: &[Option<f64>],
     (xs, ys): (&[f64], &[f64]),
-    (xl, yl, zl): (&str, &str, &str),
+    (xl, yl): (&str, &str),
 ) -> String {
     let half = |v: &[f64], i: usize| {
         let step = if v.len() > 1 { (v[v.len() - 1] - v[0]) / (v.len() - 1) as f64 } else { 1.0 };
@@ -810,7 +803,6 @@ fn heat_map(
         });
         plot.rect(half(xs, i), half(ys, j), &colour);
     }
-    let _ = zl;
     let legend = if zr.1 > zr.0 {
         vec![(format!("lowest {}", num(zr.0)), "#3b4cc0"), (format!("highest {}", num(zr.1)), "#b40426")]
     } else {

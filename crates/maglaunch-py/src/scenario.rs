@@ -4,7 +4,8 @@ use crate::convert::{py_to_toml, toml_to_py};
 use crate::errors::{guarded, scenario_error};
 use maglaunch::batch::{Base, ParamValue};
 use maglaunch::scenario::presets::PRESETS;
-use maglaunch::scenario::reference::{key_paths, reference, unit_of_key};
+use maglaunch::scenario::reference::{key_paths, reference};
+use maglaunch::scenario::units::unit_of_key;
 use maglaunch::scenario::{Scenario, ScenarioError as CoreScenarioError};
 use pyo3::exceptions::{PyKeyError, PyRuntimeError};
 use pyo3::prelude::*;
@@ -115,7 +116,7 @@ impl PyScenario {
             let table: toml::Table = text.parse().map_err(|e| PyRuntimeError::new_err(format!("{e}")))?;
             let out = PyDict::new(py);
             for path in key_paths(&table) {
-                out.set_item(&path, unit_of_key(&path))?;
+                out.set_item(&path, unit_of_key(&path).unwrap_or(""))?;
             }
             Ok(out)
         })

@@ -20,7 +20,9 @@
 //! (`motor.thrust_profile.*.thrust_n`).
 
 use super::presets::PRESETS;
-use super::schema::{array_of_tables, description_of, examples, kind_of, pattern_of, structural, table_of};
+use super::schema::{
+    array_of_tables, description_of, examples, kind_of, leaves, pattern_of, structural, table_of,
+};
 use super::{units, Config, Scenario};
 use serde_json::{Map, Value};
 use std::collections::{BTreeMap, BTreeSet};
@@ -236,7 +238,7 @@ fn walk(
     let field = FieldDoc {
         path: path.to_owned(),
         kind: kind_of(node),
-        unit: units::unit_of(path).or_else(|| units::unit_of(&format!("{path}.*"))).filter(|u| !u.is_empty()),
+        unit: units::unit_of_key(path).filter(|u| !u.is_empty()),
         default: default.as_ref().and_then(toml_text),
         // An array's checks are made element by element (`rates_deg_s[2]`).
         allowed: context
@@ -436,11 +438,7 @@ impl Writer {
         let is_tables = |v: &toml::Value| {
             v.as_array().is_some_and(|a| !a.is_empty() && a.iter().all(toml::Value::is_table))
         };
-        let mut keys: Vec<&String> = table.keys().collect();
-        if path.is_empty() {
-            let rank = |k: &String| SECTION_ORDER.iter().position(|s| s == k).unwrap_or(SECTION_ORDER.len());
-            keys.sort_by(|a, b| rank(a).cmp(&rank(b)).then(a.cmp(b)));
-        }
+        let keys = ordered(table.keys(), path.is_empty());
         for key in keys.iter().filter(|k| !table[k.as_str()].is_table() && !is_tables(&table[k.as_str()])) {
             self.leaf(out, key, &table[key.as_str()], &join(path, key));
         }
@@ -568,29 +566,9 @@ fn split_comment(line: &str) -> (&str, Option<String>) {
     (line, None)
 }
 
-/// Every key of a resolved scenario that holds a value, as a path (an array of tables' elements
-/// by index: `motor.thrust_profile.0.thrust_n`; an array of numbers is one key), in the
-/// table's order.
+/// Every key of a resolved scenario that holds a value, as a path ([`leaves`]).
 pub fn key_paths(resolved: &toml::Table) -> Vec<String> {
-    fn walk(value: &toml::Value, path: &str, out: &mut Vec<String>) {
-        let at = |k: &str| if path.is_empty() { k.to_owned() } else { format!("{path}.{k}") };
-        match value {
-            toml::Value::Table(t) => t.iter().for_each(|(k, v)| walk(v, &at(k), out)),
-            toml::Value::Array(a) if !a.is_empty() && a.iter().all(toml::Value::is_table) => {
-                a.iter().enumerate().for_each(|(i, v)| walk(v, &at(&i.to_string()), out))
-            }
-            _ => out.push(path.to_owned()),
-        }
-    }
-    let mut out = Vec::new();
-    walk(&toml::Value::Table(resolved.clone()), "", &mut out);
-    out
-}
-
-/// The declared unit of the key at `path` (an array's elements' for an array), `""` for a
-/// key that is not a quantity or is not declared.
-pub fn unit_of_key(path: &str) -> &'static str {
-    units::unit_of(path).or_else(|| units::unit_of(&format!("{path}.*"))).unwrap_or("")
+    leaves(resolved).into_iter().map(|(path, _)| path).collect()
 }
 
 /// Texts that differ only in their numbers, as one text with `...` where the numbers differ.

@@ -139,28 +139,31 @@ pub fn examples() -> &'static BTreeMap<String, (String, &'static str)> {
     EXAMPLES.get_or_init(|| {
         let mut out = BTreeMap::new();
         for preset in PRESETS {
-            if let Ok(table) = preset.toml.parse::<toml::Table>() {
-                collect_examples(&toml::Value::Table(table), "", preset.name, &mut out);
+            let Ok(table) = preset.toml.parse::<toml::Table>() else { continue };
+            for (path, value) in leaves(&table) {
+                out.entry(pattern_of(&path)).or_insert_with(|| (value.to_string(), preset.name));
             }
         }
         out
     })
 }
 
-fn collect_examples(
-    value: &toml::Value,
-    path: &str,
-    preset: &'static str,
-    out: &mut BTreeMap<String, (String, &'static str)>,
-) {
-    let at = |k: &str| if path.is_empty() { k.to_owned() } else { format!("{path}.{k}") };
-    match value {
-        toml::Value::Table(t) => t.iter().for_each(|(k, v)| collect_examples(v, &at(k), preset, out)),
-        toml::Value::Array(items) if items.iter().all(toml::Value::is_table) && !items.is_empty() => {
-            items.iter().for_each(|v| collect_examples(v, &at("*"), preset, out))
-        }
-        leaf => {
-            out.entry(path.to_owned()).or_insert_with(|| (leaf.to_string(), preset));
+/// Every key of a table that holds a value, with its path (an array of tables' elements by
+/// index: `motor.thrust_profile.0.thrust_n`; an array of numbers is one key), in order.
+pub fn leaves(table: &toml::Table) -> Vec<(String, &toml::Value)> {
+    fn walk<'a>(value: &'a toml::Value, path: &str, out: &mut Vec<(String, &'a toml::Value)>) {
+        let at = |k: &str| if path.is_empty() { k.to_owned() } else { format!("{path}.{k}") };
+        match value {
+            toml::Value::Table(t) => t.iter().for_each(|(k, v)| walk(v, &at(k), out)),
+            toml::Value::Array(a) if !a.is_empty() && a.iter().all(toml::Value::is_table) => {
+                a.iter().enumerate().for_each(|(i, v)| walk(v, &at(&i.to_string()), out))
+            }
+            leaf => out.push((path.to_owned(), leaf)),
         }
     }
+    let mut out = Vec::new();
+    for (k, v) in table {
+        walk(v, k, &mut out);
+    }
+    out
 }

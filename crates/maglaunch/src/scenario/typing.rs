@@ -168,8 +168,7 @@ fn missing_keys(node: &serde_json::Value, path: &str, out: &mut Vec<String>) {
     }
     let pattern = schema::pattern_of(path);
     let mut what = schema::kind_of(node);
-    let unit = super::units::unit_of(&pattern).or_else(|| super::units::unit_of(&format!("{pattern}.*")));
-    if let Some(unit) = unit.filter(|u| !u.is_empty() && *u != "1") {
+    if let Some(unit) = super::units::unit_of_key(&pattern).filter(|u| !u.is_empty() && *u != "1") {
         what.push_str(&format!(" in {unit}"));
     }
     if let Some((value, preset)) = schema::examples().get(&pattern) {

@@ -252,6 +252,12 @@ pub fn unit_of(path: &str) -> Option<&'static str> {
     unit_in(DECLARED, path).or_else(|| CartModels::section_unit(path))
 }
 
+/// The declared unit of the key at `path`, or of its elements for an array of numbers
+/// (`initial.velocity_m_s` -> `initial.velocity_m_s.*`'s).
+pub fn unit_of_key(path: &str) -> Option<&'static str> {
+    unit_of(path).or_else(|| unit_of(&format!("{path}.*")))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
